@@ -1,0 +1,71 @@
+#pragma once
+// Loading and saving meshes through OpenMesh IO (OBJ, OFF, PLY, STL, and OpenMesh's OM), with validation:
+// every problem either throws a typed IoError naming the file, or is counted in a LoadReport.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "basin/mesh.hpp"
+
+namespace basin {
+
+struct LoadOptions {
+  /// Merge vertices closer than `weld_tolerance` (relative to the bounding-box diagonal; 0 = identical
+  /// positions only) and drop vertices no face uses. Off by default so vertex order matches the file.
+  bool weld = false;
+  double weld_tolerance = 0.0;
+};
+
+/// What loading found and did. Nothing is dropped without being counted here.
+struct LoadReport {
+  std::string format;                ///< file extension in lower case, e.g. "obj"
+  size_t vertices_read = 0;          ///< vertices in the file
+  size_t faces_read = 0;             ///< polygons in the file
+  size_t polygons_triangulated = 0;  ///< faces with more than 3 corners, split as a fan
+  size_t degenerate_faces = 0;       ///< faces with a repeated corner (dropped)
+  size_t nonmanifold_faces = 0;      ///< faces OpenMesh refused as non-manifold (dropped)
+  size_t duplicate_vertices = 0;     ///< vertices at the position of an earlier vertex
+  size_t isolated_vertices = 0;      ///< vertices no face uses (kept unless welding)
+  size_t welded_vertices = 0;        ///< vertices removed by welding
+  /// Human-readable notes, one per kind of problem found (empty for a clean file).
+  std::vector<std::string> warnings() const;
+};
+
+struct LoadedMesh {
+  Mesh mesh;
+  LoadReport report;
+};
+
+/// Extensions load_mesh accepts (lower case, without dot).
+std::vector<std::string> readable_formats();
+
+/// Loads a triangle or polygon mesh. Throws IoError for a missing or unreadable file, an unknown extension, a
+/// file OpenMesh cannot parse, an empty mesh (no faces), NaN/Inf coordinates or a face index out of range.
+LoadedMesh load_mesh(const std::string& path, const LoadOptions& options = {});
+
+using Rgb = std::array<uint8_t, 3>;
+
+struct SaveOptions {
+  bool binary = false;                ///< binary encoding where the format has one (PLY, STL)
+  const std::vector<Rgb>* face_colors = nullptr;  ///< one colour per face, written where the format allows
+};
+
+/// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
+/// file. Throws IoError (kUnknownFormat, kWrite) naming `path`.
+void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options = {});
+
+/// Writes `text` to `path` atomically (temporary file, then rename). Throws IoError(kWrite).
+void write_file_atomic(const std::string& path, const std::string& text);
+
+/// Reads one integer per line (blank lines and lines starting with '#' skipped). Throws IoError(kParse).
+std::vector<int> read_labels(const std::string& path);
+
+/// Writes one integer per line, atomically.
+void write_labels(const std::string& path, const std::vector<int>& labels);
+
+/// Merges vertices closer than `tolerance` (absolute) and drops unreferenced ones, in place on the arrays.
+/// Faces that become degenerate are dropped. Returns the number of vertices removed.
+size_t weld_vertices(MeshArrays& arrays, double tolerance);
+
+}  // namespace basin

@@ -1,0 +1,53 @@
+#pragma once
+// The one mesh type of the project: OpenMesh's array-kernel triangle mesh in double precision, plus conversion
+// from and to the plain index buffers that asset pipelines hold.
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include <cstdint>
+#include <vector>
+
+namespace basin {
+
+struct MeshTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  VertexAttributes(OpenMesh::Attributes::Status);
+  EdgeAttributes(OpenMesh::Attributes::Status);
+  HalfedgeAttributes(OpenMesh::Attributes::Status);
+  FaceAttributes(OpenMesh::Attributes::Status | OpenMesh::Attributes::Normal);
+};
+
+using Mesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
+using Vec3 = OpenMesh::Vec3d;
+
+/// A triangle mesh as flat buffers: `positions` holds x,y,z per vertex, `triangles` three vertex indices per face.
+struct MeshArrays {
+  std::vector<double> positions;
+  std::vector<int32_t> triangles;
+  size_t vertex_count() const { return positions.size() / 3; }
+  size_t face_count() const { return triangles.size() / 3; }
+};
+
+/// What from_arrays could not take over as given.
+struct BuildReport {
+  size_t faces_in = 0;
+  size_t degenerate_faces = 0;   ///< faces with a repeated vertex index (skipped)
+  size_t nonmanifold_faces = 0;  ///< faces OpenMesh refused (complex edge or vertex; skipped)
+  size_t faces_added = 0;
+};
+
+/// Builds a mesh from flat buffers. Throws MeshError for a length not a multiple of 3, an index out of range,
+/// or a NaN/Inf coordinate. Faces with repeated indices and faces that would make the mesh non-manifold are
+/// skipped and counted in `report` (if given); they never vanish silently.
+Mesh from_arrays(const MeshArrays& arrays, BuildReport* report = nullptr);
+
+/// Flat buffers of a mesh, in its vertex and face order (deleted elements must be garbage-collected first).
+MeshArrays to_arrays(const Mesh& mesh);
+
+/// Axis-aligned bounding-box diagonal length (0 for an empty mesh).
+double bbox_diagonal(const Mesh& mesh);
+
+/// Area of one triangle face.
+double face_area(const Mesh& mesh, Mesh::FaceHandle f);
+
+}  // namespace basin

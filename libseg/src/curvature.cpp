@@ -1,0 +1,225 @@
+#include "basin/curvature.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace basin {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Largest eigenvalue of the covariance of the face normals around v (eqs. 4-7, 1/N normalisation).
+double covariance_height(const Topology& t, int32_t v) {
+  const int32_t b = t.vf_offset[v], e = t.vf_offset[v + 1];
+  const int n = e - b;
+  if (n < 2) return 0.0;
+  Vec3 mean(0, 0, 0);
+  for (int32_t i = b; i < e; ++i) mean += t.face_normal[t.vf[i]];
+  mean /= n;
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  for (int32_t i = b; i < e; ++i) {
+    const Vec3 d = t.face_normal[t.vf[i]] - mean;
+    const Eigen::Vector3d dv(d[0], d[1], d[2]);
+    c.noalias() += dv * dv.transpose();
+  }
+  c /= n;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(c, Eigen::EigenvaluesOnly);
+  return std::max(0.0, es.eigenvalues()[2]);
+}
+
+// Total curvature from a quadric z = a x^2 + b xy + c y^2 + d x + e y fitted by least squares to the 2-ring
+// of v in a frame whose z axis is the area-weighted vertex normal. The linear terms absorb the error of that
+// normal. H and K follow from the first and second fundamental forms of the graph surface.
+double total_curvature_height(const Topology& t, int32_t v, const std::vector<char>& feature,
+                              std::vector<int32_t>& stamp, std::vector<int32_t>& ring) {
+  Vec3 n(0, 0, 0);
+  for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
+    const int32_t f = t.vf[i];
+    n += t.face_normal[f] * t.face_area[f];
+  }
+  const double nl = n.norm();
+  if (nl == 0) return 0.0;
+  n /= nl;
+  // 2-ring gathered with a stamp array so no set is allocated per vertex.
+  ring.clear();
+  stamp[v] = v;
+  for (int32_t i = t.vv_offset[v]; i < t.vv_offset[v + 1]; ++i) {
+    const int32_t u = t.vv[i];
+    if (stamp[u] != v) stamp[u] = v, ring.push_back(u);
+  }
+  const size_t one_ring = ring.size();
+  for (size_t k = 0; k < one_ring; ++k) {
+    const int32_t u = ring[k];
+    if (feature[u] && !feature[v]) continue;  // do not reach across a crease
+    for (int32_t i = t.vv_offset[u]; i < t.vv_offset[u + 1]; ++i) {
+      const int32_t w = t.vv[i];
+      if (stamp[w] != v) stamp[w] = v, ring.push_back(w);
+    }
+  }
+  if (ring.size() < 5) return 0.0;
+  // Tangent frame.
+  Vec3 t1 = std::abs(n[0]) < 0.9 ? OpenMesh::cross(n, Vec3(1, 0, 0)) : OpenMesh::cross(n, Vec3(0, 1, 0));
+  t1.normalize();
+  const Vec3 t2 = OpenMesh::cross(n, t1);
+  const Vec3& p = t.position[v];
+  Eigen::Matrix<double, 5, 5> ata = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Matrix<double, 5, 1> atb = Eigen::Matrix<double, 5, 1>::Zero();
+  double scale2 = 0;
+  for (int32_t u : ring) scale2 += (t.position[u] - p).sqrnorm();
+  // Coordinates are divided by the mean neighbour distance so the normal equations are well conditioned at
+  // any model scale; curvatures are scaled back at the end.
+  const double s = std::sqrt(scale2 / ring.size());
+  if (s == 0) return 0.0;
+  for (int32_t u : ring) {
+    const Vec3 d = (t.position[u] - p) / s;
+    const double x = OpenMesh::dot(d, t1), y = OpenMesh::dot(d, t2), z = OpenMesh::dot(d, n);
+    Eigen::Matrix<double, 5, 1> row;
+    row << x * x, x * y, y * y, x, y;
+    ata.noalias() += row * row.transpose();
+    atb.noalias() += row * z;
+  }
+  Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(ata);
+  if (ldlt.info() != Eigen::Success) return 0.0;
+  const Eigen::Matrix<double, 5, 1> q = ldlt.solve(atb);
+  if (!q.allFinite()) return 0.0;
+  const double fx = q[3], fy = q[4], fxx = 2 * q[0], fxy = q[1], fyy = 2 * q[2];
+  const double E = 1 + fx * fx, F = fx * fy, G = 1 + fy * fy;
+  const double w = std::sqrt(1 + fx * fx + fy * fy);
+  const double L = fxx / w, M = fxy / w, N = fyy / w;
+  const double det = E * G - F * F;
+  const double K = (L * N - M * M) / det;
+  const double H = (E * N - 2 * F * M + G * L) / (2 * det);
+  const double total2 = std::max(0.0, 4 * H * H - 2 * K);
+  return std::sqrt(total2) / s;
+}
+
+}  // namespace
+
+std::vector<char> feature_vertices(const Topology& t, double feature_angle_deg) {
+  const double limit = feature_angle_deg * kPi / 180.0;
+  std::vector<char> feature(t.vertex_count, 0);
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (t.edge_angle(e) > limit) feature[t.edge_vertex[2 * e]] = feature[t.edge_vertex[2 * e + 1]] = 1;
+  }
+  return feature;
+}
+
+std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg) {
+  std::vector<double> h(t.vertex_count, 0.0);
+  switch (kind) {
+    case HeightKind::kCovariance:
+      for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = covariance_height(t, v);
+      break;
+    case HeightKind::kTotal: {
+      const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
+      std::vector<int32_t> stamp(t.vertex_count, -1), ring;
+      ring.reserve(64);
+      for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = total_curvature_height(t, v, feature, stamp, ring);
+      const double limit = feature_angle_deg * kPi / 180.0;
+      for (int32_t e = 0; e < t.edge_count; ++e) {
+        if (t.edge_angle(e) <= limit) continue;
+        const double c = raw_edge_height(t, e, kind);
+        double& h0 = h[t.edge_vertex[2 * e]];
+        double& h1 = h[t.edge_vertex[2 * e + 1]];
+        h0 = std::max(h0, c);
+        h1 = std::max(h1, c);
+      }
+      break;
+    }
+    case HeightKind::kDihedral:
+      for (int32_t e = 0; e < t.edge_count; ++e) {
+        const double a = t.edge_angle(e);
+        double& h0 = h[t.edge_vertex[2 * e]];
+        double& h1 = h[t.edge_vertex[2 * e + 1]];
+        h0 = std::max(h0, a);
+        h1 = std::max(h1, a);
+      }
+      break;
+  }
+  return h;
+}
+
+double raw_edge_height(const Topology& t, int32_t e, HeightKind kind) {
+  const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+  if (f0 < 0 || f1 < 0) return 0.0;
+  switch (kind) {
+    case HeightKind::kCovariance:
+      // Covariance of two unit normals: (n0 - n1)(n0 - n1)^T / 4, whose largest eigenvalue is |n0 - n1|^2 / 4.
+      return (t.face_normal[f0] - t.face_normal[f1]).sqrnorm() / 4;
+    case HeightKind::kDihedral:
+      return t.edge_angle(e);
+    case HeightKind::kTotal: {
+      auto centroid = [&](int32_t f) {
+        return (t.position[t.tri[3 * f]] + t.position[t.tri[3 * f + 1]] + t.position[t.tri[3 * f + 2]]) / 3.0;
+      };
+      // Floor the distance at half the edge length: across a sliver face the centroids nearly meet and the
+      // angle, itself unreliable there, would be divided by almost nothing.
+      const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
+      const double d = std::max((centroid(f0) - centroid(f1)).norm(), 0.5 * (t.position[a] - t.position[b]).norm());
+      return d > 0 ? t.edge_angle(e) / d : 0.0;
+    }
+  }
+  return 0.0;
+}
+
+void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,
+                     const std::vector<char>& feature, std::vector<double>& h, int iterations) {
+  if (iterations <= 0) return;
+  const int32_t n = static_cast<int32_t>(offsets.size()) - 1;
+  std::vector<double> next(h.size());
+  for (int it = 0; it < iterations; ++it) {
+    for (int32_t v = 0; v < n; ++v) {
+      // A node averages only with nodes of its own class: a feature node along its crease (evening out the
+      // ridge, whose height varies with the triangulation, without lowering it), any other node with the
+      // non-feature nodes around it (so a narrow band between two creases is not raised by them).
+      const bool fv = !feature.empty() && feature[v];
+      double sum = h[v];
+      int count = 1;
+      for (int32_t i = offsets[v]; i < offsets[v + 1]; ++i) {
+        const int32_t u = neighbors[i];
+        if (!feature.empty() && feature[u] != fv) continue;
+        sum += h[u];
+        ++count;
+      }
+      next[v] = sum / count;
+    }
+    h.swap(next);
+  }
+}
+
+void smooth_vertex_height(const Topology& t, std::vector<double>& h, int iterations, double feature_angle_deg) {
+  if (iterations <= 0) return;
+  smooth_on_graph(t.vv_offset, t.vv, feature_vertices(t, feature_angle_deg), h, iterations);
+}
+
+void normalise_height(std::vector<double>& h, double flat) {
+  if (h.empty()) return;
+  // The scale is the 99.9th percentile rather than the maximum, and values above it are clamped to 1: one
+  // spike (a sliver face's normal, a scanning artefact) must not flatten the rest of the field.
+  std::vector<double> tmp(h);
+  const size_t k = std::min(tmp.size() - 1, static_cast<size_t>(0.999 * static_cast<double>(tmp.size())));
+  std::nth_element(tmp.begin(), tmp.begin() + static_cast<std::ptrdiff_t>(k), tmp.end());
+  double mx = tmp[k];
+  if (!(mx > 0)) mx = *std::max_element(h.begin(), h.end());
+  if (mx > 0) {
+    for (double& x : h) x = std::min(1.0, x / mx);
+  }
+  if (flat > 0) {
+    for (double& x : h) {
+      if (x < flat) x = 0;
+    }
+  }
+}
+
+std::vector<double> vertex_height(const Topology& t, const HeightOptions& o) {
+  std::vector<double> h = raw_vertex_height(t, o.kind, o.feature_angle_deg);
+  smooth_vertex_height(t, h, o.smooth_iterations, o.feature_angle_deg);
+  normalise_height(h, o.flat);
+  return h;
+}
+
+}  // namespace basin

@@ -1,0 +1,435 @@
+#include "basin/io.hpp"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+#include "basin/error.hpp"
+
+namespace basin {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// OpenMesh readers and writers print to omerr/omlog; a library must not, so both are muted during IO.
+struct MuteOpenMeshStreams {
+  bool err, log, out;
+  MuteOpenMeshStreams() : err(omerr().is_enabled()), log(omlog().is_enabled()), out(omout().is_enabled()) {
+    omerr().disable();
+    omlog().disable();
+    omout().disable();
+  }
+  ~MuteOpenMeshStreams() {
+    if (err) omerr().enable();
+    if (log) omlog().enable();
+    if (out) omout().enable();
+  }
+};
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// Receives what an OpenMesh reader parses, as raw arrays, so that nothing is dropped before we can count it
+// (OpenMesh's own importer would silently refuse non-manifold faces).
+class RawImporter : public OpenMesh::IO::BaseImporter {
+ public:
+  using VertexHandle = OpenMesh::VertexHandle;
+  using FaceHandle = OpenMesh::FaceHandle;
+  using HalfedgeHandle = OpenMesh::HalfedgeHandle;
+  using EdgeHandle = OpenMesh::EdgeHandle;
+  using Vec2f = OpenMesh::Vec2f;
+  using Vec3f = OpenMesh::Vec3f;
+  using Vec3d = OpenMesh::Vec3d;
+  using Vec4f = OpenMesh::Vec4f;
+  using Vec3uc = OpenMesh::Vec3uc;
+  using Vec4uc = OpenMesh::Vec4uc;
+
+  std::vector<double> positions;
+  std::vector<std::vector<int64_t>> polygons;
+
+  VertexHandle add_vertex(const Vec3f& p) override { return add_vertex(Vec3d(p[0], p[1], p[2])); }
+  VertexHandle add_vertex(const Vec3d& p) override {
+    positions.insert(positions.end(), {p[0], p[1], p[2]});
+    return VertexHandle(static_cast<int>(positions.size() / 3 - 1));
+  }
+  VertexHandle add_vertex() override { return add_vertex(Vec3d(0, 0, 0)); }
+  HalfedgeHandle add_edge(VertexHandle, VertexHandle) override { return HalfedgeHandle(); }
+  FaceHandle add_face(const VHandles& ids) override {
+    std::vector<int64_t> poly;
+    poly.reserve(ids.size());
+    for (const auto& v : ids) poly.push_back(v.idx());
+    polygons.push_back(std::move(poly));
+    return FaceHandle(static_cast<int>(polygons.size() - 1));
+  }
+  FaceHandle add_face(HalfedgeHandle) override { return FaceHandle(); }
+  void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<Vec2f>&) override {}
+  void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<Vec3f>&) override {}
+  void set_face_texindex(FaceHandle, int) override {}
+  void set_point(VertexHandle v, const Vec3f& p) override {
+    if (v.is_valid() && static_cast<size_t>(v.idx()) < positions.size() / 3) {
+      std::copy(p.data(), p.data() + 3, positions.begin() + 3 * v.idx());
+    }
+  }
+  void set_halfedge(VertexHandle, HalfedgeHandle) override {}
+  void set_normal(VertexHandle, const Vec3f&) override {}
+  void set_normal(VertexHandle, const Vec3d&) override {}
+  void set_color(VertexHandle, const Vec3uc&) override {}
+  void set_color(VertexHandle, const Vec4uc&) override {}
+  void set_color(VertexHandle, const Vec3f&) override {}
+  void set_color(VertexHandle, const Vec4f&) override {}
+  void set_texcoord(VertexHandle, const Vec2f&) override {}
+  void set_status(VertexHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_next(HalfedgeHandle, HalfedgeHandle) override {}
+  void set_face(HalfedgeHandle, FaceHandle) override {}
+  void request_face_texcoords2D() override {}
+  void set_texcoord(HalfedgeHandle, const Vec2f&) override {}
+  void set_texcoord(VertexHandle, const Vec3f&) override {}
+  void set_texcoord(HalfedgeHandle, const Vec3f&) override {}
+  void set_status(HalfedgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_color(EdgeHandle, const Vec3uc&) override {}
+  void set_color(EdgeHandle, const Vec4uc&) override {}
+  void set_color(EdgeHandle, const Vec3f&) override {}
+  void set_color(EdgeHandle, const Vec4f&) override {}
+  void set_status(EdgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_normal(FaceHandle, const Vec3f&) override {}
+  void set_normal(FaceHandle, const Vec3d&) override {}
+  void set_color(FaceHandle, const Vec3uc&) override {}
+  void set_color(FaceHandle, const Vec4uc&) override {}
+  void set_color(FaceHandle, const Vec3f&) override {}
+  void set_color(FaceHandle, const Vec4f&) override {}
+  void set_status(FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void add_texture_information(int, std::string) override {}
+  bool is_triangle_mesh() const override { return false; }
+  size_t n_vertices() const override { return positions.size() / 3; }
+  size_t n_faces() const override { return polygons.size(); }
+  size_t n_edges() const override { return 0; }
+};
+
+// Exact-position duplicates, counted with a hash of the coordinate bits.
+size_t count_duplicate_positions(const std::vector<double>& positions) {
+  struct Key {
+    double x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct Hash {
+    size_t operator()(const Key& k) const {
+      const std::hash<double> h;
+      return h(k.x) * 73856093u ^ h(k.y) * 19349663u ^ h(k.z) * 83492791u;
+    }
+  };
+  std::unordered_map<Key, int, Hash> seen;
+  seen.reserve(positions.size() / 3);
+  size_t dup = 0;
+  for (size_t i = 0; i + 2 < positions.size(); i += 3) {
+    // -0.0 and 0.0 compare equal but hash differently; fold them.
+    Key k{positions[i] + 0.0, positions[i + 1] + 0.0, positions[i + 2] + 0.0};
+    if (!seen.emplace(k, 0).second) ++dup;
+  }
+  return dup;
+}
+
+}  // namespace
+
+std::vector<std::string> LoadReport::warnings() const {
+  std::vector<std::string> w;
+  auto add = [&](size_t n, const char* what) {
+    if (n) w.push_back(std::to_string(n) + " " + what);
+  };
+  add(polygons_triangulated, "polygons with more than 3 corners triangulated as fans");
+  add(degenerate_faces, "degenerate faces (repeated corner) dropped");
+  add(nonmanifold_faces, "non-manifold faces dropped");
+  add(duplicate_vertices, "duplicate vertices (same position as an earlier one)");
+  add(isolated_vertices, "isolated vertices (used by no face)");
+  add(welded_vertices, "vertices removed by welding");
+  return w;
+}
+
+std::vector<std::string> readable_formats() { return {"obj", "off", "ply", "stl", "om"}; }
+
+size_t weld_vertices(MeshArrays& arrays, double tolerance) {
+  const size_t nv = arrays.vertex_count();
+  std::vector<int32_t> remap(nv, -1);
+  // Grid hashing: cells of size `tolerance` (or exact positions for tolerance 0); a vertex joins the first
+  // earlier representative within tolerance in its cell or the 26 around it.
+  const double cell = tolerance > 0 ? tolerance : 1.0;
+  auto key_of = [&](double x, double y, double z, int dx, int dy, int dz) {
+    if (tolerance <= 0) {
+      const std::hash<double> h;
+      return h(x + 0.0) * 73856093u ^ h(y + 0.0) * 19349663u ^ h(z + 0.0) * 83492791u;
+    }
+    const int64_t ix = static_cast<int64_t>(std::floor(x / cell)) + dx;
+    const int64_t iy = static_cast<int64_t>(std::floor(y / cell)) + dy;
+    const int64_t iz = static_cast<int64_t>(std::floor(z / cell)) + dz;
+    return static_cast<size_t>(ix * 73856093LL ^ iy * 19349663LL ^ iz * 83492791LL);
+  };
+  std::unordered_multimap<size_t, int32_t> grid;
+  grid.reserve(nv);
+  std::vector<double> out_pos;
+  out_pos.reserve(arrays.positions.size());
+  // Only referenced vertices survive.
+  std::vector<char> used(nv, 0);
+  for (int32_t v : arrays.triangles) used[v] = 1;
+  const double tol2 = tolerance * tolerance;
+  for (size_t i = 0; i < nv; ++i) {
+    if (!used[i]) continue;
+    const double x = arrays.positions[3 * i], y = arrays.positions[3 * i + 1], z = arrays.positions[3 * i + 2];
+    int32_t found = -1;
+    const int r = tolerance > 0 ? 1 : 0;
+    for (int dx = -r; dx <= r && found < 0; ++dx)
+      for (int dy = -r; dy <= r && found < 0; ++dy)
+        for (int dz = -r; dz <= r && found < 0; ++dz) {
+          auto range = grid.equal_range(key_of(x, y, z, dx, dy, dz));
+          for (auto it = range.first; it != range.second; ++it) {
+            const double* q = &out_pos[3 * it->second];
+            const double d2 = (q[0] - x) * (q[0] - x) + (q[1] - y) * (q[1] - y) + (q[2] - z) * (q[2] - z);
+            if (d2 <= tol2) {
+              found = it->second;
+              break;
+            }
+          }
+        }
+    if (found < 0) {
+      found = static_cast<int32_t>(out_pos.size() / 3);
+      out_pos.insert(out_pos.end(), {x, y, z});
+      grid.emplace(key_of(x, y, z, 0, 0, 0), found);
+    }
+    remap[i] = found;
+  }
+  std::vector<int32_t> tris;
+  tris.reserve(arrays.triangles.size());
+  for (size_t f = 0; f < arrays.face_count(); ++f) {
+    const int32_t a = remap[arrays.triangles[3 * f]], b = remap[arrays.triangles[3 * f + 1]],
+                  c = remap[arrays.triangles[3 * f + 2]];
+    if (a == b || b == c || a == c) continue;
+    tris.insert(tris.end(), {a, b, c});
+  }
+  const size_t removed = nv - out_pos.size() / 3;
+  arrays.positions = std::move(out_pos);
+  arrays.triangles = std::move(tris);
+  return removed;
+}
+
+LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
+  using Kind = IoError::Kind;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(Kind::kNotFound, path, "no such file");
+  if (fs::is_directory(path, ec)) throw IoError(Kind::kUnreadable, path, "is a directory, not a mesh file");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
+  }
+  const std::string ext = lower_extension(path);
+  const auto formats = readable_formats();
+  if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
+    throw IoError(Kind::kUnknownFormat, path,
+                  "unknown mesh format '" + (ext.empty() ? std::string("(no extension)") : ext) +
+                      "' (readable: obj, off, ply, stl, om)");
+  }
+  if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
+
+  RawImporter raw;
+  bool ok = false;
+  {
+    MuteOpenMeshStreams mute;
+    OpenMesh::IO::Options opt;
+    try {
+      ok = OpenMesh::IO::IOManager().read(path, raw, opt);
+    } catch (const std::exception& e) {
+      throw IoError(Kind::kParse, path, std::string("cannot be parsed as ") + ext + ": " + e.what());
+    }
+  }
+  if (!ok) throw IoError(Kind::kParse, path, "cannot be parsed as " + ext + " (malformed or truncated)");
+
+  LoadedMesh out;
+  LoadReport& r = out.report;
+  r.format = ext;
+  r.vertices_read = raw.positions.size() / 3;
+  r.faces_read = raw.polygons.size();
+  if (r.faces_read == 0) throw IoError(Kind::kEmpty, path, "mesh has no faces");
+  for (size_t i = 0; i < raw.positions.size(); ++i) {
+    if (!std::isfinite(raw.positions[i])) {
+      throw IoError(Kind::kBadCoordinates, path,
+                    "vertex " + std::to_string(i / 3) + " has a NaN or infinite coordinate");
+    }
+  }
+  MeshArrays arrays;
+  arrays.positions = std::move(raw.positions);
+  const int64_t nv = static_cast<int64_t>(r.vertices_read);
+  for (size_t f = 0; f < raw.polygons.size(); ++f) {
+    const auto& poly = raw.polygons[f];
+    for (int64_t v : poly) {
+      if (v < 0 || v >= nv) {
+        throw IoError(Kind::kBadIndex, path,
+                      "face " + std::to_string(f) + " uses vertex index " + std::to_string(v) +
+                          " but the file has " + std::to_string(nv) + " vertices");
+      }
+    }
+    if (poly.size() < 3) {
+      ++r.degenerate_faces;
+      continue;
+    }
+    if (poly.size() > 3) ++r.polygons_triangulated;
+    for (size_t k = 1; k + 1 < poly.size(); ++k) {
+      arrays.triangles.insert(arrays.triangles.end(), {static_cast<int32_t>(poly[0]), static_cast<int32_t>(poly[k]),
+                                                       static_cast<int32_t>(poly[k + 1])});
+    }
+  }
+  r.duplicate_vertices = count_duplicate_positions(arrays.positions);
+  {
+    std::vector<char> used(arrays.vertex_count(), 0);
+    for (int32_t v : arrays.triangles) used[v] = 1;
+    r.isolated_vertices = static_cast<size_t>(std::count(used.begin(), used.end(), 0));
+  }
+  if (options.weld) {
+    double diag = 0;
+    if (options.weld_tolerance > 0) {
+      double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+      for (size_t i = 0; i < arrays.positions.size(); ++i) {
+        lo[i % 3] = std::min(lo[i % 3], arrays.positions[i]);
+        hi[i % 3] = std::max(hi[i % 3], arrays.positions[i]);
+      }
+      diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                       (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    }
+    const size_t before_faces = arrays.face_count();
+    r.welded_vertices = weld_vertices(arrays, options.weld_tolerance * diag);
+    r.degenerate_faces += before_faces - arrays.face_count();
+  }
+  BuildReport build;
+  out.mesh = from_arrays(arrays, &build);
+  r.degenerate_faces += build.degenerate_faces;
+  r.nonmanifold_faces = build.nonmanifold_faces;
+  if (out.mesh.n_faces() == 0) throw IoError(Kind::kEmpty, path, "no usable faces (all degenerate or non-manifold)");
+  return out;
+}
+
+namespace {
+
+// A temporary name beside `path`, keeping its extension (OpenMesh picks the writer by extension).
+std::string temp_name_for(const std::string& path) {
+  const fs::path p(path);
+  std::random_device rd;
+  char tag[32];
+  std::snprintf(tag, sizeof tag, ".tmp%08x", static_cast<unsigned>(rd()));
+  fs::path tmp = p.parent_path() / ("." + p.stem().string() + tag + p.extension().string());
+  return tmp.string();
+}
+
+void commit_temp(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw IoError(IoError::Kind::kWrite, path, "cannot be written (rename failed)");
+  }
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = temp_name_for(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable)");
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw IoError(IoError::Kind::kWrite, path, "cannot be written (disk full?)");
+    }
+  }
+  commit_temp(tmp, path);
+}
+
+void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options) {
+  const std::string ext = lower_extension(path);
+  static const char* kWritable[] = {"obj", "off", "ply", "stl", "om"};
+  if (std::find(std::begin(kWritable), std::end(kWritable), ext) == std::end(kWritable)) {
+    throw IoError(IoError::Kind::kUnknownFormat, path,
+                  "unknown output format '" + ext + "' (writable: obj, off, ply, stl, om)");
+  }
+  if (options.face_colors && options.face_colors->size() != mesh.n_faces()) {
+    throw OptionError("face colour count " + std::to_string(options.face_colors->size()) + " does not match " +
+                      std::to_string(mesh.n_faces()) + " faces");
+  }
+  OpenMesh::IO::Options opt;
+  if (options.binary) opt += OpenMesh::IO::Options::Binary;
+  Mesh copy;
+  const Mesh* to_write = &mesh;
+  if (options.face_colors && (ext == "ply" || ext == "off" || ext == "om")) {
+    copy = mesh;
+    copy.request_face_colors();
+    for (auto f : copy.faces()) {
+      const Rgb& c = (*options.face_colors)[f.idx()];
+      copy.set_color(f, Mesh::Color(c[0], c[1], c[2]));
+    }
+    opt += OpenMesh::IO::Options::FaceColor;
+    to_write = &copy;
+  }
+  const std::string tmp = temp_name_for(path);
+  bool ok = false;
+  {
+    MuteOpenMeshStreams mute;
+    ok = OpenMesh::IO::write_mesh(*to_write, tmp, opt, 17);
+  }
+  if (!ok) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable?)");
+  }
+  commit_temp(tmp, path);
+}
+
+std::vector<int> read_labels(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(IoError::Kind::kNotFound, path, "no such file");
+  std::ifstream in(path);
+  if (!in) throw IoError(IoError::Kind::kUnreadable, path, "cannot be opened for reading");
+  std::vector<int> labels;
+  std::string line;
+  size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    size_t a = line.find_first_not_of(" \t\r");
+    if (a == std::string::npos || line[a] == '#') continue;
+    size_t b = line.find_last_not_of(" \t\r");
+    const std::string tok = line.substr(a, b - a + 1);
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(tok.c_str(), &end, 10);
+    if (errno != 0 || *end != '\0' || v < -1 || v > std::numeric_limits<int>::max()) {
+      throw IoError(IoError::Kind::kParse, path,
+                    "line " + std::to_string(line_no) + ": '" + tok + "' is not a label (an integer >= -1)");
+    }
+    labels.push_back(static_cast<int>(v));
+  }
+  return labels;
+}
+
+void write_labels(const std::string& path, const std::vector<int>& labels) {
+  std::string text;
+  text.reserve(labels.size() * 4);
+  for (int l : labels) {
+    text += std::to_string(l);
+    text += '\n';
+  }
+  write_file_atomic(path, text);
+}
+
+}  // namespace basin

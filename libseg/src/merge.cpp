@@ -1,0 +1,239 @@
+#include "basin/merge.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+#include "basin/error.hpp"
+
+namespace basin {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct UnionFind {
+  std::vector<int32_t> parent;
+  explicit UnionFind(int32_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int32_t find(int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+};
+
+std::vector<int32_t> compact_roots(UnionFind& uf, int32_t n) {
+  std::vector<int32_t> id_of_root(n, -1), out(n);
+  int32_t next = 0;
+  for (int32_t b = 0; b < n; ++b) {
+    const int32_t r = uf.find(b);
+    if (id_of_root[r] < 0) id_of_root[r] = next++;
+    out[b] = id_of_root[r];
+  }
+  return out;
+}
+
+// A cluster is "lower" (deeper) than another if its minimum is lower; ties go to the smaller basin id so that
+// every choice is deterministic.
+bool deeper(double min_a, int32_t a, double min_b, int32_t b) { return min_a < min_b || (min_a == min_b && a < b); }
+
+}  // namespace
+
+MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& h, const Basins& basins,
+                                     Saliency saliency, const std::vector<double>& node_area) {
+  const int32_t n = g.node_count();
+  if (static_cast<int32_t>(h.size()) != n || static_cast<int32_t>(basins.label.size()) != n) {
+    throw OptionError("merge: heights and labels must have one entry per node");
+  }
+  if (!node_area.empty() && static_cast<int32_t>(node_area.size()) != n) {
+    throw OptionError("merge: node areas must have one entry per node");
+  }
+  MergeHierarchy m;
+  const int32_t nb = basins.count;
+  m.basin_count = nb;
+  m.basin_minimum.assign(nb, kInf);
+  m.basin_area.assign(nb, 0.0);
+  double total_area = 0;
+  for (int32_t v = 0; v < n; ++v) {
+    const int32_t b = basins.label[v];
+    if (b < 0) continue;
+    m.basin_minimum[b] = std::min(m.basin_minimum[b], h[v]);
+    const double a = node_area.empty() ? 1.0 : node_area[v];
+    m.basin_area[b] += a;
+    total_area += a;
+  }
+  if (total_area > 0) {
+    for (double& a : m.basin_area) a /= total_area;
+  }
+
+  // Adjacent basin pairs with their lowest spill height (step 1 of 3.5).
+  std::vector<BasinAdjacency> raw;
+  for (int32_t u = 0; u < n; ++u) {
+    const int32_t lu = basins.label[u];
+    if (lu < 0) continue;
+    for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
+      const int32_t v = g.neighbors[i];
+      if (v <= u) continue;
+      const int32_t lv = basins.label[v];
+      if (lv < 0 || lv == lu) continue;
+      raw.push_back({std::min(lu, lv), std::max(lu, lv), std::max(h[u], h[v])});
+    }
+  }
+  std::sort(raw.begin(), raw.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
+    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.spill < y.spill;
+  });
+  for (size_t i = 0; i < raw.size(); ++i) {
+    if (i == 0 || raw[i].a != raw[i - 1].a || raw[i].b != raw[i - 1].b) m.adjacency.push_back(raw[i]);
+  }
+  std::sort(m.adjacency.begin(), m.adjacency.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
+    return x.spill != y.spill ? x.spill < y.spill : x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
+
+  // Full hierarchy: Kruskal over spill heights. Each joining edge is both clusters' lowest spill point.
+  UnionFind uf(nb);
+  std::vector<double> cmin = m.basin_minimum, carea = m.basin_area;
+  const bool volume = saliency == Saliency::kVolume;
+  for (const auto& e : m.adjacency) {
+    const int32_t ra = uf.find(e.a), rb = uf.find(e.b);
+    if (ra == rb) continue;
+    const bool a_deeper = deeper(cmin[ra], ra, cmin[rb], rb);
+    const int32_t into = a_deeper ? ra : rb, absorbed = a_deeper ? rb : ra;
+    double s = e.spill - cmin[absorbed];
+    if (volume) s *= carea[absorbed];
+    m.events.push_back({absorbed, into, e.a, e.b, e.spill, s});
+    uf.parent[absorbed] = into;
+    carea[into] += carea[absorbed];
+  }
+  m.saliency_volume = volume;
+  return m;
+}
+
+std::vector<int32_t> cut_by_threshold(const MergeHierarchy& m, double threshold) {
+  // One scan of the adjacency in spill order, as 3.5 describes but without repeated sweeps: a cluster's first
+  // edge in this order is its lowest spill point; there its saliency is known, and it is merged across that
+  // edge if shallow or marked settled otherwise. A settled cluster stays settled: absorbing a shallow neighbour
+  // keeps its minimum, and its remaining spill points are all higher.
+  const int32_t nb = m.basin_count;
+  UnionFind uf(nb);
+  std::vector<double> cmin = m.basin_minimum, carea = m.basin_area;
+  std::vector<char> settled(nb, 0);
+  for (const auto& e : m.adjacency) {
+    const int32_t ra = uf.find(e.a), rb = uf.find(e.b);
+    if (ra == rb) continue;
+    auto salience = [&](int32_t r) {
+      const double d = e.spill - cmin[r];
+      return m.saliency_volume ? d * carea[r] : d;
+    };
+    const bool a_shallow = !settled[ra] && salience(ra) < threshold;
+    const bool b_shallow = !settled[rb] && salience(rb) < threshold;
+    if (!a_shallow && !b_shallow) {
+      settled[ra] = settled[rb] = 1;
+      continue;
+    }
+    int32_t absorbed, into;
+    if (a_shallow && b_shallow) {
+      const bool a_deeper = deeper(cmin[ra], ra, cmin[rb], rb);
+      into = a_deeper ? ra : rb;
+      absorbed = a_deeper ? rb : ra;
+    } else {
+      absorbed = a_shallow ? ra : rb;
+      into = a_shallow ? rb : ra;
+      settled[into] = 1;
+    }
+    uf.parent[absorbed] = into;
+    cmin[into] = std::min(cmin[into], cmin[absorbed]);
+    carea[into] += carea[absorbed];
+  }
+  return compact_roots(uf, nb);
+}
+
+std::vector<int32_t> cut_by_count(const MergeHierarchy& m, int32_t regions) {
+  if (regions < 1) throw OptionError("region count must be at least 1");
+  // Connected components of the basin graph can never merge; the cut stops there.
+  std::vector<size_t> order(m.events.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t x, size_t y) { return m.events[x].saliency < m.events[y].saliency; });
+  UnionFind uf(m.basin_count);
+  int32_t count = m.basin_count;
+  for (size_t k = 0; k < order.size() && count > regions; ++k) {
+    const auto& e = m.events[order[k]];
+    const int32_t ra = uf.find(e.basin_a), rb = uf.find(e.basin_b);
+    if (ra == rb) continue;
+    uf.parent[std::max(ra, rb)] = std::min(ra, rb);
+    --count;
+  }
+  return compact_roots(uf, m.basin_count);
+}
+
+std::vector<double> region_depths(const Graph& g, const std::vector<double>& h, const std::vector<int32_t>& node_region,
+                                  int32_t region_count) {
+  std::vector<double> lo(region_count, kInf), spill(region_count, kInf);
+  for (int32_t u = 0; u < g.node_count(); ++u) {
+    const int32_t ru = node_region[u];
+    if (ru < 0) continue;
+    lo[ru] = std::min(lo[ru], h[u]);
+    for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
+      const int32_t v = g.neighbors[i];
+      const int32_t rv = node_region[v];
+      if (rv < 0 || rv == ru) continue;
+      const double s = std::max(h[u], h[v]);
+      spill[ru] = std::min(spill[ru], s);
+    }
+  }
+  std::vector<double> depth(region_count, kInf);
+  for (int32_t r = 0; r < region_count; ++r) {
+    if (spill[r] < kInf) depth[r] = spill[r] - lo[r];
+  }
+  return depth;
+}
+
+std::vector<int32_t> merge_naive(const Graph& g, const std::vector<double>& h, const Basins& basins,
+                                 double threshold) {
+  const int32_t nb = basins.count;
+  std::vector<int32_t> region_of_basin(nb);
+  std::iota(region_of_basin.begin(), region_of_basin.end(), 0);
+  std::vector<int32_t> node_region(basins.label.size());
+  for (;;) {
+    for (size_t v = 0; v < node_region.size(); ++v) {
+      node_region[v] = basins.label[v] < 0 ? -1 : region_of_basin[basins.label[v]];
+    }
+    // Step 1: each region's lowest point and its lowest boundary point with each neighbour.
+    std::vector<double> lo(nb, kInf), best_spill(nb, kInf);
+    std::vector<int32_t> best_nb(nb, -1);
+    for (int32_t u = 0; u < g.node_count(); ++u) {
+      const int32_t ru = node_region[u];
+      if (ru < 0) continue;
+      lo[ru] = std::min(lo[ru], h[u]);
+      for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
+        const int32_t v = g.neighbors[i], rv = node_region[v];
+        if (rv < 0 || rv == ru) continue;
+        const double s = std::max(h[u], h[v]);
+        if (s < best_spill[ru] || (s == best_spill[ru] && rv < best_nb[ru])) best_spill[ru] = s, best_nb[ru] = rv;
+      }
+    }
+    // Steps 2-3: the shallowest region below T merges across its lowest spill point.
+    int32_t pick = -1;
+    double pick_depth = kInf;
+    for (int32_t r = 0; r < nb; ++r) {
+      if (best_nb[r] < 0) continue;
+      const double d = best_spill[r] - lo[r];
+      if (d < threshold && (pick < 0 || d < pick_depth)) pick = r, pick_depth = d;
+    }
+    if (pick < 0) break;  // step 4
+    const int32_t into = best_nb[pick];
+    for (int32_t& r : region_of_basin) {
+      if (r == pick) r = into;
+    }
+  }
+  // Number regions by smallest basin id, like the fast cut.
+  std::vector<int32_t> id(nb, -1), out(nb);
+  int32_t next = 0;
+  for (int32_t b = 0; b < nb; ++b) {
+    const int32_t r = region_of_basin[b];
+    if (id[r] < 0) id[r] = next++;
+    out[b] = id[r];
+  }
+  return out;
+}
+
+}  // namespace basin

@@ -1,0 +1,292 @@
+#include "basin/segment.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "basin/error.hpp"
+
+namespace basin {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void report(const SegmentOptions& o, double fraction, const char* stage) {
+  if (o.progress && !o.progress(fraction, stage)) throw Cancelled();
+}
+
+void check_options(const SegmentOptions& o) {
+  if (!(o.threshold >= 0) || !std::isfinite(o.threshold)) throw OptionError("threshold must be a number >= 0");
+  if (o.regions < 0) throw OptionError("region count must be >= 0 (0 = use the threshold)");
+  if (!(o.min_depth >= 0) || !std::isfinite(o.min_depth)) throw OptionError("minimum depth must be a number >= 0");
+  if (!(o.flat >= 0 && o.flat <= 1)) throw OptionError("flat threshold must be in [0, 1]");
+  if (!(o.noise >= 0 && o.noise <= 10)) throw OptionError("noise must be in [0, 10]");
+  if (o.smooth < 0 || o.smooth > 10000) throw OptionError("smoothing passes must be in 0..10000");
+  if (!(o.feature_angle_deg >= 0 && o.feature_angle_deg <= 180)) {
+    throw OptionError("feature angle must be in [0, 180] degrees");
+  }
+}
+
+// Face labels, vertex labels and region records from the node labels of the current cut.
+void label_faces_and_regions(Segmentation& s) {
+  const Topology& t = *s.topology;
+  const bool by_edge = s.graph_kind == GraphKind::kEdge;
+  const std::vector<double>& nh = s.node_height;
+  // The node of face f's k-th corner (vertex) or side (edge).
+  auto node = [&](int32_t f, int k) { return by_edge ? t.face_edge[3 * f + k] : t.tri[3 * f + k]; };
+  auto lower = [&](int32_t a, int32_t b) { return nh[a] < nh[b] || (nh[a] == nh[b] && a < b); };
+
+  std::vector<int32_t> raw(t.face_count);
+  for (int32_t f = 0; f < t.face_count; ++f) {
+    const int32_t a = node(f, 0), b = node(f, 1), c = node(f, 2);
+    const int32_t la = s.node_labels[a], lb = s.node_labels[b], lc = s.node_labels[c];
+    if (la == lb && lb == lc) {
+      raw[f] = la;
+      continue;
+    }
+    int32_t low = a;
+    if (lower(b, low)) low = b;
+    if (lower(c, low)) low = c;
+    raw[f] = s.node_labels[low];
+  }
+  // Renumber by first face; node regions that received no face are dropped.
+  const int32_t node_regions = s.basin_region.empty()
+                                   ? 0
+                                   : 1 + *std::max_element(s.basin_region.begin(), s.basin_region.end());
+  std::vector<int32_t> id(node_regions, -1);
+  int32_t count = 0;
+  for (int32_t f = 0; f < t.face_count; ++f) {
+    if (id[raw[f]] < 0) id[raw[f]] = count++;
+  }
+  s.face_labels.resize(t.face_count);
+  for (int32_t f = 0; f < t.face_count; ++f) s.face_labels[f] = id[raw[f]];
+
+  // Per-region depth and minimum are those of the node regions (the merge's own quantities).
+  const std::vector<double> depth = region_depths(s.graph, nh, s.node_labels, node_regions);
+  std::vector<double> lo(node_regions, std::numeric_limits<double>::infinity());
+  for (int32_t v = 0; v < s.graph.node_count(); ++v) {
+    const int32_t r = s.node_labels[v];
+    if (r >= 0) lo[r] = std::min(lo[r], nh[v]);
+  }
+  s.regions.assign(count, Region{});
+  for (int32_t r = 0; r < node_regions; ++r) {
+    if (id[r] < 0) continue;
+    Region& reg = s.regions[id[r]];
+    reg.id = id[r];
+    reg.min_height = lo[r];
+    reg.depth = depth[r];
+  }
+  for (int32_t f = 0; f < t.face_count; ++f) {
+    Region& reg = s.regions[s.face_labels[f]];
+    reg.faces.push_back(f);
+    reg.area += t.face_area[f];
+  }
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+    if (f0 < 0 || f1 < 0) continue;
+    const int32_t a = s.face_labels[f0], b = s.face_labels[f1];
+    if (a == b) continue;
+    s.regions[a].neighbours.push_back(b);
+    s.regions[b].neighbours.push_back(a);
+  }
+  for (Region& reg : s.regions) {
+    std::sort(reg.neighbours.begin(), reg.neighbours.end());
+    reg.neighbours.erase(std::unique(reg.neighbours.begin(), reg.neighbours.end()), reg.neighbours.end());
+  }
+
+  // Vertex labels: the vertex's own node region for the vertex graph (when that region kept faces), else the
+  // region of the lowest-height node among the vertex's faces' nodes that touch it.
+  s.vertex_labels.assign(t.vertex_count, -1);
+  for (int32_t v = 0; v < t.vertex_count; ++v) {
+    if (!by_edge) {
+      const int32_t r = s.node_labels[v];
+      if (r >= 0 && id[r] >= 0 && t.vf_offset[v] != t.vf_offset[v + 1]) {
+        s.vertex_labels[v] = id[r];
+        continue;
+      }
+    }
+    int32_t best = -1;
+    for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
+      const int32_t f = t.vf[i];
+      for (int k = 0; k < 3; ++k) {
+        int32_t n = node(f, k);
+        if (by_edge && t.edge_vertex[2 * n] != v && t.edge_vertex[2 * n + 1] != v) continue;
+        if (id[s.node_labels[n]] < 0) continue;
+        if (best < 0 || lower(n, best)) best = n;
+      }
+    }
+    if (best >= 0) {
+      s.vertex_labels[v] = id[s.node_labels[best]];
+    } else if (t.vf_offset[v] != t.vf_offset[v + 1]) {
+      s.vertex_labels[v] = s.face_labels[t.vf[t.vf_offset[v]]];
+    }
+  }
+}
+
+void apply_cut(Segmentation& s, double threshold, int regions, double min_depth) {
+  s.effective_threshold = regions > 0 ? 0.0 : std::max(threshold * s.height_range, min_depth);
+  s.basin_region =
+      regions > 0 ? cut_by_count(s.hierarchy, regions) : cut_by_threshold(s.hierarchy, s.effective_threshold);
+  s.node_labels.resize(s.basins.label.size());
+  for (size_t v = 0; v < s.node_labels.size(); ++v) {
+    const int32_t b = s.basins.label[v];
+    s.node_labels[v] = b < 0 ? -1 : s.basin_region[b];
+  }
+}
+
+}  // namespace
+
+GraphKind auto_graph_kind(const Topology& t) {
+  if (t.vertex_count < 64) return GraphKind::kEdge;
+  const double limit = 30.0 * kPi / 180.0;
+  std::vector<char> on_crease(t.vertex_count, 0);
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (t.edge_angle(e) > limit) on_crease[t.edge_vertex[2 * e]] = on_crease[t.edge_vertex[2 * e + 1]] = 1;
+  }
+  int64_t away = 0, used = 0;
+  for (int32_t v = 0; v < t.vertex_count; ++v) {
+    if (t.vf_offset[v] == t.vf_offset[v + 1]) continue;
+    ++used;
+    away += !on_crease[v];
+  }
+  return 4 * away < used ? GraphKind::kEdge : GraphKind::kVertex;
+}
+
+Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
+  check_options(o);
+  if (mesh.n_faces() == 0) throw MeshError("mesh has no faces");
+  for (auto f : mesh.all_faces()) {
+    if (mesh.status(f).deleted()) throw MeshError("mesh has deleted elements; garbage-collect first");
+  }
+  Segmentation s;
+  auto t0 = std::chrono::steady_clock::now();
+  report(o, 0.0, "height");
+  auto topo = std::make_shared<Topology>(build_topology(mesh));
+  const Topology& t = *topo;
+  s.topology = topo;
+  // Raw (unnormalised) smoothed heights are kept for the edge graph, whose node heights mix in edge measures.
+  std::vector<double> raw = raw_vertex_height(t, o.height, o.feature_angle_deg);
+  smooth_vertex_height(t, raw, o.smooth, o.feature_angle_deg);
+  s.vertex_height = raw;
+  normalise_height(s.vertex_height, 0.0);  // the flat threshold is applied to node heights below
+  s.timings.height = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  report(o, 0.3, "graph");
+  s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
+  if (s.graph_kind == GraphKind::kVertex) {
+    s.graph = vertex_graph(t);
+    s.node_height = s.vertex_height;
+    s.node_area.assign(t.vertex_count, 0.0);
+    for (int32_t f = 0; f < t.face_count; ++f)
+      for (int k = 0; k < 3; ++k) s.node_area[t.tri[3 * f + k]] += t.face_area[f] / 3;
+  } else {
+    s.graph = edge_graph(t);
+    // 4.3 sets an edge node's height to the mean of its vertices' curvatures. On the sparse meshes the dual is
+    // for, every vertex is a corner and vertex curvature says nothing about which edges are creases, so each
+    // edge is measured itself, with the same kind of height (raw_edge_height), then smoothed on the dual with
+    // the same crease guard as vertex heights.
+    s.node_height.resize(t.edge_count);
+    s.node_area.assign(t.edge_count, 0.0);
+    const double limit = o.feature_angle_deg * kPi / 180.0;
+    std::vector<char> feature(t.edge_count, 0);
+    for (int32_t e = 0; e < t.edge_count; ++e) {
+      s.node_height[e] = raw_edge_height(t, e, o.height);
+      feature[e] = t.edge_angle(e) > limit;
+      for (int k = 0; k < 2; ++k) {
+        const int32_t f = t.edge_face[2 * e + k];
+        if (f >= 0) s.node_area[e] += t.face_area[f] / 3;
+      }
+    }
+    smooth_on_graph(s.graph.offsets, s.graph.neighbors, feature, s.node_height, o.smooth);
+    normalise_height(s.node_height, 0.0);
+  }
+  if (o.noise > 0) {
+    const auto [lo, hi] = std::minmax_element(s.node_height.begin(), s.node_height.end());
+    const double amplitude = o.noise * (*hi - *lo);
+    std::mt19937 rng(o.noise_seed);
+    std::uniform_real_distribution<double> u(0.0, amplitude);
+    for (double& x : s.node_height) x += u(rng);
+  }
+  if (o.flat > 0) {
+    for (double& x : s.node_height) {
+      if (x < o.flat) x = 0;
+    }
+  }
+  s.timings.graph = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  report(o, 0.5, "watershed");
+  s.basins = watershed(s.graph, s.node_height);
+  s.timings.watershed = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  report(o, 0.7, "merge");
+  s.hierarchy = build_merge_hierarchy(s.graph, s.node_height, s.basins, o.saliency, s.node_area);
+  {
+    const auto [lo, hi] = std::minmax_element(s.node_height.begin(), s.node_height.end());
+    s.height_range = *hi - *lo;
+  }
+  apply_cut(s, o.threshold, o.regions, o.min_depth);
+  s.timings.merge = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  report(o, 0.9, "labels");
+  label_faces_and_regions(s);
+  s.timings.labels = seconds_since(t0);
+  report(o, 1.0, "done");
+  return s;
+}
+
+void recut(Segmentation& s, double threshold, int regions, double min_depth) {
+  if (!(threshold >= 0)) throw OptionError("threshold must be a number >= 0");
+  if (!(min_depth >= 0)) throw OptionError("minimum depth must be a number >= 0");
+  if (regions < 0) throw OptionError("region count must be >= 0");
+  apply_cut(s, threshold, regions, min_depth);
+  label_faces_and_regions(s);
+}
+
+const char* to_string(HeightKind k) {
+  switch (k) {
+    case HeightKind::kCovariance: return "covariance";
+    case HeightKind::kTotal: return "total";
+    case HeightKind::kDihedral: return "dihedral";
+  }
+  return "?";
+}
+const char* to_string(GraphKind k) {
+  switch (k) {
+    case GraphKind::kVertex: return "vertex";
+    case GraphKind::kEdge: return "edge";
+    case GraphKind::kAuto: return "auto";
+  }
+  return "?";
+}
+const char* to_string(Saliency s) { return s == Saliency::kDepth ? "depth" : "volume"; }
+
+HeightKind parse_height_kind(const std::string& s) {
+  if (s == "covariance") return HeightKind::kCovariance;
+  if (s == "total") return HeightKind::kTotal;
+  if (s == "dihedral") return HeightKind::kDihedral;
+  throw OptionError("unknown height '" + s + "' (covariance, total, dihedral)");
+}
+GraphKind parse_graph_kind(const std::string& s) {
+  if (s == "vertex") return GraphKind::kVertex;
+  if (s == "edge") return GraphKind::kEdge;
+  if (s == "auto") return GraphKind::kAuto;
+  throw OptionError("unknown graph '" + s + "' (vertex, edge, auto)");
+}
+Saliency parse_saliency(const std::string& s) {
+  if (s == "depth") return Saliency::kDepth;
+  if (s == "volume") return Saliency::kVolume;
+  throw OptionError("unknown saliency '" + s + "' (depth, volume)");
+}
+
+}  // namespace basin

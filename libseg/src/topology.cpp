@@ -1,0 +1,82 @@
+#include "basin/topology.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace basin {
+
+double Topology::edge_angle(int32_t e) const {
+  const int32_t f0 = edge_face[2 * e], f1 = edge_face[2 * e + 1];
+  if (f0 < 0 || f1 < 0) return 0.0;
+  const double c = std::clamp(OpenMesh::dot(face_normal[f0], face_normal[f1]), -1.0, 1.0);
+  return std::acos(c);
+}
+
+Topology build_topology(const Mesh& mesh) {
+  Topology t;
+  t.vertex_count = static_cast<int32_t>(mesh.n_vertices());
+  t.face_count = static_cast<int32_t>(mesh.n_faces());
+  t.edge_count = static_cast<int32_t>(mesh.n_edges());
+  t.position.resize(t.vertex_count);
+  for (int32_t v = 0; v < t.vertex_count; ++v) t.position[v] = mesh.point(Mesh::VertexHandle(v));
+
+  t.tri.resize(3 * static_cast<size_t>(t.face_count));
+  t.face_edge.resize(3 * static_cast<size_t>(t.face_count));
+  t.face_normal.resize(t.face_count);
+  t.face_area.resize(t.face_count);
+  for (int32_t f = 0; f < t.face_count; ++f) {
+    auto h = mesh.halfedge_handle(Mesh::FaceHandle(f));
+    for (int k = 0; k < 3; ++k) {
+      t.tri[3 * f + k] = mesh.to_vertex_handle(h).idx();
+      t.face_edge[3 * f + k] = mesh.edge_handle(h).idx();
+      h = mesh.next_halfedge_handle(h);
+    }
+    const Vec3& a = t.position[t.tri[3 * f]];
+    const Vec3& b = t.position[t.tri[3 * f + 1]];
+    const Vec3& c = t.position[t.tri[3 * f + 2]];
+    Vec3 n = OpenMesh::cross(b - a, c - a);
+    const double len = n.norm();
+    t.face_area[f] = 0.5 * len;
+    t.face_normal[f] = len > 0 ? n / len : Vec3(0, 0, 0);
+  }
+
+  t.edge_vertex.resize(2 * static_cast<size_t>(t.edge_count));
+  t.edge_face.resize(2 * static_cast<size_t>(t.edge_count));
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    const auto h0 = mesh.halfedge_handle(Mesh::EdgeHandle(e), 0);
+    const auto h1 = mesh.halfedge_handle(Mesh::EdgeHandle(e), 1);
+    t.edge_vertex[2 * e] = mesh.to_vertex_handle(h1).idx();
+    t.edge_vertex[2 * e + 1] = mesh.to_vertex_handle(h0).idx();
+    t.edge_face[2 * e] = mesh.face_handle(h0).idx();
+    t.edge_face[2 * e + 1] = mesh.face_handle(h1).idx();
+  }
+
+  // CSR adjacency by counting then filling; neighbour order is edge order, which is deterministic.
+  t.vv_offset.assign(t.vertex_count + 1, 0);
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    ++t.vv_offset[t.edge_vertex[2 * e] + 1];
+    ++t.vv_offset[t.edge_vertex[2 * e + 1] + 1];
+  }
+  for (int32_t v = 0; v < t.vertex_count; ++v) t.vv_offset[v + 1] += t.vv_offset[v];
+  t.vv.resize(t.vv_offset.back());
+  {
+    std::vector<int32_t> fill(t.vv_offset.begin(), t.vv_offset.end() - 1);
+    for (int32_t e = 0; e < t.edge_count; ++e) {
+      const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
+      t.vv[fill[a]++] = b;
+      t.vv[fill[b]++] = a;
+    }
+  }
+  t.vf_offset.assign(t.vertex_count + 1, 0);
+  for (int32_t v : t.tri) ++t.vf_offset[v + 1];
+  for (int32_t v = 0; v < t.vertex_count; ++v) t.vf_offset[v + 1] += t.vf_offset[v];
+  t.vf.resize(t.vf_offset.back());
+  {
+    std::vector<int32_t> fill(t.vf_offset.begin(), t.vf_offset.end() - 1);
+    for (int32_t f = 0; f < t.face_count; ++f)
+      for (int k = 0; k < 3; ++k) t.vf[fill[t.tri[3 * f + k]]++] = f;
+  }
+  return t;
+}
+
+}  // namespace basin

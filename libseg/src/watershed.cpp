@@ -1,0 +1,122 @@
+#include "basin/watershed.hpp"
+
+#include <stdexcept>
+
+#include "basin/error.hpp"
+
+namespace basin {
+
+Basins watershed(const Graph& g, const std::vector<double>& h) {
+  const int32_t n = g.node_count();
+  if (static_cast<int32_t>(h.size()) != n) throw OptionError("watershed: one height per node is required");
+  Basins out;
+  out.label.assign(n, -1);
+  out.kind.assign(n, NodeKind::kSlope);
+
+  // 1. Flat regions: connected components of equal height. Most nodes are alone in theirs, so the search only
+  //    starts from a node with an equal neighbour. `region` maps node -> flat region id (or -1 for a singleton).
+  std::vector<int32_t> region(n, -1);
+  std::vector<int32_t> members;  // nodes of all flat regions, grouped
+  std::vector<int32_t> region_begin;
+  std::vector<int32_t> stack;
+  for (int32_t s = 0; s < n; ++s) {
+    if (region[s] >= 0) continue;
+    bool has_equal = false;
+    for (int32_t i = g.offsets[s]; i < g.offsets[s + 1] && !has_equal; ++i) has_equal = h[g.neighbors[i]] == h[s];
+    if (!has_equal) continue;
+    const int32_t id = static_cast<int32_t>(region_begin.size());
+    region_begin.push_back(static_cast<int32_t>(members.size()));
+    region[s] = id;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const int32_t v = stack.back();
+      stack.pop_back();
+      members.push_back(v);
+      for (int32_t i = g.offsets[v]; i < g.offsets[v + 1]; ++i) {
+        const int32_t u = g.neighbors[i];
+        if (region[u] < 0 && h[u] == h[v]) region[u] = id, stack.push_back(u);
+      }
+    }
+  }
+  region_begin.push_back(static_cast<int32_t>(members.size()));
+
+  // 2. The exit of each node: -1 for a minimum, else the neighbour (outside its flat region) it descends to.
+  //    For a flat region all members share the region's exit: its lowest outside neighbour.
+  std::vector<int32_t> exit(n, -1);
+  auto lower = [&](int32_t a, int32_t b) { return h[a] < h[b] || (h[a] == h[b] && a < b); };
+  for (int32_t v = 0; v < n; ++v) {
+    if (region[v] >= 0) continue;
+    if (g.degree(v) == 0) {
+      out.kind[v] = NodeKind::kIsolated;
+      continue;
+    }
+    int32_t best = -1;
+    for (int32_t i = g.offsets[v]; i < g.offsets[v + 1]; ++i) {
+      const int32_t u = g.neighbors[i];
+      if (best < 0 || lower(u, best)) best = u;
+    }
+    if (h[best] < h[v]) {
+      exit[v] = best;
+      out.kind[v] = NodeKind::kSlope;
+    } else {
+      out.kind[v] = NodeKind::kMinimum;
+    }
+  }
+  const int32_t regions = static_cast<int32_t>(region_begin.size()) - 1;
+  for (int32_t r = 0; r < regions; ++r) {
+    int32_t best = -1;
+    bool any_higher = false;
+    for (int32_t k = region_begin[r]; k < region_begin[r + 1]; ++k) {
+      const int32_t v = members[k];
+      for (int32_t i = g.offsets[v]; i < g.offsets[v + 1]; ++i) {
+        const int32_t u = g.neighbors[i];
+        if (region[u] == r) continue;
+        if (h[u] > h[v]) any_higher = true;
+        if (best < 0 || lower(u, best)) best = u;
+      }
+    }
+    const int32_t first = members[region_begin[r]];
+    NodeKind kind;
+    if (best < 0 || h[best] > h[first]) {
+      kind = NodeKind::kFlatMinimum;
+      best = -1;
+    } else {
+      kind = any_higher ? NodeKind::kPlateau : NodeKind::kFlatMaximum;
+    }
+    for (int32_t k = region_begin[r]; k < region_begin[r + 1]; ++k) {
+      exit[members[k]] = best;
+      out.kind[members[k]] = kind;
+    }
+  }
+
+  // 3. Basin ids for minima in node order (a flat minimum is named by its smallest node, met first).
+  for (int32_t v = 0; v < n; ++v) {
+    if (out.label[v] >= 0) continue;
+    const NodeKind k = out.kind[v];
+    if (k == NodeKind::kMinimum) {
+      out.label[v] = out.count++;
+      out.minimum.push_back(v);
+    } else if (k == NodeKind::kFlatMinimum) {
+      const int32_t id = out.count++;
+      out.minimum.push_back(v);
+      const int32_t r = region[v];
+      for (int32_t i = region_begin[r]; i < region_begin[r + 1]; ++i) out.label[members[i]] = id;
+    }
+  }
+  // 4. Descent: follow exits to a labelled node, then label the whole path (each node is written once).
+  std::vector<int32_t> path;
+  for (int32_t v = 0; v < n; ++v) {
+    if (out.label[v] >= 0 || out.kind[v] == NodeKind::kIsolated) continue;
+    path.clear();
+    int32_t u = v;
+    while (out.label[u] < 0) {
+      path.push_back(u);
+      u = exit[u];
+    }
+    const int32_t id = out.label[u];
+    for (int32_t p : path) out.label[p] = id;
+  }
+  return out;
+}
+
+}  // namespace basin

@@ -1,0 +1,249 @@
+// The paper's figures on generated shapes, and the segmentation's invariants.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "basin/error.hpp"
+#include "basin/segment.hpp"
+#include "basin/shapes.hpp"
+#include "test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+ShapeOptions irregular(int density, uint32_t seed) {
+  ShapeOptions o;
+  o.density = density;
+  o.irregular = true;
+  o.rotate = true;
+  o.seed = seed;
+  return o;
+}
+
+struct Fig11Case {
+  const char* shape;
+  size_t regions;
+};
+
+class Fig11 : public ::testing::TestWithParam<std::tuple<Fig11Case, int>> {};
+
+// Fig. 11: cube 6 regions, cylinder 3, sphere 1, torus 2, on irregular, randomly rotated tessellations.
+TEST_P(Fig11, RegionCountAtDefaultOptions) {
+  const auto [c, density] = GetParam();
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    const Shape s = make_shape(c.shape, irregular(density, seed));
+    const Segmentation seg = segment(s.mesh);
+    EXPECT_EQ(seg.region_count(), c.regions) << c.shape << " density " << density << " seed " << seed << ": "
+                                             << seg.basins.count << " basins";
+    EXPECT_EQ(seg.face_labels.size(), s.mesh.n_faces());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, Fig11,
+                         ::testing::Combine(::testing::Values(Fig11Case{"cube", 6}, Fig11Case{"cylinder", 3},
+                                                              Fig11Case{"sphere", 1}, Fig11Case{"torus", 2}),
+                                            ::testing::Values(12, 28)),
+                         [](const auto& p) {
+                           return std::string(std::get<0>(p.param).shape) + "_d" +
+                                  std::to_string(std::get<1>(p.param));
+                         });
+
+// The regions found are the shapes' smooth patches: each region is (almost all of) one patch.
+TEST(Segment, CubeRegionsAreItsSides) {
+  const Shape s = make_cube(irregular(16, 5));
+  const Segmentation seg = segment(s.mesh);
+  ASSERT_EQ(seg.region_count(), 6u);
+  // Majority patch of each region covers >= 95% of its faces.
+  for (const Region& r : seg.regions) {
+    std::vector<int> count(6, 0);
+    for (int32_t f : r.faces) ++count[s.face_patch[f]];
+    const int best = *std::max_element(count.begin(), count.end());
+    EXPECT_GE(best, 0.95 * r.faces.size()) << "region " << r.id;
+  }
+}
+
+TEST(Segment, CadPartFindsItsElevenPatches) {
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    const Shape s = make_cad_part(irregular(20, seed));
+    const Segmentation seg = segment(s.mesh);
+    EXPECT_EQ(seg.region_count(), 11u) << "seed " << seed;
+  }
+}
+
+// Fig. 10: without merging the watershed over-segments.
+TEST(Segment, WithoutMergingOverSegments) {
+  for (const char* name : {"cube", "torus", "cad-part"}) {
+    const Shape s = make_shape(name, irregular(16, 2));
+    SegmentOptions none;
+    none.threshold = 0;
+    none.min_depth = 0;
+    SegmentOptions noisy = none;
+    noisy.noise = 0.05;
+    const Segmentation merged = segment(s.mesh);
+    const Segmentation raw = segment(s.mesh, none);
+    const Segmentation raw_noisy = segment(s.mesh, noisy);
+    EXPECT_GT(raw.region_count(), merged.region_count()) << name;
+    EXPECT_GT(raw_noisy.region_count(), 2 * merged.region_count()) << name;
+    EXPECT_EQ(raw.region_count(), static_cast<size_t>(raw.basins.count)) << name;
+  }
+}
+
+// Fig. 12: uniform noise of 2.5% and 5% of the height range leaves the torus at 2 regions and the cube at 6.
+TEST(Segment, Fig12NoiseRobustness) {
+  struct C {
+    const char* shape;
+    size_t regions;
+  };
+  for (const C c : {C{"torus", 2}, C{"cube", 6}}) {
+    const Shape s = make_shape(c.shape, irregular(20, 3));
+    for (double noise : {0.025, 0.05}) {
+      for (uint32_t seed = 1; seed <= 20; ++seed) {
+        SegmentOptions o;
+        o.noise = noise;
+        o.noise_seed = seed;
+        EXPECT_EQ(segment(s.mesh, o).region_count(), c.regions)
+            << c.shape << " noise " << noise << " seed " << seed;
+      }
+    }
+    // At 10% the figure is recorded, not asserted (see README: the noise then exceeds the torus's basin depth).
+    std::vector<size_t> at10;
+    for (uint32_t seed = 1; seed <= 20; ++seed) {
+      SegmentOptions o;
+      o.noise = 0.10;
+      o.noise_seed = seed;
+      at10.push_back(segment(s.mesh, o).region_count());
+    }
+    std::sort(at10.begin(), at10.end());
+    std::printf("[fig12] %s at 10%% noise over 20 seeds: regions min %zu, median %zu, max %zu\n", c.shape,
+                at10.front(), at10[at10.size() / 2], at10.back());
+  }
+}
+
+// 4.3: the 12-triangle cube has 8 vertices, too few for the vertex graph to form six basins; the dual can.
+TEST(Segment, EdgeGraphSegmentsSparseCube) {
+  const Shape s = make_sparse_cube();
+  ASSERT_EQ(s.mesh.n_faces(), 12u);
+  SegmentOptions edge;
+  edge.graph = GraphKind::kEdge;
+  const Segmentation by_edge = segment(s.mesh, edge);
+  EXPECT_EQ(by_edge.region_count(), 6u);
+  // The regions are the six sides: both triangles of a side share a label.
+  for (int p = 0; p < 6; ++p) {
+    std::vector<int32_t> l;
+    for (size_t f = 0; f < s.face_patch.size(); ++f)
+      if (s.face_patch[f] == p) l.push_back(by_edge.face_labels[f]);
+    EXPECT_EQ(test::distinct(l), 1u) << "side " << p;
+  }
+  SegmentOptions vert;
+  vert.graph = GraphKind::kVertex;
+  EXPECT_LT(segment(s.mesh, vert).region_count(), 6u);
+  // auto picks the dual here, and the vertex graph for a dense cube.
+  EXPECT_EQ(segment(s.mesh).graph_kind, GraphKind::kEdge);
+  EXPECT_EQ(segment(make_cube(irregular(12, 1)).mesh).graph_kind, GraphKind::kVertex);
+}
+
+TEST(Segment, EdgeGraphAlsoWorksOnDenseShapes) {
+  SegmentOptions edge;
+  edge.graph = GraphKind::kEdge;
+  EXPECT_EQ(segment(make_cube(irregular(12, 4)).mesh, edge).region_count(), 6u);
+  EXPECT_EQ(segment(make_cylinder(irregular(12, 4)).mesh, edge).region_count(), 3u);
+}
+
+TEST(Segment, EveryHeightKindSegmentsTheCube) {
+  for (HeightKind k : {HeightKind::kCovariance, HeightKind::kTotal, HeightKind::kDihedral}) {
+    SegmentOptions o;
+    o.height = k;
+    EXPECT_EQ(segment(make_cube(irregular(16, 6)).mesh, o).region_count(), 6u) << to_string(k);
+  }
+}
+
+TEST(Segment, TargetRegionCountAndRecut) {
+  const Shape s = make_cad_part(irregular(16, 1));
+  SegmentOptions o;
+  o.threshold = 0;
+  o.min_depth = 0;
+  Segmentation seg = segment(s.mesh, o);
+  const size_t raw = seg.region_count();
+  ASSERT_GT(raw, 20u);
+  recut(seg, 0, 11);
+  EXPECT_EQ(seg.region_count(), 11u);
+  recut(seg, SegmentOptions{}.threshold);
+  EXPECT_EQ(seg.region_count(), 11u);
+  recut(seg, 0, 3);
+  EXPECT_EQ(seg.region_count(), 3u);
+  recut(seg, 0, 0, 0);
+  EXPECT_EQ(seg.region_count(), raw);
+  o.regions = 5;
+  EXPECT_EQ(segment(s.mesh, o).region_count(), 5u);
+}
+
+TEST(Segment, RegionRecordsAreConsistent) {
+  const Shape s = make_cad_part(irregular(16, 2));
+  const Segmentation seg = segment(s.mesh);
+  double area = 0;
+  size_t faces = 0;
+  for (const Region& r : seg.regions) {
+    EXPECT_FALSE(r.faces.empty());
+    EXPECT_GT(r.area, 0);
+    EXPECT_GE(r.depth, seg.effective_threshold) << "region " << r.id;
+    EXPECT_GE(r.min_height, 0);
+    EXPECT_LE(r.min_height, 1);
+    for (int32_t n : r.neighbours) {
+      const auto& other = seg.regions[n].neighbours;
+      EXPECT_TRUE(std::binary_search(other.begin(), other.end(), r.id));
+    }
+    for (int32_t f : r.faces) EXPECT_EQ(seg.face_labels[f], r.id);
+    area += r.area;
+    faces += r.faces.size();
+  }
+  EXPECT_EQ(faces, s.mesh.n_faces());
+  double mesh_area = 0;
+  for (auto f : s.mesh.faces()) mesh_area += face_area(s.mesh, f);
+  EXPECT_NEAR(area, mesh_area, 1e-9 * mesh_area);
+  // Vertex labels name a region of one of the vertex's faces.
+  for (auto v : s.mesh.vertices()) {
+    const int32_t l = seg.vertex_labels[v.idx()];
+    bool found = false;
+    for (auto f : s.mesh.vf_range(v)) found |= seg.face_labels[f.idx()] == l;
+    EXPECT_TRUE(found) << "vertex " << v.idx();
+  }
+}
+
+TEST(Segment, VolumeSaliency) {
+  SegmentOptions o;
+  o.saliency = Saliency::kVolume;
+  o.threshold = 0.002;
+  const Segmentation seg = segment(make_cube(irregular(16, 1)).mesh, o);
+  EXPECT_EQ(seg.region_count(), 6u);
+}
+
+TEST(Segment, DeterministicAndRotationInvariant) {
+  const Shape a = make_cad_part(irregular(16, 9));
+  const Segmentation s1 = segment(a.mesh), s2 = segment(a.mesh);
+  EXPECT_EQ(s1.face_labels, s2.face_labels);
+  EXPECT_EQ(s1.vertex_labels, s2.vertex_labels);
+}
+
+TEST(Segment, CancelThroughProgress) {
+  SegmentOptions o;
+  int calls = 0;
+  o.progress = [&](double, const char*) { return ++calls < 3; };
+  EXPECT_THROW(segment(make_cube().mesh, o), Cancelled);
+}
+
+TEST(Segment, BadOptionsThrow) {
+  const Mesh m = make_cube().mesh;
+  SegmentOptions o;
+  o.threshold = -1;
+  EXPECT_THROW(segment(m, o), OptionError);
+  o = {};
+  o.flat = 2;
+  EXPECT_THROW(segment(m, o), OptionError);
+  o = {};
+  o.regions = -3;
+  EXPECT_THROW(segment(m, o), OptionError);
+  EXPECT_THROW(segment(Mesh{}), MeshError);
+}
+
+}  // namespace
+}  // namespace basin

@@ -1,0 +1,60 @@
+#pragma once
+// Helpers shared by the test files: where the shared real meshes are, and small builders.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <algorithm>
+#include <vector>
+#include <string>
+
+#include "basin/mesh.hpp"
+
+namespace basin::test {
+
+/// Path of a mesh in ../shared/meshes, or "" (and the test is skipped with a message) when it is absent.
+inline std::string shared_mesh(const std::string& name) {
+  const std::string path = std::string(BASIN_SHARED_MESHES) + "/" + name;
+  if (!std::filesystem::exists(path)) return "";
+  return path;
+}
+
+#define BASIN_REQUIRE_SHARED_MESH(var, name)                                            \
+  const std::string var = ::basin::test::shared_mesh(name);                             \
+  if (var.empty()) GTEST_SKIP() << "shared mesh " << (name) << " not found under "      \
+                                << BASIN_SHARED_MESHES << " (../shared is absent); skipped"
+
+/// A fresh temporary directory, removed at scope exit.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    path = std::filesystem::temp_directory_path() /
+           ("basin-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+  static int& counter() {
+    static int c = 0;
+    return c;
+  }
+};
+
+inline void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+/// Number of distinct values in a labelling.
+inline size_t distinct(const std::vector<int32_t>& labels) {
+  std::vector<int32_t> v(labels);
+  std::sort(v.begin(), v.end());
+  return static_cast<size_t>(std::unique(v.begin(), v.end()) - v.begin());
+}
+
+}  // namespace basin::test

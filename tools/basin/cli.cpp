@@ -1,0 +1,142 @@
+#include "cli.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "basin/error.hpp"
+
+namespace basin::cli {
+
+namespace fs = std::filesystem;
+
+void refuse_overwrite(const std::string& input, const std::string& output) {
+  std::error_code ec;
+  if (fs::exists(output, ec) && fs::equivalent(input, output, ec)) {
+    throw UsageError(output + ": refusing to overwrite the input file");
+  }
+  if (fs::weakly_canonical(input, ec) == fs::weakly_canonical(output, ec)) {
+    throw UsageError(output + ": refusing to overwrite the input file");
+  }
+}
+
+void ensure_dir(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw UsageError(dir + ": exists and is not a directory");
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(IoError::Kind::kWrite, dir, "cannot create directory (" + ec.message() + ")");
+}
+
+void SegmentFlags::add_to(CLI::App& app) {
+  app.add_option("--height", height, "Height function: covariance (eqs. 4-7), total (eq. 3), dihedral")
+      ->capture_default_str();
+  app.add_option("--graph", graph, "Watershed graph: vertex, edge (the dual of 4.3), auto")->capture_default_str();
+  app.add_option("--threshold,-T", threshold, "Merge threshold T, a fraction of the height range")
+      ->capture_default_str();
+  app.add_option("--min-depth", min_depth, "Floor of the merge threshold, in normalised height units")
+      ->capture_default_str();
+  app.add_option("--regions,-n", regions, "Merge until this many regions remain (overrides --threshold)");
+  app.add_option("--flat", flat, "Flat threshold of Fig. 8 on the normalised height (0 = off)")
+      ->capture_default_str();
+  app.add_option("--smooth", smooth, "Smoothing passes of the height field")->capture_default_str();
+  app.add_option("--feature-angle", feature_angle, "Edges sharper than this (degrees) are not smoothed across")
+      ->capture_default_str();
+  app.add_option("--saliency", saliency, "Merge saliency: depth, volume (depth x area)")->capture_default_str();
+}
+
+SegmentOptions SegmentFlags::to_options() const {
+  SegmentOptions o;
+  o.height = parse_height_kind(height);
+  o.graph = parse_graph_kind(graph);
+  o.saliency = parse_saliency(saliency);
+  if (!(threshold >= 0) || !std::isfinite(threshold)) throw OptionError("--threshold must be a number >= 0");
+  if (regions < 0) throw OptionError("--regions must be >= 1");
+  if (!(flat >= 0 && flat <= 1)) throw OptionError("--flat must be in [0, 1]");
+  if (smooth < 0 || smooth > 10000) throw OptionError("--smooth must be in 0..10000");
+  if (!(feature_angle >= 0 && feature_angle <= 180)) throw OptionError("--feature-angle must be in [0, 180]");
+  if (!(min_depth >= 0) || !std::isfinite(min_depth)) throw OptionError("--min-depth must be a number >= 0");
+  o.threshold = threshold;
+  o.min_depth = min_depth;
+  o.regions = regions;
+  o.flat = flat;
+  o.smooth = smooth;
+  o.feature_angle_deg = feature_angle;
+  return o;
+}
+
+void LoadFlags::add_to(CLI::App& app) {
+  app.add_flag("--weld", weld, "Merge duplicate vertices and drop unused ones on load");
+  app.add_option("--weld-tolerance", weld_tolerance,
+                 "With --weld: merge vertices closer than this fraction of the bounding-box diagonal")
+      ->capture_default_str();
+}
+
+LoadOptions LoadFlags::to_options() const {
+  if (!(weld_tolerance >= 0 && weld_tolerance < 1)) throw OptionError("--weld-tolerance must be in [0, 1)");
+  LoadOptions o;
+  o.weld = weld;
+  o.weld_tolerance = weld_tolerance;
+  return o;
+}
+
+Rgb region_colour(int region) {
+  // HSV with the hue stepped by the golden ratio: neighbouring ids get far-apart hues.
+  const double h = std::fmod(0.13 + region * 0.6180339887498949, 1.0) * 6.0;
+  const double s = region % 2 ? 0.55 : 0.8, v = (region / 2) % 2 ? 0.8 : 0.95;
+  const int i = static_cast<int>(h);
+  const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  double r, g, b;
+  switch (i % 6) {
+    case 0: r = v, g = t, b = p; break;
+    case 1: r = q, g = v, b = p; break;
+    case 2: r = p, g = v, b = t; break;
+    case 3: r = p, g = q, b = v; break;
+    case 4: r = t, g = p, b = v; break;
+    default: r = v, g = p, b = q; break;
+  }
+  return {static_cast<uint8_t>(std::lround(r * 255)), static_cast<uint8_t>(std::lround(g * 255)),
+          static_cast<uint8_t>(std::lround(b * 255))};
+}
+
+LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quiet) {
+  LoadedMesh m = load_mesh(path, flags.to_options());
+  if (!quiet) {
+    for (const auto& w : m.report.warnings()) std::cerr << "basin: " << path << ": warning: " << w << "\n";
+  }
+  return m;
+}
+
+std::string segmentation_json(const Segmentation& seg, const SegmentOptions& o, const std::string& input) {
+  using nlohmann::json;
+  auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  json j;
+  j["input"] = input;
+  j["faces"] = seg.face_labels.size();
+  j["vertices"] = seg.vertex_labels.size();
+  j["options"] = {{"height", to_string(o.height)},   {"graph", to_string(o.graph)},
+                  {"graph_used", to_string(seg.graph_kind)}, {"threshold", o.threshold}, {"min_depth", o.min_depth},
+                  {"effective_threshold", seg.effective_threshold}, {"height_range", seg.height_range},
+                  {"regions", o.regions},            {"flat", o.flat},
+                  {"smooth", o.smooth},              {"feature_angle", o.feature_angle_deg},
+                  {"saliency", to_string(o.saliency)}};
+  j["basins_before_merge"] = seg.basins.count;
+  j["region_count"] = seg.regions.size();
+  json regions = json::array();
+  for (const Region& r : seg.regions) {
+    regions.push_back({{"id", r.id},
+                       {"faces", r.faces.size()},
+                       {"area", r.area},
+                       {"min_height", num(r.min_height)},
+                       {"depth", num(r.depth)},
+                       {"neighbours", r.neighbours}});
+  }
+  j["regions"] = regions;
+  j["timings_s"] = {{"height", seg.timings.height},       {"graph", seg.timings.graph},
+                    {"watershed", seg.timings.watershed}, {"merge", seg.timings.merge},
+                    {"labels", seg.timings.labels},       {"total", seg.timings.total()}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace basin::cli

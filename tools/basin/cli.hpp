@@ -1,0 +1,62 @@
+#pragma once
+// Shared pieces of the `basin` subcommands: exit codes, input/output guards, segmentation flags, colours.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "basin/io.hpp"
+#include "basin/segment.hpp"
+
+namespace basin::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
+
+/// Thrown by the CLI for bad usage (exit 2) with a one-line message.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws UsageError when `output` names the same file as `input` (never overwrite an input).
+void refuse_overwrite(const std::string& input, const std::string& output);
+/// Throws UsageError when `dir` exists and is not a directory; creates it otherwise.
+void ensure_dir(const std::string& dir);
+
+/// The flags of `basin segment`, mapped 1:1 onto SegmentOptions.
+struct SegmentFlags {
+  std::string height = "total", graph = "auto", saliency = "depth";
+  double threshold = SegmentOptions{}.threshold;
+  double min_depth = SegmentOptions{}.min_depth;
+  int regions = 0;
+  double flat = 0.0;
+  int smooth = SegmentOptions{}.smooth;
+  double feature_angle = SegmentOptions{}.feature_angle_deg;
+  void add_to(CLI::App& app);
+  SegmentOptions to_options() const;  ///< throws OptionError for bad names or ranges
+};
+
+/// Load flags shared by commands that read a mesh.
+struct LoadFlags {
+  bool weld = false;
+  double weld_tolerance = 0.0;
+  void add_to(CLI::App& app);
+  LoadOptions to_options() const;
+};
+
+/// A distinct, deterministic colour per region id (golden-ratio hue steps).
+Rgb region_colour(int region);
+
+/// Loads `path`, prints load warnings to stderr (unless quiet), returns the mesh.
+LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quiet);
+
+/// JSON text of a segmentation (options, regions, timings).
+std::string segmentation_json(const Segmentation& seg, const SegmentOptions& options, const std::string& input);
+
+// Subcommands; each registers itself on the app and sets `*run` to its body.
+void add_segment_command(CLI::App& app, std::function<int()>* run);
+void add_extract_command(CLI::App& app, std::function<int()>* run);
+void add_demo_command(CLI::App& app, std::function<int()>* run);
+
+}  // namespace basin::cli

@@ -1,0 +1,68 @@
+// `basin segment IN OUT`: watershed segmentation, written as a mesh with one colour per region.
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "basin/error.hpp"
+#include "cli.hpp"
+
+namespace basin::cli {
+
+namespace {
+struct SegmentArgs {
+  std::string input, output, face_labels, vertex_labels, json;
+  bool quiet = false, binary = false;
+  SegmentFlags seg;
+  LoadFlags load;
+};
+
+int run_segment(const SegmentArgs& a) {
+  const SegmentOptions options = a.seg.to_options();
+  refuse_overwrite(a.input, a.output);
+  for (const std::string* p : {&a.face_labels, &a.vertex_labels, &a.json}) {
+    if (!p->empty()) refuse_overwrite(a.input, *p);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  LoadedMesh in = load_input(a.input, a.load, a.quiet);
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Segmentation seg = segment(in.mesh, options);
+  std::vector<Rgb> colours(seg.face_labels.size());
+  for (size_t f = 0; f < colours.size(); ++f) colours[f] = region_colour(seg.face_labels[f]);
+  SaveOptions so;
+  so.binary = a.binary;
+  so.face_colors = &colours;
+  save_mesh(in.mesh, a.output, so);
+  if (!a.face_labels.empty()) write_labels(a.face_labels, seg.face_labels);
+  if (!a.vertex_labels.empty()) write_labels(a.vertex_labels, seg.vertex_labels);
+  if (!a.json.empty()) write_file_atomic(a.json, segmentation_json(seg, options, a.input));
+  if (!a.quiet) {
+    std::cout << a.input << ": " << in.mesh.n_faces() << " faces, " << seg.basins.count << " basins, "
+              << seg.regions.size() << " regions (height " << to_string(options.height) << ", graph "
+              << to_string(seg.graph_kind) << ", "
+              << (options.regions > 0 ? "regions " + std::to_string(options.regions)
+                                      : "threshold " + std::to_string(options.threshold))
+              << "); load " << std::fixed << std::setprecision(3) << load_s << " s, segment "
+              << seg.timings.total() << " s -> " << a.output << "\n";
+  }
+  return kExitOk;
+}
+}  // namespace
+
+void add_segment_command(CLI::App& app, std::function<int()>* run) {
+  auto args = std::make_shared<SegmentArgs>();
+  CLI::App* sub = app.add_subcommand("segment", "Segment a mesh into regions (watershed, Mangan & Whitaker 1999)");
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om)")->required();
+  sub->add_option("OUT", args->output, "Output mesh with one colour per region (ply keeps face colours)")
+      ->required();
+  sub->add_option("--face-labels", args->face_labels, "Write one region id per face, one per line");
+  sub->add_option("--vertex-labels", args->vertex_labels, "Write one region id per vertex (-1: unused vertex)");
+  sub->add_option("--json", args->json, "Write regions, options and timings as JSON");
+  sub->add_flag("--binary", args->binary, "Binary output where the format has it (ply, stl)");
+  sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
+  args->seg.add_to(*sub);
+  args->load.add_to(*sub);
+  sub->callback([run, args] { *run = [args] { return run_segment(*args); }; });
+}
+
+}  // namespace basin::cli

@@ -1,0 +1,48 @@
+// The `basin` command line: thin wiring of the library stages. Exit codes: 0 success, 1 bad input, 2 bad usage.
+#include <iostream>
+#include <new>
+
+#include "basin/error.hpp"
+#include "cli.hpp"
+
+#ifndef BASIN_VERSION
+#define BASIN_VERSION "0.0.0"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace basin::cli;
+  CLI::App app{"basin: segmentation-aware mesh decimation (watershed segmentation, then reduction that keeps "
+               "region boundaries)"};
+  app.set_version_flag("--version", std::string("basin ") + BASIN_VERSION);
+  app.require_subcommand(1);
+  std::function<int()> run;
+  add_segment_command(app, &run);
+  add_extract_command(app, &run);
+  add_demo_command(app, &run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "basin: " << e.what() << " (see basin --help)\n";
+    return kExitUsage;
+  }
+  try {
+    return run ? run() : kExitUsage;
+  } catch (const UsageError& e) {
+    std::cerr << "basin: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const basin::OptionError& e) {
+    std::cerr << "basin: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const basin::Error& e) {
+    std::cerr << "basin: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "basin: out of memory\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "basin: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
