@@ -1,13 +1,6 @@
-add_library(basin_seg
-  src/mesh.cpp
-  src/io.cpp
-  src/shapes.cpp
-  src/topology.cpp
-  src/curvature.cpp
-  src/graph.cpp
-  src/watershed.cpp
-  src/merge.cpp
-  src/segment.cpp)
+# Segmentation library, and the project's one mesh type, IO and shape generators.
+file(GLOB BASIN_SEG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(basin_seg ${BASIN_SEG_SOURCES})
 add_library(basin::seg ALIAS basin_seg)
 target_include_directories(basin_seg PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(basin_seg PUBLIC OpenMeshCore Eigen3::Eigen)

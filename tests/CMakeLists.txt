@@ -10,6 +10,11 @@ foreach(src ${BASIN_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     BASIN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
     BASIN_CLI="$<TARGET_FILE:basin>")
+  foreach(lib basin_metrics basin_render)
+    if(TARGET ${lib})
+      target_link_libraries(${name} PRIVATE ${lib})
+    endif()
+  endforeach()
   basin_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

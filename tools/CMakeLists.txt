@@ -1,12 +1,21 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_executable(basin
-  basin/main.cpp
-  basin/cli.cpp
-  basin/cmd_segment.cpp
-  basin/cmd_extract.cpp
-  basin/cmd_demo.cpp)
+# Metrics (distance between meshes) and rendering live here; tests, benchmarks and the CLI share them.
+foreach(sub metrics render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
+
+# Every subcommand is one cmd_*.cpp that registers itself (see cli.hpp), so the glob is the command list.
+file(GLOB BASIN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/basin/*.cpp)
+add_executable(basin ${BASIN_CLI_SOURCES})
 target_link_libraries(basin PRIVATE basin_seg basin_decimate CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(lib basin_metrics basin_render)
+  if(TARGET ${lib})
+    target_link_libraries(basin PRIVATE ${lib})
+  endif()
+endforeach()
 target_compile_definitions(basin PRIVATE BASIN_VERSION="${PROJECT_VERSION}")
 basin_warnings(basin)

@@ -12,6 +12,15 @@ namespace basin::cli {
 
 namespace fs = std::filesystem;
 
+std::vector<std::pair<int, CommandFactory>>& command_registry() {
+  static std::vector<std::pair<int, CommandFactory>> registry;
+  return registry;
+}
+
+CommandRegistrar::CommandRegistrar(int order, CommandFactory factory) {
+  command_registry().emplace_back(order, factory);
+}
+
 void refuse_overwrite(const std::string& input, const std::string& output) {
   std::error_code ec;
   if (fs::exists(output, ec) && fs::equivalent(input, output, ec)) {

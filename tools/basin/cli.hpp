@@ -54,9 +54,15 @@ LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quie
 /// JSON text of a segmentation (options, regions, timings).
 std::string segmentation_json(const Segmentation& seg, const SegmentOptions& options, const std::string& input);
 
-// Subcommands; each registers itself on the app and sets `*run` to its body.
-void add_segment_command(CLI::App& app, std::function<int()>* run);
-void add_extract_command(CLI::App& app, std::function<int()>* run);
-void add_demo_command(CLI::App& app, std::function<int()>* run);
+/// A subcommand adds itself to the app and, when chosen, sets `*run` to its body.
+using CommandFactory = void (*)(CLI::App& app, std::function<int()>* run);
+
+/// Each cmd_*.cpp registers its subcommand with a static CommandRegistrar, so adding a command touches no
+/// other file. `order` fixes the order in --help.
+struct CommandRegistrar {
+  CommandRegistrar(int order, CommandFactory factory);
+};
+/// The registered commands, in registration order (main sorts them by `order`).
+std::vector<std::pair<int, CommandFactory>>& command_registry();
 
 }  // namespace basin::cli

@@ -51,6 +51,7 @@ int run_demo(const DemoArgs& a) {
 }
 }  // namespace
 
+namespace {
 void add_demo_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<DemoArgs>();
   CLI::App* sub = app.add_subcommand("demo", "Run the whole job on a generated CAD-like part (no input needed)");
@@ -62,5 +63,8 @@ void add_demo_command(CLI::App& app, std::function<int()>* run) {
   args->seg.add_to(*sub);
   sub->callback([run, args] { *run = [args] { return run_demo(*args); }; });
 }
+
+const CommandRegistrar kRegisterDemo(90, add_demo_command);
+}  // namespace
 
 }  // namespace basin::cli

@@ -64,6 +64,7 @@ int run_extract(const ExtractArgs& a) {
 }
 }  // namespace
 
+namespace {
 void add_extract_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<ExtractArgs>();
   CLI::App* sub = app.add_subcommand("extract", "Write each region of a segmentation as its own mesh (Fig. 17)");
@@ -76,5 +77,8 @@ void add_extract_command(CLI::App& app, std::function<int()>* run) {
   args->load.add_to(*sub);
   sub->callback([run, args] { *run = [args] { return run_extract(*args); }; });
 }
+
+const CommandRegistrar kRegisterExtract(20, add_extract_command);
+}  // namespace
 
 }  // namespace basin::cli

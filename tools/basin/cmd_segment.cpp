@@ -49,6 +49,7 @@ int run_segment(const SegmentArgs& a) {
 }
 }  // namespace
 
+namespace {
 void add_segment_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<SegmentArgs>();
   CLI::App* sub = app.add_subcommand("segment", "Segment a mesh into regions (watershed, Mangan & Whitaker 1999)");
@@ -64,5 +65,8 @@ void add_segment_command(CLI::App& app, std::function<int()>* run) {
   args->load.add_to(*sub);
   sub->callback([run, args] { *run = [args] { return run_segment(*args); }; });
 }
+
+const CommandRegistrar kRegisterSegment(10, add_segment_command);
+}  // namespace
 
 }  // namespace basin::cli

@@ -1,4 +1,5 @@
 // The `basin` command line: thin wiring of the library stages. Exit codes: 0 success, 1 bad input, 2 bad usage.
+#include <algorithm>
 #include <iostream>
 #include <new>
 
@@ -16,9 +17,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("basin ") + BASIN_VERSION);
   app.require_subcommand(1);
   std::function<int()> run;
-  add_segment_command(app, &run);
-  add_extract_command(app, &run);
-  add_demo_command(app, &run);
+  auto commands = command_registry();
+  std::stable_sort(commands.begin(), commands.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& c : commands) c.second(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
