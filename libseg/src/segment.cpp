@@ -159,20 +159,24 @@ GraphKind auto_graph_kind(const Topology& t) {
   return 4 * away < used ? GraphKind::kEdge : GraphKind::kVertex;
 }
 
-Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
-  check_options(o);
+namespace {
+
+void check_mesh(const Mesh& mesh) {
   if (mesh.n_faces() == 0) throw MeshError("mesh has no faces");
   for (auto f : mesh.all_faces()) {
     if (mesh.status(f).deleted()) throw MeshError("mesh has deleted elements; garbage-collect first");
   }
+}
+
+// Everything segment() does after the raw vertex heights: smoothing, normalisation, graph, watershed, merge and
+// labels. `given` says the raw heights came from the caller, so an edge node cannot be measured on the mesh
+// in the same units and takes the mean of its two vertices' heights instead (the paper's 4.3 rule).
+Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<double> raw, bool given,
+                              const SegmentOptions& o, std::chrono::steady_clock::time_point t0) {
   Segmentation s;
-  auto t0 = std::chrono::steady_clock::now();
-  report(o, 0.0, "height");
-  auto topo = std::make_shared<Topology>(build_topology(mesh));
   const Topology& t = *topo;
   s.topology = topo;
   // Raw (unnormalised) smoothed heights are kept for the edge graph, whose node heights mix in edge measures.
-  std::vector<double> raw = raw_vertex_height(t, o.height, o.feature_angle_deg);
   smooth_vertex_height(t, raw, o.smooth, o.feature_angle_deg);
   s.vertex_height = raw;
   normalise_height(s.vertex_height, 0.0);  // the flat threshold is applied to node heights below
@@ -198,7 +202,8 @@ Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
     const double limit = o.feature_angle_deg * kPi / 180.0;
     std::vector<char> feature(t.edge_count, 0);
     for (int32_t e = 0; e < t.edge_count; ++e) {
-      s.node_height[e] = raw_edge_height(t, e, o.height);
+      s.node_height[e] = given ? 0.5 * (raw[t.edge_vertex[2 * e]] + raw[t.edge_vertex[2 * e + 1]])
+                               : raw_edge_height(t, e, o.height);
       feature[e] = t.edge_angle(e) > limit;
       for (int k = 0; k < 2; ++k) {
         const int32_t f = t.edge_face[2 * e + k];
@@ -243,6 +248,35 @@ Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
   s.timings.labels = seconds_since(t0);
   report(o, 1.0, "done");
   return s;
+}
+
+}  // namespace
+
+Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
+  check_options(o);
+  check_mesh(mesh);
+  const auto t0 = std::chrono::steady_clock::now();
+  report(o, 0.0, "height");
+  auto topo = std::make_shared<const Topology>(build_topology(mesh));
+  std::vector<double> raw = raw_vertex_height(*topo, o.height, o.feature_angle_deg);
+  return segment_from_raw(std::move(topo), std::move(raw), false, o, t0);
+}
+
+Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vertex_height,
+                                  const SegmentOptions& o) {
+  check_options(o);
+  check_mesh(mesh);
+  if (raw_vertex_height.size() != mesh.n_vertices()) {
+    throw MeshError("got " + std::to_string(raw_vertex_height.size()) + " vertex heights for a mesh of " +
+                    std::to_string(mesh.n_vertices()) + " vertices");
+  }
+  for (double h : raw_vertex_height) {
+    if (!(h >= 0) || !std::isfinite(h)) throw MeshError("vertex heights must be finite and >= 0");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  report(o, 0.0, "height");
+  auto topo = std::make_shared<const Topology>(build_topology(mesh));
+  return segment_from_raw(std::move(topo), std::move(raw_vertex_height), true, o, t0);
 }
 
 void recut(Segmentation& s, double threshold, int regions, double min_depth) {

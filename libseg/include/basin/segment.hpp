@@ -99,6 +99,15 @@ struct Segmentation {
 /// Regions are numbered by their smallest face index.
 Segmentation segment(const Mesh& mesh, const SegmentOptions& options = {});
 
+/// segment() with the raw (unnormalised, >= 0) height of every vertex given by the caller instead of computed
+/// from the triangles, e.g. the total curvature of an isosurface taken from its volume (4.1, volume.hpp). All
+/// that follows is segment()'s: smoothing, normalisation, graph, noise, flat threshold, watershed, merging and
+/// labels; `options.height` is not used. With the edge graph an edge node's height is the mean of its two
+/// vertices' smoothed heights (4.3). Throws MeshError when the count differs from the mesh's vertex count or a
+/// height is negative or not finite, and whatever segment() throws.
+Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vertex_height,
+                                  const SegmentOptions& options = {});
+
 /// Cuts the kept merge hierarchy again (threshold T and floor as in SegmentOptions, or `regions` > 0) and
 /// relabels: no new watershed.
 void recut(Segmentation& seg, double threshold, int regions = 0, double min_depth = SegmentOptions{}.min_depth);
