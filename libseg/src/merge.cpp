@@ -75,17 +75,21 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
       if (v <= u) continue;
       const int32_t lv = basins.label[v];
       if (lv < 0 || lv == lu) continue;
-      raw.push_back({std::min(lu, lv), std::max(lu, lv), std::max(h[u], h[v])});
+      raw.push_back({std::min(lu, lv), std::max(lu, lv), std::max(h[u], h[v]), std::min(h[u], h[v])});
     }
   }
   std::sort(raw.begin(), raw.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
-    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.spill < y.spill;
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    return x.spill != y.spill ? x.spill < y.spill : x.low < y.low;
   });
   for (size_t i = 0; i < raw.size(); ++i) {
     if (i == 0 || raw[i].a != raw[i - 1].a || raw[i].b != raw[i - 1].b) m.adjacency.push_back(raw[i]);
   }
   std::sort(m.adjacency.begin(), m.adjacency.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
-    return x.spill != y.spill ? x.spill < y.spill : x.a != y.a ? x.a < y.a : x.b < y.b;
+    if (x.spill != y.spill) return x.spill < y.spill;
+    if (x.low != y.low) return x.low < y.low;
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
   });
 
   // Full hierarchy: Kruskal over spill heights. Each joining edge is both clusters' lowest spill point.
@@ -198,7 +202,7 @@ std::vector<int32_t> merge_naive(const Graph& g, const std::vector<double>& h, c
       node_region[v] = basins.label[v] < 0 ? -1 : region_of_basin[basins.label[v]];
     }
     // Step 1: each region's lowest point and its lowest boundary point with each neighbour.
-    std::vector<double> lo(nb, kInf), best_spill(nb, kInf);
+    std::vector<double> lo(nb, kInf), best_spill(nb, kInf), best_low(nb, kInf);
     std::vector<int32_t> best_nb(nb, -1);
     for (int32_t u = 0; u < g.node_count(); ++u) {
       const int32_t ru = node_region[u];
@@ -207,8 +211,10 @@ std::vector<int32_t> merge_naive(const Graph& g, const std::vector<double>& h, c
       for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
         const int32_t v = g.neighbors[i], rv = node_region[v];
         if (rv < 0 || rv == ru) continue;
-        const double s = std::max(h[u], h[v]);
-        if (s < best_spill[ru] || (s == best_spill[ru] && rv < best_nb[ru])) best_spill[ru] = s, best_nb[ru] = rv;
+        const double s = std::max(h[u], h[v]), low = std::min(h[u], h[v]);
+        const bool better = s < best_spill[ru] ||
+                            (s == best_spill[ru] && (low < best_low[ru] || (low == best_low[ru] && rv < best_nb[ru])));
+        if (better) best_spill[ru] = s, best_low[ru] = low, best_nb[ru] = rv;
       }
     }
     // Steps 2-3: the shallowest region below T merges across its lowest spill point.

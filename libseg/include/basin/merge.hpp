@@ -16,9 +16,15 @@ enum class Saliency {
 
 /// Lowest spill height between two adjacent basins: the smallest max(h(u), h(v)) over graph edges u in one, v
 /// in the other. The higher end of that edge is the ridge node ("A" in Fig. 5), so ridge nodes count.
+///
+/// Several basins can touch the same ridge node, so spill heights tie. 3.5 resolves that by merging into the
+/// region "into which the lowest boundary vertex would flow during descent": among edges of equal spill height
+/// the one whose lower end is lowest (the ridge node's steepest way down) comes first. `low` is that height;
+/// every "lowest spill point" here is the smallest (spill, low) pair.
 struct BasinAdjacency {
   int32_t a, b;  ///< a < b
   double spill;
+  double low;    ///< min(h(u), h(v)) of the spill edge
 };
 
 /// One merge of the full hierarchy: cluster `absorbed` (named by the basin at its root) joins `into` across
