@@ -9,11 +9,7 @@
 namespace basin {
 namespace {
 
-Graph path_graph(int n) {
-  std::vector<std::pair<int32_t, int32_t>> e;
-  for (int i = 0; i + 1 < n; ++i) e.emplace_back(i, i + 1);
-  return graph_from_edges(n, e);
-}
+using test::path_graph;
 
 // Same partition of basins up to renaming (both are numbered by smallest basin id, so equal vectors).
 void expect_same_partition(const std::vector<int32_t>& a, const std::vector<int32_t>& b, const std::string& what) {
@@ -55,11 +51,7 @@ TEST(Merge, FastMergeMatchesNaiveLoopOnRandomGraphs) {
   int compared = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const int n = 8 + static_cast<int>(rng() % 120);
-    std::vector<std::pair<int32_t, int32_t>> edges;
-    // A random connected-ish graph: a path plus random chords, like a mesh's vertex graph.
-    for (int i = 0; i + 1 < n; ++i) edges.emplace_back(i, i + 1);
-    for (int k = 0; k < n; ++k) edges.emplace_back(rng() % n, rng() % n);
-    const Graph g = graph_from_edges(n, edges);
+    const Graph g = test::random_graph(n, n, rng);
     std::vector<double> h(n);
     for (double& x : h) x = u(rng);
     const Basins b = watershed(g, h);
@@ -85,10 +77,7 @@ TEST(Merge, CountCutIsNested) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   const int n = 300;
-  std::vector<std::pair<int32_t, int32_t>> edges;
-  for (int i = 0; i + 1 < n; ++i) edges.emplace_back(i, i + 1);
-  for (int k = 0; k < n; ++k) edges.emplace_back(rng() % n, rng() % n);
-  const Graph g = graph_from_edges(n, edges);
+  const Graph g = test::random_graph(n, n, rng);
   std::vector<double> h(n);
   for (double& x : h) x = u(rng);
   const Basins b = watershed(g, h);

@@ -11,7 +11,9 @@
 #include <vector>
 #include <string>
 
+#include "basin/graph.hpp"
 #include "basin/mesh.hpp"
+#include <random>
 
 namespace basin::test {
 
@@ -55,6 +57,21 @@ inline size_t distinct(const std::vector<int32_t>& labels) {
   std::vector<int32_t> v(labels);
   std::sort(v.begin(), v.end());
   return static_cast<size_t>(std::unique(v.begin(), v.end()) - v.begin());
+}
+
+/// The path 0 - 1 - ... - n-1.
+inline Graph path_graph(int n) {
+  std::vector<std::pair<int32_t, int32_t>> e;
+  for (int i = 0; i + 1 < n; ++i) e.emplace_back(i, i + 1);
+  return graph_from_edges(n, e);
+}
+
+/// A connected random graph like a mesh's vertex graph: a path plus `chords` random extra edges.
+inline Graph random_graph(int n, int chords, std::mt19937& rng) {
+  std::vector<std::pair<int32_t, int32_t>> e;
+  for (int i = 0; i + 1 < n; ++i) e.emplace_back(i, i + 1);
+  for (int k = 0; k < chords; ++k) e.emplace_back(rng() % n, rng() % n);
+  return graph_from_edges(n, e);
 }
 
 }  // namespace basin::test

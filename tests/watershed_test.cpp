@@ -10,11 +10,7 @@
 namespace basin {
 namespace {
 
-Graph path_graph(int n) {
-  std::vector<std::pair<int32_t, int32_t>> e;
-  for (int i = 0; i + 1 < n; ++i) e.emplace_back(i, i + 1);
-  return graph_from_edges(n, e);
-}
+using test::path_graph;
 
 TEST(Watershed, TwoValleysOnAPath) {
   // 3 1 2 4 2 0 5: minima at 1 and 5; the ridge node 3 (height 4) has two equally low neighbours (2 and 4,
