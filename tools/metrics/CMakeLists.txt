@@ -1,0 +1,7 @@
+# Metrics between meshes (surface distance, normal deviation, boundary keeping): shared by the CLI, the tests
+# and the benchmarks.
+add_library(basin_metrics STATIC src/metrics.cpp)
+add_library(basin::metrics ALIAS basin_metrics)
+target_include_directories(basin_metrics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(basin_metrics PUBLIC basin_seg)
+basin_warnings(basin_metrics)

@@ -1,0 +1,161 @@
+#pragma once
+// How far apart two meshes are: two-sided surface distance (Hausdorff, mean, RMS) by area-weighted sampling
+// and exact point-to-triangle distance, normal deviation, and how much of a set of feature curves (region
+// boundaries, creases) another mesh keeps. Shared by the CLI (`basin compare`), the tests and the benchmarks.
+//
+// Distances of mesh_distance are fractions of the reference's bounding-box diagonal; boundary_keeping works
+// in absolute units. Everything here is deterministic: the same meshes and options give the same numbers.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "basin/mesh.hpp"
+
+namespace basin {
+
+struct SampleOptions {
+  size_t samples = 200000;  ///< surface samples on each mesh (each way); >= 1
+  uint32_t seed = 1;        ///< seed of the sample positions
+};
+
+/// Distances from the samples of one mesh to the other surface, as fractions of the reference's diagonal.
+struct OneSided {
+  double max = 0, mean = 0, rms = 0;
+};
+
+struct DistanceReport {
+  OneSided forward;   ///< samples on the reference, distance to the other mesh
+  OneSided backward;  ///< samples on the other mesh, distance to the reference
+  double hausdorff = 0, mean = 0,
+         rms = 0;       ///< both ways: max of the two maxima; mean and RMS over all samples
+  double diagonal = 0;  ///< the reference's bounding-box diagonal (absolute units)
+  size_t samples = 0;   ///< samples taken each way
+};
+
+/// Two-sided distance between the surfaces of `reference` and `other`. Samples are spread over each surface
+/// in proportion to area (jittered strata of the cumulative area, then a uniform point inside the face), and
+/// each is measured exactly against the other mesh's triangles. Deleted faces are ignored. Throws MeshError
+/// when either mesh has no face of positive area or the reference's diagonal is 0, OptionError for 0 samples.
+DistanceReport mesh_distance(const Mesh& reference, const Mesh& other, const SampleOptions& options = {});
+
+/// Angle between the reference's face normal at a sample and the other mesh's face normal at the closest
+/// point (orientation counts: a flipped face deviates by 180 degrees). Degrees.
+struct NormalDeviation {
+  double mean_deg = 0, p95_deg = 0, max_deg = 0;
+  size_t samples = 0;
+};
+
+/// Normal deviation over `options.samples` area-weighted samples of the reference (the same samples as the
+/// forward pass of mesh_distance). Throws as mesh_distance.
+NormalDeviation normal_deviation(const Mesh& reference, const Mesh& other, const SampleOptions& options = {});
+
+/// Both of the above from one set of hierarchies and samples (what `basin compare` uses).
+struct SurfaceComparison {
+  DistanceReport distance;
+  NormalDeviation normals;
+};
+SurfaceComparison compare_surfaces(const Mesh& reference, const Mesh& other,
+                                   const SampleOptions& options = {});
+
+/// Points on a mesh surface, spread by area (see mesh_distance); `faces[i]` is the face handle index of point
+/// i.
+struct SurfaceSamples {
+  std::vector<Vec3> points;
+  std::vector<int32_t> faces;
+};
+/// Throws MeshError when the mesh has no face of positive area, OptionError for count 0.
+SurfaceSamples sample_surface(const Mesh& mesh, size_t count, uint32_t seed);
+
+namespace detail {
+/// A node of a bounding-volume hierarchy over flat arrays: the box, and either two children (stored next to
+/// each other) or a run of primitives.
+struct BvhNode {
+  double lo[3], hi[3];
+  int32_t
+      first;  ///< leaf: first primitive (in leaf order); inner: index of the left child (right = first + 1)
+  int32_t count;  ///< leaf: number of primitives; inner: 0
+};
+}  // namespace detail
+
+/// Result of a closest-point query.
+struct ClosestPoint {
+  double distance = 0;  ///< Euclidean distance from the query point
+  int32_t index =
+      -1;  ///< the primitive hit: a face handle index (TriangleBvh) or a segment index (SegmentBvh)
+  Vec3 point{0, 0, 0};  ///< the closest point on that primitive
+};
+
+/// Bounding-volume hierarchy over a mesh's triangles for exact closest-point queries. Built once (O(n log n),
+/// median splits along the longest axis of the centroids' box, up to 4 triangles a leaf), queried many times;
+/// queries are const and may run concurrently.
+class TriangleBvh {
+ public:
+  /// Takes every non-deleted face of `mesh` (copies the positions; the mesh may change afterwards). Throws
+  /// MeshError when the mesh has no face.
+  explicit TriangleBvh(const Mesh& mesh);
+  /// The closest point of the surface to `p`. Exact (up to floating-point rounding).
+  ClosestPoint closest(const Vec3& p) const;
+  /// As closest(), but only looks for hits nearer than `bound`; index -1 and distance `bound` when there is
+  /// none. A known upper bound (for example from a nearby query) prunes most of the tree.
+  ClosestPoint closest_within(const Vec3& p, double bound) const;
+  size_t size() const { return ids_.size(); }
+
+ private:
+  std::vector<detail::BvhNode> nodes_;
+  std::vector<double> corners_;  ///< 9 doubles per triangle, in leaf order
+  std::vector<int32_t> ids_;     ///< face handle index per triangle, in leaf order
+};
+
+/// A line segment in space.
+struct Segment3 {
+  Vec3 a, b;
+};
+
+/// The same hierarchy over line segments (for distances to feature curves).
+class SegmentBvh {
+ public:
+  /// Throws MeshError for an empty set of segments.
+  explicit SegmentBvh(const std::vector<Segment3>& segments);
+  /// Closest point on any segment; `index` is the position in the vector given to the constructor.
+  ClosestPoint closest(const Vec3& p) const;
+  /// As TriangleBvh::closest_within.
+  ClosestPoint closest_within(const Vec3& p, double bound) const;
+  size_t size() const { return ids_.size(); }
+
+ private:
+  std::vector<detail::BvhNode> nodes_;
+  std::vector<double> ends_;  ///< 6 doubles per segment, in leaf order
+  std::vector<int32_t> ids_;
+};
+
+/// Exact closest point on triangle (a, b, c) to p (degenerate triangles fall back to their edges).
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+/// Exact closest point on segment (a, b) to p.
+Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b);
+
+/// Edges between two faces of different labels (the region boundaries), one segment each. Throws MeshError
+/// when `face_labels` does not hold one label per face (indexed by face handle index).
+std::vector<Segment3> label_boundary_segments(const Mesh& mesh, const std::vector<int>& face_labels);
+/// Interior edges whose two face normals differ by more than `angle_deg` degrees (creases). Mesh borders are
+/// not included. Throws OptionError for an angle outside [0, 180].
+std::vector<Segment3> sharp_edge_segments(const Mesh& mesh, double angle_deg);
+/// Every (non-deleted) edge of the mesh.
+std::vector<Segment3> mesh_edge_segments(const Mesh& mesh);
+
+/// How much of a set of reference curves another set keeps.
+struct BoundaryKeeping {
+  double kept_fraction =
+      0;                 ///< length fraction of the reference within the tolerance of the output (1 if empty)
+  double hausdorff = 0;  ///< largest distance from a reference sample to the output (absolute; inf if none)
+  double length = 0;     ///< total length of the reference segments
+};
+
+/// Samples every reference segment at about `sample_spacing` (at least one sample per segment, at the centres
+/// of equal sub-intervals, each standing for its share of the length) and measures each sample's distance to
+/// the nearest output segment. `tolerance` and `sample_spacing` are absolute. An empty reference keeps
+/// everything (fraction 1, Hausdorff 0); an empty output keeps nothing (fraction 0, Hausdorff infinite).
+/// Throws OptionError for a negative tolerance or a spacing <= 0.
+BoundaryKeeping boundary_keeping(const std::vector<Segment3>& reference, const std::vector<Segment3>& output,
+                                 double tolerance, double sample_spacing);
+
+}  // namespace basin

@@ -1,0 +1,547 @@
+// Metrics between meshes: surface sampling, a bounding-volume hierarchy for exact closest-point queries, and
+// the distances built on them. The hierarchy is written here rather than taken from Embree or CGAL: Embree's
+// point queries work in single precision and leave the primitive distance to a callback, so the exact part
+// would be ours anyway, and CGAL's AABB tree would pull CGAL (a large header-only dependency with its own
+// kernel types) into a tool that needs one query type. A median-split tree over flat arrays in double
+// precision is about 150 lines.
+#include "basin/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <string>
+
+#include "basin/error.hpp"
+
+namespace basin {
+
+namespace {
+
+using detail::BvhNode;
+
+constexpr int kLeafSize = 4;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- Geometry
+// ----------------------------------------------------------------------------------------------
+
+Vec3 load3(const double* v) {
+  return Vec3(v[0], v[1], v[2]);
+}
+
+double box_distance_sq(const BvhNode& n, const Vec3& p) {
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = p[k] < n.lo[k] ? n.lo[k] - p[k] : (p[k] > n.hi[k] ? p[k] - n.hi[k] : 0.0);
+    d2 += d * d;
+  }
+  return d2;
+}
+
+// ---- Hierarchy build
+// -----------------------------------------------------------------------------------------
+
+// Builds nodes over primitives given by their boxes (lo, hi: 3 doubles each per primitive). `order` comes
+// back as the primitive permutation in leaf order. Median split of the centroids along the longest axis of
+// their box: the depth stays log2(n / kLeafSize), which bounds the traversal stack.
+std::vector<BvhNode> build_nodes(const std::vector<double>& lo, const std::vector<double>& hi,
+                                 std::vector<int32_t>& order) {
+  const size_t n = lo.size() / 3;
+  order.resize(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<BvhNode> nodes;
+  nodes.reserve(n / kLeafSize * 2 + 2);
+  nodes.push_back(BvhNode{});
+  struct Task {
+    int32_t node, begin, end;
+  };
+  std::vector<Task> stack{{0, 0, static_cast<int32_t>(n)}};
+  while (!stack.empty()) {
+    const Task t = stack.back();
+    stack.pop_back();
+    BvhNode node;
+    double clo[3] = {kInf, kInf, kInf}, chi[3] = {-kInf, -kInf, -kInf};
+    for (int k = 0; k < 3; ++k) node.lo[k] = kInf, node.hi[k] = -kInf;
+    for (int32_t i = t.begin; i < t.end; ++i) {
+      const int32_t p = order[i];
+      for (int k = 0; k < 3; ++k) {
+        node.lo[k] = std::min(node.lo[k], lo[3 * p + k]);
+        node.hi[k] = std::max(node.hi[k], hi[3 * p + k]);
+        const double c = lo[3 * p + k] + hi[3 * p + k];  // twice the centroid of the box: only order matters
+        clo[k] = std::min(clo[k], c);
+        chi[k] = std::max(chi[k], c);
+      }
+    }
+    if (t.end - t.begin <= kLeafSize) {
+      node.first = t.begin;
+      node.count = t.end - t.begin;
+      nodes[t.node] = node;
+      continue;
+    }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+    }
+    const int32_t mid = t.begin + (t.end - t.begin) / 2;
+    std::nth_element(order.begin() + t.begin, order.begin() + mid, order.begin() + t.end,
+                     [&](int32_t a, int32_t b) {
+                       const double ca = lo[3 * a + axis] + hi[3 * a + axis];
+                       const double cb = lo[3 * b + axis] + hi[3 * b + axis];
+                       return ca < cb || (ca == cb && a < b);  // total order: the same tree on every platform
+                     });
+    node.first = static_cast<int32_t>(nodes.size());
+    node.count = 0;
+    nodes[t.node] = node;
+    nodes.push_back(BvhNode{});
+    nodes.push_back(BvhNode{});
+    stack.push_back({node.first, t.begin, mid});
+    stack.push_back({node.first + 1, mid, t.end});
+  }
+  return nodes;
+}
+
+// Closest primitive to p among those nearer than sqrt(best_d2). `prim(i, p)` returns the closest point on
+// primitive i (leaf order). Children are visited nearer box first; a subtree is skipped when its box is no
+// nearer than the best hit so far, tested again when it is popped since the best may have shrunk meanwhile.
+template <typename ClosestOnPrimitive>
+ClosestPoint traverse(const std::vector<BvhNode>& nodes, const std::vector<int32_t>& ids, const Vec3& p,
+                      double best_d2, ClosestOnPrimitive prim) {
+  ClosestPoint best;
+  best.distance = std::sqrt(best_d2);
+  if (nodes.empty()) return best;
+  struct Entry {
+    int32_t node;
+    double d2;
+  };
+  Entry stack[128];  // median splits: depth <= 31, at most one pending sibling per level
+  int top = 0;
+  stack[top++] = {0, box_distance_sq(nodes[0], p)};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.d2 >= best_d2) continue;
+    const BvhNode& n = nodes[e.node];
+    if (n.count > 0) {
+      for (int32_t i = n.first; i < n.first + n.count; ++i) {
+        const Vec3 q = prim(i, p);
+        const double d2 = (q - p).sqrnorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best.index = ids[i];
+          best.point = q;
+        }
+      }
+      continue;
+    }
+    const double dl = box_distance_sq(nodes[n.first], p), dr = box_distance_sq(nodes[n.first + 1], p);
+    // The farther child goes on the stack first, so the nearer one is opened next.
+    if (dl <= dr) {
+      if (dr < best_d2) stack[top++] = {n.first + 1, dr};
+      if (dl < best_d2) stack[top++] = {n.first, dl};
+    } else {
+      if (dl < best_d2) stack[top++] = {n.first, dl};
+      if (dr < best_d2) stack[top++] = {n.first + 1, dr};
+    }
+  }
+  if (best.index >= 0) best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+// ---- Sampling
+// --------------------------------------------------------------------------------------------------
+
+// Uniform double in [0, 1) from 53 random bits: unlike std::uniform_real_distribution, the same on every
+// standard library.
+double unit(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+struct FlatTriangles {
+  std::vector<double> corners;  // 9 per face
+  std::vector<int32_t> ids;     // face handle index
+};
+
+FlatTriangles flatten(const Mesh& mesh) {
+  FlatTriangles t;
+  t.corners.reserve(mesh.n_faces() * 9);
+  t.ids.reserve(mesh.n_faces());
+  for (Mesh::FaceHandle f : mesh.faces()) {
+    for (Mesh::VertexHandle v : mesh.fv_range(f)) {
+      const Vec3& p = mesh.point(v);
+      t.corners.insert(t.corners.end(), {p[0], p[1], p[2]});
+    }
+    t.ids.push_back(f.idx());
+  }
+  return t;
+}
+
+Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = OpenMesh::cross(b - a, c - a);
+  const double len = n.norm();
+  return len > 0 ? n / len : Vec3(0, 0, 0);
+}
+
+// Per face handle index: the unit normal from the corner positions (the stored normals may be stale).
+std::vector<Vec3> face_normals(const Mesh& mesh) {
+  std::vector<Vec3> normals(mesh.n_faces(), Vec3(0, 0, 0));
+  for (Mesh::FaceHandle f : mesh.faces()) {
+    auto h = mesh.halfedge_handle(f);
+    const Vec3& a = mesh.point(mesh.from_vertex_handle(h));
+    const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
+    const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+    normals[f.idx()] = unit_normal(a, b, c);
+  }
+  return normals;
+}
+
+SurfaceSamples sample_flat(const FlatTriangles& t, size_t count, uint32_t seed, const char* what) {
+  if (count == 0) throw OptionError("metrics: the sample count must be >= 1");
+  const size_t n = t.ids.size();
+  std::vector<double> cumulative(n);
+  double total = 0;
+  for (size_t f = 0; f < n; ++f) {
+    const double* c = &t.corners[9 * f];
+    total += 0.5 * OpenMesh::cross(load3(c + 3) - load3(c), load3(c + 6) - load3(c)).norm();
+    cumulative[f] = total;
+  }
+  if (!(total > 0) || !std::isfinite(total)) {
+    throw MeshError(std::string("metrics: the ") + what + " mesh has no face of positive area");
+  }
+  // Jittered strata: sample k lies at (k + u) / count of the cumulative area, so every face gets its share of
+  // samples (to within one) and the walk over faces is one linear merge.
+  std::mt19937_64 rng(seed);
+  SurfaceSamples s;
+  s.points.resize(count);
+  s.faces.resize(count);
+  size_t f = 0;
+  for (size_t k = 0; k < count; ++k) {
+    const double at = (static_cast<double>(k) + unit(rng)) / static_cast<double>(count) * total;
+    while (f + 1 < n && cumulative[f] <= at) ++f;
+    const double* c = &t.corners[9 * f];
+    // Uniform point in the triangle: sqrt of one variate picks the distance from the first corner.
+    const double r1 = std::sqrt(unit(rng)), r2 = unit(rng);
+    s.points[k] = load3(c) * (1 - r1) + load3(c + 3) * (r1 * (1 - r2)) + load3(c + 6) * (r1 * r2);
+    s.faces[k] = t.ids[f];
+  }
+  return s;
+}
+
+// Distances from each sample to the hierarchy; with the hit faces if `hits` is given. The samples come in
+// face order, so the previous answer plus the step between the two samples bounds the next distance (triangle
+// inequality) and prunes most of the tree.
+std::vector<double> distances(const SurfaceSamples& s, const TriangleBvh& bvh, std::vector<int32_t>* hits) {
+  std::vector<double> d(s.points.size());
+  if (hits) hits->resize(s.points.size());
+  double prev_d = kInf;
+  Vec3 prev_p(0, 0, 0);
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    const Vec3& p = s.points[i];
+    ClosestPoint c;
+    if (std::isfinite(prev_d)) {
+      const double bound = (prev_d + (p - prev_p).norm()) * (1 + 1e-12) + 1e-300;
+      c = bvh.closest_within(p, bound);
+    }
+    if (c.index < 0) c = bvh.closest(p);  // the bound lost to rounding, or the first sample
+    d[i] = c.distance;
+    if (hits) (*hits)[i] = c.index;
+    prev_d = c.distance;
+    prev_p = p;
+  }
+  return d;
+}
+
+OneSided summarise(const std::vector<double>& d, double diagonal) {
+  OneSided o;
+  double sum = 0, sum2 = 0;
+  for (double x : d) {
+    o.max = std::max(o.max, x);
+    sum += x;
+    sum2 += x * x;
+  }
+  const double n = static_cast<double>(d.size());
+  o.max /= diagonal;
+  o.mean = sum / n / diagonal;
+  o.rms = std::sqrt(sum2 / n) / diagonal;
+  return o;
+}
+
+double diagonal_of(const FlatTriangles& t) {
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  for (size_t i = 0; i < t.corners.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], t.corners[i]);
+    hi[i % 3] = std::max(hi[i % 3], t.corners[i]);
+  }
+  if (t.corners.empty()) return 0;
+  return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+SurfaceComparison compare(const Mesh& reference, const Mesh& other, const SampleOptions& options,
+                          bool want_back, bool want_normals) {
+  const FlatTriangles ref = flatten(reference), oth = flatten(other);
+  if (ref.ids.empty()) throw MeshError("metrics: the reference mesh has no face");
+  if (oth.ids.empty()) throw MeshError("metrics: the other mesh has no face");
+  const double diagonal = diagonal_of(ref);
+  if (!(diagonal > 0)) throw MeshError("metrics: the reference mesh has a zero bounding-box diagonal");
+  SurfaceComparison out;
+  out.distance.diagonal = diagonal;
+  out.distance.samples = options.samples;
+
+  const SurfaceSamples s_ref = sample_flat(ref, options.samples, options.seed, "reference");
+  const TriangleBvh bvh_other(other);
+  std::vector<int32_t> hits;
+  const std::vector<double> d_fwd = distances(s_ref, bvh_other, want_normals ? &hits : nullptr);
+  out.distance.forward = summarise(d_fwd, diagonal);
+
+  if (want_back) {
+    // A different seed for the other side, so two identical meshes are not sampled at identical points.
+    const SurfaceSamples s_oth = sample_flat(oth, options.samples, options.seed ^ 0x9e3779b9u, "other");
+    const TriangleBvh bvh_ref(reference);
+    const std::vector<double> d_bwd = distances(s_oth, bvh_ref, nullptr);
+    out.distance.backward = summarise(d_bwd, diagonal);
+    DistanceReport& r = out.distance;
+    r.hausdorff = std::max(r.forward.max, r.backward.max);
+    r.mean = 0.5 * (r.forward.mean + r.backward.mean);  // equal sample counts: the mean over all samples
+    r.rms = std::sqrt(0.5 * (r.forward.rms * r.forward.rms + r.backward.rms * r.backward.rms));
+  }
+
+  if (want_normals) {
+    const std::vector<Vec3> n_ref = face_normals(reference), n_oth = face_normals(other);
+    std::vector<double> angle(hits.size());
+    double sum = 0;
+    for (size_t i = 0; i < hits.size(); ++i) {
+      const double dot = std::clamp(OpenMesh::dot(n_ref[s_ref.faces[i]], n_oth[hits[i]]), -1.0, 1.0);
+      angle[i] = std::acos(dot) * (180.0 / M_PI);
+      sum += angle[i];
+    }
+    NormalDeviation& nd = out.normals;
+    nd.samples = angle.size();
+    nd.mean_deg = sum / static_cast<double>(angle.size());
+    nd.max_deg = *std::max_element(angle.begin(), angle.end());
+    const size_t k = std::min(angle.size() - 1, static_cast<size_t>(std::ceil(0.95 * angle.size())) - 1);
+    std::nth_element(angle.begin(), angle.begin() + k, angle.end());
+    nd.p95_deg = angle[k];
+  }
+  return out;
+}
+
+}  // namespace
+
+// ---- Closest points
+// --------------------------------------------------------------------------------------------
+
+Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.sqrnorm();
+  if (!(len2 > 0)) return a;
+  const double t = std::clamp(OpenMesh::dot(p - a, ab) / len2, 0.0, 1.0);
+  return a + ab * t;
+}
+
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Voronoi regions of the corners, then of the edges, then the interior (Ericson, Real-Time Collision
+  // Detection, 5.1.5), written in dot products of the edge vectors so that no normal is needed.
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = OpenMesh::dot(ab, ap), d2 = OpenMesh::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = OpenMesh::dot(ab, bp), d4 = OpenMesh::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const Vec3 cp = p - c;
+  const double d5 = OpenMesh::dot(ab, cp), d6 = OpenMesh::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+  const double sum = va + vb + vc;  // = |ab x ac|^2: 0 only for a degenerate triangle
+  if (!(sum > 0) || !std::isfinite(sum)) {
+    // Degenerate (collinear corners): the nearest of the three edges.
+    const Vec3 q[3] = {closest_point_on_segment(p, a, b), closest_point_on_segment(p, b, c),
+                       closest_point_on_segment(p, c, a)};
+    int best = 0;
+    for (int k = 1; k < 3; ++k) {
+      if ((q[k] - p).sqrnorm() < (q[best] - p).sqrnorm()) best = k;
+    }
+    return q[best];
+  }
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  return a + ab * (vb / sum) + ac * (vc / sum);
+}
+
+// ---- Hierarchies
+// -----------------------------------------------------------------------------------------------
+
+TriangleBvh::TriangleBvh(const Mesh& mesh) {
+  FlatTriangles t = flatten(mesh);
+  const size_t n = t.ids.size();
+  if (n == 0) throw MeshError("metrics: cannot build a hierarchy over a mesh with no face");
+  std::vector<double> lo(3 * n), hi(3 * n);
+  for (size_t f = 0; f < n; ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = t.corners[9 * f + k], y = t.corners[9 * f + 3 + k], z = t.corners[9 * f + 6 + k];
+      lo[3 * f + k] = std::min({x, y, z});
+      hi[3 * f + k] = std::max({x, y, z});
+    }
+  }
+  std::vector<int32_t> order;
+  nodes_ = build_nodes(lo, hi, order);
+  corners_.resize(9 * n);
+  ids_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    std::copy_n(&t.corners[9 * order[i]], 9, &corners_[9 * i]);
+    ids_[i] = t.ids[order[i]];
+  }
+}
+
+ClosestPoint TriangleBvh::closest_within(const Vec3& p, double bound) const {
+  return traverse(nodes_, ids_, p, bound * bound, [this](int32_t i, const Vec3& q) {
+    const double* c = &corners_[9 * i];
+    return closest_point_on_triangle(q, load3(c), load3(c + 3), load3(c + 6));
+  });
+}
+
+ClosestPoint TriangleBvh::closest(const Vec3& p) const {
+  return closest_within(p, kInf);
+}
+
+SegmentBvh::SegmentBvh(const std::vector<Segment3>& segments) {
+  const size_t n = segments.size();
+  if (n == 0) throw MeshError("metrics: cannot build a hierarchy over no segments");
+  std::vector<double> lo(3 * n), hi(3 * n);
+  for (size_t s = 0; s < n; ++s) {
+    for (int k = 0; k < 3; ++k) {
+      lo[3 * s + k] = std::min(segments[s].a[k], segments[s].b[k]);
+      hi[3 * s + k] = std::max(segments[s].a[k], segments[s].b[k]);
+    }
+  }
+  std::vector<int32_t> order;
+  nodes_ = build_nodes(lo, hi, order);
+  ends_.resize(6 * n);
+  ids_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Segment3& s = segments[order[i]];
+    for (int k = 0; k < 3; ++k) ends_[6 * i + k] = s.a[k], ends_[6 * i + 3 + k] = s.b[k];
+    ids_[i] = order[i];
+  }
+}
+
+ClosestPoint SegmentBvh::closest_within(const Vec3& p, double bound) const {
+  return traverse(nodes_, ids_, p, bound * bound, [this](int32_t i, const Vec3& q) {
+    return closest_point_on_segment(q, load3(&ends_[6 * i]), load3(&ends_[6 * i + 3]));
+  });
+}
+
+ClosestPoint SegmentBvh::closest(const Vec3& p) const {
+  return closest_within(p, kInf);
+}
+
+// ---- Surface distance
+// -------------------------------------------------------------------------------------------
+
+SurfaceSamples sample_surface(const Mesh& mesh, size_t count, uint32_t seed) {
+  return sample_flat(flatten(mesh), count, seed, "sampled");
+}
+
+DistanceReport mesh_distance(const Mesh& reference, const Mesh& other, const SampleOptions& options) {
+  return compare(reference, other, options, true, false).distance;
+}
+
+NormalDeviation normal_deviation(const Mesh& reference, const Mesh& other, const SampleOptions& options) {
+  return compare(reference, other, options, false, true).normals;
+}
+
+SurfaceComparison compare_surfaces(const Mesh& reference, const Mesh& other, const SampleOptions& options) {
+  return compare(reference, other, options, true, true);
+}
+
+// ---- Feature curves
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+Segment3 edge_segment(const Mesh& mesh, Mesh::EdgeHandle e) {
+  const auto h = mesh.halfedge_handle(e, 0);
+  return {mesh.point(mesh.from_vertex_handle(h)), mesh.point(mesh.to_vertex_handle(h))};
+}
+}  // namespace
+
+std::vector<Segment3> label_boundary_segments(const Mesh& mesh, const std::vector<int>& face_labels) {
+  if (face_labels.size() != mesh.n_faces()) {
+    throw MeshError("metrics: " + std::to_string(face_labels.size()) + " face labels for a mesh of " +
+                    std::to_string(mesh.n_faces()) + " faces");
+  }
+  std::vector<Segment3> out;
+  for (Mesh::EdgeHandle e : mesh.edges()) {
+    if (mesh.is_boundary(e)) continue;
+    const auto f0 = mesh.face_handle(mesh.halfedge_handle(e, 0)),
+               f1 = mesh.face_handle(mesh.halfedge_handle(e, 1));
+    if (face_labels[f0.idx()] != face_labels[f1.idx()]) out.push_back(edge_segment(mesh, e));
+  }
+  return out;
+}
+
+std::vector<Segment3> sharp_edge_segments(const Mesh& mesh, double angle_deg) {
+  if (!(angle_deg >= 0 && angle_deg <= 180))
+    throw OptionError("metrics: the sharp-edge angle must be in [0, 180]");
+  const std::vector<Vec3> normals = face_normals(mesh);
+  const double cos_limit = std::cos(angle_deg * M_PI / 180.0);
+  std::vector<Segment3> out;
+  for (Mesh::EdgeHandle e : mesh.edges()) {
+    if (mesh.is_boundary(e)) continue;
+    const Vec3& n0 = normals[mesh.face_handle(mesh.halfedge_handle(e, 0)).idx()];
+    const Vec3& n1 = normals[mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()];
+    if (n0.sqrnorm() == 0 || n1.sqrnorm() == 0) continue;  // a degenerate face has no angle
+    if (OpenMesh::dot(n0, n1) < cos_limit) out.push_back(edge_segment(mesh, e));
+  }
+  return out;
+}
+
+std::vector<Segment3> mesh_edge_segments(const Mesh& mesh) {
+  std::vector<Segment3> out;
+  out.reserve(mesh.n_edges());
+  for (Mesh::EdgeHandle e : mesh.edges()) out.push_back(edge_segment(mesh, e));
+  return out;
+}
+
+BoundaryKeeping boundary_keeping(const std::vector<Segment3>& reference, const std::vector<Segment3>& output,
+                                 double tolerance, double sample_spacing) {
+  if (!(tolerance >= 0)) throw OptionError("metrics: the boundary tolerance must be >= 0");
+  if (!(sample_spacing > 0) || !std::isfinite(sample_spacing)) {
+    throw OptionError("metrics: the boundary sample spacing must be > 0");
+  }
+  BoundaryKeeping r;
+  for (const Segment3& s : reference) r.length += (s.b - s.a).norm();
+  if (!(r.length > 0)) {
+    r.kept_fraction = 1;
+    return r;
+  }
+  if (output.empty()) {
+    r.hausdorff = kInf;
+    return r;
+  }
+  const SegmentBvh bvh(output);
+  double kept = 0;
+  double prev_d = kInf;
+  Vec3 prev_p(0, 0, 0);
+  for (const Segment3& s : reference) {
+    const double len = (s.b - s.a).norm();
+    if (!(len > 0)) continue;
+    const size_t n = std::max<size_t>(1, static_cast<size_t>(std::ceil(len / sample_spacing)));
+    const double w = len / static_cast<double>(n);
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3 p = s.a + (s.b - s.a) * ((static_cast<double>(i) + 0.5) / static_cast<double>(n));
+      ClosestPoint c;
+      if (std::isfinite(prev_d))
+        c = bvh.closest_within(p, (prev_d + (p - prev_p).norm()) * (1 + 1e-12) + 1e-300);
+      if (c.index < 0) c = bvh.closest(p);
+      if (c.distance <= tolerance) kept += w;
+      r.hausdorff = std::max(r.hausdorff, c.distance);
+      prev_d = c.distance;
+      prev_p = p;
+    }
+  }
+  r.kept_fraction = std::min(1.0, kept / r.length);
+  return r;
+}
+
+}  // namespace basin
