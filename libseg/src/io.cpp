@@ -5,6 +5,7 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -142,6 +143,185 @@ size_t count_duplicate_positions(const std::vector<double>& positions) {
   return dup;
 }
 
+
+// What a file says about itself, read independently of OpenMesh's reader so that a truncated or partly
+// unreadable file is reported instead of loaded as something else. Only cheap structural facts are read.
+struct DeclaredCounts {
+  int64_t vertices = -1, faces = -1;  // -1: not declared by the format
+  int64_t obj_face_lines = -1;        // OBJ: number of "f" lines
+};
+
+bool is_nan_or_inf_token(const std::string& tok) {
+  std::string t;
+  for (char c : tok) t.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.erase(0, 1);
+  return t.rfind("nan", 0) == 0 || t.rfind("inf", 0) == 0;
+}
+
+[[noreturn]] void fail(IoError::Kind kind, const std::string& path, const std::string& problem) {
+  throw IoError(kind, path, problem);
+}
+
+// OBJ: every "v" line must hold three finite numbers (OpenMesh skips a line it cannot read, which would shift
+// every later index); "f" lines are counted so faces the reader drops are reported.
+DeclaredCounts scan_obj(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  DeclaredCounts d;
+  d.vertices = 0;
+  d.obj_face_lines = 0;
+  std::string line;
+  int64_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    size_t i = line.find_first_not_of(" \t");
+    if (i == std::string::npos || i + 1 >= line.size()) continue;
+    const char c0 = line[i], c1 = line[i + 1];
+    if (c0 == 'v' && (c1 == ' ' || c1 == '\t')) {
+      std::istringstream ss(line.substr(i + 2));
+      std::string tok;
+      int n = 0;
+      while (n < 3 && ss >> tok) {
+        if (is_nan_or_inf_token(tok)) {
+          fail(IoError::Kind::kBadCoordinates, path,
+               "line " + std::to_string(line_no) + ": vertex has a NaN or infinite coordinate");
+        }
+        char* end = nullptr;
+        std::strtod(tok.c_str(), &end);
+        if (end == tok.c_str()) {
+          fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": vertex coordinates cannot be read");
+        }
+        ++n;
+      }
+      if (n < 3) {
+        fail(IoError::Kind::kParse, path,
+             "line " + std::to_string(line_no) + ": vertex has " + std::to_string(n) + " coordinates, 3 needed");
+      }
+      ++d.vertices;
+    } else if (c0 == 'f' && (c1 == ' ' || c1 == '\t')) {
+      ++d.obj_face_lines;
+    }
+  }
+  return d;
+}
+
+// Next line that is not blank and not a comment.
+bool next_data_line(std::istream& in, std::string& line, int64_t& line_no) {
+  while (std::getline(in, line)) {
+    ++line_no;
+    const size_t h = line.find('#');
+    if (h != std::string::npos) line.erase(h);
+    if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// ASCII OFF: the header's counts against the data that follows.
+DeclaredCounts scan_off(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  DeclaredCounts d;
+  std::string line;
+  int64_t line_no = 0;
+  if (!next_data_line(in, line, line_no)) return d;
+  std::istringstream hs(line);
+  std::string magic;
+  hs >> magic;
+  if (magic.find("OFF") == std::string::npos) return d;  // not our business: OpenMesh decides
+  if (line.find("BINARY") != std::string::npos) return d;
+  const bool colour = magic.find('C') != std::string::npos, normal = magic.find('N') != std::string::npos,
+             texture = magic.find("ST") != std::string::npos;
+  int64_t nv = -1, nf = -1;
+  if (!(hs >> nv >> nf)) {
+    if (!next_data_line(in, line, line_no)) fail(IoError::Kind::kParse, path, "truncated: no vertex and face counts");
+    std::istringstream cs(line);
+    if (!(cs >> nv >> nf)) fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": bad counts");
+  }
+  if (nv < 0 || nf < 0) fail(IoError::Kind::kParse, path, "negative vertex or face count in the header");
+  d.vertices = nv;
+  d.faces = nf;
+  (void)colour, (void)normal, (void)texture;
+  for (int64_t v = 0; v < nv; ++v) {
+    if (!next_data_line(in, line, line_no)) {
+      fail(IoError::Kind::kParse, path,
+           "truncated: header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+               " faces, file ends after " + std::to_string(v) + " vertices");
+    }
+    std::istringstream ss(line);
+    std::string tok;
+    for (int k = 0; k < 3; ++k) {
+      if (!(ss >> tok)) {
+        fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": vertex needs 3 coordinates");
+      }
+      if (is_nan_or_inf_token(tok)) {
+        fail(IoError::Kind::kBadCoordinates, path,
+             "line " + std::to_string(line_no) + ": vertex has a NaN or infinite coordinate");
+      }
+    }
+  }
+  for (int64_t f = 0; f < nf; ++f) {
+    if (!next_data_line(in, line, line_no)) {
+      fail(IoError::Kind::kParse, path,
+           "truncated: header declares " + std::to_string(nf) + " faces, file ends after " + std::to_string(f));
+    }
+    std::istringstream ss(line);
+    int64_t n = 0, idx = 0;
+    if (!(ss >> n) || n < 0) fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": bad face");
+    for (int64_t k = 0; k < n; ++k) {
+      if (!(ss >> idx)) {
+        fail(IoError::Kind::kParse, path,
+             "line " + std::to_string(line_no) + ": face lists " + std::to_string(k) + " of its " +
+                 std::to_string(n) + " corners (truncated?)");
+      }
+    }
+  }
+  return d;
+}
+
+// Binary STL: 80-byte header, a triangle count, 50 bytes per triangle. ASCII STL must end in "endsolid".
+void check_stl(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[84] = {};
+  in.read(head, 84);
+  const std::streamsize got = in.gcount();
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  uint32_t n = 0;
+  if (got == 84) std::memcpy(&n, head + 80, 4);
+  const bool binary_size_matches = got == 84 && size == 84 + 50ull * n;
+  const bool looks_ascii = std::strncmp(head, "solid", 5) == 0 && !binary_size_matches;
+  if (looks_ascii) {
+    // The last non-blank word of the file must be "endsolid ..." for a complete ASCII STL.
+    std::ifstream t(path, std::ios::binary);
+    t.seekg(static_cast<std::streamoff>(size > 4096 ? size - 4096 : 0));
+    std::string tail((std::istreambuf_iterator<char>(t)), std::istreambuf_iterator<char>());
+    if (tail.find("endsolid") == std::string::npos) fail(IoError::Kind::kParse, path, "truncated ASCII STL (no endsolid)");
+    return;
+  }
+  if (got < 84) fail(IoError::Kind::kParse, path, "truncated binary STL (shorter than its 84-byte header)");
+  if (size < 84 + 50ull * n) {
+    fail(IoError::Kind::kParse, path,
+         "truncated binary STL: header declares " + std::to_string(n) + " triangles (" +
+             std::to_string(84 + 50ull * n) + " bytes), file has " + std::to_string(size) + " bytes");
+  }
+}
+
+// PLY: element counts from the header.
+DeclaredCounts scan_ply(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  DeclaredCounts d;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "end_header") break;
+    std::istringstream ss(line);
+    std::string w, name;
+    int64_t n = 0;
+    if (ss >> w >> name >> n && w == "element") {
+      if (name == "vertex") d.vertices = n;
+      if (name == "face") d.faces = n;
+    }
+  }
+  return d;
+}
 }  // namespace
 
 std::vector<std::string> LoadReport::warnings() const {
@@ -158,7 +338,7 @@ std::vector<std::string> LoadReport::warnings() const {
   return w;
 }
 
-std::vector<std::string> readable_formats() { return {"obj", "off", "ply", "stl", "om"}; }
+std::vector<std::string> readable_formats() { return {"obj", "off", "ply", "stl"}; }
 
 size_t weld_vertices(MeshArrays& arrays, double tolerance) {
   const size_t nv = arrays.vertex_count();
@@ -237,9 +417,15 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
     throw IoError(Kind::kUnknownFormat, path,
                   "unknown mesh format '" + (ext.empty() ? std::string("(no extension)") : ext) +
-                      "' (readable: obj, off, ply, stl, om)");
+                      "' (readable: obj, off, ply, stl)");
   }
   if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
+
+  DeclaredCounts declared;
+  if (ext == "obj") declared = scan_obj(path);
+  if (ext == "off") declared = scan_off(path);
+  if (ext == "ply") declared = scan_ply(path);
+  if (ext == "stl") check_stl(path);
 
   RawImporter raw;
   bool ok = false;
@@ -259,6 +445,20 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   r.format = ext;
   r.vertices_read = raw.positions.size() / 3;
   r.faces_read = raw.polygons.size();
+  if (declared.vertices >= 0 && ext != "obj" && static_cast<int64_t>(r.vertices_read) != declared.vertices) {
+    throw IoError(Kind::kParse, path,
+                  "header declares " + std::to_string(declared.vertices) + " vertices but " +
+                      std::to_string(r.vertices_read) + " could be read (truncated or inconsistent)");
+  }
+  if (declared.faces >= 0 && static_cast<int64_t>(r.faces_read) != declared.faces) {
+    throw IoError(Kind::kParse, path,
+                  "header declares " + std::to_string(declared.faces) + " faces but " +
+                      std::to_string(r.faces_read) + " could be read (truncated or inconsistent)");
+  }
+  if (declared.obj_face_lines > static_cast<int64_t>(r.faces_read)) {
+    // OpenMesh's OBJ reader drops faces it cannot use (repeated corners, fewer than 3 corners) on its own.
+    r.degenerate_faces += static_cast<size_t>(declared.obj_face_lines - static_cast<int64_t>(r.faces_read));
+  }
   if (r.faces_read == 0) throw IoError(Kind::kEmpty, path, "mesh has no faces");
   for (size_t i = 0; i < raw.positions.size(); ++i) {
     if (!std::isfinite(raw.positions[i])) {
@@ -289,11 +489,6 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
     }
   }
   r.duplicate_vertices = count_duplicate_positions(arrays.positions);
-  {
-    std::vector<char> used(arrays.vertex_count(), 0);
-    for (int32_t v : arrays.triangles) used[v] = 1;
-    r.isolated_vertices = static_cast<size_t>(std::count(used.begin(), used.end(), 0));
-  }
   if (options.weld) {
     double diag = 0;
     if (options.weld_tolerance > 0) {
@@ -313,6 +508,8 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   out.mesh = from_arrays(arrays, &build);
   r.degenerate_faces += build.degenerate_faces;
   r.nonmanifold_faces = build.nonmanifold_faces;
+  // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
+  for (auto v : out.mesh.vertices()) r.isolated_vertices += out.mesh.is_isolated(v);
   if (out.mesh.n_faces() == 0) throw IoError(Kind::kEmpty, path, "no usable faces (all degenerate or non-manifold)");
   return out;
 }
@@ -359,10 +556,10 @@ void write_file_atomic(const std::string& path, const std::string& text) {
 
 void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options) {
   const std::string ext = lower_extension(path);
-  static const char* kWritable[] = {"obj", "off", "ply", "stl", "om"};
+  static const char* kWritable[] = {"obj", "off", "ply", "stl"};
   if (std::find(std::begin(kWritable), std::end(kWritable), ext) == std::end(kWritable)) {
     throw IoError(IoError::Kind::kUnknownFormat, path,
-                  "unknown output format '" + ext + "' (writable: obj, off, ply, stl, om)");
+                  "unknown output format '" + ext + "' (writable: obj, off, ply, stl)");
   }
   if (options.face_colors && options.face_colors->size() != mesh.n_faces()) {
     throw OptionError("face colour count " + std::to_string(options.face_colors->size()) + " does not match " +
@@ -372,7 +569,7 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
   if (options.binary) opt += OpenMesh::IO::Options::Binary;
   Mesh copy;
   const Mesh* to_write = &mesh;
-  if (options.face_colors && (ext == "ply" || ext == "off" || ext == "om")) {
+  if (options.face_colors && (ext == "ply" || ext == "off")) {
     copy = mesh;
     copy.request_face_colors();
     for (auto f : copy.faces()) {

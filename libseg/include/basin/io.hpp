@@ -1,5 +1,5 @@
 #pragma once
-// Loading and saving meshes through OpenMesh IO (OBJ, OFF, PLY, STL, and OpenMesh's OM), with validation:
+// Loading and saving meshes through OpenMesh IO (OBJ, OFF, PLY, STL), with validation:
 // every problem either throws a typed IoError naming the file, or is counted in a LoadReport.
 #include <array>
 #include <cstdint>

@@ -1,0 +1,202 @@
+// Loading, validation and atomic saving: every bad file gives a typed IoError naming it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "basin/error.hpp"
+#include "basin/io.hpp"
+#include "basin/shapes.hpp"
+#include "test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+IoError::Kind load_error(const std::string& path) {
+  try {
+    load_mesh(path);
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << "message must name the file: " << e.what();
+    EXPECT_EQ(e.path(), path);
+    return e.kind();
+  }
+  ADD_FAILURE() << path << " loaded without error";
+  return IoError::Kind::kWrite;
+}
+
+const char* kTriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+TEST(Io, BadFilesGiveTypedErrors) {
+  test::TempDir d;
+  using K = IoError::Kind;
+  EXPECT_EQ(load_error(d.file("missing.obj")), K::kNotFound);
+  EXPECT_EQ(load_error(d.path.string()), K::kUnreadable);  // a directory
+  test::write_text(d.file("mesh.xyz"), kTriangleObj);
+  EXPECT_EQ(load_error(d.file("mesh.xyz")), K::kUnknownFormat);
+  test::write_text(d.file("noext"), kTriangleObj);
+  EXPECT_EQ(load_error(d.file("noext")), K::kUnknownFormat);
+  test::write_text(d.file("empty.obj"), "");
+  EXPECT_EQ(load_error(d.file("empty.obj")), K::kEmpty);
+  test::write_text(d.file("nofaces.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  EXPECT_EQ(load_error(d.file("nofaces.obj")), K::kEmpty);
+  test::write_text(d.file("nan.obj"), "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(load_error(d.file("nan.obj")), K::kBadCoordinates);
+  test::write_text(d.file("inf.off"), "OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(load_error(d.file("inf.off")), K::kBadCoordinates);
+  test::write_text(d.file("index.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  EXPECT_EQ(load_error(d.file("index.obj")), K::kBadIndex);
+  test::write_text(d.file("index.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  EXPECT_EQ(load_error(d.file("index.off")), K::kBadIndex);
+  test::write_text(d.file("garbage.ply"), "this is not a ply file at all\n\x01\x02\x03");
+  EXPECT_EQ(load_error(d.file("garbage.ply")), K::kParse);
+  test::write_text(d.file("garbage.off"), "not an off\n");
+  EXPECT_EQ(load_error(d.file("garbage.off")), K::kParse);
+}
+
+TEST(Io, TruncatedFilesAreRefused) {
+  test::TempDir d;
+  using K = IoError::Kind;
+  const Shape cube = make_cube();
+  for (const char* ext : {"off", "ply", "stl", "obj"}) {
+    for (bool binary : {false, true}) {
+      if (binary && std::string(ext) != "ply" && std::string(ext) != "stl") continue;
+      const std::string whole = d.file(std::string("whole") + (binary ? "-bin." : ".") + ext);
+      SaveOptions so;
+      so.binary = binary;
+      save_mesh(cube.mesh, whole, so);
+      ASSERT_NO_THROW(load_mesh(whole)) << whole;
+      const auto size = std::filesystem::file_size(whole);
+      const std::string cut = d.file(std::string("cut") + (binary ? "-bin." : ".") + ext);
+      std::filesystem::copy_file(whole, cut, std::filesystem::copy_options::overwrite_existing);
+      std::filesystem::resize_file(cut, size * 2 / 3);
+      if (std::string(ext) == "obj") {
+        // OBJ declares no counts: a cut file loads as fewer faces (or a partial line is reported).
+        try {
+          const LoadedMesh m = load_mesh(cut);
+          EXPECT_LT(m.mesh.n_faces(), cube.mesh.n_faces());
+        } catch (const IoError&) {
+        }
+        continue;
+      }
+      EXPECT_EQ(load_error(cut), K::kParse) << cut;
+    }
+  }
+}
+
+TEST(Io, ProblemsAreCountedNotHidden) {
+  test::TempDir d;
+  // Face 3 is a third face on edge 1-2 (non-manifold), face 4 repeats a corner, vertex 6 duplicates vertex 1,
+  // vertices 6 and 7 are used by no face.
+  test::write_text(d.file("messy.obj"),
+                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 5 5 5\nv 0 0 0\n"
+                   "f 1 2 3\nf 2 1 4\nf 1 2 5\nf 1 1 2\n");
+  const LoadedMesh m = load_mesh(d.file("messy.obj"));
+  EXPECT_EQ(m.report.vertices_read, 7u);
+  EXPECT_EQ(m.report.nonmanifold_faces, 1u);
+  EXPECT_EQ(m.report.degenerate_faces, 1u);
+  EXPECT_EQ(m.report.duplicate_vertices, 1u);
+  EXPECT_EQ(m.report.isolated_vertices, 3u);  // vertex 5 lost its only face, 6 and 7 never had one
+  EXPECT_EQ(m.mesh.n_faces(), 2u);
+  EXPECT_EQ(m.mesh.n_vertices(), 7u);  // vertex order kept: labels can be written in the file's order
+  EXPECT_FALSE(m.report.warnings().empty());
+
+  LoadOptions weld;
+  weld.weld = true;
+  const LoadedMesh w = load_mesh(d.file("messy.obj"), weld);
+  // Welding merges vertex 7 into vertex 1 and drops unused vertex 6; vertex 5 is still used at that point
+  // (by the face refused later as non-manifold), so it stays, isolated.
+  EXPECT_EQ(w.mesh.n_vertices(), 5u);
+  EXPECT_EQ(w.report.welded_vertices, 2u);
+  EXPECT_EQ(w.report.isolated_vertices, 1u);
+}
+
+TEST(Io, PolygonsAreTriangulatedAndCounted) {
+  test::TempDir d;
+  test::write_text(d.file("quad.off"), "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  const LoadedMesh m = load_mesh(d.file("quad.off"));
+  EXPECT_EQ(m.mesh.n_faces(), 2u);
+  EXPECT_EQ(m.report.polygons_triangulated, 1u);
+}
+
+TEST(Io, RoundTripEveryFormat) {
+  test::TempDir d;
+  ShapeOptions o;
+  o.density = 6;
+  o.irregular = true;
+  const Shape s = make_cad_part(o);
+  for (const char* ext : {"obj", "off", "ply", "stl"}) {
+    const std::string p = d.file(std::string("part.") + ext);
+    save_mesh(s.mesh, p);
+    const LoadedMesh m = load_mesh(p, [&] {
+      LoadOptions lo;
+      lo.weld = std::string(ext) == "stl";  // STL stores triangles, not shared vertices
+      return lo;
+    }());
+    EXPECT_EQ(m.mesh.n_faces(), s.mesh.n_faces()) << ext;
+    EXPECT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices()) << ext;
+    EXPECT_EQ(m.report.nonmanifold_faces, 0u) << ext;
+  }
+}
+
+TEST(Io, SaveIsAtomicAndLeavesNoTemporaryFiles) {
+  test::TempDir d;
+  const Shape s = make_cube();
+  const std::string p = d.file("cube.ply");
+  std::vector<Rgb> colours(s.mesh.n_faces(), Rgb{10, 20, 30});
+  SaveOptions so;
+  so.face_colors = &colours;
+  save_mesh(s.mesh, p, so);
+  save_mesh(s.mesh, p, so);  // replacing an existing file works
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(d.path)) {
+    ++files;
+    EXPECT_EQ(e.path().filename().string(), "cube.ply");
+  }
+  EXPECT_EQ(files, 1);
+  EXPECT_THROW(save_mesh(s.mesh, d.file("no/such/dir/cube.ply")), IoError);
+  EXPECT_THROW(save_mesh(s.mesh, d.file("cube.xyz")), IoError);
+  for (const auto& e : std::filesystem::directory_iterator(d.path)) EXPECT_EQ(e.path().filename().string(), "cube.ply");
+}
+
+TEST(Io, Labels) {
+  test::TempDir d;
+  write_labels(d.file("l.txt"), {0, 3, -1, 7});
+  EXPECT_EQ(read_labels(d.file("l.txt")), (std::vector<int>{0, 3, -1, 7}));
+  test::write_text(d.file("bad.txt"), "1\n2\nthree\n");
+  EXPECT_THROW(read_labels(d.file("bad.txt")), IoError);
+  EXPECT_THROW(read_labels(d.file("none.txt")), IoError);
+}
+
+TEST(Io, ArraysRoundTripAndValidation) {
+  MeshArrays a;
+  a.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+  a.triangles = {0, 1, 2, 1, 3, 2};
+  const Mesh m = from_arrays(a);
+  const MeshArrays b = to_arrays(m);
+  EXPECT_EQ(b.positions, a.positions);
+  EXPECT_EQ(b.triangles.size(), a.triangles.size());
+  MeshArrays bad = a;
+  bad.triangles.push_back(0);
+  EXPECT_THROW(from_arrays(bad), MeshError);
+  bad = a;
+  bad.triangles[4] = 9;
+  EXPECT_THROW(from_arrays(bad), MeshError);
+  bad = a;
+  bad.positions[4] = std::nan("");
+  EXPECT_THROW(from_arrays(bad), MeshError);
+}
+
+TEST(Io, SharedMeshesLoadClean) {
+  BASIN_REQUIRE_SHARED_MESH(fandisk, "fandisk.obj");
+  const LoadedMesh m = load_mesh(fandisk);
+  EXPECT_EQ(m.mesh.n_faces(), 12946u);
+  EXPECT_EQ(m.mesh.n_vertices(), 6475u);
+  EXPECT_TRUE(m.report.warnings().empty());
+  BASIN_REQUIRE_SHARED_MESH(bunny, "stanford-bunny.obj");
+  const LoadedMesh b = load_mesh(bunny);
+  EXPECT_EQ(b.report.isolated_vertices, 1113u);  // SOURCES.md: 35,947 vertices, 34,834 used
+  EXPECT_EQ(b.mesh.n_faces(), 69451u);
+}
+
+}  // namespace
+}  // namespace basin
