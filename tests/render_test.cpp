@@ -1,0 +1,188 @@
+// The renderer: PNG files that decode at the asked size, a cube seen from a corner showing its three visible
+// regions, framing of a mesh far from the origin, hidden lines, and `basin render` on the command line.
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <set>
+
+#include "basin/error.hpp"
+#include "basin/io.hpp"
+#include "basin/render.hpp"
+#include "basin/shapes.hpp"
+#include "test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+std::set<Rgb> colours_except(const Image& img, Rgb background) {
+  std::set<Rgb> out;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      if (img.at(x, y) != background) out.insert(img.at(x, y));
+    }
+  }
+  return out;
+}
+
+struct PixelBox {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+};
+PixelBox foreground(const Image& img, Rgb background) {
+  PixelBox b;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      if (img.at(x, y) == background) continue;
+      b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
+    }
+  }
+  return b;
+}
+
+int run(const std::string& args) {
+  return WEXITSTATUS(std::system((std::string(BASIN_CLI) + " " + args).c_str()));
+}
+
+std::vector<Rgb> patch_colours(const Shape& s) {
+  const Rgb palette[6] = {{230, 40, 40},  {40, 200, 40},  {40, 40, 230},
+                          {220, 220, 40}, {40, 220, 220}, {220, 40, 220}};
+  std::vector<Rgb> c(s.face_patch.size());
+  for (size_t f = 0; f < c.size(); ++f) c[f] = palette[s.face_patch[f]];
+  return c;
+}
+
+// Written through write_png, decoded by libpng directly: the asked size, the same pixels.
+TEST(Render, PngDecodesAtTheAskedSize) {
+  test::TempDir dir;
+  RenderOptions o;
+  o.width = 123;
+  o.height = 77;
+  const Image img = render(make_cube().mesh, o);
+  ASSERT_EQ(img.width, 123);
+  ASSERT_EQ(img.height, 77);
+  const std::string path = dir.file("cube.png");
+  write_png(path, img);
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&png, path.c_str())) << png.message;
+  EXPECT_EQ(png.width, 123u);
+  EXPECT_EQ(png.height, 77u);
+  png.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(png));
+  ASSERT_TRUE(png_image_finish_read(&png, nullptr, pixels.data(), 0, nullptr)) << png.message;
+  EXPECT_EQ(pixels, img.rgb);
+  EXPECT_EQ(read_png(path).rgb, img.rgb);
+  // No temporary left beside it.
+  size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
+  EXPECT_THROW(write_png(dir.file("no-such-dir/x.png"), img), IoError);
+  EXPECT_THROW(read_png(dir.file("missing.png")), IoError);
+  test::write_text(dir.file("bad.png"), "not a png");
+  EXPECT_THROW(read_png(dir.file("bad.png")), IoError);
+}
+
+// From a corner a cube shows three sides: three region colours, exactly the colours of three sides.
+TEST(Render, CubeFromACornerShowsThreeRegions) {
+  const Shape cube = make_cube();
+  const std::vector<Rgb> colours = patch_colours(cube);
+  RenderOptions o;
+  o.width = o.height = 200;
+  o.shading = Shading::kUnlit;
+  o.face_colours = &colours;
+  const std::set<Rgb> seen = colours_except(render(cube.mesh, o), o.background);
+  EXPECT_EQ(seen.size(), 3u);
+  for (const Rgb& c : seen) EXPECT_NE(std::find(colours.begin(), colours.end(), c), colours.end());
+  // Lit flat shading of one colour: still three (one shade per side); seen from the front, one.
+  RenderOptions lit;
+  lit.width = lit.height = 200;
+  EXPECT_EQ(colours_except(render(cube.mesh, lit), lit.background).size(), 3u);
+  lit.view = View::kFront;
+  EXPECT_EQ(colours_except(render(cube.mesh, lit), lit.background).size(), 1u);
+  // Smooth shading on a sphere: a gradient of many shades.
+  lit.shading = Shading::kSmooth;
+  EXPECT_GT(colours_except(render(make_sphere().mesh, lit), lit.background).size(), 50u);
+}
+
+// A small mesh far from the origin fills the default view, centred.
+TEST(Render, DefaultViewFramesAnOffCentreMesh) {
+  Mesh m = make_cube().mesh;
+  for (auto v : m.vertices()) m.set_point(v, m.point(v) * 0.01 + Vec3(1000, -500, 300));
+  for (View view : {View::kIso, View::kFront, View::kTop}) {
+    RenderOptions o;
+    o.width = 300;
+    o.height = 200;
+    o.view = view;
+    const PixelBox b = foreground(render(m, o), o.background);
+    ASSERT_GE(b.x1, 0) << "nothing drawn";
+    EXPECT_GE(b.y1 - b.y0 + 1, 0.85 * o.height);  // the height limits: 90% of it inside the margins
+    EXPECT_NEAR(0.5 * (b.x0 + b.x1 + 1), 150, 2);
+    EXPECT_NEAR(0.5 * (b.y0 + b.y1 + 1), 100, 2);
+    EXPECT_GT(b.x0, 0);
+    EXPECT_GT(b.y0, 0);
+  }
+}
+
+// Lines on the visible side show, lines on the hidden side do not; the wireframe draws edges.
+TEST(Render, LinesAreDepthTested) {
+  const Mesh cube = make_cube().mesh;
+  RenderOptions o;
+  o.width = o.height = 100;
+  o.view = View::kFront;  // looks along +y: the y = -1 side is in front
+  o.shading = Shading::kUnlit;
+  const Rgb red{255, 0, 0}, blue{0, 0, 255};
+  o.lines.push_back({{{Vec3(-0.5, -1, -0.5), Vec3(0.5, -1, 0.5)}}, red, 1});
+  o.lines.push_back({{{Vec3(-0.5, 1, 0.5), Vec3(0.5, 1, -0.5)}}, blue, 1});
+  const std::set<Rgb> seen = colours_except(render(cube, o), o.background);
+  EXPECT_TRUE(seen.count(red));
+  EXPECT_FALSE(seen.count(blue));
+  RenderOptions w;
+  w.width = w.height = 100;
+  const Image plain = render(cube, w);
+  w.wireframe = true;
+  const Image wired = render(cube, w);
+  size_t darker = 0;
+  for (size_t i = 0; i < plain.rgb.size(); ++i) darker += wired.rgb[i] < plain.rgb[i];
+  EXPECT_GT(darker, 300u);  // 16 x 16 grid lines on each of three sides
+  std::vector<Rgb> wrong(3);
+  w.face_colours = &wrong;
+  EXPECT_THROW(render(cube, w), MeshError);
+  EXPECT_THROW(render(Mesh()), MeshError);
+  RenderOptions big;
+  big.width = 0;
+  EXPECT_THROW(render(cube, big), OptionError);
+}
+
+TEST(Render, SideBySide) {
+  const Image a(10, 20, {1, 2, 3}), b(30, 5, {4, 5, 6});
+  const Image s = side_by_side({a, b}, 4, {0, 0, 0});
+  EXPECT_EQ(s.width, 4 + 10 + 4 + 30 + 4);
+  EXPECT_EQ(s.height, 20 + 8);
+  EXPECT_EQ(s.at(4, 4), (Rgb{1, 2, 3}));
+  EXPECT_EQ(s.at(18, 4), (Rgb{4, 5, 6}));
+  EXPECT_EQ(s.at(18, 20), (Rgb{0, 0, 0}));
+}
+
+TEST(RenderCli, WritesThePicture) {
+  test::TempDir dir;
+  const Shape cube = make_cube();
+  save_mesh(cube.mesh, dir.file("cube.ply"));
+  write_labels(dir.file("labels.txt"), cube.face_patch);
+  const std::string in = dir.file("cube.ply"), out = dir.file("cube.png");
+  ASSERT_EQ(run("render " + in + " " + out + " --quiet --size 64x48 --face-labels " + dir.file("labels.txt") +
+                " --boundaries --wireframe --view top --shading smooth"),
+            0);
+  EXPECT_EQ(read_png(out).width, 64);
+  EXPECT_EQ(read_png(out).height, 48);
+  EXPECT_EQ(run("render " + in + " " + out + " --size 64by48 2>/dev/null"), 2);
+  EXPECT_EQ(run("render " + in + " " + out + " --view sideways 2>/dev/null"), 2);
+  EXPECT_EQ(run("render " + in + " " + in + " 2>/dev/null"), 2);
+  write_labels(dir.file("short.txt"), {1, 2, 3});
+  EXPECT_EQ(run("render " + in + " " + out + " --face-labels " + dir.file("short.txt") + " 2>/dev/null"), 1);
+  EXPECT_EQ(run("render " + dir.file("missing.ply") + " " + out + " 2>/dev/null"), 1);
+}
+
+}  // namespace
+}  // namespace basin

@@ -1,0 +1,81 @@
+// `basin render IN OUT.png`: a picture of a mesh (software z-buffer, no display needed).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "basin/error.hpp"
+#include "basin/render.hpp"
+#include "cli.hpp"
+
+namespace basin::cli {
+
+namespace {
+struct RenderArgs {
+  std::string input, output, face_labels, view = "iso", shading = "flat", size = "800x600";
+  bool wireframe = false, boundaries = false, quiet = false;
+  LoadFlags load;
+};
+
+// "WxH" with both in 16..8192.
+std::pair<int, int> parse_size(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 ||
+      h < 16 || w > 8192 || h > 8192) {
+    throw UsageError("--size must be WxH with each side in 16..8192, not '" + text + "'");
+  }
+  return {w, h};
+}
+
+int run_render(const RenderArgs& a) {
+  RenderOptions ro;
+  std::tie(ro.width, ro.height) = parse_size(a.size);
+  ro.view = parse_view(a.view);
+  ro.shading = parse_shading(a.shading);
+  ro.wireframe = a.wireframe;
+  if (a.boundaries && a.face_labels.empty()) throw UsageError("--boundaries needs --face-labels");
+  refuse_overwrite(a.input, a.output);
+  LoadedMesh in = load_input(a.input, a.load, a.quiet);
+  std::vector<Rgb> colours;
+  if (!a.face_labels.empty()) {
+    const std::vector<int> labels = read_labels(a.face_labels);
+    if (labels.size() != in.mesh.n_faces()) {
+      throw IoError(IoError::Kind::kParse, a.face_labels,
+                    std::to_string(labels.size()) + " labels for a mesh of " +
+                        std::to_string(in.mesh.n_faces()) + " faces");
+    }
+    colours.resize(labels.size());
+    for (size_t f = 0; f < labels.size(); ++f) colours[f] = region_colour(labels[f]);
+    ro.face_colours = &colours;
+    if (a.boundaries) ro.lines.push_back({label_boundary_segments(in.mesh, labels), {0, 0, 0}, 2});
+  }
+  write_png(a.output, render(in.mesh, ro));
+  if (!a.quiet) {
+    std::cout << a.input << ": " << in.mesh.n_faces() << " faces, view " << a.view << ", " << ro.width << "x"
+              << ro.height << " -> " << a.output << "\n";
+  }
+  return kExitOk;
+}
+
+void add_render_command(CLI::App& app, std::function<int()>* run) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* sub = app.add_subcommand("render", "Render a mesh to PNG (software z-buffer, no display needed)");
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om)")->required();
+  sub->add_option("OUT", args->output, "Output PNG")->required();
+  sub->add_option("--face-labels", args->face_labels, "One region id per face: one colour per region");
+  sub->add_flag("--boundaries", args->boundaries, "With --face-labels: draw the region boundaries");
+  sub->add_flag("--wireframe", args->wireframe, "Draw every edge, so the vertex layout shows");
+  sub->add_option("--view", args->view, "iso (front-right-top corner), front, back, left, right, top, bottom")
+      ->capture_default_str();
+  sub->add_option("--shading", args->shading, "flat, smooth (across edges below 40 degrees), unlit")
+      ->capture_default_str();
+  sub->add_option("--size", args->size, "Image size, WxH pixels")->capture_default_str();
+  sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
+  args->load.add_to(*sub);
+  sub->callback([run, args] { *run = [args] { return run_render(*args); }; });
+}
+
+const CommandRegistrar kRegisterRender(60, add_render_command);
+}  // namespace
+
+}  // namespace basin::cli

@@ -1,0 +1,8 @@
+# Software renderer (z-buffer, PNG through libpng), and the comparison report built on it and the metrics.
+find_package(PNG REQUIRED)
+file(GLOB BASIN_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(basin_render STATIC ${BASIN_RENDER_SOURCES})
+add_library(basin::render ALIAS basin_render)
+target_include_directories(basin_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(basin_render PUBLIC basin_seg basin_metrics PRIVATE PNG::PNG)
+basin_warnings(basin_render)
