@@ -176,15 +176,29 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
   Segmentation s;
   const Topology& t = *topo;
   s.topology = topo;
-  // Raw (unnormalised) smoothed heights are kept for the edge graph, whose node heights mix in edge measures.
-  smooth_vertex_height(t, raw, o.smooth, o.feature_angle_deg);
+  // Heights of the graph's nodes: normalised, then the Fig. 12 noise (if asked; it models noise in the measured
+  // curvature, so it goes in before smoothing, like any measurement error would), then smoothing guarded by
+  // creases, then normalised again so that thresholds are fractions of the final height scale.
+  auto prepare = [&](std::vector<double>& h, const std::vector<int32_t>& offsets, const std::vector<int32_t>& nbrs,
+                     const std::vector<char>& feature, bool noisy) {
+    normalise_height(h, 0.0);
+    if (noisy && o.noise > 0) {
+      const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
+      std::mt19937 rng(o.noise_seed);
+      std::uniform_real_distribution<double> u(0.0, o.noise * (*hi - *lo));
+      for (double& x : h) x += u(rng);
+    }
+    smooth_on_graph(offsets, nbrs, feature, h, o.smooth);
+    normalise_height(h, 0.0);
+  };
+  const std::vector<char> vertex_feature = feature_vertices(t, o.feature_angle_deg);
+  s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
   s.vertex_height = raw;
-  normalise_height(s.vertex_height, 0.0);  // the flat threshold is applied to node heights below
+  prepare(s.vertex_height, t.vv_offset, t.vv, vertex_feature, s.graph_kind == GraphKind::kVertex);
   s.timings.height = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
   report(o, 0.3, "graph");
-  s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
   if (s.graph_kind == GraphKind::kVertex) {
     s.graph = vertex_graph(t);
     s.node_height = s.vertex_height;
@@ -195,8 +209,9 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
     s.graph = edge_graph(t);
     // 4.3 sets an edge node's height to the mean of its vertices' curvatures. On the sparse meshes the dual is
     // for, every vertex is a corner and vertex curvature says nothing about which edges are creases, so each
-    // edge is measured itself, with the same kind of height (raw_edge_height), then smoothed on the dual with
-    // the same crease guard as vertex heights.
+    // edge is measured itself, with the same kind of height (raw_edge_height), and smoothed on the dual with
+    // the same crease guard as vertex heights. Heights given by the caller have no edge form: there the
+    // paper's mean is used.
     s.node_height.resize(t.edge_count);
     s.node_area.assign(t.edge_count, 0.0);
     const double limit = o.feature_angle_deg * kPi / 180.0;
@@ -210,15 +225,7 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
         if (f >= 0) s.node_area[e] += t.face_area[f] / 3;
       }
     }
-    smooth_on_graph(s.graph.offsets, s.graph.neighbors, feature, s.node_height, o.smooth);
-    normalise_height(s.node_height, 0.0);
-  }
-  if (o.noise > 0) {
-    const auto [lo, hi] = std::minmax_element(s.node_height.begin(), s.node_height.end());
-    const double amplitude = o.noise * (*hi - *lo);
-    std::mt19937 rng(o.noise_seed);
-    std::uniform_real_distribution<double> u(0.0, amplitude);
-    for (double& x : s.node_height) x += u(rng);
+    prepare(s.node_height, s.graph.offsets, s.graph.neighbors, feature, true);
   }
   if (o.flat > 0) {
     for (double& x : s.node_height) {

@@ -34,7 +34,7 @@ struct SegmentOptions {
   /// Merge threshold T as a fraction of the height range (max - min of the node heights): regions shallower
   /// than T * range are merged (3.5). Used when `regions` is 0. The threshold actually applied is
   /// max(T * range, min_depth); see `effective_threshold`.
-  double threshold = 0.1;
+  double threshold = 0.03;
   /// Floor of the applied threshold, in normalised height units (heights are divided by their maximum). On a
   /// near-constant field (a sphere) the range is estimator noise alone, and T * range would keep its noise
   /// basins; the floor merges them. 0 disables it.
@@ -48,7 +48,8 @@ struct SegmentOptions {
   double feature_angle_deg = 40.0;  ///< feature guard of the smoothing, degrees
   Saliency saliency = Saliency::kDepth;
   /// The noise model of Fig. 12, for robustness studies: uniform noise in [0, noise * range) added to every
-  /// node height (range = max - min of the node heights), from `noise_seed`. 0 = off.
+  /// normalised node height (range = max - min of those heights), from `noise_seed`, before smoothing (it
+  /// stands for noise in the measured curvature). 0 = off.
   double noise = 0.0;
   uint32_t noise_seed = 1;
   ProgressCallback progress;  ///< optional
