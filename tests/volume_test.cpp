@@ -1,16 +1,19 @@
 // Volumes (paper 4.1): NRRD and raw input, implicit shapes, marching cubes, curvature from the volume, and
 // the paper's Figs. 11-12 segmented from volumes.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <random>
 
 #include "basin/error.hpp"
+#include "basin/io.hpp"
 #include "basin/segment.hpp"
 #include "basin/shapes.hpp"
 #include "basin/volume.hpp"
@@ -547,6 +550,58 @@ TEST(ShapeVolume, OptionsAndNames) {
   EXPECT_NE(n1.values, v.values);
   EXPECT_EQ(parse_inside("below"), Inside::kBelow);
   EXPECT_THROW(parse_inside("left"), OptionError);
+}
+
+// ---- the CLI
+// ------------------------------------------------------------------------------------------------
+
+int basin_cli(const std::string& args) {
+  const int status =
+      std::system((std::string(BASIN_CLI) + " " + args + " >/dev/null 2>&1 </dev/null").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+size_t label_count(const std::string& path) {
+  std::vector<int32_t> labels;
+  for (int x : read_labels(path)) labels.push_back(x);
+  return test::distinct(labels);
+}
+
+TEST(VolumeCli, SegmentsShapesNrrdAndRawVolumes) {
+  test::TempDir d;
+  EXPECT_EQ(basin_cli("segment --shape cube --resolution 40 " + d.file("cube.ply") + " --face-labels " +
+                      d.file("cube.txt")),
+            0);
+  EXPECT_EQ(label_count(d.file("cube.txt")), 6u);
+
+  const Volume torus = shape_volume("torus", 48);
+  write_nrrd(torus, d.file("torus.nhdr"), {ScalarType::kFloat, Endian::kBig, false});
+  EXPECT_EQ(basin_cli("segment --volume " + d.file("torus.nhdr") + " --iso 0 " + d.file("t.ply") +
+                      " --face-labels " + d.file("t.txt")),
+            0);
+  EXPECT_EQ(label_count(d.file("t.txt")), 2u);
+
+  // The same samples as a raw dump (the .nhdr's data file), with the layout on the command line; negated, so
+  // the solid is below the iso-value.
+  Volume negated = torus;
+  for (float& x : negated.values) x = -x;
+  write_nrrd(negated, d.file("neg.nhdr"), {ScalarType::kFloat, Endian::kLittle, true});
+  char layout[200];
+  std::snprintf(layout, sizeof layout,
+                " --raw-dims %d %d %d --raw-type float --raw-spacing %.17g %.17g %.17g", torus.dims[0],
+                torus.dims[1], torus.dims[2], torus.spacing[0], torus.spacing[1], torus.spacing[2]);
+  EXPECT_EQ(basin_cli("segment --volume " + d.file("neg.raw") + layout + " --inside below " +
+                      d.file("r.ply") + " --face-labels " + d.file("r.txt")),
+            0);
+  EXPECT_EQ(label_count(d.file("r.txt")), 2u);
+
+  EXPECT_EQ(basin_cli("segment --shape torus " + d.file("a.ply") + " " + d.file("b.ply")),
+            2);  // IN and a volume
+  EXPECT_EQ(basin_cli("segment --shape teapot " + d.file("a.ply")), 2);
+  EXPECT_EQ(basin_cli("segment --volume " + d.file("missing.nrrd") + " " + d.file("a.ply")), 1);
+  EXPECT_EQ(basin_cli("segment --volume " + d.file("neg.raw") + " --raw-dims 3 3 3 " + d.file("a.ply")), 1);
+  EXPECT_EQ(basin_cli("segment --volume " + d.file("torus.nhdr") + " " + d.file("torus.nhdr")),
+            2);  // overwrite
 }
 
 }  // namespace

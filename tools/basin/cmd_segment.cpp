@@ -6,6 +6,7 @@
 
 #include "basin/error.hpp"
 #include "cli.hpp"
+#include "volume_input.hpp"
 
 namespace basin::cli {
 
@@ -15,6 +16,7 @@ struct SegmentArgs {
   bool quiet = false, binary = false;
   SegmentFlags seg;
   LoadFlags load;
+  VolumeFlags volume;
 };
 
 int run_segment(const SegmentArgs& a) {
@@ -24,9 +26,10 @@ int run_segment(const SegmentArgs& a) {
     if (!p->empty()) refuse_overwrite(a.input, *p);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  LoadedMesh in = load_input(a.input, a.load, a.quiet);
+  std::vector<double> volume_height;
+  LoadedMesh in = load_mesh_or_volume(a.input, a.load, a.volume, a.quiet, volume_height);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Segmentation seg = segment(in.mesh, options);
+  Segmentation seg = segment_input(in.mesh, std::move(volume_height), options);
   std::vector<Rgb> colours(seg.face_labels.size());
   for (size_t f = 0; f < colours.size(); ++f) colours[f] = region_colour(seg.face_labels[f]);
   SaveOptions so;
@@ -53,9 +56,8 @@ namespace {
 void add_segment_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<SegmentArgs>();
   CLI::App* sub = app.add_subcommand("segment", "Segment a mesh into regions (watershed, Mangan & Whitaker 1999)");
-  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl)")->required();
-  sub->add_option("OUT", args->output, "Output mesh with one colour per region (ply keeps face colours)")
-      ->required();
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl); with --volume or --shape, OUT")->required();
+  sub->add_option("OUT", args->output, "Output mesh with one colour per region (ply keeps face colours)");
   sub->add_option("--face-labels", args->face_labels, "Write one region id per face, one per line");
   sub->add_option("--vertex-labels", args->vertex_labels, "Write one region id per vertex (-1: unused vertex)");
   sub->add_option("--json", args->json, "Write regions, options and timings as JSON");
@@ -63,7 +65,13 @@ void add_segment_command(CLI::App& app, std::function<int()>* run) {
   sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
   args->seg.add_to(*sub);
   args->load.add_to(*sub);
-  sub->callback([run, args] { *run = [args] { return run_segment(*args); }; });
+  args->volume.add_to(*sub);
+  sub->callback([run, args] {
+    *run = [args] {
+      args->volume.resolve_positionals(args->input, args->output);
+      return run_segment(*args);
+    };
+  });
 }
 
 const CommandRegistrar kRegisterSegment(10, add_segment_command);
