@@ -66,26 +66,49 @@ double total_curvature_height(const Topology& t, int32_t v, const std::vector<ch
   t1.normalize();
   const Vec3 t2 = OpenMesh::cross(n, t1);
   const Vec3& p = t.position[v];
-  Eigen::Matrix<double, 5, 5> ata = Eigen::Matrix<double, 5, 5>::Zero();
-  Eigen::Matrix<double, 5, 1> atb = Eigen::Matrix<double, 5, 1>::Zero();
+  // Local coordinates, divided by the RMS neighbour distance so the normal equations are well conditioned at
+  // any model scale; curvatures are scaled back at the end.
   double scale2 = 0;
   for (int32_t u : ring) scale2 += (t.position[u] - p).sqrnorm();
-  // Coordinates are divided by the mean neighbour distance so the normal equations are well conditioned at
-  // any model scale; curvatures are scaled back at the end.
   const double s = std::sqrt(scale2 / ring.size());
   if (s == 0) return 0.0;
+  const double inv = 1.0 / s;
+  // Normal equations of the 5 unknowns (a, b, c, d, e): A q = r, A symmetric (upper triangle kept).
+  double A[5][5] = {}, r[5] = {};
   for (int32_t u : ring) {
-    const Vec3 d = (t.position[u] - p) / s;
+    const Vec3 d = (t.position[u] - p) * inv;
     const double x = OpenMesh::dot(d, t1), y = OpenMesh::dot(d, t2), z = OpenMesh::dot(d, n);
-    Eigen::Matrix<double, 5, 1> row;
-    row << x * x, x * y, y * y, x, y;
-    ata.noalias() += row * row.transpose();
-    atb.noalias() += row * z;
+    const double row[5] = {x * x, x * y, y * y, x, y};
+    for (int i = 0; i < 5; ++i) {
+      r[i] += row[i] * z;
+      for (int j = i; j < 5; ++j) A[i][j] += row[i] * row[j];
+    }
   }
-  Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(ata);
-  if (ldlt.info() != Eigen::Success) return 0.0;
-  const Eigen::Matrix<double, 5, 1> q = ldlt.solve(atb);
-  if (!q.allFinite()) return 0.0;
+  // Cholesky A = C C^T (C lower triangular); a pivot that vanishes relative to the diagonal
+  // means the ring does not span a quadric (too few or collinear points): no curvature is claimed.
+  double C[5][5] = {};
+  for (int j = 0; j < 5; ++j) {
+    double d = A[j][j];
+    for (int k = 0; k < j; ++k) d -= C[j][k] * C[j][k];
+    if (!(d > 1e-12 * A[j][j]) || !(d > 0)) return 0.0;
+    C[j][j] = std::sqrt(d);
+    for (int i = j + 1; i < 5; ++i) {
+      double x = A[j][i];
+      for (int k = 0; k < j; ++k) x -= C[i][k] * C[j][k];
+      C[i][j] = x / C[j][j];
+    }
+  }
+  double q[5];
+  for (int i = 0; i < 5; ++i) {
+    double x = r[i];
+    for (int k = 0; k < i; ++k) x -= C[i][k] * q[k];
+    q[i] = x / C[i][i];
+  }
+  for (int i = 4; i >= 0; --i) {
+    double x = q[i];
+    for (int k = i + 1; k < 5; ++k) x -= C[k][i] * q[k];
+    q[i] = x / C[i][i];
+  }
   const double fx = q[3], fy = q[4], fxx = 2 * q[0], fxy = q[1], fyy = 2 * q[2];
   const double E = 1 + fx * fx, F = fx * fy, G = 1 + fy * fy;
   const double w = std::sqrt(1 + fx * fx + fy * fy);
@@ -94,7 +117,8 @@ double total_curvature_height(const Topology& t, int32_t v, const std::vector<ch
   const double K = (L * N - M * M) / det;
   const double H = (E * N - 2 * F * M + G * L) / (2 * det);
   const double total2 = std::max(0.0, 4 * H * H - 2 * K);
-  return std::sqrt(total2) / s;
+  const double total = std::sqrt(total2) / s;
+  return std::isfinite(total) ? total : 0.0;
 }
 
 }  // namespace
@@ -112,13 +136,19 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
   std::vector<double> h(t.vertex_count, 0.0);
   switch (kind) {
     case HeightKind::kCovariance:
+#pragma omp parallel for schedule(static)
       for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = covariance_height(t, v);
       break;
     case HeightKind::kTotal: {
       const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
-      std::vector<int32_t> stamp(t.vertex_count, -1), ring;
-      ring.reserve(64);
-      for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = total_curvature_height(t, v, feature, stamp, ring);
+#pragma omp parallel
+      {
+        // Each thread keeps its own stamp array (a thread's vertices write their own ids into it).
+        std::vector<int32_t> stamp(t.vertex_count, -1), ring;
+        ring.reserve(64);
+#pragma omp for schedule(static)
+        for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = total_curvature_height(t, v, feature, stamp, ring);
+      }
       const double limit = feature_angle_deg * kPi / 180.0;
       for (int32_t e = 0; e < t.edge_count; ++e) {
         if (t.edge_angle(e) <= limit) continue;
@@ -172,6 +202,7 @@ void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int3
   const int32_t n = static_cast<int32_t>(offsets.size()) - 1;
   std::vector<double> next(h.size());
   for (int it = 0; it < iterations; ++it) {
+#pragma omp parallel for schedule(static)
     for (int32_t v = 0; v < n; ++v) {
       // A node averages only with nodes of its own class: a feature node along its crease (evening out the
       // ridge, whose height varies with the triangulation, without lowering it), any other node with the

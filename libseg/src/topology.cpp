@@ -5,13 +5,6 @@
 
 namespace basin {
 
-double Topology::edge_angle(int32_t e) const {
-  const int32_t f0 = edge_face[2 * e], f1 = edge_face[2 * e + 1];
-  if (f0 < 0 || f1 < 0) return 0.0;
-  const double c = std::clamp(OpenMesh::dot(face_normal[f0], face_normal[f1]), -1.0, 1.0);
-  return std::acos(c);
-}
-
 Topology build_topology(const Mesh& mesh) {
   Topology t;
   t.vertex_count = static_cast<int32_t>(mesh.n_vertices());
@@ -49,6 +42,13 @@ Topology build_topology(const Mesh& mesh) {
     t.edge_vertex[2 * e + 1] = mesh.to_vertex_handle(h0).idx();
     t.edge_face[2 * e] = mesh.face_handle(h0).idx();
     t.edge_face[2 * e + 1] = mesh.face_handle(h1).idx();
+  }
+
+  t.edge_angles.assign(t.edge_count, 0.0);
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+    if (f0 < 0 || f1 < 0) continue;
+    t.edge_angles[e] = std::acos(std::clamp(OpenMesh::dot(t.face_normal[f0], t.face_normal[f1]), -1.0, 1.0));
   }
 
   // CSR adjacency by counting then filling; neighbour order is edge order, which is deterministic.

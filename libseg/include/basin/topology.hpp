@@ -21,8 +21,10 @@ struct Topology {
   std::vector<int32_t> vv_offset, vv;
   std::vector<int32_t> vf_offset, vf;
 
+  std::vector<double> edge_angles;   ///< per edge, see edge_angle (computed once: several stages read it)
+
   /// Exterior (dihedral) angle at an edge in radians: 0 where flat, pi/2 at a cube's crease; 0 on a border.
-  double edge_angle(int32_t e) const;
+  double edge_angle(int32_t e) const { return edge_angles[e]; }
 };
 
 /// Builds the flat view. The mesh must have no deleted elements (garbage-collect first).
