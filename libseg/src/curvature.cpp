@@ -35,7 +35,7 @@ double covariance_height(const Topology& t, int32_t v) {
 // of v in a frame whose z axis is the area-weighted vertex normal. The linear terms absorb the error of that
 // normal. H and K follow from the first and second fundamental forms of the graph surface.
 double total_curvature_height(const Topology& t, int32_t v, const std::vector<char>& feature,
-                              std::vector<int32_t>& stamp, std::vector<int32_t>& ring) {
+                              std::vector<int32_t>& stamp, std::vector<int32_t>& ring, std::vector<double>& local) {
   Vec3 n(0, 0, 0);
   for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
     const int32_t f = t.vf[i];
@@ -66,18 +66,23 @@ double total_curvature_height(const Topology& t, int32_t v, const std::vector<ch
   t1.normalize();
   const Vec3 t2 = OpenMesh::cross(n, t1);
   const Vec3& p = t.position[v];
-  // Local coordinates, divided by the RMS neighbour distance so the normal equations are well conditioned at
-  // any model scale; curvatures are scaled back at the end.
+  // Local coordinates (one pass over the scattered positions), then divided by the RMS neighbour distance so
+  // the normal equations are well conditioned at any model scale; curvatures are scaled back at the end.
+  local.resize(3 * ring.size());
   double scale2 = 0;
-  for (int32_t u : ring) scale2 += (t.position[u] - p).sqrnorm();
+  for (size_t k = 0; k < ring.size(); ++k) {
+    const Vec3 d = t.position[ring[k]] - p;
+    const double x = OpenMesh::dot(d, t1), y = OpenMesh::dot(d, t2), z = OpenMesh::dot(d, n);
+    local[3 * k] = x, local[3 * k + 1] = y, local[3 * k + 2] = z;
+    scale2 += x * x + y * y + z * z;
+  }
   const double s = std::sqrt(scale2 / ring.size());
   if (s == 0) return 0.0;
   const double inv = 1.0 / s;
   // Normal equations of the 5 unknowns (a, b, c, d, e): A q = r, A symmetric (upper triangle kept).
   double A[5][5] = {}, r[5] = {};
-  for (int32_t u : ring) {
-    const Vec3 d = (t.position[u] - p) * inv;
-    const double x = OpenMesh::dot(d, t1), y = OpenMesh::dot(d, t2), z = OpenMesh::dot(d, n);
+  for (size_t k = 0; k < ring.size(); ++k) {
+    const double x = local[3 * k] * inv, y = local[3 * k + 1] * inv, z = local[3 * k + 2] * inv;
     const double row[5] = {x * x, x * y, y * y, x, y};
     for (int i = 0; i < 5; ++i) {
       r[i] += row[i] * z;
@@ -145,9 +150,13 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
       {
         // Each thread keeps its own stamp array (a thread's vertices write their own ids into it).
         std::vector<int32_t> stamp(t.vertex_count, -1), ring;
+        std::vector<double> local;
         ring.reserve(64);
+        local.reserve(192);
 #pragma omp for schedule(static)
-        for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = total_curvature_height(t, v, feature, stamp, ring);
+        for (int32_t v = 0; v < t.vertex_count; ++v) {
+          h[v] = total_curvature_height(t, v, feature, stamp, ring, local);
+        }
       }
       const double limit = feature_angle_deg * kPi / 180.0;
       for (int32_t e = 0; e < t.edge_count; ++e) {

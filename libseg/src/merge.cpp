@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include "basin/error.hpp"
 
@@ -65,8 +66,9 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
     for (double& a : m.basin_area) a /= total_area;
   }
 
-  // Adjacent basin pairs with their lowest spill height (step 1 of 3.5).
-  std::vector<BasinAdjacency> raw;
+  // Adjacent basin pairs with their lowest spill point (step 1 of 3.5). Many graph edges join the same pair,
+  // so they are reduced in a hash map as they come; only the distinct pairs are sorted.
+  std::unordered_map<uint64_t, size_t> pair_index;
   for (int32_t u = 0; u < n; ++u) {
     const int32_t lu = basins.label[u];
     if (lu < 0) continue;
@@ -75,16 +77,16 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
       if (v <= u) continue;
       const int32_t lv = basins.label[v];
       if (lv < 0 || lv == lu) continue;
-      raw.push_back({std::min(lu, lv), std::max(lu, lv), std::max(h[u], h[v]), std::min(h[u], h[v])});
+      const BasinAdjacency e{std::min(lu, lv), std::max(lu, lv), std::max(h[u], h[v]), std::min(h[u], h[v])};
+      const uint64_t key = (static_cast<uint64_t>(e.a) << 32) | static_cast<uint32_t>(e.b);
+      const auto [it, fresh] = pair_index.emplace(key, m.adjacency.size());
+      if (fresh) {
+        m.adjacency.push_back(e);
+        continue;
+      }
+      BasinAdjacency& best = m.adjacency[it->second];
+      if (e.spill < best.spill || (e.spill == best.spill && e.low < best.low)) best = e;
     }
-  }
-  std::sort(raw.begin(), raw.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    return x.spill != y.spill ? x.spill < y.spill : x.low < y.low;
-  });
-  for (size_t i = 0; i < raw.size(); ++i) {
-    if (i == 0 || raw[i].a != raw[i - 1].a || raw[i].b != raw[i - 1].b) m.adjacency.push_back(raw[i]);
   }
   std::sort(m.adjacency.begin(), m.adjacency.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
     if (x.spill != y.spill) return x.spill < y.spill;
