@@ -178,6 +178,9 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
         h1 = std::max(h1, a);
       }
       break;
+    case HeightKind::kConcave:
+    case HeightKind::kConcaveDihedral:
+      return concave_vertex_height(t, kind, feature_angle_deg);
   }
   return h;
 }
@@ -201,8 +204,18 @@ double raw_edge_height(const Topology& t, int32_t e, HeightKind kind) {
       const double d = std::max((centroid(f0) - centroid(f1)).norm(), 0.5 * (t.position[a] - t.position[b]).norm());
       return d > 0 ? t.edge_angle(e) / d : 0.0;
     }
+    case HeightKind::kConcave:
+    case HeightKind::kConcaveDihedral:
+      return raw_edge_heights(t, kind)[e];  // needs the component's orientation: use raw_edge_heights
   }
   return 0.0;
+}
+
+std::vector<double> raw_edge_heights(const Topology& t, HeightKind kind) {
+  if (kind == HeightKind::kConcave || kind == HeightKind::kConcaveDihedral) return concave_edge_height(t, kind);
+  std::vector<double> h(t.edge_count);
+  for (int32_t e = 0; e < t.edge_count; ++e) h[e] = raw_edge_height(t, e, kind);
+  return h;
 }
 
 void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,

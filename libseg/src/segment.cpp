@@ -216,9 +216,9 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
     s.node_area.assign(t.edge_count, 0.0);
     const double limit = o.feature_angle_deg * kPi / 180.0;
     std::vector<char> feature(t.edge_count, 0);
+    const std::vector<double> edge_raw = given ? std::vector<double>() : raw_edge_heights(t, o.height);
     for (int32_t e = 0; e < t.edge_count; ++e) {
-      s.node_height[e] = given ? 0.5 * (raw[t.edge_vertex[2 * e]] + raw[t.edge_vertex[2 * e + 1]])
-                               : raw_edge_height(t, e, o.height);
+      s.node_height[e] = given ? 0.5 * (raw[t.edge_vertex[2 * e]] + raw[t.edge_vertex[2 * e + 1]]) : edge_raw[e];
       feature[e] = t.edge_angle(e) > limit;
       for (int k = 0; k < 2; ++k) {
         const int32_t f = t.edge_face[2 * e + k];
@@ -299,6 +299,8 @@ const char* to_string(HeightKind k) {
     case HeightKind::kCovariance: return "covariance";
     case HeightKind::kTotal: return "total";
     case HeightKind::kDihedral: return "dihedral";
+    case HeightKind::kConcave: return "concave";
+    case HeightKind::kConcaveDihedral: return "concave-dihedral";
   }
   return "?";
 }
@@ -316,7 +318,9 @@ HeightKind parse_height_kind(const std::string& s) {
   if (s == "covariance") return HeightKind::kCovariance;
   if (s == "total") return HeightKind::kTotal;
   if (s == "dihedral") return HeightKind::kDihedral;
-  throw OptionError("unknown height '" + s + "' (covariance, total, dihedral)");
+  if (s == "concave") return HeightKind::kConcave;
+  if (s == "concave-dihedral") return HeightKind::kConcaveDihedral;
+  throw OptionError("unknown height '" + s + "' (covariance, total, dihedral, concave, concave-dihedral)");
 }
 GraphKind parse_graph_kind(const std::string& s) {
   if (s == "vertex") return GraphKind::kVertex;

@@ -21,6 +21,12 @@ enum class HeightKind {
   kTotal,
   /// Largest exterior (dihedral) angle, in radians, of the edges at a vertex: the paper's first method.
   kDihedral,
+  /// Concavity for part segmentation (the minima rule): max(0, -k_min), k_min the smaller principal curvature
+  /// of the same 2-ring quadric fit as kTotal, with outward normals (convex positive; see concavity.cpp for
+  /// how the orientation is made robust). Zero on convex and saddle-free convex parts, high in concave folds.
+  kConcave,
+  /// Largest exterior angle, in radians, of the concave edges at a vertex (0 if it has none).
+  kConcaveDihedral,
 };
 
 struct HeightOptions {
@@ -61,6 +67,22 @@ void smooth_vertex_height(const Topology& topo, std::vector<double>& height, int
 /// applies the flat threshold. Dividing by the maximum rather than the range keeps a near-constant field (a
 /// sphere) near-constant; see DESIGN.md.
 void normalise_height(std::vector<double>& height, double flat);
+
+/// Per face: +1 if its normal points out of the solid, -1 if its component is inverted (concavity.cpp). A
+/// closed component (no border edge) whose signed volume is negative is inverted; an open component keeps its
+/// faces' own orientation (an open surface has no inside, so its normals are taken as outward).
+std::vector<int8_t> outward_face_sign(const Topology& topo);
+
+/// kConcave or kConcaveDihedral per vertex (raw_vertex_height's branch for those kinds; concavity.cpp).
+std::vector<double> concave_vertex_height(const Topology& topo, HeightKind kind, double feature_angle_deg);
+
+/// Per edge, the concave kinds' edge measure for the edge-node graph: for a concave edge its exterior angle
+/// (kConcaveDihedral) or that angle over the distance between the face centroids (kConcave), 0 for a convex,
+/// flat or border edge. Orientation as outward_face_sign.
+std::vector<double> concave_edge_height(const Topology& topo, HeightKind kind);
+
+/// raw_edge_height for every edge at once (the concave kinds need the orientation of the whole component).
+std::vector<double> raw_edge_heights(const Topology& topo, HeightKind kind);
 
 /// raw_vertex_height, then smoothing, then normalise_height.
 std::vector<double> vertex_height(const Topology& topo, const HeightOptions& options);

@@ -119,7 +119,7 @@ GraphKind auto_graph_kind(const Topology& topo);
 const char* to_string(HeightKind k);
 const char* to_string(GraphKind k);
 const char* to_string(Saliency s);
-/// Parse names used by the CLI ("covariance", "total", "dihedral"; "vertex", "edge", "auto"; "depth",
+/// Parse names used by the CLI ("covariance", "total", "dihedral", "concave", "concave-dihedral"; "vertex", "edge", "auto"; "depth",
 /// "volume"). Throw OptionError on an unknown name.
 HeightKind parse_height_kind(const std::string& s);
 GraphKind parse_graph_kind(const std::string& s);

@@ -1,0 +1,214 @@
+// Concavity heights for part segmentation. People cut shapes into parts along concave creases and folds (the
+// "minima rule" of perception research: part boundaries follow lines of negative minimum principal
+// curvature), so a height that is zero on convex surface and high where the surface folds inwards makes the
+// watershed's basins the parts and its ridges their boundaries. Whether a fold is concave depends on which
+// side is outside, so the faces' orientation is checked per connected component first.
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+#include "basin/curvature.hpp"
+
+namespace basin {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Vec3 centroid(const Topology& t, int32_t f) {
+  return (t.position[t.tri[3 * f]] + t.position[t.tri[3 * f + 1]] + t.position[t.tri[3 * f + 2]]) / 3.0;
+}
+
+// Exterior angle of edge e when it is concave with respect to the outward normals, else 0. Two faces meeting
+// at a convex edge have normals that diverge along the line joining their centroids ((n1 - n0) . (c1 - c0)
+// > 0, as on a sphere); at a concave edge they converge.
+double concave_angle(const Topology& t, const std::vector<int8_t>& sign, int32_t e) {
+  const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+  if (f0 < 0 || f1 < 0 || !(t.edge_angle(e) > 0)) return 0.0;
+  const Vec3 dn = t.face_normal[f1] * double(sign[f1]) - t.face_normal[f0] * double(sign[f0]);
+  return OpenMesh::dot(dn, centroid(t, f1) - centroid(t, f0)) < 0 ? t.edge_angle(e) : 0.0;
+}
+
+// The concave edge's angle over the distance between its face centroids (the normal curvature across it),
+// the distance floored at half the edge length as raw_edge_height does for kTotal.
+double concave_crease_curvature(const Topology& t, const std::vector<int8_t>& sign, int32_t e) {
+  const double a = concave_angle(t, sign, e);
+  if (a == 0) return 0.0;
+  const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+  const Vec3 d = t.position[t.edge_vertex[2 * e]] - t.position[t.edge_vertex[2 * e + 1]];
+  const double dist = std::max((centroid(t, f0) - centroid(t, f1)).norm(), 0.5 * d.norm());
+  return dist > 0 ? a / dist : 0.0;
+}
+
+// max(0, -k_min) at v, k_min the smaller principal curvature (convex positive) of the quadric
+// z = a x^2 + b xy + c y^2 + d x + e y fitted by least squares to v's 2-ring in a frame whose z axis is the
+// outward area-weighted vertex normal: the fit of kTotal, read for its principal curvatures instead of
+// their root sum of squares. As for kTotal, a vertex off a crease does not gather across it.
+class ConcaveFit {
+ public:
+  ConcaveFit(const Topology& t, const std::vector<int8_t>& sign, const std::vector<char>& feature)
+      : t_(t), sign_(sign), feature_(feature), seen_(t.vertex_count, -1) {
+    ring_.reserve(64);
+  }
+
+  double height(int32_t v) {
+    Vec3 n(0, 0, 0);
+    for (int32_t i = t_.vf_offset[v]; i < t_.vf_offset[v + 1]; ++i) {
+      const int32_t f = t_.vf[i];
+      n += t_.face_normal[f] * (t_.face_area[f] * sign_[f]);
+    }
+    const double nl = n.norm();
+    if (nl == 0) return 0.0;
+    n /= nl;
+    gather_two_ring(v);
+    if (ring_.size() < 5) return 0.0;
+    Vec3 t1 = OpenMesh::cross(n, std::abs(n[1]) < 0.9 ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
+    t1.normalize();
+    const Vec3 t2 = OpenMesh::cross(n, t1);
+    const Vec3& p = t_.position[v];
+    // Unit RMS radius, so the normal equations are conditioned alike at any model scale.
+    double rms = 0;
+    for (int32_t u : ring_) rms += (t_.position[u] - p).sqrnorm();
+    rms = std::sqrt(rms / static_cast<double>(ring_.size()));
+    if (!(rms > 0)) return 0.0;
+    Eigen::Matrix<double, 5, 5> normal_matrix = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+    for (int32_t u : ring_) {
+      const Vec3 d = (t_.position[u] - p) / rms;
+      const double x = OpenMesh::dot(d, t1), y = OpenMesh::dot(d, t2);
+      Eigen::Matrix<double, 5, 1> basis;
+      basis << x * x, x * y, y * y, x, y;
+      normal_matrix.noalias() += basis * basis.transpose();
+      rhs.noalias() += basis * OpenMesh::dot(d, n);
+    }
+    const Eigen::LLT<Eigen::Matrix<double, 5, 5>> llt(normal_matrix);
+    if (llt.info() != Eigen::Success) return 0.0;
+    // A pivot tiny against its diagonal entry means the ring spans no quadric (too few or collinear points).
+    const auto lower = llt.matrixLLT();
+    for (int k = 0; k < 5; ++k) {
+      if (!(lower(k, k) * lower(k, k) > 1e-12 * normal_matrix(k, k))) return 0.0;
+    }
+    const Eigen::Matrix<double, 5, 1> q = llt.solve(rhs);
+    // Fundamental forms of the graph surface at the origin. With the normal along +z a convex cap bends
+    // towards -z, so the H below is negative there; the convex-positive principal curvatures are
+    // -(H -+ sqrt(H^2 - K)), and -k_min = H + sqrt(H^2 - K).
+    const double fx = q[3], fy = q[4];
+    const double w = std::sqrt(1 + fx * fx + fy * fy);
+    const double E = 1 + fx * fx, F = fx * fy, G = 1 + fy * fy;
+    const double L = 2 * q[0] / w, M = q[1] / w, N = 2 * q[2] / w;
+    const double det = E * G - F * F;
+    const double K = (L * N - M * M) / det;
+    const double H = (E * N - 2 * F * M + G * L) / (2 * det);
+    const double concave = (H + std::sqrt(std::max(0.0, H * H - K))) / rms;
+    return std::isfinite(concave) ? std::max(0.0, concave) : 0.0;
+  }
+
+ private:
+  // ring_ = v's neighbours and theirs (v excluded); seen_ marks members with v's id, so nothing is cleared.
+  void gather_two_ring(int32_t v) {
+    ring_.clear();
+    seen_[v] = v;
+    auto add_neighbours = [&](int32_t c) {
+      for (int32_t i = t_.vv_offset[c]; i < t_.vv_offset[c + 1]; ++i) {
+        const int32_t u = t_.vv[i];
+        if (seen_[u] == v) continue;
+        seen_[u] = v;
+        ring_.push_back(u);
+      }
+    };
+    add_neighbours(v);
+    const size_t first_ring = ring_.size();
+    for (size_t k = 0; k < first_ring; ++k) {
+      if (!feature_[v] && feature_[ring_[k]]) continue;
+      add_neighbours(ring_[k]);
+    }
+  }
+
+  const Topology& t_;
+  const std::vector<int8_t>& sign_;
+  const std::vector<char>& feature_;
+  std::vector<int32_t> seen_, ring_;
+};
+
+}  // namespace
+
+std::vector<int8_t> outward_face_sign(const Topology& t) {
+  // Components of faces joined across edges, found by a stack-based flood fill; per component, whether it
+  // has a border edge and its signed volume (sum of p0 . (p1 x p2) / 6, taken relative to one of its
+  // vertices, which leaves a closed surface's volume unchanged and keeps the products small).
+  std::vector<int8_t> sign(t.face_count, 1);
+  std::vector<int32_t> component(t.face_count, -1), stack, members;
+  for (int32_t seed = 0; seed < t.face_count; ++seed) {
+    if (component[seed] >= 0) continue;
+    component[seed] = seed;
+    stack.assign(1, seed);
+    members.clear();
+    bool closed = true;
+    const Vec3 origin = t.position[t.tri[3 * seed]];
+    double volume6 = 0;
+    while (!stack.empty()) {
+      const int32_t f = stack.back();
+      stack.pop_back();
+      members.push_back(f);
+      const Vec3 a = t.position[t.tri[3 * f]] - origin, b = t.position[t.tri[3 * f + 1]] - origin,
+                 c = t.position[t.tri[3 * f + 2]] - origin;
+      volume6 += OpenMesh::dot(a, OpenMesh::cross(b, c));
+      for (int k = 0; k < 3; ++k) {
+        const int32_t e = t.face_edge[3 * f + k];
+        const int32_t g = t.edge_face[2 * e] == f ? t.edge_face[2 * e + 1] : t.edge_face[2 * e];
+        if (g < 0) {
+          closed = false;
+        } else if (component[g] < 0) {
+          component[g] = seed;
+          stack.push_back(g);
+        }
+      }
+    }
+    if (closed && volume6 < 0) {
+      for (int32_t f : members) sign[f] = -1;
+    }
+  }
+  return sign;
+}
+
+std::vector<double> concave_edge_height(const Topology& t, HeightKind kind) {
+  const std::vector<int8_t> sign = outward_face_sign(t);
+  std::vector<double> h(t.edge_count, 0.0);
+  const bool dihedral = kind == HeightKind::kConcaveDihedral;
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    h[e] = dihedral ? concave_angle(t, sign, e) : concave_crease_curvature(t, sign, e);
+  }
+  return h;
+}
+
+std::vector<double> concave_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg) {
+  const std::vector<int8_t> sign = outward_face_sign(t);
+  std::vector<double> h(t.vertex_count, 0.0);
+  auto raise_ends = [&](int32_t e, double value) {
+    double& h0 = h[t.edge_vertex[2 * e]];
+    double& h1 = h[t.edge_vertex[2 * e + 1]];
+    h0 = std::max(h0, value);
+    h1 = std::max(h1, value);
+  };
+  if (kind == HeightKind::kConcaveDihedral) {
+    for (int32_t e = 0; e < t.edge_count; ++e) raise_ends(e, concave_angle(t, sign, e));
+    return h;
+  }
+  const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
+#pragma omp parallel
+  {
+    ConcaveFit fit(t, sign, feature);  // one per thread: it keeps a per-vertex stamp array
+#pragma omp for schedule(static)
+    for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = fit.height(v);
+  }
+  // A quadric fitted across a sharp concave crease underestimates it; its vertices take at least the crease's
+  // own curvature (as kTotal does for every crease).
+  const double limit = feature_angle_deg * kPi / 180.0;
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (t.edge_angle(e) > limit) raise_ends(e, concave_crease_curvature(t, sign, e));
+  }
+  return h;
+}
+
+}  // namespace basin
