@@ -1,5 +1,4 @@
 // `basin render IN OUT.png`: a picture of a mesh (software z-buffer, no display needed).
-#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -16,20 +15,9 @@ struct RenderArgs {
   LoadFlags load;
 };
 
-// "WxH" with both in 16..8192.
-std::pair<int, int> parse_size(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-      h < 16 || w > 8192 || h > 8192) {
-    throw UsageError("--size must be WxH with each side in 16..8192, not '" + text + "'");
-  }
-  return {w, h};
-}
-
 int run_render(const RenderArgs& a) {
   RenderOptions ro;
-  std::tie(ro.width, ro.height) = parse_size(a.size);
+  std::tie(ro.width, ro.height) = parse_image_size(a.size);
   ro.view = parse_view(a.view);
   ro.shading = parse_shading(a.shading);
   ro.wireframe = a.wireframe;

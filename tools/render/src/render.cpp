@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "basin/error.hpp"
@@ -21,7 +22,7 @@ struct Camera {
   Vec3 up;     // screen -y (image rows go down)
   double scale = 1, cu = 0, cv = 0;
   int width = 0, height = 0;
-  double depth_extent = 1;  // size of the framed box along dir (for the line depth tolerance)
+  double depth_extent = 1;  // size of the framed points along dir (for the line depth tolerance)
 
   // Screen position (x right, y down, pixels) and depth of a point.
   Vec3 project(const Vec3& p) const {
@@ -140,18 +141,14 @@ Shading parse_shading(const std::string& name) {
   throw OptionError("unknown shading '" + name + "' (flat, smooth, unlit)");
 }
 
-Box bounding_box(const Mesh& mesh) {
-  Box b{Vec3(INFINITY, INFINITY, INFINITY), Vec3(-INFINITY, -INFINITY, -INFINITY)};
-  bool any = false;
-  for (Mesh::FaceHandle f : mesh.faces()) {
-    for (Mesh::VertexHandle v : mesh.fv_range(f)) {
-      b.lo.minimize(mesh.point(v));
-      b.hi.maximize(mesh.point(v));
-      any = true;
-    }
+std::pair<int, int> parse_image_size(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 ||
+      h < 16 || w > 8192 || h > 8192) {
+    throw OptionError("image size must be WxH with each side in 16..8192, not '" + text + "'");
   }
-  if (!any) throw MeshError("render: the mesh has no face");
-  return b;
+  return {w, h};
 }
 
 Image render(const Mesh& mesh, const RenderOptions& o) {
@@ -166,18 +163,13 @@ Image render(const Mesh& mesh, const RenderOptions& o) {
     if (l.width < 1 || l.width > 16) throw OptionError("render: the line width must be 1..16 pixels");
   }
   if (mesh.faces().begin() == mesh.faces().end()) throw MeshError("render: the mesh has no face");
-  std::vector<Vec3> framed;
-  if (o.frame) {
-    const Box& b = *o.frame;
-    for (int k = 0; k < 8; ++k) {
-      framed.emplace_back(k & 1 ? b.hi[0] : b.lo[0], k & 2 ? b.hi[1] : b.lo[1], k & 4 ? b.hi[2] : b.lo[2]);
-    }
-  } else {
+  std::vector<Vec3> own;
+  if (o.frame_points.empty()) {
     for (Mesh::VertexHandle v : mesh.vertices()) {
-      if (!mesh.is_isolated(v)) framed.push_back(mesh.point(v));
+      if (!mesh.is_isolated(v)) own.push_back(mesh.point(v));
     }
   }
-  const Camera cam = make_camera(o.view, framed, o.width, o.height);
+  const Camera cam = make_camera(o.view, o.frame_points.empty() ? own : o.frame_points, o.width, o.height);
   Image img(o.width, o.height, o.background);
   std::vector<double> depth(static_cast<size_t>(o.width) * o.height, -INFINITY);
 
@@ -286,6 +278,21 @@ Image side_by_side(const std::vector<Image>& images, int gap, Rgb background) {
                   &out.rgb[3 * (static_cast<size_t>(y + gap) * out.width + x0)]);
     }
     x0 += i.width + gap;
+  }
+  return out;
+}
+
+Image stack_rows(const std::vector<Image>& images, Rgb background) {
+  int w = 0, h = 0;
+  for (const Image& i : images) w = std::max(w, i.width), h += i.height;
+  Image out(w, h, background);
+  int y0 = 0;
+  for (const Image& i : images) {
+    for (int y = 0; y < i.height; ++y) {
+      std::copy_n(&i.rgb[3 * static_cast<size_t>(y) * i.width], 3 * static_cast<size_t>(i.width),
+                  &out.rgb[3 * static_cast<size_t>(y0 + y) * out.width]);
+    }
+    y0 += i.height;
   }
   return out;
 }

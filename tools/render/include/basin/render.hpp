@@ -2,8 +2,8 @@
 // A software renderer: a z-buffer rasteriser with orthographic views, flat or smooth shading, per-face
 // colours and lines drawn over the surface with hidden parts removed (wireframes, region boundaries). Images
 // go to PNG through libpng. No display or GPU needed, and the same mesh and options give the same pixels.
-#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "basin/io.hpp"
@@ -43,12 +43,8 @@ View parse_view(const std::string& name);
 /// flat, smooth, unlit; throws OptionError otherwise.
 Shading parse_shading(const std::string& name);
 
-/// An axis-aligned box (what a view frames).
-struct Box {
-  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
-};
-/// The box around the non-deleted vertices that faces use; throws MeshError for a mesh with no face.
-Box bounding_box(const Mesh& mesh);
+/// "WxH" (for example 800x600) with each side in 16..8192; throws OptionError otherwise.
+std::pair<int, int> parse_image_size(const std::string& text);
 
 /// Curves drawn over the surface: `width` pixels wide, hidden where the surface is in front of them.
 struct LineSet {
@@ -70,9 +66,9 @@ struct RenderOptions {
   Rgb wire_colour{20, 20, 20};
   double wire_opacity = 0.55;
   std::vector<LineSet> lines;  ///< drawn after the wireframe
-  /// The box the view frames (with a 5% margin); when absent, the mesh's vertices are framed tightly. Pass
-  /// the same box to render several meshes at the same scale and place.
-  std::optional<Box> frame;
+  /// Points the view frames (with a 5% margin); when empty, the mesh's own vertices (a tight fit). Pass the
+  /// same points (say, the input's vertices) to render several meshes at the same scale and place.
+  std::vector<Vec3> frame_points;
 };
 
 /// Renders the non-deleted faces of `mesh`. Throws MeshError for a mesh with no face or face_colours of the
@@ -81,6 +77,9 @@ Image render(const Mesh& mesh, const RenderOptions& options = {});
 
 /// Images placed left to right (tops aligned), `gap` pixels of `background` between them and around them.
 Image side_by_side(const std::vector<Image>& images, int gap = 8, Rgb background = {255, 255, 255});
+
+/// Images placed top to bottom (left edges aligned), the rest filled with `background`.
+Image stack_rows(const std::vector<Image>& images, Rgb background = {255, 255, 255});
 
 /// Writes an 8-bit RGB PNG atomically (temporary file beside `path`, then renamed). Throws IoError(kWrite).
 void write_png(const std::string& path, const Image& image);
