@@ -1,0 +1,119 @@
+#pragma once
+// Quadric edge-collapse decimation (Garland & Heckbert 1997) that keeps region boundaries: the paper's 5.6 and
+// Fig. 18. It takes integer labels per face or per vertex (a segmentation, material ids, a user's parts) and
+// knows nothing of how they were made.
+//
+// The collapse loop runs on compact arrays (positions, triangle indices, vertex-to-face lists, per-vertex
+// quadrics, a binary heap with lazy invalidation by version stamps) and converts from and to basin::Mesh at the
+// ends: OpenMesh's own halfedge collapse plus garbage collection is several times slower (bench/README.md).
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "basin/constraints.hpp"
+#include "basin/mesh.hpp"
+
+namespace basin {
+
+enum class Placement {
+  /// Minimiser of the summed quadric (a 3x3 solve), falling back to the best of the endpoints and the midpoint
+  /// where the system is singular or the minimiser's collapse is illegal.
+  kOptimal,
+  /// The surviving vertex keeps its position: every output vertex is an input vertex, unmoved.
+  kEndpoint,
+};
+
+enum class CostKind {
+  kQuadric,            ///< Garland-Heckbert quadric error
+  /// Quadric error times (1 + curvature_weight * curvature), curvature the largest angle between a vertex's face
+  /// normals over pi (the paper's [23], [24]: collapses in flat parts first, curved parts kept longer).
+  kCurvatureWeighted,
+};
+
+/// Called every few thousand collapses with the fraction of the planned reduction done (0..1); return false to
+/// cancel (decimate then throws basin::Cancelled and leaves the mesh untouched).
+using DecimateProgress = std::function<bool(double fraction)>;
+
+struct DecimateOptions {
+  /// Stop when the face count reaches the target: `target_faces` if it is > 0, else ceil(ratio * faces); or
+  /// earlier at max_error, whichever comes first.
+  double ratio = 0.5;       ///< in (0, 1]; checked even when target_faces is set
+  size_t target_faces = 0;  ///< > 0: the face target (ratio is then not used)
+  /// Stop before a collapse whose error would exceed this (infinite: no error bound). The error is the square
+  /// root of the quadric error over the quadric weight (an area-weighted RMS distance to the planes merged), or
+  /// along a curve the weighted bound on the curve's deviation when that is larger.
+  double max_error = std::numeric_limits<double>::infinity();
+  bool max_error_absolute = false;  ///< false: max_error is a fraction of the bounding-box diagonal
+  BoundaryPolicy policy = BoundaryPolicy::kNone;
+  std::vector<int32_t> face_labels;    ///< one per face, or empty; travel with the faces (report.face_labels)
+  std::vector<int32_t> vertex_labels;  ///< one per vertex, or empty; travel with the vertices
+  Placement placement = Placement::kOptimal;
+  CostKind cost = CostKind::kQuadric;
+  double curvature_weight = 4.0;  ///< with kCurvatureWeighted; >= 0
+  bool keep_borders = true;       ///< mesh border vertices never move (false: they move along the border)
+  /// Weight of the curves (mesh borders that may move, region boundaries under preserve), >= 0: it scales the
+  /// constraint planes along them (GH 1997, 6.2) and the curve's own deviation, which counts as the error of a
+  /// collapse along a curve when it is larger than the surface error. 2 keeps curves about twice as true as the
+  /// surface (issue 3's label-boundary figures); 0 treats them like any surface point.
+  double curve_weight = 2.0;
+  /// A curve vertex where its curve turns more than this (degrees) never moves (see ConstraintOptions).
+  double corner_angle_deg = 60.0;
+  double max_normal_angle_deg = 60.0;  ///< no face normal may turn more than this in one collapse; (0, 180]
+  /// No collapse may create a face of quality below this, quality = 4 sqrt(3) area / (sum of squared edge
+  /// lengths), 1 for an equilateral triangle; in [0, 1). 0 refuses only zero-area faces.
+  double min_quality = 0.0;
+  DecimateProgress progress;  ///< optional
+};
+
+enum class StopReason {
+  kTargetReached,   ///< the face target was met
+  kErrorBound,      ///< every collapse left would exceed max_error
+  kNoLegalCollapse, ///< every edge left is refused by a constraint or a legality check
+};
+
+/// Collapses refused, by reason. A candidate is counted each time it is refused (a refused edge is examined
+/// again when its neighbourhood changes), so these are counts of refusals, not of distinct edges.
+struct Refusals {
+  size_t locked = 0;      ///< lock policy: the edge joins two labels or a locked boundary vertex would move
+  size_t boundary = 0;    ///< preserve policy: a boundary vertex would leave its curve, or a corner move
+  size_t border = 0;      ///< a mesh border vertex would move (keep_borders), or leave the border
+  size_t topology = 0;    ///< link condition: the result would be non-manifold or fold two faces together
+  size_t normal_flip = 0; ///< a face normal would turn more than max_normal_angle_deg
+  size_t degenerate = 0;  ///< a face would get zero area
+  size_t quality = 0;     ///< a face would fall below min_quality
+  size_t curve = 0;       ///< a collapse along a border or boundary curve would merge or split that curve
+  size_t total() const { return locked + boundary + border + topology + normal_flip + degenerate + quality + curve; }
+};
+
+struct DecimateReport {
+  size_t faces_before = 0, faces_after = 0, vertices_before = 0, vertices_after = 0;
+  size_t target_faces = 0;  ///< the face target applied
+  size_t collapses = 0;
+  size_t sweeps = 0;  ///< passes over every edge: the first, plus one each time the heap ran dry after a collapse
+  double max_error = 0;           ///< largest error of a collapse made, in mesh units (see max_error)
+  double max_error_relative = 0;  ///< the same over the bounding-box diagonal
+  double diagonal = 0;            ///< the input's bounding-box diagonal
+  StopReason stop = StopReason::kTargetReached;
+  Refusals refused;
+  size_t vertex_kinds[5] = {0, 0, 0, 0, 0};  ///< vertices of each VertexKind, in enum order
+  std::vector<int32_t> face_labels;    ///< labels of the output faces (when labels were given)
+  std::vector<int32_t> vertex_labels;  ///< labels of the output vertices (when vertex labels were given)
+  std::vector<int32_t> source_vertex;  ///< per output vertex: its index in the input
+  double seconds_setup = 0, seconds_collapse = 0, seconds_output = 0;
+  double seconds() const { return seconds_setup + seconds_collapse + seconds_output; }
+};
+
+/// Decimates `mesh` in place (it must have no deleted elements). The output's vertices keep the input's order
+/// (the survivors), its faces likewise. Deterministic: the same input and options give the same output, bit for
+/// bit. Throws OptionError for an option out of range, labels of the wrong length or a lock/preserve policy
+/// without labels; MeshError for a mesh without faces; Cancelled if the progress callback says so.
+DecimateReport decimate(Mesh& mesh, const DecimateOptions& options = {});
+
+const char* to_string(StopReason s);
+const char* to_string(Placement p);
+Placement parse_placement(const std::string& s);  ///< "optimal", "endpoint"; throws OptionError
+
+}  // namespace basin

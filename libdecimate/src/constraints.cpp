@@ -1,0 +1,167 @@
+#include "basin/constraints.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "basin/error.hpp"
+
+namespace basin {
+
+namespace {
+
+// A face's label when only vertex labels are given: the label two or three corners share, else the smallest.
+int32_t face_label_from_vertices(int32_t a, int32_t b, int32_t c) {
+  if (a == b || a == c) return a;
+  if (b == c) return b;
+  return std::min({a, b, c});
+}
+
+EdgeKind edge_kind(const Mesh& mesh, Mesh::EdgeHandle e, const Constraints& c) {
+  const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
+  if (c.lock_vertex_labels &&
+      c.vertex_label[mesh.from_vertex_handle(h0).idx()] != c.vertex_label[mesh.to_vertex_handle(h0).idx()]) {
+    return EdgeKind::kBoundary;
+  }
+  if (mesh.is_boundary(e)) return EdgeKind::kBorder;
+  if (c.face_boundaries &&
+      c.face_label[mesh.face_handle(h0).idx()] != c.face_label[mesh.face_handle(h1).idx()]) {
+    return EdgeKind::kBoundary;
+  }
+  return EdgeKind::kInner;
+}
+
+// Whether the polyline prev -> v -> next turns by more than the angle whose cosine is cos_max.
+bool sharp_turn(const Vec3& prev, const Vec3& v, const Vec3& next, double cos_max) {
+  const Vec3 a = v - prev, b = next - v;
+  const double la = a.norm(), lb = b.norm();
+  return la > 0 && lb > 0 && (a | b) < cos_max * la * lb;
+}
+
+}  // namespace
+
+size_t Constraints::count(VertexKind k) const {
+  return static_cast<size_t>(std::count(vertex_kind.begin(), vertex_kind.end(), k));
+}
+
+Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
+  const size_t nv = mesh.n_vertices(), nf = mesh.n_faces();
+  if (!o.face_labels.empty() && o.face_labels.size() != nf) {
+    throw OptionError("face labels: " + std::to_string(o.face_labels.size()) + " labels for " + std::to_string(nf) +
+                      " faces");
+  }
+  if (!o.vertex_labels.empty() && o.vertex_labels.size() != nv) {
+    throw OptionError("vertex labels: " + std::to_string(o.vertex_labels.size()) + " labels for " +
+                      std::to_string(nv) + " vertices");
+  }
+  const bool labelled = !o.face_labels.empty() || !o.vertex_labels.empty();
+  if (o.policy != BoundaryPolicy::kNone && !labelled) {
+    throw OptionError(std::string("boundary policy '") + to_string(o.policy) + "' needs face or vertex labels");
+  }
+  Constraints c;
+  if (!o.face_labels.empty()) {
+    c.face_label = o.face_labels;
+  } else if (!o.vertex_labels.empty()) {
+    c.vertex_label = o.vertex_labels;
+    c.face_label.resize(nf);
+    for (auto f : mesh.faces()) {
+      auto fv = mesh.cfv_iter(f);
+      const int32_t a = c.vertex_label[fv->idx()], b = c.vertex_label[(++fv)->idx()],
+                    d = c.vertex_label[(++fv)->idx()];
+      c.face_label[f.idx()] = face_label_from_vertices(a, b, d);
+    }
+    // The paper's rule works on the vertex labels themselves; preserve works on the faces they induce.
+    c.lock_vertex_labels = o.policy == BoundaryPolicy::kLock;
+  }
+  const bool face_policy = o.policy == BoundaryPolicy::kPreserve ||
+                           (o.policy == BoundaryPolicy::kLock && !c.lock_vertex_labels);
+  c.face_boundaries = face_policy;
+
+  const double cos_corner = std::cos(o.corner_angle_deg * 3.14159265358979323846 / 180.0);
+  c.vertex_kind.assign(nv, VertexKind::kInterior);
+  std::vector<int32_t> labels;
+  for (auto v : mesh.vertices()) {
+    VertexKind& kind = c.vertex_kind[v.idx()];
+    const bool border = mesh.is_boundary(v);
+    if (!mesh.is_manifold(v) || mesh.valence(v) == 0) {
+      kind = VertexKind::kLocked;
+      continue;
+    }
+    kind = border ? (o.keep_borders ? VertexKind::kLocked : VertexKind::kBorder) : VertexKind::kInterior;
+    if (!face_policy) continue;
+    labels.clear();
+    for (auto f : mesh.vf_range(v)) labels.push_back(c.face_label[f.idx()]);
+    std::sort(labels.begin(), labels.end());
+    const size_t distinct = static_cast<size_t>(std::unique(labels.begin(), labels.end()) - labels.begin());
+    if (distinct < 2) continue;
+    if (o.policy == BoundaryPolicy::kLock) {
+      kind = VertexKind::kLocked;
+      continue;
+    }
+    int boundary_edges = 0;
+    Vec3 ends[2];
+    for (auto h : mesh.voh_range(v)) {
+      const auto e = mesh.edge_handle(h);
+      if (!mesh.is_boundary(e) &&
+          c.face_label[mesh.face_handle(h).idx()] != c.face_label[mesh.opposite_face_handle(h).idx()]) {
+        if (boundary_edges < 2) ends[boundary_edges] = mesh.point(mesh.to_vertex_handle(h));
+        ++boundary_edges;
+      }
+    }
+    // One curve passes through: two labels, two boundary edges, off the mesh border. Anything else (three
+    // regions, a curve touching itself, a curve meeting the border) is a corner.
+    kind = (distinct == 2 && boundary_edges == 2 && !border) ? VertexKind::kBoundary : VertexKind::kCorner;
+    if (kind == VertexKind::kBoundary && sharp_turn(ends[0], mesh.point(v), ends[1], cos_corner)) {
+      kind = VertexKind::kCorner;
+    }
+  }
+  if (!o.keep_borders) {
+    for (auto v : mesh.vertices()) {
+      if (c.vertex_kind[v.idx()] != VertexKind::kBorder) continue;
+      const auto h = mesh.halfedge_handle(v);  // the outgoing border halfedge of a border vertex
+      const Vec3 next = mesh.point(mesh.to_vertex_handle(h));
+      const Vec3 prev = mesh.point(mesh.from_vertex_handle(mesh.prev_halfedge_handle(h)));
+      if (sharp_turn(prev, mesh.point(v), next, cos_corner)) c.vertex_kind[v.idx()] = VertexKind::kCorner;
+    }
+  }
+
+  c.edge_rule.assign(mesh.n_edges(), 0);
+  for (auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const VertexKind a = c.vertex_kind[mesh.from_vertex_handle(h).idx()];
+    const VertexKind b = c.vertex_kind[mesh.to_vertex_handle(h).idx()];
+    const EdgeKind k = edge_kind(mesh, e, c);
+    c.edge_rule[e.idx()] = static_cast<uint8_t>((can_move(a, b, k) ? kMoveFromTo : 0) |
+                                                (can_move(b, a, k) ? kMoveToFrom : 0) |
+                                                (can_merge_freely(a, b, k) ? kMoveBoth : 0));
+  }
+  return c;
+}
+
+const char* to_string(BoundaryPolicy p) {
+  switch (p) {
+    case BoundaryPolicy::kNone: return "none";
+    case BoundaryPolicy::kLock: return "lock";
+    case BoundaryPolicy::kPreserve: return "preserve";
+  }
+  return "?";
+}
+
+const char* to_string(VertexKind k) {
+  switch (k) {
+    case VertexKind::kInterior: return "interior";
+    case VertexKind::kBorder: return "border";
+    case VertexKind::kBoundary: return "boundary";
+    case VertexKind::kCorner: return "corner";
+    case VertexKind::kLocked: return "locked";
+  }
+  return "?";
+}
+
+BoundaryPolicy parse_boundary_policy(const std::string& s) {
+  if (s == "none") return BoundaryPolicy::kNone;
+  if (s == "lock") return BoundaryPolicy::kLock;
+  if (s == "preserve") return BoundaryPolicy::kPreserve;
+  throw OptionError("unknown boundary policy '" + s + "' (none, lock, preserve)");
+}
+
+}  // namespace basin

@@ -1,0 +1,739 @@
+// Quadric edge-collapse decimation on compact arrays. Pipeline order: options, conversion in, quadrics, the
+// candidate heap, legality checks, the collapse itself, the loop, conversion out; the entry point is at the
+// bottom.
+#include "basin/decimate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "basin/error.hpp"
+#include "basin/quadric.hpp"
+
+namespace basin {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLengthBias = 1e-6;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void check_options(const DecimateOptions& o) {
+  if (!(o.ratio > 0 && o.ratio <= 1)) throw OptionError("ratio must be in (0, 1]");
+  if (std::isnan(o.max_error) || o.max_error < 0) throw OptionError("max error must be >= 0");
+  if (!(o.curvature_weight >= 0) || !std::isfinite(o.curvature_weight)) {
+    throw OptionError("curvature weight must be a number >= 0");
+  }
+  if (!(o.curve_weight >= 0) || !std::isfinite(o.curve_weight)) throw OptionError("curve weight must be >= 0");
+  if (!(o.max_normal_angle_deg > 0 && o.max_normal_angle_deg <= 180)) {
+    throw OptionError("max normal angle must be in (0, 180] degrees");
+  }
+  if (!(o.min_quality >= 0 && o.min_quality < 1)) throw OptionError("min quality must be in [0, 1)");
+  if (!(o.corner_angle_deg >= 0 && o.corner_angle_deg <= 180)) throw OptionError("corner angle must be in [0, 180]");
+}
+
+/// How a candidate collapse places the survivor. The pair (a, b) of a candidate always has a < b.
+enum class Move : uint8_t {
+  kAToB,  ///< a is removed, b stays where it is
+  kBToA,  ///< b is removed, a stays
+  kFree,  ///< b is removed, a moves to a new point (both endpoints interior)
+};
+
+struct Option {
+  double cost;
+  double error;  ///< squared RMS distance (quadric error over weight), without the curvature weighting
+  Move move;
+  Vec3 point;
+};
+
+struct Candidate {
+  double cost;
+  int32_t a, b;
+  uint32_t stamp_a, stamp_b;
+  uint32_t rank;  ///< which of the edge's options, cheapest first (the next one is tried when this is illegal)
+};
+
+// A min-heap on cost; ties broken by the endpoints so that the order never depends on the heap's history.
+struct Later {
+  bool operator()(const Candidate& x, const Candidate& y) const {
+    if (x.cost != y.cost) return x.cost > y.cost;
+    if (x.a != y.a) return x.a > y.a;
+    if (x.b != y.b) return x.b > y.b;
+    return x.rank > y.rank;
+  }
+};
+
+enum class Verdict { kOk, kTopology, kCurve, kFlip, kDegenerate, kQuality };
+
+inline Vec3 cross(const Vec3& u, const Vec3& v) {
+  return Vec3(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]);
+}
+inline double dot(const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+
+/// The stateful worker: the mesh as arrays, its constraints, and the loop over them.
+class Decimator {
+ public:
+  Decimator(const Mesh& mesh, const DecimateOptions& options, Constraints constraints)
+      : o_(options), c_(std::move(constraints)) {
+    load(mesh);
+    cos_max_angle_ = std::cos(o_.max_normal_angle_deg * kPi / 180.0);
+    build_quadrics();
+    if (o_.cost == CostKind::kCurvatureWeighted) build_curvature();
+  }
+
+  void run(size_t target, double max_error, DecimateReport& r);
+  void write(Mesh& mesh, DecimateReport& r) const;
+  size_t live_faces() const { return live_faces_; }
+  size_t sweeps() const { return sweeps_; }
+
+ private:
+  // ---- conversion in ----
+  void load(const Mesh& mesh) {
+    const size_t nv = mesh.n_vertices(), nf = mesh.n_faces();
+    pos_.resize(nv);
+    for (auto v : mesh.vertices()) pos_[v.idx()] = mesh.point(v);
+    tri_.resize(3 * nf);
+    for (auto f : mesh.faces()) {
+      int k = 0;
+      for (auto v : mesh.fv_range(f)) tri_[3 * f.idx() + k++] = v.idx();
+    }
+    face_alive_.assign(nf, 1);
+    live_faces_ = nf;
+    // Vertex -> faces lists in one pool; a list that outgrows its capacity moves to the end of the pool.
+    list_begin_.assign(nv, 0);
+    list_size_.assign(nv, 0);
+    list_cap_.assign(nv, 0);
+    for (int32_t v : tri_) ++list_size_[v];
+    uint32_t at = 0;
+    for (size_t v = 0; v < nv; ++v) {
+      list_begin_[v] = at;
+      list_cap_[v] = list_size_[v];
+      at += list_size_[v];
+      list_size_[v] = 0;
+    }
+    pool_.resize(at);
+    for (size_t f = 0; f < nf; ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const int32_t v = tri_[3 * f + k];
+        pool_[list_begin_[v] + list_size_[v]++] = static_cast<int32_t>(f);
+      }
+    }
+    vertex_alive_.assign(nv, 1);
+    stamp_.assign(nv, 0);
+    blocked_.assign(nv, 0);
+    mark_.assign(nv, 0);
+    curve_error_.assign(nv, 0.0);
+  }
+
+  // ---- quadrics ----
+  Vec3 face_cross(int32_t f) const {
+    const Vec3& p0 = pos_[tri_[3 * f]];
+    return cross(pos_[tri_[3 * f + 1]] - p0, pos_[tri_[3 * f + 2]] - p0);
+  }
+
+  void build_quadrics() {
+    quadric_.assign(pos_.size(), Quadric{});
+    const size_t nf = tri_.size() / 3;
+    input_normal_.assign(nf, Vec3(0, 0, 0));
+    for (size_t f = 0; f < nf; ++f) {
+      const Vec3 n2 = face_cross(static_cast<int32_t>(f));
+      const double len = n2.norm();
+      if (!(len > 0)) continue;
+      const Vec3 n = n2 / len;
+      input_normal_[f] = n;
+      const Quadric q = Quadric::plane(n, pos_[tri_[3 * f]], 0.5 * len);
+      for (int k = 0; k < 3; ++k) quadric_[tri_[3 * f + k]] += q;
+      if (o_.curve_weight <= 0) continue;
+      // Constraint planes along the curves that may move (GH 1997, 6.2): through the edge, perpendicular to the
+      // face, so that sliding the curve sideways costs as much as lifting a face of the edge's size.
+      for (int k = 0; k < 3; ++k) {
+        const int32_t u = tri_[3 * f + k], v = tri_[3 * f + (k + 1) % 3];
+        const EdgeKind ek = edge_kind(u, v);
+        const bool curve = (ek == EdgeKind::kBorder && !o_.keep_borders) ||
+                           (ek == EdgeKind::kBoundary && o_.policy == BoundaryPolicy::kPreserve);
+        if (!curve) continue;
+        const Vec3 e = pos_[v] - pos_[u];
+        const Vec3 m = cross(e, n);
+        const double ml = m.norm();
+        if (!(ml > 0)) continue;
+        const Quadric qc = Quadric::plane(m / ml, pos_[u], o_.curve_weight * e.sqrnorm());
+        quadric_[u] += qc;
+        quadric_[v] += qc;
+      }
+    }
+  }
+
+  // Largest angle between two face normals around each vertex, over pi (CostKind::kCurvatureWeighted).
+  void build_curvature() {
+    curvature_.assign(pos_.size(), 0.0f);
+    std::vector<Vec3> normals;
+    for (size_t v = 0; v < pos_.size(); ++v) {
+      normals.clear();
+      for (int32_t f : faces(static_cast<int32_t>(v))) {
+        const Vec3 n = face_cross(f);
+        const double l = n.norm();
+        if (l > 0) normals.push_back(n / l);
+      }
+      double lowest = 1;
+      for (size_t i = 0; i < normals.size(); ++i) {
+        for (size_t j = i + 1; j < normals.size(); ++j) lowest = std::min(lowest, dot(normals[i], normals[j]));
+      }
+      curvature_[v] = static_cast<float>(std::acos(std::clamp(lowest, -1.0, 1.0)) / kPi);
+    }
+  }
+
+  // ---- adjacency ----
+  struct Range {
+    const int32_t* b;
+    const int32_t* e;
+    const int32_t* begin() const { return b; }
+    const int32_t* end() const { return e; }
+  };
+  Range faces(int32_t v) const {
+    const int32_t* p = pool_.data() + list_begin_[v];
+    return {p, p + list_size_[v]};
+  }
+  bool has_vertex(int32_t f, int32_t v) const {
+    return tri_[3 * f] == v || tri_[3 * f + 1] == v || tri_[3 * f + 2] == v;
+  }
+  int32_t third(int32_t f, int32_t u, int32_t v) const {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t w = tri_[3 * f + k];
+      if (w != u && w != v) return w;
+    }
+    return -1;
+  }
+  /// The (at most two) live faces holding edge (u, v); returns how many there are (3 means "more than two").
+  int edge_faces(int32_t u, int32_t v, int32_t* out) const {
+    int n = 0;
+    for (int32_t f : faces(u)) {
+      if (!has_vertex(f, v)) continue;
+      if (n == 2) return 3;
+      out[n++] = f;
+    }
+    return n;
+  }
+  EdgeKind edge_kind(int32_t u, int32_t v) const {
+    if (c_.lock_vertex_labels && c_.vertex_label[u] != c_.vertex_label[v]) return EdgeKind::kBoundary;
+    int32_t f[2];
+    const int n = edge_faces(u, v, f);
+    if (n == 1) return EdgeKind::kBorder;
+    if (n == 2 && c_.face_boundaries && c_.face_label[f[0]] != c_.face_label[f[1]]) return EdgeKind::kBoundary;
+    return EdgeKind::kInner;
+  }
+  /// Calls fn(n) once for every neighbour n of v, in the order of v's face list.
+  template <class Fn>
+  void for_each_neighbour(int32_t v, Fn&& fn) {
+    const uint32_t epoch = next_epoch();
+    mark_[v] = epoch;
+    for (int32_t f : faces(v)) {
+      for (int k = 0; k < 3; ++k) {
+        const int32_t n = tri_[3 * f + k];
+        if (mark_[n] != epoch) {
+          mark_[n] = epoch;
+          fn(n);
+        }
+      }
+    }
+  }
+  uint32_t next_epoch() {
+    if (++epoch_ == 0) {  // wrapped: clear the marks once every 4 billion uses
+      std::fill(mark_.begin(), mark_.end(), 0u);
+      epoch_ = 1;
+    }
+    return epoch_;
+  }
+
+  // ---- curves ----
+  /// v's other neighbour along the curve of kind `ek` through v and w (-1 if none).
+  int32_t other_curve_neighbour(int32_t v, int32_t w, EdgeKind ek) const {
+    for (int32_t f : faces(v)) {
+      for (int k = 0; k < 3; ++k) {
+        const int32_t n = tri_[3 * f + k];
+        if (n != v && n != w && edge_kind(v, n) == ek) return n;
+      }
+    }
+    return -1;
+  }
+  static double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double l = ab.sqrnorm();
+    const double t = l > 0 ? std::clamp(dot(p - a, ab) / l, 0.0, 1.0) : 0.0;
+    return (p - (a + t * ab)).norm();
+  }
+  /// A bound on how far the input curve through v lies from the chord that replaces v when v moves into w: v's
+  /// distance to the chord w-x plus what its own segments already deviated (triangle inequality).
+  double curve_deviation(int32_t v, int32_t w, EdgeKind ek) const {
+    const int32_t x = other_curve_neighbour(v, w, ek);
+    if (x < 0) return curve_error_[v];
+    return segment_distance(pos_[v], pos_[w], pos_[x]) + curve_error_[v];
+  }
+
+  // ---- candidates ----
+  /// The placements the constraints allow for edge (a, b), a < b, cheapest first; returns how many.
+  int options(int32_t a, int32_t b, Option* out, EdgeKind* kind_out) const {
+    const EdgeKind ek = edge_kind(a, b);
+    if (kind_out) *kind_out = ek;
+    const VertexKind ka = c_.vertex_kind[a], kb = c_.vertex_kind[b];
+    const Quadric q = quadric_[a] + quadric_[b];
+    const double inv_w = q.weight > 0 ? 1.0 / q.weight : 1.0;
+    const double curve_factor =
+        o_.cost == CostKind::kCurvatureWeighted
+            ? 1.0 + o_.curvature_weight * 0.5 * (curvature_[a] + curvature_[b])
+            : 1.0;
+    // Where the error is zero (flat parts) every collapse would tie; a small term in the squared edge length
+    // makes short edges go first there, which keeps triangles well shaped and valences low.
+    const double bias = kLengthBias * (pos_[a] - pos_[b]).sqrnorm();
+    int n = 0;
+    auto add = [&](Move m, const Vec3& p) {
+      const double e = q.error(p) * inv_w;
+      out[n++] = Option{e * curve_factor + bias, e, m, p};
+    };
+    // Along a curve the surface error alone is a mean over the faces around the vertex; the curve's own
+    // deviation (how far the input curve ends from the new chord) is what keeps borders and boundaries true.
+    auto add_curve_move = [&](Move m, int32_t moving, int32_t target) {
+      add(m, pos_[target]);
+      if (ek == EdgeKind::kInner || o_.curve_weight <= 0) return;
+      const double dev = o_.curve_weight * curve_deviation(moving, target, ek);
+      Option& opt = out[n - 1];
+      if (dev * dev > opt.error) {
+        opt.error = dev * dev;
+        opt.cost = opt.error * curve_factor + bias;
+      }
+    };
+    if (can_move(ka, kb, ek)) add_curve_move(Move::kAToB, a, b);
+    if (can_move(kb, ka, ek)) add_curve_move(Move::kBToA, b, a);
+    if (o_.placement == Placement::kOptimal && can_merge_freely(ka, kb, ek)) {
+      Vec3 p;
+      const Vec3 mid = 0.5 * (pos_[a] + pos_[b]);
+      // The minimiser of an ill-conditioned system can land far away; keep it only near the edge.
+      if (q.minimiser(p) && (p - mid).sqrnorm() <= 4 * (pos_[a] - pos_[b]).sqrnorm()) add(Move::kFree, p);
+      add(Move::kFree, mid);
+    }
+    std::sort(out, out + n, [](const Option& x, const Option& y) {
+      if (x.cost != y.cost) return x.cost < y.cost;
+      return x.move < y.move;
+    });
+    return n;
+  }
+
+  /// Adds edge (u, v)'s cheapest placement to the heap (`sift` false: the caller heapifies once at the end).
+  void push_edge(int32_t u, int32_t v, bool sift = true) {
+    const int32_t a = std::min(u, v), b = std::max(u, v);
+    Option opt[4];
+    EdgeKind ek;
+    if (options(a, b, opt, &ek) == 0) {
+      count_constraint_refusal(a, b, ek);
+      return;
+    }
+    heap_.push_back(Candidate{opt[0].cost, a, b, stamp_[a], stamp_[b], 0});
+    if (sift) std::push_heap(heap_.begin(), heap_.end(), Later{});
+  }
+
+  // Which constraint forbade every placement of an edge.
+  void count_constraint_refusal(int32_t a, int32_t b, EdgeKind ek) {
+    if (!refusals_) return;
+    const VertexKind ka = c_.vertex_kind[a], kb = c_.vertex_kind[b];
+    auto on_border = [](VertexKind k) { return k == VertexKind::kBorder; };
+    if (ek == EdgeKind::kBoundary && c_.lock_vertex_labels) {
+      ++refusals_->locked;
+    } else if (o_.policy == BoundaryPolicy::kLock) {
+      // Under lock every locked vertex not on a mesh border is a region-boundary vertex.
+      ++refusals_->locked;
+    } else if (o_.policy == BoundaryPolicy::kPreserve &&
+               (ka == VertexKind::kBoundary || ka == VertexKind::kCorner || kb == VertexKind::kBoundary ||
+                kb == VertexKind::kCorner)) {
+      ++refusals_->boundary;
+    } else if (on_border(ka) || on_border(kb) || ka == VertexKind::kLocked || kb == VertexKind::kLocked) {
+      ++refusals_->border;
+    } else {
+      ++refusals_->boundary;
+    }
+  }
+
+  void push_vertex_edges(int32_t v) {
+    // Collect first: push_edge uses the marks too.
+    neighbours_.clear();
+    for_each_neighbour(v, [&](int32_t n) { neighbours_.push_back(n); });
+    for (int32_t n : neighbours_) push_edge(v, n);
+  }
+
+  void push_all_edges() {
+    heap_.clear();
+    ++sweeps_;
+    for (int32_t v = 0; v < static_cast<int32_t>(pos_.size()); ++v) {
+      if (!vertex_alive_[v]) continue;
+      neighbours_.clear();
+      for_each_neighbour(v, [&](int32_t n) {
+        if (n > v) neighbours_.push_back(n);
+      });
+      for (int32_t n : neighbours_) push_edge(v, n, false);
+    }
+    std::make_heap(heap_.begin(), heap_.end(), Later{});
+  }
+
+  // Drops stale candidates when the heap has grown well beyond the live edges.
+  void compact_heap() {
+    heap_.erase(std::remove_if(heap_.begin(), heap_.end(),
+                               [&](const Candidate& c) { return !valid(c); }),
+                heap_.end());
+    std::make_heap(heap_.begin(), heap_.end(), Later{});
+  }
+
+  bool valid(const Candidate& c) const {
+    return vertex_alive_[c.a] && vertex_alive_[c.b] && stamp_[c.a] == c.stamp_a && stamp_[c.b] == c.stamp_b;
+  }
+
+  // ---- legality ----
+  /// Whether the face f, with vertex `moved` put at p, stays a proper triangle: no normal turning more than
+  /// the limit, no zero area, no quality loss below the floor.
+  Verdict check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2) const {
+    Vec3 q[3];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = tri_[3 * f + k];
+      q[k] = v == moved ? p : v == moved2 ? p2 : pos_[v];
+    }
+    const Vec3 n_old = face_cross(f);
+    const Vec3 n_new = cross(q[1] - q[0], q[2] - q[0]);
+    const double len_new = n_new.norm();
+    const double sq_new = (q[1] - q[0]).sqrnorm() + (q[2] - q[1]).sqrnorm() + (q[0] - q[2]).sqrnorm();
+    const double quality_new = sq_new > 0 ? 2 * std::sqrt(3.0) * len_new / sq_new : 0;
+    const double len_old = n_old.norm();
+    if (quality_new < 1e-10) return Verdict::kDegenerate;
+    if (len_old > 0 && dot(n_old, n_new) < cos_max_angle_ * len_old * len_new) return Verdict::kFlip;
+    // Turns of up to the limit could add up to a fold over many collapses: never more than 90 degrees from the
+    // face's input orientation either.
+    if (dot(input_normal_[f], n_new) < 0) return Verdict::kFlip;
+    if (o_.min_quality > 0 && quality_new < o_.min_quality) {
+      // A face already below the floor may get better, never worse.
+      const Vec3* o = &pos_[0];
+      const double sq_old = (o[tri_[3 * f + 1]] - o[tri_[3 * f]]).sqrnorm() +
+                            (o[tri_[3 * f + 2]] - o[tri_[3 * f + 1]]).sqrnorm() +
+                            (o[tri_[3 * f]] - o[tri_[3 * f + 2]]).sqrnorm();
+      const double quality_old = sq_old > 0 ? 2 * std::sqrt(3.0) * len_old / sq_old : 0;
+      if (quality_new < quality_old) return Verdict::kQuality;
+    }
+    return Verdict::kOk;
+  }
+
+  /// Every check of collapsing edge (a, b) with option `opt`.
+  Verdict check(int32_t a, int32_t b, const Option& opt) {
+    // Link condition (Dey et al.; OpenMesh's is_collapse_ok): the vertices adjacent to both ends are exactly the
+    // apexes of the faces on the edge, so the collapse keeps the surface a 2-manifold.
+    int32_t shared[2];
+    const int ns = edge_faces(a, b, shared);
+    if (ns == 0 || ns > 2) return Verdict::kTopology;
+    int32_t apex[2] = {third(shared[0], a, b), ns == 2 ? third(shared[1], a, b) : -1};
+    if (ns == 2 && apex[0] == apex[1]) return Verdict::kTopology;
+    const uint32_t epoch = next_epoch();
+    for (int32_t f : faces(a)) {
+      for (int k = 0; k < 3; ++k) mark_[tri_[3 * f + k]] = epoch;
+    }
+    for (int32_t f : faces(b)) {
+      for (int k = 0; k < 3; ++k) {
+        const int32_t n = tri_[3 * f + k];
+        if (n != a && n != b && n != apex[0] && n != apex[1] && mark_[n] == epoch) return Verdict::kTopology;
+      }
+    }
+    if (ns == 2) {
+      // A tetrahedron (or a tetrahedral cap) would fold into two coincident faces.
+      auto holds_apexes = [&](int32_t v, int32_t other) {
+        for (int32_t f : faces(v)) {
+          if (!has_vertex(f, other) && has_vertex(f, apex[0]) && has_vertex(f, apex[1])) return true;
+        }
+        return false;
+      };
+      if (holds_apexes(a, b) && holds_apexes(b, a)) return Verdict::kTopology;
+    }
+    // Each face removed takes two of its edges, (a, c) and (b, c), into one. If both are on a curve (border or
+    // region boundary), the merged edge would join two curve pieces into one or drop a curve: refuse. If at most
+    // one is, the merged edge keeps that one's status, so every curve keeps its course.
+    for (int i = 0; i < ns; ++i) {
+      if (edge_kind(a, apex[i]) != EdgeKind::kInner && edge_kind(b, apex[i]) != EdgeKind::kInner) {
+        return Verdict::kCurve;
+      }
+    }
+    // Geometry of every face that survives and moves.
+    const int32_t moved = opt.move == Move::kBToA ? b : a;
+    const int32_t other = opt.move == Move::kBToA ? a : b;
+    const Vec3 p = opt.move == Move::kFree ? opt.point : pos_[other];
+    const int32_t moved2 = opt.move == Move::kFree ? b : -1;
+    for (int32_t f : faces(moved)) {
+      if (has_vertex(f, other)) continue;
+      const Verdict v = check_face(f, moved, p, moved2, p);
+      if (v != Verdict::kOk) return v;
+    }
+    if (moved2 >= 0) {
+      for (int32_t f : faces(moved2)) {
+        if (has_vertex(f, moved)) continue;
+        const Verdict v = check_face(f, moved, p, moved2, p);
+        if (v != Verdict::kOk) return v;
+      }
+    }
+    return Verdict::kOk;
+  }
+
+  // ---- the collapse ----
+  void remove_from_list(int32_t v, int32_t f) {
+    int32_t* p = pool_.data() + list_begin_[v];
+    uint32_t& n = list_size_[v];
+    for (uint32_t i = 0; i < n; ++i) {
+      if (p[i] == f) {
+        std::copy(p + i + 1, p + n, p + i);  // keeps the order: the output must not depend on swaps
+        --n;
+        return;
+      }
+    }
+  }
+
+  /// `gone` disappears into `keep`, which moves to p.
+  void collapse(int32_t gone, int32_t keep, const Vec3& p) {
+    pos_[keep] = p;
+    quadric_[keep] += quadric_[gone];
+    if (!curvature_.empty()) curvature_[keep] = std::max(curvature_[keep], curvature_[gone]);
+    // Faces on the edge die (and leave their apex's list); the others of `gone` now use `keep`.
+    const uint32_t gb = list_begin_[gone], gn = list_size_[gone];
+    for (uint32_t i = 0; i < gn; ++i) {
+      const int32_t f = pool_[gb + i];
+      if (has_vertex(f, keep)) {
+        face_alive_[f] = 0;
+        --live_faces_;
+        remove_from_list(third(f, gone, keep), f);
+        remove_from_list(keep, f);
+      } else {
+        for (int k = 0; k < 3; ++k) {
+          if (tri_[3 * f + k] == gone) tri_[3 * f + k] = keep;
+        }
+      }
+    }
+    // Append gone's surviving faces to keep's list, moving keep's list to the end of the pool if it is full.
+    uint32_t need = list_size_[keep];
+    for (uint32_t i = 0; i < gn; ++i) need += face_alive_[pool_[gb + i]];
+    if (need > list_cap_[keep]) {
+      const uint32_t at = static_cast<uint32_t>(pool_.size());
+      pool_.resize(at + 2 * need);
+      std::copy(pool_.begin() + list_begin_[keep], pool_.begin() + list_begin_[keep] + list_size_[keep],
+                pool_.begin() + at);
+      list_begin_[keep] = at;
+      list_cap_[keep] = 2 * need;
+    }
+    uint32_t& kn = list_size_[keep];
+    for (uint32_t i = 0; i < gn; ++i) {
+      const int32_t f = pool_[gb + i];
+      if (face_alive_[f]) pool_[list_begin_[keep] + kn++] = f;
+    }
+    list_size_[gone] = 0;
+    vertex_alive_[gone] = 0;
+    ++stamp_[keep];
+  }
+
+  void count(Verdict v) {
+    switch (v) {
+      case Verdict::kTopology: ++refusals_->topology; break;
+      case Verdict::kCurve: ++refusals_->curve; break;
+      case Verdict::kFlip: ++refusals_->normal_flip; break;
+      case Verdict::kDegenerate: ++refusals_->degenerate; break;
+      case Verdict::kQuality: ++refusals_->quality; break;
+      case Verdict::kOk: break;
+    }
+  }
+
+  const DecimateOptions& o_;
+  Constraints c_;
+  double cos_max_angle_ = 0.5;
+  std::vector<Vec3> pos_;
+  std::vector<Vec3> input_normal_;  ///< per face, unit (zero for a zero-area input face)
+  std::vector<int32_t> tri_;
+  std::vector<uint8_t> face_alive_, vertex_alive_, blocked_;
+  size_t live_faces_ = 0;
+  std::vector<int32_t> pool_;
+  std::vector<uint32_t> list_begin_, list_size_, list_cap_;
+  std::vector<uint32_t> stamp_, mark_;
+  uint32_t epoch_ = 0;
+  std::vector<Quadric> quadric_;
+  std::vector<float> curvature_;
+  std::vector<double> curve_error_;  ///< per vertex: deviation bound of the curve segments at it
+  std::vector<Candidate> heap_;
+  std::vector<int32_t> neighbours_, ring_;
+  size_t sweeps_ = 0;
+  Refusals* refusals_ = nullptr;
+};
+
+void Decimator::run(size_t target, double max_error, DecimateReport& r) {
+  refusals_ = &r.refused;
+  const double max_error_sq = max_error * max_error;
+  const size_t faces0 = live_faces_;
+  const size_t planned = faces0 > target ? faces0 - target : 1;
+  bool error_stopped = false;
+  push_all_edges();
+  size_t collapses_at_sweep = 0, edges_at_start = std::max<size_t>(heap_.size(), 1024);
+  while (live_faces_ > target) {
+    if (heap_.empty()) {
+      // The blocked-vertex re-push below catches most edges that became legal; a full sweep makes "no legal
+      // collapse left" exact. It repeats only if the previous sweep led to a collapse.
+      if (r.collapses == collapses_at_sweep) break;
+      collapses_at_sweep = r.collapses;
+      push_all_edges();
+      if (heap_.empty()) break;
+    }
+    std::pop_heap(heap_.begin(), heap_.end(), Later{});
+    const Candidate cand = heap_.back();
+    heap_.pop_back();
+    if (!valid(cand)) continue;
+    Option opt[4];
+    EdgeKind ek;
+    const int n = options(cand.a, cand.b, opt, &ek);
+    if (static_cast<int>(cand.rank) >= n) continue;
+    const Option& chosen = opt[cand.rank];
+    if (chosen.error > max_error_sq) {
+      error_stopped = true;
+      // Without the curvature weight the heap is ordered by this error: every candidate left is larger.
+      if (o_.cost == CostKind::kQuadric) break;
+      continue;
+    }
+    const Verdict v = check(cand.a, cand.b, chosen);
+    if (v != Verdict::kOk) {
+      count(v);
+      if (static_cast<int>(cand.rank) + 1 < n) {
+        heap_.push_back(Candidate{opt[cand.rank + 1].cost, cand.a, cand.b, cand.stamp_a, cand.stamp_b,
+                                  cand.rank + 1});
+        std::push_heap(heap_.begin(), heap_.end(), Later{});
+      } else {
+        blocked_[cand.a] = blocked_[cand.b] = 1;
+      }
+      continue;
+    }
+    const int32_t gone = chosen.move == Move::kBToA ? cand.b : cand.a;
+    const int32_t keep = chosen.move == Move::kBToA ? cand.a : cand.b;
+    // kFree keeps a (the smaller index) and moves it; the half-edge moves keep the target where it is.
+    int32_t curve_next = -1;  // along a curve: gone's other curve neighbour, whose segment changes too
+    if (chosen.move == Move::kFree) {
+      collapse(cand.b, cand.a, chosen.point);
+    } else {
+      if (ek != EdgeKind::kInner && o_.curve_weight > 0) {
+        curve_next = other_curve_neighbour(gone, keep, ek);
+        const double dev = curve_deviation(gone, keep, ek);
+        curve_error_[keep] = std::max(curve_error_[keep], dev);
+        if (curve_next >= 0) curve_error_[curve_next] = std::max(curve_error_[curve_next], dev);
+      }
+      collapse(gone, keep, pos_[keep]);
+    }
+    const int32_t survivor = chosen.move == Move::kFree ? cand.a : keep;
+    ++r.collapses;
+    r.max_error = std::max(r.max_error, std::sqrt(chosen.error));
+    // The survivor's edges changed cost; a blocked neighbour may have become collapsible.
+    push_vertex_edges(survivor);
+    ring_ = neighbours_;
+    if (curve_next >= 0) {
+      ++stamp_[curve_next];
+      push_vertex_edges(curve_next);
+    }
+    for (int32_t w : ring_) {
+      if (blocked_[w]) {
+        blocked_[w] = 0;
+        push_vertex_edges(w);
+      }
+    }
+    if (heap_.size() > 3 * edges_at_start) compact_heap();
+    if (o_.progress && r.collapses % 4096 == 0 &&
+        !o_.progress(std::min(1.0, static_cast<double>(faces0 - live_faces_) / static_cast<double>(planned)))) {
+      throw Cancelled();
+    }
+  }
+  if (live_faces_ <= target) {
+    r.stop = StopReason::kTargetReached;
+  } else {
+    r.stop = error_stopped ? StopReason::kErrorBound : StopReason::kNoLegalCollapse;
+  }
+  if (o_.progress && !o_.progress(1.0)) throw Cancelled();
+}
+
+void Decimator::write(Mesh& mesh, DecimateReport& r) const {
+  MeshArrays out;
+  std::vector<int32_t> index(pos_.size(), -1);
+  for (size_t v = 0; v < pos_.size(); ++v) {
+    if (!vertex_alive_[v]) continue;
+    index[v] = static_cast<int32_t>(r.source_vertex.size());
+    r.source_vertex.push_back(static_cast<int32_t>(v));
+    for (int k = 0; k < 3; ++k) out.positions.push_back(pos_[v][k]);
+  }
+  const size_t nf = tri_.size() / 3;
+  r.face_labels.clear();
+  for (size_t f = 0; f < nf; ++f) {
+    if (!face_alive_[f]) continue;
+    for (int k = 0; k < 3; ++k) out.triangles.push_back(index[tri_[3 * f + k]]);
+    if (!c_.face_label.empty()) r.face_labels.push_back(c_.face_label[f]);
+  }
+  if (!c_.vertex_label.empty()) {
+    r.vertex_labels.clear();
+    for (int32_t v : r.source_vertex) r.vertex_labels.push_back(c_.vertex_label[v]);
+  }
+  BuildReport build;
+  Mesh result = from_arrays(out, &build);
+  if (build.faces_added != build.faces_in) {
+    // The legality checks exist so that this cannot happen; say so loudly rather than shift the labels.
+    throw MeshError("decimate: internal error: " + std::to_string(build.faces_in - build.faces_added) +
+                    " output faces were refused as non-manifold or degenerate");
+  }
+  result.update_face_normals();
+  mesh = std::move(result);
+}
+
+}  // namespace
+
+DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
+  const auto t0 = Clock::now();
+  check_options(options);
+  if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
+  ConstraintOptions co;
+  co.policy = options.policy;
+  co.face_labels = options.face_labels;
+  co.vertex_labels = options.vertex_labels;
+  co.keep_borders = options.keep_borders;
+  co.corner_angle_deg = options.corner_angle_deg;
+  Constraints constraints = classify(mesh, co);
+
+  DecimateReport r;
+  r.faces_before = mesh.n_faces();
+  r.vertices_before = mesh.n_vertices();
+  r.diagonal = bbox_diagonal(mesh);
+  for (VertexKind k : constraints.vertex_kind) ++r.vertex_kinds[static_cast<int>(k)];
+  const double by_ratio = std::ceil(options.ratio * static_cast<double>(r.faces_before));
+  r.target_faces = options.target_faces > 0 ? options.target_faces : static_cast<size_t>(by_ratio);
+  const double max_error =
+      options.max_error_absolute ? options.max_error : options.max_error * r.diagonal;
+
+  Decimator d(mesh, options, std::move(constraints));
+  r.seconds_setup = seconds_since(t0);
+  const auto t1 = Clock::now();
+  d.run(r.target_faces, max_error, r);
+  r.seconds_collapse = seconds_since(t1);
+  r.sweeps = d.sweeps();
+  const auto t2 = Clock::now();
+  d.write(mesh, r);
+  r.faces_after = mesh.n_faces();
+  r.vertices_after = mesh.n_vertices();
+  r.max_error_relative = r.diagonal > 0 ? r.max_error / r.diagonal : 0;
+  r.seconds_output = seconds_since(t2);
+  return r;
+}
+
+const char* to_string(StopReason s) {
+  switch (s) {
+    case StopReason::kTargetReached: return "target reached";
+    case StopReason::kErrorBound: return "error bound reached";
+    case StopReason::kNoLegalCollapse: return "no legal collapse left";
+  }
+  return "?";
+}
+
+const char* to_string(Placement p) { return p == Placement::kOptimal ? "optimal" : "endpoint"; }
+
+Placement parse_placement(const std::string& s) {
+  if (s == "optimal") return Placement::kOptimal;
+  if (s == "endpoint") return Placement::kEndpoint;
+  throw OptionError("unknown placement '" + s + "' (optimal, endpoint)");
+}
+
+}  // namespace basin
