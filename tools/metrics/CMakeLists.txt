@@ -5,3 +5,9 @@ add_library(basin::metrics ALIAS basin_metrics)
 target_include_directories(basin_metrics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(basin_metrics PUBLIC basin_seg)
 basin_warnings(basin_metrics)
+# Closest-point queries are independent per block of samples: OpenMP spreads them over the cores, with the same
+# result on any thread count (bench/metrics_bench).
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(basin_metrics PRIVATE OpenMP::OpenMP_CXX)
+endif()

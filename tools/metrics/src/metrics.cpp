@@ -43,14 +43,26 @@ double box_distance_sq(const BvhNode& n, const Vec3& p) {
 // ---- Hierarchy build
 // -----------------------------------------------------------------------------------------
 
-// Builds nodes over primitives given by their boxes (lo, hi: 3 doubles each per primitive). `order` comes
-// back as the primitive permutation in leaf order. Median split of the centroids along the longest axis of
-// their box: the depth stays log2(n / kLeafSize), which bounds the traversal stack.
-std::vector<BvhNode> build_nodes(const std::vector<double>& lo, const std::vector<double>& hi,
-                                 std::vector<int32_t>& order) {
-  const size_t n = lo.size() / 3;
-  order.resize(n);
-  std::iota(order.begin(), order.end(), 0);
+// Builds the hierarchy over primitives given by `per` corner points each (3 doubles a point, `per` points a
+// primitive in `points`), and permutes `points` and `ids` into leaf order. Median split of the centroids
+// along the longest axis of their box: the depth stays log2(n / kLeafSize), which bounds the traversal stack.
+// The splits sort a compact array of centroids (each level one sequential pass); boxes are filled bottom-up
+// at the end, from the points in leaf order.
+std::vector<BvhNode> build_hierarchy(std::vector<double>& points, std::vector<int32_t>& ids, int per) {
+  struct Prim {
+    double c[3];  // `per` times the centroid: only the order matters
+    int32_t id;
+  };
+  const size_t stride = 3 * static_cast<size_t>(per), n = ids.size();
+  std::vector<Prim> prims(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double c = 0;
+      for (int v = 0; v < per; ++v) c += points[stride * i + 3 * v + k];
+      prims[i].c[k] = c;
+    }
+    prims[i].id = static_cast<int32_t>(i);
+  }
   std::vector<BvhNode> nodes;
   nodes.reserve(n / kLeafSize * 2 + 2);
   nodes.push_back(BvhNode{});
@@ -61,43 +73,57 @@ std::vector<BvhNode> build_nodes(const std::vector<double>& lo, const std::vecto
   while (!stack.empty()) {
     const Task t = stack.back();
     stack.pop_back();
-    BvhNode node;
-    double clo[3] = {kInf, kInf, kInf}, chi[3] = {-kInf, -kInf, -kInf};
-    for (int k = 0; k < 3; ++k) node.lo[k] = kInf, node.hi[k] = -kInf;
-    for (int32_t i = t.begin; i < t.end; ++i) {
-      const int32_t p = order[i];
-      for (int k = 0; k < 3; ++k) {
-        node.lo[k] = std::min(node.lo[k], lo[3 * p + k]);
-        node.hi[k] = std::max(node.hi[k], hi[3 * p + k]);
-        const double c = lo[3 * p + k] + hi[3 * p + k];  // twice the centroid of the box: only order matters
-        clo[k] = std::min(clo[k], c);
-        chi[k] = std::max(chi[k], c);
-      }
-    }
     if (t.end - t.begin <= kLeafSize) {
-      node.first = t.begin;
-      node.count = t.end - t.begin;
-      nodes[t.node] = node;
+      nodes[t.node].first = t.begin;
+      nodes[t.node].count = t.end - t.begin;
       continue;
+    }
+    double clo[3] = {kInf, kInf, kInf}, chi[3] = {-kInf, -kInf, -kInf};
+    for (int32_t i = t.begin; i < t.end; ++i) {
+      for (int k = 0; k < 3; ++k)
+        clo[k] = std::min(clo[k], prims[i].c[k]), chi[k] = std::max(chi[k], prims[i].c[k]);
     }
     int axis = 0;
     for (int k = 1; k < 3; ++k) {
       if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
     }
     const int32_t mid = t.begin + (t.end - t.begin) / 2;
-    std::nth_element(order.begin() + t.begin, order.begin() + mid, order.begin() + t.end,
-                     [&](int32_t a, int32_t b) {
-                       const double ca = lo[3 * a + axis] + hi[3 * a + axis];
-                       const double cb = lo[3 * b + axis] + hi[3 * b + axis];
-                       return ca < cb || (ca == cb && a < b);  // total order: the same tree on every platform
+    std::nth_element(prims.begin() + t.begin, prims.begin() + mid, prims.begin() + t.end,
+                     [axis](const Prim& a, const Prim& b) {
+                       // A total order: the same tree on every platform.
+                       return a.c[axis] < b.c[axis] || (a.c[axis] == b.c[axis] && a.id < b.id);
                      });
-    node.first = static_cast<int32_t>(nodes.size());
-    node.count = 0;
-    nodes[t.node] = node;
+    const int32_t left = static_cast<int32_t>(nodes.size());
+    nodes[t.node].first = left;
+    nodes[t.node].count = 0;
     nodes.push_back(BvhNode{});
     nodes.push_back(BvhNode{});
-    stack.push_back({node.first, t.begin, mid});
-    stack.push_back({node.first + 1, mid, t.end});
+    stack.push_back({left, t.begin, mid});
+    stack.push_back({left + 1, mid, t.end});
+  }
+  std::vector<double> sorted_points(points.size());
+  std::vector<int32_t> sorted_ids(n);
+  for (size_t i = 0; i < n; ++i) {
+    std::copy_n(&points[stride * prims[i].id], stride, &sorted_points[stride * i]);
+    sorted_ids[i] = ids[prims[i].id];
+  }
+  points.swap(sorted_points);
+  ids.swap(sorted_ids);
+  // Children always come after their parent, so one backward pass fills every box from below.
+  for (size_t j = nodes.size(); j-- > 0;) {
+    BvhNode& node = nodes[j];
+    for (int k = 0; k < 3; ++k) node.lo[k] = kInf, node.hi[k] = -kInf;
+    if (node.count > 0) {
+      for (size_t q = stride * node.first; q < stride * (node.first + node.count); q += 3) {
+        for (int k = 0; k < 3; ++k)
+          node.lo[k] = std::min(node.lo[k], points[q + k]), node.hi[k] = std::max(node.hi[k], points[q + k]);
+      }
+    } else {
+      for (const BvhNode& c : {nodes[node.first], nodes[node.first + 1]}) {
+        for (int k = 0; k < 3; ++k)
+          node.lo[k] = std::min(node.lo[k], c.lo[k]), node.hi[k] = std::max(node.hi[k], c.hi[k]);
+      }
+    }
   }
   return nodes;
 }
@@ -229,24 +255,30 @@ SurfaceSamples sample_flat(const FlatTriangles& t, size_t count, uint32_t seed, 
 
 // Distances from each sample to the hierarchy; with the hit faces if `hits` is given. The samples come in
 // face order, so the previous answer plus the step between the two samples bounds the next distance (triangle
-// inequality) and prunes most of the tree.
+// inequality) and prunes most of the tree. Blocks of samples start afresh, so they run on any number of
+// threads with the same result.
 std::vector<double> distances(const SurfaceSamples& s, const TriangleBvh& bvh, std::vector<int32_t>* hits) {
+  constexpr int64_t kBlock = 4096;
+  const int64_t n = static_cast<int64_t>(s.points.size());
   std::vector<double> d(s.points.size());
   if (hits) hits->resize(s.points.size());
-  double prev_d = kInf;
-  Vec3 prev_p(0, 0, 0);
-  for (size_t i = 0; i < s.points.size(); ++i) {
-    const Vec3& p = s.points[i];
-    ClosestPoint c;
-    if (std::isfinite(prev_d)) {
-      const double bound = (prev_d + (p - prev_p).norm()) * (1 + 1e-12) + 1e-300;
-      c = bvh.closest_within(p, bound);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t block = 0; block < (n + kBlock - 1) / kBlock; ++block) {
+    double prev_d = kInf;
+    Vec3 prev_p(0, 0, 0);
+    for (int64_t i = block * kBlock; i < std::min(n, (block + 1) * kBlock); ++i) {
+      const Vec3& p = s.points[i];
+      ClosestPoint c;
+      if (std::isfinite(prev_d)) {
+        const double bound = (prev_d + (p - prev_p).norm()) * (1 + 1e-12) + 1e-300;
+        c = bvh.closest_within(p, bound);
+      }
+      if (c.index < 0) c = bvh.closest(p);  // the bound lost to rounding, or the block's first sample
+      d[i] = c.distance;
+      if (hits) (*hits)[i] = c.index;
+      prev_d = c.distance;
+      prev_p = p;
     }
-    if (c.index < 0) c = bvh.closest(p);  // the bound lost to rounding, or the first sample
-    d[i] = c.distance;
-    if (hits) (*hits)[i] = c.index;
-    prev_d = c.distance;
-    prev_p = p;
   }
   return d;
 }
@@ -374,24 +406,10 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 
 TriangleBvh::TriangleBvh(const Mesh& mesh) {
   FlatTriangles t = flatten(mesh);
-  const size_t n = t.ids.size();
-  if (n == 0) throw MeshError("metrics: cannot build a hierarchy over a mesh with no face");
-  std::vector<double> lo(3 * n), hi(3 * n);
-  for (size_t f = 0; f < n; ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = t.corners[9 * f + k], y = t.corners[9 * f + 3 + k], z = t.corners[9 * f + 6 + k];
-      lo[3 * f + k] = std::min({x, y, z});
-      hi[3 * f + k] = std::max({x, y, z});
-    }
-  }
-  std::vector<int32_t> order;
-  nodes_ = build_nodes(lo, hi, order);
-  corners_.resize(9 * n);
-  ids_.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    std::copy_n(&t.corners[9 * order[i]], 9, &corners_[9 * i]);
-    ids_[i] = t.ids[order[i]];
-  }
+  if (t.ids.empty()) throw MeshError("metrics: cannot build a hierarchy over a mesh with no face");
+  nodes_ = build_hierarchy(t.corners, t.ids, 3);
+  corners_ = std::move(t.corners);
+  ids_ = std::move(t.ids);
 }
 
 ClosestPoint TriangleBvh::closest_within(const Vec3& p, double bound) const {
@@ -406,24 +424,13 @@ ClosestPoint TriangleBvh::closest(const Vec3& p) const {
 }
 
 SegmentBvh::SegmentBvh(const std::vector<Segment3>& segments) {
-  const size_t n = segments.size();
-  if (n == 0) throw MeshError("metrics: cannot build a hierarchy over no segments");
-  std::vector<double> lo(3 * n), hi(3 * n);
-  for (size_t s = 0; s < n; ++s) {
-    for (int k = 0; k < 3; ++k) {
-      lo[3 * s + k] = std::min(segments[s].a[k], segments[s].b[k]);
-      hi[3 * s + k] = std::max(segments[s].a[k], segments[s].b[k]);
-    }
-  }
-  std::vector<int32_t> order;
-  nodes_ = build_nodes(lo, hi, order);
-  ends_.resize(6 * n);
-  ids_.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const Segment3& s = segments[order[i]];
-    for (int k = 0; k < 3; ++k) ends_[6 * i + k] = s.a[k], ends_[6 * i + 3 + k] = s.b[k];
-    ids_[i] = order[i];
-  }
+  if (segments.empty()) throw MeshError("metrics: cannot build a hierarchy over no segments");
+  ends_.reserve(6 * segments.size());
+  for (const Segment3& s : segments)
+    ends_.insert(ends_.end(), {s.a[0], s.a[1], s.a[2], s.b[0], s.b[1], s.b[2]});
+  ids_.resize(segments.size());
+  std::iota(ids_.begin(), ids_.end(), 0);
+  nodes_ = build_hierarchy(ends_, ids_, 2);
 }
 
 ClosestPoint SegmentBvh::closest_within(const Vec3& p, double bound) const {
