@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "basin/curvature.hpp"
+#include "basin/parts.hpp"
 
 namespace basin {
 
@@ -52,7 +53,9 @@ class ConcaveFit {
     ring_.reserve(64);
   }
 
-  double height(int32_t v) {
+  // max(0, -k_min) at v; `convex` receives max(0, k_max), the other principal curvature's convex part.
+  double height(int32_t v, double* convex = nullptr) {
+    if (convex) *convex = 0;
     Vec3 n(0, 0, 0);
     for (int32_t i = t_.vf_offset[v]; i < t_.vf_offset[v + 1]; ++i) {
       const int32_t f = t_.vf[i];
@@ -100,7 +103,9 @@ class ConcaveFit {
     const double det = E * G - F * F;
     const double K = (L * N - M * M) / det;
     const double H = (E * N - 2 * F * M + G * L) / (2 * det);
-    const double concave = (H + std::sqrt(std::max(0.0, H * H - K))) / rms;
+    const double root = std::sqrt(std::max(0.0, H * H - K));
+    const double concave = (H + root) / rms;
+    if (convex && std::isfinite(root - H)) *convex = std::max(0.0, (root - H) / rms);
     return std::isfinite(concave) ? std::max(0.0, concave) : 0.0;
   }
 
@@ -130,6 +135,14 @@ class ConcaveFit {
   const std::vector<char>& feature_;
   std::vector<int32_t> seen_, ring_;
 };
+
+// 99.9th percentile, the robust maximum normalise_height divides by.
+double robust_max(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(0.999 * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
 
 }  // namespace
 
@@ -209,6 +222,41 @@ std::vector<double> concave_vertex_height(const Topology& t, HeightKind kind, do
     if (t.edge_angle(e) > limit) raise_ends(e, concave_crease_curvature(t, sign, e));
   }
   return h;
+}
+
+ConcaveHeights concave_heights_with_scales(const Topology& t, double feature_angle_deg) {
+  const std::vector<int8_t> sign = outward_face_sign(t);
+  const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
+  ConcaveHeights out;
+  out.height.assign(t.vertex_count, 0.0);
+  std::vector<double> convex(t.vertex_count, 0.0);
+#pragma omp parallel
+  {
+    ConcaveFit fit(t, sign, feature);
+#pragma omp for schedule(static)
+    for (int32_t v = 0; v < t.vertex_count; ++v) out.height[v] = fit.height(v, &convex[v]);
+  }
+  // Creases as in concave_vertex_height; a convex crease's curvature goes to the convex side.
+  const double limit = feature_angle_deg * kPi / 180.0;
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (!(t.edge_angle(e) > limit)) continue;
+    const double c = concave_crease_curvature(t, sign, e);
+    std::vector<double>& side = c > 0 ? out.height : convex;
+    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+    double value = c;
+    if (c == 0 && f0 >= 0 && f1 >= 0) {
+      const Vec3 d = t.position[t.edge_vertex[2 * e]] - t.position[t.edge_vertex[2 * e + 1]];
+      const double dist = std::max((centroid(t, f0) - centroid(t, f1)).norm(), 0.5 * d.norm());
+      value = dist > 0 ? t.edge_angle(e) / dist : 0.0;
+    }
+    for (int k = 0; k < 2; ++k) {
+      double& h = side[t.edge_vertex[2 * e + k]];
+      h = std::max(h, value);
+    }
+  }
+  out.concave_scale = robust_max(out.height);
+  out.convex_scale = robust_max(convex);
+  return out;
 }
 
 }  // namespace basin
