@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "basin/decimate.hpp"
 #include "basin/error.hpp"
 #include "basin/shapes.hpp"
 #include "cli.hpp"
@@ -47,6 +48,21 @@ int run_demo(const DemoArgs& a) {
             << "  segmentation: " << seg.basins.count << " basins before merging, " << seg.regions.size()
             << " regions after (graph " << to_string(seg.graph_kind) << ", height " << to_string(options.height)
             << ") in " << std::fixed << std::setprecision(3) << seg.timings.total() << " s -> " << segmented << "\n";
+  // The main job's last step: reduce to 10% keeping the region boundaries in place.
+  Mesh reduced = shape.mesh;
+  DecimateOptions dec;
+  dec.ratio = 0.1;
+  dec.policy = BoundaryPolicy::kPreserve;
+  dec.face_labels = seg.face_labels;
+  const DecimateReport r = decimate(reduced, dec);
+  std::vector<Rgb> reduced_colours(r.face_labels.size());
+  for (size_t f = 0; f < reduced_colours.size(); ++f) reduced_colours[f] = region_colour(r.face_labels[f]);
+  const std::string decimated = (fs::path(a.out_dir) / (a.shape + "-decimated.ply")).string();
+  save.face_colors = &reduced_colours;
+  save_mesh(reduced, decimated, save);
+  std::cout << "  decimation (preserve boundaries): " << r.faces_before << " -> " << r.faces_after
+            << " faces, largest error " << std::setprecision(6) << r.max_error_relative << " of the diagonal, "
+            << to_string(r.stop) << ", in " << std::setprecision(3) << r.seconds() << " s -> " << decimated << "\n";
   return kExitOk;
 }
 }  // namespace

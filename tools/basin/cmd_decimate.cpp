@@ -1,0 +1,179 @@
+// `basin decimate IN OUT`: quadric edge-collapse decimation, optionally keeping region boundaries (segmenting
+// first when no label file is given).
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <unistd.h>
+
+#include "basin/decimate.hpp"
+#include "basin/error.hpp"
+#include "cli.hpp"
+
+namespace basin::cli {
+
+namespace {
+struct DecimateArgs {
+  std::string input, output, face_labels, vertex_labels, write_labels, json, placement = "optimal";
+  std::string preserve;  // "" (none), "lock" or "preserve"
+  double ratio = 0.1, max_error = -1;
+  size_t faces = 0;
+  bool absolute = false, quiet = false, binary = false, max_error_given = false;
+  SegmentFlags seg;
+  LoadFlags load;
+};
+
+std::vector<int32_t> read_label_file(const std::string& path, size_t expected, const char* what) {
+  std::vector<int> raw = read_labels(path);
+  if (raw.size() != expected) {
+    throw IoError(IoError::Kind::kParse, path,
+                  std::to_string(raw.size()) + " labels, but the mesh has " + std::to_string(expected) + " " + what);
+  }
+  return std::vector<int32_t>(raw.begin(), raw.end());
+}
+
+std::string report_json(const DecimateReport& r, const DecimateOptions& o, const std::string& input,
+                        double load_s, double segment_s) {
+  using nlohmann::json;
+  json j;
+  j["input"] = input;
+  j["options"] = {{"ratio", o.ratio},
+                  {"target_faces", r.target_faces},
+                  {"max_error", std::isfinite(o.max_error) ? json(o.max_error) : json(nullptr)},
+                  {"max_error_absolute", o.max_error_absolute},
+                  {"policy", to_string(o.policy)},
+                  {"placement", to_string(o.placement)}};
+  j["faces"] = {{"before", r.faces_before}, {"after", r.faces_after}};
+  j["vertices"] = {{"before", r.vertices_before}, {"after", r.vertices_after}};
+  j["collapses"] = r.collapses;
+  j["max_error"] = r.max_error;
+  j["max_error_relative"] = r.max_error_relative;
+  j["stop"] = to_string(r.stop);
+  j["refused"] = {{"locked", r.refused.locked},         {"boundary", r.refused.boundary},
+                  {"border", r.refused.border},         {"topology", r.refused.topology},
+                  {"normal_flip", r.refused.normal_flip}, {"degenerate", r.refused.degenerate},
+                  {"quality", r.refused.quality},       {"curve", r.refused.curve}};
+  json kinds;
+  for (int k = 0; k < 5; ++k) kinds[to_string(static_cast<VertexKind>(k))] = r.vertex_kinds[k];
+  j["vertex_kinds"] = kinds;
+  j["timings_s"] = {{"load", load_s},
+                    {"segment", segment_s},
+                    {"decimate_setup", r.seconds_setup},
+                    {"decimate_collapse", r.seconds_collapse},
+                    {"decimate_output", r.seconds_output}};
+  return j.dump(2) + "\n";
+}
+
+int run_decimate(const DecimateArgs& a) {
+  DecimateOptions o;
+  o.ratio = a.ratio;
+  o.target_faces = a.faces;
+  if (a.max_error_given) {
+    if (!(a.max_error >= 0)) throw OptionError("--max-error must be >= 0");
+    o.max_error = a.max_error;
+  }
+  o.max_error_absolute = a.absolute;
+  o.placement = parse_placement(a.placement);
+  o.policy = a.preserve.empty() ? BoundaryPolicy::kNone : parse_boundary_policy(a.preserve);
+  if (!(a.ratio > 0 && a.ratio <= 1)) throw OptionError("--ratio must be in (0, 1]");
+  if (a.absolute && !a.max_error_given) throw UsageError("--absolute needs --max-error");
+  const SegmentOptions seg_options = a.seg.to_options();
+  refuse_overwrite(a.input, a.output);
+  for (const std::string* p : {&a.write_labels, &a.json}) {
+    if (!p->empty()) refuse_overwrite(a.input, *p);
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  LoadedMesh in = load_input(a.input, a.load, a.quiet);
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double segment_s = 0;
+  size_t regions = 0;
+  if (!a.face_labels.empty()) {
+    o.face_labels = read_label_file(a.face_labels, in.mesh.n_faces(), "faces");
+  } else if (!a.vertex_labels.empty()) {
+    o.vertex_labels = read_label_file(a.vertex_labels, in.mesh.n_vertices(), "vertices");
+  } else if (o.policy != BoundaryPolicy::kNone || !a.write_labels.empty()) {
+    const Segmentation seg = segment(in.mesh, seg_options);
+    segment_s = seg.timings.total();
+    regions = seg.region_count();
+    o.face_labels = seg.face_labels;
+  }
+  // A progress bar only where a person watches: stderr a terminal, not --quiet.
+  if (!a.quiet && isatty(STDERR_FILENO)) {
+    o.progress = [](double f) {
+      const int w = 40, filled = static_cast<int>(f * w);
+      std::fprintf(stderr, "\rdecimate [%s%s] %3d%%", std::string(filled, '#').c_str(),
+                   std::string(w - filled, ' ').c_str(), static_cast<int>(f * 100));
+      if (f >= 1.0) std::fprintf(stderr, "\n");
+      return true;
+    };
+  }
+  const DecimateReport r = decimate(in.mesh, o);
+  SaveOptions so;
+  so.binary = a.binary;
+  std::vector<Rgb> colours;
+  if (!r.face_labels.empty()) {
+    colours.resize(r.face_labels.size());
+    for (size_t f = 0; f < colours.size(); ++f) colours[f] = region_colour(r.face_labels[f]);
+    so.face_colors = &colours;
+  }
+  save_mesh(in.mesh, a.output, so);
+  if (!a.write_labels.empty()) {
+    write_labels(a.write_labels, std::vector<int>(r.face_labels.begin(), r.face_labels.end()));
+  }
+  if (!a.json.empty()) write_file_atomic(a.json, report_json(r, o, a.input, load_s, segment_s));
+  if (!a.quiet) {
+    std::cout << std::fixed << std::setprecision(3) << a.input << ": " << r.faces_before << " -> " << r.faces_after
+              << " faces (" << r.vertices_before << " -> " << r.vertices_after << " vertices), boundaries "
+              << to_string(o.policy);
+    if (regions > 0) std::cout << " (" << regions << " regions from segmentation)";
+    std::cout << ", largest error " << std::setprecision(6) << r.max_error_relative << " of the diagonal, stop: "
+              << to_string(r.stop) << ", " << r.refused.total() << " collapses refused; load "
+              << std::setprecision(3) << load_s << " s, segment " << segment_s << " s, decimate " << r.seconds()
+              << " s -> " << a.output << "\n";
+  }
+  return kExitOk;
+}
+
+void add_decimate_command(CLI::App& app, std::function<int()>* run) {
+  auto args = std::make_shared<DecimateArgs>();
+  CLI::App* sub = app.add_subcommand("decimate", "Reduce a mesh by quadric edge collapse, keeping region boundaries");
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om)")->required();
+  sub->add_option("OUT", args->output, "Output mesh")->required();
+  auto* ratio = sub->add_option("--ratio,-r", args->ratio, "Keep this fraction of the faces, in (0, 1]")
+                    ->capture_default_str();
+  sub->add_option("--faces,-f", args->faces, "Stop at this many faces")->excludes(ratio);
+  CLI::Option* max_error = sub->add_option("--max-error", args->max_error,
+                  "Stop before an error above this (a fraction of the bounding-box diagonal)");
+  sub->add_flag("--absolute", args->absolute, "--max-error is in mesh units");
+  CLI::Option* keep = sub->add_option("--preserve-boundaries", args->preserve,
+                  "Keep region boundaries: lock (no edge across them collapses) or preserve (they move only "
+                  "along themselves)")
+      ->expected(0, 1);
+  auto* fl = sub->add_option("--face-labels", args->face_labels, "Region id per face (instead of segmenting)");
+  sub->add_option("--vertex-labels", args->vertex_labels, "Region id per vertex (instead of segmenting)")
+      ->excludes(fl);
+  sub->add_option("--write-labels", args->write_labels, "Write one region id per output face");
+  sub->add_option("--placement", args->placement, "optimal (3x3 solve) or endpoint (keep input positions)")
+      ->capture_default_str();
+  sub->add_option("--json", args->json, "Write the report as JSON");
+  sub->add_flag("--binary", args->binary, "Binary output where the format has it (ply, stl)");
+  sub->add_flag("--quiet,-q", args->quiet, "No progress, summary or warnings");
+  args->seg.add_to(*sub);
+  args->load.add_to(*sub);
+  sub->callback([run, args, keep, max_error] {
+    args->max_error_given = max_error->count() > 0;
+    // A bare --preserve-boundaries means preserve.
+    if (keep->count() > 0 && args->preserve.empty()) args->preserve = "preserve";
+    *run = [args] { return run_decimate(*args); };
+  });
+}
+
+const CommandRegistrar kRegisterDecimate(20, add_decimate_command);
+}  // namespace
+
+}  // namespace basin::cli
