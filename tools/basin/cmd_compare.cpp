@@ -1,0 +1,131 @@
+// `basin compare [IN]`: decimation with no constraints, with `lock` and with `preserve`, to the same face
+// count, measured against the input and pictured (report.md, report.json, PNGs). Without IN it runs on a
+// generated shape.
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "basin/compare.hpp"
+#include "basin/error.hpp"
+#include "basin/shapes.hpp"
+#include "cli.hpp"
+
+namespace basin::cli {
+
+namespace {
+struct CompareArgs {
+  std::string input, shape, out_dir, face_labels, view = "iso", size = "640x480", placement = "optimal";
+  std::vector<double> ratios{0.1};
+  int density = 24;
+  uint32_t seed = 7;
+  size_t samples = SampleOptions{}.samples;
+  double tolerance = CompareOptions{}.boundary_tolerance;
+  double crease_angle = CompareOptions{}.crease_angle_deg;
+  bool quiet = false;
+  SegmentFlags seg;
+  LoadFlags load;
+};
+
+int run_compare(const CompareArgs& a) {
+  if (!a.input.empty() && !a.shape.empty()) throw UsageError("give an input mesh or --shape, not both");
+  CompareOptions co;
+  co.ratios = a.ratios;
+  co.segment = a.seg.to_options();
+  co.samples.samples = a.samples;
+  co.boundary_tolerance = a.tolerance;
+  co.crease_angle_deg = a.crease_angle;
+  co.placement = parse_placement(a.placement);
+  if (a.samples < 1) throw UsageError("--samples must be >= 1");
+  if (!(a.tolerance > 0 && a.tolerance < 1)) throw UsageError("--tolerance must be in (0, 1)");
+  if (!(a.crease_angle >= 0 && a.crease_angle <= 180)) throw UsageError("--crease-angle must be in [0, 180]");
+  for (double r : a.ratios) {
+    if (!(r > 0 && r <= 1)) throw UsageError("--ratio must be in (0, 1]");
+  }
+  ReportFiles files;
+  std::tie(files.width, files.height) = parse_image_size(a.size);
+  files.view = parse_view(a.view);
+  files.colours = region_colour;
+
+  Mesh mesh;
+  std::string name;
+  if (!a.input.empty()) {
+    refuse_overwrite(a.input, a.out_dir);
+    mesh = load_input(a.input, a.load, a.quiet).mesh;
+    name = a.input;
+  } else {
+    // The built-in default, as `basin demo` makes it: irregular and rotated.
+    ShapeOptions so;
+    so.density = a.density;
+    so.irregular = true;
+    so.rotate = true;
+    so.seed = a.seed;
+    name = a.shape.empty() ? "cad-part" : a.shape;
+    mesh = make_shape(name, so).mesh;
+  }
+  if (!a.face_labels.empty()) {
+    const std::vector<int> labels = read_labels(a.face_labels);
+    if (labels.size() != mesh.n_faces()) {
+      throw IoError(IoError::Kind::kParse, a.face_labels,
+                    std::to_string(labels.size()) + " labels for a mesh of " +
+                        std::to_string(mesh.n_faces()) + " faces");
+    }
+    co.face_labels.assign(labels.begin(), labels.end());
+  }
+  ensure_dir(a.out_dir);
+  const Comparison c = compare_decimations(mesh, co);
+  write_comparison(c, mesh, name, a.out_dir, files);
+  if (!a.quiet) {
+    std::cout << name << ": " << c.faces << " faces, " << c.regions << " regions"
+              << (c.segmented ? " (segmented)" : " (given labels)") << "\n";
+    for (const RatioResult& run : c.runs) {
+      std::cout << "  ratio " << run.ratio << " (target " << run.target_faces << " faces):\n";
+      for (const MethodResult& m : run.methods) {
+        std::cout << "    " << std::left << std::setw(9) << to_string(m.policy) << std::right << std::setw(8)
+                  << m.report.faces_after << " faces  Hausdorff " << std::setprecision(4)
+                  << m.surface.distance.hausdorff * 100 << "%  RMS " << m.surface.distance.rms * 100
+                  << "%  boundary kept " << m.boundary.kept_fraction << "  crease kept "
+                  << m.creases.kept_fraction << "  " << std::fixed << std::setprecision(3) << m.seconds
+                  << " s" << std::defaultfloat << "\n";
+      }
+    }
+    std::cout << "  -> " << (std::filesystem::path(a.out_dir) / "report.md").string() << ", report.json, "
+              << "segmentation.png, overview.png\n";
+  }
+  return kExitOk;
+}
+
+void add_compare_command(CLI::App& app, std::function<int()>* run) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "compare",
+      "Decimate three ways (none, lock, preserve) to the same face count; measure and picture them");
+  sub->add_option("IN", args->input, "Input mesh; without it a generated shape (--shape, default cad-part)");
+  sub->add_option("--out-dir", args->out_dir, "Where report.md, report.json and the PNGs go")->required();
+  sub->add_option("--ratio", args->ratios, "Face ratio in (0, 1]; repeat for several")->capture_default_str();
+  sub->add_option("--face-labels", args->face_labels, "One region id per face (default: segment the input)");
+  sub->add_option("--shape", args->shape, "Without IN: cube, sparse-cube, cylinder, sphere, torus, cad-part");
+  sub->add_option("--density", args->density, "With --shape: grid cells per unit side")
+      ->capture_default_str();
+  sub->add_option("--seed", args->seed, "With --shape: seed of the triangulation and rotation")
+      ->capture_default_str();
+  sub->add_option("--samples", args->samples, "Surface samples each way for the distances")
+      ->capture_default_str();
+  sub->add_option("--tolerance", args->tolerance,
+                  "A boundary counts as kept within this fraction of the diagonal of an output edge")
+      ->capture_default_str();
+  sub->add_option("--crease-angle", args->crease_angle, "Input edges sharper than this (degrees) are creases")
+      ->capture_default_str();
+  sub->add_option("--placement", args->placement, "optimal, endpoint")->capture_default_str();
+  sub->add_option("--view", args->view, "iso, front, back, left, right, top, bottom")->capture_default_str();
+  sub->add_option("--size", args->size, "Size of each picture, WxH pixels")->capture_default_str();
+  sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
+  args->seg.add_to(*sub);
+  args->load.add_to(*sub);
+  sub->callback([run, args] { *run = [args] { return run_compare(*args); }; });
+}
+
+const CommandRegistrar kRegisterCompare(70, add_compare_command);
+}  // namespace
+
+}  // namespace basin::cli
