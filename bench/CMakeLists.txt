@@ -12,3 +12,8 @@ foreach(src ${BASIN_BENCH_SOURCES})
   endforeach()
   basin_warnings(${name})
 endforeach()
+# The decimation peers (Debian packages), for the decimate bench only.
+if(TARGET decimate_bench)
+  find_package(meshoptimizer REQUIRED)
+  target_link_libraries(decimate_bench PRIVATE meshoptimizer::meshoptimizer OpenMeshTools)
+endif()
