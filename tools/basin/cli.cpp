@@ -39,7 +39,16 @@ void ensure_dir(const std::string& dir) {
 }
 
 void SegmentFlags::add_to(CLI::App& app) {
-  app.add_option("--height", height, "Height function: covariance (eqs. 4-7), total (eq. 3), dihedral")
+  app_ = &app;
+  const SegmentOptions parts = mode_options(SegmentMode::kParts);
+  app.add_option("--mode", mode,
+                 "Preset: features (every crease a boundary, for decimation: the defaults shown here) or parts "
+                 "(concave folds only, the minima rule: height " +
+                     std::string(to_string(parts.height)) + ", smooth " + std::to_string(parts.smooth) +
+                     ", and the part count chosen automatically unless --regions or --threshold is given). "
+                     "Flags given override the preset")
+      ->capture_default_str();
+  app.add_option("--height", height, "Height function: covariance (eqs. 4-7), total (eq. 3), dihedral, concave, concave-dihedral")
       ->capture_default_str();
   app.add_option("--graph", graph, "Watershed graph: vertex, edge (the dual of 4.3), auto")->capture_default_str();
   app.add_option("--threshold,-T", threshold, "Merge threshold T, a fraction of the height range")
@@ -56,23 +65,37 @@ void SegmentFlags::add_to(CLI::App& app) {
 }
 
 SegmentOptions SegmentFlags::to_options() const {
-  SegmentOptions o;
-  o.height = parse_height_kind(height);
-  o.graph = parse_graph_kind(graph);
-  o.saliency = parse_saliency(saliency);
+  SegmentOptions o = mode_options(segment_mode());
+  // In features mode every flag applies (its defaults are the preset); in parts mode only those given.
+  const bool features = segment_mode() == SegmentMode::kFeatures;
+  auto use = [&](const char* flag) { return features || given(flag); };
   if (!(threshold >= 0) || !std::isfinite(threshold)) throw OptionError("--threshold must be a number >= 0");
   if (regions < 0) throw OptionError("--regions must be >= 1");
   if (!(flat >= 0 && flat <= 1)) throw OptionError("--flat must be in [0, 1]");
   if (smooth < 0 || smooth > 10000) throw OptionError("--smooth must be in 0..10000");
   if (!(feature_angle >= 0 && feature_angle <= 180)) throw OptionError("--feature-angle must be in [0, 180]");
   if (!(min_depth >= 0) || !std::isfinite(min_depth)) throw OptionError("--min-depth must be a number >= 0");
-  o.threshold = threshold;
-  o.min_depth = min_depth;
-  o.regions = regions;
-  o.flat = flat;
-  o.smooth = smooth;
-  o.feature_angle_deg = feature_angle;
+  if (use("--height")) o.height = parse_height_kind(height);
+  if (use("--graph")) o.graph = parse_graph_kind(graph);
+  if (use("--saliency")) o.saliency = parse_saliency(saliency);
+  if (use("--threshold")) o.threshold = threshold;
+  if (use("--min-depth")) o.min_depth = min_depth;
+  if (use("--regions")) o.regions = regions;
+  if (use("--flat")) o.flat = flat;
+  if (use("--smooth")) o.smooth = smooth;
+  if (use("--feature-angle")) o.feature_angle_deg = feature_angle;
   return o;
+}
+
+bool SegmentFlags::automatic_count() const {
+  return segment_mode() == SegmentMode::kParts && !given("--regions") && !given("--threshold");
+}
+
+Segmentation SegmentFlags::run(const Mesh& mesh, std::vector<double> volume_height) const {
+  const SegmentOptions o = to_options();
+  if (automatic_count()) return segment_parts(mesh, o);
+  if (volume_height.empty()) return segment(mesh, o);
+  return segment_with_heights(mesh, std::move(volume_height), o);
 }
 
 void LoadFlags::add_to(CLI::App& app) {
@@ -117,13 +140,16 @@ LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quie
   return m;
 }
 
-std::string segmentation_json(const Segmentation& seg, const SegmentOptions& o, const std::string& input) {
+std::string segmentation_json(const Segmentation& seg, const SegmentOptions& o, const std::string& input,
+                              SegmentMode mode, bool automatic_regions) {
   using nlohmann::json;
   auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json j;
   j["input"] = input;
   j["faces"] = seg.face_labels.size();
   j["vertices"] = seg.vertex_labels.size();
+  j["mode"] = to_string(mode);
+  j["automatic_regions"] = automatic_regions;
   j["options"] = {{"height", to_string(o.height)},   {"graph", to_string(o.graph)},
                   {"graph_used", to_string(seg.graph_kind)}, {"threshold", o.threshold}, {"min_depth", o.min_depth},
                   {"effective_threshold", seg.effective_threshold}, {"height_range", seg.height_range},

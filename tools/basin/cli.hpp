@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "basin/io.hpp"
+#include "basin/parts.hpp"
 #include "basin/segment.hpp"
 
 namespace basin::cli {
@@ -24,8 +25,9 @@ void refuse_overwrite(const std::string& input, const std::string& output);
 /// Throws UsageError when `dir` exists and is not a directory; creates it otherwise.
 void ensure_dir(const std::string& dir);
 
-/// The flags of `basin segment`, mapped 1:1 onto SegmentOptions.
+/// The flags of `basin segment`, mapped 1:1 onto SegmentOptions, over the preset of --mode (parts.hpp).
 struct SegmentFlags {
+  std::string mode = "features";
   std::string height = "total", graph = "auto", saliency = "depth";
   double threshold = SegmentOptions{}.threshold;
   double min_depth = SegmentOptions{}.min_depth;
@@ -34,7 +36,19 @@ struct SegmentFlags {
   int smooth = SegmentOptions{}.smooth;
   double feature_angle = SegmentOptions{}.feature_angle_deg;
   void add_to(CLI::App& app);
-  SegmentOptions to_options() const;  ///< throws OptionError for bad names or ranges
+  /// The mode's preset (mode_options), with every flag given on the command line applied over it. Throws
+  /// OptionError for bad names or ranges.
+  SegmentOptions to_options() const;
+  SegmentMode segment_mode() const { return parse_segment_mode(mode); }
+  /// --mode parts with neither --regions nor --threshold: the part count is chosen automatically.
+  bool automatic_count() const;
+  /// Segments as the flags say: segment_parts when automatic_count() (volume heights, if any, are not used:
+  /// parts need the concavity height), else segment_with_heights when `volume_height` is given, else segment().
+  Segmentation run(const Mesh& mesh, std::vector<double> volume_height = {}) const;
+
+ private:
+  bool given(const char* flag) const { return app_ != nullptr && app_->count(flag) > 0; }
+  const CLI::App* app_ = nullptr;
 };
 
 /// Load flags shared by commands that read a mesh.
@@ -51,8 +65,10 @@ Rgb region_colour(int region);
 /// Loads `path`, prints load warnings to stderr (unless quiet), returns the mesh.
 LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quiet);
 
-/// JSON text of a segmentation (options, regions, timings).
-std::string segmentation_json(const Segmentation& seg, const SegmentOptions& options, const std::string& input);
+/// JSON text of a segmentation (mode, options, regions, timings). `automatic_regions`: the count was chosen by
+/// the parts rule.
+std::string segmentation_json(const Segmentation& seg, const SegmentOptions& options, const std::string& input,
+                              SegmentMode mode = SegmentMode::kFeatures, bool automatic_regions = false);
 
 /// A subcommand adds itself to the app and, when chosen, sets `*run` to its body.
 using CommandFactory = void (*)(CLI::App& app, std::function<int()>* run);

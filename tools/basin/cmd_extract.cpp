@@ -1,4 +1,5 @@
-// `basin extract IN --face-labels FILE --out-dir DIR`: each region as its own mesh (the paper's Fig. 17).
+// `basin extract IN --face-labels FILE --out-dir DIR`: each region as its own mesh (the paper's Fig. 17; with
+// --mode parts, the parts of an organic shape).
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -31,7 +32,7 @@ int run_extract(const ExtractArgs& a) {
                         std::to_string(in.mesh.n_faces()) + " faces");
     }
   } else {
-    const Segmentation seg = segment(in.mesh, a.seg.to_options());
+    const Segmentation seg = a.seg.run(in.mesh);  // --mode parts: the parts as separate meshes
     labels.assign(seg.face_labels.begin(), seg.face_labels.end());
   }
   ensure_dir(a.out_dir);

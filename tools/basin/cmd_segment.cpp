@@ -29,7 +29,7 @@ int run_segment(const SegmentArgs& a) {
   std::vector<double> volume_height;
   LoadedMesh in = load_mesh_or_volume(a.input, a.load, a.volume, a.quiet, volume_height);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Segmentation seg = segment_input(in.mesh, std::move(volume_height), options);
+  Segmentation seg = a.seg.run(in.mesh, std::move(volume_height));
   std::vector<Rgb> colours(seg.face_labels.size());
   for (size_t f = 0; f < colours.size(); ++f) colours[f] = region_colour(seg.face_labels[f]);
   SaveOptions so;
@@ -38,13 +38,15 @@ int run_segment(const SegmentArgs& a) {
   save_mesh(in.mesh, a.output, so);
   if (!a.face_labels.empty()) write_labels(a.face_labels, seg.face_labels);
   if (!a.vertex_labels.empty()) write_labels(a.vertex_labels, seg.vertex_labels);
-  if (!a.json.empty()) write_file_atomic(a.json, segmentation_json(seg, options, a.input));
+  if (!a.json.empty()) write_file_atomic(a.json, segmentation_json(seg, options, a.input, a.seg.segment_mode(),
+                                                                     a.seg.automatic_count()));
   if (!a.quiet) {
     std::cout << a.input << ": " << in.mesh.n_faces() << " faces, " << seg.basins.count << " basins, "
-              << seg.regions.size() << " regions (height " << to_string(options.height) << ", graph "
-              << to_string(seg.graph_kind) << ", "
-              << (options.regions > 0 ? "regions " + std::to_string(options.regions)
-                                      : "threshold " + std::to_string(options.threshold))
+              << seg.regions.size() << " regions (mode " << a.seg.mode << ", height " << to_string(options.height)
+              << ", graph " << to_string(seg.graph_kind) << ", "
+              << (a.seg.automatic_count() ? std::string("automatic count")
+                  : options.regions > 0   ? "regions " + std::to_string(options.regions)
+                                          : "threshold " + std::to_string(options.threshold))
               << "); load " << std::fixed << std::setprecision(3) << load_s << " s, segment "
               << seg.timings.total() << " s -> " << a.output << "\n";
   }
