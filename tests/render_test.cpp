@@ -165,6 +165,29 @@ TEST(Render, SideBySide) {
   EXPECT_EQ(s.at(18, 20), (Rgb{0, 0, 0}));
 }
 
+// Captions: a capital I of the 5 x 7 font is 11 pixels (3 + 5 + 3), twice as large 44; lower case is the
+// same; characters the font lacks and text off the image draw nothing.
+TEST(Render, DrawText) {
+  const Rgb white{255, 255, 255}, black{0, 0, 0};
+  auto count = [&](const Image& img) {
+    size_t n = 0;
+    for (int y = 0; y < img.height; ++y) {
+      for (int x = 0; x < img.width; ++x) n += img.at(x, y) == black;
+    }
+    return n;
+  };
+  Image a(40, 20, white);
+  draw_text(a, 1, 1, "I", black, 1);
+  EXPECT_EQ(count(a), 11u);
+  Image b(40, 20, white);
+  draw_text(b, 1, 1, "i", black, 2);
+  EXPECT_EQ(count(b), 44u);
+  Image c(40, 20, white);
+  draw_text(c, 1, 1, "~ ", black, 1);
+  draw_text(c, -100, 50, "SEGMENTATION", black, 3);
+  EXPECT_EQ(count(c), 0u);
+}
+
 TEST(RenderCli, WritesThePicture) {
   test::TempDir dir;
   const Shape cube = make_cube();

@@ -268,11 +268,19 @@ void write_comparison(const Comparison& c, const Mesh& input, const std::string&
   seg.lines.push_back({label_boundary_segments(input, as_int(c.face_labels)), {0, 0, 0}, 2});
   const Image segmentation = render(input, seg);
   write_png(path("segmentation.png"), segmentation);
+  // Overview tiles carry captions (the single pictures stay clean).
+  const int text_scale = std::max(1, files.height / 240);
+  auto captioned = [&](Image img, const std::string& caption) {
+    draw_text(img, 4 * text_scale, 4 * text_scale, caption, {0, 0, 0}, text_scale);
+    return img;
+  };
 
   // Each output, shaded in its regions' colours with its edges drawn (Fig. 18 (b), (d)).
   std::vector<Image> rows;
   for (size_t r = 0; r < c.runs.size(); ++r) {
-    std::vector<Image> row{segmentation};
+    std::ostringstream head;
+    head << "input " << c.faces << " faces " << c.regions << " regions";
+    std::vector<Image> row{captioned(segmentation, head.str())};
     for (size_t k = 0; k < c.runs[r].methods.size(); ++k) {
       const MethodResult& m = c.runs[r].methods[k];
       RenderOptions mo = ro;
@@ -282,8 +290,12 @@ void write_comparison(const Comparison& c, const Mesh& input, const std::string&
         mo.face_colours = &out_colours;
       }
       mo.wireframe = true;
-      row.push_back(render(m.mesh, mo));
-      write_png(path(method_picture_name(c, r, k)), row.back());
+      const Image picture = render(m.mesh, mo);
+      write_png(path(method_picture_name(c, r, k)), picture);
+      std::ostringstream caption;
+      caption << to_string(m.policy) << " " << m.report.faces_after << " faces  hd "
+              << percent(m.surface.distance.hausdorff);
+      row.push_back(captioned(picture, caption.str()));
     }
     rows.push_back(side_by_side(row, 8));
   }

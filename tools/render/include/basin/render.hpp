@@ -81,6 +81,11 @@ Image side_by_side(const std::vector<Image>& images, int gap = 8, Rgb background
 /// Images placed top to bottom (left edges aligned), the rest filled with `background`.
 Image stack_rows(const std::vector<Image>& images, Rgb background = {255, 255, 255});
 
+/// Draws `text` with its top-left corner at (x, y) in a 5 x 7 bitmap font, each font pixel `scale` pixels
+/// square (6 x scale pixels a character). Letters come out as capitals; characters the font lacks are left
+/// blank; whatever falls outside the image is clipped.
+void draw_text(Image& image, int x, int y, const std::string& text, Rgb colour, int scale = 2);
+
 /// Writes an 8-bit RGB PNG atomically (temporary file beside `path`, then renamed). Throws IoError(kWrite).
 void write_png(const std::string& path, const Image& image);
 /// Reads a PNG of any colour type as 8-bit RGB (alpha dropped). Throws IoError.
