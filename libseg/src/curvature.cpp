@@ -10,6 +10,7 @@ namespace basin {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int32_t kParallelMin = kParallelMinElements;
 
 // Largest eigenvalue of the covariance of the face normals around v (eqs. 4-7, 1/N normalisation).
 double covariance_height(const Topology& t, int32_t v) {
@@ -141,12 +142,12 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
   std::vector<double> h(t.vertex_count, 0.0);
   switch (kind) {
     case HeightKind::kCovariance:
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMin)
       for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = covariance_height(t, v);
       break;
     case HeightKind::kTotal: {
       const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
-#pragma omp parallel
+#pragma omp parallel if (t.vertex_count > kParallelMin)
       {
         // Each thread keeps its own stamp array (a thread's vertices write their own ids into it).
         std::vector<int32_t> stamp(t.vertex_count, -1), ring;
@@ -224,7 +225,7 @@ void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int3
   const int32_t n = static_cast<int32_t>(offsets.size()) - 1;
   std::vector<double> next(h.size());
   for (int it = 0; it < iterations; ++it) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (int32_t v = 0; v < n; ++v) {
       // A node averages only with nodes of its own class: a feature node along its crease (evening out the
       // ridge, whose height varies with the triangulation, without lowering it), any other node with the

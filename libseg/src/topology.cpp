@@ -5,13 +5,17 @@
 
 namespace basin {
 
+namespace {
+constexpr int32_t kParallelMin = kParallelMinElements;
+}  // namespace
+
 Topology build_topology(const Mesh& mesh) {
   Topology t;
   t.vertex_count = static_cast<int32_t>(mesh.n_vertices());
   t.face_count = static_cast<int32_t>(mesh.n_faces());
   t.edge_count = static_cast<int32_t>(mesh.n_edges());
   t.position.resize(t.vertex_count);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMin)
   for (int32_t v = 0; v < t.vertex_count; ++v) t.position[v] = mesh.point(Mesh::VertexHandle(v));
 
   t.tri.resize(3 * static_cast<size_t>(t.face_count));
@@ -19,7 +23,7 @@ Topology build_topology(const Mesh& mesh) {
   t.face_normal.resize(t.face_count);
   t.face_area.resize(t.face_count);
   // Faces and edges are filled independently (each writes its own slots): parallel where OpenMP is on.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (t.face_count > kParallelMin)
   for (int32_t f = 0; f < t.face_count; ++f) {
     auto h = mesh.halfedge_handle(Mesh::FaceHandle(f));
     for (int k = 0; k < 3; ++k) {
@@ -38,7 +42,7 @@ Topology build_topology(const Mesh& mesh) {
 
   t.edge_vertex.resize(2 * static_cast<size_t>(t.edge_count));
   t.edge_face.resize(2 * static_cast<size_t>(t.edge_count));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (t.edge_count > kParallelMin)
   for (int32_t e = 0; e < t.edge_count; ++e) {
     const auto h0 = mesh.halfedge_handle(Mesh::EdgeHandle(e), 0);
     const auto h1 = mesh.halfedge_handle(Mesh::EdgeHandle(e), 1);
@@ -49,7 +53,7 @@ Topology build_topology(const Mesh& mesh) {
   }
 
   t.edge_angles.assign(t.edge_count, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (t.edge_count > kParallelMin)
   for (int32_t e = 0; e < t.edge_count; ++e) {
     const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
     if (f0 < 0 || f1 < 0) continue;

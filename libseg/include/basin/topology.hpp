@@ -8,6 +8,10 @@
 
 namespace basin {
 
+/// Per-element passes run in parallel (OpenMP) only above this many elements: below it a parallel region costs
+/// more than it saves.
+constexpr int32_t kParallelMinElements = 20000;
+
 struct Topology {
   int32_t vertex_count = 0, face_count = 0, edge_count = 0;
   std::vector<Vec3> position;        ///< per vertex
