@@ -142,6 +142,22 @@ TEST(Constraints, CubePatchesGiveCornersAndCurves) {
   EXPECT_EQ(along, 12u * (d - 2));
 }
 
+TEST(Constraints, FeatureEdgesAreCurvesUnderPreserve) {
+  const int d = 8;
+  const Shape s = make_cube(shape_options(d, false));
+  ConstraintOptions o;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.face_labels.assign(s.mesh.n_faces(), 7);  // one label: only the cube's 90-degree edges are curves
+  const Constraints c = classify(s.mesh, o);
+  EXPECT_EQ(c.count(VertexKind::kCorner), 8u) << "three feature edges meet at each corner";
+  EXPECT_EQ(c.count(VertexKind::kBoundary), 12u * (d - 1)) << "vertices inside the 12 sharp cube edges";
+  size_t bits = 0;
+  for (uint8_t m : c.face_feature) bits += (m & 1) + ((m >> 1) & 1) + ((m >> 2) & 1);
+  EXPECT_EQ(bits, 2u * 12u * d) << "each sharp edge is marked in both of its faces";
+  o.feature_angle_deg = 180;
+  EXPECT_EQ(classify(s.mesh, o).count(VertexKind::kInterior), s.mesh.n_vertices()) << "features off";
+}
+
 TEST(Constraints, KeptBordersAreLockedAndFreedBordersMoveAlongThem) {
   const Mesh m = square_with_centre();
   ConstraintOptions o;
@@ -207,6 +223,9 @@ TEST(Decimate, BadOptionsAreRefused) {
   o.vertex_labels = {1};
   EXPECT_THROW(decimate(m, o), OptionError);
   o.vertex_labels.clear();
+  o.feature_angle_deg = 200;
+  EXPECT_THROW(decimate(m, o), OptionError);
+  o.feature_angle_deg = 60;
   o.policy = BoundaryPolicy::kLock;
   EXPECT_THROW(decimate(m, o), OptionError) << "lock without labels";
   Mesh empty;
@@ -333,10 +352,10 @@ double crease_kept(const Mesh& in, double ratio, double* faces_out = nullptr) {
   return kept(sharp_edge_segments(in, 60.0), mesh_edge_segments(m), bbox_diagonal(in), 0.001);
 }
 
-// Issue 3 asks every sample on edges sharper than 60 degrees to stay within 0.1% of the diagonal of an output
-// edge at 10%, and 96% of them on fandisk at 3%. Met: fandisk at 10%. Not met yet (DISABLED_ below, figures
-// printed): the generated part keeps about 0.995 at 10% (short crease runs where the segmentation's boundary
-// leaves the crease by one ring), fandisk about 0.86 at 3%.
+// Issue 3 asks every sample on edges sharper than 60 degrees to stay within 0.1% of the diagonal of an output edge
+// at 10%, and 96% of them on fandisk at 3%. Met: fandisk and the generated part at 10% (with the decimator's own
+// feature edges, DecimateOptions::feature_angle_deg, where the segmentation's boundary leaves a crease). Not met
+// yet (DISABLED_ below, figure printed): fandisk at 3%, about 0.87.
 TEST(Decimate, FandiskCreasesSurviveAtTenPercent) {
   BASIN_REQUIRE_SHARED_MESH(path, "fandisk.obj");
   const LoadedMesh in = load_mesh(path);
@@ -346,7 +365,7 @@ TEST(Decimate, FandiskCreasesSurviveAtTenPercent) {
   EXPECT_GE(k, 1.0 - 1e-9);
 }
 
-TEST(Decimate, DISABLED_CadPartCreasesSurviveAtTenPercent) {
+TEST(Decimate, CadPartCreasesSurviveAtTenPercent) {
   const Shape s = make_cad_part(shape_options(40, true, true));
   double faces = 0;
   const double k = crease_kept(s.mesh, 0.1, &faces);

@@ -16,7 +16,7 @@ int32_t face_label_from_vertices(int32_t a, int32_t b, int32_t c) {
   return std::min({a, b, c});
 }
 
-EdgeKind edge_kind(const Mesh& mesh, Mesh::EdgeHandle e, const Constraints& c) {
+EdgeKind edge_kind(const Mesh& mesh, Mesh::EdgeHandle e, const Constraints& c, const std::vector<uint8_t>& sharp) {
   const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
   if (c.lock_vertex_labels &&
       c.vertex_label[mesh.from_vertex_handle(h0).idx()] != c.vertex_label[mesh.to_vertex_handle(h0).idx()]) {
@@ -27,6 +27,7 @@ EdgeKind edge_kind(const Mesh& mesh, Mesh::EdgeHandle e, const Constraints& c) {
       c.face_label[mesh.face_handle(h0).idx()] != c.face_label[mesh.face_handle(h1).idx()]) {
     return EdgeKind::kBoundary;
   }
+  if (!sharp.empty() && sharp[e.idx()]) return EdgeKind::kBoundary;
   return EdgeKind::kInner;
 }
 
@@ -76,6 +77,45 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
                            (o.policy == BoundaryPolicy::kLock && !c.lock_vertex_labels);
   c.face_boundaries = face_policy;
 
+  // Feature edges (preserve): sharper than the feature angle, between two faces of non-zero area.
+  std::vector<uint8_t> sharp;
+  if (o.policy == BoundaryPolicy::kPreserve && o.feature_angle_deg < 180) {
+    const double cos_feature = std::cos(o.feature_angle_deg * 3.14159265358979323846 / 180.0);
+    std::vector<Vec3> normals(nf);
+    for (auto f : mesh.faces()) {
+      auto fv = mesh.cfv_iter(f);
+      const Vec3 p0 = mesh.point(*fv), p1 = mesh.point(*++fv), p2 = mesh.point(*++fv);
+      const Vec3 n = (p1 - p0) % (p2 - p0);
+      const double l = n.norm();
+      normals[f.idx()] = l > 0 ? n / l : Vec3(0, 0, 0);
+    }
+    sharp.assign(mesh.n_edges(), 0);
+    bool any = false;
+    for (auto e : mesh.edges()) {
+      if (mesh.is_boundary(e)) continue;
+      const Vec3& n0 = normals[mesh.face_handle(mesh.halfedge_handle(e, 0)).idx()];
+      const Vec3& n1 = normals[mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()];
+      if (n0.sqrnorm() > 0 && n1.sqrnorm() > 0 && (n0 | n1) < cos_feature) sharp[e.idx()] = any = 1;
+    }
+    if (any) {
+      c.face_feature.assign(nf, 0);
+      for (auto f : mesh.faces()) {
+        int corner[3], k = 0;
+        for (auto v : mesh.fv_range(f)) corner[k++] = v.idx();
+        for (auto h : mesh.fh_range(f)) {
+          if (!sharp[mesh.edge_handle(h).idx()]) continue;
+          // The bit of the edge from corner j to corner j + 1, found by its from-vertex.
+          const int from = mesh.from_vertex_handle(h).idx();
+          for (int j = 0; j < 3; ++j) {
+            if (corner[j] == from) c.face_feature[f.idx()] |= static_cast<uint8_t>(1u << j);
+          }
+        }
+      }
+    } else {
+      sharp.clear();
+    }
+  }
+
   const double cos_corner = std::cos(o.corner_angle_deg * 3.14159265358979323846 / 180.0);
   c.vertex_kind.assign(nv, VertexKind::kInterior);
   std::vector<int32_t> labels;
@@ -92,7 +132,11 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     for (auto f : mesh.vf_range(v)) labels.push_back(c.face_label[f.idx()]);
     std::sort(labels.begin(), labels.end());
     const size_t distinct = static_cast<size_t>(std::unique(labels.begin(), labels.end()) - labels.begin());
-    if (distinct < 2) continue;
+    bool on_feature = false;
+    if (!sharp.empty()) {
+      for (auto e : mesh.ve_range(v)) on_feature = on_feature || sharp[e.idx()];
+    }
+    if (distinct < 2 && !on_feature) continue;
     if (o.policy == BoundaryPolicy::kLock) {
       kind = VertexKind::kLocked;
       continue;
@@ -102,14 +146,16 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     for (auto h : mesh.voh_range(v)) {
       const auto e = mesh.edge_handle(h);
       if (!mesh.is_boundary(e) &&
-          c.face_label[mesh.face_handle(h).idx()] != c.face_label[mesh.opposite_face_handle(h).idx()]) {
+          (c.face_label[mesh.face_handle(h).idx()] != c.face_label[mesh.opposite_face_handle(h).idx()] ||
+           (!sharp.empty() && sharp[e.idx()]))) {
         if (boundary_edges < 2) ends[boundary_edges] = mesh.point(mesh.to_vertex_handle(h));
         ++boundary_edges;
       }
     }
-    // One curve passes through: two labels, two boundary edges, off the mesh border. Anything else (three
-    // regions, a curve touching itself, a curve meeting the border) is a corner.
-    kind = (distinct == 2 && boundary_edges == 2 && !border) ? VertexKind::kBoundary : VertexKind::kCorner;
+    // One curve passes through: at most two labels, two curve edges (region boundary or feature), off the mesh
+    // border. Anything else (three regions, a curve touching itself or ending, a curve meeting the border) is a
+    // corner.
+    kind = (distinct <= 2 && boundary_edges == 2 && !border) ? VertexKind::kBoundary : VertexKind::kCorner;
     if (kind == VertexKind::kBoundary && sharp_turn(ends[0], mesh.point(v), ends[1], cos_corner)) {
       kind = VertexKind::kCorner;
     }
@@ -129,7 +175,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     const auto h = mesh.halfedge_handle(e, 0);
     const VertexKind a = c.vertex_kind[mesh.from_vertex_handle(h).idx()];
     const VertexKind b = c.vertex_kind[mesh.to_vertex_handle(h).idx()];
-    const EdgeKind k = edge_kind(mesh, e, c);
+    const EdgeKind k = edge_kind(mesh, e, c, sharp);
     c.edge_rule[e.idx()] = static_cast<uint8_t>((can_move(a, b, k) ? kMoveFromTo : 0) |
                                                 (can_move(b, a, k) ? kMoveToFrom : 0) |
                                                 (can_merge_freely(a, b, k) ? kMoveBoth : 0));

@@ -1,11 +1,12 @@
 // Quadric edge-collapse decimation on compact arrays. Pipeline order: options, conversion in, quadrics, the
-// candidate heap, legality checks, the collapse itself, the loop, conversion out; the entry point is at the
+// candidate passes, legality checks, the collapse itself, the loop, conversion out; the entry point is at the
 // bottom.
 #include "basin/decimate.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 
 #include "basin/error.hpp"
 #include "basin/quadric.hpp"
@@ -31,6 +32,9 @@ void check_options(const DecimateOptions& o) {
   }
   if (!(o.min_quality >= 0 && o.min_quality < 1)) throw OptionError("min quality must be in [0, 1)");
   if (!(o.corner_angle_deg >= 0 && o.corner_angle_deg <= 180)) throw OptionError("corner angle must be in [0, 180]");
+  if (!(o.feature_angle_deg >= 0 && o.feature_angle_deg <= 180)) {
+    throw OptionError("feature angle must be in [0, 180]");
+  }
 }
 
 /// How a candidate collapse places the survivor. The pair (a, b) of a candidate always has a < b.
@@ -47,22 +51,18 @@ struct Option {
   Vec3 point;
 };
 
+/// An edge (a < b) and the cost of its cheapest placement when the pass began.
 struct Candidate {
   double cost;
   int32_t a, b;
-  uint32_t stamp_a, stamp_b;
-  uint32_t rank;  ///< which of the edge's options, cheapest first (the next one is tried when this is illegal)
 };
 
-// A min-heap on cost; ties broken by the endpoints so that the order never depends on the heap's history.
-struct Later {
-  bool operator()(const Candidate& x, const Candidate& y) const {
-    if (x.cost != y.cost) return x.cost > y.cost;
-    if (x.a != y.a) return x.a > y.a;
-    if (x.b != y.b) return x.b > y.b;
-    return x.rank > y.rank;
-  }
-};
+// Cost order; ties broken by the endpoints so that the order never depends on how the candidates were found.
+inline bool cheaper(const Candidate& x, const Candidate& y) {
+  if (x.cost != y.cost) return x.cost < y.cost;
+  if (x.a != y.a) return x.a < y.a;
+  return x.b < y.b;
+}
 
 enum class Verdict { kOk, kTopology, kCurve, kFlip, kDegenerate, kQuality };
 
@@ -120,10 +120,8 @@ class Decimator {
       }
     }
     vertex_alive_.assign(nv, 1);
-    stamp_.assign(nv, 0);
-    blocked_.assign(nv, 0);
+    pass_lock_.assign(nv, 0);
     mark_.assign(nv, 0);
-    curve_error_.assign(nv, 0.0);
   }
 
   // ---- quadrics ----
@@ -136,12 +134,14 @@ class Decimator {
     quadric_.assign(pos_.size(), Quadric{});
     const size_t nf = tri_.size() / 3;
     input_normal_.assign(nf, Vec3(0, 0, 0));
+    vertex_normal_.assign(pos_.size(), Vec3(0, 0, 0));
     for (size_t f = 0; f < nf; ++f) {
       const Vec3 n2 = face_cross(static_cast<int32_t>(f));
       const double len = n2.norm();
       if (!(len > 0)) continue;
       const Vec3 n = n2 / len;
       input_normal_[f] = n;
+      for (int k = 0; k < 3; ++k) vertex_normal_[tri_[3 * f + k]] += n2;  // area-weighted
       const Quadric q = Quadric::plane(n, pos_[tri_[3 * f]], 0.5 * len);
       for (int k = 0; k < 3; ++k) quadric_[tri_[3 * f + k]] += q;
       if (o_.curve_weight <= 0) continue;
@@ -220,7 +220,26 @@ class Decimator {
     const int n = edge_faces(u, v, f);
     if (n == 1) return EdgeKind::kBorder;
     if (n == 2 && c_.face_boundaries && c_.face_label[f[0]] != c_.face_label[f[1]]) return EdgeKind::kBoundary;
+    if (n == 2 && !c_.face_feature.empty() && (c_.face_feature[f[0]] & edge_bit(f[0], u, v))) {
+      return EdgeKind::kBoundary;
+    }
     return EdgeKind::kInner;
+  }
+  /// The bit of edge (u, v) in face f's feature mask (0 if f does not hold the edge).
+  uint8_t edge_bit(int32_t f, int32_t u, int32_t v) const {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t p = tri_[3 * f + k], q = tri_[3 * f + (k + 1) % 3];
+      if ((p == u && q == v) || (p == v && q == u)) return static_cast<uint8_t>(1u << k);
+    }
+    return 0;
+  }
+  /// Sets or clears edge (u, v)'s feature bit in the face across it from `not_f`.
+  void set_feature_across(int32_t u, int32_t v, int32_t not_f, bool on) {
+    for (int32_t g : faces(u)) {
+      if (g == not_f || !has_vertex(g, v)) continue;
+      const uint8_t bit = edge_bit(g, u, v);
+      c_.face_feature[g] = static_cast<uint8_t>(on ? c_.face_feature[g] | bit : c_.face_feature[g] & ~bit);
+    }
   }
   /// Calls fn(n) once for every neighbour n of v, in the order of v's face list.
   template <class Fn>
@@ -262,12 +281,43 @@ class Decimator {
     const double t = l > 0 ? std::clamp(dot(p - a, ab) / l, 0.0, 1.0) : 0.0;
     return (p - (a + t * ab)).norm();
   }
-  /// A bound on how far the input curve through v lies from the chord that replaces v when v moves into w: v's
-  /// distance to the chord w-x plus what its own segments already deviated (triangle inequality).
+  static uint64_t segment_key(int32_t u, int32_t v) {
+    return (static_cast<uint64_t>(std::min(u, v)) << 32) | static_cast<uint32_t>(std::max(u, v));
+  }
+  /// The input curve vertices removed from between curve neighbours u and v (empty if none).
+  const std::vector<int32_t>* removed_between(int32_t u, int32_t v) const {
+    const auto it = removed_.find(segment_key(u, v));
+    return it == removed_.end() ? nullptr : &it->second;
+  }
+  /// How far the input curve through v ends from the chord w-x that replaces v's two segments when v moves into
+  /// w (x: v's other curve neighbour): exactly, the largest distance of the input vertices between x and w to
+  /// the chord. Curve vertices never move, so the input curve there is the polyline through them, and a point's
+  /// distance to a segment is convex along a straight piece of that polyline, largest at its vertices.
+  double curve_deviation(int32_t v, int32_t w, int32_t x) const {
+    if (x < 0) return 0;
+    double dev = segment_distance(pos_[v], pos_[w], pos_[x]);
+    for (const int32_t u : {x, w}) {
+      if (const auto* r = removed_between(v, u)) {
+        for (int32_t p : *r) dev = std::max(dev, segment_distance(pos_[p], pos_[w], pos_[x]));
+      }
+    }
+    return dev;
+  }
   double curve_deviation(int32_t v, int32_t w, EdgeKind ek) const {
-    const int32_t x = other_curve_neighbour(v, w, ek);
-    if (x < 0) return curve_error_[v];
-    return segment_distance(pos_[v], pos_[w], pos_[x]) + curve_error_[v];
+    return curve_deviation(v, w, other_curve_neighbour(v, w, ek));
+  }
+  /// v moved into w along the curve x - v - w: the new segment x-w stands for all the input vertices between.
+  void record_curve_collapse(int32_t v, int32_t w, int32_t x) {
+    if (x < 0) return;
+    std::vector<int32_t> between;
+    for (const int32_t u : {x, w}) {
+      const auto it = removed_.find(segment_key(v, u));
+      if (it == removed_.end()) continue;
+      between.insert(between.end(), it->second.begin(), it->second.end());
+      removed_.erase(it);
+    }
+    between.push_back(v);
+    removed_[segment_key(x, w)] = std::move(between);
   }
 
   // ---- candidates ----
@@ -318,19 +368,6 @@ class Decimator {
     return n;
   }
 
-  /// Adds edge (u, v)'s cheapest placement to the heap (`sift` false: the caller heapifies once at the end).
-  void push_edge(int32_t u, int32_t v, bool sift = true) {
-    const int32_t a = std::min(u, v), b = std::max(u, v);
-    Option opt[4];
-    EdgeKind ek;
-    if (options(a, b, opt, &ek) == 0) {
-      count_constraint_refusal(a, b, ek);
-      return;
-    }
-    heap_.push_back(Candidate{opt[0].cost, a, b, stamp_[a], stamp_[b], 0});
-    if (sift) std::push_heap(heap_.begin(), heap_.end(), Later{});
-  }
-
   // Which constraint forbade every placement of an edge.
   void count_constraint_refusal(int32_t a, int32_t b, EdgeKind ek) {
     if (!refusals_) return;
@@ -352,47 +389,72 @@ class Decimator {
     }
   }
 
-  void push_vertex_edges(int32_t v) {
-    // Collect first: push_edge uses the marks too.
-    neighbours_.clear();
-    for_each_neighbour(v, [&](int32_t n) { neighbours_.push_back(n); });
-    for (int32_t n : neighbours_) push_edge(v, n);
+  /// Costs edge (v, n) and adds it to cand_ if the constraints let it collapse within the error bound.
+  void add_candidate(int32_t v, int32_t n, double max_error_sq, bool& error_stopped) {
+    Option opt[4];
+    EdgeKind ek;
+    const int32_t a = std::min(v, n), b = std::max(v, n);
+    if (options(a, b, opt, &ek) == 0) {
+      count_constraint_refusal(a, b, ek);
+    } else if (opt[0].error > max_error_sq) {
+      error_stopped = true;
+    } else {
+      cand_.push_back(Candidate{opt[0].cost, a, b});
+    }
   }
 
-  void push_all_edges() {
-    heap_.clear();
-    ++sweeps_;
+  /// Every live edge the constraints let collapse within the error bound, with its cheapest cost, into cand_.
+  void collect_candidates(double max_error_sq, bool& error_stopped) {
+    cand_.clear();
     for (int32_t v = 0; v < static_cast<int32_t>(pos_.size()); ++v) {
       if (!vertex_alive_[v]) continue;
       neighbours_.clear();
       for_each_neighbour(v, [&](int32_t n) {
         if (n > v) neighbours_.push_back(n);
       });
-      for (int32_t n : neighbours_) push_edge(v, n, false);
+      for (int32_t n : neighbours_) add_candidate(v, n, max_error_sq, error_stopped);
     }
-    std::make_heap(heap_.begin(), heap_.end(), Later{});
   }
 
-  // Drops stale candidates when the heap has grown well beyond the live edges.
-  void compact_heap() {
-    heap_.erase(std::remove_if(heap_.begin(), heap_.end(),
-                               [&](const Candidate& c) { return !valid(c); }),
-                heap_.end());
-    std::make_heap(heap_.begin(), heap_.end(), Later{});
+  /// After pass `pass`: an edge between two vertices the pass did not touch is the same edge with the same cost
+  /// (its quadrics, positions and curve are unchanged), so only the edges of touched_ are costed again.
+  void update_candidates(uint32_t pass, double max_error_sq, bool& error_stopped) {
+    size_t w = 0;
+    for (const Candidate& c : cand_) {
+      if (vertex_alive_[c.a] && vertex_alive_[c.b] && pass_lock_[c.a] != pass && pass_lock_[c.b] != pass) {
+        cand_[w++] = c;
+      }
+    }
+    cand_.resize(w);
+    for (int32_t t : touched_) {
+      if (!vertex_alive_[t]) continue;
+      neighbours_.clear();
+      // An edge between two touched vertices is added from its smaller end.
+      for_each_neighbour(t, [&](int32_t n) {
+        if (pass_lock_[n] != pass || n > t) neighbours_.push_back(n);
+      });
+      for (int32_t n : neighbours_) add_candidate(t, n, max_error_sq, error_stopped);
+    }
+    touched_.clear();
   }
 
-  bool valid(const Candidate& c) const {
-    return vertex_alive_[c.a] && vertex_alive_[c.b] && stamp_[c.a] == c.stamp_a && stamp_[c.b] == c.stamp_b;
+  void touch(int32_t v, uint32_t pass) {
+    if (pass_lock_[v] == pass) return;
+    pass_lock_[v] = pass;
+    touched_.push_back(v);
   }
 
   // ---- legality ----
   /// Whether the face f, with vertex `moved` put at p, stays a proper triangle: no normal turning more than
   /// the limit, no zero area, no quality loss below the floor.
-  Verdict check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2) const {
+  Verdict check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2,
+                     int32_t survivor) const {
     Vec3 q[3];
+    int32_t id[3];
     for (int k = 0; k < 3; ++k) {
       const int32_t v = tri_[3 * f + k];
       q[k] = v == moved ? p : v == moved2 ? p2 : pos_[v];
+      id[k] = v == moved || v == moved2 ? survivor : v;
     }
     const Vec3 n_old = face_cross(f);
     const Vec3 n_new = cross(q[1] - q[0], q[2] - q[0]);
@@ -405,6 +467,12 @@ class Decimator {
     // Turns of up to the limit could add up to a fold over many collapses: never more than 90 degrees from the
     // face's input orientation either.
     if (dot(input_normal_[f], n_new) < 0) return Verdict::kFlip;
+    // Nor may it face away from the input surface at all three of its corners (a fold across a crease that
+    // each single collapse made only a little worse).
+    if (dot(vertex_normal_[id[0]], n_new) < 0 && dot(vertex_normal_[id[1]], n_new) < 0 &&
+        dot(vertex_normal_[id[2]], n_new) < 0) {
+      return Verdict::kFlip;
+    }
     if (o_.min_quality > 0 && quality_new < o_.min_quality) {
       // A face already below the floor may get better, never worse.
       const Vec3* o = &pos_[0];
@@ -459,15 +527,16 @@ class Decimator {
     const int32_t other = opt.move == Move::kBToA ? a : b;
     const Vec3 p = opt.move == Move::kFree ? opt.point : pos_[other];
     const int32_t moved2 = opt.move == Move::kFree ? b : -1;
+    const int32_t survivor = opt.move == Move::kFree ? a : other;
     for (int32_t f : faces(moved)) {
       if (has_vertex(f, other)) continue;
-      const Verdict v = check_face(f, moved, p, moved2, p);
+      const Verdict v = check_face(f, moved, p, moved2, p, survivor);
       if (v != Verdict::kOk) return v;
     }
     if (moved2 >= 0) {
       for (int32_t f : faces(moved2)) {
         if (has_vertex(f, moved)) continue;
-        const Verdict v = check_face(f, moved, p, moved2, p);
+        const Verdict v = check_face(f, moved, p, moved2, p, survivor);
         if (v != Verdict::kOk) return v;
       }
     }
@@ -494,6 +563,18 @@ class Decimator {
     if (!curvature_.empty()) curvature_[keep] = std::max(curvature_[keep], curvature_[gone]);
     // Faces on the edge die (and leave their apex's list); the others of `gone` now use `keep`.
     const uint32_t gb = list_begin_[gone], gn = list_size_[gone];
+    if (!c_.face_feature.empty()) {
+      // A dying face (gone, keep, c) merges its edges (gone, c) and (keep, c) into one: the faces across them
+      // become neighbours, and the merged edge is a feature if either was (check() allows at most one curve).
+      for (uint32_t i = 0; i < gn; ++i) {
+        const int32_t f = pool_[gb + i];
+        if (!has_vertex(f, keep)) continue;
+        const int32_t c = third(f, gone, keep);
+        const bool on = (c_.face_feature[f] & (edge_bit(f, gone, c) | edge_bit(f, keep, c))) != 0;
+        set_feature_across(gone, c, f, on);
+        set_feature_across(keep, c, f, on);
+      }
+    }
     for (uint32_t i = 0; i < gn; ++i) {
       const int32_t f = pool_[gb + i];
       if (has_vertex(f, keep)) {
@@ -525,7 +606,6 @@ class Decimator {
     }
     list_size_[gone] = 0;
     vertex_alive_[gone] = 0;
-    ++stamp_[keep];
   }
 
   void count(Verdict v) {
@@ -544,101 +624,107 @@ class Decimator {
   double cos_max_angle_ = 0.5;
   std::vector<Vec3> pos_;
   std::vector<Vec3> input_normal_;  ///< per face, unit (zero for a zero-area input face)
+  std::vector<Vec3> vertex_normal_;  ///< per vertex, the input's area-weighted normal (not normalised)
   std::vector<int32_t> tri_;
-  std::vector<uint8_t> face_alive_, vertex_alive_, blocked_;
+  std::vector<uint8_t> face_alive_, vertex_alive_;
   size_t live_faces_ = 0;
   std::vector<int32_t> pool_;
   std::vector<uint32_t> list_begin_, list_size_, list_cap_;
-  std::vector<uint32_t> stamp_, mark_;
+  std::vector<uint32_t> mark_;
+  std::vector<uint32_t> pass_lock_;  ///< the pass in which a vertex's quadric or curve last changed
   uint32_t epoch_ = 0;
   std::vector<Quadric> quadric_;
   std::vector<float> curvature_;
-  std::vector<double> curve_error_;  ///< per vertex: deviation bound of the curve segments at it
-  std::vector<Candidate> heap_;
-  std::vector<int32_t> neighbours_, ring_;
+  /// Per curve segment (segment_key of its ends): the input curve vertices collapsed away between its ends.
+  std::unordered_map<uint64_t, std::vector<int32_t>> removed_;
+  std::vector<Candidate> cand_;
+  std::vector<int32_t> neighbours_, touched_;
   size_t sweeps_ = 0;
   Refusals* refusals_ = nullptr;
 };
 
+// Collapses run in passes (as meshoptimizer's do): the candidate edges are costed, the cheapest collapsed in cost
+// order, and a vertex whose quadric or curve changed in this pass waits for the next one, so every collapse made
+// is costed exactly and the order stays close to a greedy heap's without a heap's churn. The window of a pass is
+// the cheapest `needed` edges (each collapse removes at most two faces), so late passes, which need few
+// collapses, are nearly greedy.
 void Decimator::run(size_t target, double max_error, DecimateReport& r) {
   refusals_ = &r.refused;
   const double max_error_sq = max_error * max_error;
   const size_t faces0 = live_faces_;
   const size_t planned = faces0 > target ? faces0 - target : 1;
   bool error_stopped = false;
-  push_all_edges();
-  size_t collapses_at_sweep = 0, edges_at_start = std::max<size_t>(heap_.size(), 1024);
+  size_t window_scale = 1;  // grows while whole windows are refused
+  uint32_t pass = 0;
+  size_t next_progress = 4096;
+  collect_candidates(max_error_sq, error_stopped);
   while (live_faces_ > target) {
-    if (heap_.empty()) {
-      // The blocked-vertex re-push below catches most edges that became legal; a full sweep makes "no legal
-      // collapse left" exact. It repeats only if the previous sweep led to a collapse.
-      if (r.collapses == collapses_at_sweep) break;
-      collapses_at_sweep = r.collapses;
-      push_all_edges();
-      if (heap_.empty()) break;
+    if (pass > 0) update_candidates(pass, max_error_sq, error_stopped);
+    if (cand_.empty()) break;
+    ++pass;
+    ++sweeps_;
+    const size_t needed = std::max<size_t>(1, (live_faces_ - target) / 2);
+    const size_t window = std::min(cand_.size(), needed * window_scale);
+    if (window < cand_.size()) {
+      std::nth_element(cand_.begin(), cand_.begin() + static_cast<long>(window), cand_.end(), cheaper);
     }
-    std::pop_heap(heap_.begin(), heap_.end(), Later{});
-    const Candidate cand = heap_.back();
-    heap_.pop_back();
-    if (!valid(cand)) continue;
-    Option opt[4];
-    EdgeKind ek;
-    const int n = options(cand.a, cand.b, opt, &ek);
-    if (static_cast<int>(cand.rank) >= n) continue;
-    const Option& chosen = opt[cand.rank];
-    if (chosen.error > max_error_sq) {
-      error_stopped = true;
-      // Without the curvature weight the heap is ordered by this error: every candidate left is larger.
-      if (o_.cost == CostKind::kQuadric) break;
-      continue;
-    }
-    const Verdict v = check(cand.a, cand.b, chosen);
-    if (v != Verdict::kOk) {
-      count(v);
-      if (static_cast<int>(cand.rank) + 1 < n) {
-        heap_.push_back(Candidate{opt[cand.rank + 1].cost, cand.a, cand.b, cand.stamp_a, cand.stamp_b,
-                                  cand.rank + 1});
-        std::push_heap(heap_.begin(), heap_.end(), Later{});
+    std::sort(cand_.begin(), cand_.begin() + static_cast<long>(window), cheaper);
+    size_t made = 0;
+    for (size_t i = 0; i < window && live_faces_ > target; ++i) {
+      const Candidate cand = cand_[i];
+      if (!vertex_alive_[cand.a] || !vertex_alive_[cand.b] || pass_lock_[cand.a] == pass ||
+          pass_lock_[cand.b] == pass) {
+        continue;
+      }
+      Option opt[4];
+      EdgeKind ek;
+      const int n = options(cand.a, cand.b, opt, &ek);
+      const Option* chosen = nullptr;
+      for (int k = 0; k < n && !chosen; ++k) {
+        if (opt[k].error > max_error_sq) {
+          error_stopped = true;
+          continue;
+        }
+        const Verdict v = check(cand.a, cand.b, opt[k]);
+        if (v == Verdict::kOk) {
+          chosen = &opt[k];
+        } else {
+          count(v);
+        }
+      }
+      if (!chosen) continue;
+      const int32_t gone = chosen->move == Move::kBToA ? cand.b : cand.a;
+      const int32_t keep = chosen->move == Move::kBToA ? cand.a : cand.b;
+      // kFree keeps a (the smaller index) and moves it; the half-edge moves keep the target where it is.
+      if (chosen->move == Move::kFree) {
+        collapse(cand.b, cand.a, chosen->point);
+        touch(cand.a, pass);
       } else {
-        blocked_[cand.a] = blocked_[cand.b] = 1;
+        if (ek != EdgeKind::kInner && o_.curve_weight > 0) {
+          // Along a curve: gone's other curve neighbour's segment changes too.
+          const int32_t curve_next = other_curve_neighbour(gone, keep, ek);
+          record_curve_collapse(gone, keep, curve_next);
+          if (curve_next >= 0) touch(curve_next, pass);
+        }
+        collapse(gone, keep, pos_[keep]);
+        touch(keep, pass);
       }
-      continue;
+      ++made;
+      ++r.collapses;
+      r.max_error = std::max(r.max_error, std::sqrt(chosen->error));
+      if (o_.progress && r.collapses >= next_progress) {
+        next_progress += 4096;
+        if (!o_.progress(std::min(1.0, static_cast<double>(faces0 - live_faces_) / static_cast<double>(planned)))) {
+          throw Cancelled();
+        }
+      }
     }
-    const int32_t gone = chosen.move == Move::kBToA ? cand.b : cand.a;
-    const int32_t keep = chosen.move == Move::kBToA ? cand.a : cand.b;
-    // kFree keeps a (the smaller index) and moves it; the half-edge moves keep the target where it is.
-    int32_t curve_next = -1;  // along a curve: gone's other curve neighbour, whose segment changes too
-    if (chosen.move == Move::kFree) {
-      collapse(cand.b, cand.a, chosen.point);
+    if (made > 0) {
+      window_scale = 1;
+    } else if (window == cand_.size()) {
+      break;  // every candidate was tried on the current mesh: none is legal
     } else {
-      if (ek != EdgeKind::kInner && o_.curve_weight > 0) {
-        curve_next = other_curve_neighbour(gone, keep, ek);
-        const double dev = curve_deviation(gone, keep, ek);
-        curve_error_[keep] = std::max(curve_error_[keep], dev);
-        if (curve_next >= 0) curve_error_[curve_next] = std::max(curve_error_[curve_next], dev);
-      }
-      collapse(gone, keep, pos_[keep]);
-    }
-    const int32_t survivor = chosen.move == Move::kFree ? cand.a : keep;
-    ++r.collapses;
-    r.max_error = std::max(r.max_error, std::sqrt(chosen.error));
-    // The survivor's edges changed cost; a blocked neighbour may have become collapsible.
-    push_vertex_edges(survivor);
-    ring_ = neighbours_;
-    if (curve_next >= 0) {
-      ++stamp_[curve_next];
-      push_vertex_edges(curve_next);
-    }
-    for (int32_t w : ring_) {
-      if (blocked_[w]) {
-        blocked_[w] = 0;
-        push_vertex_edges(w);
-      }
-    }
-    if (heap_.size() > 3 * edges_at_start) compact_heap();
-    if (o_.progress && r.collapses % 4096 == 0 &&
-        !o_.progress(std::min(1.0, static_cast<double>(faces0 - live_faces_) / static_cast<double>(planned)))) {
-      throw Cancelled();
+      window_scale *= 4;
     }
   }
   if (live_faces_ <= target) {
@@ -692,6 +778,7 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   co.vertex_labels = options.vertex_labels;
   co.keep_borders = options.keep_borders;
   co.corner_angle_deg = options.corner_angle_deg;
+  co.feature_angle_deg = options.feature_angle_deg;
   Constraints constraints = classify(mesh, co);
 
   DecimateReport r;

@@ -30,7 +30,8 @@ enum class VertexKind : uint8_t {
 enum class EdgeKind : uint8_t {
   kInner,     ///< two faces of one label (or no labels)
   kBorder,    ///< one face: a mesh border edge
-  kBoundary,  ///< two faces of different labels, or (vertex labels) two endpoints of different labels
+  kBoundary,  ///< two faces of different labels, or (vertex labels) two endpoints of different labels, or
+              ///< (preserve) a feature edge sharper than the feature angle
 };
 
 /// The rule table: may a vertex of kind `moving` collapse into its neighbour of kind `target` along an edge of
@@ -59,6 +60,9 @@ struct ConstraintOptions {
   /// A curve vertex (border or boundary) where the curve turns by more than this (degrees) is a corner: the
   /// curve's own geometric corners stay, even where labels put the junction of three regions a ring away.
   double corner_angle_deg = 60.0;
+  /// Under preserve: an edge whose two faces' normals differ by more than this (degrees) is a constraint curve
+  /// like a region boundary (a crease the labels may miss, or one that ends inside a region); 180 turns it off.
+  double feature_angle_deg = 60.0;
 };
 
 struct Constraints {
@@ -75,6 +79,9 @@ struct Constraints {
   /// the reverse, bit 2 "both may move to a new point". The collapse loop derives the same rule for the edges it
   /// creates from the kinds and the rule table; this mask is the stage output tests check.
   std::vector<uint8_t> edge_rule;
+  /// Per face (preserve with feature edges): bit k set when the edge from its k-th to its (k+1)-th corner (in
+  /// OpenMesh's face-vertex order) is sharper than the feature angle. Empty when there is none.
+  std::vector<uint8_t> face_feature;
   size_t count(VertexKind k) const;
 };
 

@@ -4,8 +4,10 @@
 // knows nothing of how they were made.
 //
 // The collapse loop runs on compact arrays (positions, triangle indices, vertex-to-face lists, per-vertex
-// quadrics, a binary heap with lazy invalidation by version stamps) and converts from and to basin::Mesh at the
-// ends: OpenMesh's own halfedge collapse plus garbage collection is several times slower (bench/README.md).
+// quadrics) and converts from and to basin::Mesh at the ends: OpenMesh's own halfedge collapse plus garbage
+// collection is several times slower (bench/README.md). Collapses run in passes over a candidate list sorted by
+// cost (as meshoptimizer's do) rather than from a heap: a 1M-face mesh's heap churn cost more than the
+// collapses themselves.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -56,11 +58,16 @@ struct DecimateOptions {
   bool keep_borders = true;       ///< mesh border vertices never move (false: they move along the border)
   /// Weight of the curves (mesh borders that may move, region boundaries under preserve), >= 0: it scales the
   /// constraint planes along them (GH 1997, 6.2) and the curve's own deviation, which counts as the error of a
-  /// collapse along a curve when it is larger than the surface error. 2 keeps curves about twice as true as the
-  /// surface (issue 3's label-boundary figures); 0 treats them like any surface point.
-  double curve_weight = 2.0;
+  /// collapse along a curve when it is larger than the surface error. The curve's deviation is exact (the
+  /// largest distance of the input curve's vertices to the new chord); 4 keeps the label boundaries and creases
+  /// of issue 3's figures; 0 treats curves like any surface point.
+  double curve_weight = 4.0;
   /// A curve vertex where its curve turns more than this (degrees) never moves (see ConstraintOptions).
   double corner_angle_deg = 60.0;
+  /// With `preserve`: an edge whose faces' normals differ by more than this (degrees) is a constraint curve too,
+  /// kept like a region boundary (its vertices move only along it, its ends and junctions never), so creases the
+  /// labels miss or that end inside a region survive; in [0, 180], 180 turns it off. Ignored by other policies.
+  double feature_angle_deg = 60.0;
   double max_normal_angle_deg = 60.0;  ///< no face normal may turn more than this in one collapse; (0, 180]
   /// No collapse may create a face of quality below this, quality = 4 sqrt(3) area / (sum of squared edge
   /// lengths), 1 for an equilateral triangle; in [0, 1). 0 refuses only zero-area faces.
@@ -92,7 +99,9 @@ struct DecimateReport {
   size_t faces_before = 0, faces_after = 0, vertices_before = 0, vertices_after = 0;
   size_t target_faces = 0;  ///< the face target applied
   size_t collapses = 0;
-  size_t sweeps = 0;  ///< passes over every edge: the first, plus one each time the heap ran dry after a collapse
+  /// Passes of the collapse loop: the first costs every edge, each later one only the edges of the vertices the
+  /// previous pass changed; a pass collapses its cheapest edges in cost order, each vertex at most once.
+  size_t sweeps = 0;
   double max_error = 0;           ///< largest error of a collapse made, in mesh units (see max_error)
   double max_error_relative = 0;  ///< the same over the bounding-box diagonal
   double diagonal = 0;            ///< the input's bounding-box diagonal
