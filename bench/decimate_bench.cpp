@@ -8,10 +8,13 @@
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
+#include <fstream>
 #include <map>
 
 #include "basin/decimate.hpp"
+#include "basin/io.hpp"
 #include "basin/metrics.hpp"
+#include "basin/segment.hpp"
 #include "basin/shapes.hpp"
 
 namespace {
@@ -89,9 +92,106 @@ void Sizes(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->Iterations(1);
 }
 
+// ---- quality on the shared meshes (issue 3's quality bars) ----
+
+const char* const kShared[] = {"fandisk.obj",     "rocker-arm.obj", "featuretype.off",   "chamfer-cube.off",
+                               "armadillo.obj",   "fertility.off",  "camelhead.off",     "stanford-bunny.obj",
+                               "nefertiti.obj"};
+
+const basin::Mesh* shared(int i) {
+  static std::map<int, basin::Mesh> cache;
+  auto it = cache.find(i);
+  if (it != cache.end()) return &it->second;
+  const std::string path = std::string(BASIN_SHARED_MESHES) + "/" + kShared[i];
+  if (!std::ifstream(path)) return nullptr;
+  return &(cache[i] = basin::load_mesh(path).mesh);
+}
+
+basin::Mesh meshopt_to(const basin::Mesh& in, size_t faces) {
+  const basin::MeshArrays a = basin::to_arrays(in);
+  std::vector<float> pos(a.positions.begin(), a.positions.end());
+  std::vector<unsigned> idx(a.triangles.begin(), a.triangles.end()), dst(idx.size());
+  float err = 0;
+  const size_t n = meshopt_simplify(dst.data(), idx.data(), idx.size(), pos.data(), a.vertex_count(),
+                                    3 * sizeof(float), 3 * faces, 1.0f, 0, &err);
+  basin::MeshArrays b;
+  b.positions = a.positions;
+  b.triangles.assign(dst.begin(), dst.begin() + static_cast<long>(n));
+  return basin::from_arrays(b);
+}
+
+// {shared mesh, percent of the faces kept}: basin (plain) and OpenMesh's Decimater to the same face count.
+void BM_SharedPlain(benchmark::State& state) {
+  const basin::Mesh* in = shared(static_cast<int>(state.range(0)));
+  if (!in) {
+    state.SkipWithError("shared mesh absent");
+    return;
+  }
+  const size_t target = in->n_faces() * static_cast<size_t>(state.range(1)) / 100;
+  basin::Mesh out;
+  for (auto _ : state) {
+    out = *in;
+    basin::DecimateOptions o;
+    o.target_faces = target;
+    basin::decimate(out, o);
+  }
+  basin::Mesh om = *in;
+  {
+    OpenMesh::Decimater::DecimaterT<basin::Mesh> dec(om);
+    OpenMesh::Decimater::ModQuadricT<basin::Mesh>::Handle quadric;
+    OpenMesh::Decimater::ModNormalFlippingT<basin::Mesh>::Handle flipping;
+    dec.add(quadric);
+    dec.add(flipping);
+    dec.initialize();
+    dec.decimate_to_faces(0, target);
+  }
+  om.garbage_collection();
+  basin::SampleOptions so;
+  so.samples = 100000;
+  state.counters["hausdorff"] = basin::mesh_distance(*in, out, so).hausdorff;
+  state.counters["openmesh_hausdorff"] = basin::mesh_distance(*in, om, so).hausdorff;
+  state.counters["faces_out"] = static_cast<double>(out.n_faces());
+  state.counters["openmesh_faces"] = static_cast<double>(om.n_faces());
+  state.SetLabel(kShared[state.range(0)]);
+}
+
+// {percent}: fandisk with preserve and the default segmentation, against meshoptimizer at the same face count.
+void BM_FandiskPreserve(benchmark::State& state) {
+  const basin::Mesh* in = shared(0);
+  if (!in) {
+    state.SkipWithError("fandisk absent");
+    return;
+  }
+  basin::Mesh out;
+  for (auto _ : state) {
+    out = *in;
+    basin::DecimateOptions o;
+    o.ratio = static_cast<double>(state.range(0)) / 100.0;
+    o.policy = basin::BoundaryPolicy::kPreserve;
+    o.face_labels = basin::segment(*in).face_labels;
+    basin::decimate(out, o);
+  }
+  const basin::Mesh mo = meshopt_to(*in, out.n_faces());
+  basin::SampleOptions so;
+  so.samples = 100000;
+  state.counters["hausdorff"] = basin::mesh_distance(*in, out, so).hausdorff;
+  state.counters["meshopt_hausdorff"] = basin::mesh_distance(*in, mo, so).hausdorff;
+  state.counters["faces_out"] = static_cast<double>(out.n_faces());
+  state.counters["meshopt_faces"] = static_cast<double>(mo.n_faces());
+}
+
+void SharedArgs(benchmark::internal::Benchmark* b) {
+  for (int i = 0; i < static_cast<int>(sizeof(kShared) / sizeof(kShared[0])); ++i) {
+    for (int percent : {10, 2}) b->Args({i, percent});
+  }
+  b->Unit(benchmark::kMillisecond)->Iterations(1);
+}
+
 }  // namespace
 
 BENCHMARK(BM_Basin)->Apply(Sizes);
 BENCHMARK(BM_Meshoptimizer)->Apply(Sizes);
 BENCHMARK(BM_OpenMeshDecimater)->Apply(Sizes);
+BENCHMARK(BM_SharedPlain)->Apply(SharedArgs);
+BENCHMARK(BM_FandiskPreserve)->Arg(10)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

@@ -134,6 +134,7 @@ class Decimator {
     quadric_.assign(pos_.size(), Quadric{});
     const size_t nf = tri_.size() / 3;
     input_normal_.assign(nf, Vec3(0, 0, 0));
+    const bool curves_move = o_.curve_weight > 0 && (!o_.keep_borders || o_.policy == BoundaryPolicy::kPreserve);
     vertex_normal_.assign(pos_.size(), Vec3(0, 0, 0));
     for (size_t f = 0; f < nf; ++f) {
       const Vec3 n2 = face_cross(static_cast<int32_t>(f));
@@ -144,7 +145,7 @@ class Decimator {
       for (int k = 0; k < 3; ++k) vertex_normal_[tri_[3 * f + k]] += n2;  // area-weighted
       const Quadric q = Quadric::plane(n, pos_[tri_[3 * f]], 0.5 * len);
       for (int k = 0; k < 3; ++k) quadric_[tri_[3 * f + k]] += q;
-      if (o_.curve_weight <= 0) continue;
+      if (!curves_move) continue;
       // Constraint planes along the curves that may move (GH 1997, 6.2): through the edge, perpendicular to the
       // face, so that sliding the curve sideways costs as much as lifting a face of the edge's size.
       for (int k = 0; k < 3; ++k) {
@@ -323,9 +324,13 @@ class Decimator {
   // ---- candidates ----
   /// The placements the constraints allow for edge (a, b), a < b, cheapest first; returns how many.
   int options(int32_t a, int32_t b, Option* out, EdgeKind* kind_out) const {
-    const EdgeKind ek = edge_kind(a, b);
-    if (kind_out) *kind_out = ek;
     const VertexKind ka = c_.vertex_kind[a], kb = c_.vertex_kind[b];
+    // An edge of two interior vertices is inner (a border, boundary or feature edge's ends are curve, corner or
+    // locked vertices) unless vertex labels lock it: no need to look for its faces.
+    const EdgeKind ek = ka != VertexKind::kInterior || kb != VertexKind::kInterior ? edge_kind(a, b)
+                        : c_.lock_vertex_labels && c_.vertex_label[a] != c_.vertex_label[b] ? EdgeKind::kBoundary
+                                                                                           : EdgeKind::kInner;
+    if (kind_out) *kind_out = ek;
     const Quadric q = quadric_[a] + quadric_[b];
     const double inv_w = q.weight > 0 ? 1.0 / q.weight : 1.0;
     const double curve_factor =
@@ -361,10 +366,13 @@ class Decimator {
       if (q.minimiser(p) && (p - mid).sqrnorm() <= 4 * (pos_[a] - pos_[b]).sqrnorm()) add(Move::kFree, p);
       add(Move::kFree, mid);
     }
-    std::sort(out, out + n, [](const Option& x, const Option& y) {
-      if (x.cost != y.cost) return x.cost < y.cost;
-      return x.move < y.move;
-    });
+    for (int i = 1; i < n; ++i) {  // at most three: an insertion sort, cheapest first, ties by move
+      for (int j = i; j > 0 && (out[j].cost < out[j - 1].cost ||
+                                (out[j].cost == out[j - 1].cost && out[j].move < out[j - 1].move));
+           --j) {
+        std::swap(out[j], out[j - 1]);
+      }
+    }
     return n;
   }
 
