@@ -604,5 +604,14 @@ TEST(VolumeCli, SegmentsShapesNrrdAndRawVolumes) {
             2);  // overwrite
 }
 
+TEST(VolumeCli, DecimatesAVolumeKeepingItsRegions) {
+  test::TempDir d;
+  EXPECT_EQ(basin_cli("decimate --shape cube --resolution 40 " + d.file("cube.ply") +
+                      " --ratio 0.1 --preserve-boundaries --write-labels " + d.file("cube.txt")),
+            0);
+  EXPECT_EQ(label_count(d.file("cube.txt")), 6u);
+  EXPECT_EQ(basin_cli("decimate --shape cube " + d.file("a.ply") + " " + d.file("b.ply")), 2);
+}
+
 }  // namespace
 }  // namespace basin

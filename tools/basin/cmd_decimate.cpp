@@ -13,6 +13,7 @@
 #include "basin/decimate.hpp"
 #include "basin/error.hpp"
 #include "cli.hpp"
+#include "volume_input.hpp"
 
 namespace basin::cli {
 
@@ -25,6 +26,7 @@ struct DecimateArgs {
   bool absolute = false, quiet = false, binary = false, max_error_given = false;
   SegmentFlags seg;
   LoadFlags load;
+  VolumeFlags volume;
 };
 
 std::vector<int32_t> read_label_file(const std::string& path, size_t expected, const char* what) {
@@ -88,7 +90,8 @@ int run_decimate(const DecimateArgs& a) {
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  LoadedMesh in = load_input(a.input, a.load, a.quiet);
+  std::vector<double> volume_height;
+  LoadedMesh in = load_mesh_or_volume(a.input, a.load, a.volume, a.quiet, volume_height);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   double segment_s = 0;
   size_t regions = 0;
@@ -97,7 +100,7 @@ int run_decimate(const DecimateArgs& a) {
   } else if (!a.vertex_labels.empty()) {
     o.vertex_labels = read_label_file(a.vertex_labels, in.mesh.n_vertices(), "vertices");
   } else if (o.policy != BoundaryPolicy::kNone || !a.write_labels.empty()) {
-    const Segmentation seg = segment(in.mesh, seg_options);
+    const Segmentation seg = segment_input(in.mesh, std::move(volume_height), seg_options);
     segment_s = seg.timings.total();
     regions = seg.region_count();
     o.face_labels = seg.face_labels;
@@ -142,8 +145,9 @@ int run_decimate(const DecimateArgs& a) {
 void add_decimate_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<DecimateArgs>();
   CLI::App* sub = app.add_subcommand("decimate", "Reduce a mesh by quadric edge collapse, keeping region boundaries");
-  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om)")->required();
-  sub->add_option("OUT", args->output, "Output mesh")->required();
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om); with --volume or --shape, OUT")
+      ->required();
+  sub->add_option("OUT", args->output, "Output mesh");
   auto* ratio = sub->add_option("--ratio,-r", args->ratio, "Keep this fraction of the faces, in (0, 1]")
                     ->capture_default_str();
   sub->add_option("--faces,-f", args->faces, "Stop at this many faces")->excludes(ratio);
@@ -165,11 +169,15 @@ void add_decimate_command(CLI::App& app, std::function<int()>* run) {
   sub->add_flag("--quiet,-q", args->quiet, "No progress, summary or warnings");
   args->seg.add_to(*sub);
   args->load.add_to(*sub);
+  args->volume.add_to(*sub);
   sub->callback([run, args, keep, max_error] {
     args->max_error_given = max_error->count() > 0;
     // A bare --preserve-boundaries means preserve.
     if (keep->count() > 0 && args->preserve.empty()) args->preserve = "preserve";
-    *run = [args] { return run_decimate(*args); };
+    *run = [args] {
+      args->volume.resolve_positionals(args->input, args->output);
+      return run_decimate(*args);
+    };
   });
 }
 
