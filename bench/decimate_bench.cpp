@@ -31,6 +31,20 @@ const basin::Mesh& input(int kind, int density) {
   return cache[{kind, density}] = kind == 0 ? basin::make_sphere(o).mesh : basin::make_cad_part(o).mesh;
 }
 
+// OpenMesh's Decimater (ModQuadricT + ModNormalFlippingT) to `faces`, garbage collected.
+void openmesh_decimate(basin::Mesh& mesh, size_t faces) {
+  {
+    OpenMesh::Decimater::DecimaterT<basin::Mesh> dec(mesh);
+    OpenMesh::Decimater::ModQuadricT<basin::Mesh>::Handle quadric;
+    OpenMesh::Decimater::ModNormalFlippingT<basin::Mesh>::Handle flipping;
+    dec.add(quadric);
+    dec.add(flipping);
+    dec.initialize();
+    dec.decimate_to_faces(0, faces);
+  }
+  mesh.garbage_collection();
+}
+
 void set_counters(benchmark::State& state, const basin::Mesh& in, const basin::Mesh& out) {
   basin::SampleOptions so;
   so.samples = 100000;
@@ -73,14 +87,7 @@ void BM_OpenMeshDecimater(benchmark::State& state) {
   basin::Mesh out;
   for (auto _ : state) {
     out = in;
-    OpenMesh::Decimater::DecimaterT<basin::Mesh> dec(out);
-    OpenMesh::Decimater::ModQuadricT<basin::Mesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<basin::Mesh>::Handle flipping;
-    dec.add(quadric);
-    dec.add(flipping);
-    dec.initialize();
-    dec.decimate_to_faces(0, in.n_faces() / 10);
-    out.garbage_collection();
+    openmesh_decimate(out, in.n_faces() / 10);
   }
   set_counters(state, in, out);
 }
@@ -136,16 +143,7 @@ void BM_SharedPlain(benchmark::State& state) {
     basin::decimate(out, o);
   }
   basin::Mesh om = *in;
-  {
-    OpenMesh::Decimater::DecimaterT<basin::Mesh> dec(om);
-    OpenMesh::Decimater::ModQuadricT<basin::Mesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<basin::Mesh>::Handle flipping;
-    dec.add(quadric);
-    dec.add(flipping);
-    dec.initialize();
-    dec.decimate_to_faces(0, target);
-  }
-  om.garbage_collection();
+  openmesh_decimate(om, target);
   basin::SampleOptions so;
   so.samples = 100000;
   state.counters["hausdorff"] = basin::mesh_distance(*in, out, so).hausdorff;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "basin/error.hpp"
@@ -672,14 +673,19 @@ void Decimator::run(size_t target, double max_error, DecimateReport& r) {
     ++pass;
     ++sweeps_;
     const size_t needed = std::max<size_t>(1, (live_faces_ - target) / 2);
-    const size_t window = std::min(cand_.size(), needed * window_scale);
+    // At most a sixteenth of the edges a pass: the cheap edges collapses create (flat parts) wait at most a pass
+    // behind dearer ones, which keeps the order near a greedy heap's.
+    const size_t window = std::min(cand_.size(), std::min(needed, cand_.size() / 16 + 1) * window_scale);
     if (window < cand_.size()) {
       std::nth_element(cand_.begin(), cand_.begin() + static_cast<long>(window), cand_.end(), cheaper);
     }
     std::sort(cand_.begin(), cand_.begin() + static_cast<long>(window), cheaper);
     size_t made = 0;
     for (size_t i = 0; i < window && live_faces_ > target; ++i) {
-      const Candidate cand = cand_[i];
+      Candidate& cand = cand_[i];
+      // A dearer fallback placement waits for its turn in cost order: tried now only if no candidate of this
+      // window costs less, else the edge keeps that cost for the next pass.
+      const double next_cost = i + 1 < window ? cand_[i + 1].cost : std::numeric_limits<double>::infinity();
       if (!vertex_alive_[cand.a] || !vertex_alive_[cand.b] || pass_lock_[cand.a] == pass ||
           pass_lock_[cand.b] == pass) {
         continue;
@@ -689,6 +695,10 @@ void Decimator::run(size_t target, double max_error, DecimateReport& r) {
       const int n = options(cand.a, cand.b, opt, &ek);
       const Option* chosen = nullptr;
       for (int k = 0; k < n && !chosen; ++k) {
+        if (k > 0 && opt[k].cost > next_cost) {
+          cand.cost = opt[k].cost;
+          break;
+        }
         if (opt[k].error > max_error_sq) {
           error_stopped = true;
           continue;
