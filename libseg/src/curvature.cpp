@@ -81,15 +81,23 @@ double total_curvature_height(const Topology& t, int32_t v, const std::vector<ch
   if (s == 0) return 0.0;
   const double inv = 1.0 / s;
   // Normal equations of the 5 unknowns (a, b, c, d, e): A q = r, A symmetric (upper triangle kept).
-  double A[5][5] = {}, r[5] = {};
+  // With the row (x^2, xy, y^2, x, y), A holds only 12 distinct monomial sums and r 5: accumulate those.
+  double x4 = 0, x3y = 0, x2y2 = 0, xy3 = 0, y4 = 0, x3 = 0, x2y = 0, xy2 = 0, y3 = 0, x2 = 0, xy = 0, y2 = 0;
+  double zx2 = 0, zxy = 0, zy2 = 0, zx = 0, zy = 0;
   for (size_t k = 0; k < ring.size(); ++k) {
     const double x = local[3 * k] * inv, y = local[3 * k + 1] * inv, z = local[3 * k + 2] * inv;
-    const double row[5] = {x * x, x * y, y * y, x, y};
-    for (int i = 0; i < 5; ++i) {
-      r[i] += row[i] * z;
-      for (int j = i; j < 5; ++j) A[i][j] += row[i] * row[j];
-    }
+    const double sxx = x * x, sxy = x * y, syy = y * y;
+    x4 += sxx * sxx, x3y += sxx * sxy, x2y2 += sxx * syy, xy3 += sxy * syy, y4 += syy * syy;
+    x3 += sxx * x, x2y += sxx * y, xy2 += sxy * y, y3 += syy * y;
+    x2 += sxx, xy += sxy, y2 += syy;
+    zx2 += sxx * z, zxy += sxy * z, zy2 += syy * z, zx += x * z, zy += y * z;
   }
+  const double A[5][5] = {{x4, x3y, x2y2, x3, x2y},
+                          {x3y, x2y2, xy3, x2y, xy2},
+                          {x2y2, xy3, y4, xy2, y3},
+                          {x3, x2y, xy2, x2, xy},
+                          {x2y, xy2, y3, xy, y2}};
+  const double r[5] = {zx2, zxy, zy2, zx, zy};
   // Cholesky A = C C^T (C lower triangular); a pivot that vanishes relative to the diagonal
   // means the ring does not span a quadric (too few or collinear points): no curvature is claimed.
   double C[5][5] = {};
