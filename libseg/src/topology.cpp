@@ -1,27 +1,43 @@
 #include "basin/topology.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace basin {
 
 namespace {
 constexpr int32_t kParallelMin = kParallelMinElements;
+
 }  // namespace
+
+void advise_huge_pages(const void* data, size_t bytes) {
+  // A 1M-face topology is about 150 MB of fresh memory; touched 4 KB at a time its page faults cost more than
+  // all of the arithmetic (bench/segment_bench, BM_Topology: 161 ms -> 53 ms with 2 MB pages).
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  if (bytes < 2 * kHuge) return;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+#ifdef MADV_HUGEPAGE
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
 
 Topology build_topology(const Mesh& mesh) {
   Topology t;
   t.vertex_count = static_cast<int32_t>(mesh.n_vertices());
   t.face_count = static_cast<int32_t>(mesh.n_faces());
   t.edge_count = static_cast<int32_t>(mesh.n_edges());
-  t.position.resize(t.vertex_count);
+  assign_large(t.position, t.vertex_count);
 #pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMin)
   for (int32_t v = 0; v < t.vertex_count; ++v) t.position[v] = mesh.point(Mesh::VertexHandle(v));
 
-  t.tri.resize(3 * static_cast<size_t>(t.face_count));
-  t.face_edge.resize(3 * static_cast<size_t>(t.face_count));
-  t.face_normal.resize(t.face_count);
-  t.face_area.resize(t.face_count);
+  assign_large(t.tri, 3 * static_cast<size_t>(t.face_count));
+  assign_large(t.face_edge, 3 * static_cast<size_t>(t.face_count));
+  assign_large(t.face_normal, t.face_count);
+  assign_large(t.face_area, t.face_count);
   // Faces and edges are filled independently (each writes its own slots): parallel where OpenMP is on.
 #pragma omp parallel for schedule(static) if (t.face_count > kParallelMin)
   for (int32_t f = 0; f < t.face_count; ++f) {
@@ -40,8 +56,8 @@ Topology build_topology(const Mesh& mesh) {
     t.face_normal[f] = len > 0 ? n / len : Vec3(0, 0, 0);
   }
 
-  t.edge_vertex.resize(2 * static_cast<size_t>(t.edge_count));
-  t.edge_face.resize(2 * static_cast<size_t>(t.edge_count));
+  assign_large(t.edge_vertex, 2 * static_cast<size_t>(t.edge_count));
+  assign_large(t.edge_face, 2 * static_cast<size_t>(t.edge_count));
 #pragma omp parallel for schedule(static) if (t.edge_count > kParallelMin)
   for (int32_t e = 0; e < t.edge_count; ++e) {
     const auto h0 = mesh.halfedge_handle(Mesh::EdgeHandle(e), 0);
@@ -52,7 +68,7 @@ Topology build_topology(const Mesh& mesh) {
     t.edge_face[2 * e + 1] = mesh.face_handle(h1).idx();
   }
 
-  t.edge_angles.assign(t.edge_count, 0.0);
+  assign_large(t.edge_angles, t.edge_count, 0.0);
 #pragma omp parallel for schedule(static) if (t.edge_count > kParallelMin)
   for (int32_t e = 0; e < t.edge_count; ++e) {
     const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
@@ -61,13 +77,13 @@ Topology build_topology(const Mesh& mesh) {
   }
 
   // CSR adjacency by counting then filling; neighbour order is edge order, which is deterministic.
-  t.vv_offset.assign(t.vertex_count + 1, 0);
+  assign_large(t.vv_offset, t.vertex_count + 1, 0);
   for (int32_t e = 0; e < t.edge_count; ++e) {
     ++t.vv_offset[t.edge_vertex[2 * e] + 1];
     ++t.vv_offset[t.edge_vertex[2 * e + 1] + 1];
   }
   for (int32_t v = 0; v < t.vertex_count; ++v) t.vv_offset[v + 1] += t.vv_offset[v];
-  t.vv.resize(t.vv_offset.back());
+  assign_large(t.vv, static_cast<size_t>(t.vv_offset.back()));
   {
     std::vector<int32_t> fill(t.vv_offset.begin(), t.vv_offset.end() - 1);
     for (int32_t e = 0; e < t.edge_count; ++e) {
@@ -76,10 +92,10 @@ Topology build_topology(const Mesh& mesh) {
       t.vv[fill[b]++] = a;
     }
   }
-  t.vf_offset.assign(t.vertex_count + 1, 0);
+  assign_large(t.vf_offset, t.vertex_count + 1, 0);
   for (int32_t v : t.tri) ++t.vf_offset[v + 1];
   for (int32_t v = 0; v < t.vertex_count; ++v) t.vf_offset[v + 1] += t.vf_offset[v];
-  t.vf.resize(t.vf_offset.back());
+  assign_large(t.vf, static_cast<size_t>(t.vf_offset.back()));
   {
     std::vector<int32_t> fill(t.vf_offset.begin(), t.vf_offset.end() - 1);
     for (int32_t f = 0; f < t.face_count; ++f)

@@ -31,6 +31,19 @@ struct Topology {
   double edge_angle(int32_t e) const { return edge_angles[e]; }
 };
 
+/// Asks the kernel for transparent huge pages on a fresh allocation (a no-op below 4 MB or where THP is off).
+void advise_huge_pages(const void* data, size_t bytes);
+
+/// v = n copies of `value`, advising huge pages before the memory is first touched: the large per-element
+/// arrays of the segmentation would otherwise spend more time in page faults than in arithmetic.
+template <class T>
+void assign_large(std::vector<T>& v, size_t n, const T& value = T()) {
+  v.clear();
+  v.reserve(n);
+  advise_huge_pages(v.data(), n * sizeof(T));
+  v.assign(n, value);
+}
+
 /// Builds the flat view. The mesh must have no deleted elements (garbage-collect first).
 Topology build_topology(const Mesh& mesh);
 
