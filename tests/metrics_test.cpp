@@ -44,14 +44,7 @@ double brute_closest(const Mesh& m, const Vec3& p) {
   return best;
 }
 
-ShapeOptions irregular(int density, uint32_t seed) {
-  ShapeOptions o;
-  o.density = density;
-  o.irregular = true;
-  o.rotate = true;
-  o.seed = seed;
-  return o;
-}
+using test::irregular;
 
 // The closest point on a triangle is no farther than any point of a dense barycentric grid over it, and lies
 // on it.

@@ -11,14 +11,7 @@
 namespace basin {
 namespace {
 
-ShapeOptions irregular(int density, uint32_t seed) {
-  ShapeOptions o;
-  o.density = density;
-  o.irregular = true;
-  o.rotate = true;
-  o.seed = seed;
-  return o;
-}
+using test::irregular;
 
 struct Fig11Case {
   const char* shape;

@@ -13,6 +13,7 @@
 
 #include "basin/graph.hpp"
 #include "basin/mesh.hpp"
+#include "basin/shapes.hpp"
 #include <random>
 
 namespace basin::test {
@@ -57,6 +58,16 @@ inline size_t distinct(const std::vector<int32_t>& labels) {
   std::vector<int32_t> v(labels);
   std::sort(v.begin(), v.end());
   return static_cast<size_t>(std::unique(v.begin(), v.end()) - v.begin());
+}
+
+/// Shape options for an irregular, randomly rotated tessellation (the figures' test condition).
+inline ShapeOptions irregular(int density, uint32_t seed) {
+  ShapeOptions o;
+  o.density = density;
+  o.irregular = true;
+  o.rotate = true;
+  o.seed = seed;
+  return o;
 }
 
 /// The path 0 - 1 - ... - n-1.
