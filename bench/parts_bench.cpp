@@ -9,25 +9,13 @@
 
 #include "basin/parts.hpp"
 #include "basin/shapes.hpp"
+#include "bench_shapes.hpp"
 
 namespace {
 
 using namespace basin;
 
-const Mesh& torus(int64_t faces) {
-  static std::map<int64_t, std::unique_ptr<Mesh>> cache;
-  auto& slot = cache[faces];
-  if (!slot) {
-    ShapeOptions o;
-    o.density = 10;
-    const double per_density2 = static_cast<double>(make_torus(o).mesh.n_faces()) / 100.0;
-    o.density = std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(faces) / per_density2))));
-    o.irregular = true;
-    o.rotate = true;
-    slot = std::make_unique<Mesh>(make_torus(o).mesh);
-  }
-  return *slot;
-}
+const Mesh& torus(int64_t faces) { return bench::irregular_shape("torus", faces); }
 
 void report(benchmark::State& state, const Mesh& m, const Segmentation& seg) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(m.n_faces()));

@@ -7,27 +7,14 @@
 
 #include "basin/segment.hpp"
 #include "basin/shapes.hpp"
+#include "bench_shapes.hpp"
 
 namespace {
 
 using namespace basin;
 
 // The generated CAD-like part, irregular and rotated, with about `faces` triangles (cached per size).
-const Mesh& part(int64_t faces) {
-  static std::map<int64_t, std::unique_ptr<Mesh>> cache;
-  auto& slot = cache[faces];
-  if (!slot) {
-    // The face count grows as density^2: calibrate on a small part, then scale.
-    ShapeOptions o;
-    o.density = 20;
-    const double per_density2 = static_cast<double>(make_cad_part(o).mesh.n_faces()) / (20.0 * 20.0);
-    o.density = std::max(2, static_cast<int>(std::lround(std::sqrt(static_cast<double>(faces) / per_density2))));
-    o.irregular = true;
-    o.rotate = true;
-    slot = std::make_unique<Mesh>(make_cad_part(o).mesh);
-  }
-  return *slot;
-}
+const Mesh& part(int64_t faces) { return bench::irregular_shape("cad-part", faces); }
 
 void faces_counter(benchmark::State& state, const Mesh& m) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(m.n_faces()));
