@@ -226,6 +226,9 @@ TEST(Decimate, BadOptionsAreRefused) {
   o.feature_angle_deg = 200;
   EXPECT_THROW(decimate(m, o), OptionError);
   o.feature_angle_deg = 60;
+  o.threads = -1;
+  EXPECT_THROW(decimate(m, o), OptionError);
+  o.threads = 0;
   o.policy = BoundaryPolicy::kLock;
   EXPECT_THROW(decimate(m, o), OptionError) << "lock without labels";
   Mesh empty;
@@ -522,8 +525,10 @@ TEST(Decimate, FaceTargetIsReachedExactly) {
   EXPECT_EQ(r.stop, StopReason::kTargetReached);
 }
 
+// Byte for byte the same output from run to run, and for any number of threads (costing is split across them).
 TEST(Decimate, Deterministic) {
-  const Shape s = make_cad_part(shape_options(20, true, true));
+  const Shape s = make_cad_part(shape_options(36, true, true));
+  ASSERT_GT(s.mesh.n_vertices(), 8192u);  // large enough that costing is split across threads
   const Segmentation seg = segment(s.mesh);
   for (BoundaryPolicy p : {BoundaryPolicy::kNone, BoundaryPolicy::kPreserve}) {
     DecimateOptions o;
@@ -531,7 +536,10 @@ TEST(Decimate, Deterministic) {
     o.policy = p;
     o.face_labels = seg.face_labels;
     Mesh a = s.mesh, b = s.mesh;
-    const DecimateReport ra = decimate(a, o), rb = decimate(b, o);
+    o.threads = 1;
+    const DecimateReport ra = decimate(a, o);
+    o.threads = 3;
+    const DecimateReport rb = decimate(b, o);
     EXPECT_EQ(bytes(a), bytes(b));
     EXPECT_EQ(ra.face_labels, rb.face_labels);
     EXPECT_EQ(ra.refused.total(), rb.refused.total());

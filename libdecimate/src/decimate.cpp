@@ -8,6 +8,9 @@
 #include <cmath>
 #include <limits>
 #include <unordered_map>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "basin/error.hpp"
 #include "basin/quadric.hpp"
@@ -19,6 +22,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLengthBias = 1e-6;
+/// Below this many vertices to cost, one thread does it (starting threads would cost more than it saves).
+constexpr size_t kParallelMinVertices = 4096;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 void check_options(const DecimateOptions& o) {
@@ -36,6 +41,18 @@ void check_options(const DecimateOptions& o) {
   if (!(o.feature_angle_deg >= 0 && o.feature_angle_deg <= 180)) {
     throw OptionError("feature angle must be in [0, 180]");
   }
+  if (o.threads < 0 || o.threads > 1024) throw OptionError("threads must be in [0, 1024]");
+}
+
+/// How many threads a loop over `count` items should use.
+int thread_count(const DecimateOptions& o, size_t count) {
+  if (count < kParallelMinVertices) return 1;
+#ifdef _OPENMP
+  return o.threads > 0 ? o.threads : std::max(1, omp_get_max_threads());
+#else
+  (void)o;
+  return 1;
+#endif
 }
 
 /// How a candidate collapse places the survivor. The pair (a, b) of a candidate always has a < b.
@@ -131,37 +148,52 @@ class Decimator {
     return cross(pos_[tri_[3 * f + 1]] - p0, pos_[tri_[3 * f + 2]] - p0);
   }
 
+  // Per vertex, in the order of its face list (the faces' order): each face's plane, then the constraint
+  // planes of the face's edges at the vertex. Vertices are independent, so they are summed in parallel, and
+  // the sums do not depend on the number of threads.
   void build_quadrics() {
-    quadric_.assign(pos_.size(), Quadric{});
-    const size_t nf = tri_.size() / 3;
+    const size_t nf = tri_.size() / 3, nv = pos_.size();
+    quadric_.assign(nv, Quadric{});
     input_normal_.assign(nf, Vec3(0, 0, 0));
+    vertex_normal_.assign(nv, Vec3(0, 0, 0));
     const bool curves_move = o_.curve_weight > 0 && (!o_.keep_borders || o_.policy == BoundaryPolicy::kPreserve);
-    vertex_normal_.assign(pos_.size(), Vec3(0, 0, 0));
-    for (size_t f = 0; f < nf; ++f) {
+    const long nfl = static_cast<long>(nf), nvl = static_cast<long>(nv);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(thread_count(o_, nf))
+#endif
+    for (long f = 0; f < nfl; ++f) {
       const Vec3 n2 = face_cross(static_cast<int32_t>(f));
       const double len = n2.norm();
-      if (!(len > 0)) continue;
-      const Vec3 n = n2 / len;
-      input_normal_[f] = n;
-      for (int k = 0; k < 3; ++k) vertex_normal_[tri_[3 * f + k]] += n2;  // area-weighted
-      const Quadric q = Quadric::plane(n, pos_[tri_[3 * f]], 0.5 * len);
-      for (int k = 0; k < 3; ++k) quadric_[tri_[3 * f + k]] += q;
-      if (!curves_move) continue;
-      // Constraint planes along the curves that may move (GH 1997, 6.2): through the edge, perpendicular to the
-      // face, so that sliding the curve sideways costs as much as lifting a face of the edge's size.
-      for (int k = 0; k < 3; ++k) {
-        const int32_t u = tri_[3 * f + k], v = tri_[3 * f + (k + 1) % 3];
-        const EdgeKind ek = edge_kind(u, v);
-        const bool curve = (ek == EdgeKind::kBorder && !o_.keep_borders) ||
-                           (ek == EdgeKind::kBoundary && o_.policy == BoundaryPolicy::kPreserve);
-        if (!curve) continue;
-        const Vec3 e = pos_[v] - pos_[u];
-        const Vec3 m = cross(e, n);
-        const double ml = m.norm();
-        if (!(ml > 0)) continue;
-        const Quadric qc = Quadric::plane(m / ml, pos_[u], o_.curve_weight * e.sqrnorm());
-        quadric_[u] += qc;
-        quadric_[v] += qc;
+      if (len > 0) input_normal_[f] = n2 / len;
+    }
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(thread_count(o_, nv))
+#endif
+    for (long vl = 0; vl < nvl; ++vl) {
+      const int32_t v = static_cast<int32_t>(vl);
+      Quadric& q = quadric_[v];
+      for (int32_t f : faces(v)) {
+        const Vec3 n2 = face_cross(f);
+        const double len = n2.norm();
+        if (!(len > 0)) continue;
+        vertex_normal_[v] += n2;  // area-weighted
+        const Vec3& n = input_normal_[f];
+        q += Quadric::plane(n, pos_[tri_[3 * f]], 0.5 * len);
+        if (!curves_move) continue;
+        // Constraint planes along the curves that may move (GH 1997, 6.2): through the edge, perpendicular to
+        // the face, so that sliding the curve sideways costs as much as lifting a face of the edge's size.
+        for (int k = 0; k < 3; ++k) {
+          const int32_t u = tri_[3 * f + k], w = tri_[3 * f + (k + 1) % 3];
+          if (u != v && w != v) continue;
+          const EdgeKind ek = edge_kind(u, w);
+          const bool curve = (ek == EdgeKind::kBorder && !o_.keep_borders) ||
+                             (ek == EdgeKind::kBoundary && o_.policy == BoundaryPolicy::kPreserve);
+          if (!curve) continue;
+          const Vec3 e = pos_[w] - pos_[u];
+          const Vec3 m = cross(e, n);
+          const double ml = m.norm();
+          if (ml > 0) q += Quadric::plane(m / ml, pos_[u], o_.curve_weight * e.sqrnorm());
+        }
       }
     }
   }
@@ -227,6 +259,17 @@ class Decimator {
     }
     return EdgeKind::kInner;
   }
+  /// edge_kind without looking for the faces where it can: a border, boundary or feature edge has curve, corner
+  /// or locked vertices at both ends (classify() makes it so, and collapses keep it: an interior vertex's edges
+  /// lie between faces of one label and carry no feature bit), so an edge with an interior end is inner unless
+  /// vertex labels lock it.
+  EdgeKind quick_edge_kind(int32_t u, int32_t v) const {
+    if (c_.vertex_kind[u] != VertexKind::kInterior && c_.vertex_kind[v] != VertexKind::kInterior) {
+      return edge_kind(u, v);
+    }
+    return c_.lock_vertex_labels && c_.vertex_label[u] != c_.vertex_label[v] ? EdgeKind::kBoundary
+                                                                              : EdgeKind::kInner;
+  }
   /// The bit of edge (u, v) in face f's feature mask (0 if f does not hold the edge).
   uint8_t edge_bit(int32_t f, int32_t u, int32_t v) const {
     for (int k = 0; k < 3; ++k) {
@@ -241,21 +284,6 @@ class Decimator {
       if (g == not_f || !has_vertex(g, v)) continue;
       const uint8_t bit = edge_bit(g, u, v);
       c_.face_feature[g] = static_cast<uint8_t>(on ? c_.face_feature[g] | bit : c_.face_feature[g] & ~bit);
-    }
-  }
-  /// Calls fn(n) once for every neighbour n of v, in the order of v's face list.
-  template <class Fn>
-  void for_each_neighbour(int32_t v, Fn&& fn) {
-    const uint32_t epoch = next_epoch();
-    mark_[v] = epoch;
-    for (int32_t f : faces(v)) {
-      for (int k = 0; k < 3; ++k) {
-        const int32_t n = tri_[3 * f + k];
-        if (mark_[n] != epoch) {
-          mark_[n] = epoch;
-          fn(n);
-        }
-      }
     }
   }
   uint32_t next_epoch() {
@@ -323,14 +351,13 @@ class Decimator {
   }
 
   // ---- candidates ----
-  /// The placements the constraints allow for edge (a, b), a < b, cheapest first; returns how many.
-  int options(int32_t a, int32_t b, Option* out, EdgeKind* kind_out) const {
+  /// The placements the constraints allow for edge (a, b), a < b, cheapest first; returns how many. With
+  /// `all` false, an edge whose quadric has a minimiser near it gets that one option only: it is the cheapest
+  /// (the global minimum of a positive definite quadric, and every option of an inner edge shares the bias and
+  /// curvature factor), and the fallbacks are costed only if its collapse is refused.
+  int options(int32_t a, int32_t b, Option* out, EdgeKind* kind_out, bool all = false) const {
     const VertexKind ka = c_.vertex_kind[a], kb = c_.vertex_kind[b];
-    // An edge of two interior vertices is inner (a border, boundary or feature edge's ends are curve, corner or
-    // locked vertices) unless vertex labels lock it: no need to look for its faces.
-    const EdgeKind ek = ka != VertexKind::kInterior || kb != VertexKind::kInterior ? edge_kind(a, b)
-                        : c_.lock_vertex_labels && c_.vertex_label[a] != c_.vertex_label[b] ? EdgeKind::kBoundary
-                                                                                           : EdgeKind::kInner;
+    const EdgeKind ek = quick_edge_kind(a, b);
     if (kind_out) *kind_out = ek;
     const Quadric q = quadric_[a] + quadric_[b];
     const double inv_w = q.weight > 0 ? 1.0 / q.weight : 1.0;
@@ -358,13 +385,19 @@ class Decimator {
         opt.cost = opt.error * curve_factor + bias;
       }
     };
+    const bool free = o_.placement == Placement::kOptimal && can_merge_freely(ka, kb, ek);
+    Vec3 p;
+    const Vec3 mid = 0.5 * (pos_[a] + pos_[b]);
+    // The minimiser of an ill-conditioned system can land far away; keep it only near the edge.
+    const bool minimiser = free && q.minimiser(p) && (p - mid).sqrnorm() <= 4 * (pos_[a] - pos_[b]).sqrnorm();
+    if (minimiser && !all) {
+      add(Move::kFree, p);
+      return n;
+    }
     if (can_move(ka, kb, ek)) add_curve_move(Move::kAToB, a, b);
     if (can_move(kb, ka, ek)) add_curve_move(Move::kBToA, b, a);
-    if (o_.placement == Placement::kOptimal && can_merge_freely(ka, kb, ek)) {
-      Vec3 p;
-      const Vec3 mid = 0.5 * (pos_[a] + pos_[b]);
-      // The minimiser of an ill-conditioned system can land far away; keep it only near the edge.
-      if (q.minimiser(p) && (p - mid).sqrnorm() <= 4 * (pos_[a] - pos_[b]).sqrnorm()) add(Move::kFree, p);
+    if (free) {
+      if (minimiser) add(Move::kFree, p);
       add(Move::kFree, mid);
     }
     for (int i = 1; i < n; ++i) {  // at most three: an insertion sort, cheapest first, ties by move
@@ -378,51 +411,114 @@ class Decimator {
   }
 
   // Which constraint forbade every placement of an edge.
-  void count_constraint_refusal(int32_t a, int32_t b, EdgeKind ek) {
-    if (!refusals_) return;
+  void count_constraint_refusal(int32_t a, int32_t b, EdgeKind ek, Refusals& refused) const {
     const VertexKind ka = c_.vertex_kind[a], kb = c_.vertex_kind[b];
     auto on_border = [](VertexKind k) { return k == VertexKind::kBorder; };
     if (ek == EdgeKind::kBoundary && c_.lock_vertex_labels) {
-      ++refusals_->locked;
+      ++refused.locked;
     } else if (o_.policy == BoundaryPolicy::kLock) {
       // Under lock every locked vertex not on a mesh border is a region-boundary vertex.
-      ++refusals_->locked;
+      ++refused.locked;
     } else if (o_.policy == BoundaryPolicy::kPreserve &&
                (ka == VertexKind::kBoundary || ka == VertexKind::kCorner || kb == VertexKind::kBoundary ||
                 kb == VertexKind::kCorner)) {
-      ++refusals_->boundary;
+      ++refused.boundary;
     } else if (on_border(ka) || on_border(kb) || ka == VertexKind::kLocked || kb == VertexKind::kLocked) {
-      ++refusals_->border;
+      ++refused.border;
     } else {
-      ++refusals_->boundary;
+      ++refused.boundary;
     }
   }
 
-  /// Costs edge (v, n) and adds it to cand_ if the constraints let it collapse within the error bound.
-  void add_candidate(int32_t v, int32_t n, double max_error_sq, bool& error_stopped) {
+  /// One thread's share of costing edges: its candidates, refusals and marks.
+  struct Lane {
+    std::vector<Candidate> out;
+    Refusals refused;
+    bool error_stopped = false;
+    std::vector<uint32_t> mark;
+    uint32_t epoch = 0;
+  };
+
+  /// Costs edge (v, n) and adds it to the lane if the constraints let it collapse within the error bound.
+  void add_candidate(int32_t v, int32_t n, double max_error_sq, Lane& lane) const {
     Option opt[4];
     EdgeKind ek;
     const int32_t a = std::min(v, n), b = std::max(v, n);
     if (options(a, b, opt, &ek) == 0) {
-      count_constraint_refusal(a, b, ek);
+      count_constraint_refusal(a, b, ek, lane.refused);
     } else if (opt[0].error > max_error_sq) {
-      error_stopped = true;
+      lane.error_stopped = true;
     } else {
-      cand_.push_back(Candidate{opt[0].cost, a, b});
+      lane.out.push_back(Candidate{opt[0].cost, a, b});
     }
+  }
+
+  /// Costs the edges (v, n) of the `count` vertices v of `list` (all vertices if null) for which keep(v, n),
+  /// and appends them to cand_. Costing is read-only, so the vertices are split into contiguous runs, one per
+  /// thread, and the runs' candidates appended in order: cand_ is the same for any number of threads.
+  template <class Keep>
+  void cost_edges(size_t count, const int32_t* list, Keep keep, double max_error_sq, bool& error_stopped) {
+    const int lanes = thread_count(o_, count);
+    if (lanes_.size() < static_cast<size_t>(lanes)) lanes_.resize(static_cast<size_t>(lanes));
+    int used = 1;
+    auto work = [&](int t, int nt) {
+      Lane& lane = lanes_[static_cast<size_t>(t)];
+      if (lane.mark.size() != pos_.size()) {
+        lane.mark.assign(pos_.size(), 0);
+        lane.epoch = 0;
+      }
+      lane.out.clear();
+      lane.refused = Refusals{};
+      lane.error_stopped = false;
+      const size_t begin = count * static_cast<size_t>(t) / static_cast<size_t>(nt);
+      const size_t end = count * static_cast<size_t>(t + 1) / static_cast<size_t>(nt);
+      for (size_t i = begin; i < end; ++i) {
+        const int32_t v = list ? list[i] : static_cast<int32_t>(i);
+        if (!vertex_alive_[v]) continue;
+        if (++lane.epoch == 0) {  // wrapped: clear the marks once every 4 billion uses
+          std::fill(lane.mark.begin(), lane.mark.end(), 0u);
+          lane.epoch = 1;
+        }
+        lane.mark[v] = lane.epoch;
+        for (int32_t f : faces(v)) {  // each neighbour once, in the order of v's face list
+          for (int k = 0; k < 3; ++k) {
+            const int32_t n = tri_[3 * f + k];
+            if (lane.mark[n] == lane.epoch) continue;
+            lane.mark[n] = lane.epoch;
+            if (keep(v, n)) add_candidate(v, n, max_error_sq, lane);
+          }
+        }
+      }
+    };
+    if (lanes == 1) {
+      work(0, 1);
+    } else {
+#ifdef _OPENMP
+#pragma omp parallel num_threads(lanes)
+      {
+#pragma omp single
+        used = omp_get_num_threads();
+        work(omp_get_thread_num(), used);
+      }
+#endif
+    }
+    for (int t = 0; t < used; ++t) {
+      Lane& lane = lanes_[static_cast<size_t>(t)];
+      cand_.insert(cand_.end(), lane.out.begin(), lane.out.end());
+      add(*refusals_, lane.refused);
+      error_stopped = error_stopped || lane.error_stopped;
+    }
+  }
+  static void add(Refusals& r, const Refusals& o) {
+    r.locked += o.locked, r.boundary += o.boundary, r.border += o.border, r.topology += o.topology;
+    r.normal_flip += o.normal_flip, r.degenerate += o.degenerate, r.quality += o.quality, r.curve += o.curve;
   }
 
   /// Every live edge the constraints let collapse within the error bound, with its cheapest cost, into cand_.
   void collect_candidates(double max_error_sq, bool& error_stopped) {
     cand_.clear();
-    for (int32_t v = 0; v < static_cast<int32_t>(pos_.size()); ++v) {
-      if (!vertex_alive_[v]) continue;
-      neighbours_.clear();
-      for_each_neighbour(v, [&](int32_t n) {
-        if (n > v) neighbours_.push_back(n);
-      });
-      for (int32_t n : neighbours_) add_candidate(v, n, max_error_sq, error_stopped);
-    }
+    cost_edges(
+        pos_.size(), nullptr, [](int32_t v, int32_t n) { return n > v; }, max_error_sq, error_stopped);
   }
 
   /// After pass `pass`: an edge between two vertices the pass did not touch is the same edge with the same cost
@@ -435,15 +531,10 @@ class Decimator {
       }
     }
     cand_.resize(w);
-    for (int32_t t : touched_) {
-      if (!vertex_alive_[t]) continue;
-      neighbours_.clear();
-      // An edge between two touched vertices is added from its smaller end.
-      for_each_neighbour(t, [&](int32_t n) {
-        if (pass_lock_[n] != pass || n > t) neighbours_.push_back(n);
-      });
-      for (int32_t n : neighbours_) add_candidate(t, n, max_error_sq, error_stopped);
-    }
+    // An edge between two touched vertices is added from its smaller end.
+    cost_edges(
+        touched_.size(), touched_.data(),
+        [&](int32_t t, int32_t n) { return pass_lock_[n] != pass || n > t; }, max_error_sq, error_stopped);
     touched_.clear();
   }
 
@@ -527,7 +618,7 @@ class Decimator {
     // region boundary), the merged edge would join two curve pieces into one or drop a curve: refuse. If at most
     // one is, the merged edge keeps that one's status, so every curve keeps its course.
     for (int i = 0; i < ns; ++i) {
-      if (edge_kind(a, apex[i]) != EdgeKind::kInner && edge_kind(b, apex[i]) != EdgeKind::kInner) {
+      if (quick_edge_kind(a, apex[i]) != EdgeKind::kInner && quick_edge_kind(b, apex[i]) != EdgeKind::kInner) {
         return Verdict::kCurve;
       }
     }
@@ -647,7 +738,8 @@ class Decimator {
   /// Per curve segment (segment_key of its ends): the input curve vertices collapsed away between its ends.
   std::unordered_map<uint64_t, std::vector<int32_t>> removed_;
   std::vector<Candidate> cand_;
-  std::vector<int32_t> neighbours_, touched_;
+  std::vector<int32_t> touched_;
+  std::vector<Lane> lanes_;
   size_t sweeps_ = 0;
   Refusals* refusals_ = nullptr;
 };
@@ -692,7 +784,11 @@ void Decimator::run(size_t target, double max_error, DecimateReport& r) {
       }
       Option opt[4];
       EdgeKind ek;
-      const int n = options(cand.a, cand.b, opt, &ek);
+      int n = options(cand.a, cand.b, opt, &ek);
+      // A lone free option is the minimiser without its fallbacks (the full list always has the midpoint too).
+      bool lazy = n == 1 && opt[0].move == Move::kFree;
+      bool retried = false;
+      Vec3 tried(0, 0, 0);
       const Option* chosen = nullptr;
       for (int k = 0; k < n && !chosen; ++k) {
         if (k > 0 && opt[k].cost > next_cost) {
@@ -701,13 +797,21 @@ void Decimator::run(size_t target, double max_error, DecimateReport& r) {
         }
         if (opt[k].error > max_error_sq) {
           error_stopped = true;
-          continue;
+          continue;  // (a refused minimiser's fallbacks cost more still)
         }
+        if (retried && opt[k].move == Move::kFree && opt[k].point == tried) continue;  // refused already
         const Verdict v = check(cand.a, cand.b, opt[k]);
         if (v == Verdict::kOk) {
           chosen = &opt[k];
         } else {
           count(v);
+          if (lazy) {  // the minimiser was refused: cost the fallbacks and go on in cost order
+            lazy = false;
+            retried = true;
+            tried = opt[0].point;
+            n = options(cand.a, cand.b, opt, &ek, true);
+            k = -1;
+          }
         }
       }
       if (!chosen) continue;

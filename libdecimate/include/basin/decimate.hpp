@@ -73,6 +73,10 @@ struct DecimateOptions {
   /// lengths), 1 for an equilateral triangle; in [0, 1). 0 refuses only zero-area faces.
   double min_quality = 0.0;
   DecimateProgress progress;  ///< optional
+  /// Threads for costing edges and summing quadrics (the collapses themselves run in order on one thread):
+  /// 0 takes OpenMP's default (OMP_NUM_THREADS, else every core), 1 runs serially. The output is the same for
+  /// any value. A farm that runs one process per core wants 1.
+  int threads = 0;
 };
 
 enum class StopReason {
