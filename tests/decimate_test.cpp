@@ -7,6 +7,7 @@
 #include <set>
 
 #include "basin/constraints.hpp"
+#include "basin/crease_merge.hpp"
 #include "basin/decimate.hpp"
 #include "basin/error.hpp"
 #include "basin/io.hpp"
@@ -343,22 +344,24 @@ TEST(Decimate, SphereLabelBoundariesSurviveWithPreserve) {
 
 // ---- issue 3: geometric creases with the default segmentation ----
 
+// The CLI's default for `basin decimate --preserve-boundaries`: segment, snap the boundaries onto creases and
+// merge regions across smooth boundaries (crease_merge.hpp), decimate with preserve.
 double crease_kept(const Mesh& in, double ratio, double* faces_out = nullptr) {
   const Segmentation seg = segment(in);
   Mesh m = in;
   DecimateOptions o;
   o.ratio = ratio;
   o.policy = BoundaryPolicy::kPreserve;
-  o.face_labels = seg.face_labels;
+  o.face_labels = merge_smooth_boundaries(in, seg.face_labels);
   const DecimateReport r = decimate(m, o);
   if (faces_out) *faces_out = static_cast<double>(r.faces_after);
   return kept(sharp_edge_segments(in, 60.0), mesh_edge_segments(m), bbox_diagonal(in), 0.001);
 }
 
 // Issue 3 asks every sample on edges sharper than 60 degrees to stay within 0.1% of the diagonal of an output edge
-// at 10%, and 96% of them on fandisk at 3%. Met: fandisk and the generated part at 10% (with the decimator's own
-// feature edges, DecimateOptions::feature_angle_deg, where the segmentation's boundary leaves a crease). Not met
-// yet (DISABLED_ below, figure printed): fandisk at 3%, about 0.87.
+// at 10%, and 96% of them on fandisk at 3%. The decimator's own feature edges (DecimateOptions::feature_angle_deg)
+// keep creases the labels miss; the crease merge keeps region boundaries off smooth surface, where they cost the
+// vertices the creases need (fandisk at 3%: 0.859 without it, 0.9965 with it).
 TEST(Decimate, FandiskCreasesSurviveAtTenPercent) {
   BASIN_REQUIRE_SHARED_MESH(path, "fandisk.obj");
   const LoadedMesh in = load_mesh(path);
@@ -376,7 +379,7 @@ TEST(Decimate, CadPartCreasesSurviveAtTenPercent) {
   EXPECT_GE(k, 1.0 - 1e-9);
 }
 
-TEST(Decimate, DISABLED_FandiskCreasesSurviveAtThreePercent) {
+TEST(Decimate, FandiskCreasesSurviveAtThreePercent) {
   BASIN_REQUIRE_SHARED_MESH(path, "fandisk.obj");
   const LoadedMesh in = load_mesh(path);
   double faces = 0;
