@@ -77,8 +77,8 @@ TEST(Compare, SphereLabelBoundariesAtFivePercent) {
 }
 
 // ... and its Hausdorff error is at most 1.5 x the unconstrained run's. Not met yet by libdecimate (issue 3):
-// measured 0.00282 for preserve against 0.00177 for none (1.59 x), so disabled until the decimator gets
-// there.
+// measured 0.00309 for preserve against 0.00177 for none (1.74 x; a curve weight of 3 gives 1.52 x, 2 gives
+// 1.32 x but keeps only 0.81 of the boundaries at 2%), so disabled until the decimator gets there.
 TEST(Compare, DISABLED_SpherePreserveHausdorffWithinOneAndAHalfOfNone) {
   const Comparison c = sphere_at_five_percent();
   const MethodResult &none = method(c, BoundaryPolicy::kNone),
@@ -86,11 +86,11 @@ TEST(Compare, DISABLED_SpherePreserveHausdorffWithinOneAndAHalfOfNone) {
   EXPECT_LE(preserve.surface.distance.hausdorff, 1.5 * none.surface.distance.hausdorff);
 }
 
-// Fandisk at 3% with the default segmentation: `preserve` keeps at least as much crease length as `none`, and
-// its Hausdorff error is at most 1.5 x the unconstrained run's. Not met yet by libdecimate (issue 3):
-// measured crease kept 0.861 (preserve) against 0.923 (none), Hausdorff 0.00836 against 0.00237; disabled
-// until it is.
-TEST(Compare, DISABLED_FandiskCreasesAtThreePercent) {
+// Fandisk at 3% with the default segmentation (boundaries snapped onto creases, regions merged across smooth
+// boundaries): `preserve` keeps at least as much crease length as `none`, and its Hausdorff error is at most
+// 1.5 x the unconstrained run's. Measured: crease kept 0.9966 (preserve) against 0.908 (none), Hausdorff
+// 0.0058 against 0.0087.
+TEST(Compare, FandiskCreasesAtThreePercent) {
   BASIN_REQUIRE_SHARED_MESH(path, "fandisk.obj");
   const Mesh mesh = load_mesh(path).mesh;
   CompareOptions o;

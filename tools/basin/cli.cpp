@@ -98,6 +98,26 @@ Segmentation SegmentFlags::run(const Mesh& mesh, std::vector<double> volume_heig
   return segment_with_heights(mesh, std::move(volume_height), o);
 }
 
+void CreaseMergeFlags::add_to(CLI::App& app) {
+  app.add_flag("--keep-smooth-boundaries", off,
+               "Decimate with the segmentation's regions as they are (default: boundaries are snapped onto "
+               "creases and regions whose shared boundary is mostly smooth are merged first)");
+  app.add_option("--crease-fraction", fraction,
+                 "Regions merge while less than this fraction of their shared boundary is crease, in [0, 1]")
+      ->capture_default_str();
+  app.add_option("--crease-merge-angle", angle, "Edges sharper than this (degrees) are creases for the merge")
+      ->capture_default_str();
+}
+
+CreaseMergeOptions CreaseMergeFlags::to_options() const {
+  if (!(fraction >= 0 && fraction <= 1)) throw OptionError("--crease-fraction must be in [0, 1]");
+  if (!(angle > 0 && angle < 180)) throw OptionError("--crease-merge-angle must be in (0, 180)");
+  CreaseMergeOptions o;
+  o.min_crease_fraction = fraction;
+  o.crease_angle_deg = angle;
+  return o;
+}
+
 void LoadFlags::add_to(CLI::App& app) {
   app.add_flag("--weld", weld, "Merge duplicate vertices and drop unused ones on load");
   app.add_option("--weld-tolerance", weld_tolerance,

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "basin/crease_merge.hpp"
 #include "basin/io.hpp"
 #include "basin/parts.hpp"
 #include "basin/segment.hpp"
@@ -49,6 +50,20 @@ struct SegmentFlags {
  private:
   bool given(const char* flag) const { return app_ != nullptr && app_->count(flag) > 0; }
   const CLI::App* app_ = nullptr;
+};
+
+/// How a command that segments for decimation (decimate, compare, batch) treats boundaries off creases: by
+/// default it snaps them onto creases and merges regions across smooth boundaries (crease_merge.hpp), in
+/// features mode only (part borders at smooth necks are what parts mode is for).
+struct CreaseMergeFlags {
+  bool off = false;                                            ///< --keep-smooth-boundaries
+  double fraction = CreaseMergeOptions{}.min_crease_fraction;  ///< --crease-fraction
+  double angle = CreaseMergeOptions{}.crease_angle_deg;        ///< --crease-merge-angle
+  void add_to(CLI::App& app);
+  /// Whether to merge for a segmentation made in `mode`.
+  bool enabled(SegmentMode mode) const { return !off && mode == SegmentMode::kFeatures; }
+  /// The options; throws OptionError for values out of range.
+  CreaseMergeOptions to_options() const;
 };
 
 /// Load flags shared by commands that read a mesh.

@@ -24,6 +24,7 @@ struct CompareArgs {
   double crease_angle = CompareOptions{}.crease_angle_deg;
   bool quiet = false;
   SegmentFlags seg;
+  CreaseMergeFlags crease;
   LoadFlags load;
 };
 
@@ -32,6 +33,8 @@ int run_compare(const CompareArgs& a) {
   CompareOptions co;
   co.ratios = a.ratios;
   co.segment = a.seg.to_options();
+  co.merge_smooth_boundaries = a.crease.enabled(a.seg.segment_mode());
+  co.crease_merge = a.crease.to_options();
   co.samples.samples = a.samples;
   co.boundary_tolerance = a.tolerance;
   co.crease_angle_deg = a.crease_angle;
@@ -121,6 +124,7 @@ void add_compare_command(CLI::App& app, std::function<int()>* run) {
   sub->add_option("--size", args->size, "Size of each picture, WxH pixels")->capture_default_str();
   sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
   args->seg.add_to(*sub);
+  args->crease.add_to(*sub);
   args->load.add_to(*sub);
   sub->callback([run, args] { *run = [args] { return run_compare(*args); }; });
 }

@@ -88,7 +88,10 @@ Comparison compare_decimations(const Mesh& input, const CompareOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     const Segmentation seg = segment(input, o.segment);
     c.seconds_segment = seconds_since(t0);
-    c.face_labels = seg.face_labels;
+    c.segmented_regions = seg.region_count();
+    c.face_labels = o.merge_smooth_boundaries ? merge_smooth_boundaries(input, seg.face_labels, o.crease_merge)
+                                              : seg.face_labels;
+    c.seconds_segment = seconds_since(t0);
     c.segmented = true;
   } else {
     if (o.face_labels.size() != input.n_faces()) {
@@ -140,7 +143,12 @@ std::string comparison_markdown(const Comparison& c, const std::string& input_na
   s << "# basin compare: " << input_name << "\n\n"
     << c.faces << " faces, " << c.vertices << " vertices, bounding-box diagonal " << c.diagonal << "; "
     << c.regions << " regions ("
-    << (c.segmented ? "watershed segmentation, " + fixed(c.seconds_segment, 3) + " s" : "given labels")
+    << (!c.segmented ? std::string("given labels")
+        : c.options.merge_smooth_boundaries
+            ? "watershed segmentation of " + std::to_string(c.segmented_regions) +
+                  " regions, boundaries snapped onto creases and regions merged across smooth boundaries, " +
+                  fixed(c.seconds_segment, 3) + " s"
+            : "watershed segmentation, " + fixed(c.seconds_segment, 3) + " s")
     << ").\n\n"
     << "Distances are in percent of the input's bounding-box diagonal, from " << c.options.samples.samples
     << " area-weighted samples each way (seed " << c.options.samples.seed
@@ -190,6 +198,10 @@ std::string comparison_json(const Comparison& c, const std::string& input_name) 
   j["diagonal"] = c.diagonal;
   j["regions"] = c.regions;
   j["labels"] = c.segmented ? "segmentation" : "given";
+  if (c.segmented) {
+    j["segmented_regions"] = c.segmented_regions;
+    j["crease_merge"] = c.options.merge_smooth_boundaries;
+  }
   j["seconds_segment"] = c.seconds_segment;
   j["samples"] = c.options.samples.samples;
   j["seed"] = c.options.samples.seed;

@@ -10,6 +10,7 @@
 #include "basin/decimate.hpp"
 #include "basin/metrics.hpp"
 #include "basin/render.hpp"
+#include "basin/crease_merge.hpp"
 #include "basin/segment.hpp"
 
 namespace basin {
@@ -20,6 +21,10 @@ struct CompareOptions {
   /// Region labels of the input's faces; empty: segment the input with `segment`.
   std::vector<int32_t> face_labels;
   SegmentOptions segment;
+  /// When segmenting: snap the boundaries onto creases and merge regions across smooth boundaries first
+  /// (crease_merge.hpp), the default of `basin decimate --preserve-boundaries`.
+  bool merge_smooth_boundaries = true;
+  CreaseMergeOptions crease_merge;
   SampleOptions samples;              ///< surface samples each way (distance and normal deviation)
   double boundary_tolerance = 0.001;  ///< fraction of the diagonal within which a boundary counts as kept
   double boundary_spacing = 0.0005;   ///< spacing of the samples along boundaries, fraction of the diagonal
@@ -50,6 +55,7 @@ struct Comparison {
   std::vector<int32_t> face_labels;  ///< the input's labels used (given or from the segmentation)
   size_t regions = 0;
   bool segmented = false;  ///< labels came from segment()
+  size_t segmented_regions = 0;  ///< regions of the segmentation before the crease merge (when segmented)
   double seconds_segment = 0;
   double boundary_length = 0, crease_length = 0;  ///< of the input, absolute
   CompareOptions options;
