@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "basin/error.hpp"
+#include "io_internal.hpp"
 
 namespace basin {
 
@@ -60,7 +61,8 @@ class RawImporter : public OpenMesh::IO::BaseImporter {
   using Vec4uc = OpenMesh::Vec4uc;
 
   std::vector<double> positions;
-  std::vector<std::vector<int64_t>> polygons;
+  std::vector<int32_t> corners;
+  std::vector<uint32_t> polygon_start{0};
 
   VertexHandle add_vertex(const Vec3f& p) override { return add_vertex(Vec3d(p[0], p[1], p[2])); }
   VertexHandle add_vertex(const Vec3d& p) override {
@@ -70,11 +72,9 @@ class RawImporter : public OpenMesh::IO::BaseImporter {
   VertexHandle add_vertex() override { return add_vertex(Vec3d(0, 0, 0)); }
   HalfedgeHandle add_edge(VertexHandle, VertexHandle) override { return HalfedgeHandle(); }
   FaceHandle add_face(const VHandles& ids) override {
-    std::vector<int64_t> poly;
-    poly.reserve(ids.size());
-    for (const auto& v : ids) poly.push_back(v.idx());
-    polygons.push_back(std::move(poly));
-    return FaceHandle(static_cast<int>(polygons.size() - 1));
+    for (const auto& v : ids) corners.push_back(v.idx());
+    polygon_start.push_back(static_cast<uint32_t>(corners.size()));
+    return FaceHandle(static_cast<int>(polygon_start.size() - 2));
   }
   FaceHandle add_face(HalfedgeHandle) override { return FaceHandle(); }
   void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<Vec2f>&) override {}
@@ -116,33 +116,44 @@ class RawImporter : public OpenMesh::IO::BaseImporter {
   void add_texture_information(int, std::string) override {}
   bool is_triangle_mesh() const override { return false; }
   size_t n_vertices() const override { return positions.size() / 3; }
-  size_t n_faces() const override { return polygons.size(); }
+  size_t n_faces() const override { return polygon_start.size() - 1; }
   size_t n_edges() const override { return 0; }
 };
 
 // Exact-position duplicates, counted with a hash of the coordinate bits.
 size_t count_duplicate_positions(const std::vector<double>& positions) {
-  struct Key {
-    double x, y, z;
-    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  // Open addressing over vertex indices (a node-based map costs more than the parse at 1M vertices).
+  const size_t n = positions.size() / 3;
+  size_t cap = 16;
+  while (cap < 2 * n) cap <<= 1;
+  std::vector<uint32_t> slot(cap, 0);  // vertex index + 1; 0 = empty
+  auto bits = [](double x) {
+    x += 0.0;  // -0.0 and 0.0 compare equal but differ in bits; fold them
+    uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
   };
-  struct Hash {
-    size_t operator()(const Key& k) const {
-      const std::hash<double> h;
-      return h(k.x) * 73856093u ^ h(k.y) * 19349663u ^ h(k.z) * 83492791u;
-    }
-  };
-  std::unordered_map<Key, int, Hash> seen;
-  seen.reserve(positions.size() / 3);
   size_t dup = 0;
-  for (size_t i = 0; i + 2 < positions.size(); i += 3) {
-    // -0.0 and 0.0 compare equal but hash differently; fold them.
-    Key k{positions[i] + 0.0, positions[i + 1] + 0.0, positions[i + 2] + 0.0};
-    if (!seen.emplace(k, 0).second) ++dup;
+  for (size_t i = 0; i < n; ++i) {
+    const double* p = &positions[3 * i];
+    uint64_t h = bits(p[0]) * 0x9E3779B97F4A7C15ull;
+    h = (h ^ (h >> 29) ^ bits(p[1])) * 0xBF58476D1CE4E5B9ull;
+    h = (h ^ (h >> 31) ^ bits(p[2])) * 0x94D049BB133111EBull;
+    h ^= h >> 32;
+    for (size_t k = static_cast<size_t>(h) & (cap - 1);; k = (k + 1) & (cap - 1)) {
+      if (slot[k] == 0) {
+        slot[k] = static_cast<uint32_t>(i + 1);
+        break;
+      }
+      const double* q = &positions[3 * (slot[k] - 1)];
+      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) {
+        ++dup;
+        break;
+      }
+    }
   }
   return dup;
 }
-
 
 // What a file says about itself, read independently of OpenMesh's reader so that a truncated or partly
 // unreadable file is reported instead of loaded as something else. Only cheap structural facts are read.
@@ -335,12 +346,15 @@ std::vector<std::string> LoadReport::warnings() const {
   add(duplicate_vertices, "duplicate vertices (same position as an earlier one)");
   add(isolated_vertices, "isolated vertices (used by no face)");
   add(welded_vertices, "vertices removed by welding");
+  for (const auto& [what, n] : not_carried) {
+    if (n) w.push_back(std::to_string(n) + " " + what + ": not carried (dropped)");
+  }
   return w;
 }
 
 std::vector<std::string> readable_formats() { return {"obj", "off", "ply", "stl"}; }
 
-size_t weld_vertices(MeshArrays& arrays, double tolerance) {
+size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels) {
   const size_t nv = arrays.vertex_count();
   std::vector<int32_t> remap(nv, -1);
   // Grid hashing: cells of size `tolerance` (or exact positions for tolerance 0); a vertex joins the first
@@ -391,36 +405,27 @@ size_t weld_vertices(MeshArrays& arrays, double tolerance) {
   }
   std::vector<int32_t> tris;
   tris.reserve(arrays.triangles.size());
+  size_t kept = 0;
   for (size_t f = 0; f < arrays.face_count(); ++f) {
     const int32_t a = remap[arrays.triangles[3 * f]], b = remap[arrays.triangles[3 * f + 1]],
                   c = remap[arrays.triangles[3 * f + 2]];
     if (a == b || b == c || a == c) continue;
     tris.insert(tris.end(), {a, b, c});
+    if (face_labels) (*face_labels)[kept] = (*face_labels)[f];
+    ++kept;
   }
+  if (face_labels) face_labels->resize(kept);
   const size_t removed = nv - out_pos.size() / 3;
   arrays.positions = std::move(out_pos);
   arrays.triangles = std::move(tris);
   return removed;
 }
 
-LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
-  using Kind = IoError::Kind;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError(Kind::kNotFound, path, "no such file");
-  if (fs::is_directory(path, ec)) throw IoError(Kind::kUnreadable, path, "is a directory, not a mesh file");
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
-  }
-  const std::string ext = lower_extension(path);
-  const auto formats = readable_formats();
-  if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
-    throw IoError(Kind::kUnknownFormat, path,
-                  "unknown mesh format '" + (ext.empty() ? std::string("(no extension)") : ext) +
-                      "' (readable: obj, off, ply, stl)");
-  }
-  if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
+namespace {
 
+// OFF, PLY, STL (and OBJ on request) through OpenMesh's readers, checked against what the file declares.
+detail::RawPolygons read_with_openmesh(const std::string& path, const std::string& ext) {
+  using Kind = IoError::Kind;
   DeclaredCounts declared;
   if (ext == "obj") declared = scan_obj(path);
   if (ext == "off") declared = scan_off(path);
@@ -439,26 +444,61 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
     }
   }
   if (!ok) throw IoError(Kind::kParse, path, "cannot be parsed as " + ext + " (malformed or truncated)");
+  detail::RawPolygons out;
+  out.positions = std::move(raw.positions);
+  out.corners = std::move(raw.corners);
+  out.polygon_start = std::move(raw.polygon_start);
+  const size_t nv = out.positions.size() / 3, nf = out.polygon_count();
+  if (declared.vertices >= 0 && ext != "obj" && static_cast<int64_t>(nv) != declared.vertices) {
+    throw IoError(Kind::kParse, path,
+                  "header declares " + std::to_string(declared.vertices) + " vertices but " + std::to_string(nv) +
+                      " could be read (truncated or inconsistent)");
+  }
+  if (declared.faces >= 0 && static_cast<int64_t>(nf) != declared.faces) {
+    throw IoError(Kind::kParse, path,
+                  "header declares " + std::to_string(declared.faces) + " faces but " + std::to_string(nf) +
+                      " could be read (truncated or inconsistent)");
+  }
+  if (declared.obj_face_lines > static_cast<int64_t>(nf)) {
+    // OpenMesh's OBJ reader drops faces it cannot use (repeated corners, fewer than 3 corners) on its own.
+    out.dropped_degenerate = static_cast<size_t>(declared.obj_face_lines - static_cast<int64_t>(nf));
+  }
+  return out;
+}
 
-  LoadedMesh out;
-  LoadReport& r = out.report;
+// The labels of the triangles from_arrays kept. The mesh's faces are the kept triangles in input order, and a
+// triangle is refused only when degenerate or when it cannot be added, which stays so as more faces are added
+// (an edge or vertex never becomes free again); so the greedy match of each triangle against the next face, up
+// to rotation of its corners, is exact.
+std::vector<int32_t> labels_of_built_faces(const MeshArrays& arrays, const Mesh& mesh,
+                                           const std::vector<int32_t>& labels) {
+  if (mesh.n_faces() == arrays.face_count()) return labels;
+  std::vector<int32_t> out;
+  out.reserve(mesh.n_faces());
+  size_t k = 0;
+  for (size_t f = 0; f < arrays.face_count() && k < mesh.n_faces(); ++f) {
+    const int32_t* t = &arrays.triangles[3 * f];
+    int c[3], n = 0;
+    for (auto v : mesh.fv_range(Mesh::FaceHandle(static_cast<int>(k)))) c[n++] = v.idx();
+    bool same = false;
+    for (int r = 0; r < 3 && !same; ++r) same = c[0] == t[r] && c[1] == t[(r + 1) % 3] && c[2] == t[(r + 2) % 3];
+    if (!same) continue;
+    out.push_back(labels[f]);
+    ++k;
+  }
+  return out;
+}
+
+// What every format shares once its reader is done: validation, fan triangulation, counting, welding, building.
+LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::RawPolygons raw,
+                       const LoadOptions& options) {
+  using Kind = IoError::Kind;
+  LoadReport r;
   r.format = ext;
   r.vertices_read = raw.positions.size() / 3;
-  r.faces_read = raw.polygons.size();
-  if (declared.vertices >= 0 && ext != "obj" && static_cast<int64_t>(r.vertices_read) != declared.vertices) {
-    throw IoError(Kind::kParse, path,
-                  "header declares " + std::to_string(declared.vertices) + " vertices but " +
-                      std::to_string(r.vertices_read) + " could be read (truncated or inconsistent)");
-  }
-  if (declared.faces >= 0 && static_cast<int64_t>(r.faces_read) != declared.faces) {
-    throw IoError(Kind::kParse, path,
-                  "header declares " + std::to_string(declared.faces) + " faces but " +
-                      std::to_string(r.faces_read) + " could be read (truncated or inconsistent)");
-  }
-  if (declared.obj_face_lines > static_cast<int64_t>(r.faces_read)) {
-    // OpenMesh's OBJ reader drops faces it cannot use (repeated corners, fewer than 3 corners) on its own.
-    r.degenerate_faces += static_cast<size_t>(declared.obj_face_lines - static_cast<int64_t>(r.faces_read));
-  }
+  r.faces_read = raw.polygon_count();
+  r.degenerate_faces = raw.dropped_degenerate;
+  r.not_carried = std::move(raw.not_carried);
   if (r.faces_read == 0) throw IoError(Kind::kEmpty, path, "mesh has no faces");
   for (size_t i = 0; i < raw.positions.size(); ++i) {
     if (!std::isfinite(raw.positions[i])) {
@@ -466,28 +506,34 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
                     "vertex " + std::to_string(i / 3) + " has a NaN or infinite coordinate");
     }
   }
+  const bool labelled = !raw.polygon_material.empty();
+  std::vector<int32_t> labels;
   MeshArrays arrays;
   arrays.positions = std::move(raw.positions);
+  arrays.triangles.reserve(3 * r.faces_read);
+  if (labelled) labels.reserve(r.faces_read);
   const int64_t nv = static_cast<int64_t>(r.vertices_read);
-  for (size_t f = 0; f < raw.polygons.size(); ++f) {
-    const auto& poly = raw.polygons[f];
-    for (int64_t v : poly) {
-      if (v < 0 || v >= nv) {
+  for (size_t f = 0; f < r.faces_read; ++f) {
+    const int32_t* poly = raw.corners.data() + raw.polygon_start[f];
+    const size_t n = raw.polygon_start[f + 1] - raw.polygon_start[f];
+    for (size_t k = 0; k < n; ++k) {
+      if (poly[k] < 0 || poly[k] >= nv) {
         throw IoError(Kind::kBadIndex, path,
-                      "face " + std::to_string(f) + " uses vertex index " + std::to_string(v) +
+                      "face " + std::to_string(f) + " uses vertex index " + std::to_string(poly[k]) +
                           " but the file has " + std::to_string(nv) + " vertices");
       }
     }
-    if (poly.size() < 3) {
+    if (n < 3) {
       ++r.degenerate_faces;
       continue;
     }
-    if (poly.size() > 3) ++r.polygons_triangulated;
-    for (size_t k = 1; k + 1 < poly.size(); ++k) {
-      arrays.triangles.insert(arrays.triangles.end(), {static_cast<int32_t>(poly[0]), static_cast<int32_t>(poly[k]),
-                                                       static_cast<int32_t>(poly[k + 1])});
+    if (n > 3) ++r.polygons_triangulated;
+    for (size_t k = 1; k + 1 < n; ++k) {
+      arrays.triangles.insert(arrays.triangles.end(), {poly[0], poly[k], poly[k + 1]});
+      if (labelled) labels.push_back(raw.polygon_material[f]);
     }
   }
+  raw.corners = {};
   r.duplicate_vertices = count_duplicate_positions(arrays.positions);
   if (options.weld) {
     double diag = 0;
@@ -501,17 +547,50 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
     }
     const size_t before_faces = arrays.face_count();
-    r.welded_vertices = weld_vertices(arrays, options.weld_tolerance * diag);
+    r.welded_vertices = weld_vertices(arrays, options.weld_tolerance * diag, labelled ? &labels : nullptr);
     r.degenerate_faces += before_faces - arrays.face_count();
   }
   BuildReport build;
-  out.mesh = from_arrays(arrays, &build);
-  r.degenerate_faces += build.degenerate_faces;
-  r.nonmanifold_faces = build.nonmanifold_faces;
+  // Built in place: an OpenMesh mesh has no move assignment, and a copy costs as much as the build.
+  LoadedMesh out{from_arrays(arrays, &build), std::move(r), {}, {}};
+  out.report.degenerate_faces += build.degenerate_faces;
+  out.report.nonmanifold_faces = build.nonmanifold_faces;
+  if (labelled) {
+    out.face_materials = labels_of_built_faces(arrays, out.mesh, labels);
+    out.materials = std::move(raw.materials);
+  }
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
-  for (auto v : out.mesh.vertices()) r.isolated_vertices += out.mesh.is_isolated(v);
+  for (auto v : out.mesh.vertices()) out.report.isolated_vertices += out.mesh.is_isolated(v);
   if (out.mesh.n_faces() == 0) throw IoError(Kind::kEmpty, path, "no usable faces (all degenerate or non-manifold)");
   return out;
+}
+
+}  // namespace
+
+LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
+  using Kind = IoError::Kind;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(Kind::kNotFound, path, "no such file");
+  if (fs::is_directory(path, ec)) throw IoError(Kind::kUnreadable, path, "is a directory, not a mesh file");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
+  }
+  const std::string ext = lower_extension(path);
+  const auto formats = readable_formats();
+  if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
+    throw IoError(Kind::kUnknownFormat, path,
+                  "unknown mesh format '" + (ext.empty() ? std::string("(no extension)") : ext) +
+                      "' (readable: obj, off, ply, stl)");
+  }
+  if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
+  detail::RawPolygons raw;
+  if (ext == "obj" && !options.openmesh_obj_reader) {
+    raw = detail::read_obj(path);
+  } else {
+    raw = read_with_openmesh(path, ext);
+  }
+  return finish_load(path, ext, std::move(raw), options);
 }
 
 namespace {
@@ -564,6 +643,10 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
   if (options.face_colors && options.face_colors->size() != mesh.n_faces()) {
     throw OptionError("face colour count " + std::to_string(options.face_colors->size()) + " does not match " +
                       std::to_string(mesh.n_faces()) + " faces");
+  }
+  if (ext == "obj") {
+    write_file_atomic(path, detail::obj_text(mesh));
+    return;
   }
   OpenMesh::IO::Options opt;
   if (options.binary) opt += OpenMesh::IO::Options::Binary;

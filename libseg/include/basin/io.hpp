@@ -1,8 +1,9 @@
 #pragma once
-// Loading and saving meshes through OpenMesh IO (OBJ, OFF, PLY, STL), with validation:
-// every problem either throws a typed IoError naming the file, or is counted in a LoadReport.
+// Loading and saving meshes: OBJ (our own reader), OFF, PLY and STL (OpenMesh IO), with
+// validation: every problem either throws a typed IoError naming the file, or is counted in a LoadReport.
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,18 @@ struct LoadOptions {
   /// positions only) and drop vertices no face uses. Off by default so vertex order matches the file.
   bool weld = false;
   double weld_tolerance = 0.0;
+  /// Read OBJ through OpenMesh's reader instead of ours (the path before basin had its own; several times
+  /// slower and in float precision). For comparisons and tests.
+  bool openmesh_obj_reader = false;
+};
+
+/// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors
+/// and double-sidedness (textures need texture coordinates, which are not carried); OBJ's usemtl name.
+struct MaterialInfo {
+  std::string name;
+  std::array<double, 4> base_color{1, 1, 1, 1};  ///< linear RGBA
+  double metallic = 1.0, roughness = 1.0;
+  bool double_sided = false;
 };
 
 /// What loading found and did. Nothing is dropped without being counted here.
@@ -28,6 +41,10 @@ struct LoadReport {
   size_t duplicate_vertices = 0;     ///< vertices at the position of an earlier vertex
   size_t isolated_vertices = 0;      ///< vertices no face uses (kept unless welding)
   size_t welded_vertices = 0;        ///< vertices removed by welding
+  /// What the file holds that a basin::Mesh cannot carry (normals, texture coordinates, colours, skins, morph
+  /// targets, line and point primitives, ...), each with how many (primitives, lines or objects): dropped, but
+  /// counted, never silently.
+  std::map<std::string, size_t> not_carried;
   /// Human-readable notes, one per kind of problem found (empty for a clean file).
   std::vector<std::string> warnings() const;
 };
@@ -35,13 +52,18 @@ struct LoadReport {
 struct LoadedMesh {
   Mesh mesh;
   LoadReport report;
+  /// Per face of `mesh`: the index in `materials` of the material it had in the file (glTF: its primitive's
+  /// material; OBJ: its usemtl, numbered in order of first use), -1 for none. Empty when the file names none.
+  std::vector<int32_t> face_materials;
+  std::vector<MaterialInfo> materials;
 };
 
 /// Extensions load_mesh accepts (lower case, without dot).
 std::vector<std::string> readable_formats();
 
 /// Loads a triangle or polygon mesh. Throws IoError for a missing or unreadable file, an unknown extension, a
-/// file OpenMesh cannot parse, an empty mesh (no faces), NaN/Inf coordinates or a face index out of range.
+/// file that cannot be parsed (naming the line for OBJ), an empty mesh (no
+/// faces), NaN/Inf coordinates or a face index out of range.
 LoadedMesh load_mesh(const std::string& path, const LoadOptions& options = {});
 
 using Rgb = std::array<uint8_t, 3>;
@@ -52,7 +74,7 @@ struct SaveOptions {
 };
 
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
-/// file. Throws IoError (kUnknownFormat, kWrite) naming `path`.
+/// file. Throws IoError (kUnknownFormat, kWrite) naming `path`. Formats: obj, off, ply, stl.
 void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options = {});
 
 /// Writes `text` to `path` atomically (temporary file, then rename). Throws IoError(kWrite).
@@ -65,7 +87,8 @@ std::vector<int> read_labels(const std::string& path);
 void write_labels(const std::string& path, const std::vector<int>& labels);
 
 /// Merges vertices closer than `tolerance` (absolute) and drops unreferenced ones, in place on the arrays.
-/// Faces that become degenerate are dropped. Returns the number of vertices removed.
-size_t weld_vertices(MeshArrays& arrays, double tolerance);
+/// Faces that become degenerate are dropped, and with them their entry in `face_labels` (one per face) when
+/// given. Returns the number of vertices removed.
+size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels = nullptr);
 
 }  // namespace basin

@@ -1,0 +1,320 @@
+// Wavefront OBJ reader: the whole file mapped, then one pass over the bytes with std::from_chars.
+// It gives what OpenMesh's reader gives on a valid file (vertex order, faces with their corners' repeats
+// removed, faces of fewer than 3 distinct corners dropped, forward references allowed), but in double precision
+// (OpenMesh parses floats), at several times the speed, with line numbers in its errors and lines continued
+// with a backslash joined.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <string_view>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "basin/error.hpp"
+#include "io_internal.hpp"
+
+namespace basin::detail {
+
+namespace {
+
+using Kind = IoError::Kind;
+
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// The file's bytes: mapped (no copy, no zeroing) where it is a regular file, else read.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      if (p != MAP_FAILED) {
+        map_ = static_cast<const char*>(p);
+        size_ = static_cast<size_t>(st.st_size);
+      }
+    }
+    if (!map_) {
+      char chunk[1 << 14];
+      for (ssize_t n; (n = ::read(fd, chunk, sizeof chunk)) != 0;) {
+        if (n < 0) {
+          ::close(fd);
+          throw IoError(Kind::kUnreadable, path, "read error");
+        }
+        copy_.insert(copy_.end(), chunk, chunk + n);
+      }
+      size_ = copy_.size();
+    }
+    ::close(fd);
+  }
+  ~FileBytes() {
+    if (map_) ::munmap(const_cast<char*>(map_), size_);
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  const char* data() const { return map_ ? map_ : copy_.data(); }
+  size_t size() const { return size_; }
+
+ private:
+  const char* map_ = nullptr;
+  size_t size_ = 0;
+  std::vector<char> copy_;
+};
+
+class ObjParser {
+ public:
+  explicit ObjParser(const std::string& path) : path_(path) {}
+
+  RawPolygons run() {
+    const FileBytes file(path_);
+    // Capacity for the most a file of this size can hold ("v 0 0 0" is 8 bytes, a corner 2): untouched
+    // reserved memory costs nothing, and no array is copied as it grows.
+    out_.positions.reserve(file.size() * 3 / 8 + 3);
+    out_.corners.reserve(file.size() / 2 + 1);
+    out_.polygon_start.reserve(file.size() / 6 + 2);
+    out_.polygon_start.push_back(0);
+    const char* p = file.data();
+    const char* const end = p + file.size();
+    std::string joined;
+    auto line_end = [end](const char* from) {
+      const char* eol = static_cast<const char*>(std::memchr(from, '\n', static_cast<size_t>(end - from)));
+      return eol ? eol : end;
+    };
+    while (p < end) {
+      ++line_no_;
+      const char* eol = line_end(p);
+      const char* e = eol;
+      while (e > p && e[-1] == '\r') --e;
+      if (e > p && e[-1] == '\\') {
+        // A continued line: join it with the lines that follow (rare, so a copy is fine). Errors name the
+        // first physical line.
+        const int64_t first = line_no_;
+        joined.assign(p, e - 1);
+        p = eol + 1;
+        while (p < end) {
+          ++line_no_;
+          eol = line_end(p);
+          e = eol;
+          while (e > p && e[-1] == '\r') --e;
+          const bool more = e > p && e[-1] == '\\';
+          joined.push_back(' ');
+          joined.append(p, more ? e - 1 : e);
+          p = eol + 1;
+          if (!more) break;
+        }
+        const int64_t last = line_no_;
+        line_no_ = first;
+        parse_line(joined.data(), joined.data() + joined.size());
+        line_no_ = last;
+        continue;
+      }
+      parse_line(p, e);
+      p = eol + 1;
+    }
+    check_forward_references();
+    if (!has_material_) out_.polygon_material.clear();
+    return std::move(out_);
+  }
+
+ private:
+  [[noreturn]] void fail(Kind kind, const std::string& problem) const {
+    throw IoError(kind, path_, "line " + std::to_string(line_no_) + ": " + problem);
+  }
+
+  static const char* skip_blanks(const char* s, const char* e) {
+    while (s < e && is_blank(*s)) ++s;
+    return s;
+  }
+  // End of a token: a blank, the end of the line, or the start of a comment.
+  static bool at_token_end(const char* s, const char* e) { return s == e || is_blank(*s) || *s == '#'; }
+
+  static std::string token_at(const char* s, const char* e) {
+    const char* t = s;
+    while (t < e && !is_blank(*t)) ++t;
+    return std::string(s, t);
+  }
+
+  void parse_line(const char* s, const char* e) {
+    s = skip_blanks(s, e);
+    if (s == e || *s == '#') return;
+    const char* k = s;
+    while (s < e && !is_blank(*s) && *s != '#') ++s;
+    const std::string_view kw(k, static_cast<size_t>(s - k));
+    if (kw == "v") {
+      parse_vertex(s, e);
+    } else if (kw == "f") {
+      parse_face(s, e);
+    } else if (kw == "vt") {
+      ++out_.not_carried["OBJ texture coordinates (vt lines)"];
+    } else if (kw == "vn") {
+      ++out_.not_carried["OBJ normals (vn lines)"];
+    } else if (kw == "vp") {
+      ++out_.not_carried["OBJ parameter-space vertices (vp lines)"];
+    } else if (kw == "l") {
+      ++out_.not_carried["OBJ line elements (l lines)"];
+    } else if (kw == "p") {
+      ++out_.not_carried["OBJ point elements (p lines)"];
+    } else if (kw == "usemtl") {
+      use_material(s, e);
+    } else if (kw == "o" || kw == "g" || kw == "s" || kw == "mtllib") {
+      // Object and group names, smoothing groups and the material library name the same triangles; a
+      // material library's contents are not read (materials are carried by name only).
+    } else {
+      ++out_.not_carried["unrecognised OBJ statements (curves, surfaces, ...)"];
+    }
+  }
+
+  double parse_coordinate(const char*& s, const char* e, int k) {
+    s = skip_blanks(s, e);
+    if (s == e || *s == '#') {
+      fail(Kind::kParse, "vertex has " + std::to_string(k) + " coordinates, 3 needed");
+    }
+    const char* t = s;
+    if (*t == '+') ++t;  // from_chars takes no leading '+'; strtod (and OBJ writers) do
+    double x = 0;
+    const auto r = std::from_chars(t, e, x);
+    if (r.ec == std::errc::result_out_of_range) {
+      fail(Kind::kBadCoordinates, "vertex coordinate '" + token_at(s, e) + "' is out of the range of a double");
+    }
+    if (r.ec != std::errc() || !at_token_end(r.ptr, e)) {
+      fail(Kind::kParse, "vertex coordinates cannot be read ('" + token_at(s, e) + "')");
+    }
+    if (!std::isfinite(x)) fail(Kind::kBadCoordinates, "vertex has a NaN or infinite coordinate");
+    s = r.ptr;
+    return x;
+  }
+
+  void parse_vertex(const char* s, const char* e) {
+    // Anything after x y z (w, or the r g b of some writers) is ignored, as OpenMesh does.
+    for (int k = 0; k < 3; ++k) out_.positions.push_back(parse_coordinate(s, e, k));
+    ++vertices_;
+  }
+
+  // One index of a corner ("v", "v/t", "v//n", "v/t/n"); false when there is none at `s`.
+  bool parse_index(const char*& s, const char* e, int64_t& value) {
+    const char* t = s;
+    if (t < e && *t == '+') ++t;
+    const auto r = std::from_chars(t, e, value);
+    if (r.ec == std::errc::invalid_argument) return false;
+    if (r.ec != std::errc()) fail(Kind::kBadIndex, "face index '" + token_at(s, e) + "' is out of range");
+    s = r.ptr;
+    return true;
+  }
+
+  void parse_face(const char* s, const char* e) {
+    const size_t start = out_.corners.size();
+    ++out_.faces_read;
+    while (true) {
+      s = skip_blanks(s, e);
+      if (s == e || *s == '#') break;
+      const char* corner = s;
+      int64_t v = 0, ignored = 0;
+      if (!parse_index(s, e, v)) fail(Kind::kParse, "face corner '" + token_at(corner, e) + "' is not a vertex index");
+      // Texture and normal references are read (so a malformed corner is caught) and not kept.
+      if (s < e && *s == '/') {
+        ++s;
+        parse_index(s, e, ignored);
+        if (s < e && *s == '/') {
+          ++s;
+          if (!parse_index(s, e, ignored)) fail(Kind::kParse, "face corner '" + token_at(corner, e) + "' has no normal index after '//'");
+        }
+      }
+      if (!at_token_end(s, e)) fail(Kind::kParse, "face corner '" + token_at(corner, e) + "' cannot be read");
+      int64_t index = 0;
+      if (v > 0) {
+        index = v - 1;
+        if (index > std::numeric_limits<int32_t>::max()) {
+          fail(Kind::kBadIndex, "vertex index " + std::to_string(v) + " is too large");
+        }
+        // Forward references are legal (OpenMesh reads every vertex first); checked once the file is read.
+        max_index_ = std::max(max_index_, index);
+        if (index >= vertices_) record_forward(v);
+      } else if (v < 0) {
+        index = vertices_ + v;  // -1 is the latest vertex
+        if (index < 0) {
+          fail(Kind::kBadIndex, "relative vertex index " + std::to_string(v) + " reaches before the first vertex (" +
+                                    std::to_string(vertices_) + " read so far)");
+        }
+      } else {
+        fail(Kind::kBadIndex, "vertex index 0 (OBJ counts from 1)");
+      }
+      const int32_t c = static_cast<int32_t>(index);
+      // OpenMesh removes a corner that repeats an earlier one of the same face; so do we.
+      bool repeat = false;
+      for (size_t i = start; i < out_.corners.size(); ++i) repeat |= out_.corners[i] == c;
+      if (!repeat) out_.corners.push_back(c);
+    }
+    if (out_.corners.size() - start < 3) {
+      out_.corners.resize(start);
+      ++out_.dropped_degenerate;
+      return;
+    }
+    if (out_.corners.size() > std::numeric_limits<uint32_t>::max()) fail(Kind::kParse, "too many face corners");
+    out_.polygon_start.push_back(static_cast<uint32_t>(out_.corners.size()));
+    out_.polygon_material.push_back(material_);
+  }
+
+  void record_forward(int64_t v) {
+    // Only the first line that referenced each too-large index matters for the message; keep the first few.
+    if (forward_lines_.size() < 64) forward_lines_.push_back({line_no_, v});
+  }
+
+  void check_forward_references() {
+    if (max_index_ < vertices_) return;
+    for (const auto& [line, v] : forward_lines_) {
+      if (v > vertices_) {
+        line_no_ = line;
+        fail(Kind::kBadIndex, "face uses vertex index " + std::to_string(v) + " but the file has " +
+                                  std::to_string(vertices_) + " vertices");
+      }
+    }
+    throw IoError(Kind::kBadIndex, path_,
+                  "a face uses vertex index " + std::to_string(max_index_ + 1) + " but the file has " +
+                      std::to_string(vertices_) + " vertices");
+  }
+
+  void use_material(const char* s, const char* e) {
+    s = skip_blanks(s, e);
+    const char* t = e;
+    for (const char* h = s; h < e; ++h) {
+      if (*h == '#') {
+        t = h;
+        break;
+      }
+    }
+    while (t > s && is_blank(t[-1])) --t;
+    const std::string name(s, t);
+    has_material_ = true;
+    for (size_t i = 0; i < out_.materials.size(); ++i) {
+      if (out_.materials[i].name == name) {
+        material_ = static_cast<int32_t>(i);
+        return;
+      }
+    }
+    MaterialInfo m;
+    m.name = name;
+    out_.materials.push_back(m);
+    material_ = static_cast<int32_t>(out_.materials.size() - 1);
+  }
+
+  const std::string& path_;
+  RawPolygons out_;
+  int64_t line_no_ = 0;
+  int64_t vertices_ = 0;
+  int64_t max_index_ = -1;
+  std::vector<std::pair<int64_t, int64_t>> forward_lines_;
+  int32_t material_ = -1;
+  bool has_material_ = false;
+};
+
+}  // namespace
+
+RawPolygons read_obj(const std::string& path) { return ObjParser(path).run(); }
+
+}  // namespace basin::detail

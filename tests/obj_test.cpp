@@ -1,0 +1,218 @@
+// Our OBJ reader: every face-corner form, negative and forward indices, polygons, comments, continued lines,
+// usemtl labels, errors that name file and line; and the same mesh as OpenMesh's reader gives on valid files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "basin/error.hpp"
+#include "basin/io.hpp"
+#include "basin/shapes.hpp"
+#include "test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+// The faces of a mesh as vertex-index triples, in face order.
+std::vector<std::array<int, 3>> faces_of(const Mesh& m) {
+  std::vector<std::array<int, 3>> out;
+  for (auto f : m.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : m.fv_range(f)) t[k++] = v.idx();
+    out.push_back(t);
+  }
+  return out;
+}
+
+LoadedMesh load_text(const test::TempDir& d, const std::string& name, const std::string& text) {
+  test::write_text(d.file(name), text);
+  return load_mesh(d.file(name));
+}
+
+// The message of the IoError loading `text` gives; checks it names the file.
+std::string error_of(const test::TempDir& d, const std::string& text, IoError::Kind expected) {
+  const std::string p = d.file("bad.obj");
+  test::write_text(p, text);
+  try {
+    load_mesh(p);
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.kind(), expected) << e.what();
+    EXPECT_EQ(e.path(), p);
+    EXPECT_EQ(std::string(e.what()).rfind(p + ": ", 0), 0u) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "loaded without error:\n" << text;
+  return "";
+}
+
+const char* kQuadVertices = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+
+TEST(Obj, EveryCornerFormGivesTheSameFaces) {
+  test::TempDir d;
+  const std::string tex = "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n", nrm = "vn 0 0 1\n";
+  const std::vector<std::string> faces = {"f 1 2 3\nf 1 3 4\n", "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n",
+                                          "f 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
+                                          "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n"};
+  for (const std::string& f : faces) {
+    const LoadedMesh m = load_text(d, "forms.obj", kQuadVertices + tex + nrm + f);
+    EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}})) << f;
+    EXPECT_EQ(m.report.not_carried.at("OBJ texture coordinates (vt lines)"), 4u);
+    EXPECT_EQ(m.report.not_carried.at("OBJ normals (vn lines)"), 1u);
+  }
+}
+
+TEST(Obj, NegativeAndForwardIndices) {
+  test::TempDir d;
+  // -1 is the latest vertex read so far; a positive index may name a vertex defined further down.
+  const LoadedMesh m = load_text(d, "rel.obj",
+                                 "v 0 0 0\nv 1 0 0\nv 1 1 0\nf -3 -2 -1\nf 1 3 4\nv 0 1 0\nf -4 -2 -1\n");
+  ASSERT_EQ(m.report.faces_read, 3u);
+  // The third face repeats the second (same corners): OpenMesh refuses it as non-manifold, and so is it counted.
+  EXPECT_EQ(m.report.nonmanifold_faces, 1u);
+  EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}}));
+}
+
+TEST(Obj, PolygonsAreFansAndRepeatedCornersDropped) {
+  test::TempDir d;
+  const LoadedMesh m = load_text(d, "poly.obj",
+                                 "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\n"
+                                 "f 1 2 3 4 5\n"  // a pentagon: 3 triangles
+                                 "f 1 1 2\n"      // 2 distinct corners: dropped, counted
+                                 "f\n");          // no corners at all
+  EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}, {0, 3, 4}}));
+  EXPECT_EQ(m.report.polygons_triangulated, 1u);
+  EXPECT_EQ(m.report.degenerate_faces, 2u);
+  EXPECT_EQ(m.report.faces_read, 1u);
+}
+
+TEST(Obj, CommentsBlanksCrlfContinuationsAndSigns) {
+  test::TempDir d;
+  const LoadedMesh m = load_text(d, "style.obj",
+                                 "# a comment\r\n\r\n   \t\r\n"
+                                 "o thing\r\ng group\r\ns 1\r\nmtllib none.mtl\r\n"
+                                 "v +0 0 0 # inline comment\r\n"
+                                 "v 1.0e0 0. -0\r\n"
+                                 "v \\\r\n  .5 \\\n 1 0\r\n"  // continued twice
+                                 "f 1 2 \\\n 3\n"
+                                 "l 1 2\np 1\ncurv 0 1 1 2\n");
+  ASSERT_EQ(m.mesh.n_vertices(), 3u);
+  EXPECT_EQ(m.mesh.point(Mesh::VertexHandle(2)), Vec3(0.5, 1, 0));
+  EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}}));
+  EXPECT_EQ(m.report.not_carried.at("OBJ line elements (l lines)"), 1u);
+  EXPECT_EQ(m.report.not_carried.at("OBJ point elements (p lines)"), 1u);
+  EXPECT_EQ(m.report.not_carried.size(), 3u);  // l, p and the curve
+  bool reported = false;
+  for (const auto& w : m.report.warnings()) reported |= w.find("OBJ line elements") != std::string::npos;
+  EXPECT_TRUE(reported);
+}
+
+TEST(Obj, DoublePrecisionIsKept) {
+  test::TempDir d;
+  const LoadedMesh m = load_text(d, "precise.obj",
+                                 "v 0.1 0.2 0.30000000000000004\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(m.mesh.point(Mesh::VertexHandle(0)), Vec3(0.1, 0.2, 0.30000000000000004));
+}
+
+TEST(Obj, UsemtlGivesFaceMaterials) {
+  test::TempDir d;
+  const LoadedMesh m = load_text(d, "mtl.obj",
+                                 std::string(kQuadVertices) + "v 0 0 1\n" + "f 2 1 5\nusemtl red\nf 1 2 3\n" +
+                                     "usemtl  blue paint  # comment\nf 1 3 4\nusemtl red\nf 3 2 5 \n");
+  EXPECT_EQ(m.face_materials, (std::vector<int32_t>{-1, 0, 1, 0}));
+  ASSERT_EQ(m.materials.size(), 2u);
+  // Faces refused on the way (a repeated face, a degenerate one) take their labels with them.
+  const LoadedMesh r = load_text(d, "mtl-refused.obj",
+                                 std::string(kQuadVertices) + "v 0 0 1\n" + "f 2 1 5\nusemtl red\nf 1 2 3\n" +
+                                     "usemtl blue\nf 1 3 4\nf 1 2 3\nf 1 1 4\nusemtl red\nf 3 2 5\nf 4 5 1\n");
+  EXPECT_EQ(r.report.nonmanifold_faces, 1u);
+  EXPECT_EQ(r.report.degenerate_faces, 1u);
+  EXPECT_EQ(r.face_materials, (std::vector<int32_t>{-1, 0, 1, 0, 0}));
+  EXPECT_EQ(m.materials[0].name, "red");
+  EXPECT_EQ(m.materials[1].name, "blue paint");
+  const LoadedMesh plain = load_text(d, "plain.obj", std::string(kQuadVertices) + "f 1 2 3\n");
+  EXPECT_TRUE(plain.face_materials.empty());
+  EXPECT_TRUE(plain.materials.empty());
+}
+
+TEST(Obj, BadLinesNameFileAndLine) {
+  test::TempDir d;
+  using K = IoError::Kind;
+  const std::string v3 = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  EXPECT_NE(error_of(d, v3 + "v 1 2\nf 1 2 3\n", K::kParse).find("line 4: vertex has 2 coordinates"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "v 1 x 2\n", K::kParse).find("line 4: vertex coordinates cannot be read ('x')"),
+            std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "v 1 2 3abc\n", K::kParse).find("line 4:"), std::string::npos);
+  EXPECT_NE(error_of(d, "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", K::kBadCoordinates).find("line 2:"),
+            std::string::npos);
+  EXPECT_NE(error_of(d, "v 0 0 -inf\n", K::kBadCoordinates).find("line 1:"), std::string::npos);
+  EXPECT_NE(error_of(d, "v 0 0 1e999\n", K::kBadCoordinates).find("line 1:"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "f 1 2 x\n", K::kParse).find("line 4: face corner 'x'"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "f 1/x 2 3\n", K::kParse).find("line 4: face corner '1/x'"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "f 1// 2 3\n", K::kParse).find("line 4:"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "f 0 1 2\n", K::kBadIndex).find("line 4: vertex index 0"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "f -4 1 2\n", K::kBadIndex).find("line 4: relative vertex index -4"),
+            std::string::npos);
+  // A forward reference that no later vertex satisfies is reported at its line once the file is read.
+  EXPECT_NE(error_of(d, v3 + "\nf 1 2 9\nv 1 1 1\n", K::kBadIndex).find("line 5: face uses vertex index 9 but the "
+                                                                           "file has 4 vertices"),
+            std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "f 1 2 99999999999\n", K::kBadIndex).find("line 4:"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "f 1 2 99999999999999999999999\n", K::kBadIndex).find("line 4:"), std::string::npos);
+  error_of(d, v3, K::kEmpty);  // no faces
+}
+
+// The mesh and report OpenMesh's reader (the old path) gives, against ours: same vertex order and faces, the
+// same counts; positions the same once ours are rounded to float, OpenMesh's precision.
+void expect_same_as_openmesh(const std::string& path) {
+  LoadOptions old_path;
+  old_path.openmesh_obj_reader = true;
+  const LoadedMesh a = load_mesh(path, old_path), b = load_mesh(path);
+  ASSERT_EQ(a.mesh.n_vertices(), b.mesh.n_vertices()) << path;
+  ASSERT_EQ(a.mesh.n_faces(), b.mesh.n_faces()) << path;
+  EXPECT_EQ(faces_of(a.mesh), faces_of(b.mesh)) << path;
+  size_t differ = 0;
+  for (auto v : a.mesh.vertices()) {
+    const Vec3& p = a.mesh.point(v);
+    const Vec3& q = b.mesh.point(v);
+    for (int k = 0; k < 3; ++k) differ += static_cast<double>(static_cast<float>(q[k])) != p[k];
+  }
+  EXPECT_EQ(differ, 0u) << path;
+  EXPECT_EQ(a.report.vertices_read, b.report.vertices_read) << path;
+  EXPECT_EQ(a.report.faces_read, b.report.faces_read) << path;
+  EXPECT_EQ(a.report.polygons_triangulated, b.report.polygons_triangulated) << path;
+  EXPECT_EQ(a.report.degenerate_faces, b.report.degenerate_faces) << path;
+  EXPECT_EQ(a.report.nonmanifold_faces, b.report.nonmanifold_faces) << path;
+  EXPECT_EQ(a.report.isolated_vertices, b.report.isolated_vertices) << path;
+  // Duplicates are counted on positions, which OpenMesh rounds to float: ours can only find fewer.
+  EXPECT_LE(b.report.duplicate_vertices, a.report.duplicate_vertices) << path;
+}
+
+TEST(Obj, SameMeshAsOpenMeshOnGeneratedShapes) {
+  test::TempDir d;
+  for (const char* name : {"cube", "sphere", "torus", "cylinder", "cad-part"}) {
+    const Shape s = make_shape(name, test::irregular(8, 3));
+    const std::string p = d.file(std::string(name) + ".obj");
+    save_mesh(s.mesh, p);
+    expect_same_as_openmesh(p);
+    // And ours reads back exactly what was written (shortest round-trip digits).
+    const LoadedMesh m = load_mesh(p);
+    EXPECT_EQ(to_arrays(m.mesh).positions, to_arrays(s.mesh).positions) << name;
+  }
+  // Problems counted the same way: a non-manifold face, a degenerate one, duplicates, isolated vertices,
+  // polygons and forward references.
+  test::write_text(d.file("messy.obj"),
+                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 5 5 5\nv 0 0 0\n"
+                   "f 1 2 3\nf 2 1 4\nf 1 2 5\nf 1 1 2\nf 3 2 8 9\nv 1 1 0\nv 2 2 2\nf 6 -1 -3 -2\n");
+  expect_same_as_openmesh(d.file("messy.obj"));
+}
+
+TEST(Obj, SameMeshAsOpenMeshOnSharedMeshes) {
+  BASIN_REQUIRE_SHARED_MESH(first, "fandisk.obj");
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(first).parent_path())) {
+    if (e.path().extension() == ".obj") expect_same_as_openmesh(e.path().string());
+  }
+}
+
+}  // namespace
+}  // namespace basin
