@@ -13,19 +13,16 @@
 #include "basin/decimate.hpp"
 #include "basin/error.hpp"
 #include "cli.hpp"
+#include "mesh_work.hpp"
 #include "volume_input.hpp"
 
 namespace basin::cli {
 
 namespace {
 struct DecimateArgs {
-  std::string input, output, face_labels, vertex_labels, write_labels, json, placement = "optimal";
-  std::string preserve;  // "" (none), "lock" or "preserve"
-  double ratio = 0.1, max_error = -1;
-  size_t faces = 0;
-  bool absolute = false, quiet = false, binary = false, max_error_given = false;
-  SegmentFlags seg;
-  LoadFlags load;
+  std::string input, output, face_labels, vertex_labels, write_labels, json;
+  bool quiet = false;
+  DecimateWork work;
   VolumeFlags volume;
 };
 
@@ -71,19 +68,8 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
 }
 
 int run_decimate(const DecimateArgs& a) {
-  DecimateOptions o;
-  o.ratio = a.ratio;
-  o.target_faces = a.faces;
-  if (a.max_error_given) {
-    if (!(a.max_error >= 0)) throw OptionError("--max-error must be >= 0");
-    o.max_error = a.max_error;
-  }
-  o.max_error_absolute = a.absolute;
-  o.placement = parse_placement(a.placement);
-  o.policy = a.preserve.empty() ? BoundaryPolicy::kNone : parse_boundary_policy(a.preserve);
-  if (!(a.ratio > 0 && a.ratio <= 1)) throw OptionError("--ratio must be in (0, 1]");
-  if (a.absolute && !a.max_error_given) throw UsageError("--absolute needs --max-error");
-  const SegmentOptions seg_options = a.seg.to_options();
+  DecimateOptions o = a.work.to_options();
+  const SegmentOptions seg_options = a.work.seg.to_options();
   refuse_overwrite(a.input, a.output);
   for (const std::string* p : {&a.write_labels, &a.json}) {
     if (!p->empty()) refuse_overwrite(a.input, *p);
@@ -91,7 +77,7 @@ int run_decimate(const DecimateArgs& a) {
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> volume_height;
-  LoadedMesh in = load_mesh_or_volume(a.input, a.load, a.volume, a.quiet, volume_height);
+  LoadedMesh in = load_mesh_or_volume(a.input, a.work.load, a.volume, a.quiet, volume_height);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   double segment_s = 0;
   size_t regions = 0;
@@ -116,15 +102,7 @@ int run_decimate(const DecimateArgs& a) {
     };
   }
   const DecimateReport r = decimate(in.mesh, o);
-  SaveOptions so;
-  so.binary = a.binary;
-  std::vector<Rgb> colours;
-  if (!r.face_labels.empty()) {
-    colours.resize(r.face_labels.size());
-    for (size_t f = 0; f < colours.size(); ++f) colours[f] = region_colour(r.face_labels[f]);
-    so.face_colors = &colours;
-  }
-  save_mesh(in.mesh, a.output, so);
+  a.work.save(in.mesh, r, a.output);
   if (!a.write_labels.empty()) {
     write_labels(a.write_labels, std::vector<int>(r.face_labels.begin(), r.face_labels.end()));
   }
@@ -148,32 +126,16 @@ void add_decimate_command(CLI::App& app, std::function<int()>* run) {
   sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om); with --volume or --shape, OUT")
       ->required();
   sub->add_option("OUT", args->output, "Output mesh");
-  auto* ratio = sub->add_option("--ratio,-r", args->ratio, "Keep this fraction of the faces, in (0, 1]")
-                    ->capture_default_str();
-  sub->add_option("--faces,-f", args->faces, "Stop at this many faces")->excludes(ratio);
-  CLI::Option* max_error = sub->add_option("--max-error", args->max_error,
-                  "Stop before an error above this (a fraction of the bounding-box diagonal)");
-  sub->add_flag("--absolute", args->absolute, "--max-error is in mesh units");
-  CLI::Option* keep = sub->add_option("--preserve-boundaries", args->preserve,
-                  "Keep region boundaries: lock (no edge across them collapses) or preserve (they move only "
-                  "along themselves)")
-      ->expected(0, 1);
   auto* fl = sub->add_option("--face-labels", args->face_labels, "Region id per face (instead of segmenting)");
   sub->add_option("--vertex-labels", args->vertex_labels, "Region id per vertex (instead of segmenting)")
       ->excludes(fl);
   sub->add_option("--write-labels", args->write_labels, "Write one region id per output face");
-  sub->add_option("--placement", args->placement, "optimal (3x3 solve) or endpoint (keep input positions)")
-      ->capture_default_str();
   sub->add_option("--json", args->json, "Write the report as JSON");
-  sub->add_flag("--binary", args->binary, "Binary output where the format has it (ply, stl)");
   sub->add_flag("--quiet,-q", args->quiet, "No progress, summary or warnings");
-  args->seg.add_to(*sub);
-  args->load.add_to(*sub);
+  args->work.add_to(*sub);
   args->volume.add_to(*sub);
-  sub->callback([run, args, keep, max_error] {
-    args->max_error_given = max_error->count() > 0;
-    // A bare --preserve-boundaries means preserve.
-    if (keep->count() > 0 && args->preserve.empty()) args->preserve = "preserve";
+  sub->callback([run, args] {
+    args->work.finish_parse();
     *run = [args] {
       args->volume.resolve_positionals(args->input, args->output);
       return run_decimate(*args);

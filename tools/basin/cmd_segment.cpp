@@ -6,6 +6,7 @@
 
 #include "basin/error.hpp"
 #include "cli.hpp"
+#include "mesh_work.hpp"
 #include "volume_input.hpp"
 
 namespace basin::cli {
@@ -13,38 +14,37 @@ namespace basin::cli {
 namespace {
 struct SegmentArgs {
   std::string input, output, face_labels, vertex_labels, json;
-  bool quiet = false, binary = false;
-  SegmentFlags seg;
-  LoadFlags load;
+  bool quiet = false;
+  SegmentWork work;
   VolumeFlags volume;
 };
 
 int run_segment(const SegmentArgs& a) {
-  const SegmentOptions options = a.seg.to_options();
+  const SegmentFlags& seg_flags = a.work.seg;
+  const SegmentOptions options = seg_flags.to_options();
   refuse_overwrite(a.input, a.output);
   for (const std::string* p : {&a.face_labels, &a.vertex_labels, &a.json}) {
     if (!p->empty()) refuse_overwrite(a.input, *p);
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> volume_height;
-  LoadedMesh in = load_mesh_or_volume(a.input, a.load, a.volume, a.quiet, volume_height);
+  LoadedMesh in = load_mesh_or_volume(a.input, a.work.load, a.volume, a.quiet, volume_height);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Segmentation seg = a.seg.run(in.mesh, std::move(volume_height));
-  std::vector<Rgb> colours(seg.face_labels.size());
-  for (size_t f = 0; f < colours.size(); ++f) colours[f] = region_colour(seg.face_labels[f]);
+  Segmentation seg = seg_flags.run(in.mesh, std::move(volume_height));
+  const std::vector<Rgb> colours = region_colours(seg.face_labels);
   SaveOptions so;
-  so.binary = a.binary;
+  so.binary = a.work.binary;
   so.face_colors = &colours;
   save_mesh(in.mesh, a.output, so);
   if (!a.face_labels.empty()) write_labels(a.face_labels, seg.face_labels);
   if (!a.vertex_labels.empty()) write_labels(a.vertex_labels, seg.vertex_labels);
-  if (!a.json.empty()) write_file_atomic(a.json, segmentation_json(seg, options, a.input, a.seg.segment_mode(),
-                                                                     a.seg.automatic_count()));
+  if (!a.json.empty()) write_file_atomic(a.json, segmentation_json(seg, options, a.input, seg_flags.segment_mode(),
+                                                                     seg_flags.automatic_count()));
   if (!a.quiet) {
     std::cout << a.input << ": " << in.mesh.n_faces() << " faces, " << seg.basins.count << " basins, "
-              << seg.regions.size() << " regions (mode " << a.seg.mode << ", height " << to_string(options.height)
+              << seg.regions.size() << " regions (mode " << seg_flags.mode << ", height " << to_string(options.height)
               << ", graph " << to_string(seg.graph_kind) << ", "
-              << (a.seg.automatic_count() ? std::string("automatic count")
+              << (seg_flags.automatic_count() ? std::string("automatic count")
                   : options.regions > 0   ? "regions " + std::to_string(options.regions)
                                           : "threshold " + std::to_string(options.threshold))
               << "); load " << std::fixed << std::setprecision(3) << load_s << " s, segment "
@@ -64,10 +64,8 @@ void add_segment_command(CLI::App& app, std::function<int()>* run) {
   sub->add_option("--face-labels", args->face_labels, "Write one region id per face, one per line");
   sub->add_option("--vertex-labels", args->vertex_labels, "Write one region id per vertex (-1: unused vertex)");
   sub->add_option("--json", args->json, "Write regions, options and timings as JSON");
-  sub->add_flag("--binary", args->binary, "Binary output where the format has it (ply, stl)");
   sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
-  args->seg.add_to(*sub);
-  args->load.add_to(*sub);
+  args->work.add_to(*sub);
   args->volume.add_to(*sub);
   sub->callback([run, args] {
     *run = [args] {

@@ -1,0 +1,68 @@
+#pragma once
+// The per-file work of `basin decimate` and `basin segment` (their work flags, checked once, and what they do
+// to one mesh), shared with `basin batch`, which runs it over many files.
+#include <CLI/CLI.hpp>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "basin/decimate.hpp"
+#include "basin/io.hpp"
+#include "basin/segment.hpp"
+#include "cli.hpp"
+
+namespace basin::cli {
+
+/// What one file's work did, for summaries (`basin batch` writes it to batch.csv).
+struct FileResult {
+  size_t faces_in = 0, faces_out = 0;
+  /// decimate: the largest error as a fraction of the bounding-box diagonal; segment: NaN (none).
+  double error = std::numeric_limits<double>::quiet_NaN();
+  size_t regions = 0;                 ///< regions of the segmentation, 0 when there was none
+  std::string stop;                   ///< decimate: why it stopped
+  std::vector<std::string> warnings;  ///< load warnings
+};
+
+/// The flags of `basin segment` that shape its output (not the paths of side outputs).
+struct SegmentWork {
+  SegmentFlags seg;
+  LoadFlags load;
+  bool binary = false;
+  void add_to(CLI::App& app);
+  /// Loads `input`, segments it and writes `output` with one colour per region. Throws like the command.
+  FileResult run(const std::string& input, const std::string& output) const;
+};
+
+/// The flags of `basin decimate` that shape its output (not the label files, JSON or volume input).
+struct DecimateWork {
+  std::string placement = "optimal";
+  std::string preserve;  ///< "" (none), "lock" or "preserve"
+  double ratio = 0.1, max_error = -1;
+  size_t faces = 0;
+  bool absolute = false, binary = false;
+  SegmentFlags seg;
+  LoadFlags load;
+  void add_to(CLI::App& app);
+  /// To call from the command's parse callback: notes whether --max-error was given, and a bare
+  /// --preserve-boundaries means preserve.
+  void finish_parse();
+  /// The decimation options the flags say (no labels yet). Throws OptionError or UsageError for bad flags.
+  DecimateOptions to_options() const;
+  /// Whether the mesh is segmented first: a boundary policy and no labels given.
+  bool segments() const { return !preserve.empty(); }
+  /// Writes the decimated mesh, with one colour per region when `report` carries labels.
+  void save(const Mesh& mesh, const DecimateReport& report, const std::string& output) const;
+  /// Loads `input`, segments it when segments(), decimates and writes `output`. Throws like the command.
+  FileResult run(const std::string& input, const std::string& output) const;
+
+ private:
+  CLI::Option* max_error_option_ = nullptr;
+  CLI::Option* preserve_option_ = nullptr;
+  bool max_error_given_ = false;
+};
+
+/// Colours one per face from region ids (region_colour).
+std::vector<Rgb> region_colours(const std::vector<int32_t>& labels);
+
+}  // namespace basin::cli
