@@ -161,10 +161,31 @@ GraphKind auto_graph_kind(const Topology& t) {
 
 namespace {
 
+// Beyond this magnitude the products of coordinate differences (face normals, areas, the quadric fit) overflow
+// to infinity, and NaN normals and areas would reach the heights and the merge order.
+constexpr double kMaxCoordinate = 1e150;
+
+// The heights must be numbers for the watershed to order them (check_mesh keeps the inputs in range; this
+// guards the estimators themselves).
+void check_heights(const std::vector<double>& h, const char* node) {
+  for (size_t i = 0; i < h.size(); ++i) {
+    if (!std::isfinite(h[i])) throw MeshError(std::string("the height of ") + node + " " + std::to_string(i) + " is not finite");
+  }
+}
+
 void check_mesh(const Mesh& mesh) {
   if (mesh.n_faces() == 0) throw MeshError("mesh has no faces");
   for (auto f : mesh.all_faces()) {
     if (mesh.status(f).deleted()) throw MeshError("mesh has deleted elements; garbage-collect first");
+  }
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    for (int a = 0; a < 3; ++a) {
+      if (!(std::abs(p[a]) <= kMaxCoordinate)) {
+        throw MeshError("vertex " + std::to_string(v.idx()) +
+                        " has a coordinate that is not finite or larger than 1e150 in magnitude");
+      }
+    }
   }
 }
 
@@ -217,6 +238,7 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
     const double limit = o.feature_angle_deg * kPi / 180.0;
     std::vector<char> feature(t.edge_count, 0);
     const std::vector<double> edge_raw = given ? std::vector<double>() : raw_edge_heights(t, o.height);
+    check_heights(edge_raw, "edge");
     for (int32_t e = 0; e < t.edge_count; ++e) {
       s.node_height[e] = given ? 0.5 * (raw[t.edge_vertex[2 * e]] + raw[t.edge_vertex[2 * e + 1]]) : edge_raw[e];
       feature[e] = t.edge_angle(e) > limit;
@@ -266,6 +288,7 @@ Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
   report(o, 0.0, "height");
   auto topo = std::make_shared<const Topology>(build_topology(mesh));
   std::vector<double> raw = raw_vertex_height(*topo, o.height, o.feature_angle_deg);
+  check_heights(raw, "vertex");
   return segment_from_raw(std::move(topo), std::move(raw), false, o, t0);
 }
 

@@ -1,6 +1,8 @@
 #include "basin/watershed.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "basin/error.hpp"
 
@@ -9,6 +11,10 @@ namespace basin {
 Basins watershed(const Graph& g, const std::vector<double>& h) {
   const int32_t n = g.node_count();
   if (static_cast<int32_t>(h.size()) != n) throw OptionError("watershed: one height per node is required");
+  // NaN compares false with everything, so it has no place in the order that descent follows.
+  for (int32_t v = 0; v < n; ++v) {
+    if (std::isnan(h[v])) throw OptionError("watershed: node " + std::to_string(v) + " has a NaN height");
+  }
   Basins out;
   out.label.assign(n, -1);
   out.kind.assign(n, NodeKind::kSlope);
@@ -104,6 +110,8 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
     }
   }
   // 4. Descent: follow exits to a labelled node, then label the whole path (each node is written once).
+  //    Exits go strictly down, so no path is longer than n; the cap turns a broken order (a comparison that is
+  //    not a strict weak order) into an error instead of a loop that never ends.
   std::vector<int32_t> path;
   for (int32_t v = 0; v < n; ++v) {
     if (out.label[v] >= 0 || out.kind[v] == NodeKind::kIsolated) continue;
@@ -112,6 +120,9 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
     while (out.label[u] < 0) {
       path.push_back(u);
       u = exit[u];
+      if (u < 0 || static_cast<int32_t>(path.size()) > n) {
+        throw Error("watershed: the descent from node " + std::to_string(v) + " does not reach a minimum");
+      }
     }
     const int32_t id = out.label[u];
     for (int32_t p : path) out.label[p] = id;

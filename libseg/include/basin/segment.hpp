@@ -90,7 +90,8 @@ struct Segmentation {
   size_t region_count() const { return regions.size(); }
 };
 
-/// Segments `mesh` (which must have no deleted elements). Throws MeshError for an empty mesh, OptionError for an
+/// Segments `mesh` (which must have no deleted elements). Throws MeshError for an empty mesh, a coordinate beyond
+/// 1e150 in magnitude (normals and areas would overflow) or a height that is not finite, OptionError for an
 /// option out of range, Cancelled if the progress callback says so.
 ///
 /// Face labels (documented rule): with the vertex graph a face takes the region its three vertices agree on,

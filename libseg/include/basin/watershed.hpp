@@ -31,6 +31,9 @@ struct Basins {
 /// smaller node index), as in 3.3-3.4. Because each step goes strictly down, these exits form a forest whose
 /// roots are the minima, and a node's basin is its root's. The paper descends plateaus first and the rest
 /// after; with a fixed exit per region the order does not change the result, so one pass suffices. O(N + E).
+/// Throws OptionError for a height count that differs from the node count or a NaN height (NaN has no place in
+/// the order), and basin::Error if a descent does not reach a minimum within N steps (a watchdog; with an order
+/// it cannot happen).
 Basins watershed(const Graph& graph, const std::vector<double>& height);
 
 }  // namespace basin
