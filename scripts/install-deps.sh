@@ -5,6 +5,7 @@ set -euo pipefail
 pkgs=(cmake g++ make pkg-config libopenmesh-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev)
 pkgs+=(libtinyobjloader-dev)  # the OBJ reader bench/io_bench measures ours against
+pkgs+=(libtinygltf-dev)  # glTF in and out (its header, compiled into libseg; JSON by nlohmann-json)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

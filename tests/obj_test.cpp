@@ -13,18 +13,6 @@
 namespace basin {
 namespace {
 
-// The faces of a mesh as vertex-index triples, in face order.
-std::vector<std::array<int, 3>> faces_of(const Mesh& m) {
-  std::vector<std::array<int, 3>> out;
-  for (auto f : m.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : m.fv_range(f)) t[k++] = v.idx();
-    out.push_back(t);
-  }
-  return out;
-}
-
 LoadedMesh load_text(const test::TempDir& d, const std::string& name, const std::string& text) {
   test::write_text(d.file(name), text);
   return load_mesh(d.file(name));
@@ -56,7 +44,7 @@ TEST(Obj, EveryCornerFormGivesTheSameFaces) {
                                           "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n"};
   for (const std::string& f : faces) {
     const LoadedMesh m = load_text(d, "forms.obj", kQuadVertices + tex + nrm + f);
-    EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}})) << f;
+    EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}})) << f;
     EXPECT_EQ(m.report.not_carried.at("OBJ texture coordinates (vt lines)"), 4u);
     EXPECT_EQ(m.report.not_carried.at("OBJ normals (vn lines)"), 1u);
   }
@@ -70,7 +58,7 @@ TEST(Obj, NegativeAndForwardIndices) {
   ASSERT_EQ(m.report.faces_read, 3u);
   // The third face repeats the second (same corners): OpenMesh refuses it as non-manifold, and so is it counted.
   EXPECT_EQ(m.report.nonmanifold_faces, 1u);
-  EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}}));
+  EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}}));
 }
 
 TEST(Obj, PolygonsAreFansAndRepeatedCornersDropped) {
@@ -80,7 +68,7 @@ TEST(Obj, PolygonsAreFansAndRepeatedCornersDropped) {
                                  "f 1 2 3 4 5\n"  // a pentagon: 3 triangles
                                  "f 1 1 2\n"      // 2 distinct corners: dropped, counted
                                  "f\n");          // no corners at all
-  EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}, {0, 3, 4}}));
+  EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}, {0, 3, 4}}));
   EXPECT_EQ(m.report.polygons_triangulated, 1u);
   EXPECT_EQ(m.report.degenerate_faces, 2u);
   EXPECT_EQ(m.report.faces_read, 1u);
@@ -98,7 +86,7 @@ TEST(Obj, CommentsBlanksCrlfContinuationsAndSigns) {
                                  "l 1 2\np 1\ncurv 0 1 1 2\n");
   ASSERT_EQ(m.mesh.n_vertices(), 3u);
   EXPECT_EQ(m.mesh.point(Mesh::VertexHandle(2)), Vec3(0.5, 1, 0));
-  EXPECT_EQ(faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}}));
+  EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}}));
   EXPECT_EQ(m.report.not_carried.at("OBJ line elements (l lines)"), 1u);
   EXPECT_EQ(m.report.not_carried.at("OBJ point elements (p lines)"), 1u);
   EXPECT_EQ(m.report.not_carried.size(), 3u);  // l, p and the curve
@@ -170,7 +158,7 @@ void expect_same_as_openmesh(const std::string& path) {
   const LoadedMesh a = load_mesh(path, old_path), b = load_mesh(path);
   ASSERT_EQ(a.mesh.n_vertices(), b.mesh.n_vertices()) << path;
   ASSERT_EQ(a.mesh.n_faces(), b.mesh.n_faces()) << path;
-  EXPECT_EQ(faces_of(a.mesh), faces_of(b.mesh)) << path;
+  EXPECT_EQ(test::faces_of(a.mesh), test::faces_of(b.mesh)) << path;
   size_t differ = 0;
   for (auto v : a.mesh.vertices()) {
     const Vec3& p = a.mesh.point(v);

@@ -2,6 +2,7 @@
 // Helpers shared by the test files: where the shared real meshes are, and small builders.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -51,6 +52,18 @@ struct TempDir {
 
 inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
+}
+
+/// The faces of a mesh as vertex-index triples, in face order (each from its face's first halfedge).
+inline std::vector<std::array<int, 3>> faces_of(const Mesh& m) {
+  std::vector<std::array<int, 3>> out;
+  for (auto f : m.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : m.fv_range(f)) t[k++] = v.idx();
+    out.push_back(t);
+  }
+  return out;
 }
 
 /// Number of distinct values in a labelling.

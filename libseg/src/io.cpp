@@ -352,7 +352,7 @@ std::vector<std::string> LoadReport::warnings() const {
   return w;
 }
 
-std::vector<std::string> readable_formats() { return {"obj", "off", "ply", "stl"}; }
+std::vector<std::string> readable_formats() { return {"obj", "off", "ply", "stl", "gltf", "glb"}; }
 
 size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels) {
   const size_t nv = arrays.vertex_count();
@@ -581,12 +581,14 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
     throw IoError(Kind::kUnknownFormat, path,
                   "unknown mesh format '" + (ext.empty() ? std::string("(no extension)") : ext) +
-                      "' (readable: obj, off, ply, stl)");
+                      "' (readable: obj, off, ply, stl, gltf, glb)");
   }
   if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
   detail::RawPolygons raw;
   if (ext == "obj" && !options.openmesh_obj_reader) {
     raw = detail::read_obj(path);
+  } else if (ext == "gltf" || ext == "glb") {
+    raw = detail::read_gltf(path, ext == "glb");
   } else {
     raw = read_with_openmesh(path, ext);
   }
@@ -635,10 +637,10 @@ void write_file_atomic(const std::string& path, const std::string& text) {
 
 void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options) {
   const std::string ext = lower_extension(path);
-  static const char* kWritable[] = {"obj", "off", "ply", "stl"};
+  static const char* kWritable[] = {"obj", "off", "ply", "stl", "gltf", "glb"};
   if (std::find(std::begin(kWritable), std::end(kWritable), ext) == std::end(kWritable)) {
     throw IoError(IoError::Kind::kUnknownFormat, path,
-                  "unknown output format '" + ext + "' (writable: obj, off, ply, stl)");
+                  "unknown output format '" + ext + "' (writable: obj, off, ply, stl, gltf, glb)");
   }
   if (options.face_colors && options.face_colors->size() != mesh.n_faces()) {
     throw OptionError("face colour count " + std::to_string(options.face_colors->size()) + " does not match " +
@@ -646,6 +648,10 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
   }
   if (ext == "obj") {
     write_file_atomic(path, detail::obj_text(mesh));
+    return;
+  }
+  if (ext == "gltf" || ext == "glb") {
+    write_file_atomic(path, detail::gltf_bytes(mesh, path, ext == "glb", options));
     return;
   }
   OpenMesh::IO::Options opt;

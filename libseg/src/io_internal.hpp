@@ -1,6 +1,6 @@
 #pragma once
 // Private to libseg: what a format reader hands to load_mesh's shared validation and clean-up, and the readers
-// that do not go through OpenMesh (our OBJ reader and writer).
+// that do not go through OpenMesh (our OBJ reader and writer, glTF through tinygltf).
 #include <cstdint>
 #include <map>
 #include <string>
@@ -27,6 +27,13 @@ struct RawPolygons {
 /// Reads a Wavefront OBJ file (one read of the whole file, std::from_chars). Throws IoError naming the file and
 /// line for a line it cannot read, a NaN/Inf coordinate or an index out of range.
 RawPolygons read_obj(const std::string& path);
+
+/// Reads glTF 2.0 (.gltf with embedded, data: or external buffers; .glb; the bytes decide which). Throws
+/// IoError for a malformed file, a bad accessor, buffer view or index, or a NaN/Inf position.
+RawPolygons read_gltf(const std::string& path, bool binary);
+
+/// The glTF (or, with `binary`, GLB) bytes of `mesh`: one primitive per face label. Throws IoError(kWrite).
+std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, const SaveOptions& options);
 
 /// OBJ text of `mesh`: "v" lines (shortest round-trip doubles), then "f" lines, deleted elements skipped.
 std::string obj_text(const Mesh& mesh);

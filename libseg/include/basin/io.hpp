@@ -1,5 +1,5 @@
 #pragma once
-// Loading and saving meshes: OBJ (our own reader), OFF, PLY and STL (OpenMesh IO), with
+// Loading and saving meshes: OBJ (our own reader), OFF, PLY and STL (OpenMesh IO), glTF 2.0 (tinygltf), with
 // validation: every problem either throws a typed IoError naming the file, or is counted in a LoadReport.
 #include <array>
 #include <cstdint>
@@ -62,8 +62,15 @@ struct LoadedMesh {
 std::vector<std::string> readable_formats();
 
 /// Loads a triangle or polygon mesh. Throws IoError for a missing or unreadable file, an unknown extension, a
-/// file that cannot be parsed (naming the line for OBJ), an empty mesh (no
-/// faces), NaN/Inf coordinates or a face index out of range.
+/// file that cannot be parsed (naming the line for OBJ, the accessor or primitive for glTF), an empty mesh
+/// (no faces), NaN/Inf coordinates or a face index out of range.
+///
+/// glTF (.gltf with embedded, data: or external buffers; .glb): every triangle primitive (TRIANGLES, and
+/// TRIANGLE_STRIP and TRIANGLE_FAN converted to triangles) of every mesh that a node of the default scene
+/// instances, placed by the node's world transform (a mesh instanced twice is loaded twice); meshes no node of
+/// that scene instances are loaded untransformed (counted in not_carried). Positions and indices of any index
+/// type; primitives that share a POSITION accessor under the same transform share their vertices, others get
+/// vertices of their own (weld to join them). The primitive's material gives `face_materials`.
 LoadedMesh load_mesh(const std::string& path, const LoadOptions& options = {});
 
 using Rgb = std::array<uint8_t, 3>;
@@ -71,10 +78,19 @@ using Rgb = std::array<uint8_t, 3>;
 struct SaveOptions {
   bool binary = false;                ///< binary encoding where the format has one (PLY, STL)
   const std::vector<Rgb>* face_colors = nullptr;  ///< one colour per face, written where the format allows
+  /// glTF: one label per face; the faces of each label become one primitive whose material index is the label
+  /// (-1: no material). Without labels, faces of one colour (face_colors) make a primitive, else there is one.
+  const std::vector<int32_t>* face_labels = nullptr;
+  /// glTF: the materials that labels index (e.g. LoadedMesh::materials); a label beyond them gets a generic
+  /// material named "region-<label>", coloured by face_colors where given.
+  const std::vector<MaterialInfo>* materials = nullptr;
 };
 
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
-/// file. Throws IoError (kUnknownFormat, kWrite) naming `path`. Formats: obj, off, ply, stl.
+/// file. Throws IoError (kUnknownFormat, kWrite) naming `path`. Formats: obj, off, ply, stl, gltf (buffers
+/// embedded as a data: URI, so one file) and glb. glTF positions are 32-bit floats (the format's type); all
+/// primitives share one POSITION accessor, so the mesh reads back with the same vertices and faces (faces grouped
+/// by label, in their order within each label).
 void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options = {});
 
 /// Writes `text` to `path` atomically (temporary file, then rename). Throws IoError(kWrite).

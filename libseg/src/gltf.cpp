@@ -1,0 +1,598 @@
+// glTF 2.0 in and out through tinygltf. tinygltf parses the JSON, decodes data: URIs, reads external buffers
+// and splits GLB chunks; it does not check accessors against their buffers, so every read here is bounds-checked
+// first and a bad file gives an IoError naming the accessor or primitive.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "basin/error.hpp"
+#include "io_internal.hpp"
+#include "tiny_gltf_config.hpp"
+
+namespace basin::detail {
+
+namespace {
+
+namespace gltf = basin_tinygltf;
+using Kind = IoError::Kind;
+using Mat4 = std::array<double, 16>;  // column-major, as glTF stores it
+
+constexpr Mat4 kIdentity = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
+Mat4 multiply(const Mat4& a, const Mat4& b) {
+  Mat4 c{};
+  for (int col = 0; col < 4; ++col)
+    for (int row = 0; row < 4; ++row) {
+      double s = 0;
+      for (int k = 0; k < 4; ++k) s += a[4 * k + row] * b[4 * col + k];
+      c[4 * col + row] = s;
+    }
+  return c;
+}
+
+// A node's local transform: its matrix, or T * R * S.
+Mat4 local_transform(const gltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    Mat4 m;
+    std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
+    return m;
+  }
+  Mat4 s = kIdentity, r = kIdentity, t = kIdentity;
+  if (n.scale.size() == 3) s[0] = n.scale[0], s[5] = n.scale[1], s[10] = n.scale[2];
+  if (n.rotation.size() == 4) {
+    const double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
+    r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
+         2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
+         2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
+         0,                       0,                       0,                       1};
+  }
+  if (n.translation.size() == 3) t[12] = n.translation[0], t[13] = n.translation[1], t[14] = n.translation[2];
+  return multiply(t, multiply(r, s));
+}
+
+size_t component_size(int type) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_INT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
+    default: return 0;
+  }
+}
+
+// One component at `p` as a double; normalized integers map to [0, 1] or [-1, 1] as the spec says.
+double read_component(const unsigned char* p, int type, bool normalized) {
+  auto get = [p](auto v) {
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      const double v = get(int8_t{});
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? get(uint8_t{}) / 255.0 : get(uint8_t{});
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      const double v = get(int16_t{});
+      return normalized ? std::max(v / 32767.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return normalized ? get(uint16_t{}) / 65535.0 : get(uint16_t{});
+    case TINYGLTF_COMPONENT_TYPE_INT: return get(int32_t{});
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return get(uint32_t{});
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return get(float{});
+    default: return get(double{});
+  }
+}
+
+// The bytes of one accessor, checked against its buffer view and buffer.
+struct AccessorView {
+  const unsigned char* data = nullptr;  // null: no buffer view, every element is zero (spec 3.6.2.3)
+  size_t stride = 0, count = 0;
+  int component = 0;
+  bool normalized = false;
+  const unsigned char* element(size_t i) const { return data + i * stride; }
+};
+
+class Reader {
+ public:
+  Reader(const std::string& path, const gltf::Model& model) : path_(path), model_(model) {
+    out_.polygon_start.push_back(0);
+  }
+
+  RawPolygons run() {
+    for (const std::string& e : model_.extensionsRequired) {
+      if (e != "KHR_mesh_quantization" && e != "KHR_materials_emissive_strength") {
+        fail(Kind::kParse, "needs extension " + e + ", which basin does not read");
+      }
+    }
+    for (const std::string& e : model_.extensionsUsed) ++out_.not_carried["glTF extension " + e + " (ignored)"];
+    read_materials();
+    instance_scene();
+    for (size_t m = 0; m < model_.meshes.size(); ++m) {
+      if (!instanced_[m]) {
+        ++out_.not_carried["glTF meshes outside the default scene (loaded untransformed, not dropped)"];
+        load_mesh(static_cast<int>(m), kIdentity);
+      }
+    }
+    count("glTF animations", model_.animations.size());
+    count("glTF skins (bind pose loaded, not skinned)", model_.skins.size());
+    count("glTF cameras", model_.cameras.size());
+    count("glTF images (textures)", model_.images.size());
+    if (!any_material_) out_.polygon_material.clear();
+    return std::move(out_);
+  }
+
+ private:
+  [[noreturn]] void fail(Kind kind, const std::string& problem) const { throw IoError(kind, path_, problem); }
+
+  void count(const std::string& what, size_t n) {
+    if (n) out_.not_carried[what] += n;
+  }
+
+  void read_materials() {
+    for (const gltf::Material& g : model_.materials) {
+      MaterialInfo m;
+      m.name = g.name;
+      const auto& pbr = g.pbrMetallicRoughness;
+      if (pbr.baseColorFactor.size() == 4) std::copy(pbr.baseColorFactor.begin(), pbr.baseColorFactor.end(), m.base_color.begin());
+      m.metallic = pbr.metallicFactor;
+      m.roughness = pbr.roughnessFactor;
+      m.double_sided = g.doubleSided;
+      out_.materials.push_back(m);
+      const int textures = (pbr.baseColorTexture.index >= 0) + (pbr.metallicRoughnessTexture.index >= 0) +
+                           (g.normalTexture.index >= 0) + (g.occlusionTexture.index >= 0) +
+                           (g.emissiveTexture.index >= 0);
+      count("glTF material texture references", static_cast<size_t>(textures));
+    }
+  }
+
+  // Every mesh instanced by the default scene's node trees, at the nodes' world transforms.
+  void instance_scene() {
+    instanced_.assign(model_.meshes.size(), 0);
+    std::vector<int> roots;
+    int scene = model_.defaultScene;
+    if (scene < 0 && !model_.scenes.empty()) scene = 0;
+    if (scene >= static_cast<int>(model_.scenes.size())) {
+      fail(Kind::kParse, "default scene " + std::to_string(scene) + " does not exist");
+    }
+    if (scene >= 0) {
+      roots = model_.scenes[scene].nodes;
+    } else {
+      // No scene: every node that is no other node's child is a root.
+      std::vector<char> child(model_.nodes.size(), 0);
+      for (const auto& n : model_.nodes)
+        for (int c : n.children)
+          if (c >= 0 && c < static_cast<int>(child.size())) child[c] = 1;
+      for (size_t i = 0; i < child.size(); ++i)
+        if (!child[i]) roots.push_back(static_cast<int>(i));
+    }
+    std::vector<char> visited(model_.nodes.size(), 0);
+    std::vector<std::pair<int, Mat4>> stack;
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, kIdentity);
+    while (!stack.empty()) {
+      const auto [node, parent] = stack.back();
+      stack.pop_back();
+      if (node < 0 || node >= static_cast<int>(model_.nodes.size())) {
+        fail(Kind::kParse, "node " + std::to_string(node) + " does not exist");
+      }
+      if (visited[node]) fail(Kind::kParse, "node " + std::to_string(node) + " appears twice in the scene (nodes form trees)");
+      visited[node] = 1;
+      const gltf::Node& n = model_.nodes[node];
+      const Mat4 world = multiply(parent, local_transform(n));
+      if (n.mesh >= 0) {
+        if (n.mesh >= static_cast<int>(model_.meshes.size())) {
+          fail(Kind::kParse, "node " + std::to_string(node) + " uses mesh " + std::to_string(n.mesh) + ", which does not exist");
+        }
+        instanced_[n.mesh] = 1;
+        load_mesh(n.mesh, world);
+      }
+      for (auto c = n.children.rbegin(); c != n.children.rend(); ++c) stack.emplace_back(*c, world);
+    }
+  }
+
+  AccessorView view_of(int index, const std::string& what) const {
+    if (index < 0 || index >= static_cast<int>(model_.accessors.size())) {
+      fail(Kind::kParse, what + ": accessor " + std::to_string(index) + " does not exist");
+    }
+    const gltf::Accessor& a = model_.accessors[index];
+    const std::string name = what + ": accessor " + std::to_string(index);
+    if (a.sparse.isSparse) fail(Kind::kParse, name + " is sparse, which basin does not read");
+    AccessorView v;
+    v.count = a.count;
+    v.component = a.componentType;
+    v.normalized = a.normalized;
+    const int components = gltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+    const size_t elem = components > 0 ? component_size(a.componentType) * static_cast<size_t>(components) : 0;
+    if (elem == 0) fail(Kind::kParse, name + " has an unknown component type or element type");
+    if (a.bufferView < 0) return v;  // all zeros
+    if (a.bufferView >= static_cast<int>(model_.bufferViews.size())) {
+      fail(Kind::kParse, name + ": buffer view " + std::to_string(a.bufferView) + " does not exist");
+    }
+    const gltf::BufferView& bv = model_.bufferViews[a.bufferView];
+    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(model_.buffers.size())) {
+      fail(Kind::kParse, name + ": buffer view " + std::to_string(a.bufferView) + " names buffer " +
+                             std::to_string(bv.buffer) + ", which does not exist");
+    }
+    const size_t buffer_size = model_.buffers[bv.buffer].data.size();
+    if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset) {
+      fail(Kind::kParse, name + ": buffer view " + std::to_string(a.bufferView) + " (bytes " +
+                             std::to_string(bv.byteOffset) + " + " + std::to_string(bv.byteLength) +
+                             ") reaches past the end of buffer " + std::to_string(bv.buffer) + " (" +
+                             std::to_string(buffer_size) + " bytes)");
+    }
+    v.stride = bv.byteStride ? bv.byteStride : elem;
+    if (v.stride < elem) fail(Kind::kParse, name + ": byte stride " + std::to_string(v.stride) + " is shorter than an element");
+    // The last element must end inside the view: offset + stride * (count - 1) + elem <= length.
+    const bool fits = a.count == 0 || (a.byteOffset <= bv.byteLength && elem <= bv.byteLength - a.byteOffset &&
+                                       (a.count - 1) <= (bv.byteLength - a.byteOffset - elem) / v.stride);
+    if (!fits) {
+      fail(Kind::kParse, name + ": " + std::to_string(a.count) + " elements from byte " + std::to_string(a.byteOffset) +
+                             " do not fit in buffer view " + std::to_string(a.bufferView) + " (" +
+                             std::to_string(bv.byteLength) + " bytes)");
+    }
+    v.data = model_.buffers[bv.buffer].data.data() + bv.byteOffset + a.byteOffset;
+    return v;
+  }
+
+  // The vertices of one POSITION accessor under one transform, appended once and shared by every primitive
+  // that uses the same pair. Returns the index of its first vertex.
+  int64_t vertices_of(int accessor, const Mat4& m, int64_t instance, const std::string& what) {
+    const auto known = placed_.find({accessor, instance});
+    if (known != placed_.end()) return known->second;
+    const AccessorView v = view_of(accessor, what + " POSITION");
+    if (model_.accessors[accessor].type != TINYGLTF_TYPE_VEC3) fail(Kind::kParse, what + ": POSITION is not VEC3");
+    if (v.component == TINYGLTF_COMPONENT_TYPE_INT || v.component == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+      fail(Kind::kParse, what + ": POSITION has 32-bit integer components (float or, quantized, 8/16-bit needed)");
+    }
+    const int64_t base = static_cast<int64_t>(out_.positions.size() / 3);
+    if (base + static_cast<int64_t>(v.count) > std::numeric_limits<int32_t>::max()) {
+      fail(Kind::kParse, "more than 2^31 vertices");
+    }
+    const size_t cs = component_size(v.component);
+    out_.positions.reserve(out_.positions.size() + 3 * v.count);
+    for (size_t i = 0; i < v.count; ++i) {
+      double p[3] = {0, 0, 0};
+      if (v.data) {
+        for (int k = 0; k < 3; ++k) p[k] = read_component(v.element(i) + k * cs, v.component, v.normalized);
+      }
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+        fail(Kind::kBadCoordinates, what + ": POSITION element " + std::to_string(i) + " has a NaN or infinite coordinate");
+      }
+      for (int r = 0; r < 3; ++r) out_.positions.push_back(m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r]);
+    }
+    placed_[{accessor, instance}] = base;
+    return base;
+  }
+
+  void load_mesh(int mesh, const Mat4& m) {
+    const int64_t instance = instances_++;
+    const gltf::Mesh& g = model_.meshes[mesh];
+    count("glTF morph target weights (ignored)", g.weights.empty() ? 0 : 1);
+    for (size_t p = 0; p < g.primitives.size(); ++p) {
+      const gltf::Primitive& prim = g.primitives[p];
+      const std::string what = "mesh " + std::to_string(mesh) + " primitive " + std::to_string(p);
+      switch (prim.mode) {
+        case TINYGLTF_MODE_TRIANGLES:
+        case TINYGLTF_MODE_TRIANGLE_STRIP:
+        case TINYGLTF_MODE_TRIANGLE_FAN: break;
+        case TINYGLTF_MODE_POINTS: ++out_.not_carried["glTF POINTS primitives"]; continue;
+        case TINYGLTF_MODE_LINE:
+        case TINYGLTF_MODE_LINE_LOOP:
+        case TINYGLTF_MODE_LINE_STRIP: ++out_.not_carried["glTF line primitives (LINES, LINE_LOOP, LINE_STRIP)"]; continue;
+        default: fail(Kind::kParse, what + ": unknown mode " + std::to_string(prim.mode));
+      }
+      const auto pos = prim.attributes.find("POSITION");
+      if (pos == prim.attributes.end()) {
+        ++out_.not_carried["glTF triangle primitives without POSITION"];
+        continue;
+      }
+      for (const auto& [name, accessor] : prim.attributes) {
+        if (name != "POSITION") ++out_.not_carried["glTF " + name + " attributes"];
+      }
+      count("glTF morph targets", prim.targets.size());
+      if (prim.material >= static_cast<int>(model_.materials.size())) {
+        fail(Kind::kParse, what + ": material " + std::to_string(prim.material) + " does not exist");
+      }
+      const int32_t material = prim.material >= 0 ? prim.material : -1;
+      any_material_ |= material >= 0;
+      const int64_t base = vertices_of(pos->second, m, instance, what);
+      const size_t nv = model_.accessors[pos->second].count;
+      // The primitive's vertex sequence: its indices, or 0..nv-1.
+      std::vector<uint32_t> index;
+      if (prim.indices >= 0) {
+        const AccessorView iv = view_of(prim.indices, what + " indices");
+        if (model_.accessors[prim.indices].type != TINYGLTF_TYPE_SCALAR ||
+            (iv.component != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && iv.component != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+             iv.component != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
+          fail(Kind::kParse, what + ": indices must be scalar unsigned bytes, shorts or ints");
+        }
+        index.resize(iv.count);
+        for (size_t i = 0; i < iv.count; ++i) {
+          const double x = iv.data ? read_component(iv.element(i), iv.component, false) : 0.0;
+          if (x >= static_cast<double>(nv)) {
+            fail(Kind::kBadIndex, what + ": index " + std::to_string(static_cast<uint64_t>(x)) + " (element " +
+                                      std::to_string(i) + ") is out of range: POSITION has " + std::to_string(nv) +
+                                      " vertices");
+          }
+          index[i] = static_cast<uint32_t>(x);
+        }
+      } else {
+        index.resize(nv);
+        for (size_t i = 0; i < nv; ++i) index[i] = static_cast<uint32_t>(i);
+      }
+      add_triangles(prim.mode, index, base, material, what);
+    }
+  }
+
+  void add_triangle(int64_t a, int64_t b, int64_t c, int32_t material) {
+    out_.corners.insert(out_.corners.end(), {static_cast<int32_t>(a), static_cast<int32_t>(b), static_cast<int32_t>(c)});
+    out_.polygon_start.push_back(static_cast<uint32_t>(out_.corners.size()));
+    out_.polygon_material.push_back(material);
+    ++out_.faces_read;
+  }
+
+  void add_triangles(int mode, const std::vector<uint32_t>& v, int64_t base, int32_t material, const std::string& what) {
+    if (out_.corners.size() + 3 * v.size() > std::numeric_limits<uint32_t>::max()) fail(Kind::kParse, "too many triangles");
+    const size_t n = v.size();
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+      if (n % 3 != 0) fail(Kind::kParse, what + ": TRIANGLES with " + std::to_string(n) + " vertices, not a multiple of 3");
+      for (size_t i = 0; i + 2 < n; i += 3) add_triangle(base + v[i], base + v[i + 1], base + v[i + 2], material);
+    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+      // Every other triangle of a strip turns the other way; swapping its last two corners keeps one orientation.
+      for (size_t i = 0; i + 2 < n; ++i) {
+        if (i % 2 == 0) add_triangle(base + v[i], base + v[i + 1], base + v[i + 2], material);
+        else add_triangle(base + v[i], base + v[i + 2], base + v[i + 1], material);
+      }
+    } else {
+      for (size_t i = 1; i + 1 < n; ++i) add_triangle(base + v[0], base + v[i], base + v[i + 1], material);
+    }
+  }
+
+  const std::string& path_;
+  const gltf::Model& model_;
+  RawPolygons out_;
+  std::vector<char> instanced_;
+  std::map<std::pair<int, int64_t>, int64_t> placed_;  // (POSITION accessor, instance) -> its first vertex
+  int64_t instances_ = 0;
+  bool any_material_ = false;
+};
+
+std::vector<unsigned char> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError(Kind::kUnreadable, path, "read error");
+  return bytes;
+}
+
+uint32_t le32(const unsigned char* p) {
+  return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 | static_cast<uint32_t>(p[2]) << 16 |
+         static_cast<uint32_t>(p[3]) << 24;
+}
+
+[[noreturn]] void fail_glb(const std::string& path, const std::string& problem) {
+  throw IoError(Kind::kParse, path, problem);
+}
+
+// The GLB container (12-byte header, a JSON chunk, an optional BIN chunk), checked before tinygltf reads it.
+void check_glb(const std::string& path, const std::vector<unsigned char>& b) {
+  if (b.size() < 20) fail_glb(path, "truncated GLB: " + std::to_string(b.size()) + " bytes, shorter than its headers");
+  if (le32(&b[4]) != 2) fail_glb(path, "GLB version " + std::to_string(le32(&b[4])) + ", only 2 is read");
+  const uint64_t length = le32(&b[8]);
+  if (length > b.size()) {
+    fail_glb(path, "truncated GLB: header declares " + std::to_string(length) + " bytes, file has " + std::to_string(b.size()));
+  }
+  const uint64_t json_end = 20ull + le32(&b[12]);
+  if (le32(&b[16]) != 0x4E4F534Au || json_end > length) fail_glb(path, "GLB's first chunk is not a complete JSON chunk");
+  if (json_end + 8 <= length) {
+    const uint64_t bin_end = json_end + 8 + le32(&b[json_end]);
+    if (bin_end > length) {
+      fail_glb(path, "truncated GLB: BIN chunk declares " + std::to_string(le32(&b[json_end])) + " bytes past the end");
+    }
+  }
+}
+
+}  // namespace
+
+RawPolygons read_gltf(const std::string& path, bool binary) {
+  const std::vector<unsigned char> bytes = read_bytes(path);
+  // The content decides, not the extension: a .gltf holding GLB bytes (or the reverse) still reads.
+  binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (binary) check_glb(path, bytes);
+  gltf::TinyGLTF loader;
+  loader.SetImageLoader(
+      [](gltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; },
+      nullptr);
+  gltf::Model model;
+  std::string err, warn;
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  bool ok = false;
+  try {
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), dir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                             static_cast<unsigned>(bytes.size()), dir);
+  } catch (const std::exception& e) {
+    err = e.what();
+  }
+  if (!ok) {
+    const std::string first = err.substr(0, err.find('\n'));
+    throw IoError(Kind::kParse, path, "cannot be parsed as glTF: " + (first.empty() ? std::string("malformed") : first));
+  }
+  return Reader(path, model).run();
+}
+
+namespace {
+
+// sRGB byte to linear (glTF colour factors are linear).
+double srgb_to_linear(uint8_t c) {
+  const double s = c / 255.0;
+  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+}
+
+template <typename T>
+void append(std::vector<unsigned char>& buf, T v) {
+  const size_t at = buf.size();
+  buf.resize(at + sizeof v);
+  std::memcpy(buf.data() + at, &v, sizeof v);
+}
+
+}  // namespace
+
+std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, const SaveOptions& options) {
+  // Per face: its label, from face_labels, else the index of its colour among the distinct face colours.
+  std::vector<int32_t> label(mesh.n_faces(), -1);
+  const bool labelled = options.face_labels != nullptr;
+  if (labelled) {
+    if (options.face_labels->size() != mesh.n_faces()) {
+      throw OptionError("face label count " + std::to_string(options.face_labels->size()) + " does not match " +
+                        std::to_string(mesh.n_faces()) + " faces");
+    }
+    label = *options.face_labels;
+  } else if (options.face_colors) {
+    std::vector<Rgb> seen;
+    for (size_t f = 0; f < label.size(); ++f) {
+      const Rgb& c = (*options.face_colors)[f];
+      const auto it = std::find(seen.begin(), seen.end(), c);
+      label[f] = static_cast<int32_t>(it - seen.begin());
+      if (it == seen.end()) seen.push_back(c);
+    }
+  }
+  gltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "basin";
+  gltf::Buffer buffer;
+  std::vector<unsigned char>& bin = buffer.data;
+
+  // One POSITION accessor for all primitives, so shared vertices stay shared.
+  std::vector<int64_t> number(mesh.n_vertices(), -1);
+  size_t nv = 0;
+  std::vector<double> lo(3, std::numeric_limits<double>::max()), hi(3, -std::numeric_limits<double>::max());
+  for (auto v : mesh.vertices()) {
+    number[v.idx()] = static_cast<int64_t>(nv++);
+    const Vec3& p = mesh.point(v);
+    for (int k = 0; k < 3; ++k) {
+      const float x = static_cast<float>(p[k]);
+      append(bin, x);
+      lo[k] = std::min(lo[k], static_cast<double>(x));
+      hi[k] = std::max(hi[k], static_cast<double>(x));
+    }
+  }
+  if (nv == 0) lo.assign(3, 0), hi.assign(3, 0);
+  {
+    gltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = 0;
+    view.byteLength = bin.size();
+    view.target = TINYGLTF_TARGET_ARRAY_BUFFER;
+    model.bufferViews.push_back(view);
+    gltf::Accessor a;
+    a.bufferView = 0;
+    a.byteOffset = 0;
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.count = nv;
+    a.type = TINYGLTF_TYPE_VEC3;
+    a.minValues = lo;
+    a.maxValues = hi;
+    model.accessors.push_back(a);
+  }
+
+  // The faces of each label, in face order; labels ascending.
+  std::vector<std::pair<int32_t, std::vector<uint32_t>>> groups;
+  {
+    std::vector<int32_t> distinct(label);
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    for (int32_t l : distinct) groups.push_back({l, {}});
+    for (auto f : mesh.faces()) {
+      const int32_t l = label[f.idx()];
+      auto& g = std::lower_bound(groups.begin(), groups.end(), l,
+                                 [](const auto& a, int32_t b) { return a.first < b; })->second;
+      for (auto v : mesh.fv_range(f)) g.push_back(static_cast<uint32_t>(number[v.idx()]));
+    }
+  }
+  const bool small = nv <= 65535;
+  gltf::Mesh out_mesh;
+  for (const auto& [l, corners] : groups) {
+    if (corners.empty()) continue;
+    while (bin.size() % 4) bin.push_back(0);
+    gltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = bin.size();
+    for (uint32_t c : corners) small ? append(bin, static_cast<uint16_t>(c)) : append(bin, c);
+    view.byteLength = bin.size() - view.byteOffset;
+    view.target = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
+    model.bufferViews.push_back(view);
+    gltf::Accessor a;
+    a.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+    a.byteOffset = 0;
+    a.componentType = small ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    a.count = corners.size();
+    a.type = TINYGLTF_TYPE_SCALAR;
+    model.accessors.push_back(a);
+    gltf::Primitive prim;
+    prim.attributes["POSITION"] = 0;
+    prim.indices = static_cast<int>(model.accessors.size() - 1);
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.material = l >= 0 ? l : -1;
+    out_mesh.primitives.push_back(prim);
+  }
+  while (bin.size() % 4) bin.push_back(0);
+
+  // Materials 0..max label: carried over where given, generic otherwise (coloured like the faces).
+  const int32_t max_label = label.empty() ? -1 : *std::max_element(label.begin(), label.end());
+  for (int32_t l = 0; l <= max_label; ++l) {
+    gltf::Material g;
+    MaterialInfo m;
+    if (options.materials && l < static_cast<int32_t>(options.materials->size())) {
+      m = (*options.materials)[l];
+    } else {
+      m.name = "region-" + std::to_string(l);
+      m.metallic = 0.0;
+      m.roughness = 0.8;
+      m.base_color = {0.8, 0.8, 0.8, 1.0};
+      if (options.face_colors) {
+        for (auto f : mesh.faces()) {
+          if (label[f.idx()] != l) continue;
+          const Rgb& c = (*options.face_colors)[f.idx()];
+          m.base_color = {srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), 1.0};
+          break;
+        }
+      }
+    }
+    g.name = m.name;
+    g.pbrMetallicRoughness.baseColorFactor.assign(m.base_color.begin(), m.base_color.end());
+    g.pbrMetallicRoughness.metallicFactor = m.metallic;
+    g.pbrMetallicRoughness.roughnessFactor = m.roughness;
+    g.doubleSided = m.double_sided;
+    model.materials.push_back(g);
+  }
+  model.meshes.push_back(out_mesh);
+  gltf::Node node;
+  node.mesh = 0;
+  model.nodes.push_back(node);
+  gltf::Scene scene;
+  scene.nodes.push_back(0);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  model.buffers.push_back(std::move(buffer));
+
+  std::ostringstream text;
+  gltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, text, /*prettyPrint=*/!binary, binary)) {
+    throw IoError(Kind::kWrite, path, "cannot be serialised as glTF");
+  }
+  return text.str();
+}
+
+}  // namespace basin::detail

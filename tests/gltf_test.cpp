@@ -1,0 +1,422 @@
+// glTF 2.0 in and out: round trips through .gltf and .glb, buffers embedded, external and as data: URIs, every
+// index type and triangle mode, node transforms, what cannot be carried reported, bad files refused with typed
+// errors, and material boundaries kept by decimation. Every file is built here, byte by byte.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "basin/decimate.hpp"
+#include "basin/error.hpp"
+#include "basin/io.hpp"
+#include "basin/shapes.hpp"
+#include "test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+using nlohmann::json;
+constexpr int kByte = 5121, kShort = 5123, kInt = 5125, kFloat = 5126;
+
+std::string base64(const std::vector<uint8_t>& b) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string s;
+  for (size_t i = 0; i < b.size(); i += 3) {
+    const uint32_t n = (uint32_t{b[i]} << 16) | (i + 1 < b.size() ? uint32_t{b[i + 1]} << 8 : 0) |
+                       (i + 2 < b.size() ? uint32_t{b[i + 2]} : 0);
+    s += k[(n >> 18) & 63];
+    s += k[(n >> 12) & 63];
+    s += i + 1 < b.size() ? k[(n >> 6) & 63] : '=';
+    s += i + 2 < b.size() ? k[n & 63] : '=';
+  }
+  return s;
+}
+
+// A glTF document and its one binary buffer, assembled in the test.
+struct Doc {
+  json j = {{"asset", {{"version", "2.0"}}}};
+  std::vector<uint8_t> bin;
+
+  template <typename T>
+  int view(const std::vector<T>& values) {
+    while (bin.size() % 4) bin.push_back(0);
+    const size_t at = bin.size();
+    bin.resize(at + values.size() * sizeof(T));
+    std::memcpy(bin.data() + at, values.data(), values.size() * sizeof(T));
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", values.size() * sizeof(T)}});
+    return static_cast<int>(j["bufferViews"].size() - 1);
+  }
+  int accessor(int view, int component, size_t count, const char* type) {
+    j["accessors"].push_back({{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}});
+    return static_cast<int>(j["accessors"].size() - 1);
+  }
+  int positions(const std::vector<float>& xyz) { return accessor(view(xyz), kFloat, xyz.size() / 3, "VEC3"); }
+  template <typename T>
+  int indices(const std::vector<T>& idx, int component) {
+    return accessor(view(idx), component, idx.size(), "SCALAR");
+  }
+  void primitive(json p, int mesh = 0) {
+    while (j["meshes"].size() <= static_cast<size_t>(mesh)) j["meshes"].push_back({{"primitives", json::array()}});
+    j["meshes"][mesh]["primitives"].push_back(p);
+  }
+  // `how`: "external" (.bin beside it), "data" (data: URI) or "glb".
+  std::string write(const test::TempDir& d, const std::string& name, const std::string& how) {
+    while (bin.size() % 4) bin.push_back(0);
+    json doc = j;
+    if (how == "glb") {
+      doc["buffers"] = {{{"byteLength", bin.size()}}};
+    } else if (how == "data") {
+      doc["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
+    } else {
+      std::ofstream(d.file(name + ".bin"), std::ios::binary).write(reinterpret_cast<const char*>(bin.data()),
+                                                                  static_cast<std::streamsize>(bin.size()));
+      doc["buffers"] = {{{"byteLength", bin.size()}, {"uri", name + ".bin"}}};
+    }
+    const std::string path = d.file(name + (how == "glb" ? ".glb" : ".gltf"));
+    std::string text = doc.dump();
+    if (how != "glb") {
+      test::write_text(path, text);
+      return path;
+    }
+    while (text.size() % 4) text.push_back(' ');
+    std::vector<uint8_t> out;
+    auto u32 = [&out](uint32_t v) {
+      for (int k = 0; k < 4; ++k) out.push_back(static_cast<uint8_t>(v >> (8 * k)));
+    };
+    out.insert(out.end(), {'g', 'l', 'T', 'F'});
+    u32(2);
+    u32(static_cast<uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+    u32(static_cast<uint32_t>(text.size()));
+    u32(0x4E4F534A);
+    out.insert(out.end(), text.begin(), text.end());
+    u32(static_cast<uint32_t>(bin.size()));
+    u32(0x004E4942);
+    out.insert(out.end(), bin.begin(), bin.end());
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
+    return path;
+  }
+};
+
+// A unit quad (two triangles) in the z = 0 plane.
+const std::vector<float> kQuad = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+
+// A mesh whose faces are sorted by label, with the labels: written as glTF it reads back face for face.
+struct Labelled {
+  Mesh mesh;
+  std::vector<int32_t> labels;
+};
+
+// The cube split by the plane x = 0 into two materials (0: x < 0, 1: x > 0), faces sorted by material. The
+// boundary crosses the flat sides, where nothing but the labels keeps it.
+Labelled two_material_cube(int density, bool irregular) {
+  ShapeOptions o;
+  o.density = density;
+  o.irregular = irregular;
+  const Mesh cube = make_cube(o).mesh;
+  MeshArrays a = to_arrays(cube), sorted;
+  sorted.positions = a.positions;
+  Labelled out;
+  for (int32_t want : {0, 1}) {
+    for (auto f : cube.faces()) {
+      double cx = 0;
+      for (auto v : cube.fv_range(f)) cx += cube.point(v)[0] / 3;
+      if ((cx > 0) != (want == 1)) continue;
+      for (auto v : cube.fv_range(f)) sorted.triangles.push_back(v.idx());
+      out.labels.push_back(want);
+    }
+  }
+  out.mesh = from_arrays(sorted);
+  return out;
+}
+
+TEST(Gltf, RoundTripGltfAndGlb) {
+  test::TempDir d;
+  const Labelled cube = two_material_cube(6, true);
+  const std::vector<MaterialInfo> materials = {{"left", {1, 0, 0, 1}, 0.0, 0.5, true}, {"right", {0, 0, 1, 1}, 1.0, 0.25, false}};
+  for (const char* ext : {"gltf", "glb"}) {
+    const std::string p = d.file(std::string("cube.") + ext);
+    SaveOptions so;
+    so.face_labels = &cube.labels;
+    so.materials = &materials;
+    save_mesh(cube.mesh, p, so);
+    const LoadedMesh m = load_mesh(p);
+    EXPECT_EQ(test::faces_of(m.mesh), test::faces_of(cube.mesh)) << ext;
+    EXPECT_EQ(m.face_materials, cube.labels) << ext;
+    ASSERT_EQ(m.mesh.n_vertices(), cube.mesh.n_vertices()) << ext;
+    for (auto v : m.mesh.vertices()) {
+      const Vec3& p0 = cube.mesh.point(v);
+      // glTF positions are 32-bit floats: the same mesh, to float precision.
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(m.mesh.point(v)[k], static_cast<double>(static_cast<float>(p0[k]))) << v.idx();
+    }
+    ASSERT_EQ(m.materials.size(), 2u);
+    EXPECT_EQ(m.materials[0].name, "left");
+    EXPECT_EQ(m.materials[1].base_color, (std::array<double, 4>{0, 0, 1, 1}));
+    EXPECT_EQ(m.materials[0].double_sided, true);
+    EXPECT_EQ(m.materials[1].roughness, 0.25);
+    EXPECT_TRUE(m.report.warnings().empty()) << ext;
+    // Written again, it reads back exactly: floats stay floats.
+    const std::string q = d.file(std::string("again.") + ext);
+    SaveOptions so2;
+    so2.face_labels = &m.face_materials;
+    so2.materials = &m.materials;
+    save_mesh(m.mesh, q, so2);
+    const LoadedMesh n = load_mesh(q);
+    EXPECT_EQ(to_arrays(n.mesh).positions, to_arrays(m.mesh).positions) << ext;
+    EXPECT_EQ(test::faces_of(n.mesh), test::faces_of(m.mesh)) << ext;
+  }
+  // Faces in any order come back grouped by label, each face intact.
+  const Shape part = make_cad_part(test::irregular(5, 2));
+  std::vector<int32_t> labels(part.mesh.n_faces());
+  for (size_t f = 0; f < labels.size(); ++f) labels[f] = part.face_patch[f] % 3;
+  SaveOptions so;
+  so.face_labels = &labels;
+  save_mesh(part.mesh, d.file("part.glb"), so);
+  const LoadedMesh m = load_mesh(d.file("part.glb"));
+  ASSERT_EQ(m.mesh.n_faces(), part.mesh.n_faces());
+  std::vector<std::pair<int32_t, std::array<int, 3>>> a, b;
+  const auto fa = test::faces_of(part.mesh), fb = test::faces_of(m.mesh);
+  for (size_t f = 0; f < fa.size(); ++f) a.push_back({labels[f], fa[f]}), b.push_back({m.face_materials[f], fb[f]});
+  std::stable_sort(a.begin(), a.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  EXPECT_EQ(a, b);
+  ASSERT_EQ(m.materials.size(), 3u);
+  EXPECT_EQ(m.materials[2].name, "region-2");  // generic materials for labels without one
+}
+
+TEST(Gltf, BuffersExternalDataUriAndBinaryWithEveryIndexType) {
+  test::TempDir d;
+  for (const char* how : {"external", "data", "glb"}) {
+    for (int component : {kByte, kShort, kInt}) {
+      Doc doc;
+      const int pos = doc.positions(kQuad);
+      int idx = 0;
+      if (component == kByte) idx = doc.indices(std::vector<uint8_t>{0, 1, 2, 0, 2, 3}, component);
+      if (component == kShort) idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, component);
+      if (component == kInt) idx = doc.indices(std::vector<uint32_t>{0, 1, 2, 0, 2, 3}, component);
+      doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
+      const std::string p = doc.write(d, std::string("quad-") + how + std::to_string(component), how);
+      const LoadedMesh m = load_mesh(p);
+      EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}})) << p;
+      EXPECT_EQ(m.mesh.point(Mesh::VertexHandle(2)), Vec3(1, 1, 0)) << p;
+      EXPECT_TRUE(m.face_materials.empty()) << p;  // no material named
+      EXPECT_EQ(m.report.format, std::string(how) == "glb" ? "glb" : "gltf");
+    }
+  }
+}
+
+TEST(Gltf, NodeTransformsInstancesAndSharedPositions) {
+  test::TempDir d;
+  Doc doc;
+  const int pos = doc.positions(kQuad);
+  // Two primitives over one POSITION accessor (two materials): their vertices are shared.
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", doc.indices(std::vector<uint16_t>{0, 1, 2}, kShort)}, {"material", 0}});
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", doc.indices(std::vector<uint16_t>{0, 2, 3}, kShort)}, {"material", 1}});
+  doc.j["materials"] = {{{"name", "a"}}, {{"name", "b"}}};
+  // Node 0 moves its child (node 1, the mesh) by +10 in x; node 2 instances the mesh again, rotated 90 degrees
+  // about z and scaled 2; a matrix node (3) places a third copy at z = 5.
+  const double s = std::sqrt(0.5);
+  doc.j["nodes"] = {{{"translation", {10, 0, 0}}, {"children", {1}}},
+                    {{"mesh", 0}},
+                    {{"mesh", 0}, {"rotation", {0, 0, s, s}}, {"scale", {2, 2, 2}}},
+                    {{"mesh", 0}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1}}}};
+  doc.j["scenes"] = {{{"nodes", {0, 2, 3}}}};
+  doc.j["scene"] = 0;
+  const LoadedMesh m = load_mesh(doc.write(d, "nodes", "glb"));
+  ASSERT_EQ(m.mesh.n_vertices(), 12u);  // 3 instances of 4 shared vertices
+  ASSERT_EQ(m.mesh.n_faces(), 6u);
+  auto near = [](const Vec3& a, const Vec3& b) { return (a - b).norm() < 1e-6; };
+  EXPECT_TRUE(near(m.mesh.point(Mesh::VertexHandle(2)), Vec3(11, 1, 0)));
+  EXPECT_TRUE(near(m.mesh.point(Mesh::VertexHandle(4 + 1)), Vec3(0, 2, 0)));  // (1,0,0) rotated, scaled
+  EXPECT_TRUE(near(m.mesh.point(Mesh::VertexHandle(8 + 3)), Vec3(0, 1, 5)));
+  EXPECT_EQ(m.face_materials, (std::vector<int32_t>{0, 1, 0, 1, 0, 1}));
+  EXPECT_TRUE(m.report.not_carried.empty());
+}
+
+TEST(Gltf, StripsFansNonIndexedAndMeshesOutsideTheScene) {
+  test::TempDir d;
+  Doc doc;
+  const int pos = doc.positions(kQuad);
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", doc.indices(std::vector<uint8_t>{0, 1, 3, 2}, kByte)}, {"mode", 5}});
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", doc.indices(std::vector<uint8_t>{0, 1, 2, 3}, kByte)}, {"mode", 6}}, 1);
+  // Non-indexed: the positions themselves, three by three.
+  doc.primitive({{"attributes", {{"POSITION", doc.positions({0, 0, 1, 1, 0, 1, 0, 1, 1})}}}}, 2);
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const LoadedMesh m = load_mesh(doc.write(d, "modes", "data"));
+  // Strip 0 1 3 2: triangles (0,1,3) and, the other way round, (1,2,3); fan 0 1 2 3: (0,1,2), (0,2,3).
+  EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 3}, {1, 2, 3}, {4, 5, 6}, {4, 6, 7}, {8, 9, 10}}));
+  EXPECT_EQ(m.report.not_carried.at("glTF meshes outside the default scene (loaded untransformed, not dropped)"), 2u);
+}
+
+TEST(Gltf, WhatCannotBeCarriedIsReported) {
+  test::TempDir d;
+  Doc doc;
+  const int pos = doc.positions(kQuad);
+  const int nrm = doc.accessor(doc.view(std::vector<float>(12, 0.f)), kFloat, 4, "VEC3");
+  const int uv = doc.accessor(doc.view(std::vector<float>(8, 0.f)), kFloat, 4, "VEC2");
+  const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+  doc.primitive({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}, {"COLOR_0", nrm}}},
+                 {"indices", idx},
+                 {"targets", {{{"POSITION", nrm}}}}});
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"mode", 1}});
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"mode", 0}});
+  doc.j["nodes"] = {{{"mesh", 0}, {"skin", 0}}, {{"children", {0}}}};
+  doc.j["skins"] = {{{"joints", {1}}}};
+  const LoadedMesh m = load_mesh(doc.write(d, "extras", "external"));
+  EXPECT_EQ(m.mesh.n_faces(), 2u);
+  const auto& n = m.report.not_carried;
+  EXPECT_EQ(n.at("glTF NORMAL attributes"), 1u);
+  EXPECT_EQ(n.at("glTF TEXCOORD_0 attributes"), 1u);
+  EXPECT_EQ(n.at("glTF COLOR_0 attributes"), 1u);
+  EXPECT_EQ(n.at("glTF morph targets"), 1u);
+  EXPECT_EQ(n.at("glTF line primitives (LINES, LINE_LOOP, LINE_STRIP)"), 1u);
+  EXPECT_EQ(n.at("glTF POINTS primitives"), 1u);
+  EXPECT_EQ(n.at("glTF skins (bind pose loaded, not skinned)"), 1u);
+  size_t reported = 0;
+  for (const auto& w : m.report.warnings()) reported += w.find("not carried") != std::string::npos;
+  EXPECT_EQ(reported, n.size());
+}
+
+IoError::Kind load_error(const std::string& path, const std::string& expect_in_message = "") {
+  try {
+    load_mesh(path);
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find(expect_in_message), std::string::npos) << e.what();
+    return e.kind();
+  }
+  ADD_FAILURE() << path << " loaded without error";
+  return IoError::Kind::kWrite;
+}
+
+TEST(Gltf, BadFilesGiveTypedErrors) {
+  test::TempDir d;
+  using K = IoError::Kind;
+  auto quad = [] {
+    Doc doc;
+    const int pos = doc.positions(kQuad);
+    doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort)}});
+    return doc;
+  };
+  // Truncated GLB, at several lengths.
+  const std::string whole = quad().write(d, "whole", "glb");
+  std::ifstream in(whole, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (size_t cut : {size_t{3}, size_t{16}, bytes.size() / 2, bytes.size() - 4}) {
+    const std::string p = d.file("cut" + std::to_string(cut) + ".glb");
+    test::write_text(p, bytes.substr(0, cut));
+    EXPECT_EQ(load_error(p), K::kParse) << cut;
+  }
+  test::write_text(d.file("garbage.gltf"), "{ this is not json");
+  EXPECT_EQ(load_error(d.file("garbage.gltf"), "cannot be parsed as glTF"), K::kParse);
+  test::write_text(d.file("empty-object.gltf"), "{}");
+  EXPECT_EQ(load_error(d.file("empty-object.gltf")), K::kParse);  // no asset version
+  test::write_text(d.file("nomesh.gltf"), R"({"asset": {"version": "2.0"}})");
+  EXPECT_EQ(load_error(d.file("nomesh.gltf"), "no faces"), K::kEmpty);
+
+  Doc doc = quad();
+  doc.j["accessors"][0]["bufferView"] = 7;
+  EXPECT_EQ(load_error(doc.write(d, "view", "glb"), "buffer view 7 does not exist"), K::kParse);
+  doc = quad();
+  doc.j["bufferViews"][0]["byteLength"] = 4000;
+  EXPECT_EQ(load_error(doc.write(d, "past", "data"), "reaches past the end of buffer 0"), K::kParse);
+  doc = quad();
+  doc.j["accessors"][0]["count"] = 40;
+  EXPECT_EQ(load_error(doc.write(d, "count", "glb"), "do not fit in buffer view 0"), K::kParse);
+  doc = quad();
+  doc.j["accessors"][0]["byteOffset"] = 1u << 31;
+  EXPECT_EQ(load_error(doc.write(d, "offset", "glb"), "do not fit"), K::kParse);
+  doc = quad();
+  doc.j["meshes"][0]["primitives"][0]["indices"] = 9;
+  EXPECT_EQ(load_error(doc.write(d, "noacc", "glb"), "accessor"), K::kParse);
+  doc = quad();
+  doc.j["meshes"][0]["primitives"][0]["material"] = 3;
+  EXPECT_EQ(load_error(doc.write(d, "nomat", "glb"), "material 3 does not exist"), K::kParse);
+  {
+    Doc b;
+    const int pos = b.positions(kQuad);
+    b.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", b.indices(std::vector<uint16_t>{0, 1, 4}, kShort)}});
+    EXPECT_EQ(load_error(b.write(d, "index", "glb"), "index 4 (element 2) is out of range: POSITION has 4 vertices"), K::kBadIndex);
+  }
+  {
+    Doc b;
+    const int pos = b.positions({0, 0, 0, 1, 0, 0, 0, std::nanf(""), 0});
+    b.primitive({{"attributes", {{"POSITION", pos}}}});
+    EXPECT_EQ(load_error(b.write(d, "nan", "external"), "POSITION element 2 has a NaN"), K::kBadCoordinates);
+    const int inf = b.positions({0, 0, 0, 1, 0, 0, 0, INFINITY, 0});
+    b.j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = inf;
+    EXPECT_EQ(load_error(b.write(d, "inf", "glb")), K::kBadCoordinates);
+  }
+  doc = quad();
+  doc.write(d, "nobin", "external");
+  std::filesystem::remove(d.file("nobin.bin"));
+  EXPECT_EQ(load_error(d.file("nobin.gltf")), K::kParse);
+  doc = quad();
+  doc.j["meshes"][0]["primitives"][0]["mode"] = 4;
+  doc.j["accessors"][1]["count"] = 5;  // 5 indices: not whole triangles
+  EXPECT_EQ(load_error(doc.write(d, "five", "glb"), "not a multiple of 3"), K::kParse);
+  doc = quad();
+  doc.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  doc.j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  EXPECT_EQ(load_error(doc.write(d, "draco", "glb"), "needs extension KHR_draco_mesh_compression"), K::kParse);
+  doc = quad();
+  doc.j["accessors"][0]["sparse"] = {{"count", 1},
+                                     {"indices", {{"bufferView", 1}, {"componentType", kShort}}},
+                                     {"values", {{"bufferView", 0}}}};
+  EXPECT_EQ(load_error(doc.write(d, "sparse", "glb"), "sparse"), K::kParse);
+  doc = quad();
+  doc.j["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  EXPECT_EQ(load_error(doc.write(d, "cycle", "glb"), "appears twice"), K::kParse);
+}
+
+// Decimating a two-material mesh with its materials as the labels keeps every material boundary: each output
+// face stays wholly on its material's side of the plane x = 0.
+void expect_materials_apart(const Mesh& mesh, const std::vector<int32_t>& material) {
+  ASSERT_EQ(material.size(), mesh.n_faces());
+  size_t per[2] = {0, 0}, wrong = 0;
+  for (auto f : mesh.faces()) {
+    const int32_t m = material[f.idx()];
+    ASSERT_TRUE(m == 0 || m == 1);
+    ++per[m];
+    for (auto v : mesh.fv_range(f)) wrong += m == 0 ? mesh.point(v)[0] > 1e-6 : mesh.point(v)[0] < -1e-6;
+  }
+  EXPECT_EQ(wrong, 0u) << "a face reaches across the material boundary";
+  EXPECT_GT(per[0], 0u);
+  EXPECT_GT(per[1], 0u);
+}
+
+TEST(Gltf, DecimatingWithMaterialLabelsKeepsEveryMaterialBoundary) {
+  test::TempDir d;
+  const Labelled cube = two_material_cube(12, false);
+  SaveOptions so;
+  so.face_labels = &cube.labels;
+  save_mesh(cube.mesh, d.file("cube.glb"), so);
+  LoadedMesh in = load_mesh(d.file("cube.glb"));
+  DecimateOptions o;
+  o.ratio = 0.05;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.face_labels = in.face_materials;
+  const DecimateReport r = decimate(in.mesh, o);
+  EXPECT_LT(r.faces_after, cube.mesh.n_faces() / 5);
+  expect_materials_apart(in.mesh, r.face_labels);
+  // Without the labels the boundary is not kept: the test can tell.
+  LoadedMesh plain = load_mesh(d.file("cube.glb"));
+  DecimateOptions p = o;
+  p.policy = BoundaryPolicy::kNone;
+  const DecimateReport rp = decimate(plain.mesh, p);
+  size_t crossing = 0;
+  for (auto f : plain.mesh.faces()) {
+    double lo = 1e9, hi = -1e9;
+    for (auto v : plain.mesh.fv_range(f)) lo = std::min(lo, plain.mesh.point(v)[0]), hi = std::max(hi, plain.mesh.point(v)[0]);
+    crossing += lo < -1e-6 && hi > 1e-6;
+  }
+  EXPECT_GT(crossing, 0u);
+  EXPECT_EQ(rp.face_labels.size(), plain.mesh.n_faces());
+}
+
+}  // namespace
+}  // namespace basin
