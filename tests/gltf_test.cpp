@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -416,6 +417,43 @@ TEST(Gltf, DecimatingWithMaterialLabelsKeepsEveryMaterialBoundary) {
   }
   EXPECT_GT(crossing, 0u);
   EXPECT_EQ(rp.face_labels.size(), plain.mesh.n_faces());
+}
+
+
+int run_cli(const std::string& args) {
+  const int status = std::system((std::string(BASIN_CLI) + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// `basin decimate in.glb out.glb --preserve-boundaries` keeps the materials apart and writes them back.
+TEST(Gltf, CliDecimateKeepsMaterialsApart) {
+  test::TempDir d;
+  const Labelled cube = two_material_cube(12, false);
+  const std::vector<MaterialInfo> materials = {{"left", {1, 0, 0, 1}, 0.0, 0.5, false}, {"right", {0, 0, 1, 1}, 0.0, 0.5, false}};
+  SaveOptions so;
+  so.face_labels = &cube.labels;
+  so.materials = &materials;
+  const std::string in = d.file("in.glb");
+  save_mesh(cube.mesh, in, so);
+  for (const char* from : {"", " --labels-from materials"}) {
+    const std::string out = d.file(std::string("out") + (*from ? "-materials" : "-auto") + ".glb");
+    ASSERT_EQ(run_cli("decimate " + in + " " + out + " --preserve-boundaries --ratio 0.05" + from), 0) << from;
+    const LoadedMesh m = load_mesh(out);
+    EXPECT_LT(m.mesh.n_faces(), cube.mesh.n_faces() / 5) << from;
+    expect_materials_apart(m.mesh, m.face_materials);
+    ASSERT_EQ(m.materials.size(), 2u);
+    EXPECT_EQ(m.materials[0].name, "left");
+    EXPECT_EQ(m.materials[1].name, "right");
+  }
+  // Without a boundary policy the materials still travel with the faces.
+  ASSERT_EQ(run_cli("decimate " + in + " " + d.file("plain.gltf") + " --ratio 0.5"), 0);
+  const LoadedMesh plain = load_mesh(d.file("plain.gltf"));
+  EXPECT_EQ(plain.face_materials.size(), plain.mesh.n_faces());
+  EXPECT_EQ(test::distinct(plain.face_materials), 2u);
+  // A file without two materials cannot give material labels; a bad mode is bad usage.
+  save_mesh(cube.mesh, d.file("one.ply"));
+  EXPECT_EQ(run_cli("decimate " + d.file("one.ply") + " " + d.file("x.glb") + " --labels-from materials"), 1);
+  EXPECT_EQ(run_cli("decimate " + in + " " + d.file("x.glb") + " --labels-from colours"), 2);
 }
 
 }  // namespace

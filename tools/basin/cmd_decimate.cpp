@@ -78,6 +78,7 @@ int run_decimate(const DecimateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> volume_height;
   LoadedMesh in = load_mesh_or_volume(a.input, a.work.load, a.volume, a.quiet, volume_height);
+  MaterialLabels materials(in, parse_labels_from(a.work.labels_source), a.input);
   const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   double segment_s = 0;
   size_t regions = 0;
@@ -85,12 +86,13 @@ int run_decimate(const DecimateArgs& a) {
     o.face_labels = read_label_file(a.face_labels, in.mesh.n_faces(), "faces");
   } else if (!a.vertex_labels.empty()) {
     o.vertex_labels = read_label_file(a.vertex_labels, in.mesh.n_vertices(), "vertices");
-  } else if (o.policy != BoundaryPolicy::kNone || !a.write_labels.empty()) {
+  } else if ((o.policy != BoundaryPolicy::kNone || !a.write_labels.empty()) && !materials.replaces_segmentation()) {
     const Segmentation seg = segment_input(in.mesh, std::move(volume_height), seg_options);
     segment_s = seg.timings.total();
     regions = seg.region_count();
     o.face_labels = seg.face_labels;
   }
+  if (a.vertex_labels.empty()) o.face_labels = materials.combine(o.face_labels);
   // A progress bar only where a person watches: stderr a terminal, not --quiet.
   if (!a.quiet && isatty(STDERR_FILENO)) {
     o.progress = [](double f) {
@@ -102,7 +104,7 @@ int run_decimate(const DecimateArgs& a) {
     };
   }
   const DecimateReport r = decimate(in.mesh, o);
-  a.work.save(in.mesh, r, a.output);
+  a.work.save(in.mesh, r, a.output, &materials);
   if (!a.write_labels.empty()) {
     write_labels(a.write_labels, std::vector<int>(r.face_labels.begin(), r.face_labels.end()));
   }
@@ -112,6 +114,7 @@ int run_decimate(const DecimateArgs& a) {
               << " faces (" << r.vertices_before << " -> " << r.vertices_after << " vertices), boundaries "
               << to_string(o.policy);
     if (regions > 0) std::cout << " (" << regions << " regions from segmentation)";
+    if (materials.active()) std::cout << " (" << materials.material_count() << " materials kept apart)";
     std::cout << ", largest error " << std::setprecision(6) << r.max_error_relative << " of the diagonal, stop: "
               << to_string(r.stop) << ", " << r.refused.total() << " collapses refused; load "
               << std::setprecision(3) << load_s << " s, segment " << segment_s << " s, decimate " << r.seconds()
@@ -123,7 +126,7 @@ int run_decimate(const DecimateArgs& a) {
 void add_decimate_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<DecimateArgs>();
   CLI::App* sub = app.add_subcommand("decimate", "Reduce a mesh by quadric edge collapse, keeping region boundaries");
-  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om); with --volume or --shape, OUT")
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, gltf, glb); with --volume or --shape, OUT")
       ->required();
   sub->add_option("OUT", args->output, "Output mesh");
   auto* fl = sub->add_option("--face-labels", args->face_labels, "Region id per face (instead of segmenting)");

@@ -49,6 +49,10 @@ void DecimateWork::add_to(CLI::App& app) {
   app.add_option("--placement", placement, "optimal (3x3 solve) or endpoint (keep input positions)")
       ->capture_default_str();
   app.add_flag("--binary", binary, "Binary output where the format has it (ply, stl)");
+  app.add_option("--labels-from", labels_source,
+                 "An input with 2+ materials (glTF, OBJ usemtl): auto keeps their boundaries besides the regions', "
+                 "materials keeps theirs alone (no segmentation), segmentation ignores them")
+      ->capture_default_str();
   seg.add_to(app);
   load.add_to(app);
 }
@@ -69,12 +73,14 @@ DecimateOptions DecimateWork::to_options() const {
   o.max_error_absolute = absolute;
   o.placement = parse_placement(placement);
   o.policy = preserve.empty() ? BoundaryPolicy::kNone : parse_boundary_policy(preserve);
+  parse_labels_from(labels_source);
   if (!(ratio > 0 && ratio <= 1)) throw OptionError("--ratio must be in (0, 1]");
   if (absolute && !max_error_given_) throw UsageError("--absolute needs --max-error");
   return o;
 }
 
-void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output) const {
+void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
+                        MaterialLabels* materials) const {
   SaveOptions so;
   so.binary = binary;
   std::vector<Rgb> colours;
@@ -82,6 +88,7 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
     colours = region_colours(report.face_labels);
     so.face_colors = &colours;
   }
+  if (materials) materials->apply(report.face_labels, so);
   save_mesh(mesh, output, so);
 }
 
@@ -91,14 +98,16 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
   refuse_overwrite(input, output);
   LoadedMesh in = load_mesh(input, load.to_options());
   FileResult r;
-  if (segments()) {
+  MaterialLabels materials(in, parse_labels_from(labels_source), input);
+  if (segments() && !materials.replaces_segmentation()) {
     // As `basin decimate` does without label files: the segmentation's options, never the automatic count.
     const Segmentation s = segment_input(in.mesh, {}, seg_options);
     r.regions = s.region_count();
     o.face_labels = s.face_labels;
   }
+  o.face_labels = materials.combine(o.face_labels);
   const DecimateReport d = decimate(in.mesh, o);
-  save(in.mesh, d, output);
+  save(in.mesh, d, output, &materials);
   r.faces_in = d.faces_before;
   r.faces_out = d.faces_after;
   r.error = d.max_error_relative;

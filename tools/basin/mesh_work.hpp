@@ -11,6 +11,7 @@
 #include "basin/io.hpp"
 #include "basin/segment.hpp"
 #include "cli.hpp"
+#include "materials.hpp"
 
 namespace basin::cli {
 
@@ -41,6 +42,7 @@ struct DecimateWork {
   double ratio = 0.1, max_error = -1;
   size_t faces = 0;
   bool absolute = false, binary = false;
+  std::string labels_source = "auto";  ///< --labels-from: how the input's materials join the labels (materials.hpp)
   SegmentFlags seg;
   LoadFlags load;
   void add_to(CLI::App& app);
@@ -51,8 +53,10 @@ struct DecimateWork {
   DecimateOptions to_options() const;
   /// Whether the mesh is segmented first: a boundary policy and no labels given.
   bool segments() const { return !preserve.empty(); }
-  /// Writes the decimated mesh, with one colour per region when `report` carries labels.
-  void save(const Mesh& mesh, const DecimateReport& report, const std::string& output) const;
+  /// Writes the decimated mesh, with one colour per region when `report` carries labels, and each face's
+  /// material when `materials` is active.
+  void save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
+            MaterialLabels* materials = nullptr) const;
   /// Loads `input`, segments it when segments(), decimates and writes `output`. Throws like the command.
   FileResult run(const std::string& input, const std::string& output) const;
 
