@@ -87,10 +87,10 @@ int run_decimate(const DecimateArgs& a) {
   } else if (!a.vertex_labels.empty()) {
     o.vertex_labels = read_label_file(a.vertex_labels, in.mesh.n_vertices(), "vertices");
   } else if ((o.policy != BoundaryPolicy::kNone || !a.write_labels.empty()) && !materials.replaces_segmentation()) {
+    const auto ts = std::chrono::steady_clock::now();
     const Segmentation seg = segment_input(in.mesh, std::move(volume_height), seg_options);
-    segment_s = seg.timings.total();
-    regions = seg.region_count();
-    o.face_labels = seg.face_labels;
+    o.face_labels = a.work.labels_from(in.mesh, seg, &regions);
+    segment_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
   }
   if (a.vertex_labels.empty()) o.face_labels = materials.combine(o.face_labels);
   // A progress bar only where a person watches: stderr a terminal, not --quiet.

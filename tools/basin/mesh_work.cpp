@@ -53,8 +53,23 @@ void DecimateWork::add_to(CLI::App& app) {
                  "An input with 2+ materials (glTF, OBJ usemtl): auto keeps their boundaries besides the regions', "
                  "materials keeps theirs alone (no segmentation), segmentation ignores them")
       ->capture_default_str();
+  app.add_option("--threads", threads,
+                 "Threads for costing edges (0: OMP_NUM_THREADS or every core); the output is the same for any")
+      ->capture_default_str();
   seg.add_to(app);
+  crease.add_to(app);
   load.add_to(app);
+}
+
+std::vector<int32_t> DecimateWork::labels_from(const Mesh& mesh, const Segmentation& s, size_t* regions) const {
+  if (!crease.enabled(seg.segment_mode())) {
+    if (regions) *regions = s.region_count();
+    return s.face_labels;
+  }
+  CreaseMergeReport report;
+  std::vector<int32_t> labels = merge_smooth_boundaries(mesh, s.face_labels, crease.to_options(), &report);
+  if (regions) *regions = report.regions_after;
+  return labels;
 }
 
 void DecimateWork::finish_parse() {
@@ -73,6 +88,9 @@ DecimateOptions DecimateWork::to_options() const {
   o.max_error_absolute = absolute;
   o.placement = parse_placement(placement);
   o.policy = preserve.empty() ? BoundaryPolicy::kNone : parse_boundary_policy(preserve);
+  if (threads < 0 || threads > 1024) throw OptionError("--threads must be in [0, 1024]");
+  o.threads = threads;
+  crease.to_options();  // bad crease-merge flags fail before the file is read
   parse_labels_from(labels_source);
   if (!(ratio > 0 && ratio <= 1)) throw OptionError("--ratio must be in (0, 1]");
   if (absolute && !max_error_given_) throw UsageError("--absolute needs --max-error");
@@ -102,8 +120,7 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
   if (segments() && !materials.replaces_segmentation()) {
     // As `basin decimate` does without label files: the segmentation's options, never the automatic count.
     const Segmentation s = segment_input(in.mesh, {}, seg_options);
-    r.regions = s.region_count();
-    o.face_labels = s.face_labels;
+    o.face_labels = labels_from(in.mesh, s, &r.regions);
   }
   o.face_labels = materials.combine(o.face_labels);
   const DecimateReport d = decimate(in.mesh, o);

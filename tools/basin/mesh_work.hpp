@@ -43,9 +43,14 @@ struct DecimateWork {
   size_t faces = 0;
   bool absolute = false, binary = false;
   std::string labels_source = "auto";  ///< --labels-from: how the input's materials join the labels (materials.hpp)
+  int threads = 0;  ///< --threads: DecimateOptions::threads (0: OpenMP's default)
   SegmentFlags seg;
+  CreaseMergeFlags crease;
   LoadFlags load;
   void add_to(CLI::App& app);
+  /// The labels to decimate with from a segmentation this command made: crease-merged unless turned off
+  /// (CreaseMergeFlags). `regions` gets their count.
+  std::vector<int32_t> labels_from(const Mesh& mesh, const Segmentation& s, size_t* regions) const;
   /// To call from the command's parse callback: notes whether --max-error was given, and a bare
   /// --preserve-boundaries means preserve.
   void finish_parse();
