@@ -16,6 +16,7 @@
 
 #include "basin/error.hpp"
 #include "io_internal.hpp"
+#include "io_structure.hpp"
 
 namespace basin {
 
@@ -428,8 +429,14 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
   using Kind = IoError::Kind;
   DeclaredCounts declared;
   if (ext == "obj") declared = scan_obj(path);
-  if (ext == "off") declared = scan_off(path);
-  if (ext == "ply") declared = scan_ply(path);
+  if (ext == "off") {
+    detail::check_off(path);
+    declared = scan_off(path);
+  }
+  if (ext == "ply") {
+    detail::check_ply(path);
+    declared = scan_ply(path);
+  }
   if (ext == "stl") check_stl(path);
 
   RawImporter raw;

@@ -15,6 +15,7 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/volume.hpp"
+#include "io_structure.hpp"
 
 namespace basin {
 
@@ -28,6 +29,8 @@ std::string read_bytes(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError(Kind::kNotFound, path, "no such file");
   if (fs::is_directory(path, ec)) throw IoError(Kind::kUnreadable, path, "is a directory, not a file");
+  // A header may name any path as its data file; a device or pipe (/dev/zero, a FIFO) would never end.
+  if (!fs::is_regular_file(path, ec)) throw IoError(Kind::kUnreadable, path, "is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
   std::ostringstream s;
@@ -36,12 +39,7 @@ std::string read_bytes(const std::string& path) {
   return std::move(s).str();
 }
 
-bool host_little_endian() {
-  const uint16_t one = 1;
-  uint8_t b;
-  std::memcpy(&b, &one, 1);
-  return b == 1;
-}
+using detail::host_little_endian;
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -228,6 +226,17 @@ std::vector<std::vector<double>> parse_vectors(const std::string& path, const st
     p = close + 1;
   }
   return out;
+}
+
+// Samples of a grid with these dimensions, or 0 when make_volume refuses them (it then says why).
+uint64_t sample_count(const std::array<int, 3>& dims) {
+  uint64_t n = 1;
+  for (int d : dims) {
+    if (d < 2) return 0;
+    n *= static_cast<uint64_t>(d);
+    if (n > (uint64_t{1} << 31)) return 0;
+  }
+  return n;
 }
 
 size_t skip_lines(const std::string& bytes, size_t pos, long long lines) {
@@ -430,16 +439,32 @@ Volume read_nrrd(const std::string& path) {
   const std::string& data = data_file ? detached : bytes;
   size_t start = data_file ? 0 : h.data_offset;
 
-  Volume v;
-  try {
-    v = make_volume(dims, spacing, origin);
-  } catch (const OptionError& e) {
-    throw IoError(Kind::kParse, path, e.what());
-  }
-  const size_t count = v.size();
+  // The data must be there before the grid is allocated: a header may claim 2^31 samples over a few bytes.
+  const uint64_t count = sample_count(dims);  // 0 when make_volume will refuse the sizes
   start = skip_lines(data, start, line_skip);
+  const size_t need = static_cast<size_t>(count) * static_cast<size_t>(scalar_size(type));
   if (ascii) {
     start = std::min(data.size(), start + static_cast<size_t>(byte_skip));
+  } else {
+    if (byte_skip == -1) {
+      if (data.size() < need)
+        start = data.size() + 1;  // reported as truncated below
+      else
+        start = data.size() - need;
+    } else {
+      start += static_cast<size_t>(byte_skip);
+    }
+    const size_t have = start <= data.size() ? data.size() - start : 0;
+    if (count > 0 && have < need) {
+      throw IoError(Kind::kParse, data_path,
+                    "data is truncated: " + std::to_string(have) + " bytes where sizes " + sizes[0] + " x " +
+                        sizes[1] + " x " + sizes[2] + " of " + to_string(type) + " need " + std::to_string(need));
+    }
+  }
+  // ASCII samples are parsed before the grid exists, so what they take grows with the data actually there.
+  std::vector<float> parsed;
+  if (ascii) {
+    parsed.reserve(static_cast<size_t>(std::min<uint64_t>(count, (data.size() - start) / 2 + 1)));
     std::istringstream in(data.substr(start));
     for (size_t n = 0; n < count; ++n) {
       double x;
@@ -448,25 +473,18 @@ Volume read_nrrd(const std::string& path) {
                       "ascii data ends after " + std::to_string(n) + " of the " + std::to_string(count) +
                           " samples 'sizes' needs");
       }
-      v.values[n] = static_cast<float>(x);
+      parsed.push_back(static_cast<float>(x));
     }
+  }
+  Volume v;
+  try {
+    v = make_volume(dims, spacing, origin);
+  } catch (const OptionError& e) {
+    throw IoError(Kind::kParse, path, e.what());
+  }
+  if (ascii) {
+    v.values = std::move(parsed);
     return v;
-  }
-  const size_t need = count * static_cast<size_t>(scalar_size(type));
-  if (byte_skip == -1) {
-    if (data.size() < need)
-      start = data.size() + 1;  // reported as truncated below
-    else
-      start = data.size() - need;
-  } else {
-    start += static_cast<size_t>(byte_skip);
-  }
-  const size_t have = start <= data.size() ? data.size() - start : 0;
-  if (have < need) {
-    throw IoError(Kind::kParse, data_path,
-                  "data is truncated: " + std::to_string(have) + " bytes where sizes " + sizes[0] + " x " +
-                      sizes[1] + " x " + sizes[2] + " of " + to_string(type) + " need " +
-                      std::to_string(need));
   }
   decode_raw(data.data() + start, count, type, endian, v.values);
   return v;
@@ -502,9 +520,11 @@ void write_nrrd(const Volume& v, const std::string& path, const NrrdWriteOptions
 }
 
 Volume read_raw(const std::string& path, const RawLayout& layout) {
-  Volume v = make_volume(layout.dims, layout.spacing, layout.origin);
+  const uint64_t count = sample_count(layout.dims);
+  if (count == 0) (void)make_volume(layout.dims, layout.spacing, layout.origin);  // throws, saying why
+  // The file's size is checked before the grid is allocated, so a wrong layout cannot ask for gigabytes.
   const std::string bytes = read_bytes(path);
-  const uint64_t need = static_cast<uint64_t>(v.size()) * static_cast<uint64_t>(scalar_size(layout.type));
+  const uint64_t need = count * static_cast<uint64_t>(scalar_size(layout.type));
   if (bytes.size() != layout.header_bytes + need) {
     throw IoError(Kind::kParse, path,
                   "file has " + std::to_string(bytes.size()) + " bytes, but " +
@@ -513,6 +533,7 @@ Volume read_raw(const std::string& path, const RawLayout& layout) {
                       std::to_string(layout.header_bytes) + " header bytes need " +
                       std::to_string(layout.header_bytes + need));
   }
+  Volume v = make_volume(layout.dims, layout.spacing, layout.origin);
   decode_raw(bytes.data() + layout.header_bytes, v.size(), layout.type, layout.endian, v.values);
   return v;
 }
