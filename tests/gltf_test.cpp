@@ -420,6 +420,25 @@ TEST(Gltf, DecimatingWithMaterialLabelsKeepsEveryMaterialBoundary) {
 }
 
 
+// Most exporters give each material's primitive vertices of its own: welding joins them, labels kept.
+TEST(Gltf, WeldJoinsPrimitivesWithVerticesOfTheirOwn) {
+  test::TempDir d;
+  Doc doc;
+  doc.primitive({{"attributes", {{"POSITION", doc.positions({0, 0, 0, 1, 0, 0, 1, 1, 0})}}}, {"material", 1}});
+  doc.primitive({{"attributes", {{"POSITION", doc.positions({0, 0, 0, 1, 1, 0, 0, 1, 0})}}}, {"material", 0}});
+  doc.j["materials"] = {{{"name", "a"}}, {{"name", "b"}}};
+  const std::string p = doc.write(d, "seams", "glb");
+  const LoadedMesh apart = load_mesh(p);
+  EXPECT_EQ(apart.mesh.n_vertices(), 6u);
+  EXPECT_EQ(apart.report.duplicate_vertices, 2u);
+  LoadOptions weld;
+  weld.weld = true;
+  const LoadedMesh joined = load_mesh(p, weld);
+  EXPECT_EQ(joined.mesh.n_vertices(), 4u);
+  EXPECT_EQ(joined.face_materials, (std::vector<int32_t>{1, 0}));
+  EXPECT_EQ(test::faces_of(joined.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}}));
+}
+
 int run_cli(const std::string& args) {
   const int status = std::system((std::string(BASIN_CLI) + " " + args + " >/dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
