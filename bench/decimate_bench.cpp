@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 
+#include "basin/crease_merge.hpp"
 #include "basin/decimate.hpp"
 #include "basin/io.hpp"
 #include "basin/metrics.hpp"
@@ -153,7 +154,8 @@ void BM_SharedPlain(benchmark::State& state) {
   state.SetLabel(kShared[state.range(0)]);
 }
 
-// {percent}: fandisk with preserve and the default segmentation, against meshoptimizer at the same face count.
+// {percent}: fandisk with preserve and the CLI's default segmentation (crease-merged), against meshoptimizer at
+// the same face count.
 void BM_FandiskPreserve(benchmark::State& state) {
   const basin::Mesh* in = shared(0);
   if (!in) {
@@ -166,7 +168,7 @@ void BM_FandiskPreserve(benchmark::State& state) {
     basin::DecimateOptions o;
     o.ratio = static_cast<double>(state.range(0)) / 100.0;
     o.policy = basin::BoundaryPolicy::kPreserve;
-    o.face_labels = basin::segment(*in).face_labels;
+    o.face_labels = basin::merge_smooth_boundaries(*in, basin::segment(*in).face_labels);
     basin::decimate(out, o);
   }
   const basin::Mesh mo = meshopt_to(*in, out.n_faces());

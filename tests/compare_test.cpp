@@ -88,8 +88,8 @@ TEST(Compare, DISABLED_SpherePreserveHausdorffWithinOneAndAHalfOfNone) {
 
 // Fandisk at 3% with the default segmentation (boundaries snapped onto creases, regions merged across smooth
 // boundaries): `preserve` keeps at least as much crease length as `none`, and its Hausdorff error is at most
-// 1.5 x the unconstrained run's. Measured: crease kept 0.9966 (preserve) against 0.908 (none), Hausdorff
-// 0.0058 against 0.0087.
+// 1.5 x the unconstrained run's. Measured: crease kept 0.980 (preserve) against 0.908 (none), Hausdorff
+// 0.0028 against 0.0087.
 TEST(Compare, FandiskCreasesAtThreePercent) {
   BASIN_REQUIRE_SHARED_MESH(path, "fandisk.obj");
   const Mesh mesh = load_mesh(path).mesh;

@@ -33,6 +33,7 @@ void check_options(const DecimateOptions& o) {
     throw OptionError("curvature weight must be a number >= 0");
   }
   if (!(o.curve_weight >= 0) || !std::isfinite(o.curve_weight)) throw OptionError("curve weight must be >= 0");
+  if (!(o.crease_weight >= 0) || !std::isfinite(o.crease_weight)) throw OptionError("crease weight must be >= 0");
   if (!(o.max_normal_angle_deg > 0 && o.max_normal_angle_deg <= 180)) {
     throw OptionError("max normal angle must be in (0, 180] degrees");
   }
@@ -270,6 +271,14 @@ class Decimator {
     return c_.lock_vertex_labels && c_.vertex_label[u] != c_.vertex_label[v] ? EdgeKind::kBoundary
                                                                               : EdgeKind::kInner;
   }
+  /// Whether edge (u, v) is a feature edge (sharper than feature_angle_deg under preserve).
+  bool is_feature_edge(int32_t u, int32_t v) const {
+    if (c_.face_feature.empty()) return false;
+    for (int32_t f : faces(u)) {
+      if (has_vertex(f, v)) return (c_.face_feature[f] & edge_bit(f, u, v)) != 0;
+    }
+    return false;
+  }
   /// The bit of edge (u, v) in face f's feature mask (0 if f does not hold the edge).
   uint8_t edge_bit(int32_t f, int32_t u, int32_t v) const {
     for (int k = 0; k < 3; ++k) {
@@ -378,7 +387,8 @@ class Decimator {
     auto add_curve_move = [&](Move m, int32_t moving, int32_t target) {
       add(m, pos_[target]);
       if (ek == EdgeKind::kInner || o_.curve_weight <= 0) return;
-      const double dev = o_.curve_weight * curve_deviation(moving, target, ek);
+      const double weight = is_feature_edge(moving, target) ? o_.crease_weight : o_.curve_weight;
+      const double dev = weight * curve_deviation(moving, target, ek);
       Option& opt = out[n - 1];
       if (dev * dev > opt.error) {
         opt.error = dev * dev;

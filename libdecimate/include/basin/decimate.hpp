@@ -62,6 +62,13 @@ struct DecimateOptions {
   /// largest distance of the input curve's vertices to the new chord); 4 keeps the label boundaries and creases
   /// of issue 3's figures; 0 treats curves like any surface point.
   double curve_weight = 4.0;
+  /// The same for the deviation along a curve that is a crease (a feature edge under preserve, whether or not
+  /// labels also part there), >= 0: the surface quadrics of a crease's two sides already pin it, so its
+  /// deviation needs less weight than a label boundary on smooth surface, which only this term protects.
+  /// Fandisk with preserve (Hausdorff over the diagonal at 10% / 2%; crease length kept at 3%): weight 4:
+  /// 4.6e-3 / 2.2e-2, 0.9965; 1.5: 5.4e-4 / 7.7e-3, 0.980; 1: 5.6e-4 / 5.7e-3, 0.949 (meshoptimizer:
+  /// 1.6e-3 / 7.5e-3).
+  double crease_weight = 1.5;
   /// A curve vertex where its curve turns more than this (degrees) never moves (see ConstraintOptions).
   double corner_angle_deg = 60.0;
   /// With `preserve`: an edge whose faces' normals differ by more than this (degrees) is a constraint curve too,

@@ -5,9 +5,9 @@
 // never moves. This step first snaps boundaries onto nearby creases by relabelling single faces, then merges
 // neighbouring regions whose shared boundary is mostly not a crease, so what the decimator keeps is the creases
 // and the region borders that follow them. Measured on fandisk decimated with `preserve` to 3% of its faces
-// (tests/decimate_test.cpp): crease length kept 0.859 with the raw segmentation (16 regions, 29 vertices where
-// three meet), 0.944 after the snap alone, 0.9965 after snap and merge at the default (12 regions, every
-// boundary edge a crease) -- the figure the decimator reaches from its own feature edges with no labels at all.
+// (tests/decimate_test.cpp): crease length kept 0.79 with the raw segmentation (16 regions, 29 vertices where
+// three meet), 0.980 after snap and merge at the default (12 regions, every boundary edge a crease) -- the
+// figure the decimator reaches from its own feature edges with no labels at all.
 #include <cstdint>
 #include <vector>
 
