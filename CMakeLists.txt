@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -35,6 +36,8 @@ if(BASIN_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(cmake/BasinLibrary.cmake)
+
 # OpenMesh headers are third-party: include them as system headers so their warnings stay out of ours.
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
 set_target_properties(OpenMeshCore PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_om_inc}")
@@ -50,3 +53,5 @@ endif()
 if(BASIN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/BasinInstall.cmake)

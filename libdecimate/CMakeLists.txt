@@ -1,14 +1,15 @@
 # Decimation library: consumes integer labels, knows nothing of how they were made. It may include
 # basin/mesh.hpp (and basin/error.hpp) of libseg and nothing else of it.
 file(GLOB BASIN_DECIMATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(BASIN_DECIMATE_SOURCES)
-  add_library(basin_decimate ${BASIN_DECIMATE_SOURCES})
-else()
-  add_library(basin_decimate INTERFACE)
+# Costing the candidate edges and summing the quadrics are independent per vertex and run on OpenMP threads;
+# the output does not depend on the thread count.
+find_package(OpenMP)
+set(decimate_openmp "")
+if(OpenMP_CXX_FOUND)
+  set(decimate_openmp OpenMP::OpenMP_CXX)
 endif()
-add_library(basin::decimate ALIAS basin_decimate)
-if(BASIN_DECIMATE_SOURCES)
-  target_include_directories(basin_decimate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_link_libraries(basin_decimate PUBLIC basin_seg)
-  basin_warnings(basin_decimate)
-endif()
+basin_add_library(decimate
+  SOURCES ${BASIN_DECIMATE_SOURCES}
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${decimate_openmp}
+  BASIN_PUBLIC seg)
