@@ -14,6 +14,7 @@ option(BASIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(BASIN_WERROR "Treat warnings in project code as errors" OFF)
 option(BASIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BASIN_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(BASIN_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
 
 find_package(OpenMesh REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -38,6 +39,17 @@ endif()
 
 include(cmake/BasinLibrary.cmake)
 
+if(BASIN_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BASIN_BUILD_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Everything the fuzz targets link is instrumented for coverage and checked by ASan and UBSan; libstdc++'s
+  # assertions catch an index past a vector's end even where ASan sees allocated memory.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # OpenMesh headers are third-party: include them as system headers so their warnings stay out of ours.
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
 set_target_properties(OpenMeshCore PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_om_inc}")
@@ -52,6 +64,9 @@ if(BASIN_BUILD_TESTS)
 endif()
 if(BASIN_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(BASIN_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 include(cmake/BasinInstall.cmake)

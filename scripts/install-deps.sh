@@ -3,7 +3,8 @@
 # Runs as root without interaction (CI and fresh developer machines).
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libopenmesh-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-      libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev)
+      libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev
+      clang libclang-rt-14-dev)  # clang and its libFuzzer runtime: scripts/fuzz-smoke.sh
 pkgs+=(libtinyobjloader-dev)  # the OBJ reader bench/io_bench measures ours against
 pkgs+=(libtinygltf-dev)  # glTF in and out (its header, compiled into libseg; JSON by nlohmann-json)
 missing=()

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../fuzz/mesh_input.hpp"
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/shapes.hpp"
@@ -196,6 +197,22 @@ TEST(FuzzRegression, NrrdDataFileThatIsADeviceIsRefused) {
     EXPECT_EQ(e.kind(), IoError::Kind::kUnreadable) << e.what();
     EXPECT_NE(std::string(e.what()).find("/dev/zero"), std::string::npos) << e.what();
   }
+}
+
+// The segment-then-decimate fuzz target's own decoder, replayed on a seed: the format the regressions below
+// use when that target finds something.
+TEST(FuzzRegression, SegmentDecimateInputDecodes) {
+  const MeshArrays cube = to_arrays(make_sparse_cube().mesh);
+  const std::vector<uint8_t> bytes = fuzz::encode_mesh_input(cube, 0x49, 0x41, 0x3f, 0x13);
+  fuzz::MeshInput in;
+  ASSERT_TRUE(fuzz::decode_mesh_input(bytes.data(), bytes.size(), in));
+  EXPECT_EQ(in.arrays.positions, cube.positions);
+  EXPECT_EQ(in.arrays.triangles, cube.triangles);
+  EXPECT_EQ(in.segment.height, HeightKind::kTotal);
+  EXPECT_EQ(in.segment.graph, GraphKind::kEdge);
+  EXPECT_EQ(in.decimate.policy, BoundaryPolicy::kPreserve);
+  EXPECT_EQ(in.decimate.placement, Placement::kEndpoint);
+  EXPECT_EQ(in.segment.regions, 3);
 }
 
 }  // namespace
