@@ -93,6 +93,9 @@ TEST(FuzzRegression, OffWithControlBytesOrMisplacedBinaryIsRefused) {
   expect_parse_error(d.file("token.off"));
   write_text(d.file("letter.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 x 2\n");
   expect_parse_error(d.file("letter.off"));
+  // A face of no corners followed by values (found in a generated cylinder: two "0 0 1" face lines).
+  write_text(d.file("empty-face.off"), "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0 0 1\n");
+  expect_parse_error(d.file("empty-face.off"));
   // CRLF line ends and the C prefix stay readable.
   write_text(d.file("ok.off"), "COFF\r\n3 1 0\r\n0 0 0 1 0 0 1\r\n1 0 0 0 1 0 1\r\n0 1 0 0 0 1 1\r\n3 0 1 2\r\n");
   EXPECT_EQ(load_mesh(d.file("ok.off")).mesh.n_faces(), 1u);

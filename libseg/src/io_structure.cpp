@@ -52,8 +52,9 @@ bool is_number(std::string_view tok, bool integer) {
 }
 
 // ASCII OFF after the magic word: the counts, then every token of the vertex and face lines must be a number
-// (face sizes and indices integers). OpenMesh's reader loops on a token it cannot parse. Truncation, missing
-// coordinates and NaN are left to scan_off in io.cpp, which reports them with their own messages.
+// (face sizes and indices integers, a face of 3 corners or more). OpenMesh's reader loops on a token it cannot
+// parse. Truncation, missing coordinates and NaN are left to scan_off in io.cpp, which reports them with their
+// own messages.
 void check_ascii_off_tokens(const std::string& path, const std::string& bytes, size_t pos) {
   const std::string_view all(bytes);
   size_t line_no = static_cast<size_t>(std::count(bytes.begin(), bytes.begin() + static_cast<long>(pos), '\n')) + 1;
@@ -106,6 +107,12 @@ void check_ascii_off_tokens(const std::string& path, const std::string& bytes, s
     if (!is_number(w[0], true)) bad(w[0], "a corner count");
     long long n = 0;
     std::from_chars(w[0].data() + (w[0][0] == '+'), w[0].data() + w[0].size(), n);
+    // A face of fewer than 3 corners is no polygon; followed by more values (found: "0 0 1") it made OpenMesh's
+    // reader loop.
+    if (n < 3) {
+      fail(path, "line " + std::to_string(line_no) + ": a face of " + std::to_string(n) +
+                     " corners (3 or more needed)");
+    }
     for (size_t k = 1; k < w.size(); ++k) {
       const bool index = static_cast<long long>(k) <= n;
       if (!is_number(w[k], index)) bad(w[k], index ? "a vertex index" : "a number");
@@ -289,8 +296,9 @@ void check_ply(const std::string& path) {
       // The version is a decimal number (OpenMesh's reader loops on one it cannot parse).
       const std::string& ver = w[2];
       const size_t dot = ver.find('.');
+      auto digit_or_dot = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '.'; };
       const bool digits = !ver.empty() && ver[0] != '.' && ver.back() != '.' &&
-                          std::all_of(ver.begin(), ver.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '.'; }) &&
+                          std::all_of(ver.begin(), ver.end(), digit_or_dot) &&
                           (dot == std::string::npos || ver.find('.', dot + 1) == std::string::npos);
       if (!digits) fail(path, where + ": format version '" + ver.substr(0, 40) + "' is not a number");
       if (w[1] == "ascii") {

@@ -19,10 +19,11 @@ inline bool host_little_endian() {
 }
 
 /// OFF: the magic word must be OFF with the format's ST, C and N prefixes (4 and n, homogeneous and n-D, are
-/// refused). ASCII OFF must be text (no control characters; scan_off in io.cpp then checks its counts). Binary
-/// OFF ("OFF BINARY") must be the plain variant: three int32 counts, 3 float32 per vertex, then per face an
-/// int32 corner count and that many int32 indices, in host byte order (as OpenMesh reads and writes it); every
-/// count must be >= 0 and fit in what is left of the file.
+/// refused). ASCII OFF must be text (no control characters), every value a number and every face of 3 corners
+/// or more (scan_off in io.cpp then checks the counts). Binary OFF ("OFF BINARY") must be the plain variant:
+/// three int32 counts, 3 float32 per vertex, then per face an int32 corner count and that many int32 indices,
+/// in host byte order (as OpenMesh reads and writes it); every count must be >= 0 and fit in what is left of
+/// the file.
 void check_off(const std::string& path);
 
 /// PLY: the header must consist of the lines the format defines ("ply", one "format", "comment"/"obj_info",
