@@ -3,6 +3,7 @@
 // removed, faces of fewer than 3 distinct corners dropped, forward references allowed), but in double precision
 // (OpenMesh parses floats), at several times the speed, with line numbers in its errors and lines continued
 // with a backslash joined.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -74,10 +75,12 @@ class ObjParser {
   RawPolygons run() {
     const FileBytes file(path_);
     // Capacity for the most a file of this size can hold ("v 0 0 0" is 8 bytes, a corner 2): untouched
-    // reserved memory costs nothing, and no array is copied as it grows.
-    out_.positions.reserve(file.size() * 3 / 8 + 3);
-    out_.corners.reserve(file.size() / 2 + 1);
-    out_.polygon_start.reserve(file.size() / 6 + 2);
+    // reserved memory costs nothing, and no array is copied as it grows. Capped (2^27 elements each), so that
+    // a huge file never asks for more address space than the machine could back; past that, arrays grow.
+    const auto at_most = [](size_t n) { return std::min(n, size_t{1} << 27); };
+    out_.positions.reserve(at_most(file.size() * 3 / 8 + 3));
+    out_.corners.reserve(at_most(file.size() / 2 + 1));
+    out_.polygon_start.reserve(at_most(file.size() / 6 + 2));
     out_.polygon_start.push_back(0);
     const char* p = file.data();
     const char* const end = p + file.size();
