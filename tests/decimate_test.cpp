@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 
 #include "basin/constraints.hpp"
@@ -234,6 +235,12 @@ TEST(Decimate, BadOptionsAreRefused) {
   EXPECT_THROW(decimate(m, o), OptionError) << "lock without labels";
   Mesh empty;
   EXPECT_THROW(decimate(empty, DecimateOptions{}), MeshError);
+  // Coordinates whose squares overflow would make costs NaN: refused, like NaN itself.
+  for (double bad : {1e200, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    Mesh huge = make_cube(shape_options(4)).mesh;
+    huge.set_point(*huge.vertices().begin(), Vec3(bad, 0, 0));
+    EXPECT_THROW(decimate(huge, DecimateOptions{}), MeshError) << bad;
+  }
   EXPECT_THROW(parse_boundary_policy("keep"), OptionError);
   EXPECT_THROW(parse_placement("best"), OptionError);
 }

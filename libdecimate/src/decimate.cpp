@@ -904,6 +904,17 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   const auto t0 = Clock::now();
   check_options(options);
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
+  // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
+  // weak order only over numbers) undefined. segment() refuses the same range.
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::fabs(p[k]) <= 1e150)) {
+        throw MeshError("decimate: vertex " + std::to_string(v.idx()) +
+                        " has a coordinate that is not a number or beyond 1e150 in magnitude");
+      }
+    }
+  }
   ConstraintOptions co;
   co.policy = options.policy;
   co.face_labels = options.face_labels;

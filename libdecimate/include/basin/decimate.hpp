@@ -129,7 +129,8 @@ struct DecimateReport {
 /// Decimates `mesh` in place (it must have no deleted elements). The output's vertices keep the input's order
 /// (the survivors), its faces likewise. Deterministic: the same input and options give the same output, bit for
 /// bit. Throws OptionError for an option out of range, labels of the wrong length or a lock/preserve policy
-/// without labels; MeshError for a mesh without faces; Cancelled if the progress callback says so.
+/// without labels; MeshError for a mesh without faces or with a coordinate that is NaN, infinite or beyond 1e150
+/// in magnitude; Cancelled if the progress callback says so.
 DecimateReport decimate(Mesh& mesh, const DecimateOptions& options = {});
 
 const char* to_string(StopReason s);
