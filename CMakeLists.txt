@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(basin VERSION 0.1.0 LANGUAGES CXX)
+project(basin VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -57,6 +57,7 @@ set_target_properties(OpenMeshCore PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORI
 add_subdirectory(libseg)
 add_subdirectory(libdecimate)
 add_subdirectory(tools)
+add_subdirectory(capi)
 
 if(BASIN_BUILD_TESTS)
   enable_testing()

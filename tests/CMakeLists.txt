@@ -18,3 +18,13 @@ foreach(src ${BASIN_TEST_SOURCES})
   basin_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The C API from C: c_api_test.c is compiled as C99 and linked against the shared libbasin_c, as a C program
+# would be (its cube generator is tests/consumer/cube_mesh.h, shared with the installed-package consumer).
+add_executable(c_api_test c_api_test.c)
+set_target_properties(c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(c_api_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(c_api_test PRIVATE basin_c_shared m)
+basin_warnings(c_api_test)
+add_test(NAME c_api_test COMMAND c_api_test)
+set_tests_properties(c_api_test PROPERTIES TIMEOUT 120)

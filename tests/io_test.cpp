@@ -186,6 +186,29 @@ TEST(Io, ArraysRoundTripAndValidation) {
   EXPECT_THROW(from_arrays(bad), MeshError);
 }
 
+TEST(Io, SkippedFacesAndPerFaceValues) {
+  MeshArrays a;
+  a.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+  // A square's two triangles, a degenerate face between them, and the first triangle again (its halfedges are
+  // taken: OpenMesh refuses it as non-manifold).
+  a.triangles = {0, 1, 2, 0, 0, 1, 1, 3, 2, 0, 1, 2};
+  BuildReport r;
+  const Mesh m = from_arrays(a, &r);
+  EXPECT_EQ(m.n_faces(), 2u);
+  EXPECT_EQ(r.degenerate_faces, 1u);
+  EXPECT_EQ(r.nonmanifold_faces, 1u);
+  EXPECT_EQ(r.skipped_faces, (std::vector<int32_t>{1, 3}));
+  EXPECT_EQ(values_of_added_faces({10, 11, 12, 13}, r), (std::vector<int32_t>{10, 12}));
+  EXPECT_EQ(values_of_input_faces({7, 8}, r), (std::vector<int32_t>{7, -1, 8, -1}));
+  EXPECT_EQ(values_of_input_faces({7, 8}, r, 99), (std::vector<int32_t>{7, 99, 8, 99}));
+  EXPECT_THROW(values_of_added_faces({1, 2}, r), MeshError);       // one per input face
+  EXPECT_THROW(values_of_input_faces({1, 2, 3, 4}, r), MeshError); // one per mesh face
+  // The report is reset by each call.
+  a.triangles = {0, 1, 2, 1, 3, 2};
+  from_arrays(a, &r);
+  EXPECT_TRUE(r.skipped_faces.empty());
+}
+
 TEST(Io, SharedMeshesLoadClean) {
   BASIN_REQUIRE_SHARED_MESH(fandisk, "fandisk.obj");
   const LoadedMesh m = load_mesh(fandisk);

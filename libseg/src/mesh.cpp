@@ -52,17 +52,55 @@ Mesh from_arrays(const MeshArrays& arrays, BuildReport* report) {
     const int32_t a = arrays.triangles[3 * f], b = arrays.triangles[3 * f + 1], c = arrays.triangles[3 * f + 2];
     if (a == b || b == c || a == c) {
       ++r.degenerate_faces;
+      r.skipped_faces.push_back(static_cast<int32_t>(f));
       continue;
     }
     const auto fh = mesh.add_face(Mesh::VertexHandle(a), Mesh::VertexHandle(b), Mesh::VertexHandle(c));
     if (!fh.is_valid()) {
       ++r.nonmanifold_faces;
+      r.skipped_faces.push_back(static_cast<int32_t>(f));
       continue;
     }
     ++r.faces_added;
   }
   mesh.update_face_normals();
   return mesh;
+}
+
+std::vector<int32_t> values_of_added_faces(const std::vector<int32_t>& input_face_values, const BuildReport& report) {
+  if (input_face_values.size() != report.faces_in) {
+    throw MeshError(std::to_string(input_face_values.size()) + " per-face values for " +
+                    std::to_string(report.faces_in) + " faces");
+  }
+  std::vector<int32_t> out;
+  out.reserve(report.faces_added);
+  size_t next = 0;  // skipped_faces is ascending
+  for (size_t f = 0; f < input_face_values.size(); ++f) {
+    if (next < report.skipped_faces.size() && static_cast<size_t>(report.skipped_faces[next]) == f) {
+      ++next;
+    } else {
+      out.push_back(input_face_values[f]);
+    }
+  }
+  return out;
+}
+
+std::vector<int32_t> values_of_input_faces(const std::vector<int32_t>& mesh_face_values, const BuildReport& report,
+                                           int32_t skipped) {
+  if (mesh_face_values.size() != report.faces_added) {
+    throw MeshError(std::to_string(mesh_face_values.size()) + " per-face values for a mesh of " +
+                    std::to_string(report.faces_added) + " faces");
+  }
+  std::vector<int32_t> out(report.faces_in, skipped);
+  size_t next = 0, k = 0;
+  for (size_t f = 0; f < out.size(); ++f) {
+    if (next < report.skipped_faces.size() && static_cast<size_t>(report.skipped_faces[next]) == f) {
+      ++next;
+    } else {
+      out[f] = mesh_face_values[k++];
+    }
+  }
+  return out;
 }
 
 MeshArrays to_arrays(const Mesh& mesh) {

@@ -34,12 +34,23 @@ struct BuildReport {
   size_t degenerate_faces = 0;   ///< faces with a repeated vertex index (skipped)
   size_t nonmanifold_faces = 0;  ///< faces OpenMesh refused (complex edge or vertex; skipped)
   size_t faces_added = 0;
+  /// Input indices of the skipped faces (degenerate or non-manifold), ascending: the mesh's face k is the k-th
+  /// input face not listed here, so per-face data of the buffers can follow the faces that were added.
+  std::vector<int32_t> skipped_faces;
 };
 
 /// Builds a mesh from flat buffers. Throws MeshError for a length not a multiple of 3, an index out of range,
 /// or a NaN/Inf coordinate. Faces with repeated indices and faces that would make the mesh non-manifold are
 /// skipped and counted in `report` (if given); they never vanish silently.
 Mesh from_arrays(const MeshArrays& arrays, BuildReport* report = nullptr);
+
+/// Per-face values of the buffers (one per input face) for the faces from_arrays added, in the mesh's order.
+std::vector<int32_t> values_of_added_faces(const std::vector<int32_t>& input_face_values, const BuildReport& report);
+
+/// Per-face values of the mesh (one per face it got) spread back over the input faces; `skipped` fills the
+/// faces from_arrays skipped.
+std::vector<int32_t> values_of_input_faces(const std::vector<int32_t>& mesh_face_values, const BuildReport& report,
+                                           int32_t skipped = -1);
 
 /// Flat buffers of a mesh, in its vertex and face order (deleted elements must be garbage-collected first).
 MeshArrays to_arrays(const Mesh& mesh);

@@ -1,0 +1,479 @@
+// The C API (basin.h) over the C++ libraries. Every entry point runs its body inside `guarded`, which turns
+// each exception into a status and a thread-local message, so nothing C++ ever crosses the boundary. Pipeline
+// order: errors, options, buffers in, segment, decimate, buffers out.
+#include "basin.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "basin/decimate.hpp"
+#include "basin/error.hpp"
+#include "basin/mesh.hpp"
+#include "basin/segment.hpp"
+
+static_assert(BASIN_VERSION_MAJOR == BASIN_PROJECT_VERSION_MAJOR &&
+                  BASIN_VERSION_MINOR == BASIN_PROJECT_VERSION_MINOR &&
+                  BASIN_VERSION_PATCH == BASIN_PROJECT_VERSION_PATCH,
+              "basin.h's version macros must match project(basin VERSION ...) in CMakeLists.txt");
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// ---- Errors ----
+
+thread_local std::string last_error;
+
+/// A caller mistake the C layer finds itself (null pointer, bad count, unknown enum value).
+class ArgumentError : public basin::Error {
+ public:
+  using basin::Error::Error;
+};
+
+/// The caller's allocator returned NULL.
+class AllocationFailed : public basin::Error {
+ public:
+  using basin::Error::Error;
+};
+
+/// Records "FUNCTION: message" for basin_last_error and returns `status`. Building the message can itself run
+/// out of memory; then the message stays empty rather than an exception escaping.
+basin_status fail(basin_status status, const char* function, const char* message) noexcept {
+  try {
+    last_error = std::string(function) + ": " + message;
+  } catch (...) {
+    last_error.clear();
+  }
+  return status;
+}
+
+template <class Body>
+basin_status guarded(const char* function, Body&& body) noexcept {
+  try {
+    last_error.clear();
+    body();
+    return BASIN_OK;
+  } catch (const basin::Cancelled& e) {
+    return fail(BASIN_ERROR_CANCELLED, function, e.what());
+  } catch (const ArgumentError& e) {
+    return fail(BASIN_ERROR_INVALID_ARGUMENT, function, e.what());
+  } catch (const basin::OptionError& e) {
+    return fail(BASIN_ERROR_INVALID_ARGUMENT, function, e.what());
+  } catch (const AllocationFailed& e) {
+    return fail(BASIN_ERROR_OUT_OF_MEMORY, function, e.what());
+  } catch (const basin::Error& e) {
+    // MeshError, and any other typed bad-input error of the libraries.
+    return fail(BASIN_ERROR_INVALID_MESH, function, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(BASIN_ERROR_OUT_OF_MEMORY, function, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(BASIN_ERROR_INTERNAL, function, e.what());
+  } catch (...) {
+    return fail(BASIN_ERROR_INTERNAL, function, "unknown exception");
+  }
+}
+
+// ---- Options ----
+
+/// The caller's options over the defaults: the first struct_size bytes are the caller's, so a program built
+/// against an older (shorter) struct gets the defaults for the fields it does not know.
+template <class T>
+T read_options(const T* given, void (*defaults)(T*), const char* name) {
+  T options;
+  defaults(&options);
+  if (given == nullptr) return options;
+  if (given->struct_size < sizeof(size_t)) {
+    throw ArgumentError(std::string(name) + ".struct_size is " + std::to_string(given->struct_size) +
+                        ": initialise the options with " + name + "_default()");
+  }
+  if (given->struct_size > sizeof(T)) {
+    throw ArgumentError(std::string(name) + ".struct_size is " + std::to_string(given->struct_size) +
+                        ", larger than this library's " + std::to_string(sizeof(T)) +
+                        " (built against a newer basin.h?)");
+  }
+  std::memcpy(static_cast<void*>(&options), given, given->struct_size);
+  return options;
+}
+
+template <class Enum>
+Enum checked_enum(int value, int count, const char* what) {
+  if (value < 0 || value >= count) {
+    throw ArgumentError(std::string(what) + " " + std::to_string(value) + " is not a valid value");
+  }
+  return static_cast<Enum>(value);
+}
+
+basin::SegmentOptions segment_options(const basin_segment_options& o) {
+  basin::SegmentOptions s;
+  s.height = checked_enum<basin::HeightKind>(o.height, 5, "height");
+  s.graph = checked_enum<basin::GraphKind>(o.graph, 3, "graph");
+  s.threshold = o.threshold;
+  s.min_depth = o.min_depth;
+  s.regions = o.regions;
+  s.flat = o.flat;
+  s.smooth = o.smooth;
+  s.feature_angle_deg = o.feature_angle_deg;
+  s.saliency = checked_enum<basin::Saliency>(o.saliency, 2, "saliency");
+  if (o.progress != nullptr) {
+    basin_progress_fn fn = o.progress;
+    void* user = o.progress_user_data;
+    s.progress = [fn, user](double fraction, const char*) { return fn(fraction, user) != 0; };
+  }
+  return s;
+}
+
+basin::DecimateOptions decimate_options(const basin_decimate_options& o) {
+  basin::DecimateOptions d;
+  d.ratio = o.ratio;
+  d.target_faces = o.target_faces;
+  d.max_error = o.max_error;
+  d.max_error_absolute = o.max_error_absolute != 0;
+  d.policy = checked_enum<basin::BoundaryPolicy>(o.policy, 3, "policy");
+  d.placement = checked_enum<basin::Placement>(o.placement, 2, "placement");
+  d.keep_borders = o.keep_borders != 0;
+  d.curve_weight = o.curve_weight;
+  d.corner_angle_deg = o.corner_angle_deg;
+  d.feature_angle_deg = o.feature_angle_deg;
+  d.max_normal_angle_deg = o.max_normal_angle_deg;
+  d.min_quality = o.min_quality;
+  if (o.progress != nullptr) {
+    basin_progress_fn fn = o.progress;
+    void* user = o.progress_user_data;
+    d.progress = [fn, user](double fraction) { return fn(fraction, user) != 0; };
+  }
+  return d;
+}
+
+// ---- Buffers in ----
+
+template <class Scalar>
+void read_positions(const basin_mesh& m, size_t stride, std::vector<double>& out) {
+  const auto* bytes = static_cast<const unsigned char*>(m.positions);
+  out.resize(3 * m.vertex_count);
+  for (size_t v = 0; v < m.vertex_count; ++v) {
+    Scalar p[3];
+    std::memcpy(p, bytes + v * stride, sizeof p);  // the stride need not keep Scalar's alignment
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(p[k])) {
+        throw basin::MeshError("vertex " + std::to_string(v) + " has a NaN or infinite coordinate");
+      }
+      out[3 * v + k] = static_cast<double>(p[k]);
+    }
+  }
+}
+
+/// The caller's buffers as MeshArrays, checked: every problem is named, with the element it is in.
+basin::MeshArrays read_mesh(const basin_mesh* m) {
+  if (m == nullptr) throw ArgumentError("mesh is NULL");
+  const size_t kMaxVertices = static_cast<size_t>(std::numeric_limits<int32_t>::max());
+  if (m->vertex_count > kMaxVertices) {
+    throw ArgumentError("vertex_count " + std::to_string(m->vertex_count) + " exceeds 2^31 - 1");
+  }
+  if (m->face_count > kMaxVertices) {
+    throw ArgumentError("face_count " + std::to_string(m->face_count) + " exceeds 2^31 - 1");
+  }
+  if (m->face_count == 0) throw basin::MeshError("the mesh has no faces");
+  if (m->positions == nullptr && m->vertex_count > 0) throw ArgumentError("positions is NULL");
+  if (m->indices == nullptr) throw ArgumentError("indices is NULL");
+  const basin_scalar type = checked_enum<basin_scalar>(m->position_type, 2, "position_type");
+  const size_t scalar = type == BASIN_FLOAT64 ? sizeof(double) : sizeof(float);
+  const size_t stride = m->position_stride == 0 ? 3 * scalar : m->position_stride;
+  if (stride < 3 * scalar) {
+    throw ArgumentError("position_stride " + std::to_string(stride) + " is smaller than one position (" +
+                        std::to_string(3 * scalar) + " bytes)");
+  }
+  basin::MeshArrays a;
+  if (type == BASIN_FLOAT64) {
+    read_positions<double>(*m, stride, a.positions);
+  } else {
+    read_positions<float>(*m, stride, a.positions);
+  }
+  a.triangles.resize(3 * m->face_count);
+  for (size_t i = 0; i < a.triangles.size(); ++i) {
+    const uint32_t v = m->indices[i];
+    if (v >= m->vertex_count) {
+      throw basin::MeshError("face " + std::to_string(i / 3) + " uses vertex index " + std::to_string(v) +
+                             ", out of range" +
+                             (m->vertex_count == 0 ? std::string(" (no vertices)")
+                                                   : " 0.." + std::to_string(m->vertex_count - 1)));
+    }
+    a.triangles[i] = static_cast<int32_t>(v);
+  }
+  return a;
+}
+
+/// The mesh of the caller's buffers; per-face data then follows build.skipped_faces.
+basin::Mesh build_mesh(const basin::MeshArrays& arrays, basin::BuildReport& build) {
+  basin::Mesh mesh = basin::from_arrays(arrays, &build);
+  if (mesh.n_faces() == 0) {
+    throw basin::MeshError("no face is left: all " + std::to_string(build.faces_in) +
+                           " faces have a repeated index or are non-manifold");
+  }
+  return mesh;
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// ---- Buffers out ----
+
+void* default_alloc(size_t size, void*) {
+  return std::malloc(size);
+}
+void default_free(void* p, void*) {
+  std::free(p);
+}
+
+/// Buffers from the caller's allocator, released again unless `release()` hands them over.
+class Buffers {
+ public:
+  explicit Buffers(const basin_allocator& a) : allocator_(a) {}
+  Buffers(const Buffers&) = delete;
+  Buffers& operator=(const Buffers&) = delete;
+  ~Buffers() {
+    for (void* p : owned_) allocator_.free(p, allocator_.user_data);
+  }
+  template <class T>
+  T* make(size_t count, const char* what) {
+    if (count == 0) return nullptr;
+    if (count > std::numeric_limits<size_t>::max() / sizeof(T))
+      throw AllocationFailed(std::string(what) + " too large");
+    void* p = allocator_.alloc(count * sizeof(T), allocator_.user_data);
+    if (p == nullptr) {
+      throw AllocationFailed("the allocator returned NULL for " + std::string(what) + " (" +
+                             std::to_string(count * sizeof(T)) + " bytes)");
+    }
+    owned_.push_back(p);
+    return static_cast<T*>(p);
+  }
+  void release() { owned_.clear(); }
+
+ private:
+  basin_allocator allocator_;
+  std::vector<void*> owned_;
+};
+
+basin_decimate_report c_report(const basin::DecimateReport& r, size_t skipped) {
+  basin_decimate_report c{};
+  c.faces_before = r.faces_before;
+  c.faces_after = r.faces_after;
+  c.vertices_before = r.vertices_before;
+  c.vertices_after = r.vertices_after;
+  c.target_faces = r.target_faces;
+  c.collapses = r.collapses;
+  c.skipped_faces = skipped;
+  c.max_error = r.max_error;
+  c.max_error_relative = r.max_error_relative;
+  c.stop = static_cast<basin_stop_reason>(r.stop);
+  c.refused_locked = r.refused.locked;
+  c.refused_boundary = r.refused.boundary;
+  c.refused_border = r.refused.border;
+  c.refused_topology = r.refused.topology;
+  c.refused_normal_flip = r.refused.normal_flip;
+  c.refused_degenerate = r.refused.degenerate;
+  c.refused_quality = r.refused.quality;
+  c.refused_curve = r.refused.curve;
+  c.refused_total = r.refused.total();
+  c.seconds_decimate = r.seconds();
+  return c;
+}
+
+}  // namespace
+
+// ---- Entry points ----
+
+extern "C" {
+
+const char* basin_version(void) {
+  return BASIN_VERSION_STRING;
+}
+
+uint32_t basin_version_number(void) {
+  return BASIN_VERSION_NUMBER;
+}
+
+const char* basin_last_error(void) {
+  return last_error.c_str();
+}
+
+const char* basin_status_string(basin_status status) {
+  switch (status) {
+    case BASIN_OK:
+      return "ok";
+    case BASIN_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case BASIN_ERROR_INVALID_MESH:
+      return "invalid mesh";
+    case BASIN_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case BASIN_ERROR_CANCELLED:
+      return "cancelled";
+    case BASIN_ERROR_INTERNAL:
+      return "internal error";
+  }
+  return "unknown status";
+}
+
+void basin_segment_options_default(basin_segment_options* options) {
+  if (options == nullptr) return;
+  const basin::SegmentOptions d{};
+  *options = basin_segment_options{};
+  options->struct_size = sizeof(basin_segment_options);
+  options->height = static_cast<basin_height>(d.height);
+  options->graph = static_cast<basin_graph>(d.graph);
+  options->threshold = d.threshold;
+  options->min_depth = d.min_depth;
+  options->regions = d.regions;
+  options->flat = d.flat;
+  options->smooth = d.smooth;
+  options->feature_angle_deg = d.feature_angle_deg;
+  options->saliency = static_cast<basin_saliency>(d.saliency);
+}
+
+basin_status basin_segment(const basin_mesh* mesh, const basin_segment_options* options,
+                           basin_label_kind label_kind, int32_t* labels, basin_segment_report* report) {
+  return guarded("basin_segment", [&] {
+    const auto t0 = Clock::now();
+    const basin_segment_options o =
+        read_options(options, basin_segment_options_default, "basin_segment_options");
+    const basin::SegmentOptions so = segment_options(o);
+    checked_enum<basin_label_kind>(label_kind, 2, "label_kind");
+    const basin::MeshArrays arrays = read_mesh(mesh);
+    if (labels == nullptr) throw ArgumentError("labels is NULL");
+    basin::BuildReport build;
+    const basin::Mesh m = build_mesh(arrays, build);
+    const basin::Segmentation seg = basin::segment(m, so);
+
+    size_t unused = 0;
+    for (int32_t l : seg.vertex_labels) unused += l < 0 ? 1 : 0;
+    if (label_kind == BASIN_LABELS_PER_FACE) {
+      const std::vector<int32_t> per_input = basin::values_of_input_faces(seg.face_labels, build);
+      std::copy(per_input.begin(), per_input.end(), labels);
+    } else {
+      std::copy(seg.vertex_labels.begin(), seg.vertex_labels.end(), labels);
+    }
+    if (report != nullptr) {
+      report->region_count = seg.region_count();
+      report->skipped_faces = build.skipped_faces.size();
+      report->unused_vertices = unused;
+      report->graph = static_cast<basin_graph>(seg.graph_kind);
+      report->seconds = seconds_since(t0);
+    }
+  });
+}
+
+void basin_decimate_options_default(basin_decimate_options* options) {
+  if (options == nullptr) return;
+  const basin::DecimateOptions d{};
+  *options = basin_decimate_options{};
+  options->struct_size = sizeof(basin_decimate_options);
+  options->ratio = d.ratio;
+  options->target_faces = d.target_faces;
+  options->max_error = d.max_error;
+  options->max_error_absolute = d.max_error_absolute ? 1 : 0;
+  options->policy = static_cast<basin_policy>(d.policy);
+  options->placement = static_cast<basin_placement>(d.placement);
+  options->keep_borders = d.keep_borders ? 1 : 0;
+  options->curve_weight = d.curve_weight;
+  options->corner_angle_deg = d.corner_angle_deg;
+  options->feature_angle_deg = d.feature_angle_deg;
+  options->max_normal_angle_deg = d.max_normal_angle_deg;
+  options->min_quality = d.min_quality;
+}
+
+basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin_label_kind label_kind,
+                            const basin_decimate_options* options, const basin_allocator* allocator,
+                            basin_decimate_result* result) {
+  if (result != nullptr) *result = basin_decimate_result{};
+  return guarded("basin_decimate", [&] {
+    const auto t0 = Clock::now();
+    if (result == nullptr) throw ArgumentError("result is NULL");
+    basin_allocator alloc{default_alloc, default_free, nullptr};
+    if (allocator != nullptr) {
+      if (allocator->alloc == nullptr || allocator->free == nullptr) {
+        throw ArgumentError("allocator has a NULL alloc or free function");
+      }
+      alloc = *allocator;
+    }
+    const basin_decimate_options o =
+        read_options(options, basin_decimate_options_default, "basin_decimate_options");
+    basin::DecimateOptions d = decimate_options(o);
+    checked_enum<basin_label_kind>(label_kind, 2, "label_kind");
+    const basin::MeshArrays arrays = read_mesh(mesh);
+    basin::BuildReport build;
+    basin::Mesh m = build_mesh(arrays, build);
+    if (labels != nullptr && label_kind == BASIN_LABELS_PER_FACE) {
+      d.face_labels =
+          basin::values_of_added_faces(std::vector<int32_t>(labels, labels + arrays.face_count()), build);
+    } else if (labels != nullptr) {
+      d.vertex_labels.assign(labels, labels + arrays.vertex_count());
+    }
+
+    const basin::DecimateReport r = basin::decimate(m, d);
+    const basin::MeshArrays out = basin::to_arrays(m);
+
+    Buffers buffers(alloc);
+    const size_t nv = out.vertex_count(), nf = out.face_count();
+    const basin_scalar type = mesh->position_type;
+    void* positions = nullptr;
+    if (type == BASIN_FLOAT64) {
+      double* p = buffers.make<double>(3 * nv, "positions");
+      std::copy(out.positions.begin(), out.positions.end(), p);
+      positions = p;
+    } else {
+      float* p = buffers.make<float>(3 * nv, "positions");
+      for (size_t i = 0; i < out.positions.size(); ++i) p[i] = static_cast<float>(out.positions[i]);
+      positions = p;
+    }
+    uint32_t* indices = buffers.make<uint32_t>(3 * nf, "indices");
+    for (size_t i = 0; i < out.triangles.size(); ++i) indices[i] = static_cast<uint32_t>(out.triangles[i]);
+    int32_t* out_labels = nullptr;
+    if (labels != nullptr) {
+      const std::vector<int32_t>& l = label_kind == BASIN_LABELS_PER_FACE ? r.face_labels : r.vertex_labels;
+      out_labels = buffers.make<int32_t>(l.size(), "labels");
+      std::copy(l.begin(), l.end(), out_labels);
+    }
+    uint32_t* source = buffers.make<uint32_t>(r.source_vertex.size(), "source_vertex");
+    for (size_t i = 0; i < r.source_vertex.size(); ++i) source[i] = static_cast<uint32_t>(r.source_vertex[i]);
+
+    buffers.release();
+    result->positions = positions;
+    result->position_type = type;
+    result->vertex_count = nv;
+    result->indices = indices;
+    result->face_count = nf;
+    result->labels = out_labels;
+    result->source_vertex = source;
+    result->allocator = alloc;
+    result->report = c_report(r, build.skipped_faces.size());
+    result->report.seconds = seconds_since(t0);
+  });
+}
+
+void basin_decimate_result_free(basin_decimate_result* result) {
+  if (result == nullptr) return;
+  const basin_allocator a = result->allocator;
+  if (a.free != nullptr) {
+    for (void* p : {result->positions, static_cast<void*>(result->indices),
+                    static_cast<void*>(result->labels), static_cast<void*>(result->source_vertex)}) {
+      if (p != nullptr) a.free(p, a.user_data);
+    }
+  }
+  result->positions = nullptr;
+  result->indices = nullptr;
+  result->labels = nullptr;
+  result->source_vertex = nullptr;
+  result->vertex_count = 0;
+  result->face_count = 0;
+}
+
+}  // extern "C"

@@ -1,0 +1,461 @@
+/* The C API (basin.h) tested from C: compiled as C99, linked against the shared libbasin_c. Each check prints
+ * its line and what it expected when it fails; the exit status is the number of failed checks (capped). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "basin.h"
+#include "consumer/cube_mesh.h"
+
+static int failures = 0;
+
+#define CHECK(cond, ...)                                                       \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
+      ++failures;                                                              \
+      fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond); \
+      fprintf(stderr, __VA_ARGS__);                                            \
+      fprintf(stderr, "\n");                                                   \
+    }                                                                          \
+  } while (0)
+
+static basin_mesh view_of(const cube_mesh* c) {
+  basin_mesh m;
+  memset(&m, 0, sizeof m);
+  m.positions = c->positions;
+  m.position_type = BASIN_FLOAT64;
+  m.vertex_count = c->vertex_count;
+  m.indices = c->indices;
+  m.face_count = c->face_count;
+  return m;
+}
+
+/* Distinct values among n labels (values in -1..max_label). */
+static int distinct_labels(const int32_t* labels, size_t n, int max_label) {
+  static unsigned char seen[4096];
+  int count = 0;
+  size_t i;
+  memset(seen, 0, sizeof seen);
+  for (i = 0; i < n; ++i) {
+    const int32_t l = labels[i];
+    if (l >= 0 && l <= max_label && l < 4096 && !seen[l]) {
+      seen[l] = 1;
+      ++count;
+    }
+  }
+  return count;
+}
+
+/* Whether a point of the cube lies on one of its edges (two coordinates at +-1). */
+static int on_cube_edge(const double* p) {
+  return (fabs(fabs(p[0]) - 1) < 1e-12) + (fabs(fabs(p[1]) - 1) < 1e-12) + (fabs(fabs(p[2]) - 1) < 1e-12) >=
+         2;
+}
+
+/* An allocator that counts what it is asked for, and can be told to fail from the k-th call on. */
+typedef struct counting_allocator {
+  size_t allocs, frees, live_bytes, fail_from;
+  size_t sizes[64];
+  void* pointers[64];
+} counting_allocator;
+
+static void* counting_alloc(size_t size, void* user) {
+  counting_allocator* c = (counting_allocator*)user;
+  void* p;
+  if (c->fail_from != 0 && c->allocs + 1 >= c->fail_from) return NULL;
+  p = malloc(size);
+  if (p && c->allocs < 64) {
+    c->sizes[c->allocs] = size;
+    c->pointers[c->allocs] = p;
+  }
+  ++c->allocs;
+  c->live_bytes += size;
+  return p;
+}
+
+static void counting_free(void* p, void* user) {
+  counting_allocator* c = (counting_allocator*)user;
+  size_t i;
+  for (i = 0; i < c->allocs && i < 64; ++i) {
+    if (c->pointers[i] == p) {
+      c->live_bytes -= c->sizes[i];
+      c->pointers[i] = NULL;
+      break;
+    }
+  }
+  ++c->frees;
+  free(p);
+}
+
+static int cancel_at_half(double fraction, void* user) {
+  int* calls = (int*)user;
+  ++*calls;
+  return fraction < 0.5;
+}
+
+static void test_version(void) {
+  CHECK(strcmp(basin_version(), BASIN_VERSION_STRING) == 0, "library %s, header %s", basin_version(),
+        BASIN_VERSION_STRING);
+  CHECK(basin_version_number() == BASIN_VERSION_NUMBER, "%u", (unsigned)basin_version_number());
+  CHECK(strcmp(basin_status_string(BASIN_ERROR_INVALID_MESH), "invalid mesh") == 0, "%s",
+        basin_status_string(BASIN_ERROR_INVALID_MESH));
+}
+
+static void test_segment_cube(void) {
+  cube_mesh cube;
+  basin_mesh mesh;
+  basin_segment_options options;
+  basin_segment_report report;
+  int32_t* face_labels;
+  int32_t* vertex_labels;
+  int side, majority_of[6];
+  size_t f, agree = 0;
+  basin_status s;
+  CHECK(cube_mesh_make(8, &cube) == 0, "cube");
+  mesh = view_of(&cube);
+  basin_segment_options_default(&options);
+  CHECK(options.struct_size == sizeof options, "%zu", options.struct_size);
+  CHECK(
+      options.threshold == 0.03 && options.graph == BASIN_GRAPH_AUTO && options.height == BASIN_HEIGHT_TOTAL,
+      "defaults");
+
+  face_labels = (int32_t*)malloc(cube.face_count * sizeof *face_labels);
+  vertex_labels = (int32_t*)malloc(cube.vertex_count * sizeof *vertex_labels);
+  s = basin_segment(&mesh, &options, BASIN_LABELS_PER_FACE, face_labels, &report);
+  CHECK(s == BASIN_OK, "status %d: %s", (int)s, basin_last_error());
+  CHECK(strcmp(basin_last_error(), "") == 0, "'%s' after success", basin_last_error());
+  CHECK(report.region_count == 6, "%zu regions", report.region_count);
+  CHECK(report.skipped_faces == 0 && report.unused_vertices == 0, "%zu %zu", report.skipped_faces,
+        report.unused_vertices);
+  CHECK(report.graph == BASIN_GRAPH_VERTEX, "graph %d", (int)report.graph);
+  CHECK(distinct_labels(face_labels, cube.face_count, 5) == 6, "labels are not 0..5");
+  /* Each side of the cube is one region, and the six regions are the six sides. */
+  for (side = 0; side < 6; ++side) {
+    int counts[6] = {0, 0, 0, 0, 0, 0}, k, best = 0;
+    for (f = 0; f < cube.face_count; ++f) {
+      if (cube.side[f] == side && face_labels[f] >= 0 && face_labels[f] < 6) ++counts[face_labels[f]];
+    }
+    for (k = 1; k < 6; ++k) best = counts[k] > counts[best] ? k : best;
+    majority_of[side] = best;
+  }
+  /* A face with a vertex off the cube's edges carries its side's label. A face whose three vertices all lie
+   * on creases (one at each corner of the cube where the diagonal runs into the corner) may take a
+   * neighbour's: the lowest-height vertex rule cannot tell. */
+  {
+    size_t ambiguous = 0, wrong = 0;
+    for (f = 0; f < cube.face_count; ++f) {
+      int k, on_edges = 0;
+      for (k = 0; k < 3; ++k) on_edges += on_cube_edge(cube.positions + 3 * cube.indices[3 * f + k]);
+      if (face_labels[f] == majority_of[cube.side[f]]) {
+        ++agree;
+      } else if (on_edges == 3) {
+        ++ambiguous;
+      } else {
+        ++wrong;
+      }
+    }
+    CHECK(wrong == 0, "%zu faces off the creases carry another side's label", wrong);
+    CHECK(ambiguous <= 8, "%zu corner faces carry another side's label", ambiguous);
+    CHECK(agree + ambiguous == cube.face_count, "%zu of %zu", agree, cube.face_count);
+  }
+  CHECK(distinct_labels(majority_of, 6, 5) == 6, "two sides share a region");
+
+  s = basin_segment(&mesh, NULL, BASIN_LABELS_PER_VERTEX, vertex_labels, &report);
+  CHECK(s == BASIN_OK, "%s", basin_last_error());
+  CHECK(distinct_labels(vertex_labels, cube.vertex_count, 5) == 6, "vertex labels");
+  for (f = 0; f < cube.vertex_count; ++f) CHECK(vertex_labels[f] >= 0, "vertex %zu unlabelled", f);
+
+  /* float32 positions interleaved with other attributes: the same regions. */
+  {
+    typedef struct vertex {
+      float p[3];
+      float uv[2];
+    } vertex;
+    vertex* vertices = (vertex*)malloc(cube.vertex_count * sizeof *vertices);
+    int32_t* labels32 = (int32_t*)malloc(cube.face_count * sizeof *labels32);
+    size_t v, same = 0;
+    basin_mesh interleaved = mesh;
+    for (v = 0; v < cube.vertex_count; ++v) {
+      int k;
+      for (k = 0; k < 3; ++k) vertices[v].p[k] = (float)cube.positions[3 * v + k];
+      vertices[v].uv[0] = vertices[v].uv[1] = NAN; /* never read */
+    }
+    interleaved.positions = vertices;
+    interleaved.position_type = BASIN_FLOAT32;
+    interleaved.position_stride = sizeof(vertex);
+    s = basin_segment(&interleaved, NULL, BASIN_LABELS_PER_FACE, labels32, &report);
+    CHECK(s == BASIN_OK, "%s", basin_last_error());
+    for (f = 0; f < cube.face_count; ++f) same += labels32[f] == face_labels[f];
+    CHECK(same == cube.face_count, "%zu of %zu labels as with doubles", same, cube.face_count);
+    free(vertices);
+    free(labels32);
+  }
+
+  /* A degenerate face is skipped, labelled -1 and counted. */
+  {
+    uint32_t* indices = (uint32_t*)malloc((cube.face_count + 1) * 3 * sizeof *indices);
+    int32_t* labels = (int32_t*)malloc((cube.face_count + 1) * sizeof *labels);
+    basin_mesh with_degenerate = mesh;
+    memcpy(indices, cube.indices, cube.face_count * 3 * sizeof *indices);
+    indices[3 * cube.face_count] = indices[3 * cube.face_count + 1] = 0;
+    indices[3 * cube.face_count + 2] = 1;
+    with_degenerate.indices = indices;
+    with_degenerate.face_count = cube.face_count + 1;
+    s = basin_segment(&with_degenerate, NULL, BASIN_LABELS_PER_FACE, labels, &report);
+    CHECK(s == BASIN_OK, "%s", basin_last_error());
+    CHECK(report.skipped_faces == 1, "%zu skipped", report.skipped_faces);
+    CHECK(labels[cube.face_count] == -1, "label %d", labels[cube.face_count]);
+    CHECK(report.region_count == 6, "%zu regions", report.region_count);
+    free(indices);
+    free(labels);
+  }
+  free(face_labels);
+  free(vertex_labels);
+  cube_mesh_free(&cube);
+}
+
+static void test_decimate_cube(void) {
+  cube_mesh cube;
+  basin_mesh mesh;
+  basin_decimate_options options;
+  basin_decimate_result result;
+  counting_allocator counter;
+  basin_allocator allocator;
+  int32_t* labels;
+  size_t i;
+  basin_status s;
+  CHECK(cube_mesh_make(16, &cube) == 0, "cube");
+  mesh = view_of(&cube);
+  labels = (int32_t*)malloc(cube.face_count * sizeof *labels);
+  CHECK(basin_segment(&mesh, NULL, BASIN_LABELS_PER_FACE, labels, NULL) == BASIN_OK, "%s",
+        basin_last_error());
+
+  basin_decimate_options_default(&options);
+  CHECK(options.ratio == 0.5 && isinf(options.max_error) && options.keep_borders == 1, "defaults");
+  options.ratio = 0.1;
+  options.policy = BASIN_POLICY_PRESERVE;
+  memset(&counter, 0, sizeof counter);
+  allocator.alloc = counting_alloc;
+  allocator.free = counting_free;
+  allocator.user_data = &counter;
+  s = basin_decimate(&mesh, labels, BASIN_LABELS_PER_FACE, &options, &allocator, &result);
+  CHECK(s == BASIN_OK, "status %d: %s", (int)s, basin_last_error());
+  CHECK(result.report.faces_before == cube.face_count, "%zu", result.report.faces_before);
+  CHECK(result.report.target_faces == (cube.face_count + 9) / 10, "target %zu", result.report.target_faces);
+  CHECK(result.report.stop == BASIN_STOP_TARGET_REACHED, "stop %d", (int)result.report.stop);
+  CHECK(result.face_count <= result.report.target_faces && result.face_count == result.report.faces_after,
+        "%zu faces", result.face_count);
+  CHECK(result.vertex_count == result.report.vertices_after && result.vertex_count < cube.vertex_count, "%zu",
+        result.vertex_count);
+  CHECK(result.position_type == BASIN_FLOAT64, "type");
+  CHECK(result.report.seconds >= result.report.seconds_decimate && result.report.seconds_decimate > 0,
+        "%g %g", result.report.seconds, result.report.seconds_decimate);
+  /* The cube's sides are planes: the error of every collapse is zero but for rounding. */
+  CHECK(result.report.max_error_relative < 1e-6, "max error %g", result.report.max_error_relative);
+  /* Four buffers from the caller's allocator, sized for what they hold. */
+  CHECK(counter.allocs == 4, "%zu allocations", counter.allocs);
+  CHECK(counter.live_bytes == result.vertex_count * (3 * sizeof(double) + sizeof(uint32_t)) +
+                                  result.face_count * (3 * sizeof(uint32_t) + sizeof(int32_t)),
+        "%zu bytes live", counter.live_bytes);
+  CHECK(result.labels != NULL && distinct_labels(result.labels, result.face_count, 5) == 6,
+        "the six regions survive");
+  for (i = 0; i < 3 * result.face_count; ++i) {
+    CHECK(result.indices[i] < result.vertex_count, "index %u", result.indices[i]);
+  }
+  for (i = 0; i < result.vertex_count; ++i) {
+    const double* p = (const double*)result.positions + 3 * i;
+    const uint32_t src = result.source_vertex[i];
+    CHECK(src < cube.vertex_count, "source %u", src);
+    CHECK(fabs(p[0]) <= 1 + 1e-9 && fabs(p[1]) <= 1 + 1e-9 && fabs(p[2]) <= 1 + 1e-9,
+          "vertex %zu off the cube", i);
+  }
+  basin_decimate_result_free(&result);
+  CHECK(counter.frees == 4 && counter.live_bytes == 0, "%zu frees, %zu bytes live", counter.frees,
+        counter.live_bytes);
+  CHECK(result.positions == NULL && result.indices == NULL, "freed result keeps pointers");
+  basin_decimate_result_free(&result); /* twice is harmless */
+
+  /* A face count target, float32 in and out, malloc by default, no labels. */
+  {
+    float* positions = (float*)malloc(cube.vertex_count * 3 * sizeof(float));
+    basin_mesh mesh32 = mesh;
+    for (i = 0; i < 3 * cube.vertex_count; ++i) positions[i] = (float)cube.positions[i];
+    mesh32.positions = positions;
+    mesh32.position_type = BASIN_FLOAT32;
+    basin_decimate_options_default(&options);
+    options.target_faces = 100;
+    s = basin_decimate(&mesh32, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+    CHECK(s == BASIN_OK, "%s", basin_last_error());
+    CHECK(result.face_count <= 100 && result.report.target_faces == 100, "%zu faces", result.face_count);
+    CHECK(result.position_type == BASIN_FLOAT32 && result.labels == NULL, "float out, no labels");
+    basin_decimate_result_free(&result);
+    free(positions);
+  }
+
+  /* The allocator fails on its third call: out of memory, nothing leaks, the result holds nothing. */
+  memset(&counter, 0, sizeof counter);
+  counter.fail_from = 3;
+  basin_decimate_options_default(&options);
+  options.ratio = 0.2;
+  s = basin_decimate(&mesh, labels, BASIN_LABELS_PER_FACE, &options, &allocator, &result);
+  CHECK(s == BASIN_ERROR_OUT_OF_MEMORY, "status %d", (int)s);
+  CHECK(strstr(basin_last_error(), "allocator returned NULL") != NULL, "'%s'", basin_last_error());
+  CHECK(counter.allocs == 2 && counter.frees == 2 && counter.live_bytes == 0, "%zu allocs, %zu frees",
+        counter.allocs, counter.frees);
+  CHECK(result.positions == NULL && result.indices == NULL && result.labels == NULL, "result not empty");
+
+  /* Cancelled from the progress callback. */
+  {
+    int calls = 0;
+    basin_decimate_options_default(&options);
+    options.ratio = 0.05;
+    options.progress = cancel_at_half;
+    options.progress_user_data = &calls;
+    s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+    CHECK(s == BASIN_ERROR_CANCELLED && calls > 0, "status %d after %d calls", (int)s, calls);
+    CHECK(strstr(basin_last_error(), "cancelled") != NULL, "'%s'", basin_last_error());
+  }
+
+  /* Lock and preserve need labels. */
+  basin_decimate_options_default(&options);
+  options.policy = BASIN_POLICY_LOCK;
+  s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT, "status %d", (int)s);
+  CHECK(strstr(basin_last_error(), "basin_decimate: ") == basin_last_error(), "'%s'", basin_last_error());
+  free(labels);
+  cube_mesh_free(&cube);
+}
+
+/* Every bad input gives its status and a message naming the problem; nothing crashes. */
+static void test_invalid_input(void) {
+  cube_mesh cube;
+  basin_mesh mesh, bad;
+  int32_t labels[12 * 4];
+  basin_decimate_options options;
+  basin_segment_options seg_options;
+  basin_decimate_result result;
+  basin_status s;
+  double* positions;
+  uint32_t* indices;
+  CHECK(cube_mesh_make(2, &cube) == 0, "cube");
+  mesh = view_of(&cube);
+  positions = (double*)malloc(cube.vertex_count * 3 * sizeof(double));
+  indices = (uint32_t*)malloc(cube.face_count * 3 * sizeof(uint32_t));
+  memcpy(positions, cube.positions, cube.vertex_count * 3 * sizeof(double));
+  memcpy(indices, cube.indices, cube.face_count * 3 * sizeof(uint32_t));
+
+  /* NaN coordinate. */
+  bad = mesh;
+  positions[3 * 3 + 1] = NAN;
+  bad.positions = positions;
+  s = basin_segment(&bad, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_MESH, "status %d", (int)s);
+  CHECK(strstr(basin_last_error(), "vertex 3") && strstr(basin_last_error(), "NaN"), "'%s'",
+        basin_last_error());
+  s = basin_decimate(&bad, NULL, BASIN_LABELS_PER_FACE, NULL, NULL, &result);
+  CHECK(s == BASIN_ERROR_INVALID_MESH, "status %d", (int)s);
+  positions[3 * 3 + 1] = INFINITY;
+  s = basin_segment(&bad, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_MESH, "status %d for Inf", (int)s);
+
+  /* Index out of range. */
+  bad = mesh;
+  indices[3 * 5 + 2] = (uint32_t)cube.vertex_count;
+  bad.indices = indices;
+  s = basin_segment(&bad, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_MESH, "status %d", (int)s);
+  CHECK(strstr(basin_last_error(), "face 5") && strstr(basin_last_error(), "out of range"), "'%s'",
+        basin_last_error());
+  indices[3 * 5 + 2] = UINT32_MAX;
+  s = basin_decimate(&bad, NULL, BASIN_LABELS_PER_FACE, NULL, NULL, &result);
+  CHECK(s == BASIN_ERROR_INVALID_MESH && strstr(basin_last_error(), "4294967295"), "status %d '%s'", (int)s,
+        basin_last_error());
+
+  /* Null pointers. */
+  s = basin_segment(NULL, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "mesh is NULL"), "'%s'",
+        basin_last_error());
+  s = basin_segment(&mesh, NULL, BASIN_LABELS_PER_FACE, NULL, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "labels is NULL"), "'%s'",
+        basin_last_error());
+  bad = mesh;
+  bad.indices = NULL;
+  s = basin_segment(&bad, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "indices is NULL"), "'%s'",
+        basin_last_error());
+  bad = mesh;
+  bad.positions = NULL;
+  s = basin_decimate(&bad, NULL, BASIN_LABELS_PER_FACE, NULL, NULL, &result);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "positions is NULL"), "'%s'",
+        basin_last_error());
+  s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, NULL, NULL, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "result is NULL"), "'%s'",
+        basin_last_error());
+
+  /* Zero faces; and faces that are all degenerate. */
+  bad = mesh;
+  bad.face_count = 0;
+  s = basin_segment(&bad, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_MESH && strstr(basin_last_error(), "no faces"), "status %d '%s'", (int)s,
+        basin_last_error());
+  s = basin_decimate(&bad, NULL, BASIN_LABELS_PER_FACE, NULL, NULL, &result);
+  CHECK(s == BASIN_ERROR_INVALID_MESH, "status %d", (int)s);
+  {
+    const uint32_t degenerate[6] = {0, 0, 1, 2, 2, 2};
+    bad = mesh;
+    bad.indices = degenerate;
+    bad.face_count = 2;
+    s = basin_segment(&bad, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+    CHECK(s == BASIN_ERROR_INVALID_MESH && strstr(basin_last_error(), "no face is left"), "status %d '%s'",
+          (int)s, basin_last_error());
+  }
+
+  /* Options out of range, uninitialised or unknown. */
+  basin_decimate_options_default(&options);
+  options.ratio = 2;
+  s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "ratio"), "'%s'", basin_last_error());
+  basin_decimate_options_default(&options);
+  options.policy = (basin_policy)7;
+  s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "policy 7"), "'%s'",
+        basin_last_error());
+  memset(&seg_options, 0, sizeof seg_options);
+  s = basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "basin_segment_options_default"),
+        "'%s'", basin_last_error());
+  basin_segment_options_default(&seg_options);
+  seg_options.threshold = -1;
+  s = basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT, "status %d '%s'", (int)s, basin_last_error());
+  /* An options struct from an older header: only the first fields are the caller's, the rest are defaults. */
+  basin_segment_options_default(&seg_options);
+  seg_options.struct_size = offsetof(basin_segment_options, min_depth);
+  seg_options.min_depth = NAN; /* beyond struct_size: not read */
+  s = basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_OK, "older options struct: %s", basin_last_error());
+  {
+    basin_allocator half = {NULL, NULL, NULL};
+    s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, NULL, &half, &result);
+    CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "allocator"), "'%s'",
+          basin_last_error());
+  }
+  /* A later success clears the message. */
+  s = basin_segment(&mesh, NULL, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_OK && basin_last_error()[0] == '\0', "'%s'", basin_last_error());
+  free(positions);
+  free(indices);
+  cube_mesh_free(&cube);
+}
+
+int main(void) {
+  test_version();
+  test_segment_cube();
+  test_decimate_cube();
+  test_invalid_input();
+  if (failures)
+    fprintf(stderr, "%d check(s) failed\n", failures);
+  else
+    printf("c_api_test: all checks passed\n");
+  return failures > 100 ? 100 : failures;
+}
