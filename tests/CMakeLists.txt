@@ -9,6 +9,7 @@ foreach(src ${BASIN_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE basin_seg basin_decimate GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     BASIN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+    BASIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BASIN_CLI="$<TARGET_FILE:basin>")
   foreach(lib basin_metrics basin_render)
     if(TARGET ${lib})

@@ -1,0 +1,293 @@
+// `basin batch` end to end: one bad file fails alone, a killed run resumes without redoing finished files,
+// changed options or inputs are redone, and the outputs do not depend on -j.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "basin/io.hpp"
+#include "basin/shapes.hpp"
+#include "process_helpers.hpp"
+#include "test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_bytes;
+using test::run_cli;
+
+/// One row of batch.csv, by column name.
+using Row = std::map<std::string, std::string>;
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields{""};
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      fields.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+std::vector<Row> read_csv(const std::string& path) {
+  std::istringstream in(read_bytes(path));
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split_csv_line(line);
+  EXPECT_EQ(line, "input,output,faces_in,faces_out,error,time_s,status,message");
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split_csv_line(line);
+    EXPECT_EQ(f.size(), header.size()) << line;
+    Row r;
+    for (size_t i = 0; i < header.size() && i < f.size(); ++i) r[header[i]] = f[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+size_t count_status(const std::vector<Row>& rows, const std::string& status) {
+  return static_cast<size_t>(std::count_if(rows.begin(), rows.end(), [&](const Row& r) { return r.at("status") == status; }));
+}
+
+/// Small generated meshes in several formats, and the manifest listing them (relative to its folder).
+struct Inputs {
+  test::TempDir dir;
+  std::vector<std::string> names;  ///< file names in dir/in
+  std::vector<size_t> faces;
+  std::string manifest;
+
+  explicit Inputs(int density = 8) {
+    fs::create_directories(dir.path / "in");
+    const char* shapes[] = {"cube", "sphere", "torus", "cylinder", "cad-part", "sphere"};
+    const char* formats[] = {"ply", "obj", "off", "ply", "obj", "stl"};
+    std::string text = "# generated shapes\n\n";
+    for (int i = 0; i < 6; ++i) {
+      ShapeOptions o = test::irregular(density + i, 10 + i);
+      const Shape s = make_shape(shapes[i], o);
+      const std::string name = std::string(shapes[i]) + std::to_string(i) + "." + formats[i];
+      save_mesh(s.mesh, dir.file("in/" + name));
+      names.push_back(name);
+      faces.push_back(s.mesh.n_faces());
+      text += "in/" + name + "\n";
+    }
+    manifest = dir.file("manifest.txt");
+    test::write_text(manifest, text);
+  }
+  std::string out(const std::string& sub, const std::string& name) const { return dir.file(sub + "/" + name); }
+};
+
+std::string batch(const Inputs& in, const std::string& out_dir, const std::string& flags) {
+  return "batch " + in.manifest + " --out-dir " + in.dir.file(out_dir) + " " + flags;
+}
+
+TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
+  Inputs in;
+  // A truncated binary PLY (half its bytes) and a file that does not exist, in the middle of the list.
+  SaveOptions binary;
+  binary.binary = true;
+  save_mesh(make_cube().mesh, in.dir.file("in/whole.ply"), binary);
+  const std::string whole = read_bytes(in.dir.file("in/whole.ply"));
+  test::write_text(in.dir.file("in/truncated.ply"), whole.substr(0, whole.size() / 2));
+  std::string text = read_bytes(in.manifest);
+  const size_t third = text.find("in/", text.find("in/", text.find("in/") + 1) + 1);
+  text.insert(third, "in/truncated.ply\n  in/missing.obj  \n");
+  test::write_text(in.manifest, text);
+
+  EXPECT_EQ(run_cli(batch(in, "out", "--ratio 0.25")), 1) << "a failed file makes the exit code 1";
+  const std::vector<Row> rows = read_csv(in.out("out", "batch.csv"));
+  ASSERT_EQ(rows.size(), in.names.size() + 2);
+  EXPECT_EQ(rows[2].at("input"), in.dir.file("in/truncated.ply")) << "relative to the manifest's folder";
+  EXPECT_EQ(rows[2].at("status"), "failed");
+  EXPECT_NE(rows[2].at("message").find("truncated.ply"), std::string::npos) << rows[2].at("message");
+  EXPECT_EQ(rows[3].at("status"), "failed");
+  EXPECT_NE(rows[3].at("message").find("missing.obj: no such file"), std::string::npos) << rows[3].at("message");
+  EXPECT_FALSE(fs::exists(in.out("out", "truncated.ply")));
+  size_t k = 0;
+  for (const Row& r : rows) {
+    if (r.at("status") == "failed") continue;
+    ASSERT_LT(k, in.names.size());
+    EXPECT_EQ(r.at("status"), "ok") << r.at("input") << ": " << r.at("message");
+    EXPECT_EQ(fs::path(r.at("input")).filename(), in.names[k]) << "rows in manifest order";
+    EXPECT_EQ(std::stoul(r.at("faces_in")), in.faces[k]);
+    const LoadedMesh out = load_mesh(r.at("output"));
+    EXPECT_EQ(std::to_string(out.mesh.n_faces()), r.at("faces_out"));
+    EXPECT_LE(out.mesh.n_faces(), in.faces[k] / 4 + 2);
+    EXPECT_GE(std::stod(r.at("error")), 0.0);
+    EXPECT_EQ(fs::path(r.at("output")).extension(), fs::path(in.names[k]).extension()) << "keeps the input format";
+    ++k;
+  }
+  EXPECT_EQ(k, in.names.size());
+}
+
+/// Output names of the finished files (those with a completion record).
+std::vector<std::string> done_names(const std::string& out_dir) {
+  std::vector<std::string> names;
+  for (const std::string& f : test::list_dir(out_dir + "/.basin-batch")) {
+    if (f.size() > 5 && f.compare(f.size() - 5, 5, ".done") == 0 && f[0] != '.') names.push_back(f.substr(0, f.size() - 5));
+  }
+  return names;
+}
+
+TEST(Batch, KilledRunResumesWithoutRedoingFinishedFiles) {
+  Inputs in(14);
+  ASSERT_EQ(run_cli(batch(in, "clean", "-q")), 0);
+  const std::string out = in.dir.file("out");
+  // Kill the batch (SIGKILL: no chance to clean up) once two files are finished.
+  const pid_t pid = test::spawn_cli({"batch", in.manifest, "--out-dir", out, "-j", "1"});
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  bool finished = false;
+  for (double t0 = test::now_s(); test::now_s() - t0 < 120;) {
+    if (done_names(out).size() >= 2) break;
+    if ((finished = test::exited(pid, &status))) break;
+    test::sleep_ms(2);
+  }
+  if (!finished) {
+    kill(pid, SIGKILL);
+    status = test::wait_for(pid);
+    EXPECT_TRUE(WIFSIGNALED(status));
+  }
+  test::sleep_ms(200);  // a worker dies with the batch; let it
+  const std::vector<std::string> done = done_names(out);
+  ASSERT_GE(done.size(), 2u);
+  if (done.size() == in.names.size()) std::cerr << "the batch finished before the kill; resume is trivial\n";
+  std::map<std::string, fs::file_time_type> mtimes;
+  for (const std::string& n : done) mtimes[n] = fs::last_write_time(out + "/" + n);
+
+  ASSERT_EQ(run_cli(batch(in, "out", "-j 2")), 0);
+  const std::vector<Row> rows = read_csv(out + "/batch.csv");
+  ASSERT_EQ(rows.size(), in.names.size());
+  EXPECT_EQ(count_status(rows, "skipped"), done.size()) << "exactly the finished files are skipped";
+  EXPECT_EQ(count_status(rows, "ok"), in.names.size() - done.size());
+  for (const Row& r : rows) {
+    if (r.at("status") == "skipped") {
+      EXPECT_EQ(std::stoul(r.at("faces_in")), in.faces[&r - rows.data()]) << "the summary comes from the record";
+    }
+  }
+  for (const auto& [name, t] : mtimes) EXPECT_EQ(fs::last_write_time(out + "/" + name), t) << name << " was redone";
+  for (const std::string& name : in.names) {
+    EXPECT_EQ(read_bytes(out + "/" + name), read_bytes(in.out("clean", name))) << name;
+  }
+  for (const std::string& f : test::list_dir(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f << " left behind";
+}
+
+TEST(Batch, ChangedOptionsOrInputsAreRedone) {
+  Inputs in;
+  const std::string out = in.dir.file("out");
+  auto statuses = [&](const std::string& flags) {
+    EXPECT_EQ(run_cli(batch(in, "out", flags)), 0) << flags;
+    std::string s;
+    for (const Row& r : read_csv(out + "/batch.csv")) s += r.at("status")[0];
+    return s;
+  };
+  EXPECT_EQ(statuses("--ratio 0.3"), "oooooo");
+  EXPECT_EQ(statuses("--ratio 0.3"), "ssssss");
+  EXPECT_EQ(statuses("-r 0.3"), "ssssss") << "the same options spelled otherwise";
+  const std::string first = read_bytes(out + "/" + in.names[0]);
+  EXPECT_EQ(statuses("--ratio 0.2"), "oooooo") << "a changed option redoes every file";
+  EXPECT_NE(read_bytes(out + "/" + in.names[0]), first);
+  EXPECT_EQ(statuses("--ratio 0.2 --placement endpoint"), "oooooo");
+  EXPECT_EQ(statuses("--ratio 0.2"), "oooooo");
+  // A changed input (new content, so new size and mtime), a deleted output and an output changed by hand.
+  ShapeOptions o = test::irregular(5, 99);
+  save_mesh(make_cube(o).mesh, in.dir.file("in/" + in.names[1]));
+  fs::remove(out + "/" + in.names[3]);
+  test::write_text(out + "/" + in.names[5], "solid x\nendsolid x\n");
+  EXPECT_EQ(statuses("--ratio 0.2"), "sososo");
+  EXPECT_EQ(statuses("--ratio 0.2 --force"), "oooooo");
+}
+
+TEST(Batch, OutputsAreTheSameForAnyJobCountAndMatchDecimate) {
+  Inputs in;
+  // One mesh above the size where the library's passes run in parallel (20,000 elements), so -j 1 (two
+  // OpenMP threads) and -j 2 (one per worker) take different paths through it.
+  save_mesh(make_sphere(test::irregular(58, 3)).mesh, in.dir.file("in/large.ply"));
+  test::write_text(in.manifest, read_bytes(in.manifest) + "in/large.ply\n");
+  in.names.push_back("large.ply");
+  const std::string flags = "--ratio 0.2 --preserve-boundaries -q";
+  ASSERT_EQ(run_cli(batch(in, "j1", flags + " -j 1")), 0);
+  ASSERT_EQ(run_cli(batch(in, "j2", flags + " -j 2")), 0);
+  for (const std::string& name : in.names) {
+    const std::string a = read_bytes(in.out("j1", name));
+    EXPECT_FALSE(a.empty()) << name;
+    EXPECT_EQ(a, read_bytes(in.out("j2", name))) << name << ": -j 1 and -j 2 (two runs) differ";
+  }
+  // The batch does what `basin decimate` does to each file.
+  ASSERT_EQ(run_cli("decimate " + in.dir.file("in/" + in.names[0]) + " " + in.dir.file("single.ply") + " " + flags), 0);
+  EXPECT_EQ(read_bytes(in.dir.file("single.ply")), read_bytes(in.out("j1", in.names[0])));
+}
+
+TEST(Batch, SegmentsNamesCollisionsAndReadsStdin) {
+  test::TempDir dir;
+  for (const char* sub : {"a", "b", "c"}) fs::create_directories(dir.path / sub);
+  save_mesh(make_cube(test::irregular(6, 1)).mesh, dir.file("a/part.obj"));
+  save_mesh(make_sphere(test::irregular(6, 2)).mesh, dir.file("b/part.ply"));
+  save_mesh(make_torus(test::irregular(6, 3)).mesh, dir.file("c/part.off"));
+  save_mesh(make_cylinder(test::irregular(6, 4)).mesh, dir.file("c/part-2.stl"));
+  // Read from stdin: relative to the working directory.
+  test::write_text(dir.file("list.txt"), "a/part.obj\nb/part.ply\nc/part.off\nc/part-2.stl\n");
+  const std::string cmd = "cd " + dir.path.string() + " && " + BASIN_CLI +
+                          " batch - --out-dir out --command segment --format ply -q < list.txt >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::vector<Row> rows = read_csv(dir.file("out/batch.csv"));
+  ASSERT_EQ(rows.size(), 4u);
+  // First come keeps the name; later ones take the next free suffix (part-2 is an input's own name).
+  EXPECT_EQ(rows[0].at("output"), "out/part.ply");
+  EXPECT_EQ(rows[1].at("output"), "out/part-3.ply");
+  EXPECT_EQ(rows[2].at("output"), "out/part-4.ply");
+  EXPECT_EQ(rows[3].at("output"), "out/part-2.ply");
+  for (const Row& r : rows) {
+    EXPECT_EQ(r.at("status"), "ok") << r.at("message");
+    EXPECT_EQ(r.at("faces_in"), r.at("faces_out"));
+    EXPECT_NE(r.at("message").find("regions"), std::string::npos) << r.at("message");
+    EXPECT_EQ(load_mesh(dir.file(r.at("output"))).mesh.n_faces(), std::stoul(r.at("faces_in")));
+  }
+  EXPECT_EQ(rows[0].at("message"), "6 regions") << "the cube's six sides";
+}
+
+TEST(Batch, TheSlurmExampleDoesTheSameWork) {
+  Inputs in(5);
+  ASSERT_EQ(run_cli(batch(in, "batch", "--ratio 0.3 -q")), 0);
+  // Task 3 of the array: the third entry of the manifest (comments and blank lines do not count).
+  const std::string cmd = "SLURM_ARRAY_TASK_ID=3 BASIN=" + std::string(BASIN_CLI) + " " + BASIN_SOURCE_DIR +
+                          "/examples/slurm-batch.sh " + in.manifest + " " + in.dir.file("slurm") +
+                          " --ratio 0.3 >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(test::list_dir(in.dir.file("slurm")), (std::vector<std::string>{in.names[2], in.names[2] + ".json"}));
+  EXPECT_EQ(read_bytes(in.out("slurm", in.names[2])), read_bytes(in.out("batch", in.names[2])));
+}
+
+TEST(Batch, RefusesBadUsageAndBadManifests) {
+  Inputs in(4);
+  EXPECT_EQ(run_cli(batch(in, "out", "--command simplify")), 2);
+  EXPECT_EQ(run_cli(batch(in, "out", "--command segment --ratio 0.5")), 2) << "a decimate flag for segment";
+  EXPECT_EQ(run_cli(batch(in, "out", "-j -1")), 2);
+  EXPECT_EQ(run_cli(batch(in, "out", "--ratio 2")), 2);
+  EXPECT_EQ(run_cli(batch(in, "out", "--format xyz")), 2);
+  EXPECT_EQ(run_cli("batch " + in.dir.file("none.txt") + " --out-dir " + in.dir.file("out")), 1);
+  EXPECT_EQ(run_cli("batch " + in.manifest), 2) << "--out-dir is required";
+  test::write_text(in.dir.file("file"), "x");
+  EXPECT_EQ(run_cli("batch " + in.manifest + " --out-dir " + in.dir.file("file")), 2);
+  EXPECT_FALSE(fs::exists(in.dir.file("out"))) << "nothing written on bad usage";
+  // The output folder is the inputs' folder: each output would overwrite its input, and fails alone.
+  EXPECT_EQ(run_cli("batch " + in.manifest + " --out-dir " + in.dir.file("in") + " -q"), 1);
+  for (const Row& r : read_csv(in.dir.file("in/batch.csv"))) {
+    EXPECT_EQ(r.at("status"), "failed");
+    EXPECT_NE(r.at("message").find("refusing to overwrite the input"), std::string::npos) << r.at("message");
+  }
+}
+
+}  // namespace
+}  // namespace basin

@@ -1,0 +1,590 @@
+// `basin batch MANIFEST --out-dir DIR`: the work of `basin decimate` (or `basin segment`) over a list of files,
+// N at a time, resumable, with a summary DIR/batch.csv.
+//
+// Each file runs in its own forked worker process: a file that crashes or exhausts memory fails alone, and
+// the worker's OpenMP passes get their share of the cores (no oversubscription with -j > 1). A file's output
+// is complete once DIR/.basin-batch/NAME.done exists and matches: it is written after the output's rename and
+// records what the output was made from (basin version, options, input path, size and mtime) and the output's
+// own size and mtime, so a killed run resumes where it stopped and a changed input or option is redone.
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cctype>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "basin/error.hpp"
+#include "cli.hpp"
+#include "mesh_work.hpp"
+
+#ifndef BASIN_VERSION
+#define BASIN_VERSION "0.0.0"
+#endif
+
+namespace basin::cli {
+
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+const char* const kStateDir = ".basin-batch";
+const char* const kCsvHeader = "input,output,faces_in,faces_out,error,time_s,status,message\n";
+
+struct BatchArgs {
+  std::string manifest, out_dir, command = "decimate", format;
+  int jobs = 1;
+  bool quiet = false, force = false;
+  DecimateWork work;  ///< decimate's work flags; `--command segment` uses their seg, load and binary
+  CLI::App* app = nullptr;
+};
+
+enum class Status { kPending, kOk, kFailed, kSkipped };
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kFailed: return "failed";
+    case Status::kSkipped: return "skipped";
+    default: return "pending";
+  }
+}
+
+struct Job {
+  int line = 0;         ///< line in the manifest
+  std::string input;    ///< as opened: relative entries joined to the manifest's folder
+  std::string name;     ///< output file name in DIR
+  std::string output;   ///< DIR/name
+  std::string key;      ///< what the output is made from (done_key)
+  Status status = Status::kPending;
+  FileResult result;
+  double seconds = 0;
+  std::string message;
+};
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+}
+
+/// The manifest's entries (line, path as written): blank lines and lines starting with '#' skipped.
+std::vector<std::pair<int, std::string>> read_manifest(const std::string& manifest, fs::path& base) {
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  base.clear();  // stdin: relative paths are relative to the working directory
+  if (manifest != "-") {
+    std::error_code ec;
+    if (!fs::exists(manifest, ec)) throw IoError(IoError::Kind::kNotFound, manifest, "no such file");
+    if (fs::is_directory(manifest, ec)) throw IoError(IoError::Kind::kUnreadable, manifest, "is a directory");
+    file.open(manifest);
+    if (!file) throw IoError(IoError::Kind::kUnreadable, manifest, "cannot be opened for reading");
+    in = &file;
+    base = fs::path(manifest).parent_path();
+  }
+  std::vector<std::pair<int, std::string>> entries;
+  std::string line;
+  for (int n = 1; std::getline(*in, line); ++n) {
+    const std::string t = trim(line);
+    if (!t.empty() && t[0] != '#') entries.emplace_back(n, t);
+  }
+  if (in->bad()) throw IoError(IoError::Kind::kUnreadable, manifest, "read error");
+  return entries;
+}
+
+/// Output names: DIR/<stem>.<ext> (the input's extension unless --format). The first input in manifest order
+/// to want a name gets it; a later one of the same name gets <stem>-2.<ext>, -3, ... (the first not taken
+/// by any input), so the names depend only on the manifest.
+void assign_names(std::vector<Job>& jobs, const std::string& format) {
+  std::set<std::string> taken;
+  std::vector<Job*> later;
+  auto natural = [&](const Job& j) {
+    const fs::path p(j.input);
+    return p.stem().string() + (format.empty() ? p.extension().string() : "." + format);
+  };
+  for (Job& j : jobs) {
+    if (j.status == Status::kFailed) continue;
+    j.name = natural(j);
+    if (!taken.insert(j.name).second) later.push_back(&j);
+  }
+  for (Job* j : later) {
+    const fs::path p(j->name);
+    for (int k = 2;; ++k) {
+      const std::string candidate = p.stem().string() + "-" + std::to_string(k) + p.extension().string();
+      if (taken.insert(candidate).second) {
+        j->name = candidate;
+        break;
+      }
+    }
+  }
+}
+
+struct Stamp {
+  bool exists = false;
+  long long size = 0, mtime_ns = 0;
+};
+
+Stamp stamp(const std::string& path) {
+  struct stat st{};
+  Stamp s;
+  if (::stat(path.c_str(), &st) != 0) return s;
+  s.exists = true;
+  s.size = static_cast<long long>(st.st_size);
+  s.mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  return s;
+}
+
+std::string exact(double x) {
+  std::ostringstream s;
+  s << std::setprecision(17) << x;
+  return s.str();
+}
+
+/// Every option that shapes an output, resolved (so `-r 0.1` and `--ratio 0.1` agree, and a changed library
+/// default is seen), then the flags as given (CLI11's canonical spelling).
+std::string options_key(const BatchArgs& a) {
+  std::ostringstream k;
+  k << "command " << a.command << "\nformat " << a.format << "\nbinary " << a.work.binary << "\n";
+  const LoadOptions load = a.work.load.to_options();
+  k << "weld " << load.weld << " " << exact(load.weld_tolerance) << "\n";
+  if (a.command == "decimate") {
+    // Every field of DecimateOptions that changes the output (not `threads`): keep this list with the struct.
+    const DecimateOptions o = a.work.to_options();
+    k << "decimate ratio " << exact(o.ratio) << " target " << o.target_faces << " max_error " << exact(o.max_error)
+      << " absolute " << o.max_error_absolute << " policy " << to_string(o.policy) << " placement "
+      << to_string(o.placement) << " cost " << static_cast<int>(o.cost) << " curvature_weight "
+      << exact(o.curvature_weight) << " keep_borders " << o.keep_borders << " curve_weight "
+      << exact(o.curve_weight) << " crease_weight " << exact(o.crease_weight) << " corner_angle "
+      << exact(o.corner_angle_deg) << " feature_angle " << exact(o.feature_angle_deg) << " max_normal_angle "
+      << exact(o.max_normal_angle_deg) << " min_quality " << exact(o.min_quality) << "\n";
+    if (a.work.segments()) {
+      const CreaseMergeOptions c = a.work.crease.to_options();
+      k << "crease_merge " << a.work.crease.enabled(a.work.seg.segment_mode()) << " fraction "
+        << exact(c.min_crease_fraction) << " angle " << exact(c.crease_angle_deg) << "\n";
+    }
+  }
+  if (a.command == "segment" || a.work.segments()) {
+    const SegmentOptions s = a.work.seg.to_options();
+    k << "segment height " << to_string(s.height) << " graph " << to_string(s.graph) << " threshold "
+      << exact(s.threshold) << " min_depth " << exact(s.min_depth) << " regions " << s.regions << " flat "
+      << exact(s.flat) << " smooth " << s.smooth << " feature_angle " << exact(s.feature_angle_deg)
+      << " saliency " << to_string(s.saliency) << " noise " << exact(s.noise) << " " << s.noise_seed
+      << " automatic " << (a.command == "segment" && a.work.seg.automatic_count()) << "\n";
+  }
+  // The flags given, minus those of the batch itself and the thread count (they do not change an output).
+  static const std::set<std::string> kBatchOnly = {"MANIFEST", "out-dir", "jobs", "quiet", "force", "threads"};
+  std::istringstream given(a.app->config_to_str(false, false));
+  for (std::string line; std::getline(given, line);) {
+    const std::string name = trim(line.substr(0, line.find('=')));
+    if (!line.empty() && kBatchOnly.count(name) == 0) k << "flag " << line << "\n";
+  }
+  return k.str();
+}
+
+/// What `job`'s output is made from; its .done record starts with this.
+std::string done_key(const Job& j, const std::string& options) {
+  std::error_code ec;
+  const Stamp in = stamp(j.input);
+  std::ostringstream k;
+  k << "basin " << BASIN_VERSION << "\ninput " << fs::weakly_canonical(j.input, ec).string() << "\ninput_size "
+    << in.size << "\ninput_mtime_ns " << in.mtime_ns << "\n"
+    << options;
+  return k.str();
+}
+
+std::string done_path(const BatchArgs& a, const Job& j) {
+  return (fs::path(a.out_dir) / kStateDir / (j.name + ".done")).string();
+}
+
+/// The record written after the output's rename: the key, then the output's stamp and the summary.
+std::string done_record(const Job& j, const FileResult& r, const Stamp& out) {
+  std::ostringstream s;
+  s << j.key << "--\n"
+    << out.size << " " << out.mtime_ns << "\n"
+    << r.faces_in << " " << r.faces_out << " " << r.regions << " " << exact(r.error) << "\n";
+  return s.str();
+}
+
+/// True when `j`'s output is complete and up to date: its record matches the key and the output is the file
+/// the record describes. Fills in the summary from the record.
+bool up_to_date(const BatchArgs& a, Job& j) {
+  std::ifstream in(done_path(a, j), std::ios::binary);
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  if (s.compare(0, j.key.size(), j.key) != 0 || s.compare(j.key.size(), 3, "--\n") != 0) return false;
+  std::istringstream rest(s.substr(j.key.size() + 3));
+  Stamp recorded;
+  std::string error;
+  FileResult r;
+  if (!(rest >> recorded.size >> recorded.mtime_ns >> r.faces_in >> r.faces_out >> r.regions >> error)) return false;
+  const Stamp out = stamp(j.output);
+  if (!out.exists || out.size != recorded.size || out.mtime_ns != recorded.mtime_ns) return false;
+  r.error = std::strtod(error.c_str(), nullptr);
+  j.result = r;
+  return true;
+}
+
+/// Removes temporaries a killed writer left for this batch's outputs: save_mesh writes
+/// ".<stem>.tmp<8 hex digits><ext>" beside the target. Also the state folder's own temporaries.
+void remove_stale_temporaries(const BatchArgs& a, const std::vector<Job>& jobs) {
+  std::set<std::string> names;
+  for (const Job& j : jobs) names.insert(j.name);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(a.out_dir, ec)) {
+    const std::string f = e.path().filename().string();
+    const std::string ext = e.path().extension().string();
+    if (f.size() < 1 + 12 + ext.size() || f[0] != '.') continue;
+    const std::string rest = f.substr(0, f.size() - ext.size());
+    const std::string tag = rest.substr(rest.size() - 12);
+    const bool hex = std::all_of(tag.begin() + 4, tag.end(), [](char c) { return std::isxdigit(c) != 0; });
+    if (tag.compare(0, 4, ".tmp") != 0 || !hex) continue;
+    if (names.count(rest.substr(1, rest.size() - 13) + ext)) fs::remove(e.path(), ec);
+  }
+  for (const auto& e : fs::directory_iterator(fs::path(a.out_dir) / kStateDir, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f[0] == '.' && f.find(".tmp") != std::string::npos) fs::remove(e.path(), ec);
+  }
+}
+
+std::string one_line(std::string s) {
+  std::replace_if(s.begin(), s.end(), [](char c) { return c == '\n' || c == '\r' || c == '\t'; }, ' ');
+  return s;
+}
+
+/// Runs one file (in a worker process) and returns its result as one tab-separated line.
+std::string work_one(const BatchArgs& a, const Job& j) {
+  std::string status = "failed", message;
+  FileResult r;
+  try {
+    std::error_code ec;
+    fs::remove(done_path(a, j), ec);  // from here until the new record, the output is not up to date
+    if (a.command == "segment") {
+      SegmentWork w;
+      w.seg = a.work.seg;
+      w.load = a.work.load;
+      w.binary = a.work.binary;
+      r = w.run(j.input, j.output);
+      message = std::to_string(r.regions) + " regions";
+    } else {
+      r = a.work.run(j.input, j.output);
+      message = "stop: " + r.stop;
+      if (r.regions > 0) message += ", " + std::to_string(r.regions) + " regions";
+    }
+    for (const std::string& w : r.warnings) message += "; warning: " + w;
+    write_file_atomic(done_path(a, j), done_record(j, r, stamp(j.output)));
+    status = "ok";
+  } catch (const std::bad_alloc&) {
+    message = j.input + ": out of memory";
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  std::ostringstream s;
+  s << status << "\t" << r.faces_in << "\t" << r.faces_out << "\t" << r.regions << "\t" << exact(r.error) << "\t"
+    << one_line(message) << "\n";
+  return s.str();
+}
+
+void parse_result(Job& j, const std::string& line, int wait_status) {
+  std::istringstream in(line);
+  std::string status, error;
+  FileResult r;
+  if (in >> status >> r.faces_in >> r.faces_out >> r.regions >> error && (status == "ok" || status == "failed")) {
+    in.get();
+    std::getline(in, j.message);
+    r.error = std::strtod(error.c_str(), nullptr);
+    j.result = r;
+    j.status = status == "ok" ? Status::kOk : Status::kFailed;
+    return;
+  }
+  j.status = Status::kFailed;
+  if (WIFSIGNALED(wait_status)) {
+    const int sig = WTERMSIG(wait_status);
+    j.message = j.input + ": worker killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+  } else {
+    j.message = j.input + ": worker exited with status " +
+                std::to_string(WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1) + " and no result";
+  }
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos && trim(s) == s) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string csv_row(const Job& j) {
+  std::ostringstream s;
+  const bool counted = j.status != Status::kFailed;
+  s << csv_field(j.input) << "," << csv_field(j.output) << ",";
+  if (counted) s << j.result.faces_in << "," << j.result.faces_out;
+  else s << ",";
+  s << ",";
+  if (counted && std::isfinite(j.result.error)) s << std::setprecision(6) << j.result.error;
+  s << "," << std::fixed << std::setprecision(3) << j.seconds << "," << to_string(j.status) << ","
+    << csv_field(j.message) << "\n";
+  return s.str();
+}
+
+/// One line per file on stderr.
+void progress(const BatchArgs& a, const Job& j, size_t done, size_t total) {
+  if (a.quiet && j.status != Status::kFailed) return;
+  std::ostringstream s;
+  s << "basin batch: [" << done << "/" << total << "] " << j.input << ": " << to_string(j.status);
+  if (j.status == Status::kFailed) {
+    s << ": " << j.message;
+  } else {
+    s << ", " << j.result.faces_in << " -> " << j.result.faces_out << " faces";
+    if (j.status == Status::kOk) s << ", " << std::fixed << std::setprecision(2) << j.seconds << " s";
+    s << " -> " << j.output;
+  }
+  std::cerr << s.str() << "\n";
+}
+
+/// Holds DIR/.basin-batch/lock for the process's life: one batch per output folder at a time.
+void lock_out_dir(const BatchArgs& a) {
+  const std::string path = (fs::path(a.out_dir) / kStateDir / "lock").string();
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd < 0) throw IoError(IoError::Kind::kWrite, path, std::string("cannot be created (") + strerror(errno) + ")");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    throw IoError(IoError::Kind::kWrite, a.out_dir, "another basin batch is writing to this folder (" + path + ")");
+  }
+  // The descriptor stays open (and the lock held) until exit; workers inherit it and die with the batch.
+}
+
+struct Worker {
+  pid_t pid = -1;
+  int fd = -1;
+  size_t job = 0;
+  std::string out;
+  Clock::time_point start;
+};
+
+/// Forks a worker for `job`: it runs the file, writes its result line to a pipe and exits.
+Worker start_worker(const BatchArgs& a, std::vector<Job>& jobs, size_t job, int jobs_in_parallel) {
+  int fds[2];
+  Worker w;
+  w.job = job;
+  w.start = Clock::now();
+  std::cout.flush();
+  std::cerr.flush();
+  if (::pipe(fds) != 0) throw IoError(IoError::Kind::kWrite, a.out_dir, std::string("pipe: ") + strerror(errno));
+  const pid_t parent = ::getpid();
+  w.pid = ::fork();
+  if (w.pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw IoError(IoError::Kind::kWrite, a.out_dir, std::string("cannot start a worker (fork: ") + strerror(errno) + ")");
+  }
+  if (w.pid == 0) {
+#ifdef __linux__
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed batch takes its workers with it
+#endif
+    if (::getppid() != parent) ::_exit(3);
+    ::close(fds[0]);
+#ifdef _OPENMP
+    // Each worker gets its share of the cores for the library's OpenMP passes.
+    if (jobs_in_parallel > 1) omp_set_num_threads(std::max(1, omp_get_max_threads() / jobs_in_parallel));
+#else
+    (void)jobs_in_parallel;
+#endif
+    const std::string line = work_one(a, jobs[job]);
+    size_t off = 0;
+    while (off < line.size()) {
+      const ssize_t n = ::write(fds[1], line.data() + off, line.size() - off);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) ::_exit(4);
+      off += static_cast<size_t>(n);
+    }
+    ::_exit(0);  // no destructors or atexit handlers of the parent's state
+  }
+  ::close(fds[1]);
+  w.fd = fds[0];
+  return w;
+}
+
+int run_batch(BatchArgs& a) {
+  const auto t0 = Clock::now();
+  if (a.command != "decimate" && a.command != "segment") throw OptionError("--command must be decimate or segment");
+  if (a.command == "segment") {
+    for (const char* f : {"--ratio", "--faces", "--max-error", "--absolute", "--preserve-boundaries", "--placement",
+                          "--threads", "--keep-smooth-boundaries", "--crease-fraction", "--crease-merge-angle"}) {
+      if (a.app->count(f) > 0) throw UsageError(std::string(f) + " applies to --command decimate only");
+    }
+  }
+  if (a.jobs < 0) throw OptionError("-j must be >= 0 (0: one per core)");
+  if (a.jobs == 0) a.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!a.format.empty() && a.format[0] == '.') a.format.erase(0, 1);
+  if (!a.format.empty()) {
+    std::string f = a.format;
+    std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return std::tolower(c); });
+    const auto formats = readable_formats();
+    if (std::find(formats.begin(), formats.end(), f) == formats.end() || f.find('/') != std::string::npos) {
+      throw OptionError("--format: unknown mesh format '" + a.format + "'");
+    }
+  }
+  const std::string options = options_key(a);  // checks every flag before any file is touched
+
+  fs::path base;
+  const auto entries = read_manifest(a.manifest, base);
+  std::vector<Job> jobs;
+  std::map<std::string, int> first_line;
+  for (const auto& [line, path] : entries) {
+    Job j;
+    j.line = line;
+    j.input = (fs::path(path).is_absolute() || base.empty() ? fs::path(path) : base / path).lexically_normal().string();
+    std::error_code ec;
+    const std::string canonical = fs::weakly_canonical(j.input, ec).string();
+    const auto seen = first_line.emplace(ec ? j.input : canonical, line);
+    if (!seen.second) {
+      j.status = Status::kFailed;
+      j.message = j.input + ": listed twice in the manifest (first on line " + std::to_string(seen.first->second) + ")";
+    }
+    jobs.push_back(std::move(j));
+  }
+  assign_names(jobs, a.format);
+  ensure_dir(a.out_dir);
+  ensure_dir((fs::path(a.out_dir) / kStateDir).string());
+  lock_out_dir(a);
+  remove_stale_temporaries(a, jobs);
+
+  const std::string csv_path = (fs::path(a.out_dir) / "batch.csv").string();
+  write_file_atomic(csv_path, kCsvHeader);
+  std::FILE* csv = std::fopen(csv_path.c_str(), "a");
+  if (!csv) throw IoError(IoError::Kind::kWrite, csv_path, "cannot be opened for appending");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_guard(csv, std::fclose);
+  size_t finished = 0;
+  auto record = [&](const Job& j) {
+    const std::string row = csv_row(j);
+    if (std::fputs(row.c_str(), csv) < 0 || std::fflush(csv) != 0) {
+      throw IoError(IoError::Kind::kWrite, csv_path, "cannot be written (disk full?)");
+    }
+    progress(a, j, ++finished, jobs.size());
+  };
+
+  std::vector<size_t> todo;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    Job& j = jobs[i];
+    if (j.status == Status::kFailed) {
+      record(j);
+      continue;
+    }
+    j.output = (fs::path(a.out_dir) / j.name).string();
+    j.key = done_key(j, options);
+    if (!a.force && up_to_date(a, j)) {
+      j.status = Status::kSkipped;
+      j.message = "up to date";
+      record(j);
+    } else {
+      todo.push_back(i);
+    }
+  }
+  if (jobs.empty()) std::cerr << "basin batch: " << a.manifest << ": warning: no inputs\n";
+
+  const int parallel = static_cast<int>(std::min<size_t>(static_cast<size_t>(a.jobs), std::max<size_t>(1, todo.size())));
+  std::vector<Worker> running;
+  size_t next = 0;
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && running.size() < static_cast<size_t>(parallel)) {
+      running.push_back(start_worker(a, jobs, todo[next++], parallel));
+    }
+    std::vector<pollfd> fds;
+    for (const Worker& w : running) fds.push_back({w.fd, POLLIN, 0});
+    if (::poll(fds.data(), fds.size(), -1) < 0 && errno != EINTR) {
+      throw IoError(IoError::Kind::kUnreadable, a.out_dir, std::string("poll: ") + strerror(errno));
+    }
+    for (size_t k = fds.size(); k-- > 0;) {
+      if (fds[k].revents == 0) continue;
+      Worker& w = running[k];
+      char buf[4096];
+      const ssize_t n = ::read(w.fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n > 0) {
+        w.out.append(buf, static_cast<size_t>(n));
+        continue;
+      }
+      // End of the pipe: the worker is done (or dead).
+      ::close(w.fd);
+      int status = 0;
+      while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      Job& j = jobs[w.job];
+      j.seconds = std::chrono::duration<double>(Clock::now() - w.start).count();
+      parse_result(j, w.out, status);
+      record(j);
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+  }
+
+  // The final summary in manifest order (rows were appended in the order files finished).
+  std::string text = kCsvHeader;
+  size_t ok = 0, skipped = 0, failed = 0;
+  for (const Job& j : jobs) {
+    text += csv_row(j);
+    ok += j.status == Status::kOk;
+    skipped += j.status == Status::kSkipped;
+    failed += j.status == Status::kFailed;
+  }
+  csv_guard.reset();
+  write_file_atomic(csv_path, text);
+  if (!a.quiet) {
+    std::cerr << "basin batch: " << ok << " ok, " << skipped << " skipped, " << failed << " failed in " << std::fixed
+              << std::setprecision(1) << std::chrono::duration<double>(Clock::now() - t0).count()
+              << " s; summary in " << csv_path << "\n";
+  }
+  return failed > 0 ? kExitBadInput : kExitOk;
+}
+
+void add_batch_command(CLI::App& app, std::function<int()>* run) {
+  auto args = std::make_shared<BatchArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "batch", "Run decimate (or segment) over a manifest of files, in parallel, resumable, with a batch.csv");
+  args->app = sub;
+  sub->add_option("MANIFEST", args->manifest,
+                  "Text file of input paths, one per line (blank lines and # comments skipped; relative paths are "
+                  "relative to its folder), or - for stdin (relative to the working directory)")
+      ->required();
+  sub->add_option("--out-dir,-o", args->out_dir, "Folder of the outputs, batch.csv and .basin-batch/")->required();
+  sub->add_option("--jobs,-j", args->jobs, "Files in parallel (worker processes); 0: one per core")
+      ->capture_default_str();
+  sub->add_option("--command", args->command, "Work per file: decimate or segment, with that command's flags")
+      ->capture_default_str();
+  sub->add_option("--format", args->format, "Output format (obj, off, ply, stl); default: the input's extension");
+  sub->add_flag("--force", args->force, "Redo every file, even those up to date");
+  sub->add_flag("--quiet,-q", args->quiet, "No progress lines (failures still print)");
+  args->work.add_to(*sub);
+  sub->callback([run, args] {
+    args->work.finish_parse();
+    *run = [args] { return run_batch(*args); };
+  });
+}
+
+const CommandRegistrar kRegisterBatch(30, add_batch_command);
+}  // namespace
+
+}  // namespace basin::cli
