@@ -103,12 +103,21 @@ T read_options(const T* given, void (*defaults)(T*), const char* name) {
   return options;
 }
 
-template <class Enum>
-Enum checked_enum(int value, int count, const char* what) {
+// C lets an enum object hold any int; in C++ reading a value outside the enumerators' range as the enum type
+// is undefined. So a caller's enum field is read as its bytes, checked, and only then converted.
+static_assert(sizeof(basin_policy) == sizeof(int) && sizeof(basin_height) == sizeof(int),
+              "basin.h's enums are int-sized, as C compilers make them");
+
+/// The caller's enum `field` as Out (a C++ enum, or the C enum itself), if it is one of the first `count`
+/// values.
+template <class Out, class CEnum>
+Out checked_enum(const CEnum& field, int count, const char* what) {
+  int value = 0;
+  std::memcpy(&value, &field, sizeof value);
   if (value < 0 || value >= count) {
     throw ArgumentError(std::string(what) + " " + std::to_string(value) + " is not a valid value");
   }
-  return static_cast<Enum>(value);
+  return static_cast<Out>(value);
 }
 
 basin::SegmentOptions segment_options(const basin_segment_options& o) {
