@@ -29,3 +29,20 @@ target_link_libraries(c_api_test PRIVATE basin_c_shared m)
 basin_warnings(c_api_test)
 add_test(NAME c_api_test COMMAND c_api_test)
 set_tests_properties(c_api_test PROPERTIES TIMEOUT 120)
+
+# The installed package: tests/install/install_test.cmake installs this build into a fresh prefix outside the
+# source tree, builds tests/consumer/ against it with find_package(basin) and with pkg-config, and runs it. In
+# the sanitizer build the consumer is instrumented the same way (a program linking instrumented libraries must
+# load the sanitizer runtime first).
+set(basin_consumer_flags "")
+if(BASIN_SANITIZE)
+  set(basin_consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+endif()
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
+                 -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 "-DEXTRA_FLAGS=${basin_consumer_flags}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
