@@ -14,6 +14,7 @@ option(BASIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(BASIN_WERROR "Treat warnings in project code as errors" OFF)
 option(BASIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BASIN_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(BASIN_BUILD_PYTHON "Build the Python module (pybind11); skipped with a message when pybind11 is missing" ON)
 option(BASIN_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
 
 find_package(OpenMesh REQUIRED)
@@ -58,6 +59,9 @@ add_subdirectory(libseg)
 add_subdirectory(libdecimate)
 add_subdirectory(tools)
 add_subdirectory(capi)
+if(BASIN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BASIN_BUILD_TESTS)
   enable_testing()

@@ -38,11 +38,44 @@ set(basin_consumer_flags "")
 if(BASIN_SANITIZE)
   set(basin_consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
 endif()
+set(basin_install_python "")
+if(BASIN_PYTHON_BUILT AND NOT BASIN_SANITIZE)
+  set(basin_install_python -DPYTHON=${BASIN_PYTHON_EXECUTABLE} -DPYTHON_DIR=${BASIN_PYTHON_INSTALL_DIR})
+endif()
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
                  -DC_COMPILER=${CMAKE_C_COMPILER} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-                 "-DEXTRA_FLAGS=${basin_consumer_flags}"
+                 "-DEXTRA_FLAGS=${basin_consumer_flags}" ${basin_install_python}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
 
+# The Python module, with the system python and numpy (exit 77, a skip, where numpy is missing). In the
+# sanitizer build python itself is not instrumented, so the runtimes are preloaded for the module, and leak
+# checking is off: the interpreter never frees some of its own allocations at exit. Buffer and UB checks stay on
+# (the C API test checks the same library calls for leaks).
+if(BASIN_PYTHON_BUILT)
+  set(basin_python_env "PYTHONPATH=${BASIN_PYTHON_MODULE_DIR}")
+  set(basin_python_test ON)
+  if(BASIN_SANITIZE)
+    set(basin_python_test OFF)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_lib
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_lib
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      if(IS_ABSOLUTE "${asan_lib}" AND EXISTS "${asan_lib}" AND IS_ABSOLUTE "${ubsan_lib}" AND EXISTS "${ubsan_lib}")
+        list(APPEND basin_python_env "LD_PRELOAD=${asan_lib} ${ubsan_lib}"
+             "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+        set(basin_python_test ON)
+      endif()
+    endif()
+    if(NOT basin_python_test)
+      message(STATUS "basin: python_module test off in this sanitizer build (no libasan.so to preload)")
+    endif()
+  endif()
+  if(basin_python_test)
+    add_test(NAME python_module COMMAND ${BASIN_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_basin.py)
+    set_tests_properties(python_module PROPERTIES ENVIRONMENT "${basin_python_env}" SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endif()
+endif()

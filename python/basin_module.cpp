@@ -1,0 +1,437 @@
+// The Python module `basin`: segmentation, decimation, IO and shape generators over numpy arrays.
+//
+// Arrays in are read where they lie when they are C-contiguous float64 (positions) and int32/uint32/int64
+// (indices); other layouts and dtypes are converted by numpy first. Arrays out are the library's own buffers,
+// handed over without a copy: each owns its std::vector through a capsule. The GIL is released while the
+// library works, so Python threads can run meshes in parallel. Library errors become basin.MeshError,
+// basin.OptionError, basin.IoError (all basin.Error) with the library's message.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "basin/decimate.hpp"
+#include "basin/error.hpp"
+#include "basin/io.hpp"
+#include "basin/mesh.hpp"
+#include "basin/parts.hpp"
+#include "basin/segment.hpp"
+#include "basin/shapes.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// ---- Arrays in ----
+
+/// Positions as an (n, 3) float64 array: no copy when the caller's array is already one, C-contiguous.
+std::vector<double> read_positions(const py::handle& v_in) {
+  auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v_in);
+  if (!v) throw py::type_error("V must be an array of numbers of shape (n, 3)");
+  if (v.ndim() != 2 || v.shape(1) != 3) {
+    std::string shape;
+    for (py::ssize_t i = 0; i < v.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(v.shape(i));
+    throw py::value_error("V must have shape (n, 3), not (" + shape + ")");
+  }
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+template <class T>
+void copy_indices(const py::array& a, size_t vertex_count, std::vector<int32_t>& out) {
+  const auto typed = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!typed) throw py::type_error("F could not be read as integers");
+  const T* p = typed.data();
+  out.resize(static_cast<size_t>(typed.size()));
+  for (size_t i = 0; i < out.size(); ++i) {
+    const T v = p[i];
+    // One comparison for either signedness: a negative value wraps to a huge unsigned one.
+    if (static_cast<uint64_t>(v) >= vertex_count) {
+      throw basin::MeshError(
+          "face " + std::to_string(i / 3) + " uses vertex index " + std::to_string(v) + ", out of range" +
+          (vertex_count == 0 ? std::string(" (no vertices)") : " 0.." + std::to_string(vertex_count - 1)));
+    }
+    out[i] = static_cast<int32_t>(v);
+  }
+}
+
+/// Triangle indices as an (m, 3) integer array, each below vertex_count.
+std::vector<int32_t> read_indices(const py::handle& f_in, size_t vertex_count) {
+  py::array f = py::array::ensure(f_in);
+  if (!f) throw py::type_error("F must be an array of integers of shape (m, 3)");
+  const char kind = f.dtype().kind();
+  if (kind != 'i' && kind != 'u') {
+    throw py::type_error("F must hold integers, not " + std::string(py::str(f.dtype())));
+  }
+  if (f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("F must have shape (m, 3)");
+  std::vector<int32_t> out;
+  if (f.dtype().is(py::dtype::of<int32_t>())) {
+    copy_indices<int32_t>(f, vertex_count, out);
+  } else if (f.dtype().is(py::dtype::of<uint32_t>())) {
+    copy_indices<uint32_t>(f, vertex_count, out);
+  } else if (kind == 'u') {
+    copy_indices<uint64_t>(f, vertex_count, out);
+  } else {
+    copy_indices<int64_t>(f, vertex_count, out);
+  }
+  return out;
+}
+
+basin::MeshArrays read_mesh(const py::handle& v, const py::handle& f) {
+  basin::MeshArrays a;
+  a.positions = read_positions(v);
+  if (a.vertex_count() > static_cast<size_t>(std::numeric_limits<int32_t>::max())) {
+    throw basin::MeshError("more than 2^31 - 1 vertices");
+  }
+  a.triangles = read_indices(f, a.vertex_count());
+  if (a.triangles.empty()) throw basin::MeshError("the mesh has no faces");
+  return a;
+}
+
+std::vector<int32_t> read_labels(const py::handle& labels_in) {
+  auto l = py::array_t<int32_t, py::array::c_style | py::array::forcecast>::ensure(labels_in);
+  if (!l || l.ndim() != 1) throw py::value_error("labels must be a 1-D array of integers");
+  return std::vector<int32_t>(l.data(), l.data() + l.size());
+}
+
+/// The mesh of the buffers; per-face data then follows build.skipped_faces (faces from_arrays could not
+/// take).
+basin::Mesh build_mesh(const basin::MeshArrays& arrays, basin::BuildReport& build) {
+  basin::Mesh mesh = basin::from_arrays(arrays, &build);
+  if (mesh.n_faces() == 0) {
+    throw basin::MeshError("no face is left: all " + std::to_string(build.faces_in) +
+                           " faces have a repeated index or are non-manifold");
+  }
+  return mesh;
+}
+
+// ---- Arrays out ----
+
+/// A numpy array over the vector's own buffer: the vector moves into a capsule that frees it with the array.
+template <class T>
+py::array_t<T> hand_over(std::vector<T>&& values, std::vector<py::ssize_t> shape) {
+  auto owner = std::make_unique<std::vector<T>>(std::move(values));
+  T* data = owner->data();
+  py::capsule capsule(owner.get(), [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  owner.release();  // the capsule owns it now, even if the array below cannot be made
+  return py::array_t<T>(std::move(shape), data, capsule);
+}
+
+py::array_t<double> positions_out(std::vector<double>&& p) {
+  const auto n = static_cast<py::ssize_t>(p.size() / 3);
+  return hand_over(std::move(p), {n, 3});
+}
+
+py::array_t<int32_t> indices_out(std::vector<int32_t>&& t) {
+  const auto n = static_cast<py::ssize_t>(t.size() / 3);
+  return hand_over(std::move(t), {n, 3});
+}
+
+py::array_t<int32_t> labels_out(std::vector<int32_t>&& l) {
+  const auto n = static_cast<py::ssize_t>(l.size());
+  return hand_over(std::move(l), {n});
+}
+
+// ---- Options ----
+
+basin::BoundaryPolicy parse_policy(const std::string& s) {
+  if (s == "none") return basin::BoundaryPolicy::kNone;
+  if (s == "lock") return basin::BoundaryPolicy::kLock;
+  if (s == "preserve") return basin::BoundaryPolicy::kPreserve;
+  throw basin::OptionError("unknown policy '" + s + "' (none, lock, preserve)");
+}
+
+enum class Per { kFace, kVertex };
+
+Per parse_per(const std::string& s) {
+  if (s == "face") return Per::kFace;
+  if (s == "vertex") return Per::kVertex;
+  throw basin::OptionError("unknown label kind '" + s + "' (face, vertex)");
+}
+
+// ---- Functions ----
+
+py::array_t<int32_t> segment(const py::handle& v, const py::handle& f, const std::string& per,
+                             const std::string& mode, std::optional<std::string> height,
+                             std::optional<std::string> graph, std::optional<double> threshold,
+                             std::optional<double> min_depth, std::optional<int> regions,
+                             std::optional<double> flat, std::optional<int> smooth,
+                             std::optional<double> feature_angle, std::optional<std::string> saliency) {
+  const Per kind = parse_per(per);
+  const basin::SegmentMode m = basin::parse_segment_mode(mode);
+  basin::SegmentOptions o = basin::mode_options(m);
+  if (height) o.height = basin::parse_height_kind(*height);
+  if (graph) o.graph = basin::parse_graph_kind(*graph);
+  if (threshold) o.threshold = *threshold;
+  if (min_depth) o.min_depth = *min_depth;
+  if (regions) o.regions = *regions;
+  if (flat) o.flat = *flat;
+  if (smooth) o.smooth = *smooth;
+  if (feature_angle) o.feature_angle_deg = *feature_angle;
+  if (saliency) o.saliency = basin::parse_saliency(*saliency);
+  // As the CLI: parts mode counts its parts itself unless a count or a threshold is asked for.
+  const bool automatic = m == basin::SegmentMode::kParts && !regions && !threshold;
+
+  basin::MeshArrays arrays = read_mesh(v, f);
+  std::vector<int32_t> labels;
+  {
+    py::gil_scoped_release unlocked;
+    basin::BuildReport build;
+    const basin::Mesh mesh = build_mesh(arrays, build);
+    basin::Segmentation seg = automatic ? basin::segment_parts(mesh, o) : basin::segment(mesh, o);
+    // Skipped faces (a repeated index, non-manifold) get -1.
+    labels = kind == Per::kVertex ? std::move(seg.vertex_labels)
+                                  : basin::values_of_input_faces(seg.face_labels, build);
+  }
+  return labels_out(std::move(labels));
+}
+
+py::dict refusals_dict(const basin::Refusals& r) {
+  py::dict d;
+  d["locked"] = r.locked;
+  d["boundary"] = r.boundary;
+  d["border"] = r.border;
+  d["topology"] = r.topology;
+  d["normal_flip"] = r.normal_flip;
+  d["degenerate"] = r.degenerate;
+  d["quality"] = r.quality;
+  d["curve"] = r.curve;
+  d["total"] = r.total();
+  return d;
+}
+
+py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& labels_in,
+                   std::optional<std::string> labels_per, double ratio, std::optional<size_t> faces,
+                   std::optional<double> max_error, bool absolute, std::optional<std::string> policy,
+                   const std::string& placement, bool keep_borders, double curve_weight, double corner_angle,
+                   double feature_angle, double max_normal_angle, double min_quality) {
+  const auto t0 = Clock::now();
+  basin::DecimateOptions o;
+  o.ratio = ratio;
+  if (faces) {
+    if (*faces == 0) throw basin::OptionError("faces must be at least 1");
+    o.target_faces = *faces;
+  }
+  if (max_error) o.max_error = *max_error;
+  o.max_error_absolute = absolute;
+  o.policy = parse_policy(policy ? *policy : (labels_in.is_none() ? "none" : "preserve"));
+  o.placement = basin::parse_placement(placement);
+  o.keep_borders = keep_borders;
+  o.curve_weight = curve_weight;
+  o.corner_angle_deg = corner_angle;
+  o.feature_angle_deg = feature_angle;
+  o.max_normal_angle_deg = max_normal_angle;
+  o.min_quality = min_quality;
+
+  basin::MeshArrays arrays = read_mesh(v, f);
+  std::optional<Per> kind;
+  std::vector<int32_t> labels;
+  if (!labels_in.is_none()) {
+    labels = read_labels(labels_in);
+    if (labels_per) {
+      kind = parse_per(*labels_per);
+    } else if (labels.size() == arrays.face_count() && labels.size() == arrays.vertex_count()) {
+      throw basin::OptionError(
+          "labels fit both the faces and the vertices: pass labels_per='face' or 'vertex'");
+    } else {
+      kind = labels.size() == arrays.vertex_count() ? Per::kVertex : Per::kFace;
+    }
+    const size_t expected = *kind == Per::kFace ? arrays.face_count() : arrays.vertex_count();
+    if (labels.size() != expected) {
+      throw basin::OptionError(std::to_string(labels.size()) + " labels for " + std::to_string(expected) +
+                               (*kind == Per::kFace ? " faces" : " vertices"));
+    }
+  }
+
+  basin::DecimateReport r;
+  basin::MeshArrays out;
+  size_t skipped = 0;
+  {
+    py::gil_scoped_release unlocked;
+    basin::BuildReport build;
+    basin::Mesh mesh = build_mesh(arrays, build);
+    skipped = build.skipped_faces.size();
+    if (kind == Per::kFace) {
+      o.face_labels = basin::values_of_added_faces(labels, build);
+    } else if (kind == Per::kVertex) {
+      o.vertex_labels = std::move(labels);
+    }
+    r = basin::decimate(mesh, o);
+    out = basin::to_arrays(mesh);
+  }
+
+  py::dict report;
+  report["faces_before"] = r.faces_before;
+  report["faces_after"] = r.faces_after;
+  report["vertices_before"] = r.vertices_before;
+  report["vertices_after"] = r.vertices_after;
+  report["target_faces"] = r.target_faces;
+  report["collapses"] = r.collapses;
+  report["skipped_faces"] = skipped;
+  report["max_error"] = r.max_error;
+  report["max_error_relative"] = r.max_error_relative;
+  report["diagonal"] = r.diagonal;
+  report["stop"] = basin::to_string(r.stop);
+  report["refused"] = refusals_dict(r.refused);
+  report["seconds_decimate"] = r.seconds();
+  report["source_vertex"] = labels_out(std::move(r.source_vertex));
+  py::object labels_result = py::none();
+  if (kind == Per::kFace) labels_result = labels_out(std::move(r.face_labels));
+  if (kind == Per::kVertex) labels_result = labels_out(std::move(r.vertex_labels));
+  report["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  return py::make_tuple(positions_out(std::move(out.positions)), indices_out(std::move(out.triangles)),
+                        labels_result, report);
+}
+
+py::tuple load(const std::string& path, bool weld, double weld_tolerance) {
+  basin::MeshArrays a;
+  {
+    py::gil_scoped_release unlocked;
+    basin::LoadOptions o;
+    o.weld = weld || weld_tolerance > 0;
+    o.weld_tolerance = weld_tolerance;
+    a = basin::to_arrays(basin::load_mesh(path, o).mesh);
+  }
+  return py::make_tuple(positions_out(std::move(a.positions)), indices_out(std::move(a.triangles)));
+}
+
+void save(const std::string& path, const py::handle& v, const py::handle& f, bool binary) {
+  const basin::MeshArrays arrays = read_mesh(v, f);
+  py::gil_scoped_release unlocked;
+  basin::BuildReport build;
+  const basin::Mesh mesh = basin::from_arrays(arrays, &build);
+  if (!build.skipped_faces.empty()) {
+    // Writing fewer faces than given would shift every per-face array the caller keeps beside the file.
+    throw basin::MeshError(path + ": " + std::to_string(build.skipped_faces.size()) +
+                           " faces have a repeated index or are non-manifold (first: face " +
+                           std::to_string(build.skipped_faces.front()) + "); nothing written");
+  }
+  basin::SaveOptions o;
+  o.binary = binary;
+  basin::save_mesh(mesh, path, o);
+}
+
+py::tuple shape(const std::string& name, int density, bool irregular, double jitter, bool rotate,
+                uint32_t seed) {
+  basin::ShapeOptions o;
+  o.density = density;
+  o.irregular = irregular;
+  o.jitter = jitter;
+  o.rotate = rotate;
+  o.seed = seed;
+  basin::Shape s;
+  basin::MeshArrays a;
+  {
+    py::gil_scoped_release unlocked;
+    s = basin::make_shape(name, o);
+    a = basin::to_arrays(s.mesh);
+  }
+  std::vector<int32_t> patch(s.face_patch.begin(), s.face_patch.end());
+  return py::make_tuple(positions_out(std::move(a.positions)), indices_out(std::move(a.triangles)),
+                        labels_out(std::move(patch)));
+}
+
+/// An exception class of the module with the given bases (a tuple), e.g. (basin.Error, ValueError).
+py::object make_exception(py::module_& m, const char* name, py::tuple bases, const char* doc) {
+  const std::string qualified = std::string("basin.") + name;
+  py::object type = py::reinterpret_steal<py::object>(
+      PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), nullptr));
+  if (!type) throw py::error_already_set();
+  m.attr(name) = type;
+  return type;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(basin, m) {
+  m.doc() = "Watershed mesh segmentation and boundary-keeping decimation over numpy arrays.";
+  m.attr("__version__") = BASIN_VERSION;
+
+  const py::object error = make_exception(m, "Error", py::make_tuple(py::handle(PyExc_Exception)),
+                                          "Base of the errors basin raises for bad input.");
+  const py::object mesh_error =
+      make_exception(m, "MeshError", py::make_tuple(error, py::handle(PyExc_ValueError)),
+                     "The mesh is unusable: NaN coordinates, bad indices, no faces.");
+  const py::object option_error =
+      make_exception(m, "OptionError", py::make_tuple(error, py::handle(PyExc_ValueError)),
+                     "An option is out of its documented range, or labels do not fit the mesh.");
+  const py::object io_error =
+      make_exception(m, "IoError", py::make_tuple(error, py::handle(PyExc_OSError)),
+                     "A file could not be read, parsed or written; the message names it.");
+  // Held for the life of the process: the translator runs long after this function returns.
+  static py::handle error_types[4];
+  error_types[0] = error.inc_ref();
+  error_types[1] = mesh_error.inc_ref();
+  error_types[2] = option_error.inc_ref();
+  error_types[3] = io_error.inc_ref();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const basin::MeshError& e) {
+      PyErr_SetString(error_types[1].ptr(), e.what());
+    } catch (const basin::OptionError& e) {
+      PyErr_SetString(error_types[2].ptr(), e.what());
+    } catch (const basin::IoError& e) {
+      PyErr_SetString(error_types[3].ptr(), e.what());
+    } catch (const basin::Error& e) {
+      PyErr_SetString(error_types[0].ptr(), e.what());
+    }
+  });
+
+  using namespace pybind11::literals;
+  m.def("segment", &segment, "V"_a, "F"_a, py::kw_only(), "per"_a = "face", "mode"_a = "features",
+        "height"_a = py::none(), "graph"_a = py::none(), "threshold"_a = py::none(),
+        "min_depth"_a = py::none(), "regions"_a = py::none(), "flat"_a = py::none(), "smooth"_a = py::none(),
+        "feature_angle"_a = py::none(), "saliency"_a = py::none(),
+        R"(Segments a triangle mesh into regions of consistent curvature (watershed).
+
+V: (n, 3) positions; F: (m, 3) vertex indices. Returns int32 labels, one per face (per="face": -1 for a face
+that was skipped, having a repeated index or being non-manifold) or per vertex (per="vertex": -1 for a vertex
+no face uses). Regions are numbered 0..k-1 by their smallest face index. Options, as `basin segment`'s flags
+(None: the mode's preset): mode "features"|"parts", height "covariance"|"total"|"dihedral"|"concave"|
+"concave-dihedral", graph "vertex"|"edge"|"auto", threshold, min_depth, regions (a count instead of a
+threshold), flat, smooth (passes), feature_angle (degrees), saliency "depth"|"volume". With mode="parts" and
+neither regions nor threshold, the part count is automatic.)");
+
+  m.def("decimate", &decimate, "V"_a, "F"_a, "labels"_a = py::none(), py::kw_only(),
+        "labels_per"_a = py::none(), "ratio"_a = basin::DecimateOptions{}.ratio, "faces"_a = py::none(),
+        "max_error"_a = py::none(), "absolute"_a = false, "policy"_a = py::none(), "placement"_a = "optimal",
+        "keep_borders"_a = true, "curve_weight"_a = basin::DecimateOptions{}.curve_weight,
+        "corner_angle"_a = basin::DecimateOptions{}.corner_angle_deg,
+        "feature_angle"_a = basin::DecimateOptions{}.feature_angle_deg,
+        "max_normal_angle"_a = basin::DecimateOptions{}.max_normal_angle_deg,
+        "min_quality"_a = basin::DecimateOptions{}.min_quality,
+        R"(Decimates a triangle mesh by quadric edge collapse, keeping region boundaries.
+
+Returns (V2, F2, labels2, report). labels: region ids per face or per vertex (told apart by their length, or by
+labels_per="face"|"vertex"); labels2 carries them to the output (None without labels). Stops at `faces` faces,
+else at ceil(ratio * faces), or earlier before a collapse whose error exceeds max_error (a fraction of the
+bounding-box diagonal, or mesh units with absolute=True). policy "none"|"lock"|"preserve" (default: "preserve"
+with labels, "none" without). report: faces/vertices before and after, target_faces, collapses, max_error,
+max_error_relative, stop, refused (by reason), skipped_faces, seconds, and source_vertex (per output vertex,
+its index in V, to carry other attributes over).)");
+
+  m.def(
+      "load", &load, "path"_a, py::kw_only(), "weld"_a = false, "weld_tolerance"_a = 0.0,
+      "Loads OBJ, OFF, PLY or STL: returns (V, F), float64 (n, 3) and int32 (m, 3). Polygons are fanned into "
+      "triangles. weld merges vertices closer than weld_tolerance times the bounding-box diagonal.");
+  m.def("save", &save, "path"_a, "V"_a, "F"_a, py::kw_only(), "binary"_a = false,
+        "Writes (V, F) by the path's extension (OBJ, OFF, PLY, STL), atomically: to a temporary file beside "
+        "path, then renamed over it.");
+  m.def("shape", &shape, "name"_a, py::kw_only(), "density"_a = basin::ShapeOptions{}.density,
+        "irregular"_a = false, "jitter"_a = basin::ShapeOptions{}.jitter, "rotate"_a = false,
+        "seed"_a = basin::ShapeOptions{}.seed,
+        "A generated closed mesh: returns (V, F, patch), patch the smooth patch id of each face (the cube's "
+        "six "
+        "sides, ...). Names: cube, sparse-cube, cylinder, sphere, torus, cad-part.");
+  m.attr("shape_names") = basin::shape_names();
+}

@@ -1,0 +1,229 @@
+"""Tests of the Python module `basin`, run by ctest with the system python (PYTHONPATH: the built module).
+
+Exits 77 (ctest's SKIP_RETURN_CODE) when numpy is missing; any other failure is a test failure.
+"""
+import os
+import sys
+import tempfile
+import threading
+import unittest
+
+try:
+    import numpy as np
+except ImportError:
+    print("numpy is not installed (Debian: python3-numpy): the Python tests are skipped")
+    sys.exit(77)
+
+import basin
+
+
+def cube(density=8):
+    return basin.shape("cube", density=density)
+
+
+class Shapes(unittest.TestCase):
+    def test_cube_arrays(self):
+        V, F, patch = cube(4)
+        self.assertEqual(V.dtype, np.float64)
+        self.assertEqual(F.dtype, np.int32)
+        self.assertEqual(V.shape, (6 * 16 + 2, 3))
+        self.assertEqual(F.shape, (6 * 16 * 2, 3))
+        self.assertEqual(sorted(set(patch.tolist())), list(range(6)))
+        self.assertEqual(np.abs(V).max(), 1.0)
+
+    def test_unknown_shape(self):
+        with self.assertRaisesRegex(basin.OptionError, "pyramid"):
+            basin.shape("pyramid")
+        self.assertIn("torus", basin.shape_names)
+
+    def test_version(self):
+        self.assertRegex(basin.__version__, r"^\d+\.\d+\.\d+$")
+
+
+class Segment(unittest.TestCase):
+    def test_cube_has_its_six_sides(self):
+        V, F, patch = cube()
+        labels = basin.segment(V, F)
+        self.assertEqual(labels.shape, (len(F),))
+        self.assertEqual(labels.dtype, np.int32)
+        self.assertEqual(sorted(set(labels.tolist())), list(range(6)))
+        # Each side is exactly one region and each region one side.
+        pairs = set(zip(patch.tolist(), labels.tolist()))
+        self.assertEqual(len(pairs), 6)
+
+    def test_per_vertex(self):
+        V, F, _ = cube()
+        labels = basin.segment(V, F, per="vertex")
+        self.assertEqual(labels.shape, (len(V),))
+        self.assertEqual(sorted(set(labels.tolist())), list(range(6)))
+
+    def test_options_change_the_result(self):
+        V, F, _ = basin.shape("torus", density=12)
+        self.assertEqual(len(set(basin.segment(V, F, regions=1).tolist())), 1)
+        self.assertEqual(len(set(basin.segment(V, F, regions=2).tolist())), 2)
+        parts = basin.segment(*basin.shape("sphere", density=8)[:2], mode="parts")
+        self.assertEqual(len(set(parts.tolist())), 1)
+
+    def test_output_is_handed_over_not_copied(self):
+        V, F, _ = cube(4)
+        labels = basin.segment(V, F)
+        self.assertFalse(labels.flags.owndata)
+        self.assertEqual(type(labels.base).__name__, "PyCapsule")
+        self.assertTrue(labels.flags.writeable and labels.flags.c_contiguous)
+        labels[0] = 99  # the caller owns it now
+        self.assertEqual(labels[0], 99)
+
+    def test_other_dtypes_and_layouts(self):
+        V, F, _ = cube()
+        expected = basin.segment(V, F)
+        for V2, F2 in ((V.astype(np.float32), F), (V, F.astype(np.int64)), (V, F.astype(np.uint32)),
+                       (np.asfortranarray(V), np.asfortranarray(F)), (V.tolist(), F.tolist())):
+            np.testing.assert_array_equal(basin.segment(V2, F2), expected)
+
+    def test_degenerate_face_is_labelled_minus_one(self):
+        V, F, _ = cube(4)
+        F2 = np.vstack([F, [[0, 0, 1]]])
+        labels = basin.segment(V, F2)
+        self.assertEqual(labels[-1], -1)
+        np.testing.assert_array_equal(labels[:-1], basin.segment(V, F))
+
+    def test_threads_run_together_and_agree(self):
+        V, F, _ = cube(12)
+        expected = basin.segment(V, F)
+        results = [None] * 3
+
+        def work(i):
+            results[i] = basin.segment(V, F)
+
+        threads = [threading.Thread(target=work, args=(i,)) for i in range(3)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        for r in results:
+            np.testing.assert_array_equal(r, expected)
+
+
+class Decimate(unittest.TestCase):
+    def test_to_a_ratio_keeping_the_regions(self):
+        V, F, _ = cube(16)
+        labels = basin.segment(V, F)
+        V2, F2, L2, report = basin.decimate(V, F, labels, ratio=0.1)
+        self.assertEqual(report["faces_before"], len(F))
+        self.assertEqual(report["target_faces"], int(np.ceil(0.1 * len(F))))
+        self.assertEqual(report["stop"], "target reached")
+        self.assertLessEqual(len(F2), report["target_faces"])
+        self.assertEqual(report["faces_after"], len(F2))
+        self.assertEqual(report["vertices_after"], len(V2))
+        self.assertEqual(L2.shape, (len(F2),))
+        self.assertEqual(sorted(set(L2.tolist())), list(range(6)))  # preserve (the default with labels)
+        self.assertLess(F2.max(), len(V2))
+        self.assertGreaterEqual(F2.min(), 0)
+        self.assertLess(report["max_error_relative"], 1e-9)  # a cube's sides are planes
+        self.assertGreater(report["seconds"], 0)
+        self.assertIn("normal_flip", report["refused"])
+        for a in (V2, F2, L2, report["source_vertex"]):
+            self.assertEqual(type(a.base).__name__, "PyCapsule")
+
+    def test_endpoint_placement_keeps_input_vertices(self):
+        V, F, _ = basin.shape("sphere", density=8)
+        V2, F2, L2, report = basin.decimate(V, F, faces=100, placement="endpoint")
+        self.assertIsNone(L2)
+        self.assertLessEqual(len(F2), 100)
+        src = report["source_vertex"]
+        self.assertEqual(src.shape, (len(V2),))
+        np.testing.assert_array_equal(V2, V[src])
+
+    def test_vertex_labels_travel(self):
+        V, F, _ = cube(8)
+        labels = basin.segment(V, F, per="vertex")
+        V2, F2, L2, report = basin.decimate(V, F, labels, ratio=0.2, policy="lock")
+        self.assertEqual(L2.shape, (len(V2),))
+        np.testing.assert_array_equal(L2, labels[report["source_vertex"]])
+
+    def test_max_error_stops_early(self):
+        V, F, _ = basin.shape("sphere", density=12)
+        _, F2, _, report = basin.decimate(V, F, ratio=0.01, max_error=1e-3)
+        self.assertEqual(report["stop"], "error bound reached")
+        self.assertGreater(len(F2), report["target_faces"])
+        self.assertLessEqual(report["max_error_relative"], 1e-3)
+
+
+class Errors(unittest.TestCase):
+    def setUp(self):
+        self.V, self.F, _ = cube(2)
+
+    def test_nan(self):
+        V = self.V.copy()
+        V[3, 1] = np.nan
+        with self.assertRaisesRegex(basin.MeshError, "vertex 3 has a NaN"):
+            basin.segment(V, self.F)
+        with self.assertRaises(ValueError):  # MeshError is a ValueError too
+            basin.decimate(V, self.F)
+
+    def test_index_out_of_range(self):
+        for bad in (len(self.V), -1, 2**40):
+            F = self.F.astype(np.int64)
+            F[5, 2] = bad
+            with self.assertRaisesRegex(basin.MeshError, "face 5 uses vertex index .*out of range"):
+                basin.segment(self.V, F)
+
+    def test_no_faces(self):
+        with self.assertRaisesRegex(basin.MeshError, "no faces"):
+            basin.segment(self.V, np.zeros((0, 3), dtype=np.int32))
+        with self.assertRaisesRegex(basin.MeshError, "no face is left"):
+            basin.decimate(self.V, np.array([[0, 0, 1], [2, 2, 2]]))
+
+    def test_shapes_and_types(self):
+        with self.assertRaisesRegex(ValueError, r"V must have shape \(n, 3\), not \(26, 2\)"):
+            basin.segment(self.V[:, :2], self.F)
+        with self.assertRaisesRegex(TypeError, "F must hold integers"):
+            basin.segment(self.V, self.F.astype(np.float64))
+        with self.assertRaises(ValueError):
+            basin.segment(self.V, self.F.reshape(-1))
+
+    def test_options(self):
+        with self.assertRaisesRegex(basin.OptionError, "ratio"):
+            basin.decimate(self.V, self.F, ratio=2)
+        with self.assertRaisesRegex(basin.OptionError, "unknown policy 'keep'"):
+            basin.decimate(self.V, self.F, policy="keep")
+        with self.assertRaisesRegex(basin.OptionError, "labels"):
+            basin.decimate(self.V, self.F, policy="lock")
+        with self.assertRaisesRegex(basin.OptionError, "5 labels for 48 faces"):
+            basin.decimate(self.V, self.F, np.zeros(5, dtype=np.int32), labels_per="face")
+        with self.assertRaisesRegex(basin.OptionError, "covariance"):
+            basin.segment(self.V, self.F, height="gaussian")
+        self.assertTrue(issubclass(basin.OptionError, basin.Error))
+
+
+class Files(unittest.TestCase):
+    def test_round_trip(self):
+        V, F, _ = cube(3)
+        with tempfile.TemporaryDirectory() as d:
+            for ext in ("obj", "off", "ply", "stl"):
+                path = os.path.join(d, "cube." + ext)
+                basin.save(path, V, F, binary=(ext == "ply"))
+                V2, F2 = basin.load(path, weld=(ext == "stl"))  # STL stores corners, not shared vertices
+                self.assertEqual(F2.shape, F.shape, ext)
+                self.assertEqual(V2.shape, V.shape, ext)
+                if ext != "stl":
+                    np.testing.assert_allclose(V2, V, atol=1e-6, err_msg=ext)
+                    np.testing.assert_array_equal(F2, F, err_msg=ext)
+            self.assertEqual(sorted(os.listdir(d)), ["cube.obj", "cube.off", "cube.ply", "cube.stl"])
+
+    def test_io_errors_name_the_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            missing = os.path.join(d, "missing.obj")
+            with self.assertRaisesRegex(basin.IoError, "missing.obj"):
+                basin.load(missing)
+            with self.assertRaises(OSError):
+                basin.load(missing)
+            V, F, _ = cube(2)
+            with self.assertRaisesRegex(basin.IoError, "nowhere"):
+                basin.save(os.path.join(d, "nowhere", "x.ply"), V, F)
+            with self.assertRaisesRegex(basin.IoError, "unknown"):
+                basin.save(os.path.join(d, "x.unknown"), V, F)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=1)
