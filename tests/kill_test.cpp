@@ -144,17 +144,17 @@ TEST(Kill, DecimateKilledAnywhereLeavesTheOldOrTheNewFile) {
   binary.binary = true;
   save_mesh(large_mesh(), dir.file("large.ply"), binary);
   auto start = [&] {
-    return test::spawn_cli({"decimate", dir.file("large.ply"), dir.file("out/out.obj"), "--ratio", "1", "-q"});
+    return test::spawn_cli({"decimate", dir.file("large.ply"), dir.file("out/out.ply"), "--ratio", "1", "-q"});
   };
-  check_kills(dir.file("out"), "out.obj", start, {0.0, 0.5});
+  check_kills(dir.file("out"), "out.ply", start, {0.0, 0.5});
   // Killed before it writes anything: the old file.
   const std::string old_bytes = "# old\n";
-  test::write_text(dir.file("out/out.obj"), old_bytes);
+  test::write_text(dir.file("out/out.ply"), old_bytes);
   const pid_t pid = start();
   test::sleep_ms(20);
   kill(pid, SIGKILL);
   test::wait_for(pid);
-  EXPECT_EQ(read_bytes(dir.file("out/out.obj")), old_bytes);
+  EXPECT_EQ(read_bytes(dir.file("out/out.ply")), old_bytes);
 }
 
 TEST(Kill, BatchRemovesTheTemporariesOfItsOutputs) {
