@@ -1,5 +1,6 @@
 // Mesh IO at 1M faces: loading an OBJ with our reader (load_mesh), with the path through OpenMesh's reader that
-// basin had before, with OpenMesh's read_mesh alone and with tinyobjloader (parse only, no mesh built); and
+// basin had before, with OpenMesh's read_mesh alone and with tinyobjloader (parse only, no mesh built); loading
+// the same mesh as ASCII OFF and binary PLY, ours against OpenMesh's; and
 // writing OBJ and PLY with ours and with OpenMesh's writers. The mesh is generated and written to a temporary
 // OBJ once per run.
 #include <benchmark/benchmark.h>
@@ -27,7 +28,7 @@ constexpr int64_t kFaces = 1000000;
 // The generated mesh, written once as OBJ (by our writer, which keeps full precision), removed at exit.
 struct ObjFile {
   fs::path dir;
-  std::string path;
+  std::string path, off_path, ply_path;
   size_t faces = 0;
   ObjFile() {
     dir = fs::temp_directory_path() / ("basin-io-bench-" + std::to_string(::getpid()));
@@ -36,6 +37,12 @@ struct ObjFile {
     const basin::Mesh& m = basin::bench::irregular_shape("cad-part", kFaces);
     faces = m.n_faces();
     basin::save_mesh(m, path);
+    off_path = (dir / "part.off").string();
+    basin::save_mesh(m, off_path);
+    ply_path = (dir / "part.ply").string();
+    basin::SaveOptions binary;
+    binary.binary = true;
+    basin::save_mesh(m, ply_path, binary);
   }
   ~ObjFile() {
     std::error_code ec;
@@ -48,10 +55,24 @@ const ObjFile& obj_file() {
   return f;
 }
 
-void set_counters(benchmark::State& state, size_t faces) {
+void set_counters(benchmark::State& state, size_t faces, const std::string& path = obj_file().path) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * faces));
   state.counters["faces"] = static_cast<double>(faces);
-  state.counters["MB"] = static_cast<double>(fs::file_size(obj_file().path)) / 1e6;
+  state.counters["MB"] = static_cast<double>(fs::file_size(path)) / 1e6;
+}
+
+// The same mesh as ASCII OFF and as binary PLY: our readers against the path through OpenMesh's (without the
+// checks ours make).
+void BM_Load(benchmark::State& state, const char* format, bool openmesh) {
+  const ObjFile& f = obj_file();
+  const std::string& path = std::string(format) == "off" ? f.off_path : f.ply_path;
+  basin::LoadOptions o;
+  o.openmesh_reader = openmesh;
+  for (auto _ : state) {
+    basin::LoadedMesh m = basin::load_mesh(path, o);
+    benchmark::DoNotOptimize(m.mesh.n_faces());
+  }
+  set_counters(state, f.faces, path);
 }
 
 void BM_LoadObj_Basin(benchmark::State& state) {
@@ -67,7 +88,7 @@ void BM_LoadObj_Basin(benchmark::State& state) {
 void BM_LoadObj_OpenMeshPath(benchmark::State& state) {
   const ObjFile& f = obj_file();
   basin::LoadOptions o;
-  o.openmesh_obj_reader = true;
+  o.openmesh_reader = true;
   for (auto _ : state) {
     basin::LoadedMesh m = basin::load_mesh(f.path, o);
     benchmark::DoNotOptimize(m.mesh.n_faces());
@@ -133,6 +154,10 @@ void BM_Save(benchmark::State& state, const char* ext, bool binary, bool openmes
 BENCHMARK(BM_LoadObj_Basin)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_LoadObj_OpenMeshPath)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_LoadObj_OpenMeshReadMesh)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Load, off_basin, "off", false)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Load, off_openmesh_path, "off", true)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Load, ply_binary_basin, "ply", false)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Load, ply_binary_openmesh_path, "ply", true)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_FromArraysOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Save, obj_basin, "obj", false, false)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Save, obj_openmesh, "obj", false, true)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -87,9 +87,9 @@ void mesh_seeds(const fs::path& dir) {
       if (e == "gltf" || e == "glb") {
         // One primitive per patch, the patch as its material.
         const std::vector<int32_t> labels(shape.face_patch.begin(), shape.face_patch.end());
-        SaveOptions m;
-        m.face_labels = &labels;
-        save_mesh(shape.mesh, (target / (name + "-materials." + ext)).string(), m);
+        SaveOptions with_labels;
+        with_labels.face_labels = &labels;
+        save_mesh(shape.mesh, (target / (name + "-materials." + ext)).string(), with_labels);
       }
       if (e == "ply") {
         o.face_colors = &colours;

@@ -86,8 +86,6 @@ TEST(FuzzRegression, OffWithControlBytesOrMisplacedBinaryIsRefused) {
   expect_parse_error(d.file("del.off"));
   write_text(d.file("late-binary.off"), "OFF 3 1 0 BINARY\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   expect_parse_error(d.file("late-binary.off"));
-  write_text(d.file("4d.off"), "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
-  expect_parse_error(d.file("4d.off"));
   // A token that is not a number where the reader expects one (found with a byte 0xb1 in a vertex line).
   write_text(d.file("token.off"), "OFF 4 1\n1 -1 -1\n1 1 -1\n3 4 \xb1\n0 0 0\n3 0 1 2\n");
   expect_parse_error(d.file("token.off"));

@@ -8,30 +8,15 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/shapes.hpp"
-#include "test_helpers.hpp"
+#include "io_test_helpers.hpp"
 
 namespace basin {
 namespace {
 
-LoadedMesh load_text(const test::TempDir& d, const std::string& name, const std::string& text) {
-  test::write_text(d.file(name), text);
-  return load_mesh(d.file(name));
-}
+using test::load_text;
 
-// The message of the IoError loading `text` gives; checks it names the file.
 std::string error_of(const test::TempDir& d, const std::string& text, IoError::Kind expected) {
-  const std::string p = d.file("bad.obj");
-  test::write_text(p, text);
-  try {
-    load_mesh(p);
-  } catch (const IoError& e) {
-    EXPECT_EQ(e.kind(), expected) << e.what();
-    EXPECT_EQ(e.path(), p);
-    EXPECT_EQ(std::string(e.what()).rfind(p + ": ", 0), 0u) << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "loaded without error:\n" << text;
-  return "";
+  return test::error_of(d, "bad.obj", text, expected);
 }
 
 const char* kQuadVertices = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
@@ -150,31 +135,7 @@ TEST(Obj, BadLinesNameFileAndLine) {
   error_of(d, v3, K::kEmpty);  // no faces
 }
 
-// The mesh and report OpenMesh's reader (the old path) gives, against ours: same vertex order and faces, the
-// same counts; positions the same once ours are rounded to float, OpenMesh's precision.
-void expect_same_as_openmesh(const std::string& path) {
-  LoadOptions old_path;
-  old_path.openmesh_obj_reader = true;
-  const LoadedMesh a = load_mesh(path, old_path), b = load_mesh(path);
-  ASSERT_EQ(a.mesh.n_vertices(), b.mesh.n_vertices()) << path;
-  ASSERT_EQ(a.mesh.n_faces(), b.mesh.n_faces()) << path;
-  EXPECT_EQ(test::faces_of(a.mesh), test::faces_of(b.mesh)) << path;
-  size_t differ = 0;
-  for (auto v : a.mesh.vertices()) {
-    const Vec3& p = a.mesh.point(v);
-    const Vec3& q = b.mesh.point(v);
-    for (int k = 0; k < 3; ++k) differ += static_cast<double>(static_cast<float>(q[k])) != p[k];
-  }
-  EXPECT_EQ(differ, 0u) << path;
-  EXPECT_EQ(a.report.vertices_read, b.report.vertices_read) << path;
-  EXPECT_EQ(a.report.faces_read, b.report.faces_read) << path;
-  EXPECT_EQ(a.report.polygons_triangulated, b.report.polygons_triangulated) << path;
-  EXPECT_EQ(a.report.degenerate_faces, b.report.degenerate_faces) << path;
-  EXPECT_EQ(a.report.nonmanifold_faces, b.report.nonmanifold_faces) << path;
-  EXPECT_EQ(a.report.isolated_vertices, b.report.isolated_vertices) << path;
-  // Duplicates are counted on positions, which OpenMesh rounds to float: ours can only find fewer.
-  EXPECT_LE(b.report.duplicate_vertices, a.report.duplicate_vertices) << path;
-}
+using test::expect_same_as_openmesh;
 
 TEST(Obj, SameMeshAsOpenMeshOnGeneratedShapes) {
   test::TempDir d;

@@ -10,7 +10,7 @@ namespace basin {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int32_t kParallelMin = kParallelMinElements;
+[[maybe_unused]] constexpr int32_t kParallelMin = kParallelMinElements;  // unused without OpenMP
 
 // Largest eigenvalue of the covariance of the face normals around v (eqs. 4-7, 1/N normalisation).
 double covariance_height(const Topology& t, int32_t v) {

@@ -217,77 +217,6 @@ DeclaredCounts scan_obj(const std::string& path) {
 }
 
 // Next line that is not blank and not a comment.
-bool next_data_line(std::istream& in, std::string& line, int64_t& line_no) {
-  while (std::getline(in, line)) {
-    ++line_no;
-    const size_t h = line.find('#');
-    if (h != std::string::npos) line.erase(h);
-    if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
-  }
-  return false;
-}
-
-// ASCII OFF: the header's counts against the data that follows.
-DeclaredCounts scan_off(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  DeclaredCounts d;
-  std::string line;
-  int64_t line_no = 0;
-  if (!next_data_line(in, line, line_no)) return d;
-  std::istringstream hs(line);
-  std::string magic;
-  hs >> magic;
-  if (magic.find("OFF") == std::string::npos) return d;  // not our business: OpenMesh decides
-  if (line.find("BINARY") != std::string::npos) return d;
-  const bool colour = magic.find('C') != std::string::npos, normal = magic.find('N') != std::string::npos,
-             texture = magic.find("ST") != std::string::npos;
-  int64_t nv = -1, nf = -1;
-  if (!(hs >> nv >> nf)) {
-    if (!next_data_line(in, line, line_no)) fail(IoError::Kind::kParse, path, "truncated: no vertex and face counts");
-    std::istringstream cs(line);
-    if (!(cs >> nv >> nf)) fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": bad counts");
-  }
-  if (nv < 0 || nf < 0) fail(IoError::Kind::kParse, path, "negative vertex or face count in the header");
-  d.vertices = nv;
-  d.faces = nf;
-  (void)colour, (void)normal, (void)texture;
-  for (int64_t v = 0; v < nv; ++v) {
-    if (!next_data_line(in, line, line_no)) {
-      fail(IoError::Kind::kParse, path,
-           "truncated: header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
-               " faces, file ends after " + std::to_string(v) + " vertices");
-    }
-    std::istringstream ss(line);
-    std::string tok;
-    for (int k = 0; k < 3; ++k) {
-      if (!(ss >> tok)) {
-        fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": vertex needs 3 coordinates");
-      }
-      if (is_nan_or_inf_token(tok)) {
-        fail(IoError::Kind::kBadCoordinates, path,
-             "line " + std::to_string(line_no) + ": vertex has a NaN or infinite coordinate");
-      }
-    }
-  }
-  for (int64_t f = 0; f < nf; ++f) {
-    if (!next_data_line(in, line, line_no)) {
-      fail(IoError::Kind::kParse, path,
-           "truncated: header declares " + std::to_string(nf) + " faces, file ends after " + std::to_string(f));
-    }
-    std::istringstream ss(line);
-    int64_t n = 0, idx = 0;
-    if (!(ss >> n) || n < 0) fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": bad face");
-    for (int64_t k = 0; k < n; ++k) {
-      if (!(ss >> idx)) {
-        fail(IoError::Kind::kParse, path,
-             "line " + std::to_string(line_no) + ": face lists " + std::to_string(k) + " of its " +
-                 std::to_string(n) + " corners (truncated?)");
-      }
-    }
-  }
-  return d;
-}
-
 // Binary STL: 80-byte header, a triangle count, 50 bytes per triangle. ASCII STL must end in "endsolid".
 void check_stl(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -316,24 +245,6 @@ void check_stl(const std::string& path) {
   }
 }
 
-// PLY: element counts from the header.
-DeclaredCounts scan_ply(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  DeclaredCounts d;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line == "end_header") break;
-    std::istringstream ss(line);
-    std::string w, name;
-    int64_t n = 0;
-    if (ss >> w >> name >> n && w == "element") {
-      if (name == "vertex") d.vertices = n;
-      if (name == "face") d.faces = n;
-    }
-  }
-  return d;
-}
 }  // namespace
 
 std::vector<std::string> LoadReport::warnings() const {
@@ -424,19 +335,11 @@ size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>*
 
 namespace {
 
-// OFF, PLY, STL (and OBJ on request) through OpenMesh's readers, checked against what the file declares.
+// STL (and OBJ, OFF and PLY on request) through OpenMesh's readers, checked against what the file declares.
 detail::RawPolygons read_with_openmesh(const std::string& path, const std::string& ext) {
   using Kind = IoError::Kind;
   DeclaredCounts declared;
   if (ext == "obj") declared = scan_obj(path);
-  if (ext == "off") {
-    detail::check_off(path);
-    declared = scan_off(path);
-  }
-  if (ext == "ply") {
-    detail::check_ply(path);
-    declared = scan_ply(path);
-  }
   if (ext == "stl") check_stl(path);
 
   RawImporter raw;
@@ -592,8 +495,12 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   }
   if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
   detail::RawPolygons raw;
-  if (ext == "obj" && !options.openmesh_obj_reader) {
+  if (ext == "obj" && !options.openmesh_reader) {
     raw = detail::read_obj(path);
+  } else if (ext == "off" && !options.openmesh_reader) {
+    raw = detail::read_off(path);
+  } else if (ext == "ply" && !options.openmesh_reader) {
+    raw = detail::read_ply(path);
   } else if (ext == "gltf" || ext == "glb") {
     raw = detail::read_gltf(path, ext == "glb");
   } else {

@@ -3,9 +3,12 @@
 // that do not go through OpenMesh (our OBJ reader and writer, glTF through tinygltf).
 #include <cstdint>
 #include <map>
+#include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "basin/error.hpp"
 #include "basin/io.hpp"
 
 namespace basin::detail {
@@ -24,9 +27,53 @@ struct RawPolygons {
   size_t polygon_count() const { return polygon_start.empty() ? 0 : polygon_start.size() - 1; }
 };
 
+/// Adds corner `c` to the polygon that begins at raw.corners[start], unless it repeats one of its corners
+/// (OpenMesh's readers remove such repeats too).
+inline void add_polygon_corner(RawPolygons& raw, size_t start, int32_t c) {
+  for (size_t i = start; i < raw.corners.size(); ++i) {
+    if (raw.corners[i] == c) return;
+  }
+  raw.corners.push_back(c);
+}
+
+/// Ends the polygon that begins at raw.corners[start]: kept if it has 3 corners or more (true), else removed
+/// and counted in dropped_degenerate (false).
+inline bool end_polygon(RawPolygons& raw, size_t start, const std::string& path) {
+  if (raw.corners.size() - start < 3) {
+    raw.corners.resize(start);
+    ++raw.dropped_degenerate;
+    return false;
+  }
+  if (raw.corners.size() > std::numeric_limits<uint32_t>::max()) {
+    throw IoError(IoError::Kind::kParse, path, "more than 2^32 face corners");
+  }
+  raw.polygon_start.push_back(static_cast<uint32_t>(raw.corners.size()));
+  return true;
+}
+
+/// A token of a file as an error message shows it: at most 40 bytes, control bytes as '?'.
+inline std::string shown_token(std::string_view tok) {
+  std::string s(tok.substr(0, 40));
+  for (char& c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return s;
+}
+
 /// Reads a Wavefront OBJ file (one read of the whole file, std::from_chars). Throws IoError naming the file and
 /// line for a line it cannot read, a NaN/Inf coordinate or an index out of range.
 RawPolygons read_obj(const std::string& path);
+
+/// Reads an OFF file, ASCII ([ST][C][N][4][n]OFF) or binary (OFF BINARY, either byte order). Throws IoError
+/// naming the file and line (or byte offset) for a count larger than the file, a token that is not a number,
+/// a NaN/Inf coordinate or an index out of range.
+RawPolygons read_off(const std::string& path);
+
+/// Reads a PLY file (ASCII, binary little- or big-endian): the vertex element's x, y, z and the face element's
+/// vertex_indices; other properties and elements are read past and reported. Throws IoError naming the file and
+/// header line, body line or byte offset for a malformed header, a count larger than the file, a token that is
+/// not a number, a NaN/Inf coordinate or an index out of range.
+RawPolygons read_ply(const std::string& path);
 
 /// Reads glTF 2.0 (.gltf with embedded, data: or external buffers; .glb; the bytes decide which). Throws
 /// IoError for a malformed file, a bad accessor, buffer view or index, or a NaN/Inf position.

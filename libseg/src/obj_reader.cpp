@@ -11,12 +11,8 @@
 #include <limits>
 #include <string_view>
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include "basin/error.hpp"
+#include "file_bytes.hpp"
 #include "io_internal.hpp"
 
 namespace basin::detail {
@@ -26,47 +22,6 @@ namespace {
 using Kind = IoError::Kind;
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-// The file's bytes: mapped (no copy, no zeroing) where it is a regular file, else read.
-class FileBytes {
- public:
-  explicit FileBytes(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
-    struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-      void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-      if (p != MAP_FAILED) {
-        map_ = static_cast<const char*>(p);
-        size_ = static_cast<size_t>(st.st_size);
-      }
-    }
-    if (!map_) {
-      char chunk[1 << 14];
-      for (ssize_t n; (n = ::read(fd, chunk, sizeof chunk)) != 0;) {
-        if (n < 0) {
-          ::close(fd);
-          throw IoError(Kind::kUnreadable, path, "read error");
-        }
-        copy_.insert(copy_.end(), chunk, chunk + n);
-      }
-      size_ = copy_.size();
-    }
-    ::close(fd);
-  }
-  ~FileBytes() {
-    if (map_) ::munmap(const_cast<char*>(map_), size_);
-  }
-  FileBytes(const FileBytes&) = delete;
-  FileBytes& operator=(const FileBytes&) = delete;
-  const char* data() const { return map_ ? map_ : copy_.data(); }
-  size_t size() const { return size_; }
-
- private:
-  const char* map_ = nullptr;
-  size_t size_ = 0;
-  std::vector<char> copy_;
-};
 
 class ObjParser {
  public:
@@ -247,20 +202,9 @@ class ObjParser {
       } else {
         fail(Kind::kBadIndex, "vertex index 0 (OBJ counts from 1)");
       }
-      const int32_t c = static_cast<int32_t>(index);
-      // OpenMesh removes a corner that repeats an earlier one of the same face; so do we.
-      bool repeat = false;
-      for (size_t i = start; i < out_.corners.size(); ++i) repeat |= out_.corners[i] == c;
-      if (!repeat) out_.corners.push_back(c);
+      add_polygon_corner(out_, start, static_cast<int32_t>(index));
     }
-    if (out_.corners.size() - start < 3) {
-      out_.corners.resize(start);
-      ++out_.dropped_degenerate;
-      return;
-    }
-    if (out_.corners.size() > std::numeric_limits<uint32_t>::max()) fail(Kind::kParse, "too many face corners");
-    out_.polygon_start.push_back(static_cast<uint32_t>(out_.corners.size()));
-    out_.polygon_material.push_back(material_);
+    if (end_polygon(out_, start, path_)) out_.polygon_material.push_back(material_);
   }
 
   void record_forward(int64_t v) {

@@ -9,7 +9,7 @@
 namespace basin {
 
 namespace {
-constexpr int32_t kParallelMin = kParallelMinElements;
+[[maybe_unused]] constexpr int32_t kParallelMin = kParallelMinElements;  // unused without OpenMP
 
 }  // namespace
 

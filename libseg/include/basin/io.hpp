@@ -1,5 +1,5 @@
 #pragma once
-// Loading and saving meshes: OBJ (our own reader), OFF, PLY and STL (OpenMesh IO), glTF 2.0 (tinygltf), with
+// Loading and saving meshes: OBJ, OFF and PLY (our own readers), STL (OpenMesh IO), glTF 2.0 (tinygltf), with
 // validation: every problem either throws a typed IoError naming the file, or is counted in a LoadReport.
 #include <array>
 #include <cstdint>
@@ -16,9 +16,10 @@ struct LoadOptions {
   /// positions only) and drop vertices no face uses. Off by default so vertex order matches the file.
   bool weld = false;
   double weld_tolerance = 0.0;
-  /// Read OBJ through OpenMesh's reader instead of ours (the path before basin had its own; several times
-  /// slower and in float precision). For comparisons and tests.
-  bool openmesh_obj_reader = false;
+  /// Read OBJ, OFF and PLY through OpenMesh's readers instead of ours (the path before basin had its own:
+  /// slower, in float precision, and trusting the counts a file declares, so that some damaged files make
+  /// them loop or allocate gigabytes). For comparisons on valid files only.
+  bool openmesh_reader = false;
 };
 
 /// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors

@@ -1,0 +1,185 @@
+// Our PLY reader: ASCII and both binary byte orders, every scalar type, properties and elements it reads past
+// (and reports), errors that name the file and the header line, body line or byte, counts larger than the file
+// refused before anything is reserved; written files read back; and the same mesh as OpenMesh's reader gives
+// on valid files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "basin/error.hpp"
+#include "basin/io.hpp"
+#include "basin/shapes.hpp"
+#include "io_test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+using Faces = std::vector<std::array<int, 3>>;
+const Faces kQuadFaces = {{0, 1, 2}, {0, 2, 3}};
+
+LoadedMesh load_text(const test::TempDir& d, const std::string& text) { return test::load_text(d, "mesh.ply", text); }
+
+std::string error_of(const test::TempDir& d, const std::string& text, IoError::Kind expected) {
+  return test::error_of(d, "bad.ply", text, expected);
+}
+
+using test::has;
+
+const std::string kHeader =
+    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+const std::string kQuadBody = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+
+template <typename T>
+std::string bin(std::initializer_list<T> values, bool big) {
+  return test::bytes_of(values, big);  // this host is little-endian (x86-64): reversed is big-endian
+}
+
+TEST(Ply, AsciiWithExtrasAndOtherElements) {
+  test::TempDir d;
+  EXPECT_EQ(test::faces_of(load_text(d, kHeader + kQuadBody).mesh), kQuadFaces);
+  // Properties in any order and of any type, normals and colours, a face colour, an edge element, comments,
+  // CRLF line ends, values split over lines as the format allows.
+  const LoadedMesh m = load_text(
+      d,
+      "ply\r\nformat ascii 1.0\r\ncomment made by hand\r\nelement vertex 4\r\nproperty uchar red\r\n"
+      "property double z\r\nproperty float nx\r\nproperty short x\r\nproperty int y\r\nelement edge 2\r\n"
+      "property int vertex1\r\nproperty int vertex2\r\nelement face 1\r\nproperty list ushort uint vertex_index\r\n"
+      "property uchar green\r\nend_header\r\n"
+      "9 0 0 0 0\r\n9 0 0 1 0\r\n9 0 0 1 1\r\n9 0 0 0\r\n1\r\n0 1\r\n1 2\r\n4 0 1 2 3 200\r\n");
+  EXPECT_EQ(test::faces_of(m.mesh), kQuadFaces);
+  EXPECT_EQ(m.mesh.point(Mesh::VertexHandle(2)), Vec3(1, 1, 0));
+  EXPECT_EQ(m.report.not_carried.at("PLY vertex properties (red, nx)"), 4u);
+  EXPECT_EQ(m.report.not_carried.at("PLY face properties (green)"), 1u);
+  EXPECT_EQ(m.report.not_carried.at("PLY 'edge' elements"), 2u);
+  // The face element may come first.
+  const LoadedMesh first = load_text(
+      d, "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nelement vertex 4\n"
+         "property float x\nproperty float y\nproperty float z\nend_header\n4 0 1 2 3\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
+  EXPECT_EQ(test::faces_of(first.mesh), kQuadFaces);
+}
+
+TEST(Ply, BinaryInBothByteOrdersAndEveryType) {
+  test::TempDir d;
+  for (bool big : {false, true}) {
+    const std::string head = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                             " 1.0\nelement vertex 4\nproperty double x\nproperty float y\nproperty int16 z\n"
+                             "property uint8 alpha\nelement face 2\nproperty list uint8 int32 vertex_indices\n"
+                             "property list int16 float texcoord\nend_header\n";
+    std::string body;
+    const double xs[4] = {0, 1, 1, 0};
+    const float ys[4] = {0, 0, 1, 1};
+    for (int v = 0; v < 4; ++v) {
+      body += bin<double>({xs[v]}, big) + bin<float>({ys[v]}, big) + bin<int16_t>({0}, big) + bin<uint8_t>({255}, big);
+    }
+    body += bin<uint8_t>({3}, big) + bin<int32_t>({0, 1, 2}, big) + bin<int16_t>({2}, big) + bin<float>({0, 1}, big);
+    body += bin<uint8_t>({3}, big) + bin<int32_t>({0, 2, 3}, big) + bin<int16_t>({0}, big);
+    const LoadedMesh m = load_text(d, head + body);
+    EXPECT_EQ(test::faces_of(m.mesh), kQuadFaces) << big;
+    EXPECT_EQ(m.mesh.point(Mesh::VertexHandle(2)), Vec3(1, 1, 0)) << big;
+    EXPECT_EQ(m.report.not_carried.at("PLY face properties (texcoord)"), 2u);
+    // Cut anywhere in the body: an error, never a partial mesh.
+    for (size_t cut : {size_t{1}, size_t{20}, body.size() - 5, body.size() - 1}) {
+      EXPECT_TRUE(has(error_of(d, head + body.substr(0, body.size() - cut), IoError::Kind::kParse), "truncated"))
+          << big << " " << cut;
+    }
+  }
+}
+
+TEST(Ply, RepeatedCornersAreRemovedAndDegenerateFacesDropped) {
+  test::TempDir d;
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  const LoadedMesh m = load_text(d, head + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 1 2\n3 0 0 2\n0\n3 0 2 3\n");
+  EXPECT_EQ(test::faces_of(m.mesh), kQuadFaces);
+  EXPECT_EQ(m.report.degenerate_faces, 2u);
+}
+
+TEST(Ply, ErrorsNameTheLineAndTheProblem) {
+  test::TempDir d;
+  using K = IoError::Kind;
+  EXPECT_TRUE(has(error_of(d, "PLY\n", K::kParse), "not a PLY file"));
+  EXPECT_TRUE(has(error_of(d, "ply\nformat ascii 1.0\nelement vertex 1\n", K::kParse), "no end_header"));
+  EXPECT_TRUE(has(error_of(d, "ply\nelement vertex 0\nend_header\n", K::kParse), "no format line"));
+  EXPECT_TRUE(has(error_of(d, "ply\nformat ascii x1\nend_header\n", K::kParse), "header line 2: format version 'x1'"));
+  EXPECT_TRUE(has(error_of(d, "ply\nformat ebcdic 1.0\nend_header\n", K::kParse), "unknown format 'ebcdic'"));
+  EXPECT_TRUE(has(error_of(d, "ply\nformat ascii 1.0\nelement vertex -1\nend_header\n", K::kParse),
+                  "header line 3: element count '-1'"));
+  EXPECT_TRUE(has(error_of(d, "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n", K::kParse),
+                  "header line 4: unknown property type 'quad'"));
+  EXPECT_TRUE(has(error_of(d, "ply\nformat ascii 1.0\nproperty float x\nend_header\n", K::kParse),
+                  "a property before any element"));
+  EXPECT_TRUE(has(error_of(d, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n", K::kParse),
+                  "no x, y and z"));
+  EXPECT_TRUE(has(error_of(d, kHeader + "0 0 0\n1 0 0\n1 1 0\n", K::kParse),
+                  "truncated PLY: the header declares 4 vertex elements"));
+  EXPECT_TRUE(has(error_of(d, kHeader + "0 0 0\n1 x 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", K::kParse),
+                  "line 11: vertex 1: 'x' is not a number"));
+  EXPECT_TRUE(has(error_of(d, kHeader + "0 0 0\n1 nan 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", K::kBadCoordinates),
+                  "line 11: vertex 1: a coordinate is NaN or infinite"));
+  EXPECT_TRUE(has(error_of(d, kHeader + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 4\n", K::kBadIndex),
+                  "line 14: face 0: uses vertex index 4 but the file has 4 vertices"));
+  // Found by fuzz_load_ply: a character where an index belongs made OpenMesh's reader grow an array to 2 GB.
+  EXPECT_TRUE(has(error_of(d, kHeader + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 ? 2 3\n", K::kParse),
+                  "'?' is not a vertex index"));
+  EXPECT_TRUE(has(error_of(d, kHeader + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\xe4\n", K::kParse), "is not a vertex index"));
+}
+
+TEST(Ply, CountsLargerThanTheFileAreRefusedAtOnce) {
+  test::TempDir d;
+  using K = IoError::Kind;
+  const std::string huge =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";
+  EXPECT_TRUE(has(error_of(d, huge + std::string(24, '\0'), K::kParse), "2000000000 vertex elements (at least"));
+  const std::string list =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uint int vertex_indices\nend_header\n";
+  EXPECT_TRUE(has(error_of(d, list + bin<float>({0, 0, 0, 1, 0, 0, 0, 1, 0}, false) + bin<uint32_t>({4000000000u}, false) +
+                                  bin<int32_t>({0, 1, 2}, false),
+                           K::kParse),
+                  "list count 4000000000 is more than the data left"));
+  EXPECT_TRUE(has(error_of(d, kHeader + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n200 0 1 2 3\n", K::kParse),
+                  "list count 200 is more than the items left"));
+}
+
+TEST(Ply, WrittenFilesReadBack) {
+  test::TempDir d;
+  for (const char* name : {"cube", "torus", "cad-part"}) {
+    const Shape s = make_shape(name, test::irregular(8, 3));
+    std::vector<Rgb> colours(s.mesh.n_faces(), Rgb{10, 20, 30});
+    for (bool binary : {false, true}) {
+      const std::string p = d.file(std::string(name) + (binary ? "-bin.ply" : ".ply"));
+      SaveOptions o;
+      o.binary = binary;
+      o.face_colors = &colours;
+      save_mesh(s.mesh, p, o);
+      const LoadedMesh m = load_mesh(p);
+      EXPECT_EQ(test::faces_of(m.mesh), test::faces_of(s.mesh)) << p;
+      ASSERT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices()) << p;
+      double worst = 0;
+      for (auto v : m.mesh.vertices()) worst = std::max(worst, (m.mesh.point(v) - s.mesh.point(v)).norm());
+      EXPECT_LT(worst, 1e-6) << p;
+      EXPECT_EQ(m.report.not_carried.size(), 1u) << p;  // the face colours
+    }
+  }
+}
+
+using test::expect_same_as_openmesh;
+
+TEST(Ply, SameMeshAsOpenMeshOnGeneratedAndSharedMeshes) {
+  test::TempDir d;
+  for (bool binary : {false, true}) {
+    const std::string p = d.file(binary ? "part-bin.ply" : "part.ply");
+    SaveOptions o;
+    o.binary = binary;
+    save_mesh(make_shape("cad-part", test::irregular(8, 3)).mesh, p, o);
+    expect_same_as_openmesh(p);
+  }
+  BASIN_REQUIRE_SHARED_MESH(igea, "igea-triangulated.ply");
+  expect_same_as_openmesh(igea);
+}
+
+}  // namespace
+}  // namespace basin
