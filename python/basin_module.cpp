@@ -105,15 +105,6 @@ std::vector<int32_t> read_labels(const py::handle& labels_in) {
 
 /// The mesh of the buffers; per-face data then follows build.skipped_faces (faces from_arrays could not
 /// take).
-basin::Mesh build_mesh(const basin::MeshArrays& arrays, basin::BuildReport& build) {
-  basin::Mesh mesh = basin::from_arrays(arrays, &build);
-  if (mesh.n_faces() == 0) {
-    throw basin::MeshError("no face is left: all " + std::to_string(build.faces_in) +
-                           " faces have a repeated index or are non-manifold");
-  }
-  return mesh;
-}
-
 // ---- Arrays out ----
 
 /// A numpy array over the vector's own buffer: the vector moves into a capsule that frees it with the array.
@@ -186,7 +177,7 @@ py::array_t<int32_t> segment(const py::handle& v, const py::handle& f, const std
   {
     py::gil_scoped_release unlocked;
     basin::BuildReport build;
-    const basin::Mesh mesh = build_mesh(arrays, build);
+    const basin::Mesh mesh = basin::from_arrays_with_faces(arrays, build);
     basin::Segmentation seg = automatic ? basin::segment_parts(mesh, o) : basin::segment(mesh, o);
     // Skipped faces (a repeated index, non-manifold) get -1.
     labels = kind == Per::kVertex ? std::move(seg.vertex_labels)
@@ -258,7 +249,7 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   {
     py::gil_scoped_release unlocked;
     basin::BuildReport build;
-    basin::Mesh mesh = build_mesh(arrays, build);
+    basin::Mesh mesh = basin::from_arrays_with_faces(arrays, build);
     skipped = build.skipped_faces.size();
     if (kind == Per::kFace) {
       o.face_labels = basin::values_of_added_faces(labels, build);

@@ -220,15 +220,6 @@ basin::MeshArrays read_mesh(const basin_mesh* m) {
 }
 
 /// The mesh of the caller's buffers; per-face data then follows build.skipped_faces.
-basin::Mesh build_mesh(const basin::MeshArrays& arrays, basin::BuildReport& build) {
-  basin::Mesh mesh = basin::from_arrays(arrays, &build);
-  if (mesh.n_faces() == 0) {
-    throw basin::MeshError("no face is left: all " + std::to_string(build.faces_in) +
-                           " faces have a repeated index or are non-manifold");
-  }
-  return mesh;
-}
-
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -359,7 +350,7 @@ basin_status basin_segment(const basin_mesh* mesh, const basin_segment_options* 
     const basin::MeshArrays arrays = read_mesh(mesh);
     if (labels == nullptr) throw ArgumentError("labels is NULL");
     basin::BuildReport build;
-    const basin::Mesh m = build_mesh(arrays, build);
+    const basin::Mesh m = basin::from_arrays_with_faces(arrays, build);
     const basin::Segmentation seg = basin::segment(m, so);
 
     size_t unused = 0;
@@ -419,7 +410,7 @@ basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin
     checked_enum<basin_label_kind>(label_kind, 2, "label_kind");
     const basin::MeshArrays arrays = read_mesh(mesh);
     basin::BuildReport build;
-    basin::Mesh m = build_mesh(arrays, build);
+    basin::Mesh m = basin::from_arrays_with_faces(arrays, build);
     if (labels != nullptr && label_kind == BASIN_LABELS_PER_FACE) {
       d.face_labels =
           basin::values_of_added_faces(std::vector<int32_t>(labels, labels + arrays.face_count()), build);

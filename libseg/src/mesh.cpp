@@ -67,6 +67,15 @@ Mesh from_arrays(const MeshArrays& arrays, BuildReport* report) {
   return mesh;
 }
 
+Mesh from_arrays_with_faces(const MeshArrays& arrays, BuildReport& report) {
+  Mesh mesh = from_arrays(arrays, &report);
+  if (mesh.n_faces() == 0) {
+    throw MeshError("no face is left: all " + std::to_string(report.faces_in) +
+                    " faces have a repeated index or are non-manifold");
+  }
+  return mesh;
+}
+
 std::vector<int32_t> values_of_added_faces(const std::vector<int32_t>& input_face_values, const BuildReport& report) {
   if (input_face_values.size() != report.faces_in) {
     throw MeshError(std::to_string(input_face_values.size()) + " per-face values for " +

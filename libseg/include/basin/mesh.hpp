@@ -44,6 +44,10 @@ struct BuildReport {
 /// skipped and counted in `report` (if given); they never vanish silently.
 Mesh from_arrays(const MeshArrays& arrays, BuildReport* report = nullptr);
 
+/// from_arrays for a caller that needs faces to work on (the C API, the Python module): also throws MeshError,
+/// saying why, when no face is left (every one had a repeated index or was non-manifold).
+Mesh from_arrays_with_faces(const MeshArrays& arrays, BuildReport& report);
+
 /// Per-face values of the buffers (one per input face) for the faces from_arrays added, in the mesh's order.
 std::vector<int32_t> values_of_added_faces(const std::vector<int32_t>& input_face_values, const BuildReport& report);
 
