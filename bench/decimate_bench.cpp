@@ -58,7 +58,11 @@ void BM_Basin(benchmark::State& state) {
   const basin::Mesh& in = input(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   basin::Mesh out;
   for (auto _ : state) {
+    // The copy is the harness's (each run needs the input afresh), not the decimator's work: meshoptimizer's
+    // run below writes into a buffer it is handed, without a copy either.
+    state.PauseTiming();
     out = in;
+    state.ResumeTiming();
     basin::DecimateOptions o;
     o.ratio = 0.1;
     basin::decimate(out, o);
@@ -87,7 +91,9 @@ void BM_OpenMeshDecimater(benchmark::State& state) {
   const basin::Mesh& in = input(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   basin::Mesh out;
   for (auto _ : state) {
+    state.PauseTiming();
     out = in;
+    state.ResumeTiming();
     openmesh_decimate(out, in.n_faces() / 10);
   }
   set_counters(state, in, out);

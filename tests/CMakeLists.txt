@@ -2,10 +2,20 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per file: tests/<stage>_test.cpp.
+#
+# The test drivers compile with less optimisation than the libraries they test: the work is in the libraries
+# (built as configured), and GoogleTest's macros make the drivers slow to optimise. Under the sanitizers a
+# driver took 35 s at -O2 -g and 15 s at -O0 -g1 (tests/decimate_test.cpp), which is most of CI's time.
+if(BASIN_SANITIZE)
+  set(basin_test_driver_flags -O0 -g1)
+else()
+  set(basin_test_driver_flags -O1)
+endif()
 file(GLOB BASIN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${BASIN_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${basin_test_driver_flags})
   target_link_libraries(${name} PRIVATE basin_seg basin_decimate GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     BASIN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
