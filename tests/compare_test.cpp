@@ -76,10 +76,10 @@ TEST(Compare, SphereLabelBoundariesAtFivePercent) {
   EXPECT_LT(none.boundary.kept_fraction, 0.5);
 }
 
-// ... and its Hausdorff error is at most 1.5 x the unconstrained run's. Not met yet by libdecimate (issue 3):
-// measured 0.00309 for preserve against 0.00177 for none (1.74 x; a curve weight of 3 gives 1.52 x, 2 gives
-// 1.32 x but keeps only 0.81 of the boundaries at 2%), so disabled until the decimator gets there.
-TEST(Compare, DISABLED_SpherePreserveHausdorffWithinOneAndAHalfOfNone) {
+// ... and its Hausdorff error is at most 1.5 x the unconstrained run's. Measured: 0.00235 for preserve against
+// 0.00177 for none (1.33 x; 1.74 x before DecimateOptions::curve_tolerance let boundaries within 0.1% of the
+// diagonal simplify as freely as the surface).
+TEST(Compare, SpherePreserveHausdorffWithinOneAndAHalfOfNone) {
   const Comparison c = sphere_at_five_percent();
   const MethodResult &none = method(c, BoundaryPolicy::kNone),
                      &preserve = method(c, BoundaryPolicy::kPreserve);

@@ -34,6 +34,7 @@ void check_options(const DecimateOptions& o) {
   }
   if (!(o.curve_weight >= 0) || !std::isfinite(o.curve_weight)) throw OptionError("curve weight must be >= 0");
   if (!(o.crease_weight >= 0) || !std::isfinite(o.crease_weight)) throw OptionError("crease weight must be >= 0");
+  if (!(o.curve_tolerance >= 0) || !std::isfinite(o.curve_tolerance)) throw OptionError("curve tolerance must be >= 0");
   if (!(o.max_normal_angle_deg > 0 && o.max_normal_angle_deg <= 180)) {
     throw OptionError("max normal angle must be in (0, 180] degrees");
   }
@@ -102,6 +103,8 @@ class Decimator {
   }
 
   void run(size_t target, double max_error, DecimateReport& r);
+  /// The curve tolerance in the mesh's units (DecimateOptions::curve_tolerance times the diagonal).
+  void set_curve_tolerance(double t) { curve_tolerance_ = t; }
   void write(Mesh& mesh, DecimateReport& r) const;
   size_t live_faces() const { return live_faces_; }
   size_t sweeps() const { return sweeps_; }
@@ -387,8 +390,12 @@ class Decimator {
     auto add_curve_move = [&](Move m, int32_t moving, int32_t target) {
       add(m, pos_[target]);
       if (ek == EdgeKind::kInner || o_.curve_weight <= 0) return;
-      const double weight = is_feature_edge(moving, target) ? o_.crease_weight : o_.curve_weight;
-      const double dev = weight * curve_deviation(moving, target, ek);
+      const double raw = curve_deviation(moving, target, ek);
+      // A label boundary's deviation within the tolerance counts as it is; beyond, with its weight.
+      const double weight = is_feature_edge(moving, target) ? o_.crease_weight
+                            : raw <= curve_tolerance_   ? std::min(1.0, o_.curve_weight)
+                                                        : o_.curve_weight;
+      const double dev = weight * raw;
       Option& opt = out[n - 1];
       if (dev * dev > opt.error) {
         opt.error = dev * dev;
@@ -732,6 +739,7 @@ class Decimator {
   const DecimateOptions& o_;
   Constraints c_;
   double cos_max_angle_ = 0.5;
+  double curve_tolerance_ = 0;
   std::vector<Vec3> pos_;
   std::vector<Vec3> input_normal_;  ///< per face, unit (zero for a zero-area input face)
   std::vector<Vec3> vertex_normal_;  ///< per vertex, the input's area-weighted normal (not normalised)
@@ -935,6 +943,7 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
       options.max_error_absolute ? options.max_error : options.max_error * r.diagonal;
 
   Decimator d(mesh, options, std::move(constraints));
+  d.set_curve_tolerance(options.curve_tolerance * r.diagonal);
   r.seconds_setup = seconds_since(t0);
   const auto t1 = Clock::now();
   d.run(r.target_faces, max_error, r);

@@ -69,6 +69,14 @@ struct DecimateOptions {
   /// 4.6e-3 / 2.2e-2, 0.9965; 1.5: 5.4e-4 / 7.7e-3, 0.980; 1: 5.6e-4 / 5.7e-3, 0.949 (meshoptimizer:
   /// 1.6e-3 / 7.5e-3).
   double crease_weight = 1.5;
+  /// A collapse along a curve that is not a crease (a label boundary on smooth surface, a border that may move)
+  /// whose deviation stays within this fraction of the bounding-box diagonal counts that deviation unweighted:
+  /// such boundaries are simplified as freely as the surface while they stay this close to their course, and
+  /// only beyond it does curve_weight hold them back. >= 0; 0 weighs every curve collapse. The default, 0.1%,
+  /// is the tolerance the product promises boundaries are kept to (and basin compare measures them at). On the
+  /// 6-label sphere at 5% (tests/compare_test.cpp) it takes preserve's Hausdorff error from 1.74x to 1.33x the
+  /// unconstrained run's, with every boundary still kept, and at 2% keeps 0.969 of them (0.964 before).
+  double curve_tolerance = 0.001;
   /// A curve vertex where its curve turns more than this (degrees) never moves (see ConstraintOptions).
   double corner_angle_deg = 60.0;
   /// With `preserve`: an edge whose faces' normals differ by more than this (degrees) is a constraint curve too,
