@@ -39,6 +39,12 @@ TEST(DecimateCli, ReducesKeepsBoundariesAndRefusesBadInput) {
   EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --ratio 1.5"), 2);
   EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --max-error -1"), 2);
   EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries=keep"), 2);
+  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries --curve-tolerance -0.1"), 2);
+  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries --curve-tolerance nan"), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.ply")));
+  // Every boundary collapse held back (0) is a different, valid run.
+  EXPECT_EQ(run("decimate " + in + " " + dir.file("t0.ply") + " --preserve-boundaries --ratio 0.2 -q --curve-tolerance 0"), 0);
+  EXPECT_EQ(load_mesh(dir.file("t0.ply")).mesh.n_faces(), out.mesh.n_faces());
   EXPECT_EQ(run("decimate " + in + " " + in), 2) << "never overwrite the input";
   test::write_text(dir.file("short.txt"), "1\n2\n");
   EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --face-labels " + dir.file("short.txt")), 1);

@@ -177,7 +177,8 @@ std::string options_key(const BatchArgs& a) {
       << " absolute " << o.max_error_absolute << " policy " << to_string(o.policy) << " placement "
       << to_string(o.placement) << " cost " << static_cast<int>(o.cost) << " curvature_weight "
       << exact(o.curvature_weight) << " keep_borders " << o.keep_borders << " curve_weight "
-      << exact(o.curve_weight) << " crease_weight " << exact(o.crease_weight) << " corner_angle "
+      << exact(o.curve_weight) << " crease_weight " << exact(o.crease_weight) << " curve_tolerance "
+      << exact(o.curve_tolerance) << " corner_angle "
       << exact(o.corner_angle_deg) << " feature_angle " << exact(o.feature_angle_deg) << " max_normal_angle "
       << exact(o.max_normal_angle_deg) << " min_quality " << exact(o.min_quality) << "\n";
     if (a.work.segments()) {
@@ -433,7 +434,8 @@ int run_batch(BatchArgs& a) {
   if (a.command != "decimate" && a.command != "segment") throw OptionError("--command must be decimate or segment");
   if (a.command == "segment") {
     for (const char* f : {"--ratio", "--faces", "--max-error", "--absolute", "--preserve-boundaries", "--placement",
-                          "--threads", "--keep-smooth-boundaries", "--crease-fraction", "--crease-merge-angle"}) {
+                          "--threads", "--curve-tolerance", "--keep-smooth-boundaries", "--crease-fraction",
+                          "--crease-merge-angle"}) {
       if (a.app->count(f) > 0) throw UsageError(std::string(f) + " applies to --command decimate only");
     }
   }

@@ -45,7 +45,8 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
                   {"max_error", std::isfinite(o.max_error) ? json(o.max_error) : json(nullptr)},
                   {"max_error_absolute", o.max_error_absolute},
                   {"policy", to_string(o.policy)},
-                  {"placement", to_string(o.placement)}};
+                  {"placement", to_string(o.placement)},
+                  {"curve_tolerance", o.curve_tolerance}};
   j["faces"] = {{"before", r.faces_before}, {"after", r.faces_after}};
   j["vertices"] = {{"before", r.vertices_before}, {"after", r.vertices_after}};
   j["collapses"] = r.collapses;

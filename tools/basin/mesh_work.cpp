@@ -56,6 +56,10 @@ void DecimateWork::add_to(CLI::App& app) {
   app.add_option("--threads", threads,
                  "Threads for costing edges (0: OMP_NUM_THREADS or every core); the output is the same for any")
       ->capture_default_str();
+  app.add_option("--curve-tolerance", curve_tolerance,
+                 "Under preserve, a boundary on smooth surface simplifies as freely as the surface while it stays "
+                 "within this fraction of the diagonal of its course (0: always held back)")
+      ->capture_default_str();
   seg.add_to(app);
   crease.add_to(app);
   load.add_to(app);
@@ -90,6 +94,8 @@ DecimateOptions DecimateWork::to_options() const {
   o.policy = preserve.empty() ? BoundaryPolicy::kNone : parse_boundary_policy(preserve);
   if (threads < 0 || threads > 1024) throw OptionError("--threads must be in [0, 1024]");
   o.threads = threads;
+  if (!(curve_tolerance >= 0 && curve_tolerance <= 1)) throw OptionError("--curve-tolerance must be in [0, 1]");
+  o.curve_tolerance = curve_tolerance;
   crease.to_options();  // bad crease-merge flags fail before the file is read
   parse_labels_from(labels_source);
   if (!(ratio > 0 && ratio <= 1)) throw OptionError("--ratio must be in (0, 1]");

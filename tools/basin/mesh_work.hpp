@@ -44,6 +44,7 @@ struct DecimateWork {
   bool absolute = false, binary = false;
   std::string labels_source = "auto";  ///< --labels-from: how the input's materials join the labels (materials.hpp)
   int threads = 0;  ///< --threads: DecimateOptions::threads (0: OpenMP's default)
+  double curve_tolerance = DecimateOptions{}.curve_tolerance;  ///< --curve-tolerance
   SegmentFlags seg;
   CreaseMergeFlags crease;
   LoadFlags load;
