@@ -203,8 +203,8 @@ py::dict refusals_dict(const basin::Refusals& r) {
 py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& labels_in,
                    std::optional<std::string> labels_per, double ratio, std::optional<size_t> faces,
                    std::optional<double> max_error, bool absolute, std::optional<std::string> policy,
-                   const std::string& placement, bool keep_borders, double curve_weight, double corner_angle,
-                   double feature_angle, double max_normal_angle, double min_quality) {
+                   const std::string& placement, bool keep_borders, double curve_weight, double curve_tolerance,
+                   double corner_angle, double feature_angle, double max_normal_angle, double min_quality) {
   const auto t0 = Clock::now();
   basin::DecimateOptions o;
   o.ratio = ratio;
@@ -218,6 +218,7 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   o.placement = basin::parse_placement(placement);
   o.keep_borders = keep_borders;
   o.curve_weight = curve_weight;
+  o.curve_tolerance = curve_tolerance;
   o.corner_angle_deg = corner_angle;
   o.feature_angle_deg = feature_angle;
   o.max_normal_angle_deg = max_normal_angle;
@@ -397,6 +398,7 @@ neither regions nor threshold, the part count is automatic.)");
         "labels_per"_a = py::none(), "ratio"_a = basin::DecimateOptions{}.ratio, "faces"_a = py::none(),
         "max_error"_a = py::none(), "absolute"_a = false, "policy"_a = py::none(), "placement"_a = "optimal",
         "keep_borders"_a = true, "curve_weight"_a = basin::DecimateOptions{}.curve_weight,
+        "curve_tolerance"_a = basin::DecimateOptions{}.curve_tolerance,
         "corner_angle"_a = basin::DecimateOptions{}.corner_angle_deg,
         "feature_angle"_a = basin::DecimateOptions{}.feature_angle_deg,
         "max_normal_angle"_a = basin::DecimateOptions{}.max_normal_angle_deg,

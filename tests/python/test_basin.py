@@ -185,6 +185,8 @@ class Errors(unittest.TestCase):
     def test_options(self):
         with self.assertRaisesRegex(basin.OptionError, "ratio"):
             basin.decimate(self.V, self.F, ratio=2)
+        with self.assertRaisesRegex(basin.OptionError, "curve tolerance"):
+            basin.decimate(self.V, self.F, curve_tolerance=-1)
         with self.assertRaisesRegex(basin.OptionError, "unknown policy 'keep'"):
             basin.decimate(self.V, self.F, policy="keep")
         with self.assertRaisesRegex(basin.OptionError, "labels"):
