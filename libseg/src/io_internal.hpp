@@ -3,6 +3,7 @@
 // that do not go through OpenMesh (our OBJ reader and writer, glTF through tinygltf).
 #include <cstdint>
 #include <map>
+#include <charconv>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -49,6 +50,18 @@ inline bool end_polygon(RawPolygons& raw, size_t start, const std::string& path)
   }
   raw.polygon_start.push_back(static_cast<uint32_t>(raw.corners.size()));
   return true;
+}
+
+/// A whole token of a text format as a number: a leading '+' is allowed (writers emit it, from_chars does not
+/// take it), and anything after the number makes it invalid_argument.
+template <typename T>
+std::from_chars_result parse_token(std::string_view tok, T& value) {
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  if (b < e && *b == '+') ++b;
+  auto r = std::from_chars(b, e, value);
+  if (r.ec == std::errc() && r.ptr != e) r.ec = std::errc::invalid_argument;
+  return r;
 }
 
 /// A token of a file as an error message shows it: at most 40 bytes, control bytes as '?'.

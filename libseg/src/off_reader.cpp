@@ -32,18 +32,6 @@ using Kind = IoError::Kind;
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-// A whole token as a number: from_chars takes no leading '+', writers do.
-template <typename T>
-std::from_chars_result parse_token(std::string_view tok, T& value) {
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  if (b < e && *b == '+') ++b;
-  auto r = std::from_chars(b, e, value);
-  if (r.ec == std::errc() && r.ptr != e) r.ec = std::errc::invalid_argument;
-  return r;
-}
-
-
 class OffParser {
  public:
   explicit OffParser(const std::string& path) : path_(path), file_(path) {}

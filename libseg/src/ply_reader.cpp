@@ -209,27 +209,21 @@ class PlyParser {
   double ascii_number(const Element& e, int64_t row) {
     std::string_view tok;
     if (!next_token(tok)) truncated(e, row);
-    const char* b = tok.data();
-    const char* end = b + tok.size();
-    if (b < end && *b == '+') ++b;
     double v = 0;
-    const auto r = std::from_chars(b, end, v);
+    const auto r = parse_token(tok, v);
     if (r.ec == std::errc::result_out_of_range) {
       fail_body(Kind::kBadCoordinates, e, row, "value '" + shown_token(tok) + "' is out of the range of a double");
     }
-    if (r.ec != std::errc() || r.ptr != end) fail_body(Kind::kParse, e, row, "'" + shown_token(tok) + "' is not a number");
+    if (r.ec != std::errc()) fail_body(Kind::kParse, e, row, "'" + shown_token(tok) + "' is not a number");
     return v;
   }
 
   int64_t ascii_integer(const Element& e, int64_t row, const char* what) {
     std::string_view tok;
     if (!next_token(tok)) truncated(e, row);
-    const char* b = tok.data();
-    const char* end = b + tok.size();
-    if (b < end && *b == '+') ++b;
     int64_t v = 0;
-    const auto r = std::from_chars(b, end, v);
-    if (r.ec != std::errc() || r.ptr != end) {
+    const auto r = parse_token(tok, v);
+    if (r.ec != std::errc()) {
       fail_body(Kind::kParse, e, row, "'" + shown_token(tok) + "' is not " + what);
     }
     return v;
