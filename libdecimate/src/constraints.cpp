@@ -31,6 +31,28 @@ EdgeKind edge_kind(const Mesh& mesh, Mesh::EdgeHandle e, const Constraints& c, c
   return EdgeKind::kInner;
 }
 
+/// What OpenMesh's is_boundary(v), valence(v) and is_manifold(v) tell, in one walk around the outgoing
+/// halfedges with the kernel's inline accessors (the library calls cost a third of classify() at 1M faces).
+struct Fan {
+  int valence = 0;
+  bool first_border = true;   ///< the vertex's halfedge is a border halfedge, or there is none (is_boundary)
+  bool more_borders = false;  ///< another outgoing halfedge is on a border too: two gaps, non-manifold
+};
+
+Fan fan_of(const Mesh& mesh, Mesh::VertexHandle v) {
+  Fan fan;
+  const auto h0 = mesh.halfedge_handle(v);
+  if (!h0.is_valid()) return fan;
+  fan.first_border = mesh.is_boundary(h0);
+  auto h = h0;
+  do {
+    ++fan.valence;
+    if (h != h0 && mesh.is_boundary(h)) fan.more_borders = true;
+    h = mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h));
+  } while (h != h0 && fan.valence <= static_cast<int>(mesh.n_halfedges()));
+  return fan;
+}
+
 // Whether the polyline prev -> v -> next turns by more than the angle whose cosine is cos_max.
 bool sharp_turn(const Vec3& prev, const Vec3& v, const Vec3& next, double cos_max) {
   const Vec3 a = v - prev, b = next - v;
@@ -121,8 +143,9 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   std::vector<int32_t> labels;
   for (auto v : mesh.vertices()) {
     VertexKind& kind = c.vertex_kind[v.idx()];
-    const bool border = mesh.is_boundary(v);
-    if (!mesh.is_manifold(v) || mesh.valence(v) == 0) {
+    const Fan fan = fan_of(mesh, v);
+    const bool border = fan.first_border;
+    if (fan.valence == 0 || fan.more_borders) {  // isolated, or non-manifold (two gaps or more in its fan)
       kind = VertexKind::kLocked;
       continue;
     }
@@ -170,6 +193,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     }
   }
 
+  if (!o.edge_rules) return c;
   c.edge_rule.assign(mesh.n_edges(), 0);
   for (auto e : mesh.edges()) {
     const auto h = mesh.halfedge_handle(e, 0);

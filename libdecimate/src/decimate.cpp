@@ -14,6 +14,7 @@
 
 #include "basin/error.hpp"
 #include "basin/quadric.hpp"
+#include "basin/topology.hpp"
 
 namespace basin {
 
@@ -24,6 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kLengthBias = 1e-6;
 /// Below this many vertices to cost, one thread does it (starting threads would cost more than it saves).
 constexpr size_t kParallelMinVertices = 4096;
+/// How many candidates ahead the collapse loop fetches a candidate's vertices, their face lists and the faces.
+constexpr size_t kPrefetchVertex = 12, kPrefetchList = 6, kPrefetchFaces = 3;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 void check_options(const DecimateOptions& o) {
@@ -90,6 +93,7 @@ inline Vec3 cross(const Vec3& u, const Vec3& v) {
   return Vec3(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]);
 }
 inline double dot(const Vec3& u, const Vec3& v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+inline Vec3 sub(const Vec3& u, const Vec3& v) { return Vec3(u[0] - v[0], u[1] - v[1], u[2] - v[2]); }
 
 /// The stateful worker: the mesh as arrays, its constraints, and the loop over them.
 class Decimator {
@@ -98,6 +102,7 @@ class Decimator {
       : o_(options), c_(std::move(constraints)) {
     load(mesh);
     cos_max_angle_ = std::cos(o_.max_normal_angle_deg * kPi / 180.0);
+    cos_max_angle_sq_ = cos_max_angle_ * cos_max_angle_;
     build_quadrics();
     if (o_.cost == CostKind::kCurvatureWeighted) build_curvature();
   }
@@ -113,9 +118,10 @@ class Decimator {
   // ---- conversion in ----
   void load(const Mesh& mesh) {
     const size_t nv = mesh.n_vertices(), nf = mesh.n_faces();
-    pos_.resize(nv);
+    // The large arrays get 2 MB pages: at 1M faces 4 KB page faults on fresh memory cost a tenth of the run.
+    assign_large(pos_, nv, Vec3(0, 0, 0));
     for (auto v : mesh.vertices()) pos_[v.idx()] = mesh.point(v);
-    tri_.resize(3 * nf);
+    assign_large(tri_, 3 * nf);
     for (auto f : mesh.faces()) {
       int k = 0;
       for (auto v : mesh.fv_range(f)) tri_[3 * f.idx() + k++] = v.idx();
@@ -134,7 +140,7 @@ class Decimator {
       at += list_size_[v];
       list_size_[v] = 0;
     }
-    pool_.resize(at);
+    assign_large(pool_, at);
     for (size_t f = 0; f < nf; ++f) {
       for (int k = 0; k < 3; ++k) {
         const int32_t v = tri_[3 * f + k];
@@ -149,7 +155,7 @@ class Decimator {
   // ---- quadrics ----
   Vec3 face_cross(int32_t f) const {
     const Vec3& p0 = pos_[tri_[3 * f]];
-    return cross(pos_[tri_[3 * f + 1]] - p0, pos_[tri_[3 * f + 2]] - p0);
+    return cross(sub(pos_[tri_[3 * f + 1]], p0), sub(pos_[tri_[3 * f + 2]], p0));
   }
 
   // Per vertex, in the order of its face list (the faces' order): each face's plane, then the constraint
@@ -157,9 +163,11 @@ class Decimator {
   // the sums do not depend on the number of threads.
   void build_quadrics() {
     const size_t nf = tri_.size() / 3, nv = pos_.size();
-    quadric_.assign(nv, Quadric{});
-    input_normal_.assign(nf, Vec3(0, 0, 0));
-    vertex_normal_.assign(nv, Vec3(0, 0, 0));
+    assign_large(quadric_, nv);
+    assign_large(input_normal_, nf, Vec3(0, 0, 0));
+    assign_large(vertex_normal_, nv, Vec3(0, 0, 0));
+    std::vector<double> area2;  // twice each face's area
+    assign_large(area2, nf);
     const bool curves_move = o_.curve_weight > 0 && (!o_.keep_borders || o_.policy == BoundaryPolicy::kPreserve);
     const long nfl = static_cast<long>(nf), nvl = static_cast<long>(nv);
 #ifdef _OPENMP
@@ -168,6 +176,7 @@ class Decimator {
     for (long f = 0; f < nfl; ++f) {
       const Vec3 n2 = face_cross(static_cast<int32_t>(f));
       const double len = n2.norm();
+      area2[f] = len;
       if (len > 0) input_normal_[f] = n2 / len;
     }
 #ifdef _OPENMP
@@ -177,11 +186,10 @@ class Decimator {
       const int32_t v = static_cast<int32_t>(vl);
       Quadric& q = quadric_[v];
       for (int32_t f : faces(v)) {
-        const Vec3 n2 = face_cross(f);
-        const double len = n2.norm();
+        const double len = area2[f];
         if (!(len > 0)) continue;
-        vertex_normal_[v] += n2;  // area-weighted
         const Vec3& n = input_normal_[f];
+        vertex_normal_[v] += len * n;  // area-weighted
         q += Quadric::plane(n, pos_[tri_[3 * f]], 0.5 * len);
         if (!curves_move) continue;
         // Constraint planes along the curves that may move (GH 1997, 6.2): through the edge, perpendicular to
@@ -449,7 +457,8 @@ class Decimator {
 
   /// One thread's share of costing edges: its candidates, refusals and marks.
   struct Lane {
-    std::vector<Candidate> out;
+    std::vector<Candidate> buffer;
+    std::vector<Candidate>* out = nullptr;  ///< the first lane appends to cand_ itself, the others to buffer
     Refusals refused;
     bool error_stopped = false;
     std::vector<uint32_t> mark;
@@ -466,7 +475,7 @@ class Decimator {
     } else if (opt[0].error > max_error_sq) {
       lane.error_stopped = true;
     } else {
-      lane.out.push_back(Candidate{opt[0].cost, a, b});
+      lane.out->push_back(Candidate{opt[0].cost, a, b});
     }
   }
 
@@ -484,12 +493,19 @@ class Decimator {
         lane.mark.assign(pos_.size(), 0);
         lane.epoch = 0;
       }
-      lane.out.clear();
+      lane.out = t == 0 ? &cand_ : &lane.buffer;
+      if (t > 0) lane.buffer.clear();
       lane.refused = Refusals{};
       lane.error_stopped = false;
       const size_t begin = count * static_cast<size_t>(t) / static_cast<size_t>(nt);
       const size_t end = count * static_cast<size_t>(t + 1) / static_cast<size_t>(nt);
       for (size_t i = begin; i < end; ++i) {
+        if (list) {  // the touched vertices are sparse: fetch ahead as the collapse loop does
+          if (i + kPrefetchVertex < end) prefetch_vertex(list[i + kPrefetchVertex]);
+          if (i + kPrefetchList < end) prefetch_list(list[i + kPrefetchList]);
+          if (i + kPrefetchFaces < end) prefetch_faces(list[i + kPrefetchFaces]);
+          if (i + 1 < end) prefetch_neighbours(list[i + 1], lane.mark.data());
+        }
         const int32_t v = list ? list[i] : static_cast<int32_t>(i);
         if (!vertex_alive_[v]) continue;
         if (++lane.epoch == 0) {  // wrapped: clear the marks once every 4 billion uses
@@ -521,7 +537,7 @@ class Decimator {
     }
     for (int t = 0; t < used; ++t) {
       Lane& lane = lanes_[static_cast<size_t>(t)];
-      cand_.insert(cand_.end(), lane.out.begin(), lane.out.end());
+      if (t > 0) cand_.insert(cand_.end(), lane.buffer.begin(), lane.buffer.end());
       add(*refusals_, lane.refused);
       error_stopped = error_stopped || lane.error_stopped;
     }
@@ -533,7 +549,11 @@ class Decimator {
 
   /// Every live edge the constraints let collapse within the error bound, with its cheapest cost, into cand_.
   void collect_candidates(double max_error_sq, bool& error_stopped) {
+    // At most one candidate per edge: 3/2 per face on a closed mesh, the rest on borders.
+    const size_t edges = tri_.size() / 2 + pos_.size();
     cand_.clear();
+    cand_.reserve(edges);
+    advise_huge_pages(cand_.data(), edges * sizeof(Candidate));
     cost_edges(
         pos_.size(), nullptr, [](int32_t v, int32_t n) { return n > v; }, max_error_sq, error_stopped);
   }
@@ -548,11 +568,61 @@ class Decimator {
       }
     }
     cand_.resize(w);
+    // Touched in cost order, the vertices lie all over the mesh, and costing them in that order is a cache miss
+    // per neighbour; in index order neighbours share cache lines. (The candidates' order does not matter: the
+    // window is chosen by cost, ties by the endpoints.)
+    std::sort(touched_.begin(), touched_.end());
     // An edge between two touched vertices is added from its smaller end.
     cost_edges(
         touched_.size(), touched_.data(),
         [&](int32_t t, int32_t n) { return pass_lock_[n] != pass || n > t; }, max_error_sq, error_stopped);
     touched_.clear();
+  }
+
+  // ---- prefetching (hints only: any index they read is in range, and what they fetch may change before use)
+  template <class T>
+  static void prefetch(const T* p) {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(p);
+#else
+    (void)p;
+#endif
+  }
+  void prefetch_vertex(int32_t v) const {
+    prefetch(&list_begin_[v]);
+    prefetch(&list_size_[v]);
+    prefetch(&quadric_[v]);
+    prefetch(reinterpret_cast<const char*>(&quadric_[v]) + 64);
+    prefetch(&pos_[v]);
+    prefetch(&pass_lock_[v]);
+  }
+  void prefetch_list(int32_t v) const { prefetch(pool_.data() + list_begin_[v]); }
+  void prefetch_faces(int32_t v) const {
+    for (int32_t f : faces(v)) prefetch(&tri_[3 * f]);
+  }
+  /// What costing v's edges reads of its neighbours.
+  void prefetch_neighbours(int32_t v, const uint32_t* mark) const {
+    for (int32_t f : faces(v)) {
+      for (int k = 0; k < 3; ++k) {
+        const int32_t n = tri_[3 * f + k];
+        prefetch(&mark[n]);
+        prefetch(&pass_lock_[n]);
+        prefetch(&quadric_[n]);
+        prefetch(&pos_[n]);
+      }
+    }
+  }
+  void prefetch_vertices(const Candidate& c) const {
+    prefetch_vertex(c.a);
+    prefetch_vertex(c.b);
+  }
+  void prefetch_lists(const Candidate& c) const {
+    prefetch_list(c.a);
+    prefetch_list(c.b);
+  }
+  void prefetch_faces(const Candidate& c) const {
+    prefetch_faces(c.a);
+    prefetch_faces(c.b);
   }
 
   void touch(int32_t v, uint32_t pass) {
@@ -566,21 +636,29 @@ class Decimator {
   /// the limit, no zero area, no quality loss below the floor.
   Verdict check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2,
                      int32_t survivor) const {
-    Vec3 q[3];
+    Vec3 o[3], q[3];
     int32_t id[3];
     for (int k = 0; k < 3; ++k) {
       const int32_t v = tri_[3 * f + k];
-      q[k] = v == moved ? p : v == moved2 ? p2 : pos_[v];
+      o[k] = pos_[v];
+      q[k] = v == moved ? p : v == moved2 ? p2 : o[k];
       id[k] = v == moved || v == moved2 ? survivor : v;
     }
-    const Vec3 n_old = face_cross(f);
-    const Vec3 n_new = cross(q[1] - q[0], q[2] - q[0]);
-    const double len_new = n_new.norm();
-    const double sq_new = (q[1] - q[0]).sqrnorm() + (q[2] - q[1]).sqrnorm() + (q[0] - q[2]).sqrnorm();
-    const double quality_new = sq_new > 0 ? 2 * std::sqrt(3.0) * len_new / sq_new : 0;
-    const double len_old = n_old.norm();
-    if (quality_new < 1e-10) return Verdict::kDegenerate;
-    if (len_old > 0 && dot(n_old, n_new) < cos_max_angle_ * len_old * len_new) return Verdict::kFlip;
+    // Squared lengths throughout: no square root on the common path (this runs for every face around every
+    // collapse).
+    const Vec3 e1 = sub(q[1], q[0]), e2 = sub(q[2], q[0]), e3 = sub(q[2], q[1]);
+    const Vec3 n_new = cross(e1, e2);
+    const double nn = dot(n_new, n_new);
+    const double sq_new = dot(e1, e1) + dot(e2, e2) + dot(e3, e3);
+    // Quality 2 sqrt(3) |n| / sum of squared edges (1 for an equilateral triangle) below 1e-10: degenerate.
+    if (!(sq_new > 0) || 12 * nn < 1e-20 * sq_new * sq_new) return Verdict::kDegenerate;
+    const Vec3 n_old = cross(sub(o[1], o[0]), sub(o[2], o[0]));
+    const double oo = dot(n_old, n_old);
+    if (oo > 0) {
+      // The angle between the normals exceeds the limit: dot < cos |n_old| |n_new|, squared by the sign of cos.
+      const double d = dot(n_old, n_new), rhs = cos_max_angle_sq_ * oo * nn;
+      if (cos_max_angle_ >= 0 ? (d < 0 || d * d < rhs) : (d < 0 && d * d > rhs)) return Verdict::kFlip;
+    }
     // Turns of up to the limit could add up to a fold over many collapses: never more than 90 degrees from the
     // face's input orientation either.
     if (dot(input_normal_[f], n_new) < 0) return Verdict::kFlip;
@@ -590,14 +668,15 @@ class Decimator {
         dot(vertex_normal_[id[2]], n_new) < 0) {
       return Verdict::kFlip;
     }
-    if (o_.min_quality > 0 && quality_new < o_.min_quality) {
-      // A face already below the floor may get better, never worse.
-      const Vec3* o = &pos_[0];
-      const double sq_old = (o[tri_[3 * f + 1]] - o[tri_[3 * f]]).sqrnorm() +
-                            (o[tri_[3 * f + 2]] - o[tri_[3 * f + 1]]).sqrnorm() +
-                            (o[tri_[3 * f]] - o[tri_[3 * f + 2]]).sqrnorm();
-      const double quality_old = sq_old > 0 ? 2 * std::sqrt(3.0) * len_old / sq_old : 0;
-      if (quality_new < quality_old) return Verdict::kQuality;
+    if (o_.min_quality > 0) {
+      const double quality_new = 2 * std::sqrt(3.0) * std::sqrt(nn) / sq_new;
+      if (quality_new < o_.min_quality) {
+        // A face already below the floor may get better, never worse.
+        const double sq_old =
+            sub(o[1], o[0]).sqrnorm() + sub(o[2], o[1]).sqrnorm() + sub(o[0], o[2]).sqrnorm();
+        const double quality_old = sq_old > 0 ? 2 * std::sqrt(3.0) * std::sqrt(oo) / sq_old : 0;
+        if (quality_new < quality_old) return Verdict::kQuality;
+      }
     }
     return Verdict::kOk;
   }
@@ -606,30 +685,44 @@ class Decimator {
   Verdict check(int32_t a, int32_t b, const Option& opt) {
     // Link condition (Dey et al.; OpenMesh's is_collapse_ok): the vertices adjacent to both ends are exactly the
     // apexes of the faces on the edge, so the collapse keeps the surface a 2-manifold.
+    // One walk over a's faces marks its neighbours and finds the faces on the edge; one over b's looks for a
+    // common neighbour that is no apex, and for a face of b holding both apexes.
     int32_t shared[2];
-    const int ns = edge_faces(a, b, shared);
-    if (ns == 0 || ns > 2) return Verdict::kTopology;
-    int32_t apex[2] = {third(shared[0], a, b), ns == 2 ? third(shared[1], a, b) : -1};
-    if (ns == 2 && apex[0] == apex[1]) return Verdict::kTopology;
+    int ns = 0;
     const uint32_t epoch = next_epoch();
     for (int32_t f : faces(a)) {
-      for (int k = 0; k < 3; ++k) mark_[tri_[3 * f + k]] = epoch;
-    }
-    for (int32_t f : faces(b)) {
-      for (int k = 0; k < 3; ++k) {
-        const int32_t n = tri_[3 * f + k];
-        if (n != a && n != b && n != apex[0] && n != apex[1] && mark_[n] == epoch) return Verdict::kTopology;
+      const int32_t* t = &tri_[3 * f];
+      mark_[t[0]] = mark_[t[1]] = mark_[t[2]] = epoch;
+      if (t[0] == b || t[1] == b || t[2] == b) {
+        if (ns == 2) return Verdict::kTopology;
+        shared[ns++] = f;
       }
     }
-    if (ns == 2) {
-      // A tetrahedron (or a tetrahedral cap) would fold into two coincident faces.
-      auto holds_apexes = [&](int32_t v, int32_t other) {
-        for (int32_t f : faces(v)) {
-          if (!has_vertex(f, other) && has_vertex(f, apex[0]) && has_vertex(f, apex[1])) return true;
+    if (ns == 0) return Verdict::kTopology;
+    const int32_t apex[2] = {third(shared[0], a, b), ns == 2 ? third(shared[1], a, b) : -1};
+    if (ns == 2 && apex[0] == apex[1]) return Verdict::kTopology;
+    bool b_holds_apexes = false;
+    for (int32_t f : faces(b)) {
+      const int32_t* t = &tri_[3 * f];
+      bool has_a = false;
+      int apexes = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int32_t n = t[k];
+        if (n == a) {
+          has_a = true;
+        } else if (n == apex[0] || n == apex[1]) {
+          ++apexes;
+        } else if (n != b && mark_[n] == epoch) {
+          return Verdict::kTopology;
         }
-        return false;
-      };
-      if (holds_apexes(a, b) && holds_apexes(b, a)) return Verdict::kTopology;
+      }
+      if (!has_a && apexes == 2) b_holds_apexes = true;
+    }
+    if (b_holds_apexes) {
+      // A tetrahedron (or a tetrahedral cap) would fold into two coincident faces.
+      for (int32_t f : faces(a)) {
+        if (!has_vertex(f, b) && has_vertex(f, apex[0]) && has_vertex(f, apex[1])) return Verdict::kTopology;
+      }
     }
     // Each face removed takes two of its edges, (a, c) and (b, c), into one. If both are on a curve (border or
     // region boundary), the merged edge would join two curve pieces into one or drop a curve: refuse. If at most
@@ -739,6 +832,7 @@ class Decimator {
   const DecimateOptions& o_;
   Constraints c_;
   double cos_max_angle_ = 0.5;
+  double cos_max_angle_sq_ = 0.25;
   double curve_tolerance_ = 0;
   std::vector<Vec3> pos_;
   std::vector<Vec3> input_normal_;  ///< per face, unit (zero for a zero-area input face)
@@ -792,6 +886,11 @@ void Decimator::run(size_t target, double max_error, DecimateReport& r) {
     std::sort(cand_.begin(), cand_.begin() + static_cast<long>(window), cheaper);
     size_t made = 0;
     for (size_t i = 0; i < window && live_faces_ > target; ++i) {
+      // In cost order the candidates lie all over the mesh: each would wait on a chain of cache misses (the
+      // vertex, its face list, the faces, their corners). Fetch those ahead, a link of the chain at a time.
+      if (i + kPrefetchVertex < window) prefetch_vertices(cand_[i + kPrefetchVertex]);
+      if (i + kPrefetchList < window) prefetch_lists(cand_[i + kPrefetchList]);
+      if (i + kPrefetchFaces < window) prefetch_faces(cand_[i + kPrefetchFaces]);
       Candidate& cand = cand_[i];
       // A dearer fallback placement waits for its turn in cost order: tried now only if no candidate of this
       // window costs less, else the edge keeps that cost for the next pass.
@@ -930,6 +1029,7 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   co.keep_borders = options.keep_borders;
   co.corner_angle_deg = options.corner_angle_deg;
   co.feature_angle_deg = options.feature_angle_deg;
+  co.edge_rules = false;
   Constraints constraints = classify(mesh, co);
 
   DecimateReport r;

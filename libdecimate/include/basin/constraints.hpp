@@ -63,6 +63,9 @@ struct ConstraintOptions {
   /// Under preserve: an edge whose two faces' normals differ by more than this (degrees) is a constraint curve
   /// like a region boundary (a crease the labels may miss, or one that ends inside a region); 180 turns it off.
   double feature_angle_deg = 60.0;
+  /// Whether to fill Constraints::edge_rule (a pass over every edge; the collapse loop does not read it, so
+  /// decimate() turns it off).
+  bool edge_rules = true;
 };
 
 struct Constraints {
@@ -77,7 +80,8 @@ struct Constraints {
   bool lock_vertex_labels = false;
   /// Per mesh edge (OpenMesh edge order): bit 0 "from-vertex of halfedge 0 may move into its to-vertex", bit 1
   /// the reverse, bit 2 "both may move to a new point". The collapse loop derives the same rule for the edges it
-  /// creates from the kinds and the rule table; this mask is the stage output tests check.
+  /// creates from the kinds and the rule table; this mask is the stage output tests check. Empty when
+  /// ConstraintOptions::edge_rules is off.
   std::vector<uint8_t> edge_rule;
   /// Per face (preserve with feature edges): bit k set when the edge from its k-th to its (k+1)-th corner (in
   /// OpenMesh's face-vertex order) is sharper than the feature angle. Empty when there is none.
