@@ -388,10 +388,14 @@ class Decimator {
     // Where the error is zero (flat parts) every collapse would tie; a small term in the squared edge length
     // makes short edges go first there, which keeps triangles well shaped and valences low.
     const double bias = kLengthBias * (pos_[a] - pos_[b]).sqrnorm();
+    // Collapses are ranked by the summed error (mean times the area the two quadrics hold), as Garland and
+    // Heckbert rank them: ranked by the mean, a vertex that has gathered a large area would spread a deviation
+    // over it and move cheaply however far that put a small part of it. The mean stays the reported error.
+    const double scale = q.weight > 0 ? q.weight : 1.0;
     int n = 0;
     auto add = [&](Move m, const Vec3& p) {
       const double e = q.error(p) * inv_w;
-      out[n++] = Option{e * curve_factor + bias, e, m, p};
+      out[n++] = Option{(e * curve_factor + bias) * scale, e, m, p};
     };
     // Along a curve the surface error alone is a mean over the faces around the vertex; the curve's own
     // deviation (how far the input curve ends from the new chord) is what keeps borders and boundaries true.
@@ -407,7 +411,7 @@ class Decimator {
       Option& opt = out[n - 1];
       if (dev * dev > opt.error) {
         opt.error = dev * dev;
-        opt.cost = opt.error * curve_factor + bias;
+        opt.cost = (opt.error * curve_factor + bias) * scale;
       }
     };
     const bool free = o_.placement == Placement::kOptimal && can_merge_freely(ka, kb, ek);
@@ -620,9 +624,14 @@ class Decimator {
     prefetch_list(c.a);
     prefetch_list(c.b);
   }
+  /// The faces of a candidate's ends, and the input normals the face check compares them with.
   void prefetch_faces(const Candidate& c) const {
-    prefetch_faces(c.a);
-    prefetch_faces(c.b);
+    for (const int32_t v : {c.a, c.b}) {
+      for (int32_t f : faces(v)) {
+        prefetch(&tri_[3 * f]);
+        prefetch(&input_normal_[f]);
+      }
+    }
   }
 
   void touch(int32_t v, uint32_t pass) {
