@@ -32,7 +32,15 @@ struct Quadric {
     b0 += o.b0, b1 += o.b1, b2 += o.b2, c += o.c, weight += o.weight;
     return *this;
   }
-  friend Quadric operator+(Quadric a, const Quadric& b) { return a += b; }
+  friend Quadric operator+(const Quadric& x, const Quadric& y) {
+    // Built in place (not a copy of x and then +=): this sum is on the decimator's hottest path.
+    Quadric q;
+    q.a00 = x.a00 + y.a00, q.a01 = x.a01 + y.a01, q.a02 = x.a02 + y.a02;
+    q.a11 = x.a11 + y.a11, q.a12 = x.a12 + y.a12, q.a22 = x.a22 + y.a22;
+    q.b0 = x.b0 + y.b0, q.b1 = x.b1 + y.b1, q.b2 = x.b2 + y.b2, q.c = x.c + y.c;
+    q.weight = x.weight + y.weight;
+    return q;
+  }
 
   /// Weighted sum of squared plane distances at x (>= 0 up to rounding; clamped).
   double error(const Vec3& x) const {
@@ -53,7 +61,9 @@ struct Quadric {
     const double inv = -1.0 / det;
     x = Vec3(inv * (c00 * b0 + c01 * b1 + c02 * b2), inv * (c01 * b0 + c11 * b1 + c12 * b2),
              inv * (c02 * b0 + c12 * b1 + c22 * b2));
-    return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
+    // One test for the three: a sum is finite only if each term is (a finite sum that overflows is refused too,
+    // harmlessly: the caller falls back to the endpoints and the midpoint).
+    return std::isfinite(x[0] + x[1] + x[2]);
   }
 };
 
