@@ -27,6 +27,8 @@ constexpr double kLengthBias = 1e-6;
 constexpr size_t kParallelMinVertices = 4096;
 /// How many candidates ahead the collapse loop fetches a candidate's vertices, their face lists and the faces.
 constexpr size_t kPrefetchVertex = 12, kPrefetchList = 6, kPrefetchFaces = 3;
+/// Vertices a thread takes at a time when costing edges in parallel.
+constexpr size_t kCostChunk = 1024;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 void check_options(const DecimateOptions& o) {
@@ -171,7 +173,7 @@ class Decimator {
     const bool curves_move = o_.curve_weight > 0 && (!o_.keep_borders || o_.policy == BoundaryPolicy::kPreserve);
     const long nfl = static_cast<long>(nf), nvl = static_cast<long>(nv);
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(thread_count(o_, nf))
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nf))
 #endif
     for (long f = 0; f < nfl; ++f) {
       const Vec3 n2 = face_cross(static_cast<int32_t>(f));
@@ -180,7 +182,7 @@ class Decimator {
       if (len > 0) input_normal_[f] = n2 / len;
     }
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(thread_count(o_, nv))
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nv))
 #endif
     for (long vl = 0; vl < nvl; ++vl) {
       const int32_t v = static_cast<int32_t>(vl);
@@ -484,25 +486,26 @@ class Decimator {
   }
 
   /// Costs the edges (v, n) of the `count` vertices v of `list` (all vertices if null) for which keep(v, n),
-  /// and appends them to cand_. Costing is read-only, so the vertices are split into contiguous runs, one per
-  /// thread, and the runs' candidates appended in order: cand_ is the same for any number of threads.
+  /// and appends them to cand_. Costing is read-only, so threads take chunks of the vertices as they come free
+  /// (a thread slowed by other work on its core takes fewer), each into its own buffer. The buffers' order
+  /// varies from run to run, and does not matter: a pass takes its window by cost, ties by the endpoints, so
+  /// the same candidates give the same collapses in any order and with any number of threads.
   template <class Keep>
   void cost_edges(size_t count, const int32_t* list, Keep keep, double max_error_sq, bool& error_stopped) {
     const int lanes = thread_count(o_, count);
     if (lanes_.size() < static_cast<size_t>(lanes)) lanes_.resize(static_cast<size_t>(lanes));
-    int used = 1;
-    auto work = [&](int t, int nt) {
+    for (int t = 0; t < lanes; ++t) {
       Lane& lane = lanes_[static_cast<size_t>(t)];
       if (lane.mark.size() != pos_.size()) {
         lane.mark.assign(pos_.size(), 0);
         lane.epoch = 0;
       }
-      lane.out = t == 0 ? &cand_ : &lane.buffer;
-      if (t > 0) lane.buffer.clear();
+      lane.out = lanes == 1 ? &cand_ : &lane.buffer;
+      lane.buffer.clear();
       lane.refused = Refusals{};
       lane.error_stopped = false;
-      const size_t begin = count * static_cast<size_t>(t) / static_cast<size_t>(nt);
-      const size_t end = count * static_cast<size_t>(t + 1) / static_cast<size_t>(nt);
+    }
+    auto work = [&](Lane& lane, size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i) {
         if (list) {  // the touched vertices are sparse: fetch ahead as the collapse loop does
           if (i + kPrefetchVertex < end) prefetch_vertex(list[i + kPrefetchVertex]);
@@ -528,20 +531,24 @@ class Decimator {
       }
     };
     if (lanes == 1) {
-      work(0, 1);
+      work(lanes_[0], 0, count);
     } else {
 #ifdef _OPENMP
+      const long chunks = static_cast<long>((count + kCostChunk - 1) / kCostChunk);
 #pragma omp parallel num_threads(lanes)
       {
-#pragma omp single
-        used = omp_get_num_threads();
-        work(omp_get_thread_num(), used);
+        Lane& lane = lanes_[static_cast<size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 1)
+        for (long c = 0; c < chunks; ++c) {
+          const size_t begin = static_cast<size_t>(c) * kCostChunk;
+          work(lane, begin, std::min(count, begin + kCostChunk));
+        }
       }
 #endif
     }
-    for (int t = 0; t < used; ++t) {
+    for (int t = 0; t < lanes; ++t) {
       Lane& lane = lanes_[static_cast<size_t>(t)];
-      if (t > 0) cand_.insert(cand_.end(), lane.buffer.begin(), lane.buffer.end());
+      if (lane.out != &cand_) cand_.insert(cand_.end(), lane.buffer.begin(), lane.buffer.end());
       add(*refusals_, lane.refused);
       error_stopped = error_stopped || lane.error_stopped;
     }
