@@ -368,7 +368,7 @@ double crease_kept(const Mesh& in, double ratio, double* faces_out = nullptr) {
 // Issue 3 asks every sample on edges sharper than 60 degrees to stay within 0.1% of the diagonal of an output edge
 // at 10%, and 96% of them on fandisk at 3%. The decimator's own feature edges (DecimateOptions::feature_angle_deg)
 // keep creases the labels miss; the crease merge keeps region boundaries off smooth surface, where they cost the
-// vertices the creases need (fandisk at 3%: 0.79 without it, 0.980 with it).
+// vertices the creases need (fandisk at 3%: 0.83 without it, 0.981 with it).
 TEST(Decimate, FandiskCreasesSurviveAtTenPercent) {
   BASIN_REQUIRE_SHARED_MESH(path, "fandisk.obj");
   const LoadedMesh in = load_mesh(path);
