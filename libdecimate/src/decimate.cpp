@@ -27,6 +27,8 @@ constexpr double kLengthBias = 1e-6;
 constexpr size_t kParallelMinVertices = 4096;
 /// How many candidates ahead the collapse loop fetches a candidate's vertices, their face lists and the faces.
 constexpr size_t kPrefetchVertex = 12, kPrefetchList = 6, kPrefetchFaces = 3;
+/// Spare slots in each vertex's face list.
+constexpr uint32_t kListSlack = 2;
 /// Vertices a thread takes at a time when costing edges in parallel.
 constexpr size_t kCostChunk = 1024;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -136,13 +138,19 @@ class Decimator {
     list_cap_.assign(nv, 0);
     for (int32_t v : tri_) ++list_size_[v];
     uint32_t at = 0;
+    // Two spare slots a list: a vertex that takes in a neighbour's faces usually loses two on the edge, so most
+    // lists then never move (with none spare, 40% of the collapses of a 1M-face sphere moved a list). Room for
+    // the moves is reserved up front, so the pool never reallocates on the way.
     for (size_t v = 0; v < nv; ++v) {
       list_begin_[v] = at;
-      list_cap_[v] = list_size_[v];
-      at += list_size_[v];
+      list_cap_[v] = list_size_[v] + kListSlack;
+      at += list_cap_[v];
       list_size_[v] = 0;
     }
-    assign_large(pool_, at);
+    pool_.clear();
+    pool_.reserve(2 * static_cast<size_t>(at));
+    advise_huge_pages(pool_.data(), 2 * static_cast<size_t>(at) * sizeof(int32_t));
+    pool_.assign(at, -1);
     for (size_t f = 0; f < nf; ++f) {
       for (int k = 0; k < 3; ++k) {
         const int32_t v = tri_[3 * f + k];
