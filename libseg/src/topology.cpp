@@ -15,6 +15,13 @@ constexpr uintptr_t kHuge = uintptr_t(2) << 20;
 // the benchmark VM); per-vertex int arrays at 1M faces are 1.9 MB.
 constexpr size_t kMinAdvised = size_t(1) << 20;
 
+// After a CSR fill that advanced offset[i] from row i's start to its end (= row i+1's start), restores the
+// starts: offset[i] = offset[i-1], offset[0] = 0.
+void shift_offsets_back(std::vector<int32_t>& offset) {
+  for (size_t i = offset.size() - 1; i > 0; --i) offset[i] = offset[i - 1];
+  offset[0] = 0;
+}
+
 }  // namespace
 
 void advise_huge_pages(const void* data, size_t bytes) {
@@ -101,23 +108,21 @@ Topology build_topology(const Mesh& mesh) {
   }
   for (int32_t v = 0; v < t.vertex_count; ++v) t.vv_offset[v + 1] += t.vv_offset[v];
   assign_large(t.vv, static_cast<size_t>(t.vv_offset.back()));
-  {
-    std::vector<int32_t> fill(t.vv_offset.begin(), t.vv_offset.end() - 1);
-    for (int32_t e = 0; e < t.edge_count; ++e) {
-      const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
-      t.vv[fill[a]++] = b;
-      t.vv[fill[b]++] = a;
-    }
+  // Each row is filled through its own offset, which ends at the next row's start, then the offsets are
+  // shifted back: no second cursor array.
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
+    t.vv[t.vv_offset[a]++] = b;
+    t.vv[t.vv_offset[b]++] = a;
   }
+  shift_offsets_back(t.vv_offset);
   assign_large(t.vf_offset, t.vertex_count + 1, 0);
   for (int32_t v : t.tri) ++t.vf_offset[v + 1];
   for (int32_t v = 0; v < t.vertex_count; ++v) t.vf_offset[v + 1] += t.vf_offset[v];
   assign_large(t.vf, static_cast<size_t>(t.vf_offset.back()));
-  {
-    std::vector<int32_t> fill(t.vf_offset.begin(), t.vf_offset.end() - 1);
-    for (int32_t f = 0; f < t.face_count; ++f)
-      for (int k = 0; k < 3; ++k) t.vf[fill[t.tri[3 * f + k]]++] = f;
-  }
+  for (int32_t f = 0; f < t.face_count; ++f)
+    for (int k = 0; k < 3; ++k) t.vf[t.vf_offset[t.tri[3 * f + k]]++] = f;
+  shift_offsets_back(t.vf_offset);
   return t;
 }
 
