@@ -229,9 +229,16 @@ std::vector<double> raw_edge_heights(const Topology& t, HeightKind kind) {
 
 void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,
                      const std::vector<char>& feature, std::vector<double>& h, int iterations) {
+  std::vector<double> scratch;
+  smooth_on_graph(offsets, neighbors, feature, h, iterations, scratch);
+}
+
+void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,
+                     const std::vector<char>& feature, std::vector<double>& h, int iterations,
+                     std::vector<double>& next) {
   if (iterations <= 0) return;
   const int32_t n = static_cast<int32_t>(offsets.size()) - 1;
-  std::vector<double> next(h.size());
+  if (next.size() != h.size()) assign_large(next, h.size(), 0.0);  // h and next are swapped: same size
   for (int it = 0; it < iterations; ++it) {
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (int32_t v = 0; v < n; ++v) {
@@ -259,10 +266,15 @@ void smooth_vertex_height(const Topology& t, std::vector<double>& h, int iterati
 }
 
 void normalise_height(std::vector<double>& h, double flat) {
+  std::vector<double> scratch;
+  normalise_height(h, flat, scratch);
+}
+
+void normalise_height(std::vector<double>& h, double flat, std::vector<double>& tmp) {
   if (h.empty()) return;
   // The scale is the 99.9th percentile rather than the maximum, and values above it are clamped to 1: one
   // spike (a sliver face's normal, a scanning artefact) must not flatten the rest of the field.
-  std::vector<double> tmp(h);
+  copy_large(tmp, h);
   const size_t k = std::min(tmp.size() - 1, static_cast<size_t>(0.999 * static_cast<double>(tmp.size())));
   std::nth_element(tmp.begin(), tmp.begin() + static_cast<std::ptrdiff_t>(k), tmp.end());
   double mx = tmp[k];

@@ -43,30 +43,32 @@ void label_faces_and_regions(Segmentation& s) {
   auto node = [&](int32_t f, int k) { return by_edge ? t.face_edge[3 * f + k] : t.tri[3 * f + k]; };
   auto lower = [&](int32_t a, int32_t b) { return nh[a] < nh[b] || (nh[a] == nh[b] && a < b); };
 
-  std::vector<int32_t> raw(t.face_count);
+  // Each face's node region first, then renumbered in place by first face; node regions that received no face
+  // are dropped.
+  std::vector<int32_t>& labels = s.face_labels;
+  if (labels.size() != static_cast<size_t>(t.face_count)) assign_large(labels, t.face_count, 0);
   for (int32_t f = 0; f < t.face_count; ++f) {
     const int32_t a = node(f, 0), b = node(f, 1), c = node(f, 2);
     const int32_t la = s.node_labels[a], lb = s.node_labels[b], lc = s.node_labels[c];
     if (la == lb && lb == lc) {
-      raw[f] = la;
+      labels[f] = la;
       continue;
     }
     int32_t low = a;
     if (lower(b, low)) low = b;
     if (lower(c, low)) low = c;
-    raw[f] = s.node_labels[low];
+    labels[f] = s.node_labels[low];
   }
-  // Renumber by first face; node regions that received no face are dropped.
   const int32_t node_regions = s.basin_region.empty()
                                    ? 0
                                    : 1 + *std::max_element(s.basin_region.begin(), s.basin_region.end());
   std::vector<int32_t> id(node_regions, -1);
   int32_t count = 0;
   for (int32_t f = 0; f < t.face_count; ++f) {
-    if (id[raw[f]] < 0) id[raw[f]] = count++;
+    int32_t& r = id[labels[f]];
+    if (r < 0) r = count++;
+    labels[f] = r;
   }
-  s.face_labels.resize(t.face_count);
-  for (int32_t f = 0; f < t.face_count; ++f) s.face_labels[f] = id[raw[f]];
 
   // Per-region depth and minimum are those of the node regions (the merge's own quantities).
   const std::vector<double> depth = region_depths(s.graph, nh, s.node_labels, node_regions);
@@ -76,6 +78,13 @@ void label_faces_and_regions(Segmentation& s) {
     if (r >= 0) lo[r] = std::min(lo[r], nh[v]);
   }
   s.regions.assign(count, Region{});
+  {
+    // Each region's face list is reserved at its final size: grown by doubling it would touch about twice
+    // the memory.
+    std::vector<int32_t> faces_of(count, 0);
+    for (int32_t f = 0; f < t.face_count; ++f) ++faces_of[s.face_labels[f]];
+    for (int32_t r = 0; r < count; ++r) s.regions[r].faces.reserve(faces_of[r]);
+  }
   for (int32_t r = 0; r < node_regions; ++r) {
     if (id[r] < 0) continue;
     Region& reg = s.regions[id[r]];
@@ -197,24 +206,31 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
   Segmentation s;
   const Topology& t = *topo;
   s.topology = topo;
+  // One work array serves both normalisations and the smoothing (each would allocate its own).
+  std::vector<double> scratch;
   // Heights of the graph's nodes: normalised, then the Fig. 12 noise (if asked; it models noise in the measured
   // curvature, so it goes in before smoothing, like any measurement error would), then smoothing guarded by
   // creases, then normalised again so that thresholds are fractions of the final height scale.
   auto prepare = [&](std::vector<double>& h, const std::vector<int32_t>& offsets, const std::vector<int32_t>& nbrs,
                      const std::vector<char>& feature, bool noisy) {
-    normalise_height(h, 0.0);
+    normalise_height(h, 0.0, scratch);
     if (noisy && o.noise > 0) {
       const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
       std::mt19937 rng(o.noise_seed);
       std::uniform_real_distribution<double> u(0.0, o.noise * (*hi - *lo));
       for (double& x : h) x += u(rng);
     }
-    smooth_on_graph(offsets, nbrs, feature, h, o.smooth);
-    normalise_height(h, 0.0);
+    smooth_on_graph(offsets, nbrs, feature, h, o.smooth, scratch);
+    normalise_height(h, 0.0, scratch);
   };
   const std::vector<char> vertex_feature = feature_vertices(t, o.feature_angle_deg);
   s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
-  s.vertex_height = raw;
+  // Caller-given heights are read again below for the edge nodes' means; otherwise raw is done with.
+  if (given && s.graph_kind == GraphKind::kEdge) {
+    copy_large(s.vertex_height, raw);
+  } else {
+    s.vertex_height = std::move(raw);
+  }
   prepare(s.vertex_height, t.vv_offset, t.vv, vertex_feature, s.graph_kind == GraphKind::kVertex);
   s.timings.height = seconds_since(t0);
 

@@ -54,6 +54,12 @@ std::vector<char> feature_vertices(const Topology& topo, double feature_angle_de
 void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,
                      const std::vector<char>& feature, std::vector<double>& height, int iterations);
 
+/// smooth_on_graph with the caller's work array (any content; resized to height.size()), so that the passes
+/// of one segmentation share one array instead of each allocating a fresh one.
+void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,
+                     const std::vector<char>& feature, std::vector<double>& height, int iterations,
+                     std::vector<double>& scratch);
+
 /// The edge's own crease measure in the units of `kind` (covariance of its two face normals, its exterior
 /// angle, or its angle over the distance between the two face centroids, which approximates the normal
 /// curvature across it). Used by the edge-node graph.
@@ -67,6 +73,9 @@ void smooth_vertex_height(const Topology& topo, std::vector<double>& height, int
 /// applies the flat threshold. Dividing by the maximum rather than the range keeps a near-constant field (a
 /// sphere) near-constant; see DESIGN.md.
 void normalise_height(std::vector<double>& height, double flat);
+
+/// normalise_height with the caller's work array (any content; overwritten), as for smooth_on_graph.
+void normalise_height(std::vector<double>& height, double flat, std::vector<double>& scratch);
 
 /// Per face: +1 if its normal points out of the solid, -1 if its component is inverted (concavity.cpp). A
 /// closed component (no border edge) whose signed volume is negative is inverted; an open component keeps its
