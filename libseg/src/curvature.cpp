@@ -147,7 +147,8 @@ std::vector<char> feature_vertices(const Topology& t, double feature_angle_deg) 
 }
 
 std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg) {
-  std::vector<double> h(t.vertex_count, 0.0);
+  std::vector<double> h;
+  assign_large(h, t.vertex_count, 0.0);
   switch (kind) {
     case HeightKind::kCovariance:
 #pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMin)
@@ -158,7 +159,8 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
 #pragma omp parallel if (t.vertex_count > kParallelMin)
       {
         // Each thread keeps its own stamp array (a thread's vertices write their own ids into it).
-        std::vector<int32_t> stamp(t.vertex_count, -1), ring;
+        std::vector<int32_t> stamp, ring;
+        assign_large(stamp, t.vertex_count, -1);
         std::vector<double> local;
         ring.reserve(64);
         local.reserve(192);

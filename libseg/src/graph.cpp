@@ -25,19 +25,19 @@ Graph graph_from_edges(int32_t n, const std::vector<std::pair<int32_t, int32_t>>
 
 Graph vertex_graph(const Topology& t) {
   Graph g;
-  g.offsets = t.vv_offset;
-  g.neighbors = t.vv;
+  copy_large(g.offsets, t.vv_offset);
+  copy_large(g.neighbors, t.vv);
   return g;
 }
 
 Graph edge_graph(const Topology& t) {
   Graph g;
-  g.offsets.assign(t.edge_count + 1, 0);
+  assign_large(g.offsets, t.edge_count + 1, 0);
   for (int32_t e = 0; e < t.edge_count; ++e) {
     g.offsets[e + 1] = 2 * ((t.edge_face[2 * e] >= 0) + (t.edge_face[2 * e + 1] >= 0));
   }
   for (int32_t e = 0; e < t.edge_count; ++e) g.offsets[e + 1] += g.offsets[e];
-  g.neighbors.resize(g.offsets.back());
+  assign_large(g.neighbors, static_cast<size_t>(g.offsets.back()));
   std::vector<int32_t> fill(g.offsets.begin(), g.offsets.end() - 1);
   for (int32_t f = 0; f < t.face_count; ++f) {
     const int32_t* fe = &t.face_edge[3 * f];

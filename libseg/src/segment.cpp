@@ -112,7 +112,7 @@ void label_faces_and_regions(Segmentation& s) {
 
   // Vertex labels: the vertex's own node region for the vertex graph (when that region kept faces), else the
   // region of the lowest-height node among the vertex's faces' nodes that touch it.
-  s.vertex_labels.assign(t.vertex_count, -1);
+  assign_large(s.vertex_labels, t.vertex_count, -1);
   for (int32_t v = 0; v < t.vertex_count; ++v) {
     if (!by_edge) {
       const int32_t r = s.node_labels[v];
@@ -143,7 +143,7 @@ void apply_cut(Segmentation& s, double threshold, int regions, double min_depth)
   s.effective_threshold = regions > 0 ? 0.0 : std::max(threshold * s.height_range, min_depth);
   s.basin_region =
       regions > 0 ? cut_by_count(s.hierarchy, regions) : cut_by_threshold(s.hierarchy, s.effective_threshold);
-  s.node_labels.resize(s.basins.label.size());
+  assign_large(s.node_labels, s.basins.label.size(), -1);
   for (size_t v = 0; v < s.node_labels.size(); ++v) {
     const int32_t b = s.basins.label[v];
     s.node_labels[v] = b < 0 ? -1 : s.basin_region[b];
@@ -238,8 +238,8 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
   report(o, 0.3, "graph");
   if (s.graph_kind == GraphKind::kVertex) {
     s.graph = vertex_graph(t);
-    s.node_height = s.vertex_height;
-    s.node_area.assign(t.vertex_count, 0.0);
+    copy_large(s.node_height, s.vertex_height);
+    assign_large(s.node_area, t.vertex_count, 0.0);
     for (int32_t f = 0; f < t.face_count; ++f)
       for (int k = 0; k < 3; ++k) s.node_area[t.tri[3 * f + k]] += t.face_area[f] / 3;
   } else {
@@ -249,8 +249,8 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
     // edge is measured itself, with the same kind of height (raw_edge_height), and smoothed on the dual with
     // the same crease guard as vertex heights. Heights given by the caller have no edge form: there the
     // paper's mean is used.
-    s.node_height.resize(t.edge_count);
-    s.node_area.assign(t.edge_count, 0.0);
+    assign_large(s.node_height, t.edge_count, 0.0);
+    assign_large(s.node_area, t.edge_count, 0.0);
     const double limit = o.feature_angle_deg * kPi / 180.0;
     std::vector<char> feature(t.edge_count, 0);
     const std::vector<double> edge_raw = given ? std::vector<double>() : raw_edge_heights(t, o.height);

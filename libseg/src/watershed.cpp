@@ -16,12 +16,13 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
     if (std::isnan(h[v])) throw OptionError("watershed: node " + std::to_string(v) + " has a NaN height");
   }
   Basins out;
-  out.label.assign(n, -1);
+  assign_large(out.label, n, -1);
   out.kind.assign(n, NodeKind::kSlope);
 
   // 1. Flat regions: connected components of equal height. Most nodes are alone in theirs, so the search only
   //    starts from a node with an equal neighbour. `region` maps node -> flat region id (or -1 for a singleton).
-  std::vector<int32_t> region(n, -1);
+  std::vector<int32_t> region;
+  assign_large(region, n, -1);
   std::vector<int32_t> members;  // nodes of all flat regions, grouped
   std::vector<int32_t> region_begin;
   std::vector<int32_t> stack;
@@ -48,7 +49,8 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
 
   // 2. The exit of each node: -1 for a minimum, else the neighbour (outside its flat region) it descends to.
   //    For a flat region all members share the region's exit: its lowest outside neighbour.
-  std::vector<int32_t> exit(n, -1);
+  std::vector<int32_t> exit;
+  assign_large(exit, n, -1);
   auto lower = [&](int32_t a, int32_t b) { return h[a] < h[b] || (h[a] == h[b] && a < b); };
   for (int32_t v = 0; v < n; ++v) {
     if (region[v] >= 0) continue;
