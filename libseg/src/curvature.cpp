@@ -147,7 +147,8 @@ std::vector<char> feature_vertices(const Topology& t, double feature_angle_deg) 
 }
 
 std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg) {
-  std::vector<double> h(t.vertex_count, 0.0);
+  std::vector<double> h;
+  assign_large(h, t.vertex_count, 0.0);
   switch (kind) {
     case HeightKind::kCovariance:
 #pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMin)
@@ -158,7 +159,8 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
 #pragma omp parallel if (t.vertex_count > kParallelMin)
       {
         // Each thread keeps its own stamp array (a thread's vertices write their own ids into it).
-        std::vector<int32_t> stamp(t.vertex_count, -1), ring;
+        std::vector<int32_t> stamp, ring;
+        assign_large(stamp, t.vertex_count, -1);
         std::vector<double> local;
         ring.reserve(64);
         local.reserve(192);
@@ -229,9 +231,16 @@ std::vector<double> raw_edge_heights(const Topology& t, HeightKind kind) {
 
 void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,
                      const std::vector<char>& feature, std::vector<double>& h, int iterations) {
+  std::vector<double> scratch;
+  smooth_on_graph(offsets, neighbors, feature, h, iterations, scratch);
+}
+
+void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int32_t>& neighbors,
+                     const std::vector<char>& feature, std::vector<double>& h, int iterations,
+                     std::vector<double>& next) {
   if (iterations <= 0) return;
   const int32_t n = static_cast<int32_t>(offsets.size()) - 1;
-  std::vector<double> next(h.size());
+  if (next.size() != h.size()) assign_large(next, h.size(), 0.0);  // h and next are swapped: same size
   for (int it = 0; it < iterations; ++it) {
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (int32_t v = 0; v < n; ++v) {
@@ -259,10 +268,15 @@ void smooth_vertex_height(const Topology& t, std::vector<double>& h, int iterati
 }
 
 void normalise_height(std::vector<double>& h, double flat) {
+  std::vector<double> scratch;
+  normalise_height(h, flat, scratch);
+}
+
+void normalise_height(std::vector<double>& h, double flat, std::vector<double>& tmp) {
   if (h.empty()) return;
   // The scale is the 99.9th percentile rather than the maximum, and values above it are clamped to 1: one
   // spike (a sliver face's normal, a scanning artefact) must not flatten the rest of the field.
-  std::vector<double> tmp(h);
+  copy_large(tmp, h);
   const size_t k = std::min(tmp.size() - 1, static_cast<size_t>(0.999 * static_cast<double>(tmp.size())));
   std::nth_element(tmp.begin(), tmp.begin() + static_cast<std::ptrdiff_t>(k), tmp.end());
   double mx = tmp[k];

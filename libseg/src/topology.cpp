@@ -10,19 +10,43 @@ namespace basin {
 
 namespace {
 [[maybe_unused]] constexpr int32_t kParallelMin = kParallelMinElements;  // unused without OpenMP
+constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+// From 1 MB on, one or two 2 MB faults are cheaper than the 256-512 faults of 4 KB pages (about 4 us each on
+// the benchmark VM); per-vertex int arrays at 1M faces are 1.9 MB.
+constexpr size_t kMinAdvised = size_t(1) << 20;
+
+// After a CSR fill that advanced offset[i] from row i's start to its end (= row i+1's start), restores the
+// starts: offset[i] = offset[i-1], offset[0] = 0.
+void shift_offsets_back(std::vector<int32_t>& offset) {
+  for (size_t i = offset.size() - 1; i > 0; --i) offset[i] = offset[i - 1];
+  offset[0] = 0;
+}
 
 }  // namespace
 
 void advise_huge_pages(const void* data, size_t bytes) {
   // A 1M-face topology is about 150 MB of fresh memory; touched 4 KB at a time its page faults cost more than
   // all of the arithmetic (bench/segment_bench, BM_Topology: 161 ms -> 53 ms with 2 MB pages).
-  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
-  if (bytes < 2 * kHuge) return;
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (bytes < kMinAdvised) return;
+  // The advice covers every 2 MB page the array overlaps. Arrays below glibc's mmap threshold lie in the heap
+  // side by side, and a page shared by two of them would otherwise be left to 4 KB faults at both of its ends
+  // (about 512 faults per array). What is flagged beyond the array is a neighbouring block's memory, for
+  // which the advice only says that huge pages are welcome; addresses outside any mapping are skipped by the
+  // kernel.
+  const uintptr_t begin = reinterpret_cast<uintptr_t>(data) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes + kHuge - 1) & ~(kHuge - 1);
 #ifdef MADV_HUGEPAGE
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #endif
+}
+
+size_t large_capacity_bytes(size_t bytes) {
+  if (bytes < kMinAdvised) return bytes;
+  // glibc maps a large block as its request plus a 16-byte header, rounded up to 4 KB; 32 bytes of slack keep
+  // that at a whole number of 2 MB pages (Linux aligns such anonymous mappings to 2 MB since 6.7).
+  constexpr size_t kSlack = 32;
+  const size_t pages = (bytes + kSlack + kHuge - 1) / kHuge;
+  return pages * kHuge - kSlack;
 }
 
 Topology build_topology(const Mesh& mesh) {
@@ -84,23 +108,21 @@ Topology build_topology(const Mesh& mesh) {
   }
   for (int32_t v = 0; v < t.vertex_count; ++v) t.vv_offset[v + 1] += t.vv_offset[v];
   assign_large(t.vv, static_cast<size_t>(t.vv_offset.back()));
-  {
-    std::vector<int32_t> fill(t.vv_offset.begin(), t.vv_offset.end() - 1);
-    for (int32_t e = 0; e < t.edge_count; ++e) {
-      const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
-      t.vv[fill[a]++] = b;
-      t.vv[fill[b]++] = a;
-    }
+  // Each row is filled through its own offset, which ends at the next row's start, then the offsets are
+  // shifted back: no second cursor array.
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
+    t.vv[t.vv_offset[a]++] = b;
+    t.vv[t.vv_offset[b]++] = a;
   }
+  shift_offsets_back(t.vv_offset);
   assign_large(t.vf_offset, t.vertex_count + 1, 0);
   for (int32_t v : t.tri) ++t.vf_offset[v + 1];
   for (int32_t v = 0; v < t.vertex_count; ++v) t.vf_offset[v + 1] += t.vf_offset[v];
   assign_large(t.vf, static_cast<size_t>(t.vf_offset.back()));
-  {
-    std::vector<int32_t> fill(t.vf_offset.begin(), t.vf_offset.end() - 1);
-    for (int32_t f = 0; f < t.face_count; ++f)
-      for (int k = 0; k < 3; ++k) t.vf[fill[t.tri[3 * f + k]]++] = f;
-  }
+  for (int32_t f = 0; f < t.face_count; ++f)
+    for (int k = 0; k < 3; ++k) t.vf[t.vf_offset[t.tri[3 * f + k]]++] = f;
+  shift_offsets_back(t.vf_offset);
   return t;
 }
 
