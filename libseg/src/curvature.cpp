@@ -164,7 +164,9 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
         std::vector<double> local;
         ring.reserve(64);
         local.reserve(192);
-#pragma omp for schedule(static)
+        // Chunks to whichever thread is free: a thread whose core is busy with other work takes fewer (each
+        // vertex's height is its own, so the result is the same however they are dealt).
+#pragma omp for schedule(dynamic, 2048)
         for (int32_t v = 0; v < t.vertex_count; ++v) {
           h[v] = total_curvature_height(t, v, feature, stamp, ring, local);
         }
