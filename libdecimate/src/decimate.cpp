@@ -147,9 +147,7 @@ class Decimator {
       at += list_cap_[v];
       list_size_[v] = 0;
     }
-    pool_.clear();
-    pool_.reserve(2 * static_cast<size_t>(at));
-    advise_huge_pages(pool_.data(), 2 * static_cast<size_t>(at) * sizeof(int32_t));
+    reserve_large(pool_, 2 * static_cast<size_t>(at));
     pool_.assign(at, -1);
     for (size_t f = 0; f < nf; ++f) {
       for (int k = 0; k < 3; ++k) {
@@ -472,7 +470,7 @@ class Decimator {
   /// One thread's share of costing edges: its candidates, refusals and marks.
   struct Lane {
     std::vector<Candidate> buffer;
-    std::vector<Candidate>* out = nullptr;  ///< the first lane appends to cand_ itself, the others to buffer
+    std::vector<Candidate>* out = nullptr;  ///< cand_ itself when one lane costs alone, else buffer
     Refusals refused;
     bool error_stopped = false;
     std::vector<uint32_t> mark;
@@ -570,9 +568,7 @@ class Decimator {
   void collect_candidates(double max_error_sq, bool& error_stopped) {
     // At most one candidate per edge: 3/2 per face on a closed mesh, the rest on borders.
     const size_t edges = tri_.size() / 2 + pos_.size();
-    cand_.clear();
-    cand_.reserve(edges);
-    advise_huge_pages(cand_.data(), edges * sizeof(Candidate));
+    reserve_large(cand_, edges);
     cost_edges(
         pos_.size(), nullptr, [](int32_t v, int32_t n) { return n > v; }, max_error_sq, error_stopped);
   }
