@@ -3,13 +3,12 @@
 // curvature), so a height that is zero on convex surface and high where the surface folds inwards makes the
 // watershed's basins the parts and its ridges their boundaries. Whether a fold is concave depends on which
 // side is outside, so the faces' orientation is checked per connected component first.
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 
 #include "basin/curvature.hpp"
 #include "basin/parts.hpp"
+#include "ring_fit.hpp"
 
 namespace basin {
 
@@ -49,9 +48,7 @@ double concave_crease_curvature(const Topology& t, const std::vector<int8_t>& si
 class ConcaveFit {
  public:
   ConcaveFit(const Topology& t, const std::vector<int8_t>& sign, const std::vector<char>& feature)
-      : t_(t), sign_(sign), feature_(feature), seen_(t.vertex_count, -1) {
-    ring_.reserve(64);
-  }
+      : t_(t), sign_(sign), fit_(t, feature) {}
 
   // max(0, -k_min) at v; `convex` receives max(0, k_max), the other principal curvature's convex part.
   double height(int32_t v, double* convex = nullptr) {
@@ -63,77 +60,20 @@ class ConcaveFit {
     }
     const double nl = n.norm();
     if (nl == 0) return 0.0;
-    n /= nl;
-    gather_two_ring(v);
-    if (ring_.size() < 5) return 0.0;
-    Vec3 t1 = OpenMesh::cross(n, std::abs(n[1]) < 0.9 ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
-    t1.normalize();
-    const Vec3 t2 = OpenMesh::cross(n, t1);
-    const Vec3& p = t_.position[v];
-    // Unit RMS radius, so the normal equations are conditioned alike at any model scale.
-    double rms = 0;
-    for (int32_t u : ring_) rms += (t_.position[u] - p).sqrnorm();
-    rms = std::sqrt(rms / static_cast<double>(ring_.size()));
-    if (!(rms > 0)) return 0.0;
-    Eigen::Matrix<double, 5, 5> normal_matrix = Eigen::Matrix<double, 5, 5>::Zero();
-    Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
-    for (int32_t u : ring_) {
-      const Vec3 d = (t_.position[u] - p) / rms;
-      const double x = OpenMesh::dot(d, t1), y = OpenMesh::dot(d, t2);
-      Eigen::Matrix<double, 5, 1> basis;
-      basis << x * x, x * y, y * y, x, y;
-      normal_matrix.noalias() += basis * basis.transpose();
-      rhs.noalias() += basis * OpenMesh::dot(d, n);
-    }
-    const Eigen::LLT<Eigen::Matrix<double, 5, 5>> llt(normal_matrix);
-    if (llt.info() != Eigen::Success) return 0.0;
-    // A pivot tiny against its diagonal entry means the ring spans no quadric (too few or collinear points).
-    const auto lower = llt.matrixLLT();
-    for (int k = 0; k < 5; ++k) {
-      if (!(lower(k, k) * lower(k, k) > 1e-12 * normal_matrix(k, k))) return 0.0;
-    }
-    const Eigen::Matrix<double, 5, 1> q = llt.solve(rhs);
-    // Fundamental forms of the graph surface at the origin. With the normal along +z a convex cap bends
-    // towards -z, so the H below is negative there; the convex-positive principal curvatures are
-    // -(H -+ sqrt(H^2 - K)), and -k_min = H + sqrt(H^2 - K).
-    const double fx = q[3], fy = q[4];
-    const double w = std::sqrt(1 + fx * fx + fy * fy);
-    const double E = 1 + fx * fx, F = fx * fy, G = 1 + fy * fy;
-    const double L = 2 * q[0] / w, M = q[1] / w, N = 2 * q[2] / w;
-    const double det = E * G - F * F;
-    const double K = (L * N - M * M) / det;
-    const double H = (E * N - 2 * F * M + G * L) / (2 * det);
-    const double root = std::sqrt(std::max(0.0, H * H - K));
-    const double concave = (H + root) / rms;
-    if (convex && std::isfinite(root - H)) *convex = std::max(0.0, (root - H) / rms);
+    detail::RingCurvature c;
+    if (!fit_.fit(v, n / nl, c)) return 0.0;
+    // With the normal along +z a convex cap bends towards -z, so H is negative there; the convex-positive
+    // principal curvatures are -(H -+ sqrt(H^2 - K)), and -k_min = H + sqrt(H^2 - K).
+    const double root = std::sqrt(std::max(0.0, c.H * c.H - c.K));
+    const double concave = (c.H + root) * c.inv_scale;
+    if (convex && std::isfinite(root - c.H)) *convex = std::max(0.0, (root - c.H) * c.inv_scale);
     return std::isfinite(concave) ? std::max(0.0, concave) : 0.0;
   }
 
  private:
-  // ring_ = v's neighbours and theirs (v excluded); seen_ marks members with v's id, so nothing is cleared.
-  void gather_two_ring(int32_t v) {
-    ring_.clear();
-    seen_[v] = v;
-    auto add_neighbours = [&](int32_t c) {
-      for (int32_t i = t_.vv_offset[c]; i < t_.vv_offset[c + 1]; ++i) {
-        const int32_t u = t_.vv[i];
-        if (seen_[u] == v) continue;
-        seen_[u] = v;
-        ring_.push_back(u);
-      }
-    };
-    add_neighbours(v);
-    const size_t first_ring = ring_.size();
-    for (size_t k = 0; k < first_ring; ++k) {
-      if (!feature_[v] && feature_[ring_[k]]) continue;
-      add_neighbours(ring_[k]);
-    }
-  }
-
   const Topology& t_;
   const std::vector<int8_t>& sign_;
-  const std::vector<char>& feature_;
-  std::vector<int32_t> seen_, ring_;
+  detail::RingQuadricFit fit_;
 };
 
 // 99.9th percentile, the robust maximum normalise_height divides by.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "ring_fit.hpp"
 
 namespace basin {
 
@@ -32,11 +33,9 @@ double covariance_height(const Topology& t, int32_t v) {
   return std::max(0.0, es.eigenvalues()[2]);
 }
 
-// Total curvature from a quadric z = a x^2 + b xy + c y^2 + d x + e y fitted by least squares to the 2-ring
-// of v in a frame whose z axis is the area-weighted vertex normal. The linear terms absorb the error of that
-// normal. H and K follow from the first and second fundamental forms of the graph surface.
-double total_curvature_height(const Topology& t, int32_t v, const std::vector<char>& feature,
-                              std::vector<int32_t>& stamp, std::vector<int32_t>& ring, std::vector<double>& local) {
+// Total curvature sqrt(4H^2 - 2K) of the quadric fitted to v's 2-ring (ring_fit.hpp) in a frame whose z axis
+// is the area-weighted vertex normal.
+double total_curvature_height(const Topology& t, int32_t v, detail::RingQuadricFit& fit) {
   Vec3 n(0, 0, 0);
   for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
     const int32_t f = t.vf[i];
@@ -44,94 +43,9 @@ double total_curvature_height(const Topology& t, int32_t v, const std::vector<ch
   }
   const double nl = n.norm();
   if (nl == 0) return 0.0;
-  n /= nl;
-  // 2-ring gathered with a stamp array so no set is allocated per vertex.
-  ring.clear();
-  stamp[v] = v;
-  for (int32_t i = t.vv_offset[v]; i < t.vv_offset[v + 1]; ++i) {
-    const int32_t u = t.vv[i];
-    if (stamp[u] != v) stamp[u] = v, ring.push_back(u);
-  }
-  const size_t one_ring = ring.size();
-  for (size_t k = 0; k < one_ring; ++k) {
-    const int32_t u = ring[k];
-    if (feature[u] && !feature[v]) continue;  // do not reach across a crease
-    for (int32_t i = t.vv_offset[u]; i < t.vv_offset[u + 1]; ++i) {
-      const int32_t w = t.vv[i];
-      if (stamp[w] != v) stamp[w] = v, ring.push_back(w);
-    }
-  }
-  if (ring.size() < 5) return 0.0;
-  // Tangent frame.
-  Vec3 t1 = std::abs(n[0]) < 0.9 ? OpenMesh::cross(n, Vec3(1, 0, 0)) : OpenMesh::cross(n, Vec3(0, 1, 0));
-  t1.normalize();
-  const Vec3 t2 = OpenMesh::cross(n, t1);
-  const Vec3& p = t.position[v];
-  // Local coordinates (one pass over the scattered positions), then divided by the RMS neighbour distance so
-  // the normal equations are well conditioned at any model scale; curvatures are scaled back at the end.
-  local.resize(3 * ring.size());
-  double scale2 = 0;
-  for (size_t k = 0; k < ring.size(); ++k) {
-    const Vec3 d = t.position[ring[k]] - p;
-    const double x = OpenMesh::dot(d, t1), y = OpenMesh::dot(d, t2), z = OpenMesh::dot(d, n);
-    local[3 * k] = x, local[3 * k + 1] = y, local[3 * k + 2] = z;
-    scale2 += x * x + y * y + z * z;
-  }
-  const double s = std::sqrt(scale2 / ring.size());
-  if (s == 0) return 0.0;
-  const double inv = 1.0 / s;
-  // Normal equations of the 5 unknowns (a, b, c, d, e): A q = r, A symmetric (upper triangle kept).
-  // With the row (x^2, xy, y^2, x, y), A holds only 12 distinct monomial sums and r 5: accumulate those.
-  double x4 = 0, x3y = 0, x2y2 = 0, xy3 = 0, y4 = 0, x3 = 0, x2y = 0, xy2 = 0, y3 = 0, x2 = 0, xy = 0, y2 = 0;
-  double zx2 = 0, zxy = 0, zy2 = 0, zx = 0, zy = 0;
-  for (size_t k = 0; k < ring.size(); ++k) {
-    const double x = local[3 * k] * inv, y = local[3 * k + 1] * inv, z = local[3 * k + 2] * inv;
-    const double sxx = x * x, sxy = x * y, syy = y * y;
-    x4 += sxx * sxx, x3y += sxx * sxy, x2y2 += sxx * syy, xy3 += sxy * syy, y4 += syy * syy;
-    x3 += sxx * x, x2y += sxx * y, xy2 += sxy * y, y3 += syy * y;
-    x2 += sxx, xy += sxy, y2 += syy;
-    zx2 += sxx * z, zxy += sxy * z, zy2 += syy * z, zx += x * z, zy += y * z;
-  }
-  const double A[5][5] = {{x4, x3y, x2y2, x3, x2y},
-                          {x3y, x2y2, xy3, x2y, xy2},
-                          {x2y2, xy3, y4, xy2, y3},
-                          {x3, x2y, xy2, x2, xy},
-                          {x2y, xy2, y3, xy, y2}};
-  const double r[5] = {zx2, zxy, zy2, zx, zy};
-  // Cholesky A = C C^T (C lower triangular); a pivot that vanishes relative to the diagonal
-  // means the ring does not span a quadric (too few or collinear points): no curvature is claimed.
-  double C[5][5] = {};
-  for (int j = 0; j < 5; ++j) {
-    double d = A[j][j];
-    for (int k = 0; k < j; ++k) d -= C[j][k] * C[j][k];
-    if (!(d > 1e-12 * A[j][j]) || !(d > 0)) return 0.0;
-    C[j][j] = std::sqrt(d);
-    for (int i = j + 1; i < 5; ++i) {
-      double x = A[j][i];
-      for (int k = 0; k < j; ++k) x -= C[i][k] * C[j][k];
-      C[i][j] = x / C[j][j];
-    }
-  }
-  double q[5];
-  for (int i = 0; i < 5; ++i) {
-    double x = r[i];
-    for (int k = 0; k < i; ++k) x -= C[i][k] * q[k];
-    q[i] = x / C[i][i];
-  }
-  for (int i = 4; i >= 0; --i) {
-    double x = q[i];
-    for (int k = i + 1; k < 5; ++k) x -= C[k][i] * q[k];
-    q[i] = x / C[i][i];
-  }
-  const double fx = q[3], fy = q[4], fxx = 2 * q[0], fxy = q[1], fyy = 2 * q[2];
-  const double E = 1 + fx * fx, F = fx * fy, G = 1 + fy * fy;
-  const double w = std::sqrt(1 + fx * fx + fy * fy);
-  const double L = fxx / w, M = fxy / w, N = fyy / w;
-  const double det = E * G - F * F;
-  const double K = (L * N - M * M) / det;
-  const double H = (E * N - 2 * F * M + G * L) / (2 * det);
-  const double total2 = std::max(0.0, 4 * H * H - 2 * K);
-  const double total = std::sqrt(total2) / s;
+  detail::RingCurvature c;
+  if (!fit.fit(v, n / nl, c)) return 0.0;
+  const double total = std::sqrt(std::max(0.0, 4 * c.H * c.H - 2 * c.K)) * c.inv_scale;
   return std::isfinite(total) ? total : 0.0;
 }
 
@@ -158,17 +72,12 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
       const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
 #pragma omp parallel if (t.vertex_count > kParallelMin)
       {
-        // Each thread keeps its own stamp array (a thread's vertices write their own ids into it).
-        std::vector<int32_t> stamp, ring;
-        assign_large(stamp, t.vertex_count, -1);
-        std::vector<double> local;
-        ring.reserve(64);
-        local.reserve(192);
+        detail::RingQuadricFit fit(t, feature);  // one per thread (it keeps a per-vertex stamp array)
         // Chunks to whichever thread is free: a thread whose core is busy with other work takes fewer (each
         // vertex's height is its own, so the result is the same however they are dealt).
 #pragma omp for schedule(dynamic, 2048)
         for (int32_t v = 0; v < t.vertex_count; ++v) {
-          h[v] = total_curvature_height(t, v, feature, stamp, ring, local);
+          h[v] = total_curvature_height(t, v, fit);
         }
       }
       const double limit = feature_angle_deg * kPi / 180.0;
