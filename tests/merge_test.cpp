@@ -64,7 +64,10 @@ TEST(Merge, FastMergeMatchesNaiveLoopOnRandomGraphs) {
       std::vector<int32_t> node_region(n);
       for (int v = 0; v < n; ++v) node_region[v] = fast[b.label[v]];
       const int32_t regions = 1 + *std::max_element(fast.begin(), fast.end());
-      for (double d : region_depths(g, h, node_region, regions)) EXPECT_GE(d, t);
+      const std::vector<double> depths = region_depths(g, h, node_region, regions);
+      for (double d : depths) EXPECT_GE(d, t);
+      // The hierarchy's basin pairs give the same depths as the graph's edges.
+      EXPECT_EQ(region_depths(m, fast, regions), depths) << "trial " << trial << " T " << t;
       // The hierarchy cut at the same region count gives the same partition.
       EXPECT_EQ(cut_by_count(m, regions), fast) << "trial " << trial << " T " << t;
       ++compared;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "basin/error.hpp"
 
@@ -66,26 +65,42 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
     for (double& a : m.basin_area) a /= total_area;
   }
 
-  // Adjacent basin pairs with their lowest spill point (step 1 of 3.5). Many graph edges join the same pair,
-  // so they are reduced in a hash map as they come; only the distinct pairs are sorted.
-  std::unordered_map<uint64_t, size_t> pair_index;
-  for (int32_t u = 0; u < n; ++u) {
-    const int32_t lu = basins.label[u];
-    if (lu < 0) continue;
-    for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
-      const int32_t v = g.neighbors[i];
-      if (v <= u) continue;
-      const int32_t lv = basins.label[v];
-      if (lv < 0 || lv == lu) continue;
-      const BasinAdjacency e{std::min(lu, lv), std::max(lu, lv), std::max(h[u], h[v]), std::min(h[u], h[v])};
-      const uint64_t key = (static_cast<uint64_t>(e.a) << 32) | static_cast<uint32_t>(e.b);
-      const auto [it, fresh] = pair_index.emplace(key, m.adjacency.size());
-      if (fresh) {
-        m.adjacency.push_back(e);
-        continue;
+  // Adjacent basin pairs with their lowest spill point (step 1 of 3.5). Many graph edges join the same pair.
+  // With the nodes grouped by basin (a counting sort), the pairs of basin a with its higher-numbered
+  // neighbours are all found while a's nodes are visited, so a dense array indexed by the neighbour basin
+  // finds each pair's entry: no hashing. Each edge between two basins is seen once, from its lower basin.
+  std::vector<int32_t> first(nb + 1, 0), grouped;
+  for (int32_t v = 0; v < n; ++v) {
+    if (basins.label[v] >= 0) ++first[basins.label[v] + 1];
+  }
+  for (int32_t b = 0; b < nb; ++b) first[b + 1] += first[b];
+  {
+    std::vector<int32_t> cursor(first.begin(), first.end() - 1);
+    assign_large(grouped, static_cast<size_t>(first[nb]), 0);
+    for (int32_t v = 0; v < n; ++v) {
+      if (basins.label[v] >= 0) grouped[cursor[basins.label[v]]++] = v;
+    }
+  }
+  // entry[b] = index in m.adjacency of the pair (a, b) while basin a is visited; older indices are stale.
+  std::vector<int64_t> entry(nb, -1);
+  for (int32_t a = 0; a < nb; ++a) {
+    const int64_t fresh_from = static_cast<int64_t>(m.adjacency.size());
+    for (int32_t k = first[a]; k < first[a + 1]; ++k) {
+      const int32_t u = grouped[k];
+      for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
+        const int32_t v = g.neighbors[i];
+        const int32_t lv = basins.label[v];
+        if (lv <= a) continue;  // inside a, an isolated node, or seen from lv's side
+        const double spill = std::max(h[u], h[v]), low = std::min(h[u], h[v]);
+        int64_t& at = entry[lv];
+        if (at < fresh_from) {
+          at = static_cast<int64_t>(m.adjacency.size());
+          m.adjacency.push_back({a, lv, spill, low});
+          continue;
+        }
+        BasinAdjacency& best = m.adjacency[at];
+        if (spill < best.spill || (spill == best.spill && low < best.low)) best.spill = spill, best.low = low;
       }
-      BasinAdjacency& best = m.adjacency[it->second];
-      if (e.spill < best.spill || (e.spill == best.spill && e.low < best.low)) best = e;
     }
   }
   std::sort(m.adjacency.begin(), m.adjacency.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
@@ -185,6 +200,28 @@ std::vector<double> region_depths(const Graph& g, const std::vector<double>& h, 
       const double s = std::max(h[u], h[v]);
       spill[ru] = std::min(spill[ru], s);
     }
+  }
+  std::vector<double> depth(region_count, kInf);
+  for (int32_t r = 0; r < region_count; ++r) {
+    if (spill[r] < kInf) depth[r] = spill[r] - lo[r];
+  }
+  return depth;
+}
+
+std::vector<double> region_depths(const MergeHierarchy& m, const std::vector<int32_t>& basin_region,
+                                  int32_t region_count) {
+  std::vector<double> lo(region_count, kInf), spill(region_count, kInf);
+  for (int32_t b = 0; b < m.basin_count; ++b) {
+    double& x = lo[basin_region[b]];
+    x = std::min(x, m.basin_minimum[b]);
+  }
+  // Each pair holds the lowest spill height of the graph edges between its two basins, so the lowest over the
+  // pairs that join two regions is the lowest over those regions' boundary edges.
+  for (const BasinAdjacency& e : m.adjacency) {
+    const int32_t ra = basin_region[e.a], rb = basin_region[e.b];
+    if (ra == rb) continue;
+    spill[ra] = std::min(spill[ra], e.spill);
+    spill[rb] = std::min(spill[rb], e.spill);
   }
   std::vector<double> depth(region_count, kInf);
   for (int32_t r = 0; r < region_count; ++r) {

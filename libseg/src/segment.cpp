@@ -71,11 +71,11 @@ void label_faces_and_regions(Segmentation& s) {
   }
 
   // Per-region depth and minimum are those of the node regions (the merge's own quantities).
-  const std::vector<double> depth = region_depths(s.graph, nh, s.node_labels, node_regions);
+  const std::vector<double> depth = region_depths(s.hierarchy, s.basin_region, node_regions);
   std::vector<double> lo(node_regions, std::numeric_limits<double>::infinity());
-  for (int32_t v = 0; v < s.graph.node_count(); ++v) {
-    const int32_t r = s.node_labels[v];
-    if (r >= 0) lo[r] = std::min(lo[r], nh[v]);
+  for (int32_t b = 0; b < s.hierarchy.basin_count; ++b) {
+    double& x = lo[s.basin_region[b]];
+    x = std::min(x, s.hierarchy.basin_minimum[b]);
   }
   s.regions.assign(count, Region{});
   {

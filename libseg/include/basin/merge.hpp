@@ -70,5 +70,9 @@ std::vector<int32_t> merge_naive(const Graph& graph, const std::vector<double>& 
 /// (infinity for a region with no neighbour). `node_region` maps node -> region (-1 ignored).
 std::vector<double> region_depths(const Graph& graph, const std::vector<double>& height,
                                   const std::vector<int32_t>& node_region, int32_t region_count);
+/// The same depths for regions made of whole basins (`basin_region`: basin -> region, as a cut returns), from
+/// the hierarchy's basin pairs instead of every graph edge.
+std::vector<double> region_depths(const MergeHierarchy& hierarchy, const std::vector<int32_t>& basin_region,
+                                  int32_t region_count);
 
 }  // namespace basin
