@@ -19,18 +19,45 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
   assign_large(out.label, n, -1);
   out.kind.assign(n, NodeKind::kSlope);
 
-  // 1. Flat regions: connected components of equal height. Most nodes are alone in theirs, so the search only
-  //    starts from a node with an equal neighbour. `region` maps node -> flat region id (or -1 for a singleton).
-  std::vector<int32_t> region;
-  assign_large(region, n, -1);
+  // 1. Each node's exit: -1 for a minimum, else its lowest neighbour (ties: the smaller index) when that is
+  //    lower than the node. A node with a neighbour of equal height lies in a flat region (a connected set of
+  //    nodes of equal height), which step 2 gives a shared exit; it is marked kEqual here. Every node is
+  //    read on its own, so this pass runs in parallel.
+  constexpr int32_t kEqual = -2, kNone = -1;
+  std::vector<int32_t> region;  // node -> flat region id, kEqual before step 2 finds it, kNone for a singleton
+  assign_large(region, n, kNone);
+  std::vector<int32_t> exit;
+  assign_large(exit, n, -1);
+  auto lower = [&](int32_t a, int32_t b) { return h[a] < h[b] || (h[a] == h[b] && a < b); };
+#pragma omp parallel for schedule(static) if (n > kParallelMinElements)
+  for (int32_t v = 0; v < n; ++v) {
+    if (g.degree(v) == 0) {
+      out.kind[v] = NodeKind::kIsolated;
+      continue;
+    }
+    int32_t best = -1;
+    bool equal = false;
+    for (int32_t i = g.offsets[v]; i < g.offsets[v + 1]; ++i) {
+      const int32_t u = g.neighbors[i];
+      equal |= h[u] == h[v];
+      if (best < 0 || lower(u, best)) best = u;
+    }
+    if (equal) {
+      region[v] = kEqual;
+    } else if (h[best] < h[v]) {
+      exit[v] = best;
+      out.kind[v] = NodeKind::kSlope;
+    } else {
+      out.kind[v] = NodeKind::kMinimum;
+    }
+  }
+
+  // 2. Flat regions, searched from the nodes marked in step 1 only (most nodes are alone in theirs).
   std::vector<int32_t> members;  // nodes of all flat regions, grouped
   std::vector<int32_t> region_begin;
   std::vector<int32_t> stack;
   for (int32_t s = 0; s < n; ++s) {
-    if (region[s] >= 0) continue;
-    bool has_equal = false;
-    for (int32_t i = g.offsets[s]; i < g.offsets[s + 1] && !has_equal; ++i) has_equal = h[g.neighbors[i]] == h[s];
-    if (!has_equal) continue;
+    if (region[s] != kEqual) continue;
     const int32_t id = static_cast<int32_t>(region_begin.size());
     region_begin.push_back(static_cast<int32_t>(members.size()));
     region[s] = id;
@@ -47,29 +74,7 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
   }
   region_begin.push_back(static_cast<int32_t>(members.size()));
 
-  // 2. The exit of each node: -1 for a minimum, else the neighbour (outside its flat region) it descends to.
-  //    For a flat region all members share the region's exit: its lowest outside neighbour.
-  std::vector<int32_t> exit;
-  assign_large(exit, n, -1);
-  auto lower = [&](int32_t a, int32_t b) { return h[a] < h[b] || (h[a] == h[b] && a < b); };
-  for (int32_t v = 0; v < n; ++v) {
-    if (region[v] >= 0) continue;
-    if (g.degree(v) == 0) {
-      out.kind[v] = NodeKind::kIsolated;
-      continue;
-    }
-    int32_t best = -1;
-    for (int32_t i = g.offsets[v]; i < g.offsets[v + 1]; ++i) {
-      const int32_t u = g.neighbors[i];
-      if (best < 0 || lower(u, best)) best = u;
-    }
-    if (h[best] < h[v]) {
-      exit[v] = best;
-      out.kind[v] = NodeKind::kSlope;
-    } else {
-      out.kind[v] = NodeKind::kMinimum;
-    }
-  }
+  //    A flat region's members share its exit: its lowest outside neighbour.
   const int32_t regions = static_cast<int32_t>(region_begin.size()) - 1;
   for (int32_t r = 0; r < regions; ++r) {
     int32_t best = -1;
