@@ -6,6 +6,10 @@
 #include <cmath>
 #include <cstdint>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace basin {
 
 namespace {
@@ -15,9 +19,38 @@ constexpr uintptr_t kHuge = uintptr_t(2) << 20;
 // the benchmark VM); per-vertex int arrays at 1M faces are 1.9 MB.
 constexpr size_t kMinAdvised = size_t(1) << 20;
 
-// After a CSR fill that advanced offset[i] from row i's start to its end (= row i+1's start), restores the
-// starts: offset[i] = offset[i-1], offset[0] = 0.
-void shift_offsets_back(std::vector<int32_t>& offset) {
+// CSR rows from items (row, value) that `items(item)` produces by calling item(row, value) in a fixed order:
+// each row lists its values in that order. Every thread owns a contiguous block of rows and runs through all
+// of the items, keeping its own rows': the result is the same for any thread count, and the wall time is
+// about one pass over the items plus 1/threads of the writes.
+template <class Items>
+void fill_csr(int32_t rows, std::vector<int32_t>& offset, std::vector<int32_t>& values, const Items& items) {
+  assign_large(offset, static_cast<size_t>(rows) + 1, 0);
+#pragma omp parallel if (rows > kParallelMin)
+  {
+#ifdef _OPENMP
+    const int32_t threads = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+    const int32_t threads = 1, id = 0;
+#endif
+    const int32_t lo = static_cast<int32_t>(int64_t(rows) * id / threads);
+    const uint32_t span = static_cast<uint32_t>(int64_t(rows) * (id + 1) / threads - lo);
+    auto mine = [&](int32_t r) { return static_cast<uint32_t>(r - lo) < span; };
+    items([&](int32_t r, int32_t) {
+      if (mine(r)) ++offset[r + 1];
+    });
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int32_t r = 0; r < rows; ++r) offset[r + 1] += offset[r];
+      assign_large(values, static_cast<size_t>(offset.back()), 0);
+    }
+    // Each row is filled through its own offset, which ends at the next row's start; the starts are
+    // restored after: no second cursor array.
+    items([&](int32_t r, int32_t x) {
+      if (mine(r)) values[offset[r]++] = x;
+    });
+  }
   for (size_t i = offset.size() - 1; i > 0; --i) offset[i] = offset[i - 1];
   offset[0] = 0;
 }
@@ -82,47 +115,36 @@ Topology build_topology(const Mesh& mesh) {
 
   assign_large(t.edge_vertex, 2 * static_cast<size_t>(t.edge_count));
   assign_large(t.edge_face, 2 * static_cast<size_t>(t.edge_count));
+  assign_large(t.edge_angles, t.edge_count, 0.0);
 #pragma omp parallel for schedule(static) if (t.edge_count > kParallelMin)
   for (int32_t e = 0; e < t.edge_count; ++e) {
     const auto h0 = mesh.halfedge_handle(Mesh::EdgeHandle(e), 0);
     const auto h1 = mesh.halfedge_handle(Mesh::EdgeHandle(e), 1);
     t.edge_vertex[2 * e] = mesh.to_vertex_handle(h1).idx();
     t.edge_vertex[2 * e + 1] = mesh.to_vertex_handle(h0).idx();
-    t.edge_face[2 * e] = mesh.face_handle(h0).idx();
-    t.edge_face[2 * e + 1] = mesh.face_handle(h1).idx();
+    const int32_t f0 = mesh.face_handle(h0).idx(), f1 = mesh.face_handle(h1).idx();
+    t.edge_face[2 * e] = f0;
+    t.edge_face[2 * e + 1] = f1;
+    if (f0 >= 0 && f1 >= 0) {
+      t.edge_angles[e] = std::acos(std::clamp(OpenMesh::dot(t.face_normal[f0], t.face_normal[f1]), -1.0, 1.0));
+    }
   }
 
-  assign_large(t.edge_angles, t.edge_count, 0.0);
-#pragma omp parallel for schedule(static) if (t.edge_count > kParallelMin)
-  for (int32_t e = 0; e < t.edge_count; ++e) {
-    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
-    if (f0 < 0 || f1 < 0) continue;
-    t.edge_angles[e] = std::acos(std::clamp(OpenMesh::dot(t.face_normal[f0], t.face_normal[f1]), -1.0, 1.0));
-  }
-
-  // CSR adjacency by counting then filling; neighbour order is edge order, which is deterministic.
-  assign_large(t.vv_offset, t.vertex_count + 1, 0);
-  for (int32_t e = 0; e < t.edge_count; ++e) {
-    ++t.vv_offset[t.edge_vertex[2 * e] + 1];
-    ++t.vv_offset[t.edge_vertex[2 * e + 1] + 1];
-  }
-  for (int32_t v = 0; v < t.vertex_count; ++v) t.vv_offset[v + 1] += t.vv_offset[v];
-  assign_large(t.vv, static_cast<size_t>(t.vv_offset.back()));
-  // Each row is filled through its own offset, which ends at the next row's start, then the offsets are
-  // shifted back: no second cursor array.
-  for (int32_t e = 0; e < t.edge_count; ++e) {
-    const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
-    t.vv[t.vv_offset[a]++] = b;
-    t.vv[t.vv_offset[b]++] = a;
-  }
-  shift_offsets_back(t.vv_offset);
-  assign_large(t.vf_offset, t.vertex_count + 1, 0);
-  for (int32_t v : t.tri) ++t.vf_offset[v + 1];
-  for (int32_t v = 0; v < t.vertex_count; ++v) t.vf_offset[v + 1] += t.vf_offset[v];
-  assign_large(t.vf, static_cast<size_t>(t.vf_offset.back()));
-  for (int32_t f = 0; f < t.face_count; ++f)
-    for (int k = 0; k < 3; ++k) t.vf[t.vf_offset[t.tri[3 * f + k]]++] = f;
-  shift_offsets_back(t.vf_offset);
+  // CSR adjacency, each row in edge (or face) order, which is deterministic.
+  fill_csr(t.vertex_count, t.vv_offset, t.vv, [&](auto&& item) {
+    for (int32_t e = 0; e < t.edge_count; ++e) {
+      const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
+      item(a, b);
+      item(b, a);
+    }
+  });
+  fill_csr(t.vertex_count, t.vf_offset, t.vf, [&](auto&& item) {
+    for (int32_t f = 0; f < t.face_count; ++f) {
+      item(t.tri[3 * f], f);
+      item(t.tri[3 * f + 1], f);
+      item(t.tri[3 * f + 2], f);
+    }
+  });
   return t;
 }
 
