@@ -61,6 +61,11 @@ std::vector<char> feature_vertices(const Topology& t, double feature_angle_deg) 
 }
 
 std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg) {
+  return raw_vertex_height(t, kind, feature_angle_deg, feature_vertices(t, feature_angle_deg));
+}
+
+std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg,
+                                      const std::vector<char>& feature) {
   std::vector<double> h;
   assign_large(h, t.vertex_count, 0.0);
   switch (kind) {
@@ -69,7 +74,6 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
       for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = covariance_height(t, v);
       break;
     case HeightKind::kTotal: {
-      const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
 #pragma omp parallel if (t.vertex_count > kParallelMin)
       {
         detail::RingQuadricFit fit(t, feature);  // one per thread (it keeps a per-vertex stamp array)

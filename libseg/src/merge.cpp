@@ -4,6 +4,10 @@
 #include <limits>
 #include <numeric>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "basin/error.hpp"
 
 namespace basin {
@@ -11,6 +15,14 @@ namespace basin {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+#ifdef _OPENMP
+int omp_threads() { return omp_get_num_threads(); }
+int omp_thread() { return omp_get_thread_num(); }
+#else
+int omp_threads() { return 1; }
+int omp_thread() { return 0; }
+#endif
 
 struct UnionFind {
   std::vector<int32_t> parent;
@@ -81,28 +93,43 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
       if (basins.label[v] >= 0) grouped[cursor[basins.label[v]]++] = v;
     }
   }
-  // entry[b] = index in m.adjacency of the pair (a, b) while basin a is visited; older indices are stale.
-  std::vector<int64_t> entry(nb, -1);
-  for (int32_t a = 0; a < nb; ++a) {
-    const int64_t fresh_from = static_cast<int64_t>(m.adjacency.size());
-    for (int32_t k = first[a]; k < first[a + 1]; ++k) {
-      const int32_t u = grouped[k];
-      for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
-        const int32_t v = g.neighbors[i];
-        const int32_t lv = basins.label[v];
-        if (lv <= a) continue;  // inside a, an isolated node, or seen from lv's side
-        const double spill = std::max(h[u], h[v]), low = std::min(h[u], h[v]);
-        int64_t& at = entry[lv];
-        if (at < fresh_from) {
-          at = static_cast<int64_t>(m.adjacency.size());
-          m.adjacency.push_back({a, lv, spill, low});
-          continue;
+  // Basins are dealt to the threads in chunks, each thread with its own list and index array; the lists are
+  // joined in thread order, and the sort below (a total order over distinct pairs) makes the result the
+  // same for any thread count.
+  std::vector<std::vector<BasinAdjacency>> found;
+#pragma omp parallel if (n > kParallelMinElements)
+  {
+#pragma omp single
+    found.resize(static_cast<size_t>(omp_threads()));
+    std::vector<BasinAdjacency>& mine = found[static_cast<size_t>(omp_thread())];
+    // entry[b] = index in `mine` of the pair (a, b) while basin a is visited; older indices are stale.
+    std::vector<int64_t> entry(nb, -1);
+#pragma omp for schedule(dynamic, 256)
+    for (int32_t a = 0; a < nb; ++a) {
+      const int64_t fresh_from = static_cast<int64_t>(mine.size());
+      for (int32_t k = first[a]; k < first[a + 1]; ++k) {
+        const int32_t u = grouped[k];
+        for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
+          const int32_t v = g.neighbors[i];
+          const int32_t lv = basins.label[v];
+          if (lv <= a) continue;  // inside a, an isolated node, or seen from lv's side
+          const double spill = std::max(h[u], h[v]), low = std::min(h[u], h[v]);
+          int64_t& at = entry[lv];
+          if (at < fresh_from) {
+            at = static_cast<int64_t>(mine.size());
+            mine.push_back({a, lv, spill, low});
+            continue;
+          }
+          BasinAdjacency& best = mine[at];
+          if (spill < best.spill || (spill == best.spill && low < best.low)) best.spill = spill, best.low = low;
         }
-        BasinAdjacency& best = m.adjacency[at];
-        if (spill < best.spill || (spill == best.spill && low < best.low)) best.spill = spill, best.low = low;
       }
     }
   }
+  size_t pairs = 0;
+  for (const auto& f : found) pairs += f.size();
+  m.adjacency.reserve(pairs);
+  for (const auto& f : found) m.adjacency.insert(m.adjacency.end(), f.begin(), f.end());
   std::sort(m.adjacency.begin(), m.adjacency.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
     if (x.spill != y.spill) return x.spill < y.spill;
     if (x.low != y.low) return x.low < y.low;

@@ -47,6 +47,7 @@ void label_faces_and_regions(Segmentation& s) {
   // are dropped.
   std::vector<int32_t>& labels = s.face_labels;
   if (labels.size() != static_cast<size_t>(t.face_count)) assign_large(labels, t.face_count, 0);
+#pragma omp parallel for schedule(static) if (t.face_count > kParallelMinElements)
   for (int32_t f = 0; f < t.face_count; ++f) {
     const int32_t a = node(f, 0), b = node(f, 1), c = node(f, 2);
     const int32_t la = s.node_labels[a], lb = s.node_labels[b], lc = s.node_labels[c];
@@ -202,7 +203,8 @@ void check_mesh(const Mesh& mesh) {
 // labels. `given` says the raw heights came from the caller, so an edge node cannot be measured on the mesh
 // in the same units and takes the mean of its two vertices' heights instead (the paper's 4.3 rule).
 Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<double> raw, bool given,
-                              const SegmentOptions& o, std::chrono::steady_clock::time_point t0) {
+                              std::vector<char> vertex_feature, const SegmentOptions& o,
+                              std::chrono::steady_clock::time_point t0) {
   Segmentation s;
   const Topology& t = *topo;
   s.topology = topo;
@@ -223,7 +225,6 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
     smooth_on_graph(offsets, nbrs, feature, h, o.smooth, scratch);
     normalise_height(h, 0.0, scratch);
   };
-  const std::vector<char> vertex_feature = feature_vertices(t, o.feature_angle_deg);
   s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
   // Caller-given heights are read again below for the edge nodes' means; otherwise raw is done with.
   if (given && s.graph_kind == GraphKind::kEdge) {
@@ -239,9 +240,15 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
   if (s.graph_kind == GraphKind::kVertex) {
     s.graph = vertex_graph(t);
     copy_large(s.node_height, s.vertex_height);
+    // A third of each face's area to each of its vertices, gathered per vertex (its faces are listed in face
+    // order, so the sums are those of a scatter over the faces) and so in parallel.
     assign_large(s.node_area, t.vertex_count, 0.0);
-    for (int32_t f = 0; f < t.face_count; ++f)
-      for (int k = 0; k < 3; ++k) s.node_area[t.tri[3 * f + k]] += t.face_area[f] / 3;
+#pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMinElements)
+    for (int32_t v = 0; v < t.vertex_count; ++v) {
+      double a = 0;
+      for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) a += t.face_area[t.vf[i]] / 3;
+      s.node_area[v] = a;
+    }
   } else {
     s.graph = edge_graph(t);
     // 4.3 sets an edge node's height to the mean of its vertices' curvatures. On the sparse meshes the dual is
@@ -303,9 +310,10 @@ Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   report(o, 0.0, "height");
   auto topo = std::make_shared<const Topology>(build_topology(mesh));
-  std::vector<double> raw = raw_vertex_height(*topo, o.height, o.feature_angle_deg);
+  std::vector<char> feature = feature_vertices(*topo, o.feature_angle_deg);
+  std::vector<double> raw = raw_vertex_height(*topo, o.height, o.feature_angle_deg, feature);
   check_heights(raw, "vertex");
-  return segment_from_raw(std::move(topo), std::move(raw), false, o, t0);
+  return segment_from_raw(std::move(topo), std::move(raw), false, std::move(feature), o, t0);
 }
 
 Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vertex_height,
@@ -322,7 +330,8 @@ Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vert
   const auto t0 = std::chrono::steady_clock::now();
   report(o, 0.0, "height");
   auto topo = std::make_shared<const Topology>(build_topology(mesh));
-  return segment_from_raw(std::move(topo), std::move(raw_vertex_height), true, o, t0);
+  std::vector<char> feature = feature_vertices(*topo, o.feature_angle_deg);
+  return segment_from_raw(std::move(topo), std::move(raw_vertex_height), true, std::move(feature), o, t0);
 }
 
 void recut(Segmentation& s, double threshold, int regions, double min_depth) {

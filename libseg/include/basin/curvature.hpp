@@ -46,6 +46,11 @@ struct HeightOptions {
 /// crease's own curvature (raw_edge_height), which a quadric fitted across a crease underestimates.
 std::vector<double> raw_vertex_height(const Topology& topo, HeightKind kind, double feature_angle_deg = 40.0);
 
+/// raw_vertex_height with `feature` = feature_vertices(topo, feature_angle_deg) already at hand (segment()
+/// needs it for the smoothing too).
+std::vector<double> raw_vertex_height(const Topology& topo, HeightKind kind, double feature_angle_deg,
+                                      const std::vector<char>& feature);
+
 /// Per vertex: 1 if the vertex lies on an edge sharper than `feature_angle_deg`.
 std::vector<char> feature_vertices(const Topology& topo, double feature_angle_deg);
 
