@@ -15,6 +15,7 @@ namespace basin {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int32_t kChunk = 2048;  // vertices per chunk dealt to a thread
 
 Vec3 centroid(const Topology& t, int32_t f) {
   return (t.position[t.tri[3 * f]] + t.position[t.tri[3 * f + 1]] + t.position[t.tri[3 * f + 2]]) / 3.0;
@@ -50,24 +51,25 @@ class ConcaveFit {
   ConcaveFit(const Topology& t, const std::vector<int8_t>& sign, const std::vector<char>& feature)
       : t_(t), sign_(sign), fit_(t, feature) {}
 
-  // max(0, -k_min) at v; `convex` receives max(0, k_max), the other principal curvature's convex part.
-  double height(int32_t v, double* convex = nullptr) {
-    if (convex) *convex = 0;
-    Vec3 n(0, 0, 0);
-    for (int32_t i = t_.vf_offset[v]; i < t_.vf_offset[v + 1]; ++i) {
-      const int32_t f = t_.vf[i];
-      n += t_.face_normal[f] * (t_.face_area[f] * sign_[f]);
-    }
-    const double nl = n.norm();
-    if (nl == 0) return 0.0;
-    detail::RingCurvature c;
-    if (!fit_.fit(v, n / nl, c)) return 0.0;
-    // With the normal along +z a convex cap bends towards -z, so H is negative there; the convex-positive
-    // principal curvatures are -(H -+ sqrt(H^2 - K)), and -k_min = H + sqrt(H^2 - K).
-    const double root = std::sqrt(std::max(0.0, c.H * c.H - c.K));
-    const double concave = (c.H + root) * c.inv_scale;
-    if (convex && std::isfinite(root - c.H)) *convex = std::max(0.0, (root - c.H) * c.inv_scale);
-    return std::isfinite(concave) ? std::max(0.0, concave) : 0.0;
+  // concave[v] = max(0, -k_min) for v in [begin, end), and convex[v] = max(0, k_max) (the other principal
+  // curvature's convex part) if `convex` is given; vertices without a fit are left as they are (zero).
+  void heights(int32_t begin, int32_t end, double* concave, double* convex) {
+    auto normal = [&](int32_t v) {
+      Vec3 n(0, 0, 0);
+      for (int32_t i = t_.vf_offset[v]; i < t_.vf_offset[v + 1]; ++i) {
+        const int32_t f = t_.vf[i];
+        n += t_.face_normal[f] * (t_.face_area[f] * sign_[f]);
+      }
+      return n;
+    };
+    fit_.fit_range(begin, end, normal, [&](int32_t v, const detail::RingCurvature& c) {
+      // With the normal along +z a convex cap bends towards -z, so H is negative there; the convex-positive
+      // principal curvatures are -(H -+ sqrt(H^2 - K)), and -k_min = H + sqrt(H^2 - K).
+      const double root = std::sqrt(std::max(0.0, c.H * c.H - c.K));
+      const double cc = (c.H + root) * c.inv_scale;
+      concave[v] = std::isfinite(cc) ? std::max(0.0, cc) : 0.0;
+      if (convex && std::isfinite(root - c.H)) convex[v] = std::max(0.0, (root - c.H) * c.inv_scale);
+    });
   }
 
  private:
@@ -152,8 +154,10 @@ std::vector<double> concave_vertex_height(const Topology& t, HeightKind kind, do
 #pragma omp parallel
   {
     ConcaveFit fit(t, sign, feature);  // one per thread: it keeps a per-vertex stamp array
-#pragma omp for schedule(static)
-    for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = fit.height(v);
+#pragma omp for schedule(dynamic)
+    for (int32_t lo = 0; lo < t.vertex_count; lo += kChunk) {
+      fit.heights(lo, std::min(t.vertex_count, lo + kChunk), h.data(), nullptr);
+    }
   }
   // A quadric fitted across a sharp concave crease underestimates it; its vertices take at least the crease's
   // own curvature (as kTotal does for every crease).
@@ -173,8 +177,10 @@ ConcaveHeights concave_heights_with_scales(const Topology& t, double feature_ang
 #pragma omp parallel
   {
     ConcaveFit fit(t, sign, feature);
-#pragma omp for schedule(static)
-    for (int32_t v = 0; v < t.vertex_count; ++v) out.height[v] = fit.height(v, &convex[v]);
+#pragma omp for schedule(dynamic)
+    for (int32_t lo = 0; lo < t.vertex_count; lo += kChunk) {
+      fit.heights(lo, std::min(t.vertex_count, lo + kChunk), out.height.data(), convex.data());
+    }
   }
   // Creases as in concave_vertex_height; a convex crease's curvature goes to the convex side.
   const double limit = feature_angle_deg * kPi / 180.0;

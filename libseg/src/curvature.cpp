@@ -33,22 +33,6 @@ double covariance_height(const Topology& t, int32_t v) {
   return std::max(0.0, es.eigenvalues()[2]);
 }
 
-// Total curvature sqrt(4H^2 - 2K) of the quadric fitted to v's 2-ring (ring_fit.hpp) in a frame whose z axis
-// is the area-weighted vertex normal.
-double total_curvature_height(const Topology& t, int32_t v, detail::RingQuadricFit& fit) {
-  Vec3 n(0, 0, 0);
-  for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
-    const int32_t f = t.vf[i];
-    n += t.face_normal[f] * t.face_area[f];
-  }
-  const double nl = n.norm();
-  if (nl == 0) return 0.0;
-  detail::RingCurvature c;
-  if (!fit.fit(v, n / nl, c)) return 0.0;
-  const double total = std::sqrt(std::max(0.0, 4 * c.H * c.H - 2 * c.K)) * c.inv_scale;
-  return std::isfinite(total) ? total : 0.0;
-}
-
 }  // namespace
 
 std::vector<char> feature_vertices(const Topology& t, double feature_angle_deg) {
@@ -76,12 +60,27 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
     case HeightKind::kTotal: {
 #pragma omp parallel if (t.vertex_count > kParallelMin)
       {
+        // Total curvature sqrt(4H^2 - 2K) of the quadric fitted to each vertex's 2-ring (ring_fit.hpp) in a
+        // frame whose z axis is the area-weighted vertex normal.
         detail::RingQuadricFit fit(t, feature);  // one per thread (it keeps a per-vertex stamp array)
+        auto normal = [&](int32_t v) {
+          Vec3 n(0, 0, 0);
+          for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
+            const int32_t f = t.vf[i];
+            n += t.face_normal[f] * t.face_area[f];
+          }
+          return n;
+        };
+        auto store = [&](int32_t v, const detail::RingCurvature& c) {
+          const double total = std::sqrt(std::max(0.0, 4 * c.H * c.H - 2 * c.K)) * c.inv_scale;
+          h[v] = std::isfinite(total) ? total : 0.0;
+        };
         // Chunks to whichever thread is free: a thread whose core is busy with other work takes fewer (each
         // vertex's height is its own, so the result is the same however they are dealt).
-#pragma omp for schedule(dynamic, 2048)
-        for (int32_t v = 0; v < t.vertex_count; ++v) {
-          h[v] = total_curvature_height(t, v, fit);
+        constexpr int32_t kChunk = 2048;
+#pragma omp for schedule(dynamic)
+        for (int32_t lo = 0; lo < t.vertex_count; lo += kChunk) {
+          fit.fit_range(lo, std::min(t.vertex_count, lo + kChunk), normal, store);
         }
       }
       const double limit = feature_angle_deg * kPi / 180.0;

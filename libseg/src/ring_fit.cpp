@@ -30,13 +30,14 @@ inline double total(Lanes x) { return x[0] + x[1]; }
 
 }  // namespace
 
-RingQuadricFit::RingQuadricFit(const Topology& t, const std::vector<char>& feature) : t_(t), feature_(feature) {
+RingQuadricFit::RingQuadricFit(const Topology& t, const std::vector<char>& feature)
+    : t_(t), feature_(feature), sums_(), inv_scale_() {
   assign_large(stamp_, t.vertex_count, -1);
   ring_.resize(64);
   local_.resize(3 * 64);
 }
 
-bool RingQuadricFit::fit(int32_t v, const Vec3& n, RingCurvature& out) {
+bool RingQuadricFit::gather_sums(int32_t v, const Vec3& n, int slot) {
   const int32_t* off = t_.vv_offset.data();
   const int32_t* vv = t_.vv.data();
   const int32_t b = off[v], e = off[v + 1];
@@ -104,42 +105,73 @@ bool RingQuadricFit::fit(int32_t v, const Vec3& n, RingCurvature& out) {
     x2 += sxx, xy += sxy, y2 += syy;
     zx2 += sxx * z, zxy += sxy * z, zy2 += syy * z, zx += x * z, zy += y * z;
   }
-  const double A[5][5] = {{total(x4), total(x3y), total(x2y2), total(x3), total(x2y)},
-                          {total(x3y), total(x2y2), total(xy3), total(x2y), total(xy2)},
-                          {total(x2y2), total(xy3), total(y4), total(xy2), total(y3)},
-                          {total(x3), total(x2y), total(xy2), total(x2), total(xy)},
-                          {total(x2y), total(xy2), total(y3), total(xy), total(y2)}};
-  double q[5] = {total(zx2), total(zxy), total(zy2), total(zx), total(zy)};
-  // A = L D L^T (L unit lower triangular): no square roots, and one division per pivot, on the chain of
-  // dependent operations that bounds this solve's speed.
-  double L[5][5] = {}, D[5], invD[5];
+  const Lanes all[17] = {x4, x3y, x2y2, xy3, y4, x3, x2y, xy2, y3, x2, xy, y2, zx2, zxy, zy2, zx, zy};
+  for (int i = 0; i < 17; ++i) sums_[i][slot] = total(all[i]);
+  inv_scale_[slot] = inv;
+  return true;
+}
+
+void RingQuadricFit::solve_batch(int count, RingCurvature* out, bool* ok) {
+  constexpr int B = kBatch;
+  // Unused slots get a system whose numbers are finite (its result is dropped).
+  for (int b = count; b < B; ++b) {
+    for (int i = 0; i < 17; ++i) sums_[i][b] = 0;
+    sums_[0][b] = sums_[2][b] = sums_[4][b] = sums_[9][b] = sums_[11][b] = 1;
+    inv_scale_[b] = 0;
+  }
+  // The normal matrix's entry (i, j) is the sum at index kA[i][j]: with the row (x^2, xy, y^2, x, y) it holds
+  // only 12 distinct monomial sums.
+  static constexpr int kA[5][5] = {{0, 1, 2, 5, 6}, {1, 2, 3, 6, 7}, {2, 3, 4, 7, 8}, {5, 6, 7, 9, 10}, {6, 7, 8, 10, 11}};
+  // A = L D L^T (L unit lower triangular): no square roots, one division per pivot. A pivot that vanishes
+  // against its diagonal entry means the ring spans no quadric.
+  double L[5][5][B], D[5][B], invD[5][B], q[5][B];
+  bool good[B];
+  for (int b = 0; b < B; ++b) good[b] = true;
   for (int j = 0; j < 5; ++j) {
-    double d = A[j][j];
-    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k] * D[k];
-    if (!(d > 1e-12 * A[j][j]) || !(d > 0)) return false;
-    D[j] = d;
-    invD[j] = 1.0 / d;
+    for (int b = 0; b < B; ++b) {
+      double d = sums_[kA[j][j]][b];
+      for (int k = 0; k < j; ++k) d -= L[j][k][b] * L[j][k][b] * D[k][b];
+      good[b] = good[b] && d > 1e-12 * sums_[kA[j][j]][b] && d > 0;
+      D[j][b] = d;
+      invD[j][b] = 1.0 / (good[b] ? d : 1.0);
+    }
     for (int i = j + 1; i < 5; ++i) {
-      double x = A[j][i];
-      for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k] * D[k];
-      L[i][j] = x * invD[j];
+      for (int b = 0; b < B; ++b) {
+        double x = sums_[kA[j][i]][b];
+        for (int k = 0; k < j; ++k) x -= L[i][k][b] * L[j][k][b] * D[k][b];
+        L[i][j][b] = x * invD[j][b];
+      }
+    }
+  }
+  // Forward substitution (L y = r), scaling (D z = y), back substitution (L^T q = z).
+  for (int i = 0; i < 5; ++i) {
+    for (int b = 0; b < B; ++b) {
+      double x = sums_[12 + i][b];
+      for (int k = 0; k < i; ++k) x -= L[i][k][b] * q[k][b];
+      q[i][b] = x;
     }
   }
   for (int i = 0; i < 5; ++i)
-    for (int k = 0; k < i; ++k) q[i] -= L[i][k] * q[k];
-  for (int i = 0; i < 5; ++i) q[i] *= invD[i];
-  for (int i = 4; i >= 0; --i)
-    for (int k = i + 1; k < 5; ++k) q[i] -= L[k][i] * q[k];
+    for (int b = 0; b < B; ++b) q[i][b] *= invD[i][b];
+  for (int i = 4; i >= 0; --i) {
+    for (int b = 0; b < B; ++b) {
+      double x = q[i][b];
+      for (int k = i + 1; k < 5; ++k) x -= L[k][i][b] * q[k][b];
+      q[i][b] = x;
+    }
+  }
   // Fundamental forms of the graph surface at the origin.
-  const double fx = q[3], fy = q[4], fxx = 2 * q[0], fxy = q[1], fyy = 2 * q[2];
-  const double E = 1 + fx * fx, F = fx * fy, G = 1 + fy * fy;
-  const double iw = 1.0 / std::sqrt(1 + fx * fx + fy * fy);
-  const double LL = fxx * iw, M = fxy * iw, N = fyy * iw;
-  const double idet = 1.0 / (E * G - F * F);
-  out.K = (LL * N - M * M) * idet;
-  out.H = (E * N - 2 * F * M + G * LL) * (0.5 * idet);
-  out.inv_scale = inv;
-  return true;
+  for (int b = 0; b < count; ++b) {
+    ok[b] = good[b];
+    const double fx = q[3][b], fy = q[4][b], fxx = 2 * q[0][b], fxy = q[1][b], fyy = 2 * q[2][b];
+    const double E = 1 + fx * fx, F = fx * fy, G = 1 + fy * fy;
+    const double iw = 1.0 / std::sqrt(1 + fx * fx + fy * fy);
+    const double LL = fxx * iw, M = fxy * iw, N = fyy * iw;
+    const double idet = 1.0 / (E * G - F * F);
+    out[b].K = (LL * N - M * M) * idet;
+    out[b].H = (E * N - 2 * F * M + G * LL) * (0.5 * idet);
+    out[b].inv_scale = inv_scale_[b];
+  }
 }
 
 }  // namespace basin::detail

@@ -1,6 +1,7 @@
 #pragma once
 // The least-squares quadric of a vertex's 2-ring, shared by the total-curvature and concavity heights: the
 // per-vertex work of the default segmentation, so it is written for speed (a 1M-face mesh has 500k of them).
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -24,15 +25,45 @@ class RingQuadricFit {
   /// reach past a crease vertex, so a band between two creases looks flat from inside.
   RingQuadricFit(const Topology& t, const std::vector<char>& feature);
 
-  /// False when the ring has fewer than 5 points or spans no quadric (a pivot of the normal equations
-  /// vanishes against its diagonal: collinear or coincident points); `out` is then untouched.
-  bool fit(int32_t v, const Vec3& normal, RingCurvature& out);
+  /// Fits the quadric of every vertex in [begin, end) and calls use(v, curvature) for each vertex that gets
+  /// one; `normal(v)` gives the frame's normal, any length (a zero normal: no fit). A vertex gets no fit when
+  /// its ring has fewer than 5 points or spans no quadric (a pivot of the normal equations vanishes against
+  /// its diagonal: collinear or coincident points).
+  template <class Normal, class Use>
+  void fit_range(int32_t begin, int32_t end, const Normal& normal, const Use& use) {
+    int32_t vertex[kBatch];
+    for (int32_t lo = begin; lo < end; lo += kBatch) {
+      const int32_t hi = std::min(end, lo + kBatch);
+      int count = 0;
+      for (int32_t v = lo; v < hi; ++v) {
+        const Vec3 n = normal(v);
+        const double len = n.norm();
+        if (len > 0 && gather_sums(v, n / len, count)) vertex[count++] = v;
+      }
+      RingCurvature c[kBatch];
+      bool ok[kBatch];
+      solve_batch(count, c, ok);
+      for (int i = 0; i < count; ++i) {
+        if (ok[i]) use(vertex[i], c[i]);
+      }
+    }
+  }
 
  private:
+  /// The solves of a batch run side by side: each is a chain of dependent divisions, and interleaved the
+  /// chains overlap (and take two lanes at a time) instead of waiting on each other.
+  static constexpr int kBatch = 8;
+  /// The normal equations' sums of vertex v into slot `slot` of the batch; false when there is no fit.
+  bool gather_sums(int32_t v, const Vec3& normal, int slot);
+  void solve_batch(int count, RingCurvature* out, bool* ok);
+
   const Topology& t_;
   const std::vector<char>& feature_;
   std::vector<int32_t> stamp_, ring_;
   std::vector<double> local_;
+  /// Per slot: the 12 distinct monomial sums of the normal matrix, then the 5 of the right-hand side.
+  double sums_[17][kBatch];
+  double inv_scale_[kBatch];
 };
 
 }  // namespace basin::detail
