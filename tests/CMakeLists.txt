@@ -29,6 +29,11 @@ foreach(src ${BASIN_TEST_SOURCES})
   basin_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+# threads_test sets the OpenMP thread count itself.
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(threads_test PRIVATE OpenMP::OpenMP_CXX)
+endif()
 
 # The C API from C: c_api_test.c is compiled as C99 and linked against the shared libbasin_c, as a C program
 # would be (its cube generator is tests/consumer/cube_mesh.h, shared with the installed-package consumer).
