@@ -1,8 +1,11 @@
 // The paper's figures on generated shapes, and the segmentation's invariants.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
+#include "basin/curvature.hpp"
 #include "basin/error.hpp"
 #include "basin/segment.hpp"
 #include "basin/shapes.hpp"
@@ -42,6 +45,29 @@ INSTANTIATE_TEST_SUITE_P(Shapes, Fig11,
                          });
 
 // The regions found are the shapes' smooth patches: each region is (almost all of) one patch.
+TEST(Heights, RobustMaxIsTheSelectedPercentile) {
+  // The one-pass heap and its fallback against a selection over a copy: random values, many ties, rising
+  // order (which exhausts the heap's budget) and falling order, at sizes around the 1000 where the
+  // percentile leaves the maximum.
+  std::mt19937 rng(11);
+  for (size_t n : {1u, 2u, 999u, 1000u, 1001u, 4321u, 100000u}) {
+    for (int pattern = 0; pattern < 4; ++pattern) {
+      std::vector<double> v(n);
+      for (size_t i = 0; i < n; ++i) {
+        v[i] = pattern == 0   ? std::uniform_real_distribution<double>(0, 1)(rng)
+               : pattern == 1 ? static_cast<double>(rng() % 7)
+               : pattern == 2 ? static_cast<double>(i)
+                              : static_cast<double>(n - i);
+      }
+      std::vector<double> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      const size_t k = std::min(n - 1, static_cast<size_t>(0.999 * static_cast<double>(n)));
+      EXPECT_EQ(robust_max(v), sorted[k]) << "n " << n << " pattern " << pattern;
+    }
+  }
+  EXPECT_EQ(robust_max({}), 0.0);
+}
+
 TEST(Segment, CubeRegionsAreItsSides) {
   const Shape s = make_cube(irregular(16, 5));
   const Segmentation seg = segment(s.mesh);

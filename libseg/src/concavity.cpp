@@ -78,14 +78,6 @@ class ConcaveFit {
   detail::RingQuadricFit fit_;
 };
 
-// 99.9th percentile, the robust maximum normalise_height divides by.
-double robust_max(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(0.999 * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 }  // namespace
 
 std::vector<int8_t> outward_face_sign(const Topology& t) {

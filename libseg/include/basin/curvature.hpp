@@ -79,8 +79,14 @@ void smooth_vertex_height(const Topology& topo, std::vector<double>& height, int
 /// sphere) near-constant; see DESIGN.md.
 void normalise_height(std::vector<double>& height, double flat);
 
-/// normalise_height with the caller's work array (any content; overwritten), as for smooth_on_graph.
+/// normalise_height with the caller's work array (any content; may be overwritten), as for smooth_on_graph.
 void normalise_height(std::vector<double>& height, double flat, std::vector<double>& scratch);
+
+/// The 99.9th percentile of `values` (the element at index floor(0.999 n), clamped to n - 1, in ascending
+/// order): the robust maximum normalise_height divides by. 0 for no values. `scratch` is a work array as
+/// above.
+double robust_max(const std::vector<double>& values);
+double robust_max(const std::vector<double>& values, std::vector<double>& scratch);
 
 /// Per face: +1 if its normal points out of the solid, -1 if its component is inverted (concavity.cpp). A
 /// closed component (no border edge) whose signed volume is negative is inverted; an open component keeps its
