@@ -35,12 +35,19 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
       out.kind[v] = NodeKind::kIsolated;
       continue;
     }
-    int32_t best = -1;
-    bool equal = false;
-    for (int32_t i = g.offsets[v]; i < g.offsets[v + 1]; ++i) {
+    // Written without branches on the comparisons (heights are in no order, so a branch would be
+    // mispredicted about once per node).
+    const double hv = h[v];
+    int32_t best = g.neighbors[g.offsets[v]];
+    double hb = h[best];
+    bool equal = hb == hv;
+    for (int32_t i = g.offsets[v] + 1; i < g.offsets[v + 1]; ++i) {
       const int32_t u = g.neighbors[i];
-      equal |= h[u] == h[v];
-      if (best < 0 || lower(u, best)) best = u;
+      const double hu = h[u];
+      equal |= hu == hv;
+      const bool take = hu < hb || (hu == hb && u < best);
+      best = take ? u : best;
+      hb = take ? hu : hb;
     }
     if (equal) {
       region[v] = kEqual;
