@@ -87,13 +87,13 @@ Topology build_topology(const Mesh& mesh) {
   t.vertex_count = static_cast<int32_t>(mesh.n_vertices());
   t.face_count = static_cast<int32_t>(mesh.n_faces());
   t.edge_count = static_cast<int32_t>(mesh.n_edges());
-  assign_large(t.position, t.vertex_count);
+  resize_large(t.position, t.vertex_count);  // positions and face normals: every element is written below
 #pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMin)
   for (int32_t v = 0; v < t.vertex_count; ++v) t.position[v] = mesh.point(Mesh::VertexHandle(v));
 
   assign_large(t.tri, 3 * static_cast<size_t>(t.face_count));
   assign_large(t.face_edge, 3 * static_cast<size_t>(t.face_count));
-  assign_large(t.face_normal, t.face_count);
+  resize_large(t.face_normal, t.face_count);
   assign_large(t.face_area, t.face_count);
   // Faces and edges are filled independently (each writes its own slots): parallel where OpenMP is on.
 #pragma omp parallel for schedule(static) if (t.face_count > kParallelMin)

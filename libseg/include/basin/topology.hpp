@@ -60,6 +60,15 @@ void assign_large(std::vector<T>& v, size_t n, const T& value = T()) {
   v.assign(n, value);
 }
 
+/// v = n default-constructed elements in memory advised for huge pages, for the caller to fill. For a type
+/// whose default constructor leaves it uninitialised (OpenMesh's Vec3) nothing is written here, so the pages
+/// are first touched, and cleared by the kernel, in the caller's fill, which may run on every core.
+template <class T>
+void resize_large(std::vector<T>& v, size_t n) {
+  reserve_large(v, n);
+  v.resize(n);
+}
+
 /// v = a copy of `from`, in memory advised for huge pages (see assign_large).
 template <class T>
 void copy_large(std::vector<T>& v, const std::vector<T>& from) {
