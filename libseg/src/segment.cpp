@@ -79,13 +79,6 @@ void label_faces_and_regions(Segmentation& s) {
     x = std::min(x, s.hierarchy.basin_minimum[b]);
   }
   s.regions.assign(count, Region{});
-  {
-    // Each region's face list is reserved at its final size: grown by doubling it would touch about twice
-    // the memory.
-    std::vector<int32_t> faces_of(count, 0);
-    for (int32_t f = 0; f < t.face_count; ++f) ++faces_of[s.face_labels[f]];
-    for (int32_t r = 0; r < count; ++r) s.regions[r].faces.reserve(faces_of[r]);
-  }
   for (int32_t r = 0; r < node_regions; ++r) {
     if (id[r] < 0) continue;
     Region& reg = s.regions[id[r]];
@@ -93,49 +86,68 @@ void label_faces_and_regions(Segmentation& s) {
     reg.min_height = lo[r];
     reg.depth = depth[r];
   }
-  for (int32_t f = 0; f < t.face_count; ++f) {
-    Region& reg = s.regions[s.face_labels[f]];
-    reg.faces.push_back(f);
-    reg.area += t.face_area[f];
-  }
-  for (int32_t e = 0; e < t.edge_count; ++e) {
-    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
-    if (f0 < 0 || f1 < 0) continue;
-    const int32_t a = s.face_labels[f0], b = s.face_labels[f1];
-    if (a == b) continue;
-    s.regions[a].neighbours.push_back(b);
-    s.regions[b].neighbours.push_back(a);
-  }
-  for (Region& reg : s.regions) {
-    std::sort(reg.neighbours.begin(), reg.neighbours.end());
-    reg.neighbours.erase(std::unique(reg.neighbours.begin(), reg.neighbours.end()), reg.neighbours.end());
-  }
-
-  // Vertex labels: the vertex's own node region for the vertex graph (when that region kept faces), else the
-  // region of the lowest-height node among the vertex's faces' nodes that touch it.
-  assign_large(s.vertex_labels, t.vertex_count, -1);
-  for (int32_t v = 0; v < t.vertex_count; ++v) {
-    if (!by_edge) {
-      const int32_t r = s.node_labels[v];
-      if (r >= 0 && id[r] >= 0 && t.vf_offset[v] != t.vf_offset[v + 1]) {
-        s.vertex_labels[v] = id[r];
-        continue;
+  // Three independent passes, one per free thread: the regions' faces and areas, their neighbours (distinct
+  // members of the regions), and the vertex labels. Each is the serial pass it was, so nothing is summed in
+  // another order.
+#pragma omp parallel sections if (t.face_count > kParallelMinElements)
+  {
+#pragma omp section
+    {
+      // Each region's face list is reserved at its final size: grown by doubling it would touch about twice
+      // the memory.
+      std::vector<int32_t> faces_of(count, 0);
+      for (int32_t f = 0; f < t.face_count; ++f) ++faces_of[s.face_labels[f]];
+      for (int32_t r = 0; r < count; ++r) s.regions[r].faces.reserve(faces_of[r]);
+      for (int32_t f = 0; f < t.face_count; ++f) {
+        Region& reg = s.regions[s.face_labels[f]];
+        reg.faces.push_back(f);
+        reg.area += t.face_area[f];
       }
     }
-    int32_t best = -1;
-    for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
-      const int32_t f = t.vf[i];
-      for (int k = 0; k < 3; ++k) {
-        int32_t n = node(f, k);
-        if (by_edge && t.edge_vertex[2 * n] != v && t.edge_vertex[2 * n + 1] != v) continue;
-        if (id[s.node_labels[n]] < 0) continue;
-        if (best < 0 || lower(n, best)) best = n;
+#pragma omp section
+    {
+      for (int32_t e = 0; e < t.edge_count; ++e) {
+        const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+        if (f0 < 0 || f1 < 0) continue;
+        const int32_t a = s.face_labels[f0], b = s.face_labels[f1];
+        if (a == b) continue;
+        s.regions[a].neighbours.push_back(b);
+        s.regions[b].neighbours.push_back(a);
+      }
+      for (Region& reg : s.regions) {
+        std::sort(reg.neighbours.begin(), reg.neighbours.end());
+        reg.neighbours.erase(std::unique(reg.neighbours.begin(), reg.neighbours.end()), reg.neighbours.end());
       }
     }
-    if (best >= 0) {
-      s.vertex_labels[v] = id[s.node_labels[best]];
-    } else if (t.vf_offset[v] != t.vf_offset[v + 1]) {
-      s.vertex_labels[v] = s.face_labels[t.vf[t.vf_offset[v]]];
+#pragma omp section
+    {
+      // Vertex labels: the vertex's own node region for the vertex graph (when that region kept faces), else
+      // the region of the lowest-height node among the vertex's faces' nodes that touch it.
+      assign_large(s.vertex_labels, t.vertex_count, -1);
+      for (int32_t v = 0; v < t.vertex_count; ++v) {
+        if (!by_edge) {
+          const int32_t r = s.node_labels[v];
+          if (r >= 0 && id[r] >= 0 && t.vf_offset[v] != t.vf_offset[v + 1]) {
+            s.vertex_labels[v] = id[r];
+            continue;
+          }
+        }
+        int32_t best = -1;
+        for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
+          const int32_t f = t.vf[i];
+          for (int k = 0; k < 3; ++k) {
+            int32_t n = node(f, k);
+            if (by_edge && t.edge_vertex[2 * n] != v && t.edge_vertex[2 * n + 1] != v) continue;
+            if (id[s.node_labels[n]] < 0) continue;
+            if (best < 0 || lower(n, best)) best = n;
+          }
+        }
+        if (best >= 0) {
+          s.vertex_labels[v] = id[s.node_labels[best]];
+        } else if (t.vf_offset[v] != t.vf_offset[v + 1]) {
+          s.vertex_labels[v] = s.face_labels[t.vf[t.vf_offset[v]]];
+        }
+      }
     }
   }
 }
@@ -144,8 +156,10 @@ void apply_cut(Segmentation& s, double threshold, int regions, double min_depth)
   s.effective_threshold = regions > 0 ? 0.0 : std::max(threshold * s.height_range, min_depth);
   s.basin_region =
       regions > 0 ? cut_by_count(s.hierarchy, regions) : cut_by_threshold(s.hierarchy, s.effective_threshold);
-  assign_large(s.node_labels, s.basins.label.size(), -1);
-  for (size_t v = 0; v < s.node_labels.size(); ++v) {
+  const int32_t n = static_cast<int32_t>(s.basins.label.size());
+  assign_large(s.node_labels, static_cast<size_t>(n), -1);
+#pragma omp parallel for schedule(static) if (n > kParallelMinElements)
+  for (int32_t v = 0; v < n; ++v) {
     const int32_t b = s.basins.label[v];
     s.node_labels[v] = b < 0 ? -1 : s.basin_region[b];
   }
