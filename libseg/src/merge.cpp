@@ -93,10 +93,16 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
       if (basins.label[v] >= 0) grouped[cursor[basins.label[v]]++] = v;
     }
   }
-  // Basins are dealt to the threads in chunks, each thread with its own list and index array; the lists are
-  // joined in thread order, and the sort below (a total order over distinct pairs) makes the result the
+  // Basins are dealt to the threads in chunks, each thread with its own list and index array. Each thread
+  // sorts its list and the lists are merged; the order is total over distinct pairs, so the result is the
   // same for any thread count.
   std::vector<std::vector<BasinAdjacency>> found;
+  // Spill order (3.5: lowest spill point first; ties by the lower end, then by the pair).
+  auto spill_order = [](const BasinAdjacency& x, const BasinAdjacency& y) {
+    if (x.spill != y.spill) return x.spill < y.spill;
+    if (x.low != y.low) return x.low < y.low;
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  };
 #pragma omp parallel if (n > kParallelMinElements)
   {
 #pragma omp single
@@ -125,16 +131,17 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
         }
       }
     }
+    std::sort(mine.begin(), mine.end(), spill_order);  // each thread its own list
   }
-  size_t pairs = 0;
-  for (const auto& f : found) pairs += f.size();
-  m.adjacency.reserve(pairs);
-  for (const auto& f : found) m.adjacency.insert(m.adjacency.end(), f.begin(), f.end());
-  std::sort(m.adjacency.begin(), m.adjacency.end(), [](const BasinAdjacency& x, const BasinAdjacency& y) {
-    if (x.spill != y.spill) return x.spill < y.spill;
-    if (x.low != y.low) return x.low < y.low;
-    return x.a != y.a ? x.a < y.a : x.b < y.b;
-  });
+  for (std::vector<BasinAdjacency>& f : found) {
+    if (m.adjacency.empty()) {
+      m.adjacency.swap(f);
+      continue;
+    }
+    std::vector<BasinAdjacency> joined(m.adjacency.size() + f.size());
+    std::merge(m.adjacency.begin(), m.adjacency.end(), f.begin(), f.end(), joined.begin(), spill_order);
+    m.adjacency.swap(joined);
+  }
 
   // Full hierarchy: Kruskal over spill heights. Each joining edge is both clusters' lowest spill point.
   UnionFind uf(nb);
