@@ -16,6 +16,7 @@ inline Lanes load2(const double* p) {
   __builtin_memcpy(&x, p, sizeof x);
   return x;
 }
+inline void prefetch(const void* p) { __builtin_prefetch(p); }
 #else
 struct Lanes {
   double v[2] = {0, 0};
@@ -24,6 +25,7 @@ struct Lanes {
   Lanes& operator+=(Lanes b) { v[0] += b.v[0], v[1] += b.v[1]; return *this; }
 };
 inline Lanes load2(const double* p) { return {{p[0], p[1]}}; }
+inline void prefetch(const void*) {}
 #endif
 
 inline double total(Lanes x) { return x[0] + x[1]; }
@@ -51,8 +53,10 @@ bool RingQuadricFit::gather_sums(int32_t v, const Vec3& n, int slot) {
   int32_t* stamp = stamp_.data();
   size_t m = 0;
   stamp[v] = v;
+  const Vec3* position = t_.position.data();
   for (int32_t i = b; i < e; ++i) {
     const int32_t u = vv[i];
+    prefetch(position + u);  // read for the coordinates below
     ring[m] = u;
     m += stamp[u] != v;
     stamp[u] = v;
@@ -64,6 +68,7 @@ bool RingQuadricFit::gather_sums(int32_t v, const Vec3& n, int slot) {
     if (feature_[u] && !on_crease) continue;
     for (int32_t i = off[u]; i < off[u + 1]; ++i) {
       const int32_t w = vv[i];
+      prefetch(position + w);
       ring[m] = w;
       m += stamp[w] != v;
       stamp[w] = v;
