@@ -15,7 +15,6 @@ namespace basin {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int32_t kChunk = 2048;  // vertices per chunk dealt to a thread
 
 Vec3 centroid(const Topology& t, int32_t f) {
   return (t.position[t.tri[3 * f]] + t.position[t.tri[3 * f + 1]] + t.position[t.tri[3 * f + 2]]) / 3.0;
@@ -143,12 +142,13 @@ std::vector<double> concave_vertex_height(const Topology& t, HeightKind kind, do
     return h;
   }
   const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
-#pragma omp parallel
+  const int32_t chunk = detail::fit_chunk(t.vertex_count);
+#pragma omp parallel if (t.vertex_count > detail::kParallelMinFits)
   {
     ConcaveFit fit(t, sign, feature);  // one per thread: it keeps a per-vertex stamp array
 #pragma omp for schedule(dynamic)
-    for (int32_t lo = 0; lo < t.vertex_count; lo += kChunk) {
-      fit.heights(lo, std::min(t.vertex_count, lo + kChunk), h.data(), nullptr);
+    for (int32_t lo = 0; lo < t.vertex_count; lo += chunk) {
+      fit.heights(lo, std::min(t.vertex_count, lo + chunk), h.data(), nullptr);
     }
   }
   // A quadric fitted across a sharp concave crease underestimates it; its vertices take at least the crease's
@@ -166,12 +166,13 @@ ConcaveHeights concave_heights_with_scales(const Topology& t, double feature_ang
   ConcaveHeights out;
   out.height.assign(t.vertex_count, 0.0);
   std::vector<double> convex(t.vertex_count, 0.0);
-#pragma omp parallel
+  const int32_t chunk = detail::fit_chunk(t.vertex_count);
+#pragma omp parallel if (t.vertex_count > detail::kParallelMinFits)
   {
     ConcaveFit fit(t, sign, feature);
 #pragma omp for schedule(dynamic)
-    for (int32_t lo = 0; lo < t.vertex_count; lo += kChunk) {
-      fit.heights(lo, std::min(t.vertex_count, lo + kChunk), out.height.data(), convex.data());
+    for (int32_t lo = 0; lo < t.vertex_count; lo += chunk) {
+      fit.heights(lo, std::min(t.vertex_count, lo + chunk), out.height.data(), convex.data());
     }
   }
   // Creases as in concave_vertex_height; a convex crease's curvature goes to the convex side.

@@ -60,7 +60,7 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
       for (int32_t v = 0; v < t.vertex_count; ++v) h[v] = covariance_height(t, v);
       break;
     case HeightKind::kTotal: {
-#pragma omp parallel if (t.vertex_count > kParallelMin)
+#pragma omp parallel if (t.vertex_count > detail::kParallelMinFits)
       {
         // Total curvature sqrt(4H^2 - 2K) of the quadric fitted to each vertex's 2-ring (ring_fit.hpp) in a
         // frame whose z axis is the area-weighted vertex normal.
@@ -79,10 +79,10 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
         };
         // Chunks to whichever thread is free: a thread whose core is busy with other work takes fewer (each
         // vertex's height is its own, so the result is the same however they are dealt).
-        constexpr int32_t kChunk = 2048;
+        const int32_t chunk = detail::fit_chunk(t.vertex_count);
 #pragma omp for schedule(dynamic)
-        for (int32_t lo = 0; lo < t.vertex_count; lo += kChunk) {
-          fit.fit_range(lo, std::min(t.vertex_count, lo + kChunk), normal, store);
+        for (int32_t lo = 0; lo < t.vertex_count; lo += chunk) {
+          fit.fit_range(lo, std::min(t.vertex_count, lo + chunk), normal, store);
         }
       }
       const double limit = feature_angle_deg * kPi / 180.0;

@@ -9,6 +9,14 @@
 
 namespace basin::detail {
 
+/// A fit costs about 0.25 us, so it pays to share the vertices among threads from far fewer of them than the
+/// light per-element passes need (kParallelMinElements).
+constexpr int32_t kParallelMinFits = 2048;
+
+/// Vertices per chunk dealt to a free thread: small enough that a small mesh still splits evenly, large enough
+/// that taking a chunk costs nothing beside fitting it.
+inline int32_t fit_chunk(int32_t vertex_count) { return std::clamp(vertex_count / 16, 256, 2048); }
+
 /// Mean and Gaussian curvature of the fitted surface at the vertex, in units of the fit's length scale:
 /// multiply a curvature by `inv_scale` (K by its square) for mesh units. Signs follow the frame's normal: with
 /// the normal pointing out of a convex cap, H < 0 there.
