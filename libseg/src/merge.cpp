@@ -4,25 +4,14 @@
 #include <limits>
 #include <numeric>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "basin/error.hpp"
+#include "threads.hpp"
 
 namespace basin {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-#ifdef _OPENMP
-int omp_threads() { return omp_get_num_threads(); }
-int omp_thread() { return omp_get_thread_num(); }
-#else
-int omp_threads() { return 1; }
-int omp_thread() { return 0; }
-#endif
 
 struct UnionFind {
   std::vector<int32_t> parent;
@@ -106,8 +95,8 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
 #pragma omp parallel if (n > kParallelMinElements)
   {
 #pragma omp single
-    found.resize(static_cast<size_t>(omp_threads()));
-    std::vector<BasinAdjacency>& mine = found[static_cast<size_t>(omp_thread())];
+    found.resize(static_cast<size_t>(detail::thread_count()));
+    std::vector<BasinAdjacency>& mine = found[static_cast<size_t>(detail::thread_index())];
     // entry[b] = index in `mine` of the pair (a, b) while basin a is visited; older indices are stale.
     std::vector<int64_t> entry(nb, -1);
 #pragma omp for schedule(dynamic, 256)
@@ -242,13 +231,20 @@ std::vector<double> region_depths(const Graph& g, const std::vector<double>& h, 
   return depth;
 }
 
-std::vector<double> region_depths(const MergeHierarchy& m, const std::vector<int32_t>& basin_region,
+std::vector<double> region_minima(const MergeHierarchy& m, const std::vector<int32_t>& basin_region,
                                   int32_t region_count) {
-  std::vector<double> lo(region_count, kInf), spill(region_count, kInf);
+  std::vector<double> lo(region_count, kInf);
   for (int32_t b = 0; b < m.basin_count; ++b) {
     double& x = lo[basin_region[b]];
     x = std::min(x, m.basin_minimum[b]);
   }
+  return lo;
+}
+
+std::vector<double> region_depths(const MergeHierarchy& m, const std::vector<int32_t>& basin_region,
+                                  int32_t region_count) {
+  const std::vector<double> lo = region_minima(m, basin_region, region_count);
+  std::vector<double> spill(region_count, kInf);
   // Each pair holds the lowest spill height of the graph edges between its two basins, so the lowest over the
   // pairs that join two regions is the lowest over those regions' boundary edges.
   for (const BasinAdjacency& e : m.adjacency) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <random>
 
 #include "basin/error.hpp"
@@ -73,11 +72,7 @@ void label_faces_and_regions(Segmentation& s) {
 
   // Per-region depth and minimum are those of the node regions (the merge's own quantities).
   const std::vector<double> depth = region_depths(s.hierarchy, s.basin_region, node_regions);
-  std::vector<double> lo(node_regions, std::numeric_limits<double>::infinity());
-  for (int32_t b = 0; b < s.hierarchy.basin_count; ++b) {
-    double& x = lo[s.basin_region[b]];
-    x = std::min(x, s.hierarchy.basin_minimum[b]);
-  }
+  const std::vector<double> lo = region_minima(s.hierarchy, s.basin_region, node_regions);
   s.regions.assign(count, Region{});
   for (int32_t r = 0; r < node_regions; ++r) {
     if (id[r] < 0) continue;

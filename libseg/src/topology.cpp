@@ -6,9 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "threads.hpp"
 
 namespace basin {
 
@@ -28,11 +26,7 @@ void fill_csr(int32_t rows, std::vector<int32_t>& offset, std::vector<int32_t>& 
   assign_large(offset, static_cast<size_t>(rows) + 1, 0);
 #pragma omp parallel if (rows > kParallelMin)
   {
-#ifdef _OPENMP
-    const int32_t threads = omp_get_num_threads(), id = omp_get_thread_num();
-#else
-    const int32_t threads = 1, id = 0;
-#endif
+    const int32_t threads = detail::thread_count(), id = detail::thread_index();
     const int32_t lo = static_cast<int32_t>(int64_t(rows) * id / threads);
     const uint32_t span = static_cast<uint32_t>(int64_t(rows) * (id + 1) / threads - lo);
     auto mine = [&](int32_t r) { return static_cast<uint32_t>(r - lo) < span; };

@@ -74,5 +74,9 @@ std::vector<double> region_depths(const Graph& graph, const std::vector<double>&
 /// the hierarchy's basin pairs instead of every graph edge.
 std::vector<double> region_depths(const MergeHierarchy& hierarchy, const std::vector<int32_t>& basin_region,
                                   int32_t region_count);
+/// Lowest height of each region made of whole basins (`basin_region` as for region_depths; infinity for a
+/// region no basin maps to).
+std::vector<double> region_minima(const MergeHierarchy& hierarchy, const std::vector<int32_t>& basin_region,
+                                  int32_t region_count);
 
 }  // namespace basin
