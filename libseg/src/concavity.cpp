@@ -53,14 +53,7 @@ class ConcaveFit {
   // concave[v] = max(0, -k_min) for v in [begin, end), and convex[v] = max(0, k_max) (the other principal
   // curvature's convex part) if `convex` is given; vertices without a fit are left as they are (zero).
   void heights(int32_t begin, int32_t end, double* concave, double* convex) {
-    auto normal = [&](int32_t v) {
-      Vec3 n(0, 0, 0);
-      for (int32_t i = t_.vf_offset[v]; i < t_.vf_offset[v + 1]; ++i) {
-        const int32_t f = t_.vf[i];
-        n += t_.face_normal[f] * (t_.face_area[f] * sign_[f]);
-      }
-      return n;
-    };
+    auto normal = [&](int32_t v) { return detail::area_weighted_normal(t_, v, sign_.data()); };
     fit_.fit_range(begin, end, normal, [&](int32_t v, const detail::RingCurvature& c) {
       // With the normal along +z a convex cap bends towards -z, so H is negative there; the convex-positive
       // principal curvatures are -(H -+ sqrt(H^2 - K)), and -k_min = H + sqrt(H^2 - K).
@@ -129,6 +122,11 @@ std::vector<double> concave_edge_height(const Topology& t, HeightKind kind) {
 }
 
 std::vector<double> concave_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg) {
+  return concave_vertex_height(t, kind, feature_angle_deg, feature_vertices(t, feature_angle_deg));
+}
+
+std::vector<double> concave_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg,
+                                          const std::vector<char>& feature) {
   const std::vector<int8_t> sign = outward_face_sign(t);
   std::vector<double> h(t.vertex_count, 0.0);
   auto raise_ends = [&](int32_t e, double value) {
@@ -141,7 +139,6 @@ std::vector<double> concave_vertex_height(const Topology& t, HeightKind kind, do
     for (int32_t e = 0; e < t.edge_count; ++e) raise_ends(e, concave_angle(t, sign, e));
     return h;
   }
-  const std::vector<char> feature = feature_vertices(t, feature_angle_deg);
   const int32_t chunk = detail::fit_chunk(t.vertex_count);
 #pragma omp parallel if (t.vertex_count > detail::kParallelMinFits)
   {

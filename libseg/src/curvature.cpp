@@ -65,14 +65,7 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
         // Total curvature sqrt(4H^2 - 2K) of the quadric fitted to each vertex's 2-ring (ring_fit.hpp) in a
         // frame whose z axis is the area-weighted vertex normal.
         detail::RingQuadricFit fit(t, feature);  // one per thread (it keeps a per-vertex stamp array)
-        auto normal = [&](int32_t v) {
-          Vec3 n(0, 0, 0);
-          for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
-            const int32_t f = t.vf[i];
-            n += t.face_normal[f] * t.face_area[f];
-          }
-          return n;
-        };
+        auto normal = [&](int32_t v) { return detail::area_weighted_normal(t, v); };
         auto store = [&](int32_t v, const detail::RingCurvature& c) {
           const double total = std::sqrt(std::max(0.0, 4 * c.H * c.H - 2 * c.K)) * c.inv_scale;
           h[v] = std::isfinite(total) ? total : 0.0;
@@ -107,7 +100,7 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
       break;
     case HeightKind::kConcave:
     case HeightKind::kConcaveDihedral:
-      return concave_vertex_height(t, kind, feature_angle_deg);
+      return concave_vertex_height(t, kind, feature_angle_deg, feature);
   }
   return h;
 }

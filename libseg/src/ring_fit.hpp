@@ -17,6 +17,17 @@ constexpr int32_t kParallelMinFits = 2048;
 /// that taking a chunk costs nothing beside fitting it.
 inline int32_t fit_chunk(int32_t vertex_count) { return std::clamp(vertex_count / 16, 256, 2048); }
 
+/// Sum of the face normals around v weighted by area (not normalised), each face's normal flipped where
+/// `sign` (per face, +1 or -1) says so: the frame normal of the fits.
+inline Vec3 area_weighted_normal(const Topology& t, int32_t v, const int8_t* sign = nullptr) {
+  Vec3 n(0, 0, 0);
+  for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
+    const int32_t f = t.vf[i];
+    n += t.face_normal[f] * (sign ? t.face_area[f] * sign[f] : t.face_area[f]);
+  }
+  return n;
+}
+
 /// Mean and Gaussian curvature of the fitted surface at the vertex, in units of the fit's length scale:
 /// multiply a curvature by `inv_scale` (K by its square) for mesh units. Signs follow the frame's normal: with
 /// the normal pointing out of a convex cap, H < 0 there.

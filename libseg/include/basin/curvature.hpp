@@ -95,6 +95,9 @@ std::vector<int8_t> outward_face_sign(const Topology& topo);
 
 /// kConcave or kConcaveDihedral per vertex (raw_vertex_height's branch for those kinds; concavity.cpp).
 std::vector<double> concave_vertex_height(const Topology& topo, HeightKind kind, double feature_angle_deg);
+/// concave_vertex_height with `feature` = feature_vertices(topo, feature_angle_deg) already at hand.
+std::vector<double> concave_vertex_height(const Topology& topo, HeightKind kind, double feature_angle_deg,
+                                          const std::vector<char>& feature);
 
 /// Per edge, the concave kinds' edge measure for the edge-node graph: for a concave edge its exterior angle
 /// (kConcaveDihedral) or that angle over the distance between the face centroids (kConcave), 0 for a convex,
