@@ -19,6 +19,13 @@ option(BASIN_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; instrument
 
 find_package(OpenMesh REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# The per-element passes of libseg and libdecimate (and the metrics) run on OpenMP threads where it is found.
+find_package(OpenMP)
+set(BASIN_HAVE_OPENMP ${OpenMP_CXX_FOUND})
+set(BASIN_OPENMP "")
+if(OpenMP_CXX_FOUND)
+  set(BASIN_OPENMP OpenMP::OpenMP_CXX)
+endif()
 
 # Warnings for project code only (targets call basin_warnings()).
 function(basin_warnings target)
@@ -55,6 +62,11 @@ endif()
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
 set_target_properties(OpenMeshCore PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_om_inc}")
 
+# The libraries, in the order of their graph: core at the bottom; io, volume and libseg on it (volume on io for
+# its writes); libdecimate on the core alone.
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(volume)
 add_subdirectory(libseg)
 add_subdirectory(libdecimate)
 add_subdirectory(tools)

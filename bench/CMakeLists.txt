@@ -3,7 +3,7 @@ file(GLOB BASIN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_be
 foreach(src ${BASIN_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE basin_seg basin_decimate benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE basin_seg basin_decimate basin_io basin_volume benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE BASIN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
   foreach(lib basin_metrics basin_render)
     if(TARGET ${lib})

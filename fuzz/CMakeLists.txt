@@ -3,7 +3,7 @@
 # checked too; scripts/fuzz-smoke.sh configures such a build of its own and runs every target briefly.
 function(basin_fuzzer name src)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE basin_seg basin_decimate)
+  target_link_libraries(${name} PRIVATE basin_seg basin_decimate basin_io basin_volume)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   basin_warnings(${name})
   list(APPEND BASIN_FUZZERS ${name})
@@ -20,7 +20,7 @@ basin_fuzzer(fuzz_segment_decimate segment_decimate_fuzzer.cpp)
 
 # The seed corpus generator (a plain program: ASan and UBSan, no libFuzzer main).
 add_executable(fuzz_make_corpus make_corpus.cpp)
-target_link_libraries(fuzz_make_corpus PRIVATE basin_seg basin_decimate)
+target_link_libraries(fuzz_make_corpus PRIVATE basin_seg basin_decimate basin_io basin_volume)
 basin_warnings(fuzz_make_corpus)
 
 add_custom_target(fuzzers DEPENDS ${BASIN_FUZZERS} fuzz_make_corpus)

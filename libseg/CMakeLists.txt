@@ -1,17 +1,11 @@
-# Segmentation library, and the project's one mesh type, IO and shape generators.
+# Segmentation (Mangan & Whitaker 1999): topology, heights, graphs, watershed, merge, crease merge, parts mode
+# and scoring. Depends on the core alone; it reads no files.
 file(GLOB BASIN_SEG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# The per-vertex height passes are independent per vertex; on 2 cores they run about twice as fast
-# (bench/segment_bench BM_Height), and the result does not depend on the thread count.
-find_package(OpenMP)
-set(BASIN_HAVE_OPENMP ${OpenMP_CXX_FOUND} PARENT_SCOPE)
-set(seg_openmp "")
-if(OpenMP_CXX_FOUND)
-  set(seg_openmp OpenMP::OpenMP_CXX)
-endif()
+# The per-vertex height passes are independent per vertex and run on OpenMP threads; the result does not
+# depend on the thread count (tests/threads_test.cpp).
 # Eigen is used inside the sources only (no public header includes it).
 basin_add_library(seg
   SOURCES ${BASIN_SEG_SOURCES}
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PUBLIC OpenMeshCore
-  PRIVATE Eigen3::Eigen ${seg_openmp}
-  DEFINITIONS _USE_MATH_DEFINES)
+  PRIVATE Eigen3::Eigen ${BASIN_OPENMP} $<BUILD_INTERFACE:basin_internal>
+  BASIN_PUBLIC core)

@@ -19,7 +19,7 @@ endif()
 # NO_EXTRAS: no LTO and no stripping, so the module builds like the rest under -Werror and keeps its symbols.
 pybind11_add_module(basin_python MODULE NO_EXTRAS basin_module.cpp)
 # The static libraries go into the module: one self-contained file, nothing to find at import time.
-target_link_libraries(basin_python PRIVATE basin_decimate basin_seg)
+target_link_libraries(basin_python PRIVATE basin_decimate basin_seg basin_io basin_volume)
 target_compile_definitions(basin_python PRIVATE BASIN_VERSION="${PROJECT_VERSION}")
 set_target_properties(basin_python PROPERTIES OUTPUT_NAME basin LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 basin_warnings(basin_python)

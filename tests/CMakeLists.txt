@@ -16,7 +16,7 @@ foreach(src ${BASIN_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${basin_test_driver_flags})
-  target_link_libraries(${name} PRIVATE basin_seg basin_decimate GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE basin_seg basin_decimate basin_io basin_volume GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     BASIN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
     BASIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -29,11 +29,8 @@ foreach(src ${BASIN_TEST_SOURCES})
   basin_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
-# threads_test sets the OpenMP thread count itself.
-find_package(OpenMP)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(threads_test PRIVATE OpenMP::OpenMP_CXX)
-endif()
+# threads_test sets the OpenMP thread count itself, and sizes its mesh by the libraries' parallel threshold.
+target_link_libraries(threads_test PRIVATE ${BASIN_OPENMP} basin_internal)
 
 # The C API from C: c_api_test.c is compiled as C99 and linked against the shared libbasin_c, as a C program
 # would be (its cube generator is tests/consumer/cube_mesh.h, shared with the installed-package consumer).

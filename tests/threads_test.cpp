@@ -9,6 +9,7 @@
 
 #include "basin/decimate.hpp"
 #include "basin/segment.hpp"
+#include "basin/internal/threads.hpp"
 #include "basin/shapes.hpp"
 
 namespace basin {

@@ -11,7 +11,7 @@ endforeach()
 # Every subcommand is one cmd_*.cpp that registers itself (see cli.hpp), so the glob is the command list.
 file(GLOB BASIN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/basin/*.cpp)
 add_executable(basin ${BASIN_CLI_SOURCES})
-target_link_libraries(basin PRIVATE basin_seg basin_decimate CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(basin PRIVATE basin_seg basin_decimate basin_io basin_volume CLI11::CLI11 nlohmann_json::nlohmann_json)
 foreach(lib basin_metrics basin_render)
   if(TARGET ${lib})
     target_link_libraries(basin PRIVATE ${lib})

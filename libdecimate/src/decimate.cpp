@@ -14,7 +14,7 @@
 
 #include "basin/error.hpp"
 #include "basin/quadric.hpp"
-#include "basin/topology.hpp"
+#include "basin/internal/memory.hpp"
 
 namespace basin {
 

@@ -7,6 +7,8 @@
 #include <functional>
 
 #include "ring_fit.hpp"
+#include "basin/internal/memory.hpp"
+#include "basin/internal/threads.hpp"
 
 namespace basin {
 

@@ -1,4 +1,5 @@
 #include "basin/graph.hpp"
+#include "basin/internal/memory.hpp"
 
 #include <algorithm>
 

@@ -5,7 +5,8 @@
 #include <numeric>
 
 #include "basin/error.hpp"
-#include "threads.hpp"
+#include "basin/internal/threads.hpp"
+#include "basin/internal/memory.hpp"
 
 namespace basin {
 

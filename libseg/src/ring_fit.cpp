@@ -1,4 +1,5 @@
 #include "ring_fit.hpp"
+#include "basin/internal/memory.hpp"
 
 #include <cmath>
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "basin/topology.hpp"
+#include "basin/internal/threads.hpp"
 
 namespace basin::detail {
 

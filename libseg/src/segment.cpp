@@ -6,6 +6,8 @@
 #include <random>
 
 #include "basin/error.hpp"
+#include "basin/internal/memory.hpp"
+#include "basin/internal/threads.hpp"
 
 namespace basin {
 

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "basin/error.hpp"
+#include "basin/internal/memory.hpp"
+#include "basin/internal/threads.hpp"
 
 namespace basin {
 

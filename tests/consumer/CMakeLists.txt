@@ -12,14 +12,19 @@ endif()
 find_package(basin 0.1 CONFIG REQUIRED)
 message(STATUS "basin ${basin_VERSION} from ${basin_DIR}")
 
-# The C++ program, compiled once, linked against the shared libraries (basin::seg, basin::decimate) and again
-# against the static ones, whose OpenMP and Eigen dependencies come through basinConfig.cmake.
+# The C++ program, compiled once, linked against the shared libraries (basin::seg, which brings io and volume as
+# it did before the split, and basin::decimate) and again against the static ones by name (segmentation, io for
+# the shape generator, decimation), whose OpenMP and Eigen dependencies come through basinConfig.cmake.
 add_library(consumer_main OBJECT consumer.cpp)
 target_link_libraries(consumer_main PRIVATE basin::seg basin::decimate)
 add_executable(consumer $<TARGET_OBJECTS:consumer_main>)
 target_link_libraries(consumer PRIVATE basin::seg basin::decimate)
 add_executable(consumer_static $<TARGET_OBJECTS:consumer_main>)
-target_link_libraries(consumer_static PRIVATE basin::decimate_static basin::seg_static)
+target_link_libraries(consumer_static PRIVATE basin::decimate_static basin::seg_static basin::io_static)
+
+# The decimator alone, without the segmentation, io or volume libraries: basin::decimate brings the core.
+add_executable(consumer_decimate consumer_decimate.cpp)
+target_link_libraries(consumer_decimate PRIVATE basin::decimate)
 
 # The C program, over basin.h only.
 add_executable(consumer_c consumer_c.c)

@@ -4,7 +4,9 @@
 #   3. copy tests/consumer/ out of the tree, configure it with find_package(basin 0.1 CONFIG), build it, run its
 #      C++ program (shared and static) and its C program, and check what they print;
 #   4. compile and run the C program and the C++ program again with `pkg-config --cflags --libs basin` only;
-#   5. import the installed Python module, when one was built.
+#   5. move the installed tree elsewhere and run a program inside it without LD_LIBRARY_PATH: the shared
+#      libraries find each other through their RUNPATH $ORIGIN;
+#   6. import the installed Python module, when one was built.
 # Inputs (-D): BUILD_DIR SOURCE_DIR LIBDIR INCLUDEDIR C_COMPILER CXX_COMPILER; optional EXTRA_FLAGS (the
 # sanitizer flags of an instrumented build), PYTHON and PYTHON_DIR (the module's install dir, relative).
 cmake_minimum_required(VERSION 3.20)
@@ -71,7 +73,7 @@ foreach(f "${INCLUDEDIR}/basin.h" "${INCLUDEDIR}/basin/segment.hpp" "${INCLUDEDI
     fail("${f} was not installed")
   endif()
 endforeach()
-foreach(name seg decimate c)
+foreach(name core io volume seg decimate c)
   foreach(f libbasin_${name}.a libbasin_${name}.so.0.1.0 libbasin_${name}.so.0 libbasin_${name}.so)
     if(NOT EXISTS "${lib}/${f}")
       fail("${LIBDIR}/${f} was not installed")
@@ -80,6 +82,22 @@ foreach(name seg decimate c)
   run(readelf readelf -d "${lib}/libbasin_${name}.so.0.1.0")
   expect("SONAME of libbasin_${name}" "${readelf_OUT}" "Library soname: \\[libbasin_${name}\\.so\\.0\\]")
 endforeach()
+# The graph of the libraries: the decimator needs the core alone, the segmentation no io or volume library.
+function(expect_needed name needed forbidden)
+  run(readelf readelf -d "${lib}/libbasin_${name}.so.0.1.0")
+  foreach(n ${needed})
+    expect("libbasin_${name} needs libbasin_${n}" "${readelf_OUT}" "Shared library: \\[libbasin_${n}\\.so\\.0\\]")
+  endforeach()
+  foreach(n ${forbidden})
+    if(readelf_OUT MATCHES "Shared library: \\[libbasin_${n}\\.so")
+      fail("libbasin_${name}.so needs libbasin_${n}.so:\n${readelf_OUT}")
+    endif()
+  endforeach()
+endfunction()
+expect_needed(decimate "core" "seg;io;volume;c")
+expect_needed(seg "core" "io;volume;decimate;c")
+expect_needed(io "core" "seg;volume;decimate;c")
+expect_needed(core "" "seg;io;volume;decimate;c")
 # The C library exports exactly the functions basin.h declares.
 file(READ "${prefix}/${INCLUDEDIR}/basin.h" header)
 string(REGEX MATCHALL "BASIN_API[^;(\n]* \\**(basin_[a-z_]+)\\(" declared "${header}")
@@ -109,16 +127,23 @@ run(configure ${CMAKE_COMMAND} -S "${work}/consumer" -B "${work}/consumer/build"
     -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${flags})
 expect(configure "${configure_OUT}" "basin 0\\.1\\.0 from ${prefix}/")
 run(build ${CMAKE_COMMAND} --build "${work}/consumer/build" -j2)
-foreach(program consumer consumer_static consumer_c)
+foreach(program consumer consumer_static consumer_decimate consumer_c)
   run(${program} "${work}/consumer/build/${program}")
   check_consumer_output(${program} "${${program}_OUT}")
   message(STATUS "install_test: ${program}:\n${${program}_OUT}")
 endforeach()
 expect(consumer "${consumer_OUT}" "regions kept 6\n")
+expect(consumer_decimate "${consumer_decimate_OUT}" "regions kept 6\n")
 expect(consumer_c "${consumer_c_OUT}" "^basin 0\\.1\\.0\n")
 # The shared build really uses the installed shared libraries, and the static one none of them.
 run(ldd ldd "${work}/consumer/build/consumer")
 expect("ldd consumer" "${ldd_OUT}" "libbasin_seg\\.so\\.0 => ${lib}/libbasin_seg\\.so\\.0")
+# The decimator alone: basin::decimate brings the core and nothing of the segmentation.
+run(ldd_decimate ldd "${work}/consumer/build/consumer_decimate")
+expect("ldd consumer_decimate" "${ldd_decimate_OUT}" "libbasin_core\\.so\\.0 => ${lib}/libbasin_core\\.so\\.0")
+if(ldd_decimate_OUT MATCHES "libbasin_(seg|io|volume)")
+  fail("consumer_decimate loads more than the decimator and the core:\n${ldd_decimate_OUT}")
+endif()
 run(ldd_static ldd "${work}/consumer/build/consumer_static")
 if(ldd_static_OUT MATCHES "libbasin")
   fail("consumer_static loads a shared basin library:\n${ldd_static_OUT}")
@@ -146,7 +171,22 @@ run(cxx ${CXX_COMPILER} -std=c++17 ${extra} "${work}/consumer/consumer.cpp" -o "
 run(pc_cxx "${work}/pc_cxx")
 check_consumer_output(pkg-config-c++ "${pc_cxx_OUT}")
 
-# 5. Python.
+# 5. A moved tree. The program lives in the tree and finds libbasin_c through its own RUNPATH ($ORIGIN/../lib);
+# it needs libbasin_c alone (--as-needed), so libbasin_c's siblings are found only through libbasin_c's RUNPATH.
+unset(ENV{LD_LIBRARY_PATH})
+run(cc_moved ${C_COMPILER} -std=c99 ${extra} "${work}/consumer/consumer_c.c" -o "${prefix}/bin/consumer_c"
+    -Wl,--as-needed ${pcflags} "-Wl,-rpath,\$ORIGIN/../${LIBDIR}" -Wl,--enable-new-dtags)
+run(readelf_moved readelf -d "${prefix}/bin/consumer_c")
+if(readelf_moved_OUT MATCHES "Shared library: \\[libbasin_(decimate|seg|core)")
+  fail("consumer_c needs more than libbasin_c, so the move would not test the libraries' RUNPATH:\n${readelf_moved_OUT}")
+endif()
+set(moved "${work}/moved")
+file(RENAME "${prefix}" "${moved}")
+run(moved_c "${moved}/bin/consumer_c")
+check_consumer_output(moved-tree "${moved_c_OUT}")
+file(RENAME "${moved}" "${prefix}")
+
+# 6. Python.
 if(PYTHON AND PYTHON_DIR)
   set(ENV{PYTHONPATH} "${prefix}/${PYTHON_DIR}")
   # (no semicolon in the code: CMake would split the argument there)

@@ -4,5 +4,5 @@ file(GLOB BASIN_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_library(basin_render STATIC ${BASIN_RENDER_SOURCES})
 add_library(basin::render ALIAS basin_render)
 target_include_directories(basin_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(basin_render PUBLIC basin_seg basin_metrics basin_decimate PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(basin_render PUBLIC basin_seg basin_metrics basin_decimate basin_io PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
 basin_warnings(basin_render)

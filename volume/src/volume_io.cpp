@@ -15,7 +15,7 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/volume.hpp"
-#include "io_structure.hpp"
+#include "basin/internal/byte_order.hpp"
 
 namespace basin {
 

@@ -1,10 +1,10 @@
 #pragma once
-// Private to libseg: what a format reader hands to load_mesh's shared validation and clean-up, and the readers
-// that do not go through OpenMesh (our OBJ reader and writer, glTF through tinygltf).
-#include <cstdint>
-#include <map>
+// Private to the io library: what a format reader hands to load_mesh's shared validation and clean-up, and
+// the readers that do not go through OpenMesh (our OBJ reader and writer, glTF through tinygltf).
 #include <charconv>
+#include <cstdint>
 #include <limits>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,13 +17,13 @@ namespace basin::detail {
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.
 struct RawPolygons {
-  std::vector<double> positions;         ///< x, y, z per vertex
-  std::vector<int32_t> corners;          ///< the corners of every polygon, one after the other
-  std::vector<uint32_t> polygon_start;   ///< polygon p is corners[polygon_start[p] .. polygon_start[p + 1])
-  std::vector<int32_t> polygon_material; ///< per polygon, or empty when the file names no material
+  std::vector<double> positions;          ///< x, y, z per vertex
+  std::vector<int32_t> corners;           ///< the corners of every polygon, one after the other
+  std::vector<uint32_t> polygon_start;    ///< polygon p is corners[polygon_start[p] .. polygon_start[p + 1])
+  std::vector<int32_t> polygon_material;  ///< per polygon, or empty when the file names no material
   std::vector<MaterialInfo> materials;
-  size_t faces_read = 0;                 ///< faces in the file, including those dropped below
-  size_t dropped_degenerate = 0;         ///< faces the reader dropped (fewer than 3 distinct corners)
+  size_t faces_read = 0;          ///< faces in the file, including those dropped below
+  size_t dropped_degenerate = 0;  ///< faces the reader dropped (fewer than 3 distinct corners)
   std::map<std::string, size_t> not_carried;
   size_t polygon_count() const { return polygon_start.empty() ? 0 : polygon_start.size() - 1; }
 };
@@ -73,8 +73,8 @@ inline std::string shown_token(std::string_view tok) {
   return s;
 }
 
-/// Reads a Wavefront OBJ file (one read of the whole file, std::from_chars). Throws IoError naming the file and
-/// line for a line it cannot read, a NaN/Inf coordinate or an index out of range.
+/// Reads a Wavefront OBJ file (one read of the whole file, std::from_chars). Throws IoError naming the file
+/// and line for a line it cannot read, a NaN/Inf coordinate or an index out of range.
 RawPolygons read_obj(const std::string& path);
 
 /// Reads an OFF file, ASCII ([ST][C][N][4][n]OFF) or binary (OFF BINARY, either byte order). Throws IoError
@@ -82,10 +82,10 @@ RawPolygons read_obj(const std::string& path);
 /// a NaN/Inf coordinate or an index out of range.
 RawPolygons read_off(const std::string& path);
 
-/// Reads a PLY file (ASCII, binary little- or big-endian): the vertex element's x, y, z and the face element's
-/// vertex_indices; other properties and elements are read past and reported. Throws IoError naming the file and
-/// header line, body line or byte offset for a malformed header, a count larger than the file, a token that is
-/// not a number, a NaN/Inf coordinate or an index out of range.
+/// Reads a PLY file (ASCII, binary little- or big-endian): the vertex element's x, y, z and the face
+/// element's vertex_indices; other properties and elements are read past and reported. Throws IoError naming
+/// the file and header line, body line or byte offset for a malformed header, a count larger than the file, a
+/// token that is not a number, a NaN/Inf coordinate or an index out of range.
 RawPolygons read_ply(const std::string& path);
 
 /// Reads glTF 2.0 (.gltf with embedded, data: or external buffers; .glb; the bytes decide which). Throws

@@ -19,7 +19,7 @@
 #include "basin/error.hpp"
 #include "file_bytes.hpp"
 #include "io_internal.hpp"
-#include "io_structure.hpp"
+#include "basin/internal/byte_order.hpp"
 
 namespace basin::detail {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Private to libseg: byte order of the host, for the binary readers.
+// Private to the libraries: byte order of the host, for the binary readers and writers (io, volume).
 #include <cstdint>
 #include <cstring>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Private to libseg: a file's bytes for the readers that parse them in one pass (OBJ, OFF).
+// Private to the io library: a file's bytes for the readers that parse them in one pass (OBJ, OFF).
 #include <string>
 #include <vector>
 
@@ -20,7 +20,8 @@ class FileBytes {
     if (fd < 0) throw IoError(IoError::Kind::kUnreadable, path, "cannot be opened for reading");
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-      void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      void* p =
+          ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
       if (p != MAP_FAILED) {
         map_ = static_cast<const char*>(p);
         size_ = static_cast<size_t>(st.st_size);

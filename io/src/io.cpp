@@ -16,7 +16,7 @@
 
 #include "basin/error.hpp"
 #include "io_internal.hpp"
-#include "io_structure.hpp"
+#include "basin/internal/byte_order.hpp"
 
 namespace basin {
 

@@ -1,5 +1,5 @@
 #pragma once
-// tinygltf (the header of Debian's libtinygltf-dev) compiled into libseg with our own settings: no image
+// tinygltf (the header of Debian's libtinygltf-dev) compiled into libbasin_io with our own settings: no image
 // decoding and no external image files (a Mesh carries no textures; images are counted, not read), JSON through
 // nlohmann-json, and the namespace renamed so that a pipeline linking its own tinygltf beside basin gets no
 // clash of symbols. Included by gltf.cpp and, with TINYGLTF_IMPLEMENTATION, by tiny_gltf_impl.cpp.

@@ -1,0 +1,35 @@
+#pragma once
+// Threads of the per-element passes. The calling thread's place in its OpenMP team, for passes that give each
+// thread its own share of a result (1 thread, index 0, where OpenMP is off or outside a parallel region).
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <cstdint>
+
+namespace basin {
+
+/// Per-element passes run in parallel (OpenMP) only above this many elements: below it a parallel region
+/// costs more than it saves.
+constexpr int32_t kParallelMinElements = 20000;
+
+namespace detail {
+
+#ifdef _OPENMP
+inline int thread_count() {
+  return omp_get_num_threads();
+}
+inline int thread_index() {
+  return omp_get_thread_num();
+}
+#else
+inline int thread_count() {
+  return 1;
+}
+inline int thread_index() {
+  return 0;
+}
+#endif
+
+}  // namespace detail
+}  // namespace basin
