@@ -2,7 +2,8 @@
 # Fuzz smoke run (CI, from scripts/test.sh): builds the libFuzzer targets of fuzz/ with clang in build/fuzz
 # (ASan + UBSan + coverage over the whole library), generates the seed corpus from the built-in shapes, and runs
 # every target for a bounded number of inputs. Any finding (crash, sanitizer report, broken invariant, timeout,
-# out of memory) fails the run; its input is kept in build/fuzz/findings/<target>/.
+# out of memory) fails the run: the targets take every basin::Error as an expected answer, and anything else,
+# basin::InvariantError among them, escapes and is a crash; its input is kept in build/fuzz/findings/<target>/.
 #
 # The run is reproducible: a fixed seed and a fixed number of inputs make libFuzzer try the same inputs on every
 # machine, so CI fails on a finding of the code under test, not of the day's luck. The time cap only shortens
@@ -27,8 +28,10 @@ seed=${BASIN_FUZZ_SEED:-1}
 jobs=$(nproc 2>/dev/null || echo 2)
 
 # -O1 -g: the usual fuzzing trade of speed against build time and readable stack traces; asserts stay on.
+# OpenMP is on, as in the release build (clang's runtime, libomp), and the targets run with two threads, so the
+# fuzzed code is the code users run, parallel regions and all.
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS=-O1 \
-  -DBASIN_BUILD_FUZZ=ON -DBASIN_BUILD_TESTS=OFF -DBASIN_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON >/dev/null
+  -DBASIN_BUILD_FUZZ=ON -DBASIN_BUILD_TESTS=OFF -DBASIN_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" --target fuzzers -j"$jobs"
 
 corpus="$build/corpus"
@@ -47,6 +50,7 @@ fi
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:symbolize=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export OMP_NUM_THREADS=2
 passed=0
 failed=()
 for t in "${targets[@]}"; do

@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libopenmesh-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev
-      clang libclang-rt-14-dev)  # clang and its libFuzzer runtime: scripts/fuzz-smoke.sh
+      clang libclang-rt-14-dev libomp-14-dev)  # clang, its libFuzzer and OpenMP runtimes: scripts/fuzz-smoke.sh
 pkgs+=(libtinyobjloader-dev)  # the OBJ reader bench/io_bench measures ours against
 pkgs+=(libtinygltf-dev)  # glTF in and out (its header, compiled into libbasin_io; JSON by nlohmann-json)
 pkgs+=(python3-dev python3-pybind11 pybind11-dev python3-numpy)  # the Python module (python/) and its tests

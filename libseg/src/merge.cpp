@@ -269,7 +269,7 @@ std::vector<int32_t> merge_naive(const Graph& g, const std::vector<double>& h, c
   std::vector<int32_t> node_region(basins.label.size());
   // Every round merges one region into another, so there are at most nb rounds; the cap makes sure of it.
   for (int32_t round = 0;; ++round) {
-    if (round > nb) throw Error("merge_naive: more merge rounds than basins");
+    if (round > nb) throw InvariantError("merge_naive: more merge rounds than basins");
     for (size_t v = 0; v < node_region.size(); ++v) {
       node_region[v] = basins.label[v] < 0 ? -1 : region_of_basin[basins.label[v]];
     }

@@ -137,7 +137,7 @@ Basins watershed(const Graph& g, const std::vector<double>& h) {
       path.push_back(u);
       u = exit[u];
       if (u < 0 || static_cast<int32_t>(path.size()) > n) {
-        throw Error("watershed: the descent from node " + std::to_string(v) + " does not reach a minimum");
+        throw InvariantError("watershed: the descent from node " + std::to_string(v) + " does not reach a minimum");
       }
     }
     const int32_t id = out.label[u];

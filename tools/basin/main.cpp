@@ -1,4 +1,5 @@
-// The `basin` command line: thin wiring of the library stages. Exit codes: 0 success, 1 bad input, 2 bad usage.
+// The `basin` command line: thin wiring of the library stages. Exit codes: 0 success, 1 bad input, 2 bad
+// usage.
 #include <algorithm>
 #include <iostream>
 #include <new>
@@ -12,8 +13,9 @@
 
 int main(int argc, char** argv) {
   using namespace basin::cli;
-  CLI::App app{"basin: segmentation-aware mesh decimation (watershed segmentation, then reduction that keeps "
-               "region boundaries)"};
+  CLI::App app{
+      "basin: segmentation-aware mesh decimation (watershed segmentation, then reduction that keeps "
+      "region boundaries)"};
   app.set_version_flag("--version", std::string("basin ") + BASIN_VERSION);
   app.require_subcommand(1);
   std::function<int()> run;
@@ -39,6 +41,10 @@ int main(int argc, char** argv) {
     return kExitUsage;
   } catch (const basin::Error& e) {
     std::cerr << "basin: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const basin::InvariantError& e) {
+    std::cerr << "basin: internal error (a bug in basin; please report it with the input): " << e.what()
+              << "\n";
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::cerr << "basin: out of memory\n";

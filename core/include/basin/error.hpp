@@ -1,6 +1,7 @@
 #pragma once
-// Typed errors thrown by the libraries for bad input. Libraries never print or exit; the CLI turns these into
-// one-line messages and exit codes (bad usage -> 2, bad input -> 1).
+// Typed errors thrown by the libraries: Error and its kinds for bad input, InvariantError for a bug.
+// Libraries never print or exit; the CLI turns these into one-line messages and exit codes (bad usage -> 2,
+// bad input -> 1).
 #include <stdexcept>
 #include <string>
 
@@ -15,7 +16,16 @@ class Error : public std::runtime_error {
 /// A file could not be read, parsed or written. `path()` names it; `what()` is "PATH: problem".
 class IoError : public Error {
  public:
-  enum class Kind { kNotFound, kUnreadable, kUnknownFormat, kParse, kEmpty, kBadCoordinates, kBadIndex, kWrite };
+  enum class Kind {
+    kNotFound,
+    kUnreadable,
+    kUnknownFormat,
+    kParse,
+    kEmpty,
+    kBadCoordinates,
+    kBadIndex,
+    kWrite
+  };
   IoError(Kind kind, std::string path, const std::string& problem)
       : Error(path + ": " + problem), kind_(kind), path_(std::move(path)) {}
   Kind kind() const { return kind_; }
@@ -36,6 +46,15 @@ class MeshError : public Error {
 class OptionError : public Error {
  public:
   using Error::Error;
+};
+
+/// A broken internal invariant: a bug in basin, never an answer about the input. Deliberately not an Error,
+/// so that code treating every Error as an expected answer (a pipeline skipping bad files, the fuzz targets)
+/// does not swallow it: the fuzzers report it as a finding, the CLI as an internal error, the C API as
+/// BASIN_ERROR_INTERNAL.
+class InvariantError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
 };
 
 /// The caller asked to stop through a progress callback.
