@@ -12,7 +12,8 @@ namespace {
 using test::path_graph;
 
 // Same partition of basins up to renaming (both are numbered by smallest basin id, so equal vectors).
-void expect_same_partition(const std::vector<int32_t>& a, const std::vector<int32_t>& b, const std::string& what) {
+void expect_same_partition(const std::vector<int32_t>& a, const std::vector<int32_t>& b,
+                           const std::string& what) {
   EXPECT_EQ(a, b) << what;
 }
 
@@ -100,17 +101,26 @@ TEST(Merge, CountCutIsNested) {
 }
 
 TEST(Merge, VolumeSaliencyFavoursLargeRegions) {
-  // Two basins of equal depth; the one with the small area merges first under volume saliency.
-  const Graph g = path_graph(9);
-  const std::vector<double> h{0, 0.1, 0.2, 0.3, 1.0, 0.3, 0.0, 0.3, 0.2};
+  // Path 0.6 0.7 0.0 1.0 0.7: a deep basin at node 2 between two shallow ones, node 0 (depth 0.7 - 0.6 = 0.1)
+  // and node 4 (depth 1.0 - 0.7 = 0.3). Node 0 weighs 10, node 4 0.1: by depth node 0's basin is the
+  // shallower and merges first; by volume (depth x area fraction: 0.1 x 10 / 13.1 against 0.3 x 0.1 / 13.1)
+  // node 4's.
+  const Graph g = path_graph(5);
+  const std::vector<double> h{0.6, 0.7, 0.0, 1.0, 0.7};
   const Basins b = watershed(g, h);
   ASSERT_EQ(b.count, 3);
-  std::vector<double> area(9, 1.0);
-  area[8] = area[7] = 0.01;  // basin at node 8's side is tiny
+  const std::vector<double> area{10, 1, 1, 1, 0.1};
   const MergeHierarchy depth = build_merge_hierarchy(g, h, b, Saliency::kDepth, area);
   const MergeHierarchy volume = build_merge_hierarchy(g, h, b, Saliency::kVolume, area);
-  EXPECT_EQ(cut_by_count(volume, 2)[b.label[8]], cut_by_count(volume, 2)[b.label[6]]);
-  (void)depth;
+  const int32_t big = b.label[0], deep = b.label[2], small = b.label[4];
+  const std::vector<int32_t> by_depth = cut_by_count(depth, 2), by_volume = cut_by_count(volume, 2);
+  EXPECT_EQ(by_depth[big], by_depth[deep]) << "depth merges the shallowest basin (node 0's) first";
+  EXPECT_NE(by_depth[small], by_depth[deep]);
+  EXPECT_EQ(by_volume[small], by_volume[deep]) << "volume merges the smallest depth x area (node 4's) first";
+  EXPECT_NE(by_volume[big], by_volume[deep]);
+  // The same order under a threshold: depth 0.2 takes node 0's basin only; volume 0.01 node 4's only.
+  EXPECT_EQ(cut_by_threshold(depth, 0.2), by_depth);
+  EXPECT_EQ(cut_by_threshold(volume, 0.01), by_volume);
 }
 
 }  // namespace
