@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "basin/curvature.hpp"
@@ -29,8 +30,8 @@ TEST_P(Fig11, RegionCountAtDefaultOptions) {
   for (uint32_t seed = 1; seed <= 3; ++seed) {
     const Shape s = make_shape(c.shape, irregular(density, seed));
     const Segmentation seg = segment(s.mesh);
-    EXPECT_EQ(seg.region_count(), c.regions) << c.shape << " density " << density << " seed " << seed << ": "
-                                             << seg.basins.count << " basins";
+    EXPECT_EQ(seg.region_count(), c.regions)
+        << c.shape << " density " << density << " seed " << seed << ": " << seg.basins.count << " basins";
     EXPECT_EQ(seg.face_labels.size(), s.mesh.n_faces());
   }
 }
@@ -124,7 +125,8 @@ TEST(Segment, Fig12NoiseRobustness) {
             << c.shape << " noise " << noise << " seed " << seed;
       }
     }
-    // At 10% the figure is recorded, not asserted (see README: the noise then exceeds the torus's basin depth).
+    // At 10% the figure is recorded, not asserted (see README: the noise then exceeds the torus's basin
+    // depth).
     std::vector<size_t> at10;
     for (uint32_t seed = 1; seed <= 20; ++seed) {
       SegmentOptions o;
@@ -236,11 +238,44 @@ TEST(Segment, VolumeSaliency) {
   EXPECT_EQ(seg.region_count(), 6u);
 }
 
+/// `m` turned by `angle` radians about the unit axis `u` through the origin (Rodrigues' formula).
+Mesh rotated(Mesh m, const Vec3& u, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (auto v : m.vertices()) {
+    const Vec3 p = m.point(v);
+    m.set_point(v, p * c + OpenMesh::cross(u, p) * s + u * (OpenMesh::dot(u, p) * (1 - c)));
+  }
+  return m;
+}
+
+/// Faces on which two labellings agree once each label of `a` is renamed to the label of `b` it shares most
+/// faces with (1: the same partition up to renaming, when the counts match too).
+double agreement(const std::vector<int32_t>& a, const std::vector<int32_t>& b) {
+  std::map<int32_t, std::map<int32_t, size_t>> overlap;
+  for (size_t f = 0; f < a.size(); ++f) ++overlap[a[f]][b[f]];
+  size_t agree = 0;
+  for (const auto& [label, counts] : overlap) {
+    size_t best = 0;
+    for (const auto& [other, n] : counts) best = std::max(best, n);
+    agree += best;
+  }
+  return static_cast<double>(agree) / static_cast<double>(a.size());
+}
+
 TEST(Segment, DeterministicAndRotationInvariant) {
   const Shape a = make_cad_part(irregular(16, 9));
   const Segmentation s1 = segment(a.mesh), s2 = segment(a.mesh);
   EXPECT_EQ(s1.face_labels, s2.face_labels);
   EXPECT_EQ(s1.vertex_labels, s2.vertex_labels);
+  // The same mesh turned about two oblique axes: the same 11 regions on the same faces (up to the rounding
+  // of the rotated coordinates, which may move a face or two at a boundary).
+  ASSERT_EQ(s1.region_count(), 11u);
+  for (const auto& [axis, angle] : {std::pair{Vec3(1, 2, 3), 1.1}, std::pair{Vec3(-3, 1, 0.5), 2.4}}) {
+    const Segmentation r = segment(rotated(a.mesh, axis.normalized(), angle));
+    EXPECT_EQ(r.region_count(), s1.region_count()) << "axis " << axis << " angle " << angle;
+    EXPECT_GE(agreement(s1.face_labels, r.face_labels), 0.995) << "axis " << axis << " angle " << angle;
+    EXPECT_GE(agreement(r.face_labels, s1.face_labels), 0.995) << "axis " << axis << " angle " << angle;
+  }
 }
 
 TEST(Segment, CancelThroughProgress) {
