@@ -53,7 +53,8 @@ TEST(IterationCaps, InfiniteHeightsStillTerminate) {
   EXPECT_EQ(test::distinct(cut_by_threshold(m, 0.5)), 2u);
 }
 
-// A flat square (every height 0 for every estimator): one plateau, every face labelled, and decimation ends.
+// A flat square (every height 0 for every estimator): one plateau, every face labelled, and decimation ends
+// with the square reduced to its border.
 TEST(IterationCaps, FlatMeshSegmentsAndDecimates) {
   MeshArrays a;
   const int n = 6;
@@ -65,8 +66,8 @@ TEST(IterationCaps, FlatMeshSegmentsAndDecimates) {
       a.triangles.insert(a.triangles.end(), {v, v + 1, v + n + 2, v, v + n + 2, v + n + 1});
     }
   const Mesh flat = from_arrays(a);
-  for (HeightKind k : {HeightKind::kCovariance, HeightKind::kTotal, HeightKind::kDihedral, HeightKind::kConcave,
-                       HeightKind::kConcaveDihedral}) {
+  for (HeightKind k : {HeightKind::kCovariance, HeightKind::kTotal, HeightKind::kDihedral,
+                       HeightKind::kConcave, HeightKind::kConcaveDihedral}) {
     for (GraphKind g : {GraphKind::kVertex, GraphKind::kEdge}) {
       SegmentOptions o;
       o.height = k;
@@ -80,7 +81,19 @@ TEST(IterationCaps, FlatMeshSegmentsAndDecimates) {
       d.policy = BoundaryPolicy::kPreserve;
       d.face_labels = s.face_labels;
       const DecimateReport r = decimate(m, d);
-      EXPECT_LE(r.faces_after, flat.n_faces());
+      // Every one of the 25 interior vertices goes (two faces each) at no error; the 24 border vertices stay
+      // (keep_borders), and with them 22 faces, above the target of 8: no legal collapse is left.
+      const std::string what = std::string(to_string(k)) + " " + to_string(g);
+      EXPECT_EQ(r.faces_after, flat.n_faces() - 2 * 25) << what;
+      EXPECT_EQ(r.vertices_after, 24u) << what;
+      EXPECT_EQ(r.stop, StopReason::kNoLegalCollapse) << what;
+      EXPECT_EQ(r.max_error, 0.0) << what;
+      for (auto v : m.vertices()) {
+        const Vec3 p = m.point(v);
+        EXPECT_EQ(p[2], 0.0) << what;
+        EXPECT_TRUE(p[0] == 0 || p[0] == n || p[1] == 0 || p[1] == n)
+            << what << ": vertex " << v.idx() << " inside";
+      }
     }
   }
 }
