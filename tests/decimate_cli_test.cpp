@@ -1,25 +1,25 @@
-// `basin decimate` end to end: exit codes, refusals and outputs.
+// `basin decimate` end to end: exit codes, refusals and outputs, the JSON report, and the flags that change
+// the result (--curve-tolerance).
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 
 #include "basin/io.hpp"
+#include "basin/metrics.hpp"
 #include "basin/shapes.hpp"
+#include "process_helpers.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
 namespace {
 
-std::string bytes_of(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
+using test::read_bytes;
+using test::run_cli;
 
-int run(const std::string& args) {
-  const int status = std::system((std::string(BASIN_CLI) + " " + args + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+nlohmann::json read_json(const std::string& path) {
+  return nlohmann::json::parse(read_bytes(path));
 }
 
 TEST(DecimateCli, ReducesKeepsBoundariesAndRefusesBadInput) {
@@ -27,33 +27,88 @@ TEST(DecimateCli, ReducesKeepsBoundariesAndRefusesBadInput) {
   ShapeOptions so;
   so.density = 12;
   so.irregular = true;
+  const Mesh part = make_cad_part(so).mesh;
   const std::string in = dir.file("part.ply");
-  save_mesh(make_cad_part(so).mesh, in);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("a.ply") + " --preserve-boundaries --ratio 0.2 --write-labels " +
-                dir.file("l.txt") + " --json " + dir.file("r.json")),
+  save_mesh(part, in);
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("a.ply") +
+                    " --preserve-boundaries --ratio 0.2 --write-labels " + dir.file("l.txt") + " --json " +
+                    dir.file("r.json")),
             0);
   const LoadedMesh out = load_mesh(dir.file("a.ply"));
   EXPECT_EQ(read_labels(dir.file("l.txt")).size(), out.mesh.n_faces());
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("b.ply") + " --preserve-boundaries=lock --faces 100 -q"), 0);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --ratio 0"), 2);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --ratio 1.5"), 2);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --max-error -1"), 2);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries=keep"), 2);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries --curve-tolerance -0.1"), 2);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries --curve-tolerance nan"), 2);
+  // The report says what was done to this input: the counts of the files, the options asked, and a closed
+  // mesh's two faces per collapse.
+  const nlohmann::json j = read_json(dir.file("r.json"));
+  EXPECT_EQ(j["input"], in);
+  EXPECT_EQ(j["options"]["policy"], "preserve");
+  EXPECT_EQ(j["options"]["ratio"], 0.2);
+  EXPECT_TRUE(j["options"]["max_error"].is_null());
+  const size_t target = static_cast<size_t>(std::ceil(0.2 * static_cast<double>(part.n_faces())));
+  EXPECT_EQ(j["options"]["target_faces"], target);
+  EXPECT_EQ(j["faces"]["before"], part.n_faces());
+  EXPECT_EQ(j["faces"]["after"], out.mesh.n_faces());
+  EXPECT_EQ(j["vertices"]["before"], part.n_vertices());
+  EXPECT_EQ(j["vertices"]["after"], out.mesh.n_vertices());
+  EXPECT_EQ(j["stop"], "target reached");
+  EXPECT_EQ(out.mesh.n_faces(), target);
+  EXPECT_EQ(2 * j["collapses"].get<size_t>(), part.n_faces() - out.mesh.n_faces());
+  EXPECT_GT(j["max_error"].get<double>(), 0);
+  EXPECT_NEAR(j["max_error_relative"].get<double>(), j["max_error"].get<double>() / bbox_diagonal(part),
+              1e-12);
+  size_t kinds = 0;
+  for (const auto& [kind, count] : j["vertex_kinds"].items()) kinds += count.get<size_t>();
+  EXPECT_EQ(kinds, part.n_vertices()) << "every input vertex has a kind";
+  EXPECT_GT(j["vertex_kinds"]["boundary"].get<size_t>(), 0u) << "preserve found region boundaries";
+  EXPECT_GT(j["timings_s"]["segment"].get<double>(), 0) << "no label file: the input was segmented";
+
+  EXPECT_EQ(
+      run_cli("decimate " + in + " " + dir.file("b.ply") + " --preserve-boundaries=lock --faces 100 -q"), 0);
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --ratio 0"), 2);
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --ratio 1.5"), 2);
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --max-error -1"), 2);
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries=keep"), 2);
+  EXPECT_EQ(
+      run_cli("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries --curve-tolerance -0.1"),
+      2);
+  EXPECT_EQ(
+      run_cli("decimate " + in + " " + dir.file("c.ply") + " --preserve-boundaries --curve-tolerance nan"),
+      2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("c.ply")));
-  // Every boundary collapse held back (0) is a different, valid run.
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("t0.ply") + " --preserve-boundaries --ratio 0.2 -q --curve-tolerance 0"), 0);
-  EXPECT_EQ(load_mesh(dir.file("t0.ply")).mesh.n_faces(), out.mesh.n_faces());
-  EXPECT_EQ(run("decimate " + in + " " + in), 2) << "never overwrite the input";
+  EXPECT_EQ(run_cli("decimate " + in + " " + in), 2) << "never overwrite the input";
   test::write_text(dir.file("short.txt"), "1\n2\n");
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --face-labels " + dir.file("short.txt")), 1);
-  EXPECT_EQ(run("decimate " + dir.file("missing.ply") + " " + dir.file("c.ply")), 1);
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --face-labels " + dir.file("short.txt")),
+            1);
+  EXPECT_EQ(run_cli("decimate " + dir.file("missing.ply") + " " + dir.file("c.ply")), 1);
 }
 
-// Segmenting for decimation crease-merges the regions by default: a torus's two smooth-bordered regions become
-// one (so nothing is kept as a boundary); --keep-smooth-boundaries decimates with the segmentation as it is.
-// The output is the same for any --threads.
+// The sphere's six patches as labels: their boundaries are great circles on smooth surface, where
+// --curve-tolerance applies. At 20% the default simplifies them along themselves (each stays within 0.1% of
+// the diagonal of its course); 0 weighs every boundary collapse, and all 288 boundary edges stay.
+TEST(DecimateCli, CurveToleranceZeroHoldsSmoothBoundariesBack) {
+  test::TempDir dir;
+  const Shape sphere = make_sphere(test::irregular(24, 1));
+  const std::string in = dir.file("sphere.ply");
+  save_mesh(sphere.mesh, in);
+  write_labels(dir.file("patches.txt"), sphere.face_patch);
+  const size_t input_edges = label_boundary_segments(sphere.mesh, sphere.face_patch).size();
+  auto boundary_edges = [&](const std::string& flags) {
+    const std::string out = dir.file("out.ply"), labels = dir.file("out.txt");
+    EXPECT_EQ(run_cli("decimate " + in + " " + out + " --face-labels " + dir.file("patches.txt") +
+                      " --preserve-boundaries --ratio 0.2 -q --write-labels " + labels + " " + flags),
+              0)
+        << flags;
+    return label_boundary_segments(load_mesh(out).mesh, read_labels(labels)).size();
+  };
+  const size_t by_default = boundary_edges(""), held = boundary_edges("--curve-tolerance 0");
+  EXPECT_LT(by_default, 0.75 * static_cast<double>(input_edges))
+      << "the default simplifies smooth boundaries";
+  EXPECT_GT(held, 1.5 * static_cast<double>(by_default)) << "--curve-tolerance 0 keeps far more of them";
+  EXPECT_LE(held, input_edges);
+}
+
+// Segmenting for decimation crease-merges the regions by default: a torus's two smooth-bordered regions
+// become one (so nothing is kept as a boundary); --keep-smooth-boundaries decimates with the segmentation as
+// it is. The output is the same for any --threads.
 TEST(DecimateCli, CreaseMergeAndThreads) {
   test::TempDir dir;
   ShapeOptions so;
@@ -62,17 +117,19 @@ TEST(DecimateCli, CreaseMergeAndThreads) {
   const std::string in = dir.file("torus.ply");
   save_mesh(make_torus(so).mesh, in);
   const std::string common = " --preserve-boundaries --ratio 0.1 -q --write-labels ";
-  ASSERT_EQ(run("decimate " + in + " " + dir.file("m.ply") + common + dir.file("m.txt")), 0);
-  ASSERT_EQ(run("decimate " + in + " " + dir.file("k.ply") + common + dir.file("k.txt") + " --keep-smooth-boundaries"),
+  ASSERT_EQ(run_cli("decimate " + in + " " + dir.file("m.ply") + common + dir.file("m.txt")), 0);
+  ASSERT_EQ(run_cli("decimate " + in + " " + dir.file("k.ply") + common + dir.file("k.txt") +
+                    " --keep-smooth-boundaries"),
             0);
   const std::vector<int> merged = read_labels(dir.file("m.txt")), kept = read_labels(dir.file("k.txt"));
   EXPECT_EQ(test::distinct(std::vector<int32_t>(merged.begin(), merged.end())), 1u);
   EXPECT_EQ(test::distinct(std::vector<int32_t>(kept.begin(), kept.end())), 2u);
-  ASSERT_EQ(run("decimate " + in + " " + dir.file("t1.ply") + " --threads 1 -q"), 0);
-  ASSERT_EQ(run("decimate " + in + " " + dir.file("t3.ply") + " --threads 3 -q"), 0);
-  EXPECT_EQ(bytes_of(dir.file("t1.ply")), bytes_of(dir.file("t3.ply")));
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --threads -1"), 2);
-  EXPECT_EQ(run("decimate " + in + " " + dir.file("c.ply") + " --crease-fraction 2 --preserve-boundaries"), 2);
+  ASSERT_EQ(run_cli("decimate " + in + " " + dir.file("t1.ply") + " --threads 1 -q"), 0);
+  ASSERT_EQ(run_cli("decimate " + in + " " + dir.file("t3.ply") + " --threads 3 -q"), 0);
+  EXPECT_EQ(read_bytes(dir.file("t1.ply")), read_bytes(dir.file("t3.ply")));
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --threads -1"), 2);
+  EXPECT_EQ(
+      run_cli("decimate " + in + " " + dir.file("c.ply") + " --crease-fraction 2 --preserve-boundaries"), 2);
 }
 
 }  // namespace
