@@ -1,10 +1,12 @@
 // `basin decimate` end to end: exit codes, refusals and outputs, the JSON report, and the flags that change
-// the result (--curve-tolerance).
+// the result (--max-error, --absolute, --curve-tolerance, --binary).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 
 #include "basin/io.hpp"
 #include "basin/metrics.hpp"
@@ -104,6 +106,68 @@ TEST(DecimateCli, CurveToleranceZeroHoldsSmoothBoundariesBack) {
       << "the default simplifies smooth boundaries";
   EXPECT_GT(held, 1.5 * static_cast<double>(by_default)) << "--curve-tolerance 0 keeps far more of them";
   EXPECT_LE(held, input_edges);
+}
+
+// A sphere of radius 10 (diagonal 34.6). With a tight face target, --max-error stops the run earlier at an
+// error within the bound, as a fraction of the diagonal; with --absolute the same number is in mesh units,
+// a far tighter bound here.
+TEST(DecimateCli, MaxErrorStopsEarlierInTheUnitsAsked) {
+  test::TempDir dir;
+  Mesh sphere = make_sphere(test::irregular(16, 2)).mesh;
+  for (auto v : sphere.vertices()) sphere.set_point(v, sphere.point(v) * 10);
+  const std::string in = dir.file("sphere.ply");
+  save_mesh(sphere, in);
+  auto report = [&](const std::string& flags) {
+    EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("out.ply") + " --ratio 0.05 -q --json " +
+                      dir.file("r.json") + " " + flags),
+              0)
+        << flags;
+    return read_json(dir.file("r.json"));
+  };
+  const nlohmann::json unbounded = report(""), relative = report("--max-error 0.005"),
+                       absolute = report("--max-error 0.05 --absolute");
+  EXPECT_EQ(unbounded["stop"], "target reached");
+  EXPECT_GT(unbounded["max_error_relative"].get<double>(), 0.005);
+
+  EXPECT_EQ(relative["stop"], "error bound reached");
+  EXPECT_EQ(relative["options"]["max_error"], 0.005);
+  EXPECT_EQ(relative["options"]["max_error_absolute"], false);
+  EXPECT_LE(relative["max_error_relative"].get<double>(), 0.005);
+  EXPECT_GT(relative["faces"]["after"].get<size_t>(), unbounded["faces"]["after"].get<size_t>());
+
+  EXPECT_EQ(absolute["stop"], "error bound reached");
+  EXPECT_EQ(absolute["options"]["max_error_absolute"], true);
+  EXPECT_LE(absolute["max_error"].get<double>(), 0.05) << "mesh units";
+  EXPECT_GT(absolute["max_error"].get<double>(), 0);
+  EXPECT_GT(absolute["faces"]["after"].get<size_t>(), relative["faces"]["after"].get<size_t>())
+      << "0.05 units is 0.0014 of the diagonal: a tighter bound than 0.005 of it";
+  EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --absolute"), 2)
+      << "--absolute needs --max-error";
+}
+
+// --binary writes binary PLY (the header says so) and binary STL (80-byte header, a count, 50 bytes per
+// face); without it both are text.
+TEST(DecimateCli, BinaryWritesBinaryPlyAndStl) {
+  test::TempDir dir;
+  const std::string in = dir.file("cube.ply");
+  save_mesh(make_cube(test::irregular(6, 1)).mesh, in);
+  for (const char* flags : {"", "--binary"}) {
+    const bool binary = std::string(flags) == "--binary";
+    ASSERT_EQ(run_cli("decimate " + in + " " + dir.file("o.ply") + " -q --ratio 0.5 " + flags), 0) << flags;
+    ASSERT_EQ(run_cli("decimate " + in + " " + dir.file("o.stl") + " -q --ratio 0.5 " + flags), 0) << flags;
+    const size_t faces = load_mesh(dir.file("o.ply")).mesh.n_faces();
+    const std::string ply = read_bytes(dir.file("o.ply")), stl = read_bytes(dir.file("o.stl"));
+    EXPECT_EQ(ply.find("format binary_little_endian 1.0\n") != std::string::npos, binary) << flags;
+    EXPECT_EQ(ply.find("format ascii 1.0\n") != std::string::npos, !binary) << flags;
+    EXPECT_EQ(stl.compare(0, 6, "solid ") != 0, binary) << flags;
+    if (binary) {
+      ASSERT_EQ(stl.size(), 84 + 50 * faces);
+      uint32_t count = 0;
+      std::memcpy(&count, stl.data() + 80, 4);
+      EXPECT_EQ(count, faces);
+    }
+    EXPECT_EQ(load_mesh(dir.file("o.stl")).mesh.n_faces(), faces) << flags;
+  }
 }
 
 // Segmenting for decimation crease-merges the regions by default: a torus's two smooth-bordered regions
