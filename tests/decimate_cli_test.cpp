@@ -1,5 +1,5 @@
 // `basin decimate` end to end: exit codes, refusals and outputs, the JSON report, and the flags that change
-// the result (--max-error, --absolute, --curve-tolerance, --binary).
+// the result (--max-error, --absolute, --curve-tolerance, --binary, --threads).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -194,6 +194,23 @@ TEST(DecimateCli, CreaseMergeAndThreads) {
   EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("c.ply") + " --threads -1"), 2);
   EXPECT_EQ(
       run_cli("decimate " + in + " " + dir.file("c.ply") + " --crease-fraction 2 --preserve-boundaries"), 2);
+}
+
+// --threads N runs the costing passes on N threads: the process has exactly N threads at its busiest (OpenMP
+// keeps its team until exit), on a mesh above the size where the passes go parallel.
+TEST(DecimateCli, ThreadsSetsTheThreadCount) {
+  if (test::thread_count(getpid()) == 0) GTEST_SKIP() << "no /proc/PID/status to count threads";
+  test::TempDir dir;
+  const std::string in = dir.file("sphere.ply");
+  save_mesh(make_sphere(test::irregular(30, 4)).mesh, in);
+  for (int threads : {1, 3}) {
+    const pid_t pid =
+        test::spawn_cli({"decimate", in, dir.file("out.ply"), "-q", "--threads", std::to_string(threads)});
+    ASSERT_GT(pid, 0);
+    int status = 0;
+    EXPECT_EQ(test::peak_threads(pid, &status), threads) << "--threads " << threads;
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
 }
 
 }  // namespace

@@ -56,7 +56,9 @@ inline int wait_for(pid_t pid) {
 }
 
 /// True when `pid` (a child) has exited; reaps it and stores its wait status.
-inline bool exited(pid_t pid, int* status) { return waitpid(pid, status, WNOHANG) == pid; }
+inline bool exited(pid_t pid, int* status) {
+  return waitpid(pid, status, WNOHANG) == pid;
+}
 
 inline std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -69,16 +71,40 @@ inline std::string read_bytes(const std::string& path) {
 inline std::vector<std::string> list_dir(const std::string& dir) {
   std::vector<std::string> names;
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
 
-inline void sleep_ms(double ms) { std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms)); }
+/// Threads of process `pid` now (the Threads line of /proc/PID/status); 0 where that cannot be read.
+inline int thread_count(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.compare(0, 8, "Threads:") == 0) return std::atoi(line.c_str() + 8);
+  }
+  return 0;
+}
+
+inline void sleep_ms(double ms) {
+  std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms));
+}
 
 /// Seconds on a steady clock.
 inline double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// Waits for the child `pid` while sampling its thread count every 0.2 ms; returns the largest count seen and
+/// stores its wait status. OpenMP keeps its threads from the first parallel region until exit, so a run
+/// of a few tenths of a second shows every thread it started.
+inline int peak_threads(pid_t pid, int* status) {
+  int peak = 0;
+  while (!exited(pid, status)) {
+    peak = std::max(peak, thread_count(pid));
+    sleep_ms(0.2);
+  }
+  return peak;
 }
 
 }  // namespace basin::test
