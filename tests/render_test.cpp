@@ -11,6 +11,7 @@
 #include "basin/io.hpp"
 #include "basin/render.hpp"
 #include "basin/shapes.hpp"
+#include "process_helpers.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
@@ -38,10 +39,6 @@ PixelBox foreground(const Image& img, Rgb background) {
     }
   }
   return b;
-}
-
-int run(const std::string& args) {
-  return WEXITSTATUS(std::system((std::string(BASIN_CLI) + " " + args).c_str()));
 }
 
 std::vector<Rgb> patch_colours(const Shape& s) {
@@ -188,23 +185,92 @@ TEST(Render, DrawText) {
   EXPECT_EQ(count(c), 0u);
 }
 
-TEST(RenderCli, WritesThePicture) {
+// `basin render`: each flag changes the pixels as it says. Unlit, a face shows its colour exactly: the
+// default grey alone, or with --face-labels one colour per region, three sides of the cube from the iso
+// corner and one from --view top; --boundaries draws black over region boundaries, --wireframe darkens the
+// edges.
+TEST(RenderCli, EachFlagChangesThePicture) {
   test::TempDir dir;
   const Shape cube = make_cube();
   save_mesh(cube.mesh, dir.file("cube.ply"));
   write_labels(dir.file("labels.txt"), cube.face_patch);
   const std::string in = dir.file("cube.ply"), out = dir.file("cube.png");
-  ASSERT_EQ(run("render " + in + " " + out + " --quiet --size 64x48 --face-labels " + dir.file("labels.txt") +
-                " --boundaries --wireframe --view top --shading smooth"),
-            0);
-  EXPECT_EQ(read_png(out).width, 64);
-  EXPECT_EQ(read_png(out).height, 48);
-  EXPECT_EQ(run("render " + in + " " + out + " --size 64by48 2>/dev/null"), 2);
-  EXPECT_EQ(run("render " + in + " " + out + " --view sideways 2>/dev/null"), 2);
-  EXPECT_EQ(run("render " + in + " " + in + " 2>/dev/null"), 2);
+  const std::string labels = " --face-labels " + dir.file("labels.txt");
+  auto picture = [&](const std::string& flags) {
+    EXPECT_EQ(test::run_cli("render " + in + " " + out + " --quiet --size 64x48 " + flags), 0) << flags;
+    return read_png(out);
+  };
+  const Rgb white{255, 255, 255}, black{0, 0, 0}, grey{200, 200, 200};
+  const Image plain = picture("--shading unlit");
+  EXPECT_EQ(plain.width, 64);
+  EXPECT_EQ(plain.height, 48);
+  EXPECT_EQ(colours_except(plain, white), std::set<Rgb>{grey});
+  const Image regions = picture("--shading unlit" + labels);
+  const std::set<Rgb> sides = colours_except(regions, white);
+  EXPECT_EQ(sides.size(), 3u);
+  EXPECT_EQ(sides.count(grey), 0u);
+  const Image top = picture("--shading unlit --view top" + labels);
+  const std::set<Rgb> top_sides = colours_except(top, white);
+  EXPECT_EQ(top_sides.size(), 1u);
+  for (const Rgb& c : top_sides)
+    EXPECT_EQ(sides.count(c), 1u) << "the top, one of the sides seen from the iso corner";
+
+  const Image bounded = picture("--shading unlit --boundaries" + labels);
+  const Image wired = picture("--shading unlit --wireframe" + labels);
+  size_t boundary_pixels = 0, other = 0, darker = 0, lighter = 0;
+  for (int y = 0; y < regions.height; ++y) {
+    for (int x = 0; x < regions.width; ++x) {
+      const Rgb r = regions.at(x, y), b = bounded.at(x, y), w = wired.at(x, y);
+      boundary_pixels += b == black;
+      other += b != black && b != r;
+      darker += w[0] + w[1] + w[2] < r[0] + r[1] + r[2];
+      lighter += w[0] + w[1] + w[2] > r[0] + r[1] + r[2];
+    }
+  }
+  // Three boundaries from the centre to the silhouette, each some 20 pixels long and 2 wide.
+  EXPECT_GT(boundary_pixels, 60u);
+  EXPECT_EQ(other, 0u) << "--boundaries changes only the pixels it paints black";
+  EXPECT_GT(darker, 200u) << "16 x 16 grid lines on each of three sides";
+  EXPECT_EQ(lighter, 0u);
+  EXPECT_EQ(test::run_cli("render " + in + " " + out + " --boundaries"), 2)
+      << "--boundaries needs --face-labels";
+}
+
+// Flat shading gives each face one shade (three for the cube's visible sides, each lit otherwise); smooth
+// shading interpolates normals across a sphere's faces: far more shades than faces.
+TEST(RenderCli, ShadingFlagLightsTheFaces) {
+  test::TempDir dir;
+  save_mesh(make_cube().mesh, dir.file("cube.ply"));
+  ShapeOptions coarse;
+  coarse.density = 3;
+  const Mesh sphere = make_sphere(coarse).mesh;
+  save_mesh(sphere, dir.file("sphere.ply"));
+  const Rgb white{255, 255, 255};
+  auto shades = [&](const std::string& mesh, const std::string& flags) {
+    const std::string out = dir.file("out.png");
+    EXPECT_EQ(test::run_cli("render " + dir.file(mesh) + " " + out + " --quiet --size 160x120 " + flags), 0)
+        << flags;
+    return colours_except(read_png(out), white).size();
+  };
+  EXPECT_EQ(shades("cube.ply", "--shading unlit"), 1u);
+  EXPECT_EQ(shades("cube.ply", ""), 3u) << "flat by default";
+  const size_t flat = shades("sphere.ply", "--shading flat"),
+               smooth = shades("sphere.ply", "--shading smooth");
+  EXPECT_LE(flat, sphere.n_faces() / 2 + 10) << "one shade per visible face";
+  EXPECT_GT(smooth, 2 * flat);
+}
+
+TEST(RenderCli, RefusesBadFlagsAndInputs) {
+  test::TempDir dir;
+  const Shape cube = make_cube();
+  save_mesh(cube.mesh, dir.file("cube.ply"));
+  const std::string in = dir.file("cube.ply"), out = dir.file("cube.png");
+  EXPECT_EQ(test::run_cli("render " + in + " " + out + " --size 64by48"), 2);
+  EXPECT_EQ(test::run_cli("render " + in + " " + out + " --view sideways"), 2);
+  EXPECT_EQ(test::run_cli("render " + in + " " + in), 2);
   write_labels(dir.file("short.txt"), {1, 2, 3});
-  EXPECT_EQ(run("render " + in + " " + out + " --face-labels " + dir.file("short.txt") + " 2>/dev/null"), 1);
-  EXPECT_EQ(run("render " + dir.file("missing.ply") + " " + out + " 2>/dev/null"), 1);
+  EXPECT_EQ(test::run_cli("render " + in + " " + out + " --face-labels " + dir.file("short.txt")), 1);
+  EXPECT_EQ(test::run_cli("render " + dir.file("missing.ply") + " " + out), 1);
 }
 
 }  // namespace
