@@ -1,7 +1,7 @@
 // The basin CLI as a user meets it: exit codes, one-line errors naming the file, outputs, no overwrite.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -36,7 +36,9 @@ CliRun basin_cli(const std::string& args, const test::TempDir& d) {
   return r;
 }
 
-size_t lines(const std::string& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), '\n')); }
+size_t lines(const std::string& s) {
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 std::string make_input(const test::TempDir& d, const char* name = "part.obj") {
   ShapeOptions o;
@@ -59,14 +61,14 @@ TEST(Cli, VersionAndHelp) {
 TEST(Cli, BadUsageExitsTwoWithOneLine) {
   test::TempDir d;
   const std::string in = make_input(d);
-  for (const std::string& args :
-       {std::string(""), std::string("frobnicate"), "segment " + in, "segment " + in + " " + d.file("o.ply") + " --bogus",
-        "segment " + in + " " + d.file("o.ply") + " --threshold -1",
-        "segment " + in + " " + d.file("o.ply") + " --height wobbly",
-        "segment " + in + " " + d.file("o.ply") + " --graph tree",
-        "segment " + in + " " + d.file("o.ply") + " --flat 3",
-        "segment " + in + " " + d.file("o.ply") + " --regions -2",
-        "segment " + in + " " + d.file("o.ply") + " --smooth -1"}) {
+  for (const std::string& args : {std::string(""), std::string("frobnicate"), "segment " + in,
+                                  "segment " + in + " " + d.file("o.ply") + " --bogus",
+                                  "segment " + in + " " + d.file("o.ply") + " --threshold -1",
+                                  "segment " + in + " " + d.file("o.ply") + " --height wobbly",
+                                  "segment " + in + " " + d.file("o.ply") + " --graph tree",
+                                  "segment " + in + " " + d.file("o.ply") + " --flat 3",
+                                  "segment " + in + " " + d.file("o.ply") + " --regions -2",
+                                  "segment " + in + " " + d.file("o.ply") + " --smooth -1"}) {
     const CliRun r = basin_cli(args, d);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_EQ(lines(r.err), 1u) << args << "\n" << r.err;
@@ -93,8 +95,9 @@ TEST(Cli, NeverOverwritesTheInput) {
   test::TempDir d;
   const std::string in = make_input(d, "part.ply");
   const auto before = std::filesystem::file_size(in);
-  for (const std::string& args : std::initializer_list<std::string>{"segment " + in + " " + in, "segment " + in + " " + d.file("o.ply") + " --face-labels " + in,
-                                 "segment " + in + " " + d.path.string() + "/../" + d.path.filename().string() + "/part.ply"}) {
+  for (const std::string& args : std::initializer_list<std::string>{
+           "segment " + in + " " + in, "segment " + in + " " + d.file("o.ply") + " --face-labels " + in,
+           "segment " + in + " " + d.path.string() + "/../" + d.path.filename().string() + "/part.ply"}) {
     const CliRun r = basin_cli(args, d);
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_NE(r.err.find("overwrite"), std::string::npos) << r.err;
@@ -106,8 +109,8 @@ TEST(Cli, SegmentWritesEverythingAsked) {
   test::TempDir d;
   const std::string in = make_input(d);
   const CliRun r = basin_cli("segment " + in + " " + d.file("seg.ply") + " --face-labels " + d.file("f.txt") +
-                              " --vertex-labels " + d.file("v.txt") + " --json " + d.file("r.json"),
-                          d);
+                                 " --vertex-labels " + d.file("v.txt") + " --json " + d.file("r.json"),
+                             d);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("regions"), std::string::npos);
   const LoadedMesh original = load_mesh(in);
@@ -120,13 +123,118 @@ TEST(Cli, SegmentWritesEverythingAsked) {
   std::ifstream js(d.file("r.json"));
   const nlohmann::json j = nlohmann::json::parse(js);
   EXPECT_EQ(j["region_count"].get<size_t>(), j["regions"].size());
-  EXPECT_EQ(j["region_count"].get<size_t>(), static_cast<size_t>(1 + *std::max_element(faces.begin(), faces.end())));
+  EXPECT_EQ(j["region_count"].get<size_t>(),
+            static_cast<size_t>(1 + *std::max_element(faces.begin(), faces.end())));
   EXPECT_EQ(j["options"]["height"], "total");
   EXPECT_TRUE(j["timings_s"].contains("watershed"));
   // A requested region count is honoured.
-  ASSERT_EQ(basin_cli("segment " + in + " " + d.file("n.ply") + " -q --regions 3 --face-labels " + d.file("n.txt"), d).code, 0);
+  ASSERT_EQ(
+      basin_cli("segment " + in + " " + d.file("n.ply") + " -q --regions 3 --face-labels " + d.file("n.txt"),
+                d)
+          .code,
+      0);
   const auto three = read_labels(d.file("n.txt"));
   EXPECT_EQ(*std::max_element(three.begin(), three.end()), 2);
+}
+
+/// `basin segment IN OUT -q FLAGS --json`: the JSON report (null when the run fails).
+nlohmann::json segment_report(const std::string& in, const std::string& flags, const test::TempDir& d) {
+  const CliRun r =
+      basin_cli("segment " + in + " " + d.file("o.ply") + " -q --json " + d.file("r.json") + " " + flags, d);
+  EXPECT_EQ(r.code, 0) << flags << "\n" << r.err;
+  if (r.code != 0) return nullptr;
+  std::ifstream js(d.file("r.json"));
+  return nlohmann::json::parse(js);
+}
+
+double shallowest_depth(const nlohmann::json& report) {
+  double lowest = 1e300;
+  for (const auto& r : report["regions"]) {
+    if (!r["depth"].is_null()) lowest = std::min(lowest, r["depth"].get<double>());
+  }
+  return lowest;
+}
+
+// A sphere's total curvature is constant but for estimator noise, whose basins are shallow: the default
+// --min-depth (0.02) merges them into one region, 0 keeps dozens.
+TEST(Cli, MinDepthMergesNoiseBasins) {
+  test::TempDir d;
+  save_mesh(make_sphere(test::irregular(16, 1)).mesh, d.file("sphere.ply"));
+  const nlohmann::json floor = segment_report(d.file("sphere.ply"), "", d);
+  const nlohmann::json none = segment_report(d.file("sphere.ply"), "--min-depth 0", d);
+  EXPECT_EQ(floor["region_count"], 1u);
+  EXPECT_EQ(none["options"]["min_depth"], 0.0);
+  EXPECT_GT(none["region_count"].get<size_t>(), 10u);
+}
+
+// Volume saliency weighs a region's depth by its share of the area, so at the same threshold the part's
+// small regions (chamfer strips, hole) merge that depth keeps.
+TEST(Cli, VolumeSaliencyMergesSmallRegions) {
+  test::TempDir d;
+  const std::string in = make_input(d);
+  const nlohmann::json depth = segment_report(in, "-T 0.03", d),
+                       volume = segment_report(in, "-T 0.03 --saliency volume", d);
+  EXPECT_EQ(depth["options"]["saliency"], "depth");
+  EXPECT_EQ(volume["options"]["saliency"], "volume");
+  EXPECT_GE(volume["region_count"].get<size_t>(), 1u);
+  EXPECT_LT(volume["region_count"].get<size_t>(), depth["region_count"].get<size_t>());
+}
+
+// Smoothing stops at edges sharper than --feature-angle: at the default (40 degrees) the cube's creases keep
+// their height and the sides are deep basins; at 180 the passes smooth across the creases, lowering the
+// ridges between the sides.
+TEST(Cli, FeatureAngleGuardsSmoothingAtCreases) {
+  test::TempDir d;
+  save_mesh(make_cube(test::irregular(12, 1)).mesh, d.file("cube.ply"));
+  const nlohmann::json guarded = segment_report(d.file("cube.ply"), "", d);
+  const nlohmann::json across = segment_report(d.file("cube.ply"), "--feature-angle 180", d);
+  EXPECT_EQ(across["options"]["feature_angle"], 180.0);
+  EXPECT_EQ(guarded["region_count"], 6u);
+  EXPECT_GT(shallowest_depth(guarded), 0.7);
+  EXPECT_LT(shallowest_depth(across), 0.6 * shallowest_depth(guarded));
+}
+
+// The 12-triangle cube with three vertices of its own per triangle (a triangle soup, as STL exporters write):
+// read as it is, 36 vertices and 12 triangles that touch nothing; --weld joins them into the closed cube of
+// 8 vertices, whose edge graph gives its six sides.
+TEST(Cli, WeldJoinsDuplicateVertices) {
+  test::TempDir d;
+  const Mesh cube = make_sparse_cube().mesh;
+  std::string obj;
+  for (const auto& t : test::faces_of(cube)) {
+    for (int v : t) {
+      const Vec3 p = cube.point(Mesh::VertexHandle(v));
+      obj += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+    }
+  }
+  for (int f = 0; f < 12; ++f) {
+    obj += "f " + std::to_string(3 * f + 1) + " " + std::to_string(3 * f + 2) + " " +
+           std::to_string(3 * f + 3) + "\n";
+  }
+  test::write_text(d.file("soup.obj"), obj);
+  const nlohmann::json soup = segment_report(d.file("soup.obj"), "", d);
+  EXPECT_EQ(soup["vertices"], 36u);
+  EXPECT_EQ(load_mesh(d.file("o.ply")).mesh.n_vertices(), 36u);
+  const nlohmann::json welded = segment_report(d.file("soup.obj"), "--weld", d);
+  EXPECT_EQ(welded["vertices"], 8u);
+  EXPECT_EQ(welded["faces"], 12u);
+  EXPECT_EQ(load_mesh(d.file("o.ply")).mesh.n_vertices(), 8u);
+  EXPECT_EQ(welded["region_count"], 6u);
+}
+
+// --binary: the coloured PLY is binary (and reads back with the same faces); without it, text.
+TEST(Cli, SegmentBinaryWritesBinaryPly) {
+  test::TempDir d;
+  const std::string in = make_input(d);
+  for (const char* flags : {"", "--binary"}) {
+    ASSERT_EQ(basin_cli("segment " + in + " " + d.file("o.ply") + " -q " + flags, d).code, 0) << flags;
+    std::ifstream f(d.file("o.ply"), std::ios::binary);
+    std::string magic, format;
+    std::getline(f, magic);
+    std::getline(f, format);
+    EXPECT_EQ(format, std::string(flags).empty() ? "format ascii 1.0" : "format binary_little_endian 1.0");
+    EXPECT_EQ(load_mesh(d.file("o.ply")).mesh.n_faces(), load_mesh(in).mesh.n_faces()) << flags;
+  }
 }
 
 TEST(Cli, WriteFailureLeavesNothingBehind) {
@@ -141,10 +249,12 @@ TEST(Cli, WriteFailureLeavesNothingBehind) {
 TEST(Cli, ExtractWritesOneMeshPerRegion) {
   test::TempDir d;
   const std::string in = make_input(d);
-  ASSERT_EQ(basin_cli("segment " + in + " " + d.file("s.ply") + " -q --face-labels " + d.file("f.txt"), d).code, 0);
+  ASSERT_EQ(
+      basin_cli("segment " + in + " " + d.file("s.ply") + " -q --face-labels " + d.file("f.txt"), d).code, 0);
   const auto labels = read_labels(d.file("f.txt"));
   const int regions = 1 + *std::max_element(labels.begin(), labels.end());
-  const CliRun r = basin_cli("extract " + in + " --face-labels " + d.file("f.txt") + " --out-dir " + d.file("parts"), d);
+  const CliRun r =
+      basin_cli("extract " + in + " --face-labels " + d.file("f.txt") + " --out-dir " + d.file("parts"), d);
   ASSERT_EQ(r.code, 0) << r.err;
   size_t faces = 0;
   int files = 0;
@@ -156,7 +266,8 @@ TEST(Cli, ExtractWritesOneMeshPerRegion) {
   EXPECT_EQ(faces, labels.size());
   // A label file of the wrong length is refused.
   test::write_text(d.file("short.txt"), "0\n1\n");
-  const CliRun bad = basin_cli("extract " + in + " --face-labels " + d.file("short.txt") + " --out-dir " + d.file("p2"), d);
+  const CliRun bad =
+      basin_cli("extract " + in + " --face-labels " + d.file("short.txt") + " --out-dir " + d.file("p2"), d);
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("short.txt"), std::string::npos);
 }
