@@ -2,6 +2,10 @@
 // changed options or inputs are redone, and the outputs do not depend on -j.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -58,7 +62,8 @@ std::vector<Row> read_csv(const std::string& path) {
 }
 
 size_t count_status(const std::vector<Row>& rows, const std::string& status) {
-  return static_cast<size_t>(std::count_if(rows.begin(), rows.end(), [&](const Row& r) { return r.at("status") == status; }));
+  return static_cast<size_t>(
+      std::count_if(rows.begin(), rows.end(), [&](const Row& r) { return r.at("status") == status; }));
 }
 
 /// Small generated meshes in several formats, and the manifest listing them (relative to its folder).
@@ -85,7 +90,9 @@ struct Inputs {
     manifest = dir.file("manifest.txt");
     test::write_text(manifest, text);
   }
-  std::string out(const std::string& sub, const std::string& name) const { return dir.file(sub + "/" + name); }
+  std::string out(const std::string& sub, const std::string& name) const {
+    return dir.file(sub + "/" + name);
+  }
 };
 
 std::string batch(const Inputs& in, const std::string& out_dir, const std::string& flags) {
@@ -112,7 +119,8 @@ TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
   EXPECT_EQ(rows[2].at("status"), "failed");
   EXPECT_NE(rows[2].at("message").find("truncated.ply"), std::string::npos) << rows[2].at("message");
   EXPECT_EQ(rows[3].at("status"), "failed");
-  EXPECT_NE(rows[3].at("message").find("missing.obj: no such file"), std::string::npos) << rows[3].at("message");
+  EXPECT_NE(rows[3].at("message").find("missing.obj: no such file"), std::string::npos)
+      << rows[3].at("message");
   EXPECT_FALSE(fs::exists(in.out("out", "truncated.ply")));
   size_t k = 0;
   for (const Row& r : rows) {
@@ -125,7 +133,8 @@ TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
     EXPECT_EQ(std::to_string(out.mesh.n_faces()), r.at("faces_out"));
     EXPECT_LE(out.mesh.n_faces(), in.faces[k] / 4 + 2);
     EXPECT_GE(std::stod(r.at("error")), 0.0);
-    EXPECT_EQ(fs::path(r.at("output")).extension(), fs::path(in.names[k]).extension()) << "keeps the input format";
+    EXPECT_EQ(fs::path(r.at("output")).extension(), fs::path(in.names[k]).extension())
+        << "keeps the input format";
     ++k;
   }
   EXPECT_EQ(k, in.names.size());
@@ -135,7 +144,8 @@ TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
 std::vector<std::string> done_names(const std::string& out_dir) {
   std::vector<std::string> names;
   for (const std::string& f : test::list_dir(out_dir + "/.basin-batch")) {
-    if (f.size() > 5 && f.compare(f.size() - 5, 5, ".done") == 0 && f[0] != '.') names.push_back(f.substr(0, f.size() - 5));
+    if (f.size() > 5 && f.compare(f.size() - 5, 5, ".done") == 0 && f[0] != '.')
+      names.push_back(f.substr(0, f.size() - 5));
   }
   return names;
 }
@@ -173,14 +183,17 @@ TEST(Batch, KilledRunResumesWithoutRedoingFinishedFiles) {
   EXPECT_EQ(count_status(rows, "ok"), in.names.size() - done.size());
   for (const Row& r : rows) {
     if (r.at("status") == "skipped") {
-      EXPECT_EQ(std::stoul(r.at("faces_in")), in.faces[&r - rows.data()]) << "the summary comes from the record";
+      EXPECT_EQ(std::stoul(r.at("faces_in")), in.faces[&r - rows.data()])
+          << "the summary comes from the record";
     }
   }
-  for (const auto& [name, t] : mtimes) EXPECT_EQ(fs::last_write_time(out + "/" + name), t) << name << " was redone";
+  for (const auto& [name, t] : mtimes)
+    EXPECT_EQ(fs::last_write_time(out + "/" + name), t) << name << " was redone";
   for (const std::string& name : in.names) {
     EXPECT_EQ(read_bytes(out + "/" + name), read_bytes(in.out("clean", name))) << name;
   }
-  for (const std::string& f : test::list_dir(out)) EXPECT_EQ(f.find(".tmp"), std::string::npos) << f << " left behind";
+  for (const std::string& f : test::list_dir(out))
+    EXPECT_EQ(f.find(".tmp"), std::string::npos) << f << " left behind";
 }
 
 TEST(Batch, ChangedOptionsOrInputsAreRedone) {
@@ -225,7 +238,9 @@ TEST(Batch, OutputsAreTheSameForAnyJobCountAndMatchDecimate) {
     EXPECT_EQ(a, read_bytes(in.out("j2", name))) << name << ": -j 1 and -j 2 (two runs) differ";
   }
   // The batch does what `basin decimate` does to each file.
-  ASSERT_EQ(run_cli("decimate " + in.dir.file("in/" + in.names[0]) + " " + in.dir.file("single.ply") + " " + flags), 0);
+  ASSERT_EQ(
+      run_cli("decimate " + in.dir.file("in/" + in.names[0]) + " " + in.dir.file("single.ply") + " " + flags),
+      0);
   EXPECT_EQ(read_bytes(in.dir.file("single.ply")), read_bytes(in.out("j1", in.names[0])));
 }
 
@@ -238,8 +253,9 @@ TEST(Batch, SegmentsNamesCollisionsAndReadsStdin) {
   save_mesh(make_cylinder(test::irregular(6, 4)).mesh, dir.file("c/part-2.stl"));
   // Read from stdin: relative to the working directory.
   test::write_text(dir.file("list.txt"), "a/part.obj\nb/part.ply\nc/part.off\nc/part-2.stl\n");
-  const std::string cmd = "cd " + dir.path.string() + " && " + BASIN_CLI +
-                          " batch - --out-dir out --command segment --format ply -q < list.txt >/dev/null 2>&1";
+  const std::string cmd =
+      "cd " + dir.path.string() + " && " + BASIN_CLI +
+      " batch - --out-dir out --command segment --format ply -q < list.txt >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::vector<Row> rows = read_csv(dir.file("out/batch.csv"));
   ASSERT_EQ(rows.size(), 4u);
@@ -265,8 +281,67 @@ TEST(Batch, TheSlurmExampleDoesTheSameWork) {
                           "/examples/slurm-batch.sh " + in.manifest + " " + in.dir.file("slurm") +
                           " --ratio 0.3 >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  EXPECT_EQ(test::list_dir(in.dir.file("slurm")), (std::vector<std::string>{in.names[2], in.names[2] + ".json"}));
+  EXPECT_EQ(test::list_dir(in.dir.file("slurm")),
+            (std::vector<std::string>{in.names[2], in.names[2] + ".json"}));
   EXPECT_EQ(read_bytes(in.out("slurm", in.names[2])), read_bytes(in.out("batch", in.names[2])));
+}
+
+// One batch per output folder: while another process holds DIR/.basin-batch/lock, a batch refuses (exit 1,
+// saying why) before it writes anything; once the lock is free the same batch runs.
+TEST(Batch, RefusesAFolderAnotherBatchHoldsTheLockOf) {
+  Inputs in(4);
+  const std::string out = in.dir.file("out");
+  fs::create_directories(out + "/.basin-batch");
+  const int fd = ::open((out + "/.basin-batch/lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  std::string err;
+  EXPECT_EQ(run_cli(batch(in, "out", "-q"), &err), 1);
+  EXPECT_NE(err.find("another basin batch is writing to this folder"), std::string::npos) << err;
+  EXPECT_EQ(test::list_dir(out), std::vector<std::string>{".basin-batch"}) << "no output, no batch.csv";
+  EXPECT_EQ(test::list_dir(out + "/.basin-batch"), std::vector<std::string>{"lock"});
+  ::close(fd);
+  ASSERT_EQ(run_cli(batch(in, "out", "-q")), 0);
+  EXPECT_EQ(count_status(read_csv(out + "/batch.csv"), "ok"), in.names.size());
+}
+
+// A worker that dies (here SIGKILLed while it reads a large mesh) fails its file alone: batch.csv says how
+// it died, the other files are done, and the exit code is 1. The next run redoes that file only.
+TEST(Batch, AKilledWorkerFailsItsFileAndTheRestIsDone) {
+  Inputs in;
+  save_mesh(make_sphere(test::irregular(60, 3)).mesh, in.dir.file("in/large.ply"));
+  test::write_text(in.manifest, "in/large.ply\n" + read_bytes(in.manifest));
+  const std::string out = in.dir.file("out");
+  const pid_t pid = test::spawn_cli({"batch", in.manifest, "--out-dir", out, "-j", "1", "-q"});
+  ASSERT_GT(pid, 0);
+  // With -j 1 the first worker is the large file's.
+  pid_t worker = -1;
+  int status = 0;
+  bool finished = false;
+  for (double t0 = test::now_s(); worker < 0 && !finished && test::now_s() - t0 < 60;) {
+    const std::vector<pid_t> children = test::children_of(pid);
+    if (!children.empty()) worker = children.front();
+    finished = worker < 0 && test::exited(pid, &status);
+    test::sleep_ms(0.2);
+  }
+  ASSERT_GT(worker, 0) << "no worker seen";
+  ASSERT_EQ(kill(worker, SIGKILL), 0);
+  status = test::wait_for(pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << "a failed file makes the exit code 1";
+  const std::vector<Row> rows = read_csv(out + "/batch.csv");
+  ASSERT_EQ(rows.size(), in.names.size() + 1);
+  EXPECT_EQ(rows[0].at("input"), in.dir.file("in/large.ply"));
+  EXPECT_EQ(rows[0].at("status"), "failed");
+  EXPECT_NE(rows[0].at("message").find("large.ply: worker killed by signal 9"), std::string::npos)
+      << rows[0].at("message");
+  EXPECT_EQ(count_status(rows, "ok"), in.names.size()) << "every other file is done";
+  EXPECT_FALSE(fs::exists(out + "/.basin-batch/large.ply.done"));
+
+  ASSERT_EQ(run_cli(batch(in, "out", "-q")), 0);
+  const std::vector<Row> again = read_csv(out + "/batch.csv");
+  ASSERT_EQ(again.size(), rows.size());
+  EXPECT_EQ(again[0].at("status"), "ok");
+  EXPECT_EQ(count_status(again, "skipped"), in.names.size());
 }
 
 TEST(Batch, RefusesBadUsageAndBadManifests) {

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,18 @@ namespace basin::test {
 /// Exit code of `BASIN_CLI args` run through the shell (output discarded), -1 when it did not exit normally.
 inline int run_cli(const std::string& args) {
   const int status = std::system((std::string(BASIN_CLI) + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Exit code of `BASIN_CLI args` run through the shell, with its stderr in `*err` (stdout discarded); -1 when
+/// it did not exit normally.
+inline int run_cli(const std::string& args, std::string* err) {
+  FILE* p = popen((std::string(BASIN_CLI) + " " + args + " 2>&1 >/dev/null").c_str(), "r");
+  if (!p) return -1;
+  err->clear();
+  char buf[512];
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) err->append(buf, n);
+  const int status = pclose(p);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -93,6 +106,27 @@ inline void sleep_ms(double ms) {
 /// Seconds on a steady clock.
 inline double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// Ids of the processes whose parent is `pid` (from /proc/PID/stat); empty where /proc is absent.
+inline std::vector<pid_t> children_of(pid_t pid) {
+  std::vector<pid_t> children;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    std::getline(in, stat);
+    // pid (comm) state ppid ...: comm may hold spaces and parentheses, so read on from the last ')'.
+    const size_t comm_end = stat.rfind(')');
+    if (comm_end == std::string::npos) continue;
+    std::istringstream rest(stat.substr(comm_end + 1));
+    char state = 0;
+    pid_t parent = 0;
+    if (rest >> state >> parent && parent == pid) children.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return children;
 }
 
 /// Waits for the child `pid` while sampling its thread count every 0.2 ms; returns the largest count seen and
