@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,18 @@ namespace basin::test {
 /// Exit code of `BASIN_CLI args` run through the shell (output discarded), -1 when it did not exit normally.
 inline int run_cli(const std::string& args) {
   const int status = std::system((std::string(BASIN_CLI) + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Exit code of `BASIN_CLI args` run through the shell, with its stderr in `*err` (stdout discarded); -1 when
+/// it did not exit normally.
+inline int run_cli(const std::string& args, std::string* err) {
+  FILE* p = popen((std::string(BASIN_CLI) + " " + args + " 2>&1 >/dev/null").c_str(), "r");
+  if (!p) return -1;
+  err->clear();
+  char buf[512];
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) err->append(buf, n);
+  const int status = pclose(p);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -56,7 +69,9 @@ inline int wait_for(pid_t pid) {
 }
 
 /// True when `pid` (a child) has exited; reaps it and stores its wait status.
-inline bool exited(pid_t pid, int* status) { return waitpid(pid, status, WNOHANG) == pid; }
+inline bool exited(pid_t pid, int* status) {
+  return waitpid(pid, status, WNOHANG) == pid;
+}
 
 inline std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -69,16 +84,61 @@ inline std::string read_bytes(const std::string& path) {
 inline std::vector<std::string> list_dir(const std::string& dir) {
   std::vector<std::string> names;
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
 
-inline void sleep_ms(double ms) { std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms)); }
+/// Threads of process `pid` now (the Threads line of /proc/PID/status); 0 where that cannot be read.
+inline int thread_count(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.compare(0, 8, "Threads:") == 0) return std::atoi(line.c_str() + 8);
+  }
+  return 0;
+}
+
+inline void sleep_ms(double ms) {
+  std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ms));
+}
 
 /// Seconds on a steady clock.
 inline double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// Ids of the processes whose parent is `pid` (from /proc/PID/stat); empty where /proc is absent.
+inline std::vector<pid_t> children_of(pid_t pid) {
+  std::vector<pid_t> children;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    std::getline(in, stat);
+    // pid (comm) state ppid ...: comm may hold spaces and parentheses, so read on from the last ')'.
+    const size_t comm_end = stat.rfind(')');
+    if (comm_end == std::string::npos) continue;
+    std::istringstream rest(stat.substr(comm_end + 1));
+    char state = 0;
+    pid_t parent = 0;
+    if (rest >> state >> parent && parent == pid) children.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return children;
+}
+
+/// Waits for the child `pid` while sampling its thread count every 0.2 ms; returns the largest count seen and
+/// stores its wait status. OpenMP keeps its threads from the first parallel region until exit, so a run
+/// of a few tenths of a second shows every thread it started.
+inline int peak_threads(pid_t pid, int* status) {
+  int peak = 0;
+  while (!exited(pid, status)) {
+    peak = std::max(peak, thread_count(pid));
+    sleep_ms(0.2);
+  }
+  return peak;
 }
 
 }  // namespace basin::test
