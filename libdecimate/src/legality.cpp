@@ -1,0 +1,170 @@
+// Legality of a collapse: the link condition, the curve rule, then the geometry of every face that moves.
+#include "legality.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace basin::detail {
+
+void count_refusal(Verdict v, Refusals& refused) {
+  switch (v) {
+    case Verdict::kTopology:
+      ++refused.topology;
+      break;
+    case Verdict::kCurve:
+      ++refused.curve;
+      break;
+    case Verdict::kFlip:
+      ++refused.normal_flip;
+      break;
+    case Verdict::kDegenerate:
+      ++refused.degenerate;
+      break;
+    case Verdict::kQuality:
+      ++refused.quality;
+      break;
+    case Verdict::kOk:
+      break;
+  }
+}
+
+Legality::Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
+                   const DecimateOptions& options)
+    : mesh_(mesh), curves_(curves), normals_(std::move(normals)), min_quality_(options.min_quality) {
+  cos_max_angle_ = std::cos(options.max_normal_angle_deg * kPi / 180.0);
+  cos_max_angle_sq_ = cos_max_angle_ * cos_max_angle_;
+  mark_.assign(mesh.vertex_count(), 0);
+}
+
+uint32_t Legality::next_epoch() {
+  if (++epoch_ == 0) {  // wrapped: clear the marks once every 4 billion uses
+    std::fill(mark_.begin(), mark_.end(), 0u);
+    epoch_ = 1;
+  }
+  return epoch_;
+}
+
+// Whether the face f, with vertex `moved` put at p (and `moved2` at p2), stays a proper triangle: no normal
+// turning more than the limit, no zero area, no quality loss below the floor.
+Verdict Legality::check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2,
+                             int32_t survivor) const {
+  Vec3 o[3], q[3];
+  int32_t id[3];
+  const int32_t* t = mesh_.corners(f);
+  for (int k = 0; k < 3; ++k) {
+    const int32_t v = t[k];
+    o[k] = mesh_.position(v);
+    q[k] = v == moved ? p : v == moved2 ? p2 : o[k];
+    id[k] = v == moved || v == moved2 ? survivor : v;
+  }
+  // Squared lengths throughout: no square root on the common path (this runs for every face around every
+  // collapse).
+  const Vec3 e1 = sub(q[1], q[0]), e2 = sub(q[2], q[0]), e3 = sub(q[2], q[1]);
+  const Vec3 n_new = cross(e1, e2);
+  const double nn = dot(n_new, n_new);
+  const double sq_new = dot(e1, e1) + dot(e2, e2) + dot(e3, e3);
+  // Quality 2 sqrt(3) |n| / sum of squared edges (1 for an equilateral triangle) below 1e-10: degenerate.
+  if (!(sq_new > 0) || 12 * nn < 1e-20 * sq_new * sq_new) return Verdict::kDegenerate;
+  const Vec3 n_old = cross(sub(o[1], o[0]), sub(o[2], o[0]));
+  const double oo = dot(n_old, n_old);
+  if (oo > 0) {
+    // The angle between the normals exceeds the limit: dot < cos |n_old| |n_new|, squared by the sign of cos.
+    const double d = dot(n_old, n_new), rhs = cos_max_angle_sq_ * oo * nn;
+    if (cos_max_angle_ >= 0 ? (d < 0 || d * d < rhs) : (d < 0 && d * d > rhs)) return Verdict::kFlip;
+  }
+  // Turns of up to the limit could add up to a fold over many collapses: never more than 90 degrees from the
+  // face's input orientation either.
+  if (dot(normals_.face[f], n_new) < 0) return Verdict::kFlip;
+  // Nor may it face away from the input surface at all three of its corners (a fold across a crease that
+  // each single collapse made only a little worse).
+  const std::vector<Vec3>& vn = normals_.vertex;
+  if (dot(vn[id[0]], n_new) < 0 && dot(vn[id[1]], n_new) < 0 && dot(vn[id[2]], n_new) < 0) {
+    return Verdict::kFlip;
+  }
+  if (min_quality_ > 0) {
+    const double quality_new = 2 * std::sqrt(3.0) * std::sqrt(nn) / sq_new;
+    if (quality_new < min_quality_) {
+      // A face already below the floor may get better, never worse.
+      const double sq_old = sub(o[1], o[0]).sqrnorm() + sub(o[2], o[1]).sqrnorm() + sub(o[0], o[2]).sqrnorm();
+      const double quality_old = sq_old > 0 ? 2 * std::sqrt(3.0) * std::sqrt(oo) / sq_old : 0;
+      if (quality_new < quality_old) return Verdict::kQuality;
+    }
+  }
+  return Verdict::kOk;
+}
+
+Verdict Legality::check(int32_t a, int32_t b, Move move, const Vec3& free_point) {
+  // Link condition (Dey et al.; OpenMesh's is_collapse_ok): the vertices adjacent to both ends are exactly
+  // the apexes of the faces on the edge, so the collapse keeps the surface a 2-manifold. One walk over a's
+  // faces marks its neighbours and finds the faces on the edge; one over b's looks for a common neighbour
+  // that is no apex, and for a face of b holding both apexes.
+  int32_t shared[2];
+  int ns = 0;
+  const uint32_t epoch = next_epoch();
+  for (int32_t f : mesh_.faces(a)) {
+    const int32_t* t = mesh_.corners(f);
+    mark_[t[0]] = mark_[t[1]] = mark_[t[2]] = epoch;
+    if (t[0] == b || t[1] == b || t[2] == b) {
+      if (ns == 2) return Verdict::kTopology;
+      shared[ns++] = f;
+    }
+  }
+  if (ns == 0) return Verdict::kTopology;
+  const int32_t apex[2] = {mesh_.third(shared[0], a, b), ns == 2 ? mesh_.third(shared[1], a, b) : -1};
+  if (ns == 2 && apex[0] == apex[1]) return Verdict::kTopology;
+  bool b_holds_apexes = false;
+  for (int32_t f : mesh_.faces(b)) {
+    const int32_t* t = mesh_.corners(f);
+    bool has_a = false;
+    int apexes = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int32_t n = t[k];
+      if (n == a) {
+        has_a = true;
+      } else if (n == apex[0] || n == apex[1]) {
+        ++apexes;
+      } else if (n != b && mark_[n] == epoch) {
+        return Verdict::kTopology;
+      }
+    }
+    if (!has_a && apexes == 2) b_holds_apexes = true;
+  }
+  if (b_holds_apexes) {
+    // A tetrahedron (or a tetrahedral cap) would fold into two coincident faces.
+    for (int32_t f : mesh_.faces(a)) {
+      if (!mesh_.has_vertex(f, b) && mesh_.has_vertex(f, apex[0]) && mesh_.has_vertex(f, apex[1])) {
+        return Verdict::kTopology;
+      }
+    }
+  }
+  // Each face removed takes two of its edges, (a, c) and (b, c), into one. If both are on a curve (border or
+  // region boundary), the merged edge would join two curve pieces into one or drop a curve: refuse. If at
+  // most one is, the merged edge keeps that one's status, so every curve keeps its course.
+  for (int i = 0; i < ns; ++i) {
+    if (curves_.quick_edge_kind(a, apex[i]) != EdgeKind::kInner &&
+        curves_.quick_edge_kind(b, apex[i]) != EdgeKind::kInner) {
+      return Verdict::kCurve;
+    }
+  }
+  // Geometry of every face that survives and moves.
+  const int32_t moved = move == Move::kBToA ? b : a;
+  const int32_t other = move == Move::kBToA ? a : b;
+  const Vec3 p = move == Move::kFree ? free_point : mesh_.position(other);
+  const int32_t moved2 = move == Move::kFree ? b : -1;
+  const int32_t survivor = move == Move::kFree ? a : other;
+  for (int32_t f : mesh_.faces(moved)) {
+    if (mesh_.has_vertex(f, other)) continue;
+    const Verdict v = check_face(f, moved, p, moved2, p, survivor);
+    if (v != Verdict::kOk) return v;
+  }
+  if (moved2 >= 0) {
+    for (int32_t f : mesh_.faces(moved2)) {
+      if (mesh_.has_vertex(f, moved)) continue;
+      const Verdict v = check_face(f, moved, p, moved2, p, survivor);
+      if (v != Verdict::kOk) return v;
+    }
+  }
+  return Verdict::kOk;
+}
+
+}  // namespace basin::detail

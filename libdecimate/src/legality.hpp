@@ -1,0 +1,53 @@
+#pragma once
+// The decimator's legality stage: may this edge collapse with this placement? The link condition keeps the
+// surface a 2-manifold, the curve rule keeps every curve's course, and the face checks keep every moved face
+// a proper triangle turned no further than the limits allow from before the collapse and from the input.
+#include <cstdint>
+#include <vector>
+
+#include "basin/decimate.hpp"
+#include "boundary_curves.hpp"
+#include "collapse_mesh.hpp"
+
+namespace basin::detail {
+
+/// Why a collapse was refused (kOk: it was not).
+enum class Verdict { kOk, kTopology, kCurve, kFlip, kDegenerate, kQuality };
+
+/// Adds one refusal for `v` to its reason's count.
+void count_refusal(Verdict v, Refusals& refused);
+
+/// The input's orientation, which no collapse may turn a face against.
+struct InputNormals {
+  std::vector<Vec3> face;    ///< per face, unit (zero for a zero-area input face)
+  std::vector<Vec3> vertex;  ///< per vertex, the area-weighted sum of its faces' normals (not normalised)
+};
+
+class Legality {
+ public:
+  Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
+           const DecimateOptions& options);
+
+  /// Every check of collapsing edge (a, b), a < b, by `move` (with kFree, both ends go to `free_point`).
+  Verdict check(int32_t a, int32_t b, Move move, const Vec3& free_point);
+
+  /// What check() reads of face f beyond the mesh arrays.
+  void prefetch_face(int32_t f) const { prefetch(&normals_.face[f]); }
+
+ private:
+  Verdict check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2,
+                     int32_t survivor) const;
+  uint32_t next_epoch();
+
+  const CollapseMesh& mesh_;
+  const BoundaryCurves& curves_;
+  const InputNormals normals_;
+  double cos_max_angle_ = 0.5;
+  double cos_max_angle_sq_ = 0.25;
+  double min_quality_ = 0;
+  /// Scratch for the link condition: vertices marked with the current epoch are a's neighbours.
+  std::vector<uint32_t> mark_;
+  uint32_t epoch_ = 0;
+};
+
+}  // namespace basin::detail
