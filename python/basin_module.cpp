@@ -12,18 +12,22 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "basin/decimate.hpp"
+#include "basin/decimate_options.hpp"
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/mesh.hpp"
 #include "basin/parts.hpp"
 #include "basin/segment.hpp"
+#include "basin/segment_options.hpp"
 #include "basin/shapes.hpp"
 
 namespace py = pybind11;
@@ -134,11 +138,116 @@ py::array_t<int32_t> labels_out(std::vector<int32_t>&& l) {
 
 // ---- Options ----
 
-basin::BoundaryPolicy parse_policy(const std::string& s) {
-  if (s == "none") return basin::BoundaryPolicy::kNone;
-  if (s == "lock") return basin::BoundaryPolicy::kLock;
-  if (s == "preserve") return basin::BoundaryPolicy::kPreserve;
-  throw basin::OptionError("unknown policy '" + s + "' (none, lock, preserve)");
+/// Keywords of the Python functions before they were read from the option tables, and the rows they name.
+const std::map<std::string, std::string> kOlderNames = {{"faces", "target_faces"},
+                                                        {"absolute", "max_error_absolute"},
+                                                        {"feature_angle", "feature_angle_deg"},
+                                                        {"corner_angle", "corner_angle_deg"},
+                                                        {"max_normal_angle", "max_normal_angle_deg"}};
+
+/// Sets each keyword option (a row's name, or an older name) in `o` by its row in `table`: a number, a bool,
+/// or a choice's name; None leaves the option as it is. A value out of the row's range raises OptionError (a
+/// row whose minimum means "not set" refuses it: leaving the keyword out says that); an unknown keyword
+/// TypeError, as Python's own functions do. Returns the rows' names given.
+template <class Options>
+std::set<std::string> apply_keywords(const char* function,
+                                     const std::vector<basin::OptionField<Options>>& table,
+                                     const py::kwargs& keywords, Options& o) {
+  std::set<std::string> given;
+  for (const auto& [key_handle, value] : keywords) {
+    std::string key = py::cast<std::string>(key_handle);
+    const auto older = kOlderNames.find(key);
+    const basin::OptionField<Options>* row = basin::find_option(table, key);
+    if (row == nullptr && older != kOlderNames.end()) row = basin::find_option(table, older->second);
+    if (row == nullptr) {
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + key + "'");
+    }
+    if (value.is_none()) continue;
+    basin::OptionField<Options> accepted = *row;
+    if (row->min_is_unset) accepted.range.min_open = true;
+    double x = 0;
+    if (row->type == basin::OptionType::kChoice) {
+      if (!py::isinstance<py::str>(value))
+        throw py::type_error(key + " must be a str (" + basin::describe_range(*row) + ")");
+      const std::string name = py::cast<std::string>(value);
+      x = -1;
+      for (size_t i = 0; i < row->choices.size(); ++i)
+        x = name == row->choices[i] ? static_cast<double>(i) : x;
+      if (x < 0)
+        throw basin::OptionError("unknown " + key + " '" + name + "' (" + basin::describe_range(*row) + ")");
+    } else if (row->type == basin::OptionType::kBool) {
+      if (!py::isinstance<py::bool_>(value)) throw py::type_error(key + " must be a bool");
+      x = py::cast<bool>(value) ? 1 : 0;
+    } else {
+      const bool integer = row->type == basin::OptionType::kInteger;
+      if (py::isinstance<py::bool_>(value) || (integer && !py::isinstance<py::int_>(value)) ||
+          (!integer && !py::isinstance<py::int_>(value) && !py::isinstance<py::float_>(value))) {
+        throw py::type_error(key + (integer ? " must be an int" : " must be a number"));
+      }
+      x = py::cast<double>(value);
+    }
+    if (!basin::option_admits(accepted, x)) {
+      throw basin::OptionError(key + " must be " + basin::describe_range(accepted) + " (got " +
+                               basin::format_option_value(x) + ")");
+    }
+    row->set(o, x);
+    given.insert(row->name);
+  }
+  basin::validate(o);
+  return given;
+}
+
+/// The rows of `table` as dicts (name, flag, doc, unit, type, default, min, max, min_open, max_open,
+/// choices): basin.options().
+template <class Options>
+py::list table_rows(const std::vector<basin::OptionField<Options>>& table) {
+  static const char* const kTypes[] = {"real", "integer", "bool", "choice"};
+  py::list rows;
+  for (const auto& row : table) {
+    py::dict d;
+    d["name"] = row.name;
+    d["flag"] = row.flag;
+    d["doc"] = row.doc;
+    d["unit"] = row.unit;
+    d["type"] = kTypes[static_cast<int>(row.type)];
+    const double def = row.default_value();
+    if (row.type == basin::OptionType::kChoice) {
+      d["default"] = row.choices.at(static_cast<size_t>(def));
+    } else if (row.type == basin::OptionType::kBool) {
+      d["default"] = def != 0;
+    } else if (row.type == basin::OptionType::kInteger) {
+      d["default"] = static_cast<long long>(def);
+    } else {
+      d["default"] = def;
+    }
+    d["min"] = row.range.min;
+    d["max"] = row.range.max;
+    d["min_open"] = row.range.min_open || row.min_is_unset;
+    d["max_open"] = row.range.max_open;
+    py::list choices;
+    for (const char* c : row.choices) choices.append(c);
+    d["choices"] = choices;
+    rows.append(d);
+  }
+  return rows;
+}
+
+/// "name=default (range): doc", one line per row, for the docstrings.
+template <class Options>
+std::string keyword_docs(const std::vector<basin::OptionField<Options>>& table) {
+  std::string s;
+  for (const auto& row : table) {
+    const double def = row.default_value();
+    const std::string shown = row.min_is_unset ? std::string("None")
+                              : row.type == basin::OptionType::kChoice
+                                  ? "\"" + std::string(row.choices.at(static_cast<size_t>(def))) + "\""
+                              : row.type == basin::OptionType::kBool
+                                  ? std::string(def != 0 ? "True" : "False")
+                                  : basin::format_option_value(def);
+    s += std::string("  ") + row.name + "=" + shown + " (" + basin::describe_range(row) + "): " + row.doc +
+         "\n";
+  }
+  return s;
 }
 
 enum class Per { kFace, kVertex };
@@ -152,25 +261,14 @@ Per parse_per(const std::string& s) {
 // ---- Functions ----
 
 py::array_t<int32_t> segment(const py::handle& v, const py::handle& f, const std::string& per,
-                             const std::string& mode, std::optional<std::string> height,
-                             std::optional<std::string> graph, std::optional<double> threshold,
-                             std::optional<double> min_depth, std::optional<int> regions,
-                             std::optional<double> flat, std::optional<int> smooth,
-                             std::optional<double> feature_angle, std::optional<std::string> saliency) {
+                             const std::string& mode, const py::kwargs& options) {
   const Per kind = parse_per(per);
   const basin::SegmentMode m = basin::parse_segment_mode(mode);
   basin::SegmentOptions o = basin::mode_options(m);
-  if (height) o.height = basin::parse_height_kind(*height);
-  if (graph) o.graph = basin::parse_graph_kind(*graph);
-  if (threshold) o.threshold = *threshold;
-  if (min_depth) o.min_depth = *min_depth;
-  if (regions) o.regions = *regions;
-  if (flat) o.flat = *flat;
-  if (smooth) o.smooth = *smooth;
-  if (feature_angle) o.feature_angle_deg = *feature_angle;
-  if (saliency) o.saliency = basin::parse_saliency(*saliency);
+  const std::set<std::string> given = apply_keywords("segment", basin::segment_option_table(), options, o);
   // As the CLI: parts mode counts its parts itself unless a count or a threshold is asked for.
-  const bool automatic = m == basin::SegmentMode::kParts && !regions && !threshold;
+  const bool automatic =
+      m == basin::SegmentMode::kParts && !given.count("regions") && !given.count("threshold");
 
   basin::MeshArrays arrays = read_mesh(v, f);
   std::vector<int32_t> labels;
@@ -201,28 +299,12 @@ py::dict refusals_dict(const basin::Refusals& r) {
 }
 
 py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& labels_in,
-                   std::optional<std::string> labels_per, double ratio, std::optional<size_t> faces,
-                   std::optional<double> max_error, bool absolute, std::optional<std::string> policy,
-                   const std::string& placement, bool keep_borders, double curve_weight, double curve_tolerance,
-                   double corner_angle, double feature_angle, double max_normal_angle, double min_quality) {
+                   std::optional<std::string> labels_per, const py::kwargs& options) {
   const auto t0 = Clock::now();
   basin::DecimateOptions o;
-  o.ratio = ratio;
-  if (faces) {
-    if (*faces == 0) throw basin::OptionError("faces must be at least 1");
-    o.target_faces = *faces;
-  }
-  if (max_error) o.max_error = *max_error;
-  o.max_error_absolute = absolute;
-  o.policy = parse_policy(policy ? *policy : (labels_in.is_none() ? "none" : "preserve"));
-  o.placement = basin::parse_placement(placement);
-  o.keep_borders = keep_borders;
-  o.curve_weight = curve_weight;
-  o.curve_tolerance = curve_tolerance;
-  o.corner_angle_deg = corner_angle;
-  o.feature_angle_deg = feature_angle;
-  o.max_normal_angle_deg = max_normal_angle;
-  o.min_quality = min_quality;
+  // Without a policy given: preserve the labels' boundaries when there are labels.
+  if (!labels_in.is_none()) o.policy = basin::BoundaryPolicy::kPreserve;
+  apply_keywords("decimate", basin::decimate_option_table(), options, o);
 
   basin::MeshArrays arrays = read_mesh(v, f);
   std::optional<Per> kind;
@@ -380,38 +462,46 @@ PYBIND11_MODULE(basin, m) {
   });
 
   using namespace pybind11::literals;
-  m.def("segment", &segment, "V"_a, "F"_a, py::kw_only(), "per"_a = "face", "mode"_a = "features",
-        "height"_a = py::none(), "graph"_a = py::none(), "threshold"_a = py::none(),
-        "min_depth"_a = py::none(), "regions"_a = py::none(), "flat"_a = py::none(), "smooth"_a = py::none(),
-        "feature_angle"_a = py::none(), "saliency"_a = py::none(),
-        R"(Segments a triangle mesh into regions of consistent curvature (watershed).
+  // The docstrings list the option tables' rows; pybind11 keeps a pointer to them, so they live as long.
+  static const std::string segment_doc =
+      R"(Segments a triangle mesh into regions of consistent curvature (watershed).
 
 V: (n, 3) positions; F: (m, 3) vertex indices. Returns int32 labels, one per face (per="face": -1 for a face
 that was skipped, having a repeated index or being non-manifold) or per vertex (per="vertex": -1 for a vertex
-no face uses). Regions are numbered 0..k-1 by their smallest face index. Options, as `basin segment`'s flags
-(None: the mode's preset): mode "features"|"parts", height "covariance"|"total"|"dihedral"|"concave"|
-"concave-dihedral", graph "vertex"|"edge"|"auto", threshold, min_depth, regions (a count instead of a
-threshold), flat, smooth (passes), feature_angle (degrees), saliency "depth"|"volume". With mode="parts" and
-neither regions nor threshold, the part count is automatic.)");
+no face uses). Regions are numbered 0..k-1 by their smallest face index. mode "features"|"parts" is the preset
+the options apply over; with mode="parts" and neither regions nor threshold, the part count is automatic.
+Options, as `basin segment`'s flags (keyword=features default (range): doc; None: the mode's preset):
+)" + keyword_docs(basin::segment_option_table());
+  m.def("segment", &segment, "V"_a, "F"_a, py::kw_only(), "per"_a = "face", "mode"_a = "features",
+        segment_doc.c_str());
 
-  m.def("decimate", &decimate, "V"_a, "F"_a, "labels"_a = py::none(), py::kw_only(),
-        "labels_per"_a = py::none(), "ratio"_a = basin::DecimateOptions{}.ratio, "faces"_a = py::none(),
-        "max_error"_a = py::none(), "absolute"_a = false, "policy"_a = py::none(), "placement"_a = "optimal",
-        "keep_borders"_a = true, "curve_weight"_a = basin::DecimateOptions{}.curve_weight,
-        "curve_tolerance"_a = basin::DecimateOptions{}.curve_tolerance,
-        "corner_angle"_a = basin::DecimateOptions{}.corner_angle_deg,
-        "feature_angle"_a = basin::DecimateOptions{}.feature_angle_deg,
-        "max_normal_angle"_a = basin::DecimateOptions{}.max_normal_angle_deg,
-        "min_quality"_a = basin::DecimateOptions{}.min_quality,
-        R"(Decimates a triangle mesh by quadric edge collapse, keeping region boundaries.
+  static const std::string decimate_doc =
+      R"(Decimates a triangle mesh by quadric edge collapse, keeping region boundaries.
 
 Returns (V2, F2, labels2, report). labels: region ids per face or per vertex (told apart by their length, or by
-labels_per="face"|"vertex"); labels2 carries them to the output (None without labels). Stops at `faces` faces,
-else at ceil(ratio * faces), or earlier before a collapse whose error exceeds max_error (a fraction of the
-bounding-box diagonal, or mesh units with absolute=True). policy "none"|"lock"|"preserve" (default: "preserve"
-with labels, "none" without). report: faces/vertices before and after, target_faces, collapses, max_error,
-max_error_relative, stop, refused (by reason), skipped_faces, seconds, and source_vertex (per output vertex,
-its index in V, to carry other attributes over).)");
+labels_per="face"|"vertex"); labels2 carries them to the output (None without labels). Stops at target_faces
+faces, else at ceil(ratio * faces), or earlier before a collapse whose error exceeds max_error. policy defaults
+to "preserve" with labels, "none" without. report: faces/vertices before and after, target_faces, collapses,
+max_error, max_error_relative, stop, refused (by reason), skipped_faces, seconds, and source_vertex (per output
+vertex, its index in V, to carry other attributes over). The older keywords faces, absolute, feature_angle,
+corner_angle and max_normal_angle still name target_faces, max_error_absolute and the *_deg options.
+Options, as `basin decimate`'s flags (keyword=default (range): doc; None: the default):
+)" + keyword_docs(basin::decimate_option_table());
+  m.def("decimate", &decimate, "V"_a, "F"_a, "labels"_a = py::none(), py::kw_only(),
+        "labels_per"_a = py::none(), decimate_doc.c_str());
+
+  m.def(
+      "options",
+      [](const std::string& which) {
+        if (which == "segment") return table_rows(basin::segment_option_table());
+        if (which == "decimate") return table_rows(basin::decimate_option_table());
+        if (which == "crease_merge") return table_rows(basin::crease_merge_option_table());
+        throw basin::OptionError("unknown option table '" + which + "' (segment, decimate, crease_merge)");
+      },
+      "which"_a,
+      "The option table of segment, decimate or crease_merge: one dict per option (name, flag, doc, unit, "
+      "type, default, min, max, min_open, max_open, choices), the rows the CLI, the C API and this module "
+      "read.");
 
   m.def(
       "load", &load, "path"_a, py::kw_only(), "weld"_a = false, "weld_tolerance"_a = 0.0,

@@ -1,7 +1,9 @@
 /* The C API (basin.h) tested from C: compiled as C99, linked against the shared libbasin_c. Each check prints
  * its line and what it expected when it fails; the exit status is the number of failed checks (capped). */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "basin.h"
@@ -448,11 +450,98 @@ static void test_invalid_input(void) {
   cube_mesh_free(&cube);
 }
 
+/* The option table's rows that basin.h once lacked (crease_weight, curve_tolerance, cost, curvature_weight,
+ * threads; noise, noise_seed): their defaults as documented, each refused out of its range with its name, and
+ * a caller built before them (a smaller struct_size) gets the defaults. */
+static void test_option_table_fields(void) {
+  cube_mesh cube;
+  basin_mesh mesh;
+  basin_decimate_options options;
+  basin_segment_options seg_options;
+  basin_decimate_result result;
+  int32_t* labels;
+  basin_status s;
+  CHECK(cube_mesh_make(8, &cube) == 0, "cube");
+  mesh = view_of(&cube);
+  labels = (int32_t*)malloc(cube.face_count * sizeof *labels);
+
+  basin_decimate_options_default(&options);
+  CHECK(options.curve_weight == 8 && options.crease_weight == 3 && options.curve_tolerance == 0.001 &&
+            options.cost == BASIN_COST_QUADRIC && options.curvature_weight == 4 && options.threads == 0,
+        "decimate defaults: curve %g crease %g tolerance %g cost %d curvature %g threads %d",
+        options.curve_weight, options.crease_weight, options.curve_tolerance, (int)options.cost,
+        options.curvature_weight, (int)options.threads);
+  basin_segment_options_default(&seg_options);
+  CHECK(seg_options.noise == 0 && seg_options.noise_seed == 1, "segment defaults: noise %g seed %u",
+        seg_options.noise, (unsigned)seg_options.noise_seed);
+
+  {
+    const char* names[] = {"crease_weight",    "curve_tolerance", "cost 9",
+                           "curvature_weight", "threads",         "corner_angle_deg"};
+    int k;
+    for (k = 0; k < 6; ++k) {
+      basin_decimate_options_default(&options);
+      if (k == 0) options.crease_weight = -1;
+      if (k == 1) options.curve_tolerance = 5;
+      if (k == 2) options.cost = (basin_cost)9;
+      if (k == 3) options.curvature_weight = NAN;
+      if (k == 4) options.threads = -1;
+      if (k == 5) options.corner_angle_deg = 200;
+      s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+      CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), names[k]), "%s: status %d '%s'",
+            names[k], (int)s, basin_last_error());
+    }
+  }
+  basin_segment_options_default(&seg_options);
+  seg_options.noise = 11;
+  s = basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "noise"), "'%s'", basin_last_error());
+  basin_segment_options_default(&seg_options);
+  seg_options.smooth = -1;
+  s = basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "smooth"), "'%s'",
+        basin_last_error());
+
+  /* An older caller: the appended fields are past its struct_size, so whatever lies there is not read. */
+  basin_decimate_options_default(&options);
+  options.struct_size = offsetof(basin_decimate_options, crease_weight);
+  options.crease_weight = -1;
+  options.threads = -5;
+  s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+  CHECK(s == BASIN_OK, "older struct_size: %d '%s'", (int)s, basin_last_error());
+  basin_decimate_result_free(&result);
+  basin_segment_options_default(&seg_options);
+  seg_options.struct_size = offsetof(basin_segment_options, noise);
+  seg_options.noise = -3;
+  s = basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, labels, NULL);
+  CHECK(s == BASIN_OK, "older struct_size: %d '%s'", (int)s, basin_last_error());
+
+  /* The new fields reach the library: noise changes the segmentation of a cube (it was never read before). */
+  {
+    int32_t* noisy = (int32_t*)malloc(cube.face_count * sizeof *noisy);
+    size_t i, differ = 0;
+    basin_segment_options_default(&seg_options);
+    seg_options.min_depth = 0;
+    seg_options.threshold = 0;
+    CHECK(basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, labels, NULL) == BASIN_OK, "%s",
+          basin_last_error());
+    seg_options.noise = 2;
+    CHECK(basin_segment(&mesh, &seg_options, BASIN_LABELS_PER_FACE, noisy, NULL) == BASIN_OK, "%s",
+          basin_last_error());
+    for (i = 0; i < cube.face_count; ++i) differ += labels[i] != noisy[i];
+    CHECK(differ > 0, "noise = 2 changed no label");
+    free(noisy);
+  }
+  free(labels);
+  cube_mesh_free(&cube);
+}
+
 int main(void) {
   test_version();
   test_segment_cube();
   test_decimate_cube();
   test_invalid_input();
+  test_option_table_fields();
   if (failures)
     fprintf(stderr, "%d check(s) failed\n", failures);
   else

@@ -112,15 +112,18 @@ typedef struct basin_segment_options {
   size_t struct_size;         /* sizeof(basin_segment_options); set by basin_segment_options_default */
   basin_height height;        /* BASIN_HEIGHT_TOTAL */
   basin_graph graph;          /* BASIN_GRAPH_AUTO */
-  double threshold;           /* 0.03: merge regions shallower than this fraction of the height range */
-  double min_depth;           /* 0.02: floor of the applied threshold, in normalised height units */
+  double threshold;           /* 0.03: merge regions shallower than this fraction of the height range, >= 0 */
+  double min_depth;           /* 0.02: floor of the applied threshold, in normalised height units, >= 0 */
   int32_t regions;            /* 0; > 0: merge until this many regions remain instead of using threshold */
-  double flat;                /* 0: normalised heights below this become 0 (Fig. 8) */
-  int32_t smooth;             /* 2: smoothing passes of the height field */
-  double feature_angle_deg;   /* 40: edges sharper than this are creases for smoothing */
+  double flat;                /* 0: normalised heights below this become 0 (Fig. 8), [0, 1] */
+  int32_t smooth;             /* 2: smoothing passes of the height field, 0..10000 */
+  double feature_angle_deg;   /* 40: edges sharper than this are creases for smoothing, [0, 180] */
   basin_saliency saliency;    /* BASIN_SALIENCY_DEPTH */
   basin_progress_fn progress; /* NULL */
   void* progress_user_data;
+  /* Appended later: a caller built with an older basin.h (a smaller struct_size) gets their defaults. */
+  double noise;        /* 0: noise in [0, noise * height range) added to the heights (Fig. 12), [0, 10] */
+  uint32_t noise_seed; /* 1: seed of that noise */
 } basin_segment_options;
 
 /* What a segmentation found. */
@@ -161,6 +164,11 @@ typedef enum basin_stop_reason {
   BASIN_STOP_NO_LEGAL_COLLAPSE = 2 /* every edge left is refused by a constraint or a legality check */
 } basin_stop_reason;
 
+typedef enum basin_cost {
+  BASIN_COST_QUADRIC = 0,  /* Garland-Heckbert quadric error */
+  BASIN_COST_CURVATURE = 1 /* quadric error times (1 + curvature_weight * curvature): flat parts go first */
+} basin_cost;
+
 typedef struct basin_decimate_options {
   size_t struct_size;          /* sizeof(basin_decimate_options); set by basin_decimate_options_default */
   double ratio;                /* 0.5: keep this fraction of the faces, in (0, 1] */
@@ -170,13 +178,19 @@ typedef struct basin_decimate_options {
   basin_policy policy;         /* BASIN_POLICY_NONE; LOCK and PRESERVE need labels */
   basin_placement placement;   /* BASIN_PLACEMENT_OPTIMAL */
   int keep_borders;            /* 1: mesh border vertices never move */
-  double curve_weight;         /* 4: weight of border and boundary curves, >= 0 */
-  double corner_angle_deg;     /* 60: a curve vertex turning more than this never moves */
+  double curve_weight;         /* 8: weight of border and boundary curves, >= 0 */
+  double corner_angle_deg;     /* 60: a curve vertex turning more than this never moves, [0, 180] */
   double feature_angle_deg;    /* 60: with PRESERVE, edges sharper than this are kept as curves; 180 = off */
   double max_normal_angle_deg; /* 60: no face normal turns more than this in one collapse, (0, 180] */
   double min_quality;          /* 0: no collapse creates a face of lower quality (1 = equilateral), [0, 1) */
   basin_progress_fn progress;  /* NULL */
   void* progress_user_data;
+  /* Appended later: a caller built with an older basin.h (a smaller struct_size) gets their defaults. */
+  double crease_weight;    /* 3: weight of the deviation along a curve that is a crease, >= 0 */
+  double curve_tolerance;  /* 0.001: smooth-surface curves move freely this close (diagonals), [0, 1] */
+  basin_cost cost;         /* BASIN_COST_QUADRIC */
+  double curvature_weight; /* 4: with BASIN_COST_CURVATURE, the weight of the curvature, >= 0 */
+  int32_t threads;         /* 0: OpenMP's default; threads for costing edges, 0..1024 (same output) */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */

@@ -10,14 +10,18 @@
 #include <cstring>
 #include <limits>
 #include <new>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "basin/decimate.hpp"
+#include "basin/decimate_options.hpp"
 #include "basin/error.hpp"
 #include "basin/mesh.hpp"
 #include "basin/segment.hpp"
+#include "basin/segment_options.hpp"
 
 static_assert(BASIN_VERSION_MAJOR == BASIN_PROJECT_VERSION_MAJOR &&
                   BASIN_VERSION_MINOR == BASIN_PROJECT_VERSION_MINOR &&
@@ -120,17 +124,95 @@ Out checked_enum(const CEnum& field, int count, const char* what) {
   return static_cast<Out>(value);
 }
 
+// Each row of the option tables (segment_options.hpp, decimate_options.hpp) has the C field of its name, read
+// and written through a double as the row is; the test of the option table checks that every row has one and
+// that basin.h documents the row's default.
+template <class CStruct>
+struct CField {
+  const char* name;
+  double (*get)(const CStruct&);
+  void (*set)(CStruct&, double);
+};
+
+/// A C field's value; an enum is read as its bytes (see checked_enum), so any int the caller stored is seen.
+template <auto Member>
+double c_get(const typename basin::option_detail::MemberOf<decltype(Member)>::Class& o) {
+  using T = typename basin::option_detail::MemberOf<decltype(Member)>::Type;
+  if constexpr (std::is_enum_v<T>) {
+    int value = 0;
+    std::memcpy(&value, &(o.*Member), sizeof value);
+    return value;
+  } else {
+    return basin::option_get<Member>(o);
+  }
+}
+
+// clang-format off
+#define BASIN_C_FIELD(S, field) CField<S>{#field, c_get<&S::field>, basin::option_set<&S::field>}
+// clang-format on
+const CField<basin_segment_options> kSegmentFields[] = {
+    BASIN_C_FIELD(basin_segment_options, height),     BASIN_C_FIELD(basin_segment_options, graph),
+    BASIN_C_FIELD(basin_segment_options, threshold),  BASIN_C_FIELD(basin_segment_options, min_depth),
+    BASIN_C_FIELD(basin_segment_options, regions),    BASIN_C_FIELD(basin_segment_options, flat),
+    BASIN_C_FIELD(basin_segment_options, smooth),     BASIN_C_FIELD(basin_segment_options, feature_angle_deg),
+    BASIN_C_FIELD(basin_segment_options, saliency),   BASIN_C_FIELD(basin_segment_options, noise),
+    BASIN_C_FIELD(basin_segment_options, noise_seed),
+};
+const CField<basin_decimate_options> kDecimateFields[] = {
+    BASIN_C_FIELD(basin_decimate_options, ratio),
+    BASIN_C_FIELD(basin_decimate_options, target_faces),
+    BASIN_C_FIELD(basin_decimate_options, max_error),
+    BASIN_C_FIELD(basin_decimate_options, max_error_absolute),
+    BASIN_C_FIELD(basin_decimate_options, policy),
+    BASIN_C_FIELD(basin_decimate_options, placement),
+    BASIN_C_FIELD(basin_decimate_options, cost),
+    BASIN_C_FIELD(basin_decimate_options, curvature_weight),
+    BASIN_C_FIELD(basin_decimate_options, keep_borders),
+    BASIN_C_FIELD(basin_decimate_options, curve_weight),
+    BASIN_C_FIELD(basin_decimate_options, crease_weight),
+    BASIN_C_FIELD(basin_decimate_options, curve_tolerance),
+    BASIN_C_FIELD(basin_decimate_options, corner_angle_deg),
+    BASIN_C_FIELD(basin_decimate_options, feature_angle_deg),
+    BASIN_C_FIELD(basin_decimate_options, max_normal_angle_deg),
+    BASIN_C_FIELD(basin_decimate_options, min_quality),
+    BASIN_C_FIELD(basin_decimate_options, threads),
+};
+#undef BASIN_C_FIELD
+
+template <class CStruct, size_t N, class Options>
+const CField<CStruct>& c_field(const CField<CStruct> (&fields)[N], const basin::OptionField<Options>& row) {
+  for (const CField<CStruct>& f : fields) {
+    if (std::strcmp(f.name, row.name) == 0) return f;
+  }
+  throw std::logic_error(std::string("basin.h has no field for the option ") + row.name);
+}
+
+/// Every table row's default into its C field.
+template <class CStruct, size_t N, class Options>
+void c_defaults(const std::vector<basin::OptionField<Options>>& table, const CField<CStruct> (&fields)[N],
+                CStruct& c) {
+  for (const auto& row : table) c_field(fields, row).set(c, row.default_value());
+}
+
+/// The C fields as the library's options, every one checked against its row.
+template <class CStruct, size_t N, class Options>
+Options from_c(const std::vector<basin::OptionField<Options>>& table, const CField<CStruct> (&fields)[N],
+               const CStruct& c) {
+  Options o;
+  for (const auto& row : table) {
+    const double v = c_field(fields, row).get(c);
+    if (row.type == basin::OptionType::kChoice && !basin::option_admits(row, v)) {
+      throw ArgumentError(std::string(row.name) + " " + basin::format_option_value(v) +
+                          " is not a valid value");
+    }
+    row.set(o, v);
+  }
+  basin::validate(o);
+  return o;
+}
+
 basin::SegmentOptions segment_options(const basin_segment_options& o) {
-  basin::SegmentOptions s;
-  s.height = checked_enum<basin::HeightKind>(o.height, 5, "height");
-  s.graph = checked_enum<basin::GraphKind>(o.graph, 3, "graph");
-  s.threshold = o.threshold;
-  s.min_depth = o.min_depth;
-  s.regions = o.regions;
-  s.flat = o.flat;
-  s.smooth = o.smooth;
-  s.feature_angle_deg = o.feature_angle_deg;
-  s.saliency = checked_enum<basin::Saliency>(o.saliency, 2, "saliency");
+  basin::SegmentOptions s = from_c(basin::segment_option_table(), kSegmentFields, o);
   if (o.progress != nullptr) {
     basin_progress_fn fn = o.progress;
     void* user = o.progress_user_data;
@@ -140,19 +222,7 @@ basin::SegmentOptions segment_options(const basin_segment_options& o) {
 }
 
 basin::DecimateOptions decimate_options(const basin_decimate_options& o) {
-  basin::DecimateOptions d;
-  d.ratio = o.ratio;
-  d.target_faces = o.target_faces;
-  d.max_error = o.max_error;
-  d.max_error_absolute = o.max_error_absolute != 0;
-  d.policy = checked_enum<basin::BoundaryPolicy>(o.policy, 3, "policy");
-  d.placement = checked_enum<basin::Placement>(o.placement, 2, "placement");
-  d.keep_borders = o.keep_borders != 0;
-  d.curve_weight = o.curve_weight;
-  d.corner_angle_deg = o.corner_angle_deg;
-  d.feature_angle_deg = o.feature_angle_deg;
-  d.max_normal_angle_deg = o.max_normal_angle_deg;
-  d.min_quality = o.min_quality;
+  basin::DecimateOptions d = from_c(basin::decimate_option_table(), kDecimateFields, o);
   if (o.progress != nullptr) {
     basin_progress_fn fn = o.progress;
     void* user = o.progress_user_data;
@@ -325,18 +395,9 @@ const char* basin_status_string(basin_status status) {
 
 void basin_segment_options_default(basin_segment_options* options) {
   if (options == nullptr) return;
-  const basin::SegmentOptions d{};
   *options = basin_segment_options{};
   options->struct_size = sizeof(basin_segment_options);
-  options->height = static_cast<basin_height>(d.height);
-  options->graph = static_cast<basin_graph>(d.graph);
-  options->threshold = d.threshold;
-  options->min_depth = d.min_depth;
-  options->regions = d.regions;
-  options->flat = d.flat;
-  options->smooth = d.smooth;
-  options->feature_angle_deg = d.feature_angle_deg;
-  options->saliency = static_cast<basin_saliency>(d.saliency);
+  c_defaults(basin::segment_option_table(), kSegmentFields, *options);
 }
 
 basin_status basin_segment(const basin_mesh* mesh, const basin_segment_options* options,
@@ -373,21 +434,9 @@ basin_status basin_segment(const basin_mesh* mesh, const basin_segment_options* 
 
 void basin_decimate_options_default(basin_decimate_options* options) {
   if (options == nullptr) return;
-  const basin::DecimateOptions d{};
   *options = basin_decimate_options{};
   options->struct_size = sizeof(basin_decimate_options);
-  options->ratio = d.ratio;
-  options->target_faces = d.target_faces;
-  options->max_error = d.max_error;
-  options->max_error_absolute = d.max_error_absolute ? 1 : 0;
-  options->policy = static_cast<basin_policy>(d.policy);
-  options->placement = static_cast<basin_placement>(d.placement);
-  options->keep_borders = d.keep_borders ? 1 : 0;
-  options->curve_weight = d.curve_weight;
-  options->corner_angle_deg = d.corner_angle_deg;
-  options->feature_angle_deg = d.feature_angle_deg;
-  options->max_normal_angle_deg = d.max_normal_angle_deg;
-  options->min_quality = d.min_quality;
+  c_defaults(basin::decimate_option_table(), kDecimateFields, *options);
 }
 
 basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin_label_kind label_kind,

@@ -2,6 +2,7 @@
 // candidate passes, legality checks, the collapse itself, the loop, conversion out; the entry point is at the
 // bottom.
 #include "basin/decimate.hpp"
+#include "basin/decimate_options.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -32,26 +33,6 @@ constexpr uint32_t kListSlack = 2;
 /// Vertices a thread takes at a time when costing edges in parallel.
 constexpr size_t kCostChunk = 1024;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-void check_options(const DecimateOptions& o) {
-  if (!(o.ratio > 0 && o.ratio <= 1)) throw OptionError("ratio must be in (0, 1]");
-  if (std::isnan(o.max_error) || o.max_error < 0) throw OptionError("max error must be >= 0");
-  if (!(o.curvature_weight >= 0) || !std::isfinite(o.curvature_weight)) {
-    throw OptionError("curvature weight must be a number >= 0");
-  }
-  if (!(o.curve_weight >= 0) || !std::isfinite(o.curve_weight)) throw OptionError("curve weight must be >= 0");
-  if (!(o.crease_weight >= 0) || !std::isfinite(o.crease_weight)) throw OptionError("crease weight must be >= 0");
-  if (!(o.curve_tolerance >= 0) || !std::isfinite(o.curve_tolerance)) throw OptionError("curve tolerance must be >= 0");
-  if (!(o.max_normal_angle_deg > 0 && o.max_normal_angle_deg <= 180)) {
-    throw OptionError("max normal angle must be in (0, 180] degrees");
-  }
-  if (!(o.min_quality >= 0 && o.min_quality < 1)) throw OptionError("min quality must be in [0, 1)");
-  if (!(o.corner_angle_deg >= 0 && o.corner_angle_deg <= 180)) throw OptionError("corner angle must be in [0, 180]");
-  if (!(o.feature_angle_deg >= 0 && o.feature_angle_deg <= 180)) {
-    throw OptionError("feature angle must be in [0, 180]");
-  }
-  if (o.threads < 0 || o.threads > 1024) throw OptionError("threads must be in [0, 1024]");
-}
 
 /// How many threads a loop over `count` items should use.
 int thread_count(const DecimateOptions& o, size_t count) {
@@ -1029,7 +1010,7 @@ void Decimator::write(Mesh& mesh, DecimateReport& r) const {
 
 DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   const auto t0 = Clock::now();
-  check_options(options);
+  validate(options);
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
   // weak order only over numbers) undefined. segment() refuses the same range.

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "basin/error.hpp"
+#include "basin/segment_options.hpp"
 
 namespace basin {
 
@@ -36,12 +37,7 @@ std::vector<int32_t> merge_smooth_boundaries(const Mesh& mesh, const std::vector
     throw MeshError("merge_smooth_boundaries: " + std::to_string(face_labels.size()) + " labels for " +
                     std::to_string(mesh.n_faces()) + " faces");
   }
-  if (!(options.crease_angle_deg > 0 && options.crease_angle_deg < 180)) {
-    throw OptionError("crease angle must be in (0, 180) degrees");
-  }
-  if (!(options.min_crease_fraction >= 0 && options.min_crease_fraction <= 1)) {
-    throw OptionError("crease fraction must be in [0, 1]");
-  }
+  validate(options);
   // Dense region ids 0..R-1, by first appearance (smallest face index).
   std::unordered_map<int32_t, int32_t> dense;
   std::vector<int32_t> region(face_labels.size());

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "basin/error.hpp"
+#include "basin/segment_options.hpp"
 
 namespace basin {
 
@@ -19,18 +20,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void report(const SegmentOptions& o, double fraction, const char* stage) {
   if (o.progress && !o.progress(fraction, stage)) throw Cancelled();
-}
-
-void check_options(const SegmentOptions& o) {
-  if (!(o.threshold >= 0) || !std::isfinite(o.threshold)) throw OptionError("threshold must be a number >= 0");
-  if (o.regions < 0) throw OptionError("region count must be >= 0 (0 = use the threshold)");
-  if (!(o.min_depth >= 0) || !std::isfinite(o.min_depth)) throw OptionError("minimum depth must be a number >= 0");
-  if (!(o.flat >= 0 && o.flat <= 1)) throw OptionError("flat threshold must be in [0, 1]");
-  if (!(o.noise >= 0 && o.noise <= 10)) throw OptionError("noise must be in [0, 10]");
-  if (o.smooth < 0 || o.smooth > 10000) throw OptionError("smoothing passes must be in 0..10000");
-  if (!(o.feature_angle_deg >= 0 && o.feature_angle_deg <= 180)) {
-    throw OptionError("feature angle must be in [0, 180] degrees");
-  }
 }
 
 // Face labels, vertex labels and region records from the node labels of the current cut.
@@ -314,7 +303,7 @@ Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<
 }  // namespace
 
 Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
-  check_options(o);
+  validate(o);
   check_mesh(mesh);
   const auto t0 = std::chrono::steady_clock::now();
   report(o, 0.0, "height");
@@ -327,7 +316,7 @@ Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
 
 Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vertex_height,
                                   const SegmentOptions& o) {
-  check_options(o);
+  validate(o);
   check_mesh(mesh);
   if (raw_vertex_height.size() != mesh.n_vertices()) {
     throw MeshError("got " + std::to_string(raw_vertex_height.size()) + " vertex heights for a mesh of " +

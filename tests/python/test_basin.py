@@ -185,7 +185,7 @@ class Errors(unittest.TestCase):
     def test_options(self):
         with self.assertRaisesRegex(basin.OptionError, "ratio"):
             basin.decimate(self.V, self.F, ratio=2)
-        with self.assertRaisesRegex(basin.OptionError, "curve tolerance"):
+        with self.assertRaisesRegex(basin.OptionError, "curve_tolerance"):
             basin.decimate(self.V, self.F, curve_tolerance=-1)
         with self.assertRaisesRegex(basin.OptionError, "unknown policy 'keep'"):
             basin.decimate(self.V, self.F, policy="keep")
@@ -225,6 +225,73 @@ class Files(unittest.TestCase):
                 basin.save(os.path.join(d, "nowhere", "x.ply"), V, F)
             with self.assertRaisesRegex(basin.IoError, "unknown"):
                 basin.save(os.path.join(d, "x.unknown"), V, F)
+
+
+class OptionTable(unittest.TestCase):
+    """basin.options(): the rows the CLI, the C API and this module read. Each is a keyword of segment or
+    decimate whose default is the row's, and each refuses a value out of its range naming it."""
+
+    TABLES = {"segment": basin.segment, "decimate": basin.decimate}
+
+    def test_rows_are_the_c_api_fields(self):
+        names = {t: [r["name"] for r in basin.options(t)] for t in ("segment", "decimate", "crease_merge")}
+        self.assertIn("crease_weight", names["decimate"])
+        self.assertIn("curve_tolerance", names["decimate"])
+        self.assertIn("noise", names["segment"])
+        self.assertEqual(names["crease_merge"], ["min_crease_fraction", "crease_angle_deg"])
+        with self.assertRaisesRegex(basin.OptionError, "unknown option table"):
+            basin.options("render")
+
+    def test_each_default_is_what_leaving_it_out_gives(self):
+        V, F, _ = cube(4)
+        plain = {"segment": basin.segment(V, F), "decimate": basin.decimate(V, F)}
+        for table, function in self.TABLES.items():
+            for row in basin.options(table):
+                if row["min_open"] and row["default"] == row["min"]:
+                    continue  # "not set" (regions, target_faces): leaving the keyword out says it
+                with self.subTest(table=table, option=row["name"]):
+                    got = function(V, F, **{row["name"]: row["default"]})
+                    if table == "segment":
+                        np.testing.assert_array_equal(got, plain["segment"])
+                    else:
+                        np.testing.assert_array_equal(got[0], plain["decimate"][0])
+                        np.testing.assert_array_equal(got[1], plain["decimate"][1])
+
+    def test_each_row_refuses_out_of_range(self):
+        V, F, _ = cube(4)
+        for table, function in self.TABLES.items():
+            for row in basin.options(table):
+                if row["type"] == "bool":
+                    continue
+                if row["type"] == "choice":
+                    bad = "no-such-name"
+                elif np.isfinite(row["min"]):
+                    bad = row["min"] if row["min_open"] else row["min"] - 1
+                else:
+                    bad = row["max"] if row["max_open"] else row["max"] + 1
+                if row["type"] == "integer":
+                    bad = int(bad)
+                with self.subTest(table=table, option=row["name"], value=bad):
+                    with self.assertRaisesRegex(basin.OptionError, row["name"]):
+                        function(V, F, **{row["name"]: bad})
+
+    def test_unknown_and_mistyped_keywords(self):
+        V, F, _ = cube(4)
+        with self.assertRaisesRegex(TypeError, "unexpected keyword argument 'creaseweight'"):
+            basin.decimate(V, F, creaseweight=1)
+        with self.assertRaisesRegex(TypeError, "smooth must be an int"):
+            basin.segment(V, F, smooth=2.5)
+        with self.assertRaisesRegex(basin.OptionError, r"target_faces must be in 1\.\.2147483647"):
+            basin.decimate(V, F, target_faces=0)
+        # The keywords before the table still name their rows.
+        self.assertEqual(basin.decimate(V, F, faces=50)[3]["target_faces"], 50)
+        self.assertEqual(basin.decimate(V, F, target_faces=50)[3]["target_faces"], 50)
+
+    def test_new_rows_reach_the_library(self):
+        V, F, _ = cube(8)
+        noisy = basin.segment(V, F, noise=2.0, threshold=0.0, min_depth=0.0)
+        calm = basin.segment(V, F, threshold=0.0, min_depth=0.0)
+        self.assertFalse(np.array_equal(noisy, calm), "noise= changed nothing")
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "basin/error.hpp"
+#include "basin/render.hpp"
 
 namespace basin::cli {
 
@@ -38,6 +39,44 @@ void ensure_dir(const std::string& dir) {
   if (ec) throw IoError(IoError::Kind::kWrite, dir, "cannot create directory (" + ec.message() + ")");
 }
 
+CLI::Validator in_range(OptionType type, const OptionRange& range) {
+  return CLI::Validator(
+      [type, range](std::string& text) {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !range_admits(type, range, v)) {
+          return "must be " + describe_range(type, range) + ", not " + text;
+        }
+        return std::string();
+      },
+      "");
+}
+
+CLI::Validator choice_check(std::vector<const char*> choices) {
+  return CLI::Validator(
+      [choices](std::string& name) {
+        std::string names;
+        for (const char* c : choices) {
+          if (name == c) return std::string();
+          names += (names.empty() ? "" : ", ") + std::string(c);
+        }
+        return "must be one of " + names + ", not '" + name + "'";
+      },
+      "");
+}
+
+CLI::Validator image_size_check() {
+  return CLI::Validator(
+      [](std::string& text) {
+        try {
+          parse_image_size(text);
+          return std::string();
+        } catch (const OptionError& e) {
+          return std::string(e.what());
+        }
+      },
+      "");
+}
+
 void SegmentFlags::add_to(CLI::App& app) {
   app_ = &app;
   const SegmentOptions parts = mode_options(SegmentMode::kParts);
@@ -48,42 +87,17 @@ void SegmentFlags::add_to(CLI::App& app) {
                      ", and the part count chosen automatically unless --regions or --threshold is given). "
                      "Flags given override the preset")
       ->capture_default_str();
-  app.add_option("--height", height, "Height function: covariance (eqs. 4-7), total (eq. 3), dihedral, concave, concave-dihedral")
-      ->capture_default_str();
-  app.add_option("--graph", graph, "Watershed graph: vertex, edge (the dual of 4.3), auto")->capture_default_str();
-  app.add_option("--threshold,-T", threshold, "Merge threshold T, a fraction of the height range")
-      ->capture_default_str();
-  app.add_option("--min-depth", min_depth, "Floor of the merge threshold, in normalised height units")
-      ->capture_default_str();
-  app.add_option("--regions,-n", regions, "Merge until this many regions remain (overrides --threshold)");
-  app.add_option("--flat", flat, "Flat threshold of Fig. 8 on the normalised height (0 = off)")
-      ->capture_default_str();
-  app.add_option("--smooth", smooth, "Smoothing passes of the height field")->capture_default_str();
-  app.add_option("--feature-angle", feature_angle, "Edges sharper than this (degrees) are not smoothed across")
-      ->capture_default_str();
-  app.add_option("--saliency", saliency, "Merge saliency: depth, volume (depth x area)")->capture_default_str();
+  for (const auto& row : segment_option_table()) add_table_option(app, row, values);
 }
 
 SegmentOptions SegmentFlags::to_options() const {
   SegmentOptions o = mode_options(segment_mode());
   // In features mode every flag applies (its defaults are the preset); in parts mode only those given.
   const bool features = segment_mode() == SegmentMode::kFeatures;
-  auto use = [&](const char* flag) { return features || given(flag); };
-  if (!(threshold >= 0) || !std::isfinite(threshold)) throw OptionError("--threshold must be a number >= 0");
-  if (regions < 0) throw OptionError("--regions must be >= 1");
-  if (!(flat >= 0 && flat <= 1)) throw OptionError("--flat must be in [0, 1]");
-  if (smooth < 0 || smooth > 10000) throw OptionError("--smooth must be in 0..10000");
-  if (!(feature_angle >= 0 && feature_angle <= 180)) throw OptionError("--feature-angle must be in [0, 180]");
-  if (!(min_depth >= 0) || !std::isfinite(min_depth)) throw OptionError("--min-depth must be a number >= 0");
-  if (use("--height")) o.height = parse_height_kind(height);
-  if (use("--graph")) o.graph = parse_graph_kind(graph);
-  if (use("--saliency")) o.saliency = parse_saliency(saliency);
-  if (use("--threshold")) o.threshold = threshold;
-  if (use("--min-depth")) o.min_depth = min_depth;
-  if (use("--regions")) o.regions = regions;
-  if (use("--flat")) o.flat = flat;
-  if (use("--smooth")) o.smooth = smooth;
-  if (use("--feature-angle")) o.feature_angle_deg = feature_angle;
+  for (const auto& row : segment_option_table()) {
+    if (features || given(row.flag)) row.set(o, row.get(values));
+  }
+  validate(o);
   return o;
 }
 
@@ -102,27 +116,20 @@ void CreaseMergeFlags::add_to(CLI::App& app) {
   app.add_flag("--keep-smooth-boundaries", off,
                "Decimate with the segmentation's regions as they are (default: boundaries are snapped onto "
                "creases and regions whose shared boundary is mostly smooth are merged first)");
-  app.add_option("--crease-fraction", fraction,
-                 "Regions merge while less than this fraction of their shared boundary is crease, in [0, 1]")
-      ->capture_default_str();
-  app.add_option("--crease-merge-angle", angle, "Edges sharper than this (degrees) are creases for the merge")
-      ->capture_default_str();
+  for (const auto& row : crease_merge_option_table()) add_table_option(app, row, values);
 }
 
 CreaseMergeOptions CreaseMergeFlags::to_options() const {
-  if (!(fraction >= 0 && fraction <= 1)) throw OptionError("--crease-fraction must be in [0, 1]");
-  if (!(angle > 0 && angle < 180)) throw OptionError("--crease-merge-angle must be in (0, 180)");
-  CreaseMergeOptions o;
-  o.min_crease_fraction = fraction;
-  o.crease_angle_deg = angle;
-  return o;
+  validate(values);
+  return values;
 }
 
 void LoadFlags::add_to(CLI::App& app) {
   app.add_flag("--weld", weld, "Merge duplicate vertices and drop unused ones on load");
   app.add_option("--weld-tolerance", weld_tolerance,
                  "With --weld: merge vertices closer than this fraction of the bounding-box diagonal")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(OptionType::kReal, OptionRange::below(0, 1)));
 }
 
 LoadOptions LoadFlags::to_options() const {

@@ -2,6 +2,7 @@
 // Shared pieces of the `basin` subcommands: exit codes, input/output guards, segmentation flags, colours.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "basin/io.hpp"
 #include "basin/parts.hpp"
 #include "basin/segment.hpp"
+#include "basin/segment_options.hpp"
 
 namespace basin::cli {
 
@@ -26,19 +28,64 @@ void refuse_overwrite(const std::string& input, const std::string& output);
 /// Throws UsageError when `dir` exists and is not a directory; creates it otherwise.
 void ensure_dir(const std::string& dir);
 
-/// The flags of `basin segment`, mapped 1:1 onto SegmentOptions, over the preset of --mode (parts.hpp).
+/// A check that a flag's value is a number of `type` (kReal, or kInteger: whole) in `range`; otherwise a
+/// usage error naming the flag: "--density: must be in 1..4096, not 0".
+CLI::Validator in_range(OptionType type, const OptionRange& range);
+/// A check that a flag's value is one of `choices`: "--height: must be one of covariance, total, ..., not
+/// 'x'".
+CLI::Validator choice_check(std::vector<const char*> choices);
+
+/// Shape densities and seeds, as make_shape takes them (shapes.cpp checks the same density range).
+constexpr OptionRange kShapeDensity{1, 4096, false, false};
+constexpr OptionRange kSeeds{0, 4294967295.0, false, false};
+/// A check that a flag's value is an image size parse_image_size takes ("WxH").
+CLI::Validator image_size_check();
+
+/// A CLI option for one row of an option table (segment_options.hpp, decimate_options.hpp): its flag, doc and
+/// the default `values` holds now, parsed into `values`. A value the row's range refuses is a usage error
+/// naming the flag ("--faces: must be >= 1, not 0"); a row whose minimum means "not set" refuses that minimum
+/// (leaving the flag out says it). Bools are flags (--keep-borders=false turns one off).
+template <class Options>
+CLI::Option* add_table_option(CLI::App& app, const OptionField<Options>& row, Options& values) {
+  OptionField<Options> accepted = row;
+  if (row.min_is_unset) accepted.range.min_open = true;
+  std::string names = row.flag;
+  if (*row.short_flag) names = std::string(row.short_flag) + "," + names;
+  const double current = row.get(values);
+  CLI::Option* option = nullptr;
+  if (row.type == OptionType::kBool) {
+    return app.add_flag_function(
+        names, [&values, set = row.set](std::int64_t count) { set(values, count > 0 ? 1 : 0); }, row.doc);
+  }
+  if (row.type == OptionType::kChoice) {
+    option = app.add_option_function<std::string>(
+        names,
+        [&values, accepted](const std::string& name) {
+          for (size_t i = 0; i < accepted.choices.size(); ++i) {
+            if (name == accepted.choices[i]) accepted.set(values, static_cast<double>(i));
+          }
+        },
+        row.doc);
+    option->default_str(row.choices.at(static_cast<size_t>(current)));
+    option->check(choice_check(row.choices));
+    return option;
+  }
+  option = app.add_option_function<double>(
+      names, [&values, set = row.set](double v) { set(values, v); }, row.doc);
+  if (row.type == OptionType::kInteger) option->type_name("INT");
+  if (!row.min_is_unset) option->default_str(format_option_value(current));
+  return option->check(in_range(row.type, accepted.range));
+}
+
+/// The flags of `basin segment`: one per row of segment_option_table(), over the preset of --mode
+/// (parts.hpp).
 struct SegmentFlags {
   std::string mode = "features";
-  std::string height = "total", graph = "auto", saliency = "depth";
-  double threshold = SegmentOptions{}.threshold;
-  double min_depth = SegmentOptions{}.min_depth;
-  int regions = 0;
-  double flat = 0.0;
-  int smooth = SegmentOptions{}.smooth;
-  double feature_angle = SegmentOptions{}.feature_angle_deg;
+  /// The flags as parsed, over SegmentOptions{} (the features preset, whose values --help shows).
+  SegmentOptions values;
   void add_to(CLI::App& app);
   /// The mode's preset (mode_options), with every flag given on the command line applied over it. Throws
-  /// OptionError for bad names or ranges.
+  /// OptionError for a bad mode.
   SegmentOptions to_options() const;
   SegmentMode segment_mode() const { return parse_segment_mode(mode); }
   /// --mode parts with neither --regions nor --threshold: the part count is chosen automatically.
@@ -54,11 +101,11 @@ struct SegmentFlags {
 
 /// How a command that segments for decimation (decimate, compare, batch) treats boundaries off creases: by
 /// default it snaps them onto creases and merges regions across smooth boundaries (crease_merge.hpp), in
-/// features mode only (part borders at smooth necks are what parts mode is for).
+/// features mode only (part borders at smooth necks are what parts mode is for). One flag per row of
+/// crease_merge_option_table().
 struct CreaseMergeFlags {
-  bool off = false;                                            ///< --keep-smooth-boundaries
-  double fraction = CreaseMergeOptions{}.min_crease_fraction;  ///< --crease-fraction
-  double angle = CreaseMergeOptions{}.crease_angle_deg;        ///< --crease-merge-angle
+  bool off = false;           ///< --keep-smooth-boundaries
+  CreaseMergeOptions values;  ///< the flags as parsed
   void add_to(CLI::App& app);
   /// Whether to merge for a segmentation made in `mode`.
   bool enabled(SegmentMode mode) const { return !off && mode == SegmentMode::kFeatures; }

@@ -170,37 +170,34 @@ std::string options_key(const BatchArgs& a) {
   k << "command " << a.command << "\nformat " << a.format << "\nbinary " << a.work.binary << "\n";
   const LoadOptions load = a.work.load.to_options();
   k << "weld " << load.weld << " " << exact(load.weld_tolerance) << "\n";
+  // Every table field that changes the output, by its table name.
+  auto fields = [&k](const char* what, const auto& table, const auto& options) {
+    k << what;
+    for (const auto& row : table) {
+      if (!row.same_output_for_any) k << " " << row.name << " " << exact(row.get(options));
+    }
+    k << "\n";
+  };
   if (a.command == "decimate") {
-    // Every field of DecimateOptions that changes the output (not `threads`): keep this list with the struct.
-    const DecimateOptions o = a.work.to_options();
-    k << "decimate ratio " << exact(o.ratio) << " target " << o.target_faces << " max_error " << exact(o.max_error)
-      << " absolute " << o.max_error_absolute << " policy " << to_string(o.policy) << " placement "
-      << to_string(o.placement) << " cost " << static_cast<int>(o.cost) << " curvature_weight "
-      << exact(o.curvature_weight) << " keep_borders " << o.keep_borders << " curve_weight "
-      << exact(o.curve_weight) << " crease_weight " << exact(o.crease_weight) << " curve_tolerance "
-      << exact(o.curve_tolerance) << " corner_angle "
-      << exact(o.corner_angle_deg) << " feature_angle " << exact(o.feature_angle_deg) << " max_normal_angle "
-      << exact(o.max_normal_angle_deg) << " min_quality " << exact(o.min_quality) << "\n";
+    fields("decimate", decimate_option_table(), a.work.to_options());
     if (a.work.segments()) {
-      const CreaseMergeOptions c = a.work.crease.to_options();
-      k << "crease_merge " << a.work.crease.enabled(a.work.seg.segment_mode()) << " fraction "
-        << exact(c.min_crease_fraction) << " angle " << exact(c.crease_angle_deg) << "\n";
+      k << "crease_merge " << a.work.crease.enabled(a.work.seg.segment_mode());
+      fields("", crease_merge_option_table(), a.work.crease.to_options());
     }
   }
   if (a.command == "segment" || a.work.segments()) {
-    const SegmentOptions s = a.work.seg.to_options();
-    k << "segment height " << to_string(s.height) << " graph " << to_string(s.graph) << " threshold "
-      << exact(s.threshold) << " min_depth " << exact(s.min_depth) << " regions " << s.regions << " flat "
-      << exact(s.flat) << " smooth " << s.smooth << " feature_angle " << exact(s.feature_angle_deg)
-      << " saliency " << to_string(s.saliency) << " noise " << exact(s.noise) << " " << s.noise_seed
-      << " automatic " << (a.command == "segment" && a.work.seg.automatic_count()) << "\n";
+    fields("segment", segment_option_table(), a.work.seg.to_options());
+    k << "automatic " << (a.command == "segment" && a.work.seg.automatic_count()) << "\n";
   }
   // The flags given, minus those of the batch itself and the thread count (they do not change an output).
-  static const std::set<std::string> kBatchOnly = {"MANIFEST", "out-dir", "jobs", "quiet", "force", "threads"};
+  std::set<std::string> batch_only = {"MANIFEST", "out-dir", "jobs", "quiet", "force"};
+  for (const auto& row : decimate_option_table()) {
+    if (row.same_output_for_any) batch_only.insert(row.flag + 2);  // config_to_str names them without "--"
+  }
   std::istringstream given(a.app->config_to_str(false, false));
   for (std::string line; std::getline(given, line);) {
     const std::string name = trim(line.substr(0, line.find('=')));
-    if (!line.empty() && kBatchOnly.count(name) == 0) k << "flag " << line << "\n";
+    if (!line.empty() && batch_only.count(name) == 0) k << "flag " << line << "\n";
   }
   return k.str();
 }
@@ -433,13 +430,13 @@ int run_batch(BatchArgs& a) {
   const auto t0 = Clock::now();
   if (a.command != "decimate" && a.command != "segment") throw OptionError("--command must be decimate or segment");
   if (a.command == "segment") {
-    for (const char* f : {"--ratio", "--faces", "--max-error", "--absolute", "--preserve-boundaries", "--placement",
-                          "--threads", "--curve-tolerance", "--keep-smooth-boundaries", "--crease-fraction",
-                          "--crease-merge-angle"}) {
-      if (a.app->count(f) > 0) throw UsageError(std::string(f) + " applies to --command decimate only");
+    std::vector<std::string> decimate_only = {"--keep-smooth-boundaries"};
+    for (const auto& row : decimate_option_table()) decimate_only.push_back(row.flag);
+    for (const auto& row : crease_merge_option_table()) decimate_only.push_back(row.flag);
+    for (const std::string& f : decimate_only) {
+      if (a.app->count(f) > 0) throw UsageError(f + " applies to --command decimate only");
     }
   }
-  if (a.jobs < 0) throw OptionError("-j must be >= 0 (0: one per core)");
   if (a.jobs == 0) a.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!a.format.empty() && a.format[0] == '.') a.format.erase(0, 1);
   if (!a.format.empty()) {
@@ -573,7 +570,8 @@ void add_batch_command(CLI::App& app, std::function<int()>* run) {
       ->required();
   sub->add_option("--out-dir,-o", args->out_dir, "Folder of the outputs, batch.csv and .basin-batch/")->required();
   sub->add_option("--jobs,-j", args->jobs, "Files in parallel (worker processes); 0: one per core")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, OptionRange::closed(0, 1024)));
   sub->add_option("--command", args->command, "Work per file: decimate or segment, with that command's flags")
       ->capture_default_str();
   sub->add_option("--format", args->format, "Output format (obj, off, ply, stl); default: the input's extension");

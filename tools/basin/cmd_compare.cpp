@@ -39,12 +39,6 @@ int run_compare(const CompareArgs& a) {
   co.boundary_tolerance = a.tolerance;
   co.crease_angle_deg = a.crease_angle;
   co.placement = parse_placement(a.placement);
-  if (a.samples < 1) throw UsageError("--samples must be >= 1");
-  if (!(a.tolerance > 0 && a.tolerance < 1)) throw UsageError("--tolerance must be in (0, 1)");
-  if (!(a.crease_angle >= 0 && a.crease_angle <= 180)) throw UsageError("--crease-angle must be in [0, 180]");
-  for (double r : a.ratios) {
-    if (!(r > 0 && r <= 1)) throw UsageError("--ratio must be in (0, 1]");
-  }
   ReportFiles files;
   std::tie(files.width, files.height) = parse_image_size(a.size);
   files.view = parse_view(a.view);
@@ -105,23 +99,32 @@ void add_compare_command(CLI::App& app, std::function<int()>* run) {
       "Decimate three ways (none, lock, preserve) to the same face count; measure and picture them");
   sub->add_option("IN", args->input, "Input mesh; without it a generated shape (--shape, default cad-part)");
   sub->add_option("--out-dir", args->out_dir, "Where report.md, report.json and the PNGs go")->required();
-  sub->add_option("--ratio", args->ratios, "Face ratio in (0, 1]; repeat for several")->capture_default_str();
+  sub->add_option("--ratio", args->ratios, "Face ratio in (0, 1]; repeat for several")
+      ->capture_default_str()
+      ->check(in_range(OptionType::kReal, OptionRange::above(0, 1)));
   sub->add_option("--face-labels", args->face_labels, "One region id per face (default: segment the input)");
   sub->add_option("--shape", args->shape, "Without IN: cube, sparse-cube, cylinder, sphere, torus, cad-part");
   sub->add_option("--density", args->density, "With --shape: grid cells per unit side")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, kShapeDensity));
   sub->add_option("--seed", args->seed, "With --shape: seed of the triangulation and rotation")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, kSeeds));
   sub->add_option("--samples", args->samples, "Surface samples each way for the distances")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, OptionRange::closed(1, 1e8)));
   sub->add_option("--tolerance", args->tolerance,
                   "A boundary counts as kept within this fraction of the diagonal of an output edge")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(OptionType::kReal, OptionRange{0, 1, true, true}));
   sub->add_option("--crease-angle", args->crease_angle, "Input edges sharper than this (degrees) are creases")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(OptionType::kReal, OptionRange::closed(0, 180)));
   sub->add_option("--placement", args->placement, "optimal, endpoint")->capture_default_str();
   sub->add_option("--view", args->view, "iso, front, back, left, right, top, bottom")->capture_default_str();
-  sub->add_option("--size", args->size, "Size of each picture, WxH pixels")->capture_default_str();
+  sub->add_option("--size", args->size, "Size of each picture, WxH pixels")
+      ->capture_default_str()
+      ->check(image_size_check());
   sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
   args->seg.add_to(*sub);
   args->crease.add_to(*sub);

@@ -74,8 +74,12 @@ void add_demo_command(CLI::App& app, std::function<int()>* run) {
   sub->add_option("--out-dir", args->out_dir, "Where to write the results")->capture_default_str();
   sub->add_option("--shape", args->shape, "cube, sparse-cube, cylinder, sphere, torus, cad-part")
       ->capture_default_str();
-  sub->add_option("--density", args->density, "Grid cells per unit side")->capture_default_str();
-  sub->add_option("--seed", args->seed, "Seed of the irregular triangulation and rotation")->capture_default_str();
+  sub->add_option("--density", args->density, "Grid cells per unit side")
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, kShapeDensity));
+  sub->add_option("--seed", args->seed, "Seed of the irregular triangulation and rotation")
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, kSeeds));
   args->seg.add_to(*sub);
   sub->callback([run, args] { *run = [args] { return run_demo(*args); }; });
 }

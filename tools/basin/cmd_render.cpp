@@ -57,7 +57,9 @@ void add_render_command(CLI::App& app, std::function<int()>* run) {
       ->capture_default_str();
   sub->add_option("--shading", args->shading, "flat, smooth (across edges below 40 degrees), unlit")
       ->capture_default_str();
-  sub->add_option("--size", args->size, "Image size, WxH pixels")->capture_default_str();
+  sub->add_option("--size", args->size, "Image size, WxH pixels")
+      ->capture_default_str()
+      ->check(image_size_check());
   sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
   args->load.add_to(*sub);
   sub->callback([run, args] { *run = [args] { return run_render(*args); }; });

@@ -36,29 +36,25 @@ FileResult SegmentWork::run(const std::string& input, const std::string& output)
 }
 
 void DecimateWork::add_to(CLI::App& app) {
-  auto* ratio_option = app.add_option("--ratio,-r", ratio, "Keep this fraction of the faces, in (0, 1]")
-                           ->capture_default_str();
-  app.add_option("--faces,-f", faces, "Stop at this many faces")->excludes(ratio_option);
-  max_error_option_ = app.add_option("--max-error", max_error,
-                                     "Stop before an error above this (a fraction of the bounding-box diagonal)");
-  app.add_flag("--absolute", absolute, "--max-error is in mesh units");
-  preserve_option_ = app.add_option("--preserve-boundaries", preserve,
-                                    "Keep region boundaries: lock (no edge across them collapses) or preserve (they "
-                                    "move only along themselves)")
-                         ->expected(0, 1);
-  app.add_option("--placement", placement, "optimal (3x3 solve) or endpoint (keep input positions)")
-      ->capture_default_str();
+  CLI::Option* ratio_option = nullptr;
+  for (const auto& row : decimate_option_table()) {
+    const std::string name = row.name;
+    if (name == "policy") {
+      // A bare --preserve-boundaries means preserve (finish_parse); a name is checked by to_options.
+      preserve_option_ =
+          app.add_option(row.flag, preserve, row.doc)->expected(0, 1)->check(choice_check(row.choices));
+      continue;
+    }
+    CLI::Option* option = add_table_option(app, row, values);
+    if (name == "ratio") ratio_option = option;
+    if (name == "max_error") max_error_option_ = option;
+    if (name == "target_faces") option->excludes(ratio_option);
+  }
   app.add_flag("--binary", binary, "Binary output where the format has it (ply, stl)");
-  app.add_option("--labels-from", labels_source,
-                 "An input with 2+ materials (glTF, OBJ usemtl): auto keeps their boundaries besides the regions', "
-                 "materials keeps theirs alone (no segmentation), segmentation ignores them")
-      ->capture_default_str();
-  app.add_option("--threads", threads,
-                 "Threads for costing edges (0: OMP_NUM_THREADS or every core); the output is the same for any")
-      ->capture_default_str();
-  app.add_option("--curve-tolerance", curve_tolerance,
-                 "Under preserve, a boundary on smooth surface simplifies as freely as the surface while it stays "
-                 "within this fraction of the diagonal of its course (0: always held back)")
+  app.add_option(
+         "--labels-from", labels_source,
+         "An input with 2+ materials (glTF, OBJ usemtl): auto keeps their boundaries besides the regions', "
+         "materials keeps theirs alone (no segmentation), segmentation ignores them")
       ->capture_default_str();
   seg.add_to(app);
   crease.add_to(app);
@@ -77,29 +73,18 @@ std::vector<int32_t> DecimateWork::labels_from(const Mesh& mesh, const Segmentat
 }
 
 void DecimateWork::finish_parse() {
-  max_error_given_ = max_error_option_ != nullptr && max_error_option_->count() > 0;
   if (preserve_option_ != nullptr && preserve_option_->count() > 0 && preserve.empty()) preserve = "preserve";
 }
 
 DecimateOptions DecimateWork::to_options() const {
-  DecimateOptions o;
-  o.ratio = ratio;
-  o.target_faces = faces;
-  if (max_error_given_) {
-    if (!(max_error >= 0)) throw OptionError("--max-error must be >= 0");
-    o.max_error = max_error;
-  }
-  o.max_error_absolute = absolute;
-  o.placement = parse_placement(placement);
+  DecimateOptions o = values;
   o.policy = preserve.empty() ? BoundaryPolicy::kNone : parse_boundary_policy(preserve);
-  if (threads < 0 || threads > 1024) throw OptionError("--threads must be in [0, 1024]");
-  o.threads = threads;
-  if (!(curve_tolerance >= 0 && curve_tolerance <= 1)) throw OptionError("--curve-tolerance must be in [0, 1]");
-  o.curve_tolerance = curve_tolerance;
+  validate(o);
   crease.to_options();  // bad crease-merge flags fail before the file is read
   parse_labels_from(labels_source);
-  if (!(ratio > 0 && ratio <= 1)) throw OptionError("--ratio must be in (0, 1]");
-  if (absolute && !max_error_given_) throw UsageError("--absolute needs --max-error");
+  if (o.max_error_absolute && (max_error_option_ == nullptr || max_error_option_->count() == 0)) {
+    throw UsageError("--absolute needs --max-error");
+  }
   return o;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "basin/decimate.hpp"
+#include "basin/decimate_options.hpp"
 #include "basin/io.hpp"
 #include "basin/segment.hpp"
 #include "cli.hpp"
@@ -37,14 +38,13 @@ struct SegmentWork {
 
 /// The flags of `basin decimate` that shape its output (not the label files, JSON or volume input).
 struct DecimateWork {
-  std::string placement = "optimal";
-  std::string preserve;  ///< "" (none), "lock" or "preserve"
-  double ratio = 0.1, max_error = -1;
-  size_t faces = 0;
-  bool absolute = false, binary = false;
-  std::string labels_source = "auto";  ///< --labels-from: how the input's materials join the labels (materials.hpp)
-  int threads = 0;  ///< --threads: DecimateOptions::threads (0: OpenMP's default)
-  double curve_tolerance = DecimateOptions{}.curve_tolerance;  ///< --curve-tolerance
+  /// The flags as parsed: one per row of decimate_option_table(), over DecimateOptions{} but for the CLI's
+  /// own ratio, 0.1 (a command line usually wants far fewer faces than the library's half).
+  DecimateOptions values = cli_defaults();
+  std::string preserve;  ///< --preserve-boundaries: "" (none), "lock" or "preserve"
+  bool binary = false;
+  std::string labels_source =
+      "auto";  ///< --labels-from: how the input's materials join the labels (materials.hpp)
   SegmentFlags seg;
   CreaseMergeFlags crease;
   LoadFlags load;
@@ -52,8 +52,7 @@ struct DecimateWork {
   /// The labels to decimate with from a segmentation this command made: crease-merged unless turned off
   /// (CreaseMergeFlags). `regions` gets their count.
   std::vector<int32_t> labels_from(const Mesh& mesh, const Segmentation& s, size_t* regions) const;
-  /// To call from the command's parse callback: notes whether --max-error was given, and a bare
-  /// --preserve-boundaries means preserve.
+  /// To call from the command's parse callback: a bare --preserve-boundaries means preserve.
   void finish_parse();
   /// The decimation options the flags say (no labels yet). Throws OptionError or UsageError for bad flags.
   DecimateOptions to_options() const;
@@ -67,9 +66,13 @@ struct DecimateWork {
   FileResult run(const std::string& input, const std::string& output) const;
 
  private:
+  static DecimateOptions cli_defaults() {
+    DecimateOptions o;
+    o.ratio = 0.1;
+    return o;
+  }
   CLI::Option* max_error_option_ = nullptr;
   CLI::Option* preserve_option_ = nullptr;
-  bool max_error_given_ = false;
 };
 
 /// Colours one per face from region ids (region_colour).

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "basin/error.hpp"
@@ -11,6 +12,8 @@
 namespace basin::cli {
 
 void VolumeFlags::add_to(CLI::App& app) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const OptionRange kAnyFinite{-kInf, kInf, true, true}, kPositive{0, kInf, true, true};
   const char* group = "Volume input (instead of IN)";
   app.add_option("--volume", volume, "Volume to take the isosurface of: .nrrd, .nhdr, or raw with --raw-dims")
       ->group(group);
@@ -18,16 +21,30 @@ void VolumeFlags::add_to(CLI::App& app) {
       ->group(group);
   app.add_option("--resolution", resolution, "Samples along the longest axis of --shape")
       ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, OptionRange::closed(8, 2048)))
       ->group(group);
   app.add_option("--volume-noise", noise, "Uniform noise in [-A, A] added to every sample (value units)")
+      ->check(in_range(OptionType::kReal, OptionRange::at_least(0)))
       ->group(group);
-  app.add_option("--volume-seed", seed, "Seed of --volume-noise")->capture_default_str()->group(group);
-  app.add_option("--iso", iso, "Iso-value of the surface")->capture_default_str()->group(group);
+  app.add_option("--volume-seed", seed, "Seed of --volume-noise")
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, OptionRange::closed(0, 4294967295.0)))
+      ->group(group);
+  app.add_option("--iso", iso, "Iso-value of the surface")
+      ->capture_default_str()
+      ->check(in_range(OptionType::kReal, kAnyFinite))
+      ->group(group);
   app.add_option("--inside", inside, "Side of the iso-value that is solid: above (CT, density), below (SDF)")
       ->capture_default_str()
       ->group(group);
-  app.add_option("--raw-dims", raw_dims, "Raw volume: samples along x y z")->expected(3)->group(group);
-  app.add_option("--raw-spacing", raw_spacing, "Raw volume: spacing along x y z")->expected(3)->group(group);
+  app.add_option("--raw-dims", raw_dims, "Raw volume: samples along x y z")
+      ->expected(3)
+      ->check(in_range(OptionType::kInteger, OptionRange::closed(2, 65536)))
+      ->group(group);
+  app.add_option("--raw-spacing", raw_spacing, "Raw volume: spacing along x y z")
+      ->expected(3)
+      ->check(in_range(OptionType::kReal, kPositive))
+      ->group(group);
   app.add_option("--raw-type", raw_type, "Raw volume: uchar, char, short, ushort, int, uint, float, double")
       ->capture_default_str()
       ->group(group);
