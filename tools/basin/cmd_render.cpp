@@ -48,7 +48,7 @@ int run_render(const RenderArgs& a) {
 void add_render_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* sub = app.add_subcommand("render", "Render a mesh to PNG (software z-buffer, no display needed)");
-  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, om)")->required();
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, gltf, glb)")->required();
   sub->add_option("OUT", args->output, "Output PNG")->required();
   sub->add_option("--face-labels", args->face_labels, "One region id per face: one colour per region");
   sub->add_flag("--boundaries", args->boundaries, "With --face-labels: draw the region boundaries");

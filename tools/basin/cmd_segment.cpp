@@ -58,7 +58,7 @@ namespace {
 void add_segment_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<SegmentArgs>();
   CLI::App* sub = app.add_subcommand("segment", "Segment a mesh into regions (watershed, Mangan & Whitaker 1999)");
-  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl); with --volume or --shape, OUT")
+  sub->add_option("IN", args->input, "Input mesh (obj, off, ply, stl, gltf, glb); with --volume or --shape, OUT")
       ->required();
   sub->add_option("OUT", args->output, "Output mesh with one colour per region (ply keeps face colours)");
   sub->add_option("--face-labels", args->face_labels, "Write one region id per face, one per line");

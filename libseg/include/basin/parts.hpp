@@ -22,7 +22,7 @@ SegmentMode parse_segment_mode(const std::string& s);
 /// SegmentOptions{} with the mode's preset applied. kParts: height kConcave, smooth 20, threshold 0.05
 /// (used only when a threshold is asked for explicitly; otherwise automatic_region_count decides), every
 /// other field as SegmentOptions{}. 20-30 passes were best on a benchmark of human part segmentations
-/// (README, "Parts").
+/// (docs/segmentation.md, parts mode).
 SegmentOptions mode_options(SegmentMode mode);
 
 /// The concave height (HeightKind::kConcave, as raw_vertex_height gives it) with the robust maxima (99.9th
