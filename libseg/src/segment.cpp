@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "basin/error.hpp"
@@ -13,18 +14,16 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 void report(const SegmentOptions& o, double fraction, const char* stage) {
   if (o.progress && !o.progress(fraction, stage)) throw Cancelled();
 }
 
 void check_options(const SegmentOptions& o) {
-  if (!(o.threshold >= 0) || !std::isfinite(o.threshold)) throw OptionError("threshold must be a number >= 0");
+  if (!(o.threshold >= 0) || !std::isfinite(o.threshold))
+    throw OptionError("threshold must be a number >= 0");
   if (o.regions < 0) throw OptionError("region count must be >= 0 (0 = use the threshold)");
-  if (!(o.min_depth >= 0) || !std::isfinite(o.min_depth)) throw OptionError("minimum depth must be a number >= 0");
+  if (!(o.min_depth >= 0) || !std::isfinite(o.min_depth))
+    throw OptionError("minimum depth must be a number >= 0");
   if (!(o.flat >= 0 && o.flat <= 1)) throw OptionError("flat threshold must be in [0, 1]");
   if (!(o.noise >= 0 && o.noise <= 10)) throw OptionError("noise must be in [0, 10]");
   if (o.smooth < 0 || o.smooth > 10000) throw OptionError("smoothing passes must be in 0..10000");
@@ -33,23 +32,213 @@ void check_options(const SegmentOptions& o) {
   }
 }
 
-// Face labels, vertex labels and region records from the node labels of the current cut.
-void label_faces_and_regions(Segmentation& s) {
-  const Topology& t = *s.topology;
-  const bool by_edge = s.graph_kind == GraphKind::kEdge;
-  const std::vector<double>& nh = s.node_height;
+// Beyond this magnitude the products of coordinate differences (face normals, areas, the quadric fit)
+// overflow to infinity, and NaN normals and areas would reach the heights and the merge order.
+constexpr double kMaxCoordinate = 1e150;
+
+void check_mesh(const Mesh& mesh) {
+  if (mesh.n_faces() == 0) throw MeshError("mesh has no faces");
+  for (auto f : mesh.all_faces()) {
+    if (mesh.status(f).deleted()) throw MeshError("mesh has deleted elements; garbage-collect first");
+  }
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    for (int a = 0; a < 3; ++a) {
+      if (!(std::abs(p[a]) <= kMaxCoordinate)) {
+        throw MeshError("vertex " + std::to_string(v.idx()) +
+                        " has a coordinate that is not finite or larger than 1e150 in magnitude");
+      }
+    }
+  }
+}
+
+// The heights must be numbers for the watershed to order them (check_mesh keeps the inputs in range; this
+// guards the estimators themselves).
+void check_heights(const std::vector<double>& h, const char* node) {
+  for (size_t i = 0; i < h.size(); ++i) {
+    if (!std::isfinite(h[i]))
+      throw MeshError(std::string("the height of ") + node + " " + std::to_string(i) + " is not finite");
+  }
+}
+
+// Wall time of each stage: lap() returns the seconds since the previous lap (or since construction).
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// A raw height field made ready for the watershed: normalised, then the Fig. 12 noise (if asked; it models
+// noise in the measured curvature, so it goes in before smoothing, like any measurement error would), then
+// smoothing over the graph guarded by creases, then normalised again so that thresholds are fractions of the
+// final height scale. One work array serves both normalisations and the smoothing.
+void prepare_heights(std::vector<double>& h, const std::vector<int32_t>& offsets,
+                     const std::vector<int32_t>& nbrs, const std::vector<char>& feature, bool noisy,
+                     const SegmentOptions& o) {
+  std::vector<double> scratch;
+  normalise_height(h, 0.0, scratch);
+  if (noisy && o.noise > 0) {
+    const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
+    std::mt19937 rng(o.noise_seed);
+    std::uniform_real_distribution<double> u(0.0, o.noise * (*hi - *lo));
+    for (double& x : h) x += u(rng);
+  }
+  smooth_on_graph(offsets, nbrs, feature, h, o.smooth, scratch);
+  normalise_height(h, 0.0, scratch);
+}
+
+// Stage 2: the height field (4.2).
+struct Heights {
+  std::vector<double>
+      vertex;  ///< per vertex, prepared (prepare_heights); the noise only for the vertex graph
+  /// Edge graph only: per edge, the raw height the graph stage prepares on the dual
+  std::vector<double> edge;
+};
+
+// Vertex heights are measured on the mesh (options.height), or `given` by the caller. For the edge graph, 4.3
+// sets an edge node's height to the mean of its vertices' curvatures. On the sparse meshes the dual is for,
+// every vertex is a corner and vertex curvature says nothing about which edges are creases, so each edge is
+// measured itself, with the same kind of height (raw_edge_heights), and smoothed on the dual with the same
+// crease guard as vertex heights. Heights given by the caller have no edge form: there the paper's mean of
+// the raw vertex heights is used.
+Heights compute_heights(const Topology& t, GraphKind kind, std::optional<std::vector<double>> given,
+                        const SegmentOptions& o) {
+  Heights out;
+  const std::vector<char> feature = feature_vertices(t, o.feature_angle_deg);
+  if (given) {
+    out.vertex = std::move(*given);
+  } else {
+    out.vertex = raw_vertex_height(t, o.height, o.feature_angle_deg, feature);
+    check_heights(out.vertex, "vertex");
+  }
+  if (kind == GraphKind::kEdge) {
+    if (given) {
+      out.edge.resize(t.edge_count);
+      for (int32_t e = 0; e < t.edge_count; ++e) {
+        out.edge[e] = 0.5 * (out.vertex[t.edge_vertex[2 * e]] + out.vertex[t.edge_vertex[2 * e + 1]]);
+      }
+    } else {
+      out.edge = raw_edge_heights(t, o.height);
+      check_heights(out.edge, "edge");
+    }
+  }
+  prepare_heights(out.vertex, t.vv_offset, t.vv, feature, kind == GraphKind::kVertex, o);
+  return out;
+}
+
+// Stage 3: the graph the watershed runs on, with a height and an area per node.
+struct NodeGraph {
+  Graph graph;
+  std::vector<double> height;  ///< per node, prepared, after the Fig. 8 flat threshold
+  std::vector<double> area;    ///< per node: a third of the area of each face it is a corner or side of
+};
+
+NodeGraph build_node_graph(const Topology& t, GraphKind kind, const Heights& heights,
+                           const SegmentOptions& o) {
+  NodeGraph g;
+  if (kind == GraphKind::kVertex) {
+    g.graph = vertex_graph(t);
+    copy_large(g.height, heights.vertex);
+    // Gathered per vertex (its faces are listed in face order, so the sums are those of a scatter over the
+    // faces) and so in parallel.
+    assign_large(g.area, t.vertex_count, 0.0);
+#pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMinElements)
+    for (int32_t v = 0; v < t.vertex_count; ++v) {
+      double a = 0;
+      for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) a += t.face_area[t.vf[i]] / 3;
+      g.area[v] = a;
+    }
+  } else {
+    g.graph = edge_graph(t);
+    copy_large(g.height, heights.edge);
+    assign_large(g.area, t.edge_count, 0.0);
+    const double limit = o.feature_angle_deg * kPi / 180.0;
+    std::vector<char> feature(t.edge_count, 0);
+    for (int32_t e = 0; e < t.edge_count; ++e) {
+      feature[e] = t.edge_angle(e) > limit;
+      for (int k = 0; k < 2; ++k) {
+        const int32_t f = t.edge_face[2 * e + k];
+        if (f >= 0) g.area[e] += t.face_area[f] / 3;
+      }
+    }
+    prepare_heights(g.height, g.graph.offsets, g.graph.neighbors, feature, true, o);
+  }
+  if (o.flat > 0) {
+    for (double& x : g.height) {
+      if (x < o.flat) x = 0;
+    }
+  }
+  return g;
+}
+
+// A cut of the merge hierarchy: which region each basin and each node ends in.
+struct Cut {
+  double effective_threshold = 0;     ///< see Segmentation
+  std::vector<int32_t> basin_region;  ///< basin -> region
+  std::vector<int32_t> node_labels;   ///< node -> region, -1 for isolated nodes
+};
+
+Cut cut_hierarchy(const MergeHierarchy& h, const Basins& basins, double height_range, double threshold,
+                  int regions, double min_depth) {
+  Cut c;
+  c.effective_threshold = regions > 0 ? 0.0 : std::max(threshold * height_range, min_depth);
+  c.basin_region = regions > 0 ? cut_by_count(h, regions) : cut_by_threshold(h, c.effective_threshold);
+  const int32_t n = static_cast<int32_t>(basins.label.size());
+  assign_large(c.node_labels, static_cast<size_t>(n), -1);
+#pragma omp parallel for schedule(static) if (n > kParallelMinElements)
+  for (int32_t v = 0; v < n; ++v) {
+    const int32_t b = basins.label[v];
+    c.node_labels[v] = b < 0 ? -1 : c.basin_region[b];
+  }
+  return c;
+}
+
+// Stage 5: the merge hierarchy (3.5) and its cut at the options' threshold or region count.
+struct Merged {
+  MergeHierarchy hierarchy;
+  double height_range = 0;  ///< max - min of the node heights
+  Cut cut;
+};
+
+Merged merge_basins(const NodeGraph& g, const Basins& basins, const SegmentOptions& o) {
+  Merged m;
+  m.hierarchy = build_merge_hierarchy(g.graph, g.height, basins, o.saliency, g.area);
+  const auto [lo, hi] = std::minmax_element(g.height.begin(), g.height.end());
+  m.height_range = *hi - *lo;
+  m.cut = cut_hierarchy(m.hierarchy, basins, m.height_range, o.threshold, o.regions, o.min_depth);
+  return m;
+}
+
+// Stage 6: face labels, vertex labels and region records.
+struct Labels {
+  std::vector<int32_t> face, vertex;
+  std::vector<Region> regions;
+};
+
+Labels label_regions(const Topology& t, GraphKind kind, const std::vector<double>& nh,
+                     const MergeHierarchy& h, const Cut& cut) {
+  const bool by_edge = kind == GraphKind::kEdge;
+  const std::vector<int32_t>& node_labels = cut.node_labels;
   // The node of face f's k-th corner (vertex) or side (edge).
   auto node = [&](int32_t f, int k) { return by_edge ? t.face_edge[3 * f + k] : t.tri[3 * f + k]; };
   auto lower = [&](int32_t a, int32_t b) { return nh[a] < nh[b] || (nh[a] == nh[b] && a < b); };
 
   // Each face's node region first, then renumbered in place by first face; node regions that received no face
   // are dropped.
-  std::vector<int32_t>& labels = s.face_labels;
-  if (labels.size() != static_cast<size_t>(t.face_count)) assign_large(labels, t.face_count, 0);
+  Labels out;
+  std::vector<int32_t>& labels = out.face;
+  assign_large(labels, t.face_count, 0);
 #pragma omp parallel for schedule(static) if (t.face_count > kParallelMinElements)
   for (int32_t f = 0; f < t.face_count; ++f) {
     const int32_t a = node(f, 0), b = node(f, 1), c = node(f, 2);
-    const int32_t la = s.node_labels[a], lb = s.node_labels[b], lc = s.node_labels[c];
+    const int32_t la = node_labels[a], lb = node_labels[b], lc = node_labels[c];
     if (la == lb && lb == lc) {
       labels[f] = la;
       continue;
@@ -57,11 +246,10 @@ void label_faces_and_regions(Segmentation& s) {
     int32_t low = a;
     if (lower(b, low)) low = b;
     if (lower(c, low)) low = c;
-    labels[f] = s.node_labels[low];
+    labels[f] = node_labels[low];
   }
-  const int32_t node_regions = s.basin_region.empty()
-                                   ? 0
-                                   : 1 + *std::max_element(s.basin_region.begin(), s.basin_region.end());
+  const int32_t node_regions =
+      cut.basin_region.empty() ? 0 : 1 + *std::max_element(cut.basin_region.begin(), cut.basin_region.end());
   std::vector<int32_t> id(node_regions, -1);
   int32_t count = 0;
   for (int32_t f = 0; f < t.face_count; ++f) {
@@ -71,12 +259,12 @@ void label_faces_and_regions(Segmentation& s) {
   }
 
   // Per-region depth and minimum are those of the node regions (the merge's own quantities).
-  const std::vector<double> depth = region_depths(s.hierarchy, s.basin_region, node_regions);
-  const std::vector<double> lo = region_minima(s.hierarchy, s.basin_region, node_regions);
-  s.regions.assign(count, Region{});
+  const std::vector<double> depth = region_depths(h, cut.basin_region, node_regions);
+  const std::vector<double> lo = region_minima(h, cut.basin_region, node_regions);
+  out.regions.assign(count, Region{});
   for (int32_t r = 0; r < node_regions; ++r) {
     if (id[r] < 0) continue;
-    Region& reg = s.regions[id[r]];
+    Region& reg = out.regions[id[r]];
     reg.id = id[r];
     reg.min_height = lo[r];
     reg.depth = depth[r];
@@ -91,10 +279,10 @@ void label_faces_and_regions(Segmentation& s) {
       // Each region's face list is reserved at its final size: grown by doubling it would touch about twice
       // the memory.
       std::vector<int32_t> faces_of(count, 0);
-      for (int32_t f = 0; f < t.face_count; ++f) ++faces_of[s.face_labels[f]];
-      for (int32_t r = 0; r < count; ++r) s.regions[r].faces.reserve(faces_of[r]);
+      for (int32_t f = 0; f < t.face_count; ++f) ++faces_of[labels[f]];
+      for (int32_t r = 0; r < count; ++r) out.regions[r].faces.reserve(faces_of[r]);
       for (int32_t f = 0; f < t.face_count; ++f) {
-        Region& reg = s.regions[s.face_labels[f]];
+        Region& reg = out.regions[labels[f]];
         reg.faces.push_back(f);
         reg.area += t.face_area[f];
       }
@@ -104,12 +292,12 @@ void label_faces_and_regions(Segmentation& s) {
       for (int32_t e = 0; e < t.edge_count; ++e) {
         const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
         if (f0 < 0 || f1 < 0) continue;
-        const int32_t a = s.face_labels[f0], b = s.face_labels[f1];
+        const int32_t a = labels[f0], b = labels[f1];
         if (a == b) continue;
-        s.regions[a].neighbours.push_back(b);
-        s.regions[b].neighbours.push_back(a);
+        out.regions[a].neighbours.push_back(b);
+        out.regions[b].neighbours.push_back(a);
       }
-      for (Region& reg : s.regions) {
+      for (Region& reg : out.regions) {
         std::sort(reg.neighbours.begin(), reg.neighbours.end());
         reg.neighbours.erase(std::unique(reg.neighbours.begin(), reg.neighbours.end()), reg.neighbours.end());
       }
@@ -118,12 +306,12 @@ void label_faces_and_regions(Segmentation& s) {
     {
       // Vertex labels: the vertex's own node region for the vertex graph (when that region kept faces), else
       // the region of the lowest-height node among the vertex's faces' nodes that touch it.
-      assign_large(s.vertex_labels, t.vertex_count, -1);
+      assign_large(out.vertex, t.vertex_count, -1);
       for (int32_t v = 0; v < t.vertex_count; ++v) {
         if (!by_edge) {
-          const int32_t r = s.node_labels[v];
+          const int32_t r = node_labels[v];
           if (r >= 0 && id[r] >= 0 && t.vf_offset[v] != t.vf_offset[v + 1]) {
-            s.vertex_labels[v] = id[r];
+            out.vertex[v] = id[r];
             continue;
           }
         }
@@ -133,31 +321,70 @@ void label_faces_and_regions(Segmentation& s) {
           for (int k = 0; k < 3; ++k) {
             int32_t n = node(f, k);
             if (by_edge && t.edge_vertex[2 * n] != v && t.edge_vertex[2 * n + 1] != v) continue;
-            if (id[s.node_labels[n]] < 0) continue;
+            if (id[node_labels[n]] < 0) continue;
             if (best < 0 || lower(n, best)) best = n;
           }
         }
         if (best >= 0) {
-          s.vertex_labels[v] = id[s.node_labels[best]];
+          out.vertex[v] = id[node_labels[best]];
         } else if (t.vf_offset[v] != t.vf_offset[v + 1]) {
-          s.vertex_labels[v] = s.face_labels[t.vf[t.vf_offset[v]]];
+          out.vertex[v] = labels[t.vf[t.vf_offset[v]]];
         }
       }
     }
   }
+  return out;
 }
 
-void apply_cut(Segmentation& s, double threshold, int regions, double min_depth) {
-  s.effective_threshold = regions > 0 ? 0.0 : std::max(threshold * s.height_range, min_depth);
-  s.basin_region =
-      regions > 0 ? cut_by_count(s.hierarchy, regions) : cut_by_threshold(s.hierarchy, s.effective_threshold);
-  const int32_t n = static_cast<int32_t>(s.basins.label.size());
-  assign_large(s.node_labels, static_cast<size_t>(n), -1);
-#pragma omp parallel for schedule(static) if (n > kParallelMinElements)
-  for (int32_t v = 0; v < n; ++v) {
-    const int32_t b = s.basins.label[v];
-    s.node_labels[v] = b < 0 ? -1 : s.basin_region[b];
-  }
+// The cut and labels into the segmentation (segment() and recut()).
+void store_cut(Segmentation& s, Cut cut, Labels labels) {
+  s.effective_threshold = cut.effective_threshold;
+  s.basin_region = std::move(cut.basin_region);
+  s.node_labels = std::move(cut.node_labels);
+  s.face_labels = std::move(labels.face);
+  s.vertex_labels = std::move(labels.vertex);
+  s.regions = std::move(labels.regions);
+}
+
+// segment() and segment_with_heights() after their checks: paper 3.2's steps in order, each stage called once
+// on the results of those before it: topology (topology.hpp), heights, graph, watershed (watershed.hpp),
+// merge, labels. `given` holds the caller's raw vertex heights, if any.
+Segmentation run_stages(const Mesh& mesh, std::optional<std::vector<double>> given, const SegmentOptions& o) {
+  Segmentation s;
+  Stopwatch clock;
+  report(o, 0.0, "height");
+  s.topology = std::make_shared<const Topology>(build_topology(mesh));
+  const Topology& t = *s.topology;
+  s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
+  Heights heights = compute_heights(t, s.graph_kind, std::move(given), o);
+  s.timings.height = clock.lap();
+
+  report(o, 0.3, "graph");
+  NodeGraph graph = build_node_graph(t, s.graph_kind, heights, o);
+  s.timings.graph = clock.lap();
+
+  report(o, 0.5, "watershed");
+  Basins basins = watershed(graph.graph, graph.height);
+  s.timings.watershed = clock.lap();
+
+  report(o, 0.7, "merge");
+  Merged merged = merge_basins(graph, basins, o);
+  s.timings.merge = clock.lap();
+
+  report(o, 0.9, "labels");
+  Labels labels = label_regions(t, s.graph_kind, graph.height, merged.hierarchy, merged.cut);
+  s.timings.labels = clock.lap();
+
+  s.vertex_height = std::move(heights.vertex);
+  s.graph = std::move(graph.graph);
+  s.node_height = std::move(graph.height);
+  s.node_area = std::move(graph.area);
+  s.basins = std::move(basins);
+  s.hierarchy = std::move(merged.hierarchy);
+  s.height_range = merged.height_range;
+  store_cut(s, std::move(merged.cut), std::move(labels));
+  report(o, 1.0, "done");
+  return s;
 }
 
 }  // namespace
@@ -178,151 +405,10 @@ GraphKind auto_graph_kind(const Topology& t) {
   return 4 * away < used ? GraphKind::kEdge : GraphKind::kVertex;
 }
 
-namespace {
-
-// Beyond this magnitude the products of coordinate differences (face normals, areas, the quadric fit) overflow
-// to infinity, and NaN normals and areas would reach the heights and the merge order.
-constexpr double kMaxCoordinate = 1e150;
-
-// The heights must be numbers for the watershed to order them (check_mesh keeps the inputs in range; this
-// guards the estimators themselves).
-void check_heights(const std::vector<double>& h, const char* node) {
-  for (size_t i = 0; i < h.size(); ++i) {
-    if (!std::isfinite(h[i])) throw MeshError(std::string("the height of ") + node + " " + std::to_string(i) + " is not finite");
-  }
-}
-
-void check_mesh(const Mesh& mesh) {
-  if (mesh.n_faces() == 0) throw MeshError("mesh has no faces");
-  for (auto f : mesh.all_faces()) {
-    if (mesh.status(f).deleted()) throw MeshError("mesh has deleted elements; garbage-collect first");
-  }
-  for (auto v : mesh.vertices()) {
-    const Vec3& p = mesh.point(v);
-    for (int a = 0; a < 3; ++a) {
-      if (!(std::abs(p[a]) <= kMaxCoordinate)) {
-        throw MeshError("vertex " + std::to_string(v.idx()) +
-                        " has a coordinate that is not finite or larger than 1e150 in magnitude");
-      }
-    }
-  }
-}
-
-// Everything segment() does after the raw vertex heights: smoothing, normalisation, graph, watershed, merge and
-// labels. `given` says the raw heights came from the caller, so an edge node cannot be measured on the mesh
-// in the same units and takes the mean of its two vertices' heights instead (the paper's 4.3 rule).
-Segmentation segment_from_raw(std::shared_ptr<const Topology> topo, std::vector<double> raw, bool given,
-                              std::vector<char> vertex_feature, const SegmentOptions& o,
-                              std::chrono::steady_clock::time_point t0) {
-  Segmentation s;
-  const Topology& t = *topo;
-  s.topology = topo;
-  // One work array serves both normalisations and the smoothing (each would allocate its own).
-  std::vector<double> scratch;
-  // Heights of the graph's nodes: normalised, then the Fig. 12 noise (if asked; it models noise in the measured
-  // curvature, so it goes in before smoothing, like any measurement error would), then smoothing guarded by
-  // creases, then normalised again so that thresholds are fractions of the final height scale.
-  auto prepare = [&](std::vector<double>& h, const std::vector<int32_t>& offsets, const std::vector<int32_t>& nbrs,
-                     const std::vector<char>& feature, bool noisy) {
-    normalise_height(h, 0.0, scratch);
-    if (noisy && o.noise > 0) {
-      const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
-      std::mt19937 rng(o.noise_seed);
-      std::uniform_real_distribution<double> u(0.0, o.noise * (*hi - *lo));
-      for (double& x : h) x += u(rng);
-    }
-    smooth_on_graph(offsets, nbrs, feature, h, o.smooth, scratch);
-    normalise_height(h, 0.0, scratch);
-  };
-  s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
-  // Caller-given heights are read again below for the edge nodes' means; otherwise raw is done with.
-  if (given && s.graph_kind == GraphKind::kEdge) {
-    copy_large(s.vertex_height, raw);
-  } else {
-    s.vertex_height = std::move(raw);
-  }
-  prepare(s.vertex_height, t.vv_offset, t.vv, vertex_feature, s.graph_kind == GraphKind::kVertex);
-  s.timings.height = seconds_since(t0);
-
-  t0 = std::chrono::steady_clock::now();
-  report(o, 0.3, "graph");
-  if (s.graph_kind == GraphKind::kVertex) {
-    s.graph = vertex_graph(t);
-    copy_large(s.node_height, s.vertex_height);
-    // A third of each face's area to each of its vertices, gathered per vertex (its faces are listed in face
-    // order, so the sums are those of a scatter over the faces) and so in parallel.
-    assign_large(s.node_area, t.vertex_count, 0.0);
-#pragma omp parallel for schedule(static) if (t.vertex_count > kParallelMinElements)
-    for (int32_t v = 0; v < t.vertex_count; ++v) {
-      double a = 0;
-      for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) a += t.face_area[t.vf[i]] / 3;
-      s.node_area[v] = a;
-    }
-  } else {
-    s.graph = edge_graph(t);
-    // 4.3 sets an edge node's height to the mean of its vertices' curvatures. On the sparse meshes the dual is
-    // for, every vertex is a corner and vertex curvature says nothing about which edges are creases, so each
-    // edge is measured itself, with the same kind of height (raw_edge_height), and smoothed on the dual with
-    // the same crease guard as vertex heights. Heights given by the caller have no edge form: there the
-    // paper's mean is used.
-    assign_large(s.node_height, t.edge_count, 0.0);
-    assign_large(s.node_area, t.edge_count, 0.0);
-    const double limit = o.feature_angle_deg * kPi / 180.0;
-    std::vector<char> feature(t.edge_count, 0);
-    const std::vector<double> edge_raw = given ? std::vector<double>() : raw_edge_heights(t, o.height);
-    check_heights(edge_raw, "edge");
-    for (int32_t e = 0; e < t.edge_count; ++e) {
-      s.node_height[e] = given ? 0.5 * (raw[t.edge_vertex[2 * e]] + raw[t.edge_vertex[2 * e + 1]]) : edge_raw[e];
-      feature[e] = t.edge_angle(e) > limit;
-      for (int k = 0; k < 2; ++k) {
-        const int32_t f = t.edge_face[2 * e + k];
-        if (f >= 0) s.node_area[e] += t.face_area[f] / 3;
-      }
-    }
-    prepare(s.node_height, s.graph.offsets, s.graph.neighbors, feature, true);
-  }
-  if (o.flat > 0) {
-    for (double& x : s.node_height) {
-      if (x < o.flat) x = 0;
-    }
-  }
-  s.timings.graph = seconds_since(t0);
-
-  t0 = std::chrono::steady_clock::now();
-  report(o, 0.5, "watershed");
-  s.basins = watershed(s.graph, s.node_height);
-  s.timings.watershed = seconds_since(t0);
-
-  t0 = std::chrono::steady_clock::now();
-  report(o, 0.7, "merge");
-  s.hierarchy = build_merge_hierarchy(s.graph, s.node_height, s.basins, o.saliency, s.node_area);
-  {
-    const auto [lo, hi] = std::minmax_element(s.node_height.begin(), s.node_height.end());
-    s.height_range = *hi - *lo;
-  }
-  apply_cut(s, o.threshold, o.regions, o.min_depth);
-  s.timings.merge = seconds_since(t0);
-
-  t0 = std::chrono::steady_clock::now();
-  report(o, 0.9, "labels");
-  label_faces_and_regions(s);
-  s.timings.labels = seconds_since(t0);
-  report(o, 1.0, "done");
-  return s;
-}
-
-}  // namespace
-
 Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
   check_options(o);
   check_mesh(mesh);
-  const auto t0 = std::chrono::steady_clock::now();
-  report(o, 0.0, "height");
-  auto topo = std::make_shared<const Topology>(build_topology(mesh));
-  std::vector<char> feature = feature_vertices(*topo, o.feature_angle_deg);
-  std::vector<double> raw = raw_vertex_height(*topo, o.height, o.feature_angle_deg, feature);
-  check_heights(raw, "vertex");
-  return segment_from_raw(std::move(topo), std::move(raw), false, std::move(feature), o, t0);
+  return run_stages(mesh, std::nullopt, o);
 }
 
 Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vertex_height,
@@ -336,40 +422,47 @@ Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vert
   for (double h : raw_vertex_height) {
     if (!(h >= 0) || !std::isfinite(h)) throw MeshError("vertex heights must be finite and >= 0");
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  report(o, 0.0, "height");
-  auto topo = std::make_shared<const Topology>(build_topology(mesh));
-  std::vector<char> feature = feature_vertices(*topo, o.feature_angle_deg);
-  return segment_from_raw(std::move(topo), std::move(raw_vertex_height), true, std::move(feature), o, t0);
+  return run_stages(mesh, std::move(raw_vertex_height), o);
 }
 
 void recut(Segmentation& s, double threshold, int regions, double min_depth) {
   if (!(threshold >= 0)) throw OptionError("threshold must be a number >= 0");
   if (!(min_depth >= 0)) throw OptionError("minimum depth must be a number >= 0");
   if (regions < 0) throw OptionError("region count must be >= 0");
-  apply_cut(s, threshold, regions, min_depth);
-  label_faces_and_regions(s);
+  Cut cut = cut_hierarchy(s.hierarchy, s.basins, s.height_range, threshold, regions, min_depth);
+  Labels labels = label_regions(*s.topology, s.graph_kind, s.node_height, s.hierarchy, cut);
+  store_cut(s, std::move(cut), std::move(labels));
 }
 
 const char* to_string(HeightKind k) {
   switch (k) {
-    case HeightKind::kCovariance: return "covariance";
-    case HeightKind::kTotal: return "total";
-    case HeightKind::kDihedral: return "dihedral";
-    case HeightKind::kConcave: return "concave";
-    case HeightKind::kConcaveDihedral: return "concave-dihedral";
+    case HeightKind::kCovariance:
+      return "covariance";
+    case HeightKind::kTotal:
+      return "total";
+    case HeightKind::kDihedral:
+      return "dihedral";
+    case HeightKind::kConcave:
+      return "concave";
+    case HeightKind::kConcaveDihedral:
+      return "concave-dihedral";
   }
   return "?";
 }
 const char* to_string(GraphKind k) {
   switch (k) {
-    case GraphKind::kVertex: return "vertex";
-    case GraphKind::kEdge: return "edge";
-    case GraphKind::kAuto: return "auto";
+    case GraphKind::kVertex:
+      return "vertex";
+    case GraphKind::kEdge:
+      return "edge";
+    case GraphKind::kAuto:
+      return "auto";
   }
   return "?";
 }
-const char* to_string(Saliency s) { return s == Saliency::kDepth ? "depth" : "volume"; }
+const char* to_string(Saliency s) {
+  return s == Saliency::kDepth ? "depth" : "volume";
+}
 
 HeightKind parse_height_kind(const std::string& s) {
   if (s == "covariance") return HeightKind::kCovariance;
