@@ -14,10 +14,13 @@
 #include "basin/segment.hpp"
 #include "basin/shapes.hpp"
 #include "basin/watershed.hpp"
+#include "merge_naive.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
 namespace {
+
+using test::merge_naive;
 
 TEST(IterationCaps, WatershedRefusesNaNHeights) {
   const Graph g = test::path_graph(5);
@@ -65,8 +68,8 @@ TEST(IterationCaps, FlatMeshSegmentsAndDecimates) {
       a.triangles.insert(a.triangles.end(), {v, v + 1, v + n + 2, v, v + n + 2, v + n + 1});
     }
   const Mesh flat = from_arrays(a);
-  for (HeightKind k : {HeightKind::kCovariance, HeightKind::kTotal, HeightKind::kDihedral, HeightKind::kConcave,
-                       HeightKind::kConcaveDihedral}) {
+  for (HeightKind k : {HeightKind::kCovariance, HeightKind::kTotal, HeightKind::kDihedral,
+                       HeightKind::kConcave, HeightKind::kConcaveDihedral}) {
     for (GraphKind g : {GraphKind::kVertex, GraphKind::kEdge}) {
       SegmentOptions o;
       o.height = k;

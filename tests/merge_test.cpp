@@ -4,15 +4,18 @@
 #include <random>
 
 #include "basin/merge.hpp"
+#include "merge_naive.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
 namespace {
 
+using test::merge_naive;
 using test::path_graph;
 
 // Same partition of basins up to renaming (both are numbered by smallest basin id, so equal vectors).
-void expect_same_partition(const std::vector<int32_t>& a, const std::vector<int32_t>& b, const std::string& what) {
+void expect_same_partition(const std::vector<int32_t>& a, const std::vector<int32_t>& b,
+                           const std::string& what) {
   EXPECT_EQ(a, b) << what;
 }
 

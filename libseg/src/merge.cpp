@@ -35,7 +35,9 @@ std::vector<int32_t> compact_roots(UnionFind& uf, int32_t n) {
 
 // A cluster is "lower" (deeper) than another if its minimum is lower; ties go to the smaller basin id so that
 // every choice is deterministic.
-bool deeper(double min_a, int32_t a, double min_b, int32_t b) { return min_a < min_b || (min_a == min_b && a < b); }
+bool deeper(double min_a, int32_t a, double min_b, int32_t b) {
+  return min_a < min_b || (min_a == min_b && a < b);
+}
 
 }  // namespace
 
@@ -116,7 +118,8 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
             continue;
           }
           BasinAdjacency& best = mine[at];
-          if (spill < best.spill || (spill == best.spill && low < best.low)) best.spill = spill, best.low = low;
+          if (spill < best.spill || (spill == best.spill && low < best.low))
+            best.spill = spill, best.low = low;
         }
       }
     }
@@ -154,8 +157,8 @@ MergeHierarchy build_merge_hierarchy(const Graph& g, const std::vector<double>& 
 std::vector<int32_t> cut_by_threshold(const MergeHierarchy& m, double threshold) {
   // One scan of the adjacency in spill order, as 3.5 describes but without repeated sweeps: a cluster's first
   // edge in this order is its lowest spill point; there its saliency is known, and it is merged across that
-  // edge if shallow or marked settled otherwise. A settled cluster stays settled: absorbing a shallow neighbour
-  // keeps its minimum, and its remaining spill points are all higher.
+  // edge if shallow or marked settled otherwise. A settled cluster stays settled: absorbing a shallow
+  // neighbour keeps its minimum, and its remaining spill points are all higher.
   const int32_t nb = m.basin_count;
   UnionFind uf(nb);
   std::vector<double> cmin = m.basin_minimum, carea = m.basin_area;
@@ -209,8 +212,8 @@ std::vector<int32_t> cut_by_count(const MergeHierarchy& m, int32_t regions) {
   return compact_roots(uf, m.basin_count);
 }
 
-std::vector<double> region_depths(const Graph& g, const std::vector<double>& h, const std::vector<int32_t>& node_region,
-                                  int32_t region_count) {
+std::vector<double> region_depths(const Graph& g, const std::vector<double>& h,
+                                  const std::vector<int32_t>& node_region, int32_t region_count) {
   std::vector<double> lo(region_count, kInf), spill(region_count, kInf);
   for (int32_t u = 0; u < g.node_count(); ++u) {
     const int32_t ru = node_region[u];
@@ -258,59 +261,6 @@ std::vector<double> region_depths(const MergeHierarchy& m, const std::vector<int
     if (spill[r] < kInf) depth[r] = spill[r] - lo[r];
   }
   return depth;
-}
-
-std::vector<int32_t> merge_naive(const Graph& g, const std::vector<double>& h, const Basins& basins,
-                                 double threshold) {
-  const int32_t nb = basins.count;
-  std::vector<int32_t> region_of_basin(nb);
-  std::iota(region_of_basin.begin(), region_of_basin.end(), 0);
-  std::vector<int32_t> node_region(basins.label.size());
-  // Every round merges one region into another, so there are at most nb rounds; the cap makes sure of it.
-  for (int32_t round = 0;; ++round) {
-    if (round > nb) throw Error("merge_naive: more merge rounds than basins");
-    for (size_t v = 0; v < node_region.size(); ++v) {
-      node_region[v] = basins.label[v] < 0 ? -1 : region_of_basin[basins.label[v]];
-    }
-    // Step 1: each region's lowest point and its lowest boundary point with each neighbour.
-    std::vector<double> lo(nb, kInf), best_spill(nb, kInf), best_low(nb, kInf);
-    std::vector<int32_t> best_nb(nb, -1);
-    for (int32_t u = 0; u < g.node_count(); ++u) {
-      const int32_t ru = node_region[u];
-      if (ru < 0) continue;
-      lo[ru] = std::min(lo[ru], h[u]);
-      for (int32_t i = g.offsets[u]; i < g.offsets[u + 1]; ++i) {
-        const int32_t v = g.neighbors[i], rv = node_region[v];
-        if (rv < 0 || rv == ru) continue;
-        const double s = std::max(h[u], h[v]), low = std::min(h[u], h[v]);
-        const bool better = s < best_spill[ru] ||
-                            (s == best_spill[ru] && (low < best_low[ru] || (low == best_low[ru] && rv < best_nb[ru])));
-        if (better) best_spill[ru] = s, best_low[ru] = low, best_nb[ru] = rv;
-      }
-    }
-    // Steps 2-3: the shallowest region below T merges across its lowest spill point.
-    int32_t pick = -1;
-    double pick_depth = kInf;
-    for (int32_t r = 0; r < nb; ++r) {
-      if (best_nb[r] < 0) continue;
-      const double d = best_spill[r] - lo[r];
-      if (d < threshold && (pick < 0 || d < pick_depth)) pick = r, pick_depth = d;
-    }
-    if (pick < 0) break;  // step 4
-    const int32_t into = best_nb[pick];
-    for (int32_t& r : region_of_basin) {
-      if (r == pick) r = into;
-    }
-  }
-  // Number regions by smallest basin id, like the fast cut.
-  std::vector<int32_t> id(nb, -1), out(nb);
-  int32_t next = 0;
-  for (int32_t b = 0; b < nb; ++b) {
-    const int32_t r = region_of_basin[b];
-    if (id[r] < 0) id[r] = next++;
-    out[b] = id[r];
-  }
-  return out;
 }
 
 }  // namespace basin
