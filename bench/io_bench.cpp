@@ -1,21 +1,21 @@
-// Mesh IO at 1M faces: loading an OBJ with our reader (load_mesh), with the path through OpenMesh's reader that
-// basin had before, with OpenMesh's read_mesh alone and with tinyobjloader (parse only, no mesh built); loading
-// the same mesh as ASCII OFF and binary PLY, ours against OpenMesh's; and
-// writing OBJ and PLY with ours and with OpenMesh's writers. The mesh is generated and written to a temporary
-// OBJ once per run.
+// Mesh IO at 1M faces: loading an OBJ with our reader (load_mesh), with the path through OpenMesh's reader
+// that basin had before, with OpenMesh's read_mesh alone and with tinyobjloader (parse only, no mesh built);
+// loading the same mesh as ASCII OFF and binary PLY, ours against OpenMesh's; and writing OBJ and PLY with
+// ours and with OpenMesh's writers. The mesh is generated and written to a temporary OBJ once per run.
 #include <benchmark/benchmark.h>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #ifdef BASIN_HAVE_TINYOBJLOADER
 #include <tiny_obj_loader.h>
 #endif
 
+#include "basin/detail/openmesh_reader.hpp"
 #include "basin/io.hpp"
 #include "bench_shapes.hpp"
 
@@ -66,10 +66,8 @@ void set_counters(benchmark::State& state, size_t faces, const std::string& path
 void BM_Load(benchmark::State& state, const char* format, bool openmesh) {
   const ObjFile& f = obj_file();
   const std::string& path = std::string(format) == "off" ? f.off_path : f.ply_path;
-  basin::LoadOptions o;
-  o.openmesh_reader = openmesh;
   for (auto _ : state) {
-    basin::LoadedMesh m = basin::load_mesh(path, o);
+    basin::LoadedMesh m = openmesh ? basin::detail::load_mesh_with_openmesh(path) : basin::load_mesh(path);
     benchmark::DoNotOptimize(m.mesh.n_faces());
   }
   set_counters(state, f.faces, path);
@@ -87,10 +85,8 @@ void BM_LoadObj_Basin(benchmark::State& state) {
 // load_mesh as it was: the validating pre-scan, OpenMesh's OBJ reader into raw arrays, then the same checks.
 void BM_LoadObj_OpenMeshPath(benchmark::State& state) {
   const ObjFile& f = obj_file();
-  basin::LoadOptions o;
-  o.openmesh_reader = true;
   for (auto _ : state) {
-    basin::LoadedMesh m = basin::load_mesh(f.path, o);
+    basin::LoadedMesh m = basin::detail::load_mesh_with_openmesh(f.path);
     benchmark::DoNotOptimize(m.mesh.n_faces());
   }
   set_counters(state, f.faces);
@@ -108,7 +104,8 @@ void BM_LoadObj_OpenMeshReadMesh(benchmark::State& state) {
 }
 
 #ifdef BASIN_HAVE_TINYOBJLOADER
-// tinyobjloader (Debian's, double precision): parsing into its arrays only, no mesh built and nothing checked.
+// tinyobjloader (Debian's, double precision): parsing into its arrays only, no mesh built and nothing
+// checked.
 void BM_LoadObj_TinyObjLoaderParseOnly(benchmark::State& state) {
   const ObjFile& f = obj_file();
   for (auto _ : state) {
@@ -157,12 +154,18 @@ BENCHMARK(BM_LoadObj_OpenMeshReadMesh)->Unit(benchmark::kMillisecond)->Iteration
 BENCHMARK_CAPTURE(BM_Load, off_basin, "off", false)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Load, off_openmesh_path, "off", true)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Load, ply_binary_basin, "ply", false)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_Load, ply_binary_openmesh_path, "ply", true)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Load, ply_binary_openmesh_path, "ply", true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_FromArraysOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Save, obj_basin, "obj", false, false)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Save, obj_openmesh, "obj", false, true)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_Save, ply_ascii_openmesh, "ply", false, true)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_Save, ply_binary_openmesh, "ply", true, true)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Save, ply_ascii_openmesh, "ply", false, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_Save, ply_binary_openmesh, "ply", true, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "basin/detail/openmesh_reader.hpp"
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "test_helpers.hpp"
@@ -35,14 +36,14 @@ inline std::string error_of(const TempDir& d, const std::string& name, const std
   return "";
 }
 
-inline bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+inline bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
-/// OpenMesh's reader (the path before ours) against ours on a valid file: the same vertex order and faces, the
-/// same counts, positions the same once ours are rounded to float (OpenMesh's precision).
+/// OpenMesh's reader (the path before ours) against ours on a valid file: the same vertex order and faces,
+/// the same counts, positions the same once ours are rounded to float (OpenMesh's precision).
 inline void expect_same_as_openmesh(const std::string& path) {
-  LoadOptions old_path;
-  old_path.openmesh_reader = true;
-  const LoadedMesh a = load_mesh(path, old_path), b = load_mesh(path);
+  const LoadedMesh a = detail::load_mesh_with_openmesh(path), b = load_mesh(path);
   ASSERT_EQ(a.mesh.n_vertices(), b.mesh.n_vertices()) << path;
   ASSERT_EQ(a.mesh.n_faces(), b.mesh.n_faces()) << path;
   EXPECT_EQ(faces_of(a.mesh), faces_of(b.mesh)) << path;

@@ -5,15 +5,16 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <unordered_map>
 
+#include "basin/detail/openmesh_reader.hpp"
 #include "basin/error.hpp"
 #include "io_internal.hpp"
 #include "io_structure.hpp"
@@ -200,13 +201,15 @@ DeclaredCounts scan_obj(const std::string& path) {
         char* end = nullptr;
         std::strtod(tok.c_str(), &end);
         if (end == tok.c_str()) {
-          fail(IoError::Kind::kParse, path, "line " + std::to_string(line_no) + ": vertex coordinates cannot be read");
+          fail(IoError::Kind::kParse, path,
+               "line " + std::to_string(line_no) + ": vertex coordinates cannot be read");
         }
         ++n;
       }
       if (n < 3) {
         fail(IoError::Kind::kParse, path,
-             "line " + std::to_string(line_no) + ": vertex has " + std::to_string(n) + " coordinates, 3 needed");
+             "line " + std::to_string(line_no) + ": vertex has " + std::to_string(n) +
+                 " coordinates, 3 needed");
       }
       ++d.vertices;
     } else if (c0 == 'f' && (c1 == ' ' || c1 == '\t')) {
@@ -234,7 +237,8 @@ void check_stl(const std::string& path) {
     std::ifstream t(path, std::ios::binary);
     t.seekg(static_cast<std::streamoff>(size > 4096 ? size - 4096 : 0));
     std::string tail((std::istreambuf_iterator<char>(t)), std::istreambuf_iterator<char>());
-    if (tail.find("endsolid") == std::string::npos) fail(IoError::Kind::kParse, path, "truncated ASCII STL (no endsolid)");
+    if (tail.find("endsolid") == std::string::npos)
+      fail(IoError::Kind::kParse, path, "truncated ASCII STL (no endsolid)");
     return;
   }
   if (got < 84) fail(IoError::Kind::kParse, path, "truncated binary STL (shorter than its 84-byte header)");
@@ -264,7 +268,9 @@ std::vector<std::string> LoadReport::warnings() const {
   return w;
 }
 
-std::vector<std::string> readable_formats() { return {"obj", "off", "ply", "stl", "gltf", "glb"}; }
+std::vector<std::string> readable_formats() {
+  return {"obj", "off", "ply", "stl", "gltf", "glb"};
+}
 
 size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels) {
   const size_t nv = arrays.vertex_count();
@@ -292,7 +298,8 @@ size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>*
   const double tol2 = tolerance * tolerance;
   for (size_t i = 0; i < nv; ++i) {
     if (!used[i]) continue;
-    const double x = arrays.positions[3 * i], y = arrays.positions[3 * i + 1], z = arrays.positions[3 * i + 2];
+    const double x = arrays.positions[3 * i], y = arrays.positions[3 * i + 1],
+                 z = arrays.positions[3 * i + 2];
     int32_t found = -1;
     const int r = tolerance > 0 ? 1 : 0;
     for (int dx = -r; dx <= r && found < 0; ++dx)
@@ -361,8 +368,8 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
   const size_t nv = out.positions.size() / 3, nf = out.polygon_count();
   if (declared.vertices >= 0 && ext != "obj" && static_cast<int64_t>(nv) != declared.vertices) {
     throw IoError(Kind::kParse, path,
-                  "header declares " + std::to_string(declared.vertices) + " vertices but " + std::to_string(nv) +
-                      " could be read (truncated or inconsistent)");
+                  "header declares " + std::to_string(declared.vertices) + " vertices but " +
+                      std::to_string(nv) + " could be read (truncated or inconsistent)");
   }
   if (declared.faces >= 0 && static_cast<int64_t>(nf) != declared.faces) {
     throw IoError(Kind::kParse, path,
@@ -378,8 +385,8 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
 
 // The labels of the triangles from_arrays kept. The mesh's faces are the kept triangles in input order, and a
 // triangle is refused only when degenerate or when it cannot be added, which stays so as more faces are added
-// (an edge or vertex never becomes free again); so the greedy match of each triangle against the next face, up
-// to rotation of its corners, is exact.
+// (an edge or vertex never becomes free again); so the greedy match of each triangle against the next face,
+// up to rotation of its corners, is exact.
 std::vector<int32_t> labels_of_built_faces(const MeshArrays& arrays, const Mesh& mesh,
                                            const std::vector<int32_t>& labels) {
   if (mesh.n_faces() == arrays.face_count()) return labels;
@@ -391,7 +398,8 @@ std::vector<int32_t> labels_of_built_faces(const MeshArrays& arrays, const Mesh&
     int c[3], n = 0;
     for (auto v : mesh.fv_range(Mesh::FaceHandle(static_cast<int>(k)))) c[n++] = v.idx();
     bool same = false;
-    for (int r = 0; r < 3 && !same; ++r) same = c[0] == t[r] && c[1] == t[(r + 1) % 3] && c[2] == t[(r + 2) % 3];
+    for (int r = 0; r < 3 && !same; ++r)
+      same = c[0] == t[r] && c[1] == t[(r + 1) % 3] && c[2] == t[(r + 2) % 3];
     if (!same) continue;
     out.push_back(labels[f]);
     ++k;
@@ -399,7 +407,8 @@ std::vector<int32_t> labels_of_built_faces(const MeshArrays& arrays, const Mesh&
   return out;
 }
 
-// What every format shares once its reader is done: validation, fan triangulation, counting, welding, building.
+// What every format shares once its reader is done: validation, fan triangulation, counting, welding,
+// building.
 LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::RawPolygons raw,
                        const LoadOptions& options) {
   using Kind = IoError::Kind;
@@ -471,13 +480,13 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   }
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
   for (auto v : out.mesh.vertices()) out.report.isolated_vertices += out.mesh.is_isolated(v);
-  if (out.mesh.n_faces() == 0) throw IoError(Kind::kEmpty, path, "no usable faces (all degenerate or non-manifold)");
+  if (out.mesh.n_faces() == 0)
+    throw IoError(Kind::kEmpty, path, "no usable faces (all degenerate or non-manifold)");
   return out;
 }
 
-}  // namespace
-
-LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
+// load_mesh, with OBJ, OFF and PLY read by OpenMesh's readers when `openmesh` is set.
+LoadedMesh load(const std::string& path, const LoadOptions& options, bool openmesh) {
   using Kind = IoError::Kind;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError(Kind::kNotFound, path, "no such file");
@@ -495,11 +504,11 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
   }
   if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
   detail::RawPolygons raw;
-  if (ext == "obj" && !options.openmesh_reader) {
+  if (ext == "obj" && !openmesh) {
     raw = detail::read_obj(path);
-  } else if (ext == "off" && !options.openmesh_reader) {
+  } else if (ext == "off" && !openmesh) {
     raw = detail::read_off(path);
-  } else if (ext == "ply" && !options.openmesh_reader) {
+  } else if (ext == "ply" && !openmesh) {
     raw = detail::read_ply(path);
   } else if (ext == "gltf" || ext == "glb") {
     raw = detail::read_gltf(path, ext == "glb");
@@ -507,6 +516,16 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
     raw = read_with_openmesh(path, ext);
   }
   return finish_load(path, ext, std::move(raw), options);
+}
+
+}  // namespace
+
+LoadedMesh load_mesh(const std::string& path, const LoadOptions& options) {
+  return load(path, options, false);
+}
+
+LoadedMesh detail::load_mesh_with_openmesh(const std::string& path, const LoadOptions& options) {
+  return load(path, options, true);
 }
 
 namespace {
@@ -536,7 +555,8 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = temp_name_for(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable)");
+    if (!out)
+      throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable)");
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.flush();
     if (!out) {
@@ -557,8 +577,8 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
                   "unknown output format '" + ext + "' (writable: obj, off, ply, stl, gltf, glb)");
   }
   if (options.face_colors && options.face_colors->size() != mesh.n_faces()) {
-    throw OptionError("face colour count " + std::to_string(options.face_colors->size()) + " does not match " +
-                      std::to_string(mesh.n_faces()) + " faces");
+    throw OptionError("face colour count " + std::to_string(options.face_colors->size()) +
+                      " does not match " + std::to_string(mesh.n_faces()) + " faces");
   }
   if (ext == "obj") {
     write_file_atomic(path, detail::obj_text(mesh));

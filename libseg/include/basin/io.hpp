@@ -16,10 +16,6 @@ struct LoadOptions {
   /// positions only) and drop vertices no face uses. Off by default so vertex order matches the file.
   bool weld = false;
   double weld_tolerance = 0.0;
-  /// Read OBJ, OFF and PLY through OpenMesh's readers instead of ours (the path before basin had its own:
-  /// slower, in float precision, and trusting the counts a file declares, so that some damaged files make
-  /// them loop or allocate gigabytes). For comparisons on valid files only.
-  bool openmesh_reader = false;
 };
 
 /// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors
@@ -43,8 +39,8 @@ struct LoadReport {
   size_t isolated_vertices = 0;      ///< vertices no face uses (kept unless welding)
   size_t welded_vertices = 0;        ///< vertices removed by welding
   /// What the file holds that a basin::Mesh cannot carry (normals, texture coordinates, colours, skins, morph
-  /// targets, line and point primitives, ...), each with how many (primitives, lines or objects): dropped, but
-  /// counted, never silently.
+  /// targets, line and point primitives, ...), each with how many (primitives, lines or objects): dropped,
+  /// but counted, never silently.
   std::map<std::string, size_t> not_carried;
   /// Human-readable notes, one per kind of problem found (empty for a clean file).
   std::vector<std::string> warnings() const;
@@ -68,19 +64,20 @@ std::vector<std::string> readable_formats();
 ///
 /// glTF (.gltf with embedded, data: or external buffers; .glb): every triangle primitive (TRIANGLES, and
 /// TRIANGLE_STRIP and TRIANGLE_FAN converted to triangles) of every mesh that a node of the default scene
-/// instances, placed by the node's world transform (a mesh instanced twice is loaded twice); meshes no node of
-/// that scene instances are loaded untransformed (counted in not_carried). Positions and indices of any index
-/// type; primitives that share a POSITION accessor under the same transform share their vertices, others get
-/// vertices of their own (weld to join them). The primitive's material gives `face_materials`.
+/// instances, placed by the node's world transform (a mesh instanced twice is loaded twice); meshes no node
+/// of that scene instances are loaded untransformed (counted in not_carried). Positions and indices of any
+/// index type; primitives that share a POSITION accessor under the same transform share their vertices,
+/// others get vertices of their own (weld to join them). The primitive's material gives `face_materials`.
 LoadedMesh load_mesh(const std::string& path, const LoadOptions& options = {});
 
 using Rgb = std::array<uint8_t, 3>;
 
 struct SaveOptions {
-  bool binary = false;                ///< binary encoding where the format has one (PLY, STL)
+  bool binary = false;                            ///< binary encoding where the format has one (PLY, STL)
   const std::vector<Rgb>* face_colors = nullptr;  ///< one colour per face, written where the format allows
   /// glTF: one label per face; the faces of each label become one primitive whose material index is the label
-  /// (-1: no material). Without labels, faces of one colour (face_colors) make a primitive, else there is one.
+  /// (-1: no material). Without labels, faces of one colour (face_colors) make a primitive, else there is
+  /// one.
   const std::vector<int32_t>* face_labels = nullptr;
   /// glTF: the materials that labels index (e.g. LoadedMesh::materials); a label beyond them gets a generic
   /// material named "region-<label>", coloured by face_colors where given.
@@ -90,8 +87,8 @@ struct SaveOptions {
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
 /// file. Throws IoError (kUnknownFormat, kWrite) naming `path`. Formats: obj, off, ply, stl, gltf (buffers
 /// embedded as a data: URI, so one file) and glb. glTF positions are 32-bit floats (the format's type); all
-/// primitives share one POSITION accessor, so the mesh reads back with the same vertices and faces (faces grouped
-/// by label, in their order within each label).
+/// primitives share one POSITION accessor, so the mesh reads back with the same vertices and faces (faces
+/// grouped by label, in their order within each label).
 void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options = {});
 
 /// Writes `text` to `path` atomically (temporary file, then rename). Throws IoError(kWrite).
