@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "basin/detail/bvh.hpp"
 #include "basin/metrics.hpp"
 #include "basin/shapes.hpp"
 
@@ -41,13 +42,18 @@ void BM_CompareSurfaces(benchmark::State& state) {
   state.counters["hausdorff"] = c.distance.hausdorff;
   state.counters["normal_mean_deg"] = c.normals.mean_deg;
 }
-BENCHMARK(BM_CompareSurfaces)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CompareSurfaces)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The hierarchy alone: build over 1M faces.
 void BM_TriangleBvhBuild(benchmark::State& state) {
   const Mesh& a = sphere(state.range(0), 1);
   for (auto _ : state) {
-    TriangleBvh bvh(a);
+    detail::TriangleBvh bvh(a);
     benchmark::DoNotOptimize(bvh);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * state.range(0));

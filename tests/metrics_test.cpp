@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "basin/detail/bvh.hpp"
 #include "basin/error.hpp"
 #include "basin/metrics.hpp"
 #include "basin/shapes.hpp"
@@ -12,6 +13,12 @@
 
 namespace basin {
 namespace {
+
+using detail::closest_point_on_segment;
+using detail::closest_point_on_triangle;
+using detail::ClosestPoint;
+using detail::SegmentBvh;
+using detail::TriangleBvh;
 
 // The square [x0, x0 + side] x [y0, y0 + side] at height z, as an n x n grid of quads split in two.
 Mesh square(int n, double side = 1, double x0 = 0, double y0 = 0, double z = 0) {

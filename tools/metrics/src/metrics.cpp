@@ -6,6 +6,8 @@
 // precision is about 150 lines.
 #include "basin/metrics.hpp"
 
+#include "basin/detail/bvh.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,6 +22,9 @@ namespace basin {
 namespace {
 
 using detail::BvhNode;
+using detail::ClosestPoint;
+using detail::SegmentBvh;
+using detail::TriangleBvh;
 
 constexpr int kLeafSize = 4;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -360,6 +365,8 @@ SurfaceComparison compare(const Mesh& reference, const Mesh& other, const Sample
 
 }  // namespace
 
+namespace detail {
+
 // ---- Closest points
 // --------------------------------------------------------------------------------------------
 
@@ -442,6 +449,8 @@ ClosestPoint SegmentBvh::closest_within(const Vec3& p, double bound) const {
 ClosestPoint SegmentBvh::closest(const Vec3& p) const {
   return closest_within(p, kInf);
 }
+
+}  // namespace detail
 
 // ---- Surface distance
 // -------------------------------------------------------------------------------------------
