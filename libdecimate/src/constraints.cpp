@@ -32,7 +32,8 @@ EdgeKind edge_kind(const Mesh& mesh, Mesh::EdgeHandle e, const Constraints& c, c
 }
 
 /// What OpenMesh's is_boundary(v), valence(v) and is_manifold(v) tell, in one walk around the outgoing
-/// halfedges with the kernel's inline accessors (the library calls cost a third of classify() at 1M faces).
+/// halfedges with the kernel's inline accessors (the library calls were a large part of classify(); see
+/// bench/README.md, Decimation).
 struct Fan {
   int valence = 0;
   bool first_border = true;   ///< the vertex's halfedge is a border halfedge, or there is none (is_boundary)

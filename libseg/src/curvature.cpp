@@ -110,7 +110,7 @@ double raw_edge_height(const Topology& t, int32_t e, HeightKind kind) {
   if (f0 < 0 || f1 < 0) return 0.0;
   switch (kind) {
     case HeightKind::kCovariance:
-      // Covariance of two unit normals: (n0 - n1)(n0 - n1)^T / 4, whose largest eigenvalue is |n0 - n1|^2 / 4.
+      // Covariance of two unit normals: (n0 - n1)(n0 - n1)^T / 4, largest eigenvalue |n0 - n1|^2 / 4.
       return (t.face_normal[f0] - t.face_normal[f1]).sqrnorm() / 4;
     case HeightKind::kDihedral:
       return t.edge_angle(e);
@@ -121,7 +121,8 @@ double raw_edge_height(const Topology& t, int32_t e, HeightKind kind) {
       // Floor the distance at half the edge length: across a sliver face the centroids nearly meet and the
       // angle, itself unreliable there, would be divided by almost nothing.
       const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
-      const double d = std::max((centroid(f0) - centroid(f1)).norm(), 0.5 * (t.position[a] - t.position[b]).norm());
+      const double d =
+          std::max((centroid(f0) - centroid(f1)).norm(), 0.5 * (t.position[a] - t.position[b]).norm());
       return d > 0 ? t.edge_angle(e) / d : 0.0;
     }
     case HeightKind::kConcave:
@@ -132,7 +133,8 @@ double raw_edge_height(const Topology& t, int32_t e, HeightKind kind) {
 }
 
 std::vector<double> raw_edge_heights(const Topology& t, HeightKind kind) {
-  if (kind == HeightKind::kConcave || kind == HeightKind::kConcaveDihedral) return concave_edge_height(t, kind);
+  if (kind == HeightKind::kConcave || kind == HeightKind::kConcaveDihedral)
+    return concave_edge_height(t, kind);
   std::vector<double> h(t.edge_count);
   for (int32_t e = 0; e < t.edge_count; ++e) h[e] = raw_edge_height(t, e, kind);
   return h;
@@ -171,7 +173,8 @@ void smooth_on_graph(const std::vector<int32_t>& offsets, const std::vector<int3
   }
 }
 
-void smooth_vertex_height(const Topology& t, std::vector<double>& h, int iterations, double feature_angle_deg) {
+void smooth_vertex_height(const Topology& t, std::vector<double>& h, int iterations,
+                          double feature_angle_deg) {
   if (iterations <= 0) return;
   smooth_on_graph(t.vv_offset, t.vv, feature_vertices(t, feature_angle_deg), h, iterations);
 }
@@ -187,8 +190,8 @@ double robust_max(const std::vector<double>& h, std::vector<double>& scratch) {
   const size_t k = std::min(n - 1, static_cast<size_t>(0.999 * static_cast<double>(n)));
   // The value at index k in ascending order is the smallest of the n - k largest. A min-heap of the largest
   // seen so far finds it in one pass in which almost every value is refused by one comparison with the
-  // heap's top (about 4 ms less than a selection over a copy at 500k values). An input in rising order
-  // would replace the top at every step: past a budget, the selection is used instead.
+  // heap's top, with no copy (faster than a selection over a copy; bench/README.md). An input in rising
+  // order would replace the top at every step: past a budget, the selection is used instead.
   const size_t m = n - k;
   std::vector<double> top(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(m));
   const auto above = std::greater<double>();

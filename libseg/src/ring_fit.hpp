@@ -9,13 +9,15 @@
 
 namespace basin::detail {
 
-/// A fit costs about 0.25 us, so it pays to share the vertices among threads from far fewer of them than the
-/// light per-element passes need (kParallelMinElements).
+/// A fit costs many times a light per-element pass (bench/README.md), so it pays to share the vertices among
+/// threads from far fewer of them than those passes need (kParallelMinElements).
 constexpr int32_t kParallelMinFits = 2048;
 
-/// Vertices per chunk dealt to a free thread: small enough that a small mesh still splits evenly, large enough
-/// that taking a chunk costs nothing beside fitting it.
-inline int32_t fit_chunk(int32_t vertex_count) { return std::clamp(vertex_count / 16, 256, 2048); }
+/// Vertices per chunk dealt to a free thread: small enough that a small mesh still splits evenly, large
+/// enough that taking a chunk costs nothing beside fitting it.
+inline int32_t fit_chunk(int32_t vertex_count) {
+  return std::clamp(vertex_count / 16, 256, 2048);
+}
 
 /// Sum of the face normals around v weighted by area (not normalised), each face's normal flipped where
 /// `sign` (per face, +1 or -1) says so: the frame normal of the fits.
@@ -29,15 +31,15 @@ inline Vec3 area_weighted_normal(const Topology& t, int32_t v, const int8_t* sig
 }
 
 /// Mean and Gaussian curvature of the fitted surface at the vertex, in units of the fit's length scale:
-/// multiply a curvature by `inv_scale` (K by its square) for mesh units. Signs follow the frame's normal: with
-/// the normal pointing out of a convex cap, H < 0 there.
+/// multiply a curvature by `inv_scale` (K by its square) for mesh units. Signs follow the frame's normal:
+/// with the normal pointing out of a convex cap, H < 0 there.
 struct RingCurvature {
   double H = 0, K = 0, inv_scale = 0;
 };
 
-/// Fits z = a x^2 + b xy + c y^2 + d x + e y to the 2-ring of a vertex in a frame whose z axis is a given unit
-/// normal. The linear terms absorb the error of that normal; H and K follow from the fundamental forms of the
-/// graph surface. One object per thread: it keeps a per-vertex stamp array.
+/// Fits z = a x^2 + b xy + c y^2 + d x + e y to the 2-ring of a vertex in a frame whose z axis is a given
+/// unit normal. The linear terms absorb the error of that normal; H and K follow from the fundamental forms
+/// of the graph surface. One object per thread: it keeps a per-vertex stamp array.
 class RingQuadricFit {
  public:
   /// `feature` marks crease vertices (see feature_vertices): from a vertex off a crease the 2-ring does not

@@ -13,8 +13,8 @@ namespace basin {
 namespace {
 [[maybe_unused]] constexpr int32_t kParallelMin = kParallelMinElements;  // unused without OpenMP
 constexpr uintptr_t kHuge = uintptr_t(2) << 20;
-// From 1 MB on, one or two 2 MB faults are cheaper than the 256-512 faults of 4 KB pages (about 4 us each on
-// the benchmark VM); per-vertex int arrays at 1M faces are 1.9 MB.
+// From 1 MB on, one or two 2 MB faults are cheaper than the 256-512 faults of 4 KB pages (what one costs:
+// bench/README.md); per-vertex int arrays at 1M faces are 1.9 MB.
 constexpr size_t kMinAdvised = size_t(1) << 20;
 
 // CSR rows from items (row, value) that `items(item)` produces by calling item(row, value) in a fixed order:
@@ -53,7 +53,7 @@ void fill_csr(int32_t rows, std::vector<int32_t>& offset, std::vector<int32_t>& 
 
 void advise_huge_pages(const void* data, size_t bytes) {
   // A 1M-face topology is about 150 MB of fresh memory; touched 4 KB at a time its page faults cost more than
-  // all of the arithmetic (bench/segment_bench, BM_Topology: 161 ms -> 53 ms with 2 MB pages).
+  // all of the arithmetic (bench/README.md, Segmentation: BM_Topology with and without 2 MB pages).
   if (bytes < kMinAdvised) return;
   // The advice covers every 2 MB page the array overlaps. Arrays below glibc's mmap threshold lie in the heap
   // side by side, and a page shared by two of them would otherwise be left to 4 KB faults at both of its ends
@@ -120,7 +120,8 @@ Topology build_topology(const Mesh& mesh) {
     t.edge_face[2 * e] = f0;
     t.edge_face[2 * e + 1] = f1;
     if (f0 >= 0 && f1 >= 0) {
-      t.edge_angles[e] = std::acos(std::clamp(OpenMesh::dot(t.face_normal[f0], t.face_normal[f1]), -1.0, 1.0));
+      t.edge_angles[e] =
+          std::acos(std::clamp(OpenMesh::dot(t.face_normal[f0], t.face_normal[f1]), -1.0, 1.0));
     }
   }
 

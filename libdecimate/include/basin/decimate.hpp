@@ -60,25 +60,22 @@ struct DecimateOptions {
   /// constraint planes along them (GH 1997, 6.2) and the curve's own deviation, which counts as the error of a
   /// collapse along a curve when it is larger than the surface error. The curve's deviation is exact (the
   /// largest distance of the input curve's vertices to the new chord); 0 treats curves like any surface point.
-  /// The default, 8, keeps the label boundaries of issue 3's figures: on the 6-label sphere at 2% (tests/
-  /// decimate_test.cpp) 0.994 of the boundary length within 0.1% of the diagonal; 6 keeps 0.942, 4 0.83.
+  /// The default, 8, keeps the label boundaries of issue 3's figures on the 6-label sphere at 2% (tests/
+  /// decimate_test.cpp); figures for it and other weights in bench/README.md, Decimation.
   double curve_weight = 8.0;
   /// The same for the deviation along a curve that is a crease (a feature edge under preserve, whether or not
   /// labels also part there), >= 0: the surface quadrics of a crease's two sides already pin it, so its
   /// deviation needs less weight than a label boundary on smooth surface, which only this term protects.
-  /// Fandisk with preserve and curve_weight 8 (Hausdorff over the diagonal at 10% / 2%; crease length kept at
-  /// 3%): weight 2: 6.7e-4 / 7.2e-3, 0.968; 3: 7.7e-4 / 7.2e-3, 0.981; 3.5: 7.7e-4 / 7.2e-3, 0.979
-  /// (meshoptimizer: 1.6e-3 / 7.5e-3). At 2% (258 faces) the figure is erratic in curve_weight: 10 gives 1.0e-2
-  /// with crease weight 2 and 4.9e-3 with 2.5.
+  /// The default, 3, kept fandisk's creases best under preserve among the weights tried (bench/README.md,
+  /// Decimation).
   double crease_weight = 3.0;
   /// A collapse along a curve that is not a crease (a label boundary on smooth surface, a border that may move)
   /// whose deviation stays within this fraction of the bounding-box diagonal counts that deviation unweighted:
   /// such boundaries are simplified as freely as the surface while they stay this close to their course, and
   /// only beyond it does curve_weight hold them back. >= 0; 0 weighs every curve collapse. The default, 0.1%,
-  /// is the tolerance the product promises boundaries are kept to (and basin compare measures them at). On the
-  /// 6-label sphere at 5% (tests/compare_test.cpp) it took preserve's Hausdorff error from 1.74x to 1.33x the
-  /// unconstrained run's, with every boundary still kept, when collapses were ranked by their mean error; ranked
-  /// by the summed error (curve weight 8, crease weight 3) it is 1.08x (2.20e-3 against 2.03e-3).
+  /// is the tolerance the product promises boundaries are kept to (and basin compare measures them at). It
+  /// brings preserve's Hausdorff error near the unconstrained run's with every boundary still kept (the
+  /// 6-label sphere at 5%, tests/compare_test.cpp; figures in bench/README.md, Decimation).
   double curve_tolerance = 0.001;
   /// A curve vertex where its curve turns more than this (degrees) never moves (see ConstraintOptions).
   double corner_angle_deg = 60.0;

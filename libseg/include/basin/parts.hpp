@@ -21,8 +21,8 @@ SegmentMode parse_segment_mode(const std::string& s);
 
 /// SegmentOptions{} with the mode's preset applied. kParts: height kConcave, smooth 20, threshold 0.05
 /// (used only when a threshold is asked for explicitly; otherwise automatic_region_count decides), every
-/// other field as SegmentOptions{}. 20-30 passes were best on a benchmark of human part segmentations
-/// (README, "Parts").
+/// other field as SegmentOptions{}. The smoothing was chosen on a benchmark of human part segmentations
+/// (bench/README.md, Parts).
 SegmentOptions mode_options(SegmentMode mode);
 
 /// The concave height (HeightKind::kConcave, as raw_vertex_height gives it) with the robust maxima (99.9th
@@ -68,12 +68,14 @@ int automatic_region_count(const MergeHierarchy& hierarchy, const PartCountOptio
 /// connected component when `concavity_ratio` (ConcaveHeights' concave_scale / convex_scale) is below
 /// options.min_concavity. A negative ratio means: compute it from seg's topology (one quadric pass).
 /// Returns the count asked of the cut.
-int cut_at_automatic_count(Segmentation& seg, const PartCountOptions& options = {}, double concavity_ratio = -1);
+int cut_at_automatic_count(Segmentation& seg, const PartCountOptions& options = {},
+                           double concavity_ratio = -1);
 
 /// segment(mesh, options), then cut_at_automatic_count: parts without knowing their count. `options` is
 /// usually mode_options(SegmentMode::kParts); its threshold and regions are not used. With kConcave on the
 /// vertex graph the heights and the concavity ratio come from one quadric pass.
-Segmentation segment_parts(const Mesh& mesh, const SegmentOptions& options = mode_options(SegmentMode::kParts),
+Segmentation segment_parts(const Mesh& mesh,
+                           const SegmentOptions& options = mode_options(SegmentMode::kParts),
                            const PartCountOptions& count = {});
 
 }  // namespace basin
