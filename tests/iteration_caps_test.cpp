@@ -14,10 +14,13 @@
 #include "basin/segment.hpp"
 #include "basin/shapes.hpp"
 #include "basin/watershed.hpp"
+#include "merge_naive.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
 namespace {
+
+using test::merge_naive;
 
 TEST(IterationCaps, WatershedRefusesNaNHeights) {
   const Graph g = test::path_graph(5);

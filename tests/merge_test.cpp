@@ -4,11 +4,13 @@
 #include <random>
 
 #include "basin/merge.hpp"
+#include "merge_naive.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
 namespace {
 
+using test::merge_naive;
 using test::path_graph;
 
 // Same partition of basins up to renaming (both are numbered by smallest basin id, so equal vectors).
