@@ -2,11 +2,6 @@
 // OpenMesh's Decimater (ModQuadricT + ModNormalFlippingT), each taking the same mesh to the same face count.
 // Counter "hausdorff": two-sided Hausdorff distance to the input over the input's bounding-box diagonal.
 #include <benchmark/benchmark.h>
-#include <meshoptimizer.h>
-
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
-#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 #include <fstream>
 #include <map>
@@ -17,6 +12,7 @@
 #include "basin/metrics.hpp"
 #include "basin/segment.hpp"
 #include "basin/shapes.hpp"
+#include "peers.hpp"
 
 namespace {
 
@@ -32,19 +28,7 @@ const basin::Mesh& input(int kind, int density) {
   return cache[{kind, density}] = kind == 0 ? basin::make_sphere(o).mesh : basin::make_cad_part(o).mesh;
 }
 
-// OpenMesh's Decimater (ModQuadricT + ModNormalFlippingT) to `faces`, garbage collected.
-void openmesh_decimate(basin::Mesh& mesh, size_t faces) {
-  {
-    OpenMesh::Decimater::DecimaterT<basin::Mesh> dec(mesh);
-    OpenMesh::Decimater::ModQuadricT<basin::Mesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<basin::Mesh>::Handle flipping;
-    dec.add(quadric);
-    dec.add(flipping);
-    dec.initialize();
-    dec.decimate_to_faces(0, faces);
-  }
-  mesh.garbage_collection();
-}
+using basin::bench::openmesh_decimate;
 
 void set_counters(benchmark::State& state, const basin::Mesh& in, const basin::Mesh& out) {
   basin::SampleOptions so;
@@ -72,19 +56,11 @@ void BM_Basin(benchmark::State& state) {
 
 void BM_Meshoptimizer(benchmark::State& state) {
   const basin::Mesh& in = input(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  const basin::MeshArrays a = basin::to_arrays(in);
-  std::vector<float> pos(a.positions.begin(), a.positions.end());
-  std::vector<unsigned> idx(a.triangles.begin(), a.triangles.end()), dst(idx.size());
+  const basin::bench::MeshoptInput mi = basin::bench::meshopt_input(in);
+  std::vector<unsigned> dst;
   size_t n = 0;
-  for (auto _ : state) {
-    float err = 0;
-    n = meshopt_simplify(dst.data(), idx.data(), idx.size(), pos.data(), a.vertex_count(), 3 * sizeof(float),
-                         idx.size() / 10, 1.0f, 0, &err);
-  }
-  basin::MeshArrays b;
-  b.positions = a.positions;
-  b.triangles.assign(dst.begin(), dst.begin() + static_cast<long>(n));
-  set_counters(state, in, basin::from_arrays(b));
+  for (auto _ : state) n = basin::bench::meshopt_run(mi, in.n_faces() / 10, dst);
+  set_counters(state, in, basin::bench::meshopt_output(in, mi, dst, n));
 }
 
 void BM_OpenMeshDecimater(benchmark::State& state) {
@@ -108,9 +84,9 @@ void Sizes(benchmark::internal::Benchmark* b) {
 
 // ---- quality on the shared meshes (issue 3's quality bars) ----
 
-const char* const kShared[] = {"fandisk.obj",     "rocker-arm.obj", "featuretype.off",   "chamfer-cube.off",
-                               "armadillo.obj",   "fertility.off",  "camelhead.off",     "stanford-bunny.obj",
-                               "nefertiti.obj"};
+const char* const kShared[] = {"fandisk.obj",      "rocker-arm.obj",     "featuretype.off",
+                               "chamfer-cube.off", "armadillo.obj",      "fertility.off",
+                               "camelhead.off",    "stanford-bunny.obj", "nefertiti.obj"};
 
 const basin::Mesh* shared(int i) {
   static std::map<int, basin::Mesh> cache;
@@ -122,16 +98,9 @@ const basin::Mesh* shared(int i) {
 }
 
 basin::Mesh meshopt_to(const basin::Mesh& in, size_t faces) {
-  const basin::MeshArrays a = basin::to_arrays(in);
-  std::vector<float> pos(a.positions.begin(), a.positions.end());
-  std::vector<unsigned> idx(a.triangles.begin(), a.triangles.end()), dst(idx.size());
-  float err = 0;
-  const size_t n = meshopt_simplify(dst.data(), idx.data(), idx.size(), pos.data(), a.vertex_count(),
-                                    3 * sizeof(float), 3 * faces, 1.0f, 0, &err);
-  basin::MeshArrays b;
-  b.positions = a.positions;
-  b.triangles.assign(dst.begin(), dst.begin() + static_cast<long>(n));
-  return basin::from_arrays(b);
+  const basin::bench::MeshoptInput mi = basin::bench::meshopt_input(in);
+  std::vector<unsigned> dst;
+  return basin::bench::meshopt_output(in, mi, dst, basin::bench::meshopt_run(mi, faces, dst));
 }
 
 // {shared mesh, percent of the faces kept}: basin (plain) and OpenMesh's Decimater to the same face count.
@@ -160,8 +129,8 @@ void BM_SharedPlain(benchmark::State& state) {
   state.SetLabel(kShared[state.range(0)]);
 }
 
-// {percent}: fandisk with preserve and the CLI's default segmentation (crease-merged), against meshoptimizer at
-// the same face count.
+// {percent}: fandisk with preserve and the CLI's default segmentation (crease-merged), against meshoptimizer
+// at the same face count.
 void BM_FandiskPreserve(benchmark::State& state) {
   const basin::Mesh* in = shared(0);
   if (!in) {
