@@ -12,10 +12,28 @@ foreach(src ${BASIN_BENCH_SOURCES})
   endforeach()
   basin_warnings(${name})
 endforeach()
-# The decimation peers (Debian packages), for the decimate bench only.
+# The decimation peers (Debian packages, called through peers.hpp): the decimate bench and the corpus table.
+find_package(meshoptimizer REQUIRED)
 if(TARGET decimate_bench)
-  find_package(meshoptimizer REQUIRED)
   target_link_libraries(decimate_bench PRIVATE meshoptimizer::meshoptimizer OpenMeshTools)
+endif()
+# bench/quality (issue 14): every corpus mesh of corpus.tsv decimated by basin and the peers to the same face
+# counts, measured, one table. A plain program, not a Google Benchmark binary; run it through the script
+# bench/quality.
+add_executable(quality quality.cpp)
+target_link_libraries(quality PRIVATE basin_seg basin_decimate basin_metrics basin_render meshoptimizer::meshoptimizer
+                                      OpenMeshTools)
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(quality PRIVATE OpenMP::OpenMP_CXX)
+endif()
+basin_warnings(quality)
+if(BASIN_BUILD_TESTS)
+  # One small generated mesh at one ratio, few samples: the CSV has its columns and one row per method.
+  add_test(NAME quality_smoke
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quality_smoke.sh $<TARGET_FILE:quality>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus_smoke.tsv ${CMAKE_CURRENT_BINARY_DIR}/quality_smoke)
+  set_tests_properties(quality_smoke PROPERTIES TIMEOUT 60)
 endif()
 # tinyobjloader (Debian), the OBJ reader the IO bench measures ours against.
 if(TARGET io_bench)

@@ -1,0 +1,704 @@
+// bench/quality: every corpus mesh (bench/corpus.tsv) taken to a few face ratios by basin (plain, lock,
+// preserve) and by the peers (meshoptimizer plain and with vertices split per region, OpenMesh's Decimater),
+// all to the same face count, each output measured against the input; one table as CSV and Markdown, with
+// summary lines that make issue 14's quality bars visible. Run through the wrapper script bench/quality.
+//
+// Labels are what `basin decimate --preserve-boundaries preserve` decimates with: the features-mode
+// segmentation, then the crease merge. Distances are fractions of the input's bounding-box diagonal; boundary
+// and crease keeping use basin compare's tolerance, spacing and crease angle (CompareOptions).
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "basin/compare.hpp"
+#include "basin/crease_merge.hpp"
+#include "basin/decimate.hpp"
+#include "basin/io.hpp"
+#include "basin/metrics.hpp"
+#include "basin/parts.hpp"
+#include "basin/segment.hpp"
+#include "basin/shapes.hpp"
+#include "bench_shapes.hpp"
+#include "peers.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using basin::Mesh;
+
+enum class Method { kPlain, kLock, kPreserve, kMeshopt, kMeshoptRegions, kOpenMesh };
+constexpr Method kAllMethods[] = {Method::kPlain,   Method::kLock,           Method::kPreserve,
+                                  Method::kMeshopt, Method::kMeshoptRegions, Method::kOpenMesh};
+constexpr Method kPeers[] = {Method::kMeshopt, Method::kMeshoptRegions, Method::kOpenMesh};
+
+const char* name_of(Method m) {
+  switch (m) {
+    case Method::kPlain:
+      return "plain";
+    case Method::kLock:
+      return "lock";
+    case Method::kPreserve:
+      return "preserve";
+    case Method::kMeshopt:
+      return "meshopt";
+    case Method::kMeshoptRegions:
+      return "meshopt-regions";
+    case Method::kOpenMesh:
+      return "openmesh";
+  }
+  return "?";
+}
+
+struct Args {
+  std::string manifest, shared, out = "bench/results";
+  std::vector<double> ratios{0.1, 0.02, 0.01};
+  std::string only;  ///< regex on the mesh name; empty: all
+  std::vector<Method> methods{std::begin(kAllMethods), std::end(kAllMethods)};
+  size_t samples = basin::SampleOptions{}.samples;
+  int threads = 0;
+  size_t max_faces = 0;  ///< 0: no limit
+};
+
+const char* const kUsage =
+    "usage: quality --manifest FILE [--shared DIR] [--out DIR] [--ratios 0.1,0.02,0.01] [--only REGEX]\n"
+    "               [--methods plain,lock,preserve,meshopt,meshopt-regions,openmesh] [--samples N]\n"
+    "               [--threads N] [--max-faces N]\n";
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(s);
+  while (std::getline(in, item, sep)) out.push_back(item);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+[[noreturn]] void usage_error(const std::string& what) {
+  std::cerr << "quality: " << what << "\n" << kUsage;
+  std::exit(2);
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (i + 1 >= argc) usage_error(flag + " needs a value");
+    const std::string value = argv[++i];
+    try {
+      if (flag == "--manifest") {
+        a.manifest = value;
+      } else if (flag == "--shared") {
+        a.shared = value;
+      } else if (flag == "--out") {
+        a.out = value;
+      } else if (flag == "--only") {
+        a.only = value;
+      } else if (flag == "--ratios") {
+        a.ratios.clear();
+        for (const std::string& r : split(value, ',')) a.ratios.push_back(std::stod(r));
+      } else if (flag == "--methods") {
+        a.methods.clear();
+        for (const std::string& m : split(value, ',')) {
+          bool known = false;
+          for (Method k : kAllMethods) {
+            if (m != name_of(k)) continue;
+            a.methods.push_back(k);
+            known = true;
+          }
+          if (!known) usage_error("unknown method '" + m + "'");
+        }
+      } else if (flag == "--samples") {
+        a.samples = std::stoul(value);
+      } else if (flag == "--threads") {
+        a.threads = std::stoi(value);
+      } else if (flag == "--max-faces") {
+        a.max_faces = std::stoul(value);
+      } else {
+        usage_error("unknown option " + flag);
+      }
+    } catch (const std::logic_error&) {
+      usage_error("bad value '" + value + "' for " + flag);
+    }
+  }
+  if (a.manifest.empty()) usage_error("--manifest is required");
+  if (a.shared.empty()) a.shared = (fs::path(a.manifest).parent_path() / ".." / ".." / "shared").string();
+  for (double r : a.ratios) {
+    if (!(r > 0 && r <= 1)) usage_error("every ratio must be in (0, 1]");
+  }
+  if (a.samples < 1) usage_error("--samples must be >= 1");
+  if (a.threads < 0 || a.threads > 1024) usage_error("--threads must be in [0, 1024]");
+  return a;
+}
+
+// ---- the corpus ----
+
+struct Entry {
+  std::string name, source, kind;
+};
+
+/// Lines of `name<TAB>source<TAB>kind`; '#' starts a comment line.
+std::vector<Entry> read_manifest(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read the manifest " + path);
+  std::vector<Entry> entries;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> f = split(line, '\t');
+    if (f.size() != 3) {
+      throw std::runtime_error(path + ":" + std::to_string(number) +
+                               ": want name, source and kind, tab-separated");
+    }
+    entries.push_back({f[0], f[1], f[2]});
+  }
+  return entries;
+}
+
+/// `shape:NAME:DENSITY[:irregular,rotate]`, `bench:NAME:FACES` or a path relative to the shared folder (kind
+/// `asset`: welded on load, as `basin --weld` does, since UV seams split its vertices). Returns false, with
+/// `skip` saying why, for a mesh that is not there or is over `max_faces`.
+bool load_entry(const Entry& e, const Args& a, Mesh& mesh, std::string& skip) {
+  const std::vector<std::string> f = split(e.source, ':');
+  if (f[0] == "shape" && (f.size() == 3 || f.size() == 4)) {
+    basin::ShapeOptions o;
+    o.density = std::stoi(f[2]);
+    if (f.size() == 4) {
+      for (const std::string& flag : split(f[3], ',')) {
+        if (flag == "irregular") {
+          o.irregular = true;
+        } else if (flag == "rotate") {
+          o.rotate = true;
+        } else {
+          throw std::runtime_error(e.name + ": unknown shape flag '" + flag + "'");
+        }
+      }
+    }
+    mesh = basin::make_shape(f[1], o).mesh;
+  } else if (f[0] == "bench" && f.size() == 3) {
+    const size_t faces = std::stoul(f[2]);
+    if (a.max_faces > 0 && faces > a.max_faces) {
+      skip = "over --max-faces";
+      return false;
+    }
+    mesh = basin::bench::irregular_shape(f[1], static_cast<int64_t>(faces));
+  } else {
+    const fs::path path = fs::path(a.shared) / e.source;
+    if (!fs::is_directory(path.parent_path())) {
+      skip = path.parent_path().string() + " is absent";
+      return false;
+    }
+    if (!fs::exists(path)) {
+      skip = path.string() + " is absent";
+      return false;
+    }
+    basin::LoadOptions lo;
+    lo.weld = e.kind == "asset";
+    mesh = basin::load_mesh(path.string(), lo).mesh;
+  }
+  if (a.max_faces > 0 && mesh.n_faces() > a.max_faces) {
+    skip = "over --max-faces";
+    return false;
+  }
+  return true;
+}
+
+// ---- one row of the table ----
+
+struct Row {
+  std::string mesh, kind;
+  size_t faces_in = 0, regions = 0;
+  double ratio = 0;
+  size_t target = 0;
+  Method method = Method::kPlain;
+  size_t faces = 0;
+  std::string stop;
+  basin::SurfaceComparison surface;
+  double crease_kept = NAN, boundary_kept = NAN;  ///< NaN: the input has no such curve
+  double seconds = 0;
+  std::string note;
+  bool ok = false;  ///< measured (false: the method or the measurement threw; `stop` says why)
+};
+
+/// What every method of one mesh is measured against.
+struct Reference {
+  const Mesh* mesh = nullptr;
+  std::vector<int32_t> labels;
+  size_t regions = 0;
+  std::vector<basin::Segment3> boundary, creases;
+  double tolerance = 0, spacing = 0;  ///< absolute
+};
+
+Reference make_reference(const Mesh& mesh) {
+  const basin::CompareOptions co;
+  Reference r;
+  r.mesh = &mesh;
+  basin::CreaseMergeReport merge;
+  r.labels = basin::merge_smooth_boundaries(
+      mesh, basin::segment(mesh, basin::mode_options(basin::SegmentMode::kFeatures)).face_labels,
+      co.crease_merge, &merge);
+  r.regions = merge.regions_after;
+  r.boundary = basin::label_boundary_segments(mesh, std::vector<int>(r.labels.begin(), r.labels.end()));
+  r.creases = basin::sharp_edge_segments(mesh, co.crease_angle_deg);
+  const double diagonal = basin::bbox_diagonal(mesh);
+  r.tolerance = co.boundary_tolerance * diagonal;
+  r.spacing = co.boundary_spacing * diagonal;
+  return r;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+const char* peer_stop(size_t faces, size_t target) {
+  return faces <= target ? "target reached" : "stopped short";
+}
+
+/// Runs `method` to `target` faces; fills faces, stop, seconds and note, and returns the output to measure.
+Mesh run_method(const Reference& ref, Method method, size_t target, double ratio, int threads, Row& row) {
+  const Mesh& in = *ref.mesh;
+  Mesh out;
+  switch (method) {
+    case Method::kPlain:
+    case Method::kLock:
+    case Method::kPreserve: {
+      basin::DecimateOptions o;
+      o.ratio = ratio;
+      o.target_faces = target;
+      o.threads = threads;
+      if (method != Method::kPlain) {
+        o.policy = method == Method::kLock ? basin::BoundaryPolicy::kLock : basin::BoundaryPolicy::kPreserve;
+        o.face_labels = ref.labels;
+      }
+      out = in;
+      const auto t0 = std::chrono::steady_clock::now();
+      const basin::DecimateReport r = basin::decimate(out, o);
+      row.seconds = seconds_since(t0);
+      row.faces = r.faces_after;
+      row.stop = basin::to_string(r.stop);
+      break;
+    }
+    case Method::kMeshopt:
+    case Method::kMeshoptRegions: {
+      const basin::bench::MeshoptInput mi = method == Method::kMeshopt
+                                                ? basin::bench::meshopt_input(in)
+                                                : basin::bench::meshopt_input_split(in, ref.labels);
+      std::vector<unsigned> dst(mi.indices.size());
+      const auto t0 = std::chrono::steady_clock::now();
+      const size_t n = basin::bench::meshopt_run(mi, target, dst);
+      row.seconds = seconds_since(t0);
+      row.faces = n / 3;
+      row.stop = peer_stop(row.faces, target);
+      basin::BuildReport built;
+      out = basin::bench::meshopt_output(in, mi, dst, n, &built);
+      if (built.nonmanifold_faces + built.degenerate_faces > 0) {
+        row.note = std::to_string(built.nonmanifold_faces + built.degenerate_faces) +
+                   " non-manifold or degenerate faces left out of the measurement";
+      }
+      break;
+    }
+    case Method::kOpenMesh: {
+      out = in;
+      const auto t0 = std::chrono::steady_clock::now();
+      basin::bench::openmesh_decimate(out, target);
+      row.seconds = seconds_since(t0);
+      row.faces = out.n_faces();
+      row.stop = peer_stop(row.faces, target);
+      break;
+    }
+  }
+  return out;
+}
+
+void measure(const Reference& ref, const Mesh& out, size_t samples, Row& row) {
+  basin::SampleOptions so;
+  so.samples = samples;
+  row.surface = basin::compare_surfaces(*ref.mesh, out, so);
+  const std::vector<basin::Segment3> edges = basin::mesh_edge_segments(out);
+  if (!ref.boundary.empty()) {
+    row.boundary_kept =
+        basin::boundary_keeping(ref.boundary, edges, ref.tolerance, ref.spacing).kept_fraction;
+  }
+  if (!ref.creases.empty()) {
+    row.crease_kept = basin::boundary_keeping(ref.creases, edges, ref.tolerance, ref.spacing).kept_fraction;
+  }
+  row.ok = true;
+}
+
+// ---- output ----
+
+/// `x` to `digits` significant digits (`fixed_point`: digits after the point); `missing` when not finite.
+std::string format(double x, int digits, bool fixed_point, const char* missing) {
+  if (!std::isfinite(x)) return missing;
+  std::ostringstream s;
+  if (fixed_point) s << std::fixed;
+  s << std::setprecision(digits) << x;
+  return s.str();
+}
+std::string num(double x, int digits = 4) {
+  return format(x, digits, false, "");
+}
+std::string percent(double fraction) {
+  return format(fraction * 100, 3, false, "n/a");
+}
+std::string fixed(double x, int digits) {
+  return format(x, digits, true, "n/a");
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+const char* const kCsvHeader =
+    "mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,"
+    "rms,"
+    "rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,seconds,note";
+
+std::string csv(const std::vector<Row>& rows) {
+  std::ostringstream s;
+  s << kCsvHeader << "\n";
+  for (const Row& r : rows) {
+    const basin::DistanceReport& d = r.surface.distance;
+    const bool m = r.ok;
+    s << csv_field(r.mesh) << "," << r.kind << "," << r.faces_in << "," << r.regions << "," << r.ratio << ","
+      << r.target << "," << name_of(r.method) << "," << r.faces << "," << csv_field(r.stop) << ","
+      << (m ? num(d.hausdorff, 6) : "") << "," << (m ? num(d.forward.max, 6) : "") << ","
+      << (m ? num(d.backward.max, 6) : "") << "," << (m ? num(d.rms, 6) : "") << ","
+      << (m ? num(d.forward.rms, 6) : "") << "," << (m ? num(d.backward.rms, 6) : "") << ","
+      << (m ? num(r.surface.normals.mean_deg) : "") << "," << (m ? num(r.surface.normals.p95_deg) : "") << ","
+      << (m ? num(r.crease_kept) : "") << "," << (m ? num(r.boundary_kept) : "") << "," << num(r.seconds)
+      << "," << csv_field(r.note) << "\n";
+  }
+  return s.str();
+}
+
+std::string markdown_table(const std::vector<Row>& rows) {
+  std::ostringstream s;
+  s << "| mesh | faces | ratio | target | method | faces reached | stop | Hausdorff % (in→out / out→in) | "
+       "RMS % (in→out / out→in) | normal dev. mean / p95 (°) | crease kept | boundary kept | time (s) |\n"
+    << "|---|---:|---:|---:|---|---:|---|---|---|---|---:|---:|---:|\n";
+  for (const Row& r : rows) {
+    const basin::DistanceReport& d = r.surface.distance;
+    s << "| " << r.mesh << " | " << r.faces_in << " | " << r.ratio << " | " << r.target << " | "
+      << name_of(r.method) << " | " << r.faces << " | " << r.stop
+      << (r.note.empty() ? "" : " (" + r.note + ")");
+    if (r.ok) {
+      s << " | " << percent(d.hausdorff) << " (" << percent(d.forward.max) << " / " << percent(d.backward.max)
+        << ") | " << percent(d.rms) << " (" << percent(d.forward.rms) << " / " << percent(d.backward.rms)
+        << ") | " << fixed(r.surface.normals.mean_deg, 2) << " / " << fixed(r.surface.normals.p95_deg, 1)
+        << " | " << fixed(r.crease_kept, 3) << " | " << fixed(r.boundary_kept, 3);
+    } else {
+      s << " | | | | | ";
+    }
+    s << " | " << fixed(r.seconds, 3) << " |\n";
+  }
+  return s.str();
+}
+
+// ---- summary: issue 14's bars, cell by cell ----
+
+/// Issue 14 judges the cells (mesh, ratio) whose target is at least this many faces.
+constexpr size_t kMinJudgedTarget = 100;
+/// Hausdorff distances below this fraction of the diagonal count as this in ratios (an exact output).
+constexpr double kHausdorffFloor = 1e-7;
+
+struct Cell {
+  std::string mesh;
+  double ratio = 0;
+  size_t target = 0;
+  std::map<Method, const Row*> rows;  ///< the methods that ran and were measured
+};
+
+double hausdorff(const Row* r) {
+  return std::max(r->surface.distance.hausdorff, kHausdorffFloor);
+}
+
+std::string cell_name(const Cell& c) {
+  return c.mesh + " @ " + num(c.ratio * 100, 3) + "%";
+}
+
+/// "K of N" and, when K > 0, the first few cells named.
+std::string count_of(const std::vector<std::string>& failing, size_t total) {
+  std::ostringstream s;
+  s << failing.size() << " of " << total;
+  if (!failing.empty()) {
+    s << " (";
+    for (size_t i = 0; i < failing.size() && i < 8; ++i) s << (i ? ", " : "") << failing[i];
+    if (failing.size() > 8) s << ", ...";
+    s << ")";
+  }
+  return s.str();
+}
+
+/// Geometric mean, worst value and its cell of `values` (one per cell); "n/a" for none.
+std::string geomean_worst(const std::vector<std::pair<double, std::string>>& values) {
+  if (values.empty()) return "n/a (no cell)";
+  double log_sum = 0;
+  size_t worst = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    log_sum += std::log(values[i].first);
+    if (values[i].first > values[worst].first) worst = i;
+  }
+  return "geomean " + fixed(std::exp(log_sum / static_cast<double>(values.size())), 3) + ", worst " +
+         fixed(values[worst].first, 3) + " (" + values[worst].second + ") over " +
+         std::to_string(values.size()) + " cells";
+}
+
+std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::vector<double>& ratios) {
+  std::vector<Cell> cells;
+  size_t small = 0;
+  for (const Row& r : rows) {
+    if (cells.empty() || cells.back().mesh != r.mesh || cells.back().ratio != r.ratio) {
+      cells.push_back({r.mesh, r.ratio, r.target, {}});
+      if (r.target < kMinJudgedTarget) ++small;
+    }
+    if (r.ok) cells.back().rows[r.method] = &r;
+  }
+  std::vector<Cell> judged;
+  for (const Cell& c : cells) {
+    if (c.target >= kMinJudgedTarget) judged.push_back(c);
+  }
+  std::vector<std::string> lines;
+  lines.push_back(std::to_string(judged.size()) + " cells (mesh, ratio) with a target of " +
+                  std::to_string(kMinJudgedTarget) + "+ faces are judged; " + std::to_string(small) +
+                  " smaller ones are in the table only.");
+
+  // Each method's Hausdorff over the best peer's in the same cell.
+  for (Method m : kAllMethods) {
+    std::vector<std::pair<double, std::string>> v;
+    std::vector<std::string> worse;
+    for (const Cell& c : judged) {
+      double best = INFINITY;
+      for (Method p : kPeers) {
+        if (c.rows.count(p)) best = std::min(best, hausdorff(c.rows.at(p)));
+      }
+      if (!c.rows.count(m) || !std::isfinite(best)) continue;
+      v.emplace_back(hausdorff(c.rows.at(m)) / best, cell_name(c));
+      if (v.back().first > 1) worse.push_back(cell_name(c));
+    }
+    if (v.empty()) continue;
+    lines.push_back(std::string(name_of(m)) + ": Hausdorff / best peer's: " + geomean_worst(v) +
+                    "; above the best peer in " + count_of(worse, v.size()));
+  }
+
+  auto both = [](const Cell& c, Method a, Method b) { return c.rows.count(a) && c.rows.count(b); };
+  // preserve over plain, per ratio, against the bar (1.25 at 10% and 2%, 1.5 below).
+  for (double ratio : ratios) {
+    const double bar = ratio >= 0.02 - 1e-12 ? 1.25 : 1.5;
+    std::vector<std::pair<double, std::string>> v;
+    std::vector<std::string> over;
+    for (const Cell& c : judged) {
+      if (c.ratio != ratio || !both(c, Method::kPreserve, Method::kPlain)) continue;
+      v.emplace_back(hausdorff(c.rows.at(Method::kPreserve)) / hausdorff(c.rows.at(Method::kPlain)), c.mesh);
+      if (v.back().first > bar) over.push_back(c.mesh);
+    }
+    if (v.empty()) continue;
+    lines.push_back("preserve / plain Hausdorff at " + num(ratio * 100, 3) + "%: " + geomean_worst(v) +
+                    "; above " + fixed(bar, 2) + " in " + count_of(over, v.size()));
+  }
+
+  // preserve reaches the target: at most 1% of it plus 2 faces above.
+  {
+    std::vector<std::string> short_of;
+    size_t n = 0;
+    for (const Cell& c : judged) {
+      if (!c.rows.count(Method::kPreserve)) continue;
+      ++n;
+      const Row* r = c.rows.at(Method::kPreserve);
+      if (static_cast<double>(r->faces) > static_cast<double>(c.target) * 1.01 + 2) {
+        short_of.push_back(cell_name(c) + ": " + std::to_string(r->faces) + "/" + std::to_string(c.target));
+      }
+    }
+    if (n > 0)
+      lines.push_back("preserve more than 1% + 2 faces above the target in " + count_of(short_of, n));
+  }
+
+  // Curves preserve keeps, against plain's.
+  for (const bool crease : {true, false}) {
+    std::vector<std::string> below;
+    size_t n = 0;
+    for (const Cell& c : judged) {
+      if (!both(c, Method::kPreserve, Method::kPlain)) continue;
+      const double p =
+          crease ? c.rows.at(Method::kPreserve)->crease_kept : c.rows.at(Method::kPreserve)->boundary_kept;
+      const double q =
+          crease ? c.rows.at(Method::kPlain)->crease_kept : c.rows.at(Method::kPlain)->boundary_kept;
+      if (!std::isfinite(p) || !std::isfinite(q)) continue;
+      ++n;
+      if (p < q - 1e-9) below.push_back(cell_name(c) + ": " + fixed(p, 3) + " < " + fixed(q, 3));
+    }
+    if (n > 0) {
+      lines.push_back(std::string("preserve's ") + (crease ? "crease" : "boundary") +
+                      " kept below plain's in " + count_of(below, n));
+    }
+  }
+  {
+    std::vector<std::string> below;
+    size_t n = 0;
+    for (const Cell& c : judged) {
+      if (std::abs(c.ratio - 0.1) > 1e-12 || !c.rows.count(Method::kPreserve)) continue;
+      const double k = c.rows.at(Method::kPreserve)->boundary_kept;
+      if (!std::isfinite(k)) continue;
+      ++n;
+      if (k < 0.99) below.push_back(cell_name(c) + ": " + fixed(k, 3));
+    }
+    if (n > 0) lines.push_back("preserve's boundary kept below 0.99 at 10% in " + count_of(below, n));
+  }
+
+  // plain against OpenMesh's Decimater, cell by cell.
+  {
+    std::vector<std::string> worse;
+    size_t n = 0;
+    for (const Cell& c : judged) {
+      if (!both(c, Method::kPlain, Method::kOpenMesh)) continue;
+      ++n;
+      const double ratio = hausdorff(c.rows.at(Method::kPlain)) / hausdorff(c.rows.at(Method::kOpenMesh));
+      if (ratio > 1) worse.push_back(cell_name(c) + ": " + fixed(ratio, 2) + "x");
+    }
+    if (n > 0) lines.push_back("plain's Hausdorff above OpenMesh's in " + count_of(worse, n));
+  }
+  size_t failed = 0;
+  for (const Row& r : rows) failed += r.ok ? 0 : 1;
+  if (failed > 0)
+    lines.push_back(std::to_string(failed) + " runs failed or were not measured (see the stop column)");
+  return lines;
+}
+
+void write_atomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse_args(argc, argv);
+#ifdef _OPENMP
+  if (a.threads > 0) omp_set_num_threads(a.threads);
+#endif
+  // The wrapper script says how it was called (its defaults are not the user's words).
+  std::string command = std::getenv("BASIN_QUALITY_COMMAND") ? std::getenv("BASIN_QUALITY_COMMAND") : argv[0];
+  if (!std::getenv("BASIN_QUALITY_COMMAND")) {
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Row> rows;
+  std::vector<std::string> skipped;
+  size_t meshes = 0;
+  try {
+    const std::regex only(a.only.empty() ? ".*" : a.only);
+    std::set<std::string> told;
+    for (const Entry& e : read_manifest(a.manifest)) {
+      if (!std::regex_search(e.name, only)) continue;
+      Mesh mesh;
+      std::string skip;
+      if (!load_entry(e, a, mesh, skip)) {
+        if (told.insert(skip).second) std::cerr << "quality: skipping " << e.name << ": " << skip << "\n";
+        skipped.push_back(e.name + " (" + skip + ")");
+        continue;
+      }
+      ++meshes;
+      const auto t_mesh = std::chrono::steady_clock::now();
+      const Reference ref = make_reference(mesh);
+      std::cerr << e.name << ": " << mesh.n_faces() << " faces, " << ref.regions << " regions\n";
+      for (double ratio : a.ratios) {
+        const size_t target = std::max<size_t>(
+            1, static_cast<size_t>(std::llround(ratio * static_cast<double>(mesh.n_faces()))));
+        for (Method m : a.methods) {
+          Row row;
+          row.mesh = e.name;
+          row.kind = e.kind;
+          row.faces_in = mesh.n_faces();
+          row.regions = ref.regions;
+          row.ratio = ratio;
+          row.target = target;
+          row.method = m;
+          Mesh out;
+          try {
+            out = run_method(ref, m, target, ratio, a.threads, row);
+          } catch (const std::exception& ex) {
+            row.stop = std::string("failed: ") + ex.what();
+          }
+          try {
+            if (row.stop.rfind("failed", 0) != 0) measure(ref, out, a.samples, row);
+          } catch (const std::exception& ex) {
+            row.note = std::string("not measured: ") + ex.what();
+          }
+          std::cerr << "  " << ratio << " " << name_of(m) << ": " << row.faces << " faces, Hausdorff "
+                    << (row.ok ? percent(row.surface.distance.hausdorff) + "%" : row.stop + " " + row.note)
+                    << ", " << fixed(row.seconds, 3) << " s\n";
+          rows.push_back(std::move(row));
+        }
+      }
+      std::cerr << "  (" << fixed(seconds_since(t_mesh), 1) << " s)\n";
+    }
+  } catch (const std::exception& ex) {
+    std::cerr << "quality: " << ex.what() << "\n";
+    return 1;
+  }
+  const double wall = seconds_since(start);
+  const std::vector<std::string> summary = summary_lines(rows, a.ratios);
+
+  std::ostringstream md;
+  const basin::CompareOptions co;
+  md << "# Quality on the corpus\n\n"
+     << "`" << command << "`, " << utc_now() << ", " << meshes << " meshes, " << fixed(wall, 0)
+     << " s wall.\n\n"
+     << "Distances in percent of the input's bounding-box diagonal, " << a.samples
+     << " area-weighted samples each way; *in→out* from samples on the input. Normal deviation: at the "
+        "input's "
+        "samples. *Crease kept*: length fraction of the input's edges sharper than "
+     << co.crease_angle_deg << "° within " << co.boundary_tolerance * 100
+     << "% of the diagonal of an output edge; *boundary kept* the same for the region boundaries basin "
+        "decimates with (features segmentation + crease merge, as `basin decimate --preserve-boundaries`). "
+        "Time: the decimation call alone, wall seconds.\n";
+  if (!skipped.empty()) {
+    md << "\nSkipped:";
+    for (const std::string& s : skipped) md << " " << s << ";";
+    md << "\n";
+  }
+  md << "\n## Summary\n\n";
+  for (const std::string& line : summary) md << "- " << line << "\n";
+  md << "\n## Table\n\n" << markdown_table(rows);
+
+  fs::create_directories(a.out);
+  write_atomic(fs::path(a.out) / "quality.csv", csv(rows));
+  write_atomic(fs::path(a.out) / "quality.md", md.str());
+  for (const std::string& line : summary) std::cout << line << "\n";
+  std::cout << rows.size() << " rows, " << meshes << " meshes, " << fixed(wall, 1) << " s -> "
+            << (fs::path(a.out) / "quality.md").string() << ", quality.csv\n";
+  return 0;
+}

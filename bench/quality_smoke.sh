@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# ctest quality_smoke: runs `quality` on corpus_smoke.tsv at one ratio and checks the CSV's header and rows.
+# Usage: quality_smoke.sh QUALITY_BINARY MANIFEST OUT_DIR
+set -euo pipefail
+quality=$1 manifest=$2 out=$3
+rm -rf "$out"
+"$quality" --manifest "$manifest" --out "$out" --ratios 0.1 --samples 2000 >"$out.log" 2>&1 || {
+  cat "$out.log"
+  exit 1
+}
+csv=$out/quality.csv
+want='mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,rms,rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,seconds,note'
+got=$(head -n 1 "$csv")
+[[ $got == "$want" ]] || { echo "CSV header: $got"; echo "expected:   $want"; exit 1; }
+rows=$(tail -n +2 "$csv" | wc -l)
+[[ $rows == 6 ]] || { echo "expected 6 rows (one per method), got $rows"; cat "$csv"; exit 1; }
+for method in plain lock preserve meshopt meshopt-regions openmesh; do
+  # Each method measured: a Hausdorff distance in column 10.
+  awk -F, -v m="$method" '$7 == m && $10 != "" { found = 1 } END { exit !found }' "$csv" ||
+    { echo "no measured row for $method"; cat "$csv"; exit 1; }
+done
+grep -q '^## Summary' "$out/quality.md" || { echo "no summary in quality.md"; exit 1; }
+echo "quality_smoke: ok"
