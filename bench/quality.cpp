@@ -602,6 +602,47 @@ std::string utc_now() {
   return buf;
 }
 
+/// What the run has so far, and writes it (CSV and Markdown) into `args.out`. Called after every mesh, so a
+/// run stopped early leaves the table of the meshes it finished (`complete` false says so in the heading).
+struct Progress {
+  explicit Progress(const Args& a) : args(a) {}
+  const Args& args;
+  std::string command;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  std::vector<Row> rows;
+  std::vector<std::string> skipped;
+  size_t meshes = 0;
+
+  std::vector<std::string> write(bool complete) const {
+    const double wall = seconds_since(start);
+    const std::vector<std::string> summary = summary_lines(rows, args.ratios);
+    std::ostringstream md;
+    const basin::CompareOptions co;
+    md << "# Quality on the corpus\n\n"
+       << "`" << command << "`, " << utc_now() << ", " << meshes << " meshes, " << fixed(wall, 0) << " s wall"
+       << (complete ? "" : " (partial: the run goes on or was stopped)") << ".\n\n"
+       << "Distances in percent of the input's bounding-box diagonal, " << args.samples
+       << " area-weighted samples each way; *in→out* from samples on the input. Normal deviation: at the "
+          "input's samples. *Crease kept*: length fraction of the input's edges sharper than "
+       << co.crease_angle_deg << "° within " << co.boundary_tolerance * 100
+       << "% of the diagonal of an output edge; *boundary kept* the same for the region boundaries basin "
+          "decimates with (features segmentation + crease merge, as `basin decimate --preserve-boundaries`). "
+          "Time: the decimation call alone, wall seconds.\n";
+    if (!skipped.empty()) {
+      md << "\nSkipped:";
+      for (const std::string& s : skipped) md << " " << s << ";";
+      md << "\n";
+    }
+    md << "\n## Summary\n\n";
+    for (const std::string& line : summary) md << "- " << line << "\n";
+    md << "\n## Table\n\n" << markdown_table(rows);
+    fs::create_directories(args.out);
+    write_atomic(fs::path(args.out) / "quality.csv", csv(rows));
+    write_atomic(fs::path(args.out) / "quality.md", md.str());
+    return summary;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -610,14 +651,12 @@ int main(int argc, char** argv) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
 #endif
   // The wrapper script says how it was called (its defaults are not the user's words).
-  std::string command = std::getenv("BASIN_QUALITY_COMMAND") ? std::getenv("BASIN_QUALITY_COMMAND") : argv[0];
-  if (!std::getenv("BASIN_QUALITY_COMMAND")) {
-    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  Progress run{a};
+  const char* given = std::getenv("BASIN_QUALITY_COMMAND");
+  run.command = given ? given : argv[0];
+  if (!given) {
+    for (int i = 1; i < argc; ++i) run.command += std::string(" ") + argv[i];
   }
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<Row> rows;
-  std::vector<std::string> skipped;
-  size_t meshes = 0;
   try {
     const std::regex only(a.only.empty() ? ".*" : a.only);
     std::set<std::string> told;
@@ -627,10 +666,10 @@ int main(int argc, char** argv) {
       std::string skip;
       if (!load_entry(e, a, mesh, skip)) {
         if (told.insert(skip).second) std::cerr << "quality: skipping " << e.name << ": " << skip << "\n";
-        skipped.push_back(e.name + " (" + skip + ")");
+        run.skipped.push_back(e.name + " (" + skip + ")");
         continue;
       }
-      ++meshes;
+      ++run.meshes;
       const auto t_mesh = std::chrono::steady_clock::now();
       const Reference ref = make_reference(mesh);
       std::cerr << e.name << ": " << mesh.n_faces() << " faces, " << ref.regions << " regions\n";
@@ -660,45 +699,19 @@ int main(int argc, char** argv) {
           std::cerr << "  " << ratio << " " << name_of(m) << ": " << row.faces << " faces, Hausdorff "
                     << (row.ok ? percent(row.surface.distance.hausdorff) + "%" : row.stop + " " + row.note)
                     << ", " << fixed(row.seconds, 3) << " s\n";
-          rows.push_back(std::move(row));
+          run.rows.push_back(std::move(row));
         }
       }
       std::cerr << "  (" << fixed(seconds_since(t_mesh), 1) << " s)\n";
+      run.write(false);
     }
   } catch (const std::exception& ex) {
     std::cerr << "quality: " << ex.what() << "\n";
     return 1;
   }
-  const double wall = seconds_since(start);
-  const std::vector<std::string> summary = summary_lines(rows, a.ratios);
-
-  std::ostringstream md;
-  const basin::CompareOptions co;
-  md << "# Quality on the corpus\n\n"
-     << "`" << command << "`, " << utc_now() << ", " << meshes << " meshes, " << fixed(wall, 0)
-     << " s wall.\n\n"
-     << "Distances in percent of the input's bounding-box diagonal, " << a.samples
-     << " area-weighted samples each way; *in→out* from samples on the input. Normal deviation: at the "
-        "input's "
-        "samples. *Crease kept*: length fraction of the input's edges sharper than "
-     << co.crease_angle_deg << "° within " << co.boundary_tolerance * 100
-     << "% of the diagonal of an output edge; *boundary kept* the same for the region boundaries basin "
-        "decimates with (features segmentation + crease merge, as `basin decimate --preserve-boundaries`). "
-        "Time: the decimation call alone, wall seconds.\n";
-  if (!skipped.empty()) {
-    md << "\nSkipped:";
-    for (const std::string& s : skipped) md << " " << s << ";";
-    md << "\n";
-  }
-  md << "\n## Summary\n\n";
-  for (const std::string& line : summary) md << "- " << line << "\n";
-  md << "\n## Table\n\n" << markdown_table(rows);
-
-  fs::create_directories(a.out);
-  write_atomic(fs::path(a.out) / "quality.csv", csv(rows));
-  write_atomic(fs::path(a.out) / "quality.md", md.str());
+  const std::vector<std::string> summary = run.write(true);
   for (const std::string& line : summary) std::cout << line << "\n";
-  std::cout << rows.size() << " rows, " << meshes << " meshes, " << fixed(wall, 1) << " s -> "
-            << (fs::path(a.out) / "quality.md").string() << ", quality.csv\n";
+  std::cout << run.rows.size() << " rows, " << run.meshes << " meshes, " << fixed(seconds_since(run.start), 1)
+            << " s -> " << (fs::path(a.out) / "quality.md").string() << ", quality.csv\n";
   return 0;
 }
