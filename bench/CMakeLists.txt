@@ -21,12 +21,8 @@ endif()
 # counts, measured, one table. A plain program, not a Google Benchmark binary; run it through the script
 # bench/quality.
 add_executable(quality quality.cpp)
-target_link_libraries(quality PRIVATE basin_seg basin_decimate basin_metrics basin_render meshoptimizer::meshoptimizer
-                                      OpenMeshTools)
-find_package(OpenMP)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(quality PRIVATE OpenMP::OpenMP_CXX)
-endif()
+target_link_libraries(quality PRIVATE basin_seg basin_decimate basin_io basin_metrics basin_render
+                                      meshoptimizer::meshoptimizer OpenMeshTools ${BASIN_OPENMP})
 basin_warnings(quality)
 if(BASIN_BUILD_TESTS)
   # One small generated mesh at one ratio, few samples: the CSV has its columns and one row per method.
