@@ -34,9 +34,21 @@ void refuse_overwrite(const std::string& input, const std::string& output) {
 
 void ensure_dir(const std::string& dir) {
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw UsageError(dir + ": exists and is not a directory");
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw UsageError(dir + ": exists and is not a directory");
   fs::create_directories(dir, ec);
   if (ec) throw IoError(IoError::Kind::kWrite, dir, "cannot create directory (" + ec.message() + ")");
+}
+
+void add_shape_flags(CLI::App& sub, int& density, uint32_t& seed, const std::string& when) {
+  const std::string lower = when.empty() ? "G" : "g";
+  sub.add_option("--density", density, when + lower + "rid cells per unit side")
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, kShapeDensity));
+  sub.add_option("--seed", seed,
+                 when + (when.empty() ? "S" : "s") + "eed of the irregular triangulation and rotation")
+      ->capture_default_str()
+      ->check(in_range(OptionType::kInteger, kSeeds));
 }
 
 CLI::Validator in_range(OptionType type, const OptionRange& range) {
@@ -80,12 +92,13 @@ CLI::Validator image_size_check() {
 void SegmentFlags::add_to(CLI::App& app) {
   app_ = &app;
   const SegmentOptions parts = mode_options(SegmentMode::kParts);
-  app.add_option("--mode", mode,
-                 "Preset: features (every crease a boundary, for decimation: the defaults shown here) or parts "
-                 "(concave folds only, the minima rule: height " +
-                     std::string(to_string(parts.height)) + ", smooth " + std::to_string(parts.smooth) +
-                     ", and the part count chosen automatically unless --regions or --threshold is given). "
-                     "Flags given override the preset")
+  app.add_option(
+         "--mode", mode,
+         "Preset: features (every crease a boundary, for decimation: the defaults shown here) or parts "
+         "(concave folds only, the minima rule: height " +
+             std::string(to_string(parts.height)) + ", smooth " + std::to_string(parts.smooth) +
+             ", and the part count chosen automatically unless --regions or --threshold is given). "
+             "Flags given override the preset")
       ->capture_default_str();
   for (const auto& row : segment_option_table()) add_table_option(app, row, values);
 }
@@ -148,12 +161,24 @@ Rgb region_colour(int region) {
   const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   double r, g, b;
   switch (i % 6) {
-    case 0: r = v, g = t, b = p; break;
-    case 1: r = q, g = v, b = p; break;
-    case 2: r = p, g = v, b = t; break;
-    case 3: r = p, g = q, b = v; break;
-    case 4: r = t, g = p, b = v; break;
-    default: r = v, g = p, b = q; break;
+    case 0:
+      r = v, g = t, b = p;
+      break;
+    case 1:
+      r = q, g = v, b = p;
+      break;
+    case 2:
+      r = p, g = v, b = t;
+      break;
+    case 3:
+      r = p, g = q, b = v;
+      break;
+    case 4:
+      r = t, g = p, b = v;
+      break;
+    default:
+      r = v, g = p, b = q;
+      break;
   }
   return {static_cast<uint8_t>(std::lround(r * 255)), static_cast<uint8_t>(std::lround(g * 255)),
           static_cast<uint8_t>(std::lround(b * 255))};
@@ -177,11 +202,17 @@ std::string segmentation_json(const Segmentation& seg, const SegmentOptions& o, 
   j["vertices"] = seg.vertex_labels.size();
   j["mode"] = to_string(mode);
   j["automatic_regions"] = automatic_regions;
-  j["options"] = {{"height", to_string(o.height)},   {"graph", to_string(o.graph)},
-                  {"graph_used", to_string(seg.graph_kind)}, {"threshold", o.threshold}, {"min_depth", o.min_depth},
-                  {"effective_threshold", seg.effective_threshold}, {"height_range", seg.height_range},
-                  {"regions", o.regions},            {"flat", o.flat},
-                  {"smooth", o.smooth},              {"feature_angle", o.feature_angle_deg},
+  j["options"] = {{"height", to_string(o.height)},
+                  {"graph", to_string(o.graph)},
+                  {"graph_used", to_string(seg.graph_kind)},
+                  {"threshold", o.threshold},
+                  {"min_depth", o.min_depth},
+                  {"effective_threshold", seg.effective_threshold},
+                  {"height_range", seg.height_range},
+                  {"regions", o.regions},
+                  {"flat", o.flat},
+                  {"smooth", o.smooth},
+                  {"feature_angle", o.feature_angle_deg},
                   {"saliency", to_string(o.saliency)}};
   j["basins_before_merge"] = seg.basins.count;
   j["region_count"] = seg.regions.size();

@@ -38,6 +38,9 @@ CLI::Validator choice_check(std::vector<const char*> choices);
 /// Shape densities and seeds, as make_shape takes them (shapes.cpp checks the same density range).
 constexpr OptionRange kShapeDensity{1, 4096, false, false};
 constexpr OptionRange kSeeds{0, 4294967295.0, false, false};
+/// The --density and --seed flags of a generated shape, range-checked; `when` starts their help ("" or
+/// "With --shape: ").
+void add_shape_flags(CLI::App& sub, int& density, uint32_t& seed, const std::string& when);
 /// A check that a flag's value is an image size parse_image_size takes ("WxH").
 CLI::Validator image_size_check();
 
@@ -91,7 +94,8 @@ struct SegmentFlags {
   /// --mode parts with neither --regions nor --threshold: the part count is chosen automatically.
   bool automatic_count() const;
   /// Segments as the flags say: segment_parts when automatic_count() (volume heights, if any, are not used:
-  /// parts need the concavity height), else segment_with_heights when `volume_height` is given, else segment().
+  /// parts need the concavity height), else segment_with_heights when `volume_height` is given, else
+  /// segment().
   Segmentation run(const Mesh& mesh, std::vector<double> volume_height = {}) const;
 
  private:
@@ -127,10 +131,11 @@ Rgb region_colour(int region);
 /// Loads `path`, prints load warnings to stderr (unless quiet), returns the mesh.
 LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quiet);
 
-/// JSON text of a segmentation (mode, options, regions, timings). `automatic_regions`: the count was chosen by
-/// the parts rule.
-std::string segmentation_json(const Segmentation& seg, const SegmentOptions& options, const std::string& input,
-                              SegmentMode mode = SegmentMode::kFeatures, bool automatic_regions = false);
+/// JSON text of a segmentation (mode, options, regions, timings). `automatic_regions`: the count was chosen
+/// by the parts rule.
+std::string segmentation_json(const Segmentation& seg, const SegmentOptions& options,
+                              const std::string& input, SegmentMode mode = SegmentMode::kFeatures,
+                              bool automatic_regions = false);
 
 /// A subcommand adds itself to the app and, when chosen, sets `*run` to its body.
 using CommandFactory = void (*)(CLI::App& app, std::function<int()>* run);

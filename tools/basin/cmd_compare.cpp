@@ -104,12 +104,7 @@ void add_compare_command(CLI::App& app, std::function<int()>* run) {
       ->check(in_range(OptionType::kReal, OptionRange::above(0, 1)));
   sub->add_option("--face-labels", args->face_labels, "One region id per face (default: segment the input)");
   sub->add_option("--shape", args->shape, "Without IN: cube, sparse-cube, cylinder, sphere, torus, cad-part");
-  sub->add_option("--density", args->density, "With --shape: grid cells per unit side")
-      ->capture_default_str()
-      ->check(in_range(OptionType::kInteger, kShapeDensity));
-  sub->add_option("--seed", args->seed, "With --shape: seed of the triangulation and rotation")
-      ->capture_default_str()
-      ->check(in_range(OptionType::kInteger, kSeeds));
+  add_shape_flags(*sub, args->density, args->seed, "With --shape: ");
   sub->add_option("--samples", args->samples, "Surface samples each way for the distances")
       ->capture_default_str()
       ->check(in_range(OptionType::kInteger, OptionRange::closed(1, 1e8)));

@@ -43,11 +43,12 @@ int run_demo(const DemoArgs& a) {
   write_labels((fs::path(a.out_dir) / (a.shape + "-face-labels.txt")).string(), seg.face_labels);
   write_file_atomic((fs::path(a.out_dir) / (a.shape + "-segmentation.json")).string(),
                     segmentation_json(seg, options, input));
-  std::cout << "basin demo: generated " << a.shape << " (" << shape.mesh.n_faces() << " faces, " << shape.patch_count
-            << " smooth patches) -> " << input << "\n"
+  std::cout << "basin demo: generated " << a.shape << " (" << shape.mesh.n_faces() << " faces, "
+            << shape.patch_count << " smooth patches) -> " << input << "\n"
             << "  segmentation: " << seg.basins.count << " basins before merging, " << seg.regions.size()
-            << " regions after (graph " << to_string(seg.graph_kind) << ", height " << to_string(options.height)
-            << ") in " << std::fixed << std::setprecision(3) << seg.timings.total() << " s -> " << segmented << "\n";
+            << " regions after (graph " << to_string(seg.graph_kind) << ", height "
+            << to_string(options.height) << ") in " << std::fixed << std::setprecision(3)
+            << seg.timings.total() << " s -> " << segmented << "\n";
   // The main job's last step: reduce to 10% keeping the region boundaries in place.
   Mesh reduced = shape.mesh;
   DecimateOptions dec;
@@ -61,8 +62,9 @@ int run_demo(const DemoArgs& a) {
   save.face_colors = &reduced_colours;
   save_mesh(reduced, decimated, save);
   std::cout << "  decimation (preserve boundaries): " << r.faces_before << " -> " << r.faces_after
-            << " faces, largest error " << std::setprecision(6) << r.max_error_relative << " of the diagonal, "
-            << to_string(r.stop) << ", in " << std::setprecision(3) << r.seconds() << " s -> " << decimated << "\n";
+            << " faces, largest error " << std::setprecision(6) << r.max_error_relative
+            << " of the diagonal, " << to_string(r.stop) << ", in " << std::setprecision(3) << r.seconds()
+            << " s -> " << decimated << "\n";
   return kExitOk;
 }
 }  // namespace
@@ -70,16 +72,12 @@ int run_demo(const DemoArgs& a) {
 namespace {
 void add_demo_command(CLI::App& app, std::function<int()>* run) {
   auto args = std::make_shared<DemoArgs>();
-  CLI::App* sub = app.add_subcommand("demo", "Run the whole job on a generated CAD-like part (no input needed)");
+  CLI::App* sub =
+      app.add_subcommand("demo", "Run the whole job on a generated CAD-like part (no input needed)");
   sub->add_option("--out-dir", args->out_dir, "Where to write the results")->capture_default_str();
   sub->add_option("--shape", args->shape, "cube, sparse-cube, cylinder, sphere, torus, cad-part")
       ->capture_default_str();
-  sub->add_option("--density", args->density, "Grid cells per unit side")
-      ->capture_default_str()
-      ->check(in_range(OptionType::kInteger, kShapeDensity));
-  sub->add_option("--seed", args->seed, "Seed of the irregular triangulation and rotation")
-      ->capture_default_str()
-      ->check(in_range(OptionType::kInteger, kSeeds));
+  add_shape_flags(*sub, args->density, args->seed, "");
   args->seg.add_to(*sub);
   sub->callback([run, args] { *run = [args] { return run_demo(*args); }; });
 }
