@@ -16,7 +16,8 @@ constexpr uint32_t kListSlack = 2;
 
 CollapseMesh::CollapseMesh(const Mesh& mesh) {
   const size_t nv = mesh.n_vertices(), nf = mesh.n_faces();
-  // The large arrays get 2 MB pages: at 1M faces 4 KB page faults on fresh memory cost a tenth of the run.
+  // The large arrays get 2 MB pages: at 1M faces 4 KB page faults on fresh memory are a sizeable share of the
+  // run (bench/README.md, Decimation).
   assign_large(pos_, nv, Vec3(0, 0, 0));
   for (auto v : mesh.vertices()) pos_[v.idx()] = mesh.point(v);
   assign_large(tri_, 3 * nf);
@@ -32,8 +33,8 @@ CollapseMesh::CollapseMesh(const Mesh& mesh) {
   for (int32_t v : tri_) ++list_size_[v];
   uint32_t at = 0;
   // Two spare slots a list: a vertex that takes in a neighbour's faces usually loses two on the edge, so most
-  // lists then never move (with none spare, 40% of the collapses of a 1M-face sphere moved a list). Room for
-  // the moves is reserved up front, so the pool never reallocates on the way.
+  // lists then never move (how many moved with none spare: bench/README.md, Decimation). Room for the moves
+  // is reserved up front, so the pool never reallocates on the way.
   for (size_t v = 0; v < nv; ++v) {
     list_begin_[v] = at;
     list_cap_[v] = list_size_[v] + kListSlack;
