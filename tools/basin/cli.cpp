@@ -159,27 +159,11 @@ Rgb region_colour(int region) {
   const double s = region % 2 ? 0.55 : 0.8, v = (region / 2) % 2 ? 0.8 : 0.95;
   const int i = static_cast<int>(h);
   const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  double r, g, b;
-  switch (i % 6) {
-    case 0:
-      r = v, g = t, b = p;
-      break;
-    case 1:
-      r = q, g = v, b = p;
-      break;
-    case 2:
-      r = p, g = v, b = t;
-      break;
-    case 3:
-      r = p, g = q, b = v;
-      break;
-    case 4:
-      r = t, g = p, b = v;
-      break;
-    default:
-      r = v, g = p, b = q;
-      break;
-  }
+  // Which of (v, t, p, q) are red, green and blue in each sixth of the hue circle.
+  static constexpr int kPick[6][3] = {{0, 1, 2}, {3, 0, 2}, {2, 0, 1}, {2, 3, 0}, {1, 2, 0}, {0, 2, 3}};
+  const double c[4] = {v, t, p, q};
+  const int* k = kPick[i % 6];
+  const double r = c[k[0]], g = c[k[1]], b = c[k[2]];
   return {static_cast<uint8_t>(std::lround(r * 255)), static_cast<uint8_t>(std::lround(g * 255)),
           static_cast<uint8_t>(std::lround(b * 255))};
 }
