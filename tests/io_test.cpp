@@ -1,6 +1,7 @@
 // Loading, validation and atomic saving: every bad file gives a typed IoError naming it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -136,6 +137,46 @@ TEST(Io, RoundTripEveryFormat) {
     EXPECT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices()) << ext;
     EXPECT_EQ(m.report.nonmanifold_faces, 0u) << ext;
   }
+}
+
+// A CAD program writes each STL triangle's corners from the triangle's own computation: the corner two faces
+// share can come out 1e-17 apart (here beside 0), which left apart is a crack through the part.
+TEST(Io, StlCornersAtTheSamePlaceAreJoined) {
+  test::TempDir d;
+  const std::string p = d.file("crack.stl");
+  test::write_text(p,
+                   "solid crack\n"
+                   " facet normal 0 0 1\n  outer loop\n"
+                   "   vertex 0 0 0\n   vertex 1 0 0\n   vertex 1 1 0\n"
+                   "  endloop\n endfacet\n"
+                   " facet normal 0 0 1\n  outer loop\n"
+                   "   vertex 1e-17 -1e-17 0\n   vertex 1 1 0\n   vertex 0 1 0\n"
+                   "  endloop\n endfacet\n"
+                   "endsolid crack\n");
+  const LoadedMesh joined = load_mesh(p);
+  EXPECT_EQ(joined.mesh.n_vertices(), 4u);
+  EXPECT_EQ(joined.report.stl_joined_vertices, 1u);
+  EXPECT_EQ(joined.report.welded_vertices, 0u);
+  size_t borders = 0;
+  for (auto e : joined.mesh.edges()) borders += joined.mesh.is_boundary(e);
+  EXPECT_EQ(borders, 4u);  // the square's outline; the diagonal is shared
+  const auto said = joined.report.warnings();
+  EXPECT_TRUE(std::any_of(said.begin(), said.end(),
+                          [](const std::string& w) { return w.find("STL corners joined") != std::string::npos; }));
+
+  LoadOptions apart;
+  apart.stl_join_tolerance = 0;  // as OpenMesh's reader gives them: identical positions only
+  const LoadedMesh cracked = load_mesh(p, apart);
+  EXPECT_EQ(cracked.mesh.n_vertices(), 5u);
+  EXPECT_EQ(cracked.report.stl_joined_vertices, 0u);
+
+  // Corners that differ by more than the tolerance stay apart, and other formats are read as written.
+  LoadOptions tight;
+  tight.stl_join_tolerance = 1e-20;
+  EXPECT_EQ(load_mesh(p, tight).mesh.n_vertices(), 5u);
+  const std::string off = d.file("crack.off");
+  test::write_text(off, "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n1e-17 -1e-17 0\n0 1 0\n3 0 1 2\n3 3 2 4\n");
+  EXPECT_EQ(load_mesh(off).mesh.n_vertices(), 5u);
 }
 
 TEST(Io, SaveIsAtomicAndLeavesNoTemporaryFiles) {

@@ -262,6 +262,7 @@ std::vector<std::string> LoadReport::warnings() const {
   add(duplicate_vertices, "duplicate vertices (same position as an earlier one)");
   add(isolated_vertices, "isolated vertices (used by no face)");
   add(welded_vertices, "vertices removed by welding");
+  add(stl_joined_vertices, "STL corners joined to a copy at the same place (cracks closed)");
   for (const auto& [what, n] : not_carried) {
     if (n) w.push_back(std::to_string(n) + " " + what + ": not carried (dropped)");
   }
@@ -454,9 +455,11 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   }
   raw.corners = {};
   r.duplicate_vertices = count_duplicate_positions(arrays.positions);
-  if (options.weld) {
+  const bool join_stl = ext == "stl" && !options.weld && options.stl_join_tolerance > 0;
+  if (options.weld || join_stl) {
+    const double tolerance = options.weld ? options.weld_tolerance : options.stl_join_tolerance;
     double diag = 0;
-    if (options.weld_tolerance > 0) {
+    if (tolerance > 0) {
       double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
       for (size_t i = 0; i < arrays.positions.size(); ++i) {
         lo[i % 3] = std::min(lo[i % 3], arrays.positions[i]);
@@ -466,7 +469,8 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
     }
     const size_t before_faces = arrays.face_count();
-    r.welded_vertices = weld_vertices(arrays, options.weld_tolerance * diag, labelled ? &labels : nullptr);
+    const size_t removed = weld_vertices(arrays, tolerance * diag, labelled ? &labels : nullptr);
+    (options.weld ? r.welded_vertices : r.stl_joined_vertices) = removed;
     r.degenerate_faces += before_faces - arrays.face_count();
   }
   BuildReport build;

@@ -16,6 +16,13 @@ struct LoadOptions {
   /// positions only) and drop vertices no face uses. Off by default so vertex order matches the file.
   bool weld = false;
   double weld_tolerance = 0.0;
+  /// STL stores every triangle with its own three corners, and CAD programs write the corner shared by two
+  /// faces from each face's own computation, so copies of one vertex can differ by rounding (1e-16 beside
+  /// 0 is common): left apart they are cracks, borders inside the part. When reading STL without `weld`,
+  /// corners closer than this fraction of the bounding-box diagonal are joined (counted in
+  /// LoadReport::stl_joined_vertices); 0 keeps the corners as OpenMesh's reader merged them (identical
+  /// positions only). 1e-7 of the diagonal is at a CAD kernel's own resolution, far below any feature.
+  double stl_join_tolerance = 1e-7;
 };
 
 /// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors
@@ -38,6 +45,7 @@ struct LoadReport {
   size_t duplicate_vertices = 0;     ///< vertices at the position of an earlier vertex
   size_t isolated_vertices = 0;      ///< vertices no face uses (kept unless welding)
   size_t welded_vertices = 0;        ///< vertices removed by welding
+  size_t stl_joined_vertices = 0;    ///< STL corners joined to a copy within stl_join_tolerance
   /// What the file holds that a basin::Mesh cannot carry (normals, texture coordinates, colours, skins, morph
   /// targets, line and point primitives, ...), each with how many (primitives, lines or objects): dropped,
   /// but counted, never silently.
