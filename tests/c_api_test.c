@@ -118,7 +118,7 @@ static void test_segment_cube(void) {
   basin_segment_options_default(&options);
   CHECK(options.struct_size == sizeof options, "%zu", options.struct_size);
   CHECK(
-      options.threshold == 0.03 && options.graph == BASIN_GRAPH_AUTO && options.height == BASIN_HEIGHT_TOTAL,
+      options.threshold == 0.03 && options.graph == BASIN_GRAPH_AUTO && options.height == BASIN_HEIGHT_AUTO,
       "defaults");
 
   face_labels = (int32_t*)malloc(cube.face_count * sizeof *face_labels);

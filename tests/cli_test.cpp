@@ -125,7 +125,9 @@ TEST(Cli, SegmentWritesEverythingAsked) {
   EXPECT_EQ(j["region_count"].get<size_t>(), j["regions"].size());
   EXPECT_EQ(j["region_count"].get<size_t>(),
             static_cast<size_t>(1 + *std::max_element(faces.begin(), faces.end())));
-  EXPECT_EQ(j["options"]["height"], "total");
+  EXPECT_EQ(j["options"]["height"], "auto");
+  EXPECT_GE(j["creases"]["recall"].get<double>(), 0.0);
+  EXPECT_LE(j["creases"]["boundary_precision"].get<double>(), 1.0);
   EXPECT_TRUE(j["timings_s"].contains("watershed"));
   // A requested region count is honoured.
   ASSERT_EQ(

@@ -94,7 +94,8 @@ typedef enum basin_height {
   BASIN_HEIGHT_TOTAL = 1,           /* total curvature sqrt(k1^2 + k2^2) of a 2-ring quadric fit (eq. 3) */
   BASIN_HEIGHT_DIHEDRAL = 2,        /* largest exterior angle at a vertex */
   BASIN_HEIGHT_CONCAVE = 3,         /* max(0, -k_min): concave folds only (parts) */
-  BASIN_HEIGHT_CONCAVE_DIHEDRAL = 4 /* largest exterior angle of the concave edges */
+  BASIN_HEIGHT_CONCAVE_DIHEDRAL = 4, /* largest exterior angle of the concave edges */
+  BASIN_HEIGHT_AUTO = 5 /* total on the vertex graph; on the edge graph each edge's angle (right angle = 1) */
 } basin_height;
 
 typedef enum basin_graph {
@@ -110,7 +111,7 @@ typedef enum basin_saliency {
 
 typedef struct basin_segment_options {
   size_t struct_size;         /* sizeof(basin_segment_options); set by basin_segment_options_default */
-  basin_height height;        /* BASIN_HEIGHT_TOTAL */
+  basin_height height;        /* BASIN_HEIGHT_AUTO */
   basin_graph graph;          /* BASIN_GRAPH_AUTO */
   double threshold;           /* 0.03: merge regions shallower than this fraction of the height range, >= 0 */
   double min_depth;           /* 0.02: floor of the applied threshold, in normalised height units, >= 0 */

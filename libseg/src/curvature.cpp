@@ -54,6 +54,7 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
 
 std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double feature_angle_deg,
                                       const std::vector<char>& feature) {
+  if (kind == HeightKind::kAuto) kind = HeightKind::kTotal;
   std::vector<double> h;
   assign_large(h, t.vertex_count, 0.0);
   switch (kind) {
@@ -103,6 +104,8 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
     case HeightKind::kConcave:
     case HeightKind::kConcaveDihedral:
       return concave_vertex_height(t, kind, feature_angle_deg, feature);
+    case HeightKind::kAuto:  // mapped to kTotal above
+      break;
   }
   return h;
 }
@@ -110,6 +113,7 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
 double raw_edge_height(const Topology& t, int32_t e, HeightKind kind) {
   const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
   if (f0 < 0 || f1 < 0) return 0.0;
+  if (kind == HeightKind::kAuto) kind = HeightKind::kTotal;
   switch (kind) {
     case HeightKind::kCovariance:
       // Covariance of two unit normals: (n0 - n1)(n0 - n1)^T / 4, largest eigenvalue |n0 - n1|^2 / 4.
@@ -130,6 +134,8 @@ double raw_edge_height(const Topology& t, int32_t e, HeightKind kind) {
     case HeightKind::kConcave:
     case HeightKind::kConcaveDihedral:
       return raw_edge_heights(t, kind)[e];  // needs the component's orientation: use raw_edge_heights
+    case HeightKind::kAuto:
+      break;
   }
   return 0.0;
 }

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "basin/error.hpp"
+#include "basin/topology.hpp"
 
 namespace basin {
 
@@ -134,6 +135,44 @@ SegmentationScore score_segmentation(const std::vector<int32_t>& pred,
     *x /= n;
   }
   return mean;
+}
+
+}  // namespace basin
+
+namespace basin {
+
+CreaseAgreement crease_agreement(const Topology& topo, const std::vector<int32_t>& face_labels, double sharp_deg,
+                                 double bent_deg) {
+  if (face_labels.size() != static_cast<size_t>(topo.face_count)) {
+    throw OptionError("crease_agreement: " + std::to_string(face_labels.size()) + " labels for " +
+                      std::to_string(topo.face_count) + " faces");
+  }
+  for (double a : {sharp_deg, bent_deg}) {
+    if (!(a >= 0 && a <= 180)) throw OptionError("crease_agreement: an angle is outside [0, 180] degrees");
+  }
+  const double sharp = sharp_deg * M_PI / 180, bent = bent_deg * M_PI / 180;
+  double sharp_len = 0, sharp_cut = 0, boundary_len = 0, boundary_bent = 0;
+  for (int32_t e = 0; e < topo.edge_count; ++e) {
+    const int32_t f0 = topo.edge_face[2 * e], f1 = topo.edge_face[2 * e + 1];
+    if (f0 < 0 || f1 < 0) continue;
+    const Vec3 d = topo.position[topo.edge_vertex[2 * e]] - topo.position[topo.edge_vertex[2 * e + 1]];
+    const double len = d.norm(), angle = topo.edge_angle(e);
+    const bool cut = face_labels[f0] != face_labels[f1];
+    if (angle > sharp) {
+      sharp_len += len;
+      if (cut) sharp_cut += len;
+    }
+    if (cut) {
+      boundary_len += len;
+      if (angle > bent) boundary_bent += len;
+    }
+  }
+  CreaseAgreement out;
+  out.sharp_length = sharp_len;
+  out.boundary_length = boundary_len;
+  if (sharp_len > 0) out.crease_recall = sharp_cut / sharp_len;
+  if (boundary_len > 0) out.boundary_precision = boundary_bent / boundary_len;
+  return out;
 }
 
 }  // namespace basin

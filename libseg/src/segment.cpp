@@ -89,6 +89,8 @@ struct Heights {
       vertex;  ///< per vertex, prepared (prepare_heights); the noise only for the vertex graph
   /// Edge graph only: per edge, the raw height the graph stage prepares on the dual
   std::vector<double> edge;
+  /// `edge` holds exterior angles on the fixed scale of HeightKind::kAuto (not rescaled by their maximum)
+  bool edge_angles = false;
 };
 
 // Vertex heights are measured on the mesh (options.height), or `given` by the caller. For the edge graph, 4.3
@@ -114,7 +116,9 @@ Heights compute_heights(const Topology& t, GraphKind kind, std::optional<std::ve
         out.edge[e] = 0.5 * (out.vertex[t.edge_vertex[2 * e]] + out.vertex[t.edge_vertex[2 * e + 1]]);
       }
     } else {
-      out.edge = raw_edge_heights(t, o.height);
+      // kAuto measures each edge by its own angle (HeightKind::kAuto).
+      out.edge_angles = o.height == HeightKind::kAuto;
+      out.edge = raw_edge_heights(t, out.edge_angles ? HeightKind::kDihedral : o.height);
       check_heights(out.edge, "edge");
     }
   }
@@ -157,7 +161,16 @@ NodeGraph build_node_graph(const Topology& t, GraphKind kind, const Heights& hei
         if (f >= 0) g.area[e] += t.face_area[f] / 3;
       }
     }
-    prepare_heights(g.height, g.graph.offsets, g.graph.neighbors, feature, true, o);
+    if (heights.edge_angles) {
+      // Angles in units of a right angle, on one scale for every mesh (HeightKind::kAuto): not divided by
+      // their maximum, so a part with no crease keeps its low heights and its facets do not become basins
+      // as deep as a box's edges.
+      for (double& x : g.height) x = std::min(1.0, x / (kPi / 2));
+      std::vector<double> scratch;
+      smooth_on_graph(g.graph.offsets, g.graph.neighbors, feature, g.height, o.smooth, scratch);
+    } else {
+      prepare_heights(g.height, g.graph.offsets, g.graph.neighbors, feature, true, o);
+    }
   }
   if (o.flat > 0) {
     for (double& x : g.height) {
@@ -335,6 +348,8 @@ void store_cut(Segmentation& s, Cut cut, Labels labels) {
   s.regions = std::move(labels.regions);
 }
 
+bool sparse_by_creases(const Topology& t);
+
 // segment() and segment_with_heights() after their checks: paper 3.2's steps in order, each stage called once
 // on the results of those before it: topology (topology.hpp), heights, graph, watershed (watershed.hpp),
 // merge, labels. `given` holds the caller's raw vertex heights, if any.
@@ -344,7 +359,16 @@ Segmentation run_stages(const Mesh& mesh, std::optional<std::vector<double>> giv
   report(o, 0.0, "height");
   s.topology = std::make_shared<const Topology>(build_topology(mesh));
   const Topology& t = *s.topology;
-  s.graph_kind = o.graph == GraphKind::kAuto ? auto_graph_kind(t) : o.graph;
+  // Heights given per vertex (an isosurface's, whose sides extruded along a grid axis are planar strips) keep
+  // to the vertex graph unless the mesh is sparse by its creases: the planar-patch test is for heights
+  // measured on the triangles (segment_with_heights in segment.hpp).
+  if (o.graph != GraphKind::kAuto) {
+    s.graph_kind = o.graph;
+  } else if (given) {
+    s.graph_kind = sparse_by_creases(t) ? GraphKind::kEdge : GraphKind::kVertex;
+  } else {
+    s.graph_kind = auto_graph_kind(t);
+  }
   Heights heights = compute_heights(t, s.graph_kind, std::move(given), o);
   s.timings.height = clock.lap();
 
@@ -378,8 +402,57 @@ Segmentation run_stages(const Mesh& mesh, std::optional<std::vector<double>> giv
 
 }  // namespace
 
-GraphKind auto_graph_kind(const Topology& t) {
-  if (t.vertex_count < 64) return GraphKind::kEdge;
+namespace {
+
+// The share of the area in planar patches (faces joined across edges flat to within 0.05 degrees) of at
+// least three faces with no vertex inside: a CAD program triangulates each planar face from its outline alone
+// (fans and long slivers), so such a face holds no vertex to form a basin on the vertex graph, whatever the
+// share of vertices on creases (fillets and cylinders add vertices away from every crease). A quad split in
+// two on a smooth tessellation is a patch of two. 0.05 degrees is far above the rounding of a planar face
+// written in single precision and below the angle between neighbouring faces of a smooth mesh (a 64,000-face
+// torus has 1-degree patches over 93% of its area, 0.05-degree ones over 1%).
+double hollow_planar_area_fraction(const Topology& t) {
+  const double flat = 0.05 * kPi / 180.0;
+  // Jittered and scanned meshes often have no flat edge at all: then there is no patch to find, and the
+  // passes over every face and vertex below are skipped.
+  bool any_flat = false;
+  for (int32_t e = 0; e < t.edge_count && !any_flat; ++e) {
+    any_flat = t.edge_angle(e) <= flat && t.edge_face[2 * e + 1] >= 0;
+  }
+  if (!any_flat) return 0.0;
+  std::vector<int32_t> parent(t.face_count);
+  for (int32_t f = 0; f < t.face_count; ++f) parent[f] = f;
+  auto find = [&](int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<char> bent(t.vertex_count, 0);
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+    if (f0 >= 0 && f1 >= 0 && t.edge_angle(e) <= flat) {
+      parent[find(f0)] = find(f1);
+    } else {
+      bent[t.edge_vertex[2 * e]] = bent[t.edge_vertex[2 * e + 1]] = 1;
+    }
+  }
+  std::vector<int32_t> size(t.face_count, 0);
+  std::vector<char> has_inside(t.face_count, 0);
+  for (int32_t f = 0; f < t.face_count; ++f) ++size[find(f)];
+  for (int32_t v = 0; v < t.vertex_count; ++v) {
+    if (t.vf_offset[v] < t.vf_offset[v + 1] && !bent[v]) has_inside[find(t.vf[t.vf_offset[v]])] = 1;
+  }
+  double hollow = 0, total = 0;
+  for (int32_t f = 0; f < t.face_count; ++f) {
+    const int32_t r = find(f);
+    total += t.face_area[f];
+    if (size[r] >= 3 && !has_inside[r]) hollow += t.face_area[f];
+  }
+  return total > 0 ? hollow / total : 0.0;
+}
+
+// The first two tests of GraphKind::kAuto: too few vertices, or most of them on creases.
+bool sparse_by_creases(const Topology& t) {
+  if (t.vertex_count < 64) return true;
   const double limit = 30.0 * kPi / 180.0;
   std::vector<char> on_crease(t.vertex_count, 0);
   for (int32_t e = 0; e < t.edge_count; ++e) {
@@ -391,7 +464,14 @@ GraphKind auto_graph_kind(const Topology& t) {
     ++used;
     away += !on_crease[v];
   }
-  return 4 * away < used ? GraphKind::kEdge : GraphKind::kVertex;
+  return 4 * away < used;
+}
+
+}  // namespace
+
+GraphKind auto_graph_kind(const Topology& t) {
+  if (sparse_by_creases(t)) return GraphKind::kEdge;
+  return hollow_planar_area_fraction(t) >= 0.5 ? GraphKind::kEdge : GraphKind::kVertex;
 }
 
 Segmentation segment(const Mesh& mesh, const SegmentOptions& o) {
@@ -435,6 +515,8 @@ const char* to_string(HeightKind k) {
       return "concave";
     case HeightKind::kConcaveDihedral:
       return "concave-dihedral";
+    case HeightKind::kAuto:
+      return "auto";
   }
   return "?";
 }
@@ -459,7 +541,8 @@ HeightKind parse_height_kind(const std::string& s) {
   if (s == "dihedral") return HeightKind::kDihedral;
   if (s == "concave") return HeightKind::kConcave;
   if (s == "concave-dihedral") return HeightKind::kConcaveDihedral;
-  throw OptionError("unknown height '" + s + "' (covariance, total, dihedral, concave, concave-dihedral)");
+  if (s == "auto") return HeightKind::kAuto;
+  throw OptionError("unknown height '" + s + "' (covariance, total, dihedral, concave, concave-dihedral, auto)");
 }
 GraphKind parse_graph_kind(const std::string& s) {
   if (s == "vertex") return GraphKind::kVertex;

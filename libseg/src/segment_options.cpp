@@ -14,8 +14,8 @@ const std::vector<OptionField<SegmentOptions>>& segment_option_table() {
   static const std::vector<OptionField<S>> table = {
       choice_row<&S::height>("height", "--height",
                              "Height function: covariance (eqs. 4-7), total (eq. 3), dihedral, concave, "
-                             "concave-dihedral",
-                             {"covariance", "total", "dihedral", "concave", "concave-dihedral"}),
+                             "concave-dihedral, auto (total; on the edge graph each edge's angle)",
+                             {"covariance", "total", "dihedral", "concave", "concave-dihedral", "auto"}),
       choice_row<&S::graph>("graph", "--graph", "Watershed graph: vertex, edge (the dual of 4.3), auto",
                             {"vertex", "edge", "auto"}),
       with_short_flag(real_row<&S::threshold>("threshold", "--threshold",

@@ -8,6 +8,7 @@
 
 #include "basin/error.hpp"
 #include "basin/render.hpp"
+#include "basin/score.hpp"
 
 namespace basin::cli {
 
@@ -210,6 +211,15 @@ std::string segmentation_json(const Segmentation& seg, const SegmentOptions& o, 
                        {"neighbours", r.neighbours}});
   }
   j["regions"] = regions;
+  if (seg.topology) {
+    const CreaseAgreement c = crease_agreement(*seg.topology, seg.face_labels);
+    j["creases"] = {{"recall", c.crease_recall},
+                    {"boundary_precision", c.boundary_precision},
+                    {"sharp_length", c.sharp_length},
+                    {"boundary_length", c.boundary_length},
+                    {"sharp_angle_deg", 60.0},
+                    {"bent_angle_deg", 1.0}};
+  }
   j["timings_s"] = {{"height", seg.timings.height},       {"graph", seg.timings.graph},
                     {"watershed", seg.timings.watershed}, {"merge", seg.timings.merge},
                     {"labels", seg.timings.labels},       {"total", seg.timings.total()}};

@@ -27,6 +27,12 @@ enum class HeightKind {
   kConcave,
   /// Largest exterior angle, in radians, of the concave edges at a vertex (0 if it has none).
   kConcaveDihedral,
+  /// segment()'s default: kTotal on the vertex graph; on the edge graph (sparse meshes, CAD exports) each
+  /// edge's own exterior angle in units of a right angle, clamped to 1, and not rescaled by its maximum.
+  /// There a curvature (angle per length) would let the smallest hole or pin set the scale and every large
+  /// crease would come out shallow; an angle has the same scale on every part, so the merge threshold means
+  /// the same angle everywhere. Outside segment() (raw_vertex_height, raw_edge_height) it is kTotal.
+  kAuto,
 };
 
 struct HeightOptions {

@@ -41,4 +41,27 @@ SegmentationScore score_segmentation(const std::vector<int32_t>& pred,
                                      const std::vector<std::vector<int32_t>>& refs,
                                      const std::vector<double>& face_area = {});
 
+// ---------------------------------------------------------------------------------------------------------
+// Scores of a segmentation against the mesh's own creases, for parts whose regions are faces that meet at
+// sharp edges (CAD exports): no reference needed.
+
+struct Topology;
+
+struct CreaseAgreement {
+  /// The share of the length of sharp edges (exterior angle above `sharp_deg`) that lies between two regions;
+  /// 1 when the mesh has no sharp edge.
+  double crease_recall = 1;
+  /// The share of the region-boundary length that lies on bent edges (exterior angle above `bent_deg`): 1
+  /// when no boundary crosses a flat face; 1 when there is no boundary.
+  double boundary_precision = 1;
+  double sharp_length = 0;     ///< total length of the sharp edges
+  double boundary_length = 0;  ///< total length of the region boundaries
+};
+
+/// Crease recall and boundary precision of one labelling (a label per face of `topo`). Edges on a mesh
+/// border are neither sharp nor boundaries. Throws OptionError when the label count differs from the face
+/// count or an angle is outside [0, 180].
+CreaseAgreement crease_agreement(const Topology& topo, const std::vector<int32_t>& face_labels,
+                                 double sharp_deg = 60.0, double bent_deg = 1.0);
+
 }  // namespace basin

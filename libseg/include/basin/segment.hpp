@@ -20,7 +20,9 @@ enum class GraphKind {
   kEdge,    ///< nodes are edges: the edge-node dual of 4.3 (sparse meshes)
   /// kEdge when the mesh is sparse, else kVertex. Sparse means fewer than 64 vertices, or fewer than a quarter
   /// of the vertices are away from every sharp edge (exterior angle above 30 degrees): then most vertices sit on
-  /// creases and the faces between them hold too few vertices to form basins of their own.
+  /// creases and the faces between them hold too few vertices to form basins of their own; or at least half
+  /// the area lies in planar patches (flat to 0.05 degrees) of three or more faces with no vertex inside (a CAD
+  /// export's planar faces, triangulated from their outlines).
   kAuto,
 };
 
@@ -29,7 +31,7 @@ enum class GraphKind {
 using ProgressCallback = std::function<bool(double fraction, const char* stage)>;
 
 struct SegmentOptions {
-  HeightKind height = HeightKind::kTotal;
+  HeightKind height = HeightKind::kAuto;
   GraphKind graph = GraphKind::kAuto;
   /// Merge threshold T as a fraction of the height range (max - min of the node heights): regions shallower
   /// than T * range are merged (3.5). Used when `regions` is 0. The threshold actually applied is
@@ -105,7 +107,9 @@ Segmentation segment(const Mesh& mesh, const SegmentOptions& options = {});
 /// from the triangles, e.g. the total curvature of an isosurface taken from its volume (4.1, volume.hpp). All
 /// that follows is segment()'s: smoothing, normalisation, graph, noise, flat threshold, watershed, merging and
 /// labels; `options.height` is not used. With the edge graph an edge node's height is the mean of its two
-/// vertices' smoothed heights (4.3). Throws MeshError when the count differs from the mesh's vertex count or a
+/// vertices' smoothed heights (4.3). GraphKind::kAuto applies only its vertex tests here (fewer than 64, or
+/// most on creases), not the planar-patch one: that one is for heights measured on the triangles, and an
+/// isosurface's sides extruded along a grid axis are planar strips that would pass it. Throws MeshError when the count differs from the mesh's vertex count or a
 /// height is negative or not finite, and whatever segment() throws.
 Segmentation segment_with_heights(const Mesh& mesh, std::vector<double> raw_vertex_height,
                                   const SegmentOptions& options = {});
