@@ -30,6 +30,16 @@ if(BASIN_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quality_smoke.sh $<TARGET_FILE:quality>
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus_smoke.tsv ${CMAKE_CURRENT_BINARY_DIR}/quality_smoke)
   set_tests_properties(quality_smoke PROPERTIES TIMEOUT 60)
+  # bench/psb on one model of two classes of ../shared/psb-train (skipped, exit 2, where it is absent).
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND AND TARGET basin)
+    add_test(NAME psb_smoke
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/psb --basin $<TARGET_FILE:basin>
+                     --models 1 --only "^(Cup|Mech)$" --variants given,auto --jobs 1
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/psb_smoke)
+    set_tests_properties(psb_smoke PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 2
+                         PASS_REGULAR_EXPRESSION "summary: given [0-9.]+, auto [0-9.]+ over 2 models")
+  endif()
 endif()
 # tinyobjloader (Debian), the OBJ reader the IO bench measures ours against.
 if(TARGET io_bench)
