@@ -6,12 +6,15 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "basin/curvature.hpp"
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/parts.hpp"
+#include "basin/score.hpp"
 #include "basin/shapes.hpp"
 #include "basin/volume.hpp"
 #include "test_helpers.hpp"
@@ -261,10 +264,12 @@ TEST(Parts, AutomaticCountRule) {
   discount_small_parts(h, 0.01);
   EXPECT_DOUBLE_EQ(h.events[3].saliency, 0.95 * 0.5);
   EXPECT_DOUBLE_EQ(h.events[0].saliency, 0.9);
-  // Descending 0.9, 0.8, 0.475, 0.05: jumps 1.125, 1.68, 9.5 -> k = 3, 4 parts.
-  EXPECT_EQ(automatic_region_count(h), 4);
+  // 0.9, 0.8, 0.475 and 0.05 all reach the default 0.02: 4 merges kept apart, 5 parts.
+  EXPECT_EQ(automatic_region_count(h), 5);
   PartCountOptions o;
-  o.min_saliency = 0.6;  // only 0.9 and 0.8 may separate parts: jumps 1.125, 1.68 -> 3 parts
+  o.min_saliency = 0.06;  // the noise merge (0.05) no longer separates: 4 parts
+  EXPECT_EQ(automatic_region_count(h, o), 4);
+  o.min_saliency = 0.6;  // only 0.9 and 0.8 separate parts; the discounted sliver (0.475) does not: 3 parts
   EXPECT_EQ(automatic_region_count(h, o), 3);
   o.max_parts = 2;
   EXPECT_EQ(automatic_region_count(h, o), 2);
@@ -316,6 +321,50 @@ TEST(PartsReal, ArmadilloAndFertilityGiveAFewParts) {
     std::printf("[ parts    ] %s: %zu faces, %d basins, %zu parts\n", name, seg.face_labels.size(),
                 seg.basins.count, seg.region_count());
   }
+}
+
+// The benchmark of human part segmentations (../shared/psb-train, issue 15): the first model of each class
+// (ids 6, 26, ...), parts mode with the humans' rounded mean count and with the automatic count, scored as
+// bench/psb scores them (area-weighted Rand index error, mean over each model's human segmentations, then over
+// the models). Before the given count got the small-part discount and the automatic count its threshold rule,
+// these 19 models gave 0.246 and 0.507; the whole split's figures are in bench/README.md.
+TEST(PartsReal, BenchmarkModelsGivenAndAutomaticCount) {
+  const std::filesystem::path psb = std::filesystem::path(BASIN_SHARED_MESHES) / ".." / "psb-train";
+  if (!std::filesystem::is_directory(psb / "off")) GTEST_SKIP() << psb << " not found (../shared is absent); skipped";
+  double given = 0, automatic = 0;
+  int models = 0;
+  for (int id = 6; id <= 386; id += 20) {
+    const std::filesystem::path off = psb / "off" / (std::to_string(id) + ".off");
+    if (!std::filesystem::exists(off)) continue;  // the split has no model of that class
+    const LoadedMesh in = load_mesh(off.string());
+    std::vector<std::vector<int32_t>> refs;
+    double mean_count = 0;
+    for (const auto& e : std::filesystem::directory_iterator(psb / "seg" / std::to_string(id))) {
+      std::ifstream f(e.path());
+      std::vector<int32_t> labels;
+      for (int32_t x; f >> x;) labels.push_back(x);
+      mean_count += static_cast<double>(test::distinct(labels));
+      refs.push_back(std::move(labels));
+    }
+    ASSERT_FALSE(refs.empty()) << id;
+    mean_count /= static_cast<double>(refs.size());
+    SegmentOptions o = mode_options(SegmentMode::kParts);
+    const Segmentation automatic_seg = segment_parts(in.mesh, o);
+    o.regions = static_cast<int>(std::lround(mean_count));
+    const Segmentation given_seg = segment_parts(in.mesh, o);
+    EXPECT_EQ(given_seg.region_count(), static_cast<size_t>(o.regions)) << id;
+    const std::vector<double>& area = given_seg.topology->face_area;
+    given += score_segmentation(given_seg.face_labels, refs, area).rand_index_error;
+    automatic += score_segmentation(automatic_seg.face_labels, refs, area).rand_index_error;
+    ++models;
+  }
+  ASSERT_EQ(models, 19);
+  given /= models;
+  automatic /= models;
+  std::printf("[ parts    ] benchmark, first model of each class: given count %.3f, automatic %.3f\n", given,
+              automatic);
+  EXPECT_LE(given, 0.17);
+  EXPECT_LE(automatic, 0.25);
 }
 
 }  // namespace

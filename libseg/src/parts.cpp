@@ -41,22 +41,13 @@ void discount_small_parts(MergeHierarchy& h, double min_part_area) {
 
 int automatic_region_count(const MergeHierarchy& h, const PartCountOptions& o) {
   if (o.max_parts < 1) throw OptionError("maximum part count must be >= 1");
-  if (!(o.min_saliency >= 0) || !(o.jump_floor > 0)) {
-    throw OptionError("minimum saliency must be >= 0 and the jump floor > 0");
-  }
-  std::vector<double> s(h.events.size());
-  for (size_t i = 0; i < s.size(); ++i) s[i] = h.events[i].saliency;
-  std::sort(s.begin(), s.end(), std::greater<double>());
-  int best_k = 0;
-  double best_jump = 0;
-  const size_t k_max = std::min(s.size(), static_cast<size_t>(o.max_parts - 1));
-  for (size_t k = 1; k <= k_max; ++k) {
-    if (!(s[k - 1] >= o.min_saliency)) break;  // descending: no later k qualifies either
-    const double next = k < s.size() ? s[k] : 0.0;
-    const double jump = s[k - 1] / std::max(next, o.jump_floor);
-    if (jump > best_jump) best_jump = jump, best_k = static_cast<int>(k);
-  }
-  return best_k + 1;
+  if (!(o.min_saliency >= 0)) throw OptionError("minimum saliency must be >= 0");
+  // Measured against the largest-jump rule this replaced (the k whose saliency stands out most over the
+  // next): on the benchmark's training split that rule stopped at the first big gap, 3.5 parts where the
+  // humans drew 7.8, Rand index error 0.43 (bench/README.md, Parts on a benchmark).
+  int salient = 0;
+  for (const MergeEvent& e : h.events) salient += e.saliency >= o.min_saliency;
+  return std::min(salient, o.max_parts - 1) + 1;
 }
 
 namespace {
@@ -77,6 +68,20 @@ int cut_at_automatic_count(Segmentation& seg, const PartCountOptions& o, double 
   return count;
 }
 
+namespace {
+
+// A given count (options.regions > 0) or the automatic one, on a fresh segmentation.
+void cut_parts(Segmentation& seg, const SegmentOptions& options, const PartCountOptions& count, double ratio) {
+  if (options.regions > 0) {
+    discount_small_parts(seg.hierarchy, count.min_part_area);
+    recut(seg, 0.0, options.regions);
+  } else {
+    cut_at_automatic_count(seg, count, ratio);
+  }
+}
+
+}  // namespace
+
 Segmentation segment_parts(const Mesh& mesh, const SegmentOptions& options, const PartCountOptions& count) {
   if (options.height == HeightKind::kConcave && options.graph != GraphKind::kEdge) {
     // One quadric pass serves the heights and the concavity ratio; with the vertex graph, segment_with_heights
@@ -86,13 +91,15 @@ Segmentation segment_parts(const Mesh& mesh, const SegmentOptions& options, cons
       ConcaveHeights c = concave_heights_with_scales(topo, options.feature_angle_deg);
       const double ratio = concavity_ratio(c);
       Segmentation seg = segment_with_heights(mesh, std::move(c.height), options);
-      cut_at_automatic_count(seg, count, ratio);
+      cut_parts(seg, options, count, ratio);
       return seg;
     }
   }
   Segmentation seg = segment(mesh, options);
-  cut_at_automatic_count(seg, count,
-                         concavity_ratio(concave_heights_with_scales(*seg.topology, options.feature_angle_deg)));
+  cut_parts(seg, options, count,
+            options.regions > 0
+                ? 0.0
+                : concavity_ratio(concave_heights_with_scales(*seg.topology, options.feature_angle_deg)));
   return seg;
 }
 

@@ -122,6 +122,8 @@ bool SegmentFlags::automatic_count() const {
 Segmentation SegmentFlags::run(const Mesh& mesh, std::vector<double> volume_height) const {
   const SegmentOptions o = to_options();
   if (automatic_count()) return segment_parts(mesh, o);
+  // A given part count gets the small-part discount of the automatic one (segment_parts).
+  if (segment_mode() == SegmentMode::kParts && o.regions > 0 && volume_height.empty()) return segment_parts(mesh, o);
   if (volume_height.empty()) return segment(mesh, o);
   return segment_with_heights(mesh, std::move(volume_height), o);
 }

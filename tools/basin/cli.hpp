@@ -94,8 +94,8 @@ struct SegmentFlags {
   /// --mode parts with neither --regions nor --threshold: the part count is chosen automatically.
   bool automatic_count() const;
   /// Segments as the flags say: segment_parts when automatic_count() (volume heights, if any, are not used:
-  /// parts need the concavity height), else segment_with_heights when `volume_height` is given, else
-  /// segment().
+  /// parts need the concavity height) or in parts mode with --regions and no volume heights, else
+  /// segment_with_heights when `volume_height` is given, else segment().
   Segmentation run(const Mesh& mesh, std::vector<double> volume_height = {}) const;
 
  private:

@@ -36,19 +36,20 @@ struct ConcaveHeights {
 };
 ConcaveHeights concave_heights_with_scales(const Topology& topo, double feature_angle_deg = 40.0);
 
-/// The rule behind the automatic region count.
+/// The rule behind the automatic region count, and the small-part discount a given count uses too.
 struct PartCountOptions {
   /// Clusters smaller than this fraction of the total area count as less salient in proportion: their merge
   /// saliency is multiplied by area / min_part_area, so slivers and noise pockets merge before real parts.
   double min_part_area = 0.01;
-  /// A merge below this saliency (normalised height units) never separates two parts.
-  double min_saliency = 0.03;
-  /// Denominator floor of the relative jump, so a jump over near-zero (noise) saliencies stays finite.
-  double jump_floor = 0.02;
+  /// A merge whose (discounted) saliency reaches this, in normalised height units, separates two parts; the
+  /// automatic count is one more than the number of such merges.
+  double min_saliency = 0.02;
   int max_parts = 30;  ///< the count never exceeds this (>= 1)
   /// The shape is one part unless its concavity's robust maximum is at least this fraction of its convex
-  /// curvature's (ConcaveHeights): estimator noise on convex or flat surface stays well below it.
-  double min_concavity = 0.25;
+  /// curvature's (ConcaveHeights). On a convex shape the robust maximum is 0 (under 0.1% of its vertices have
+  /// any concave curvature from the estimator); every model of the benchmark's training split is at 0.02 or
+  /// above (bench/README.md, Parts on a benchmark).
+  double min_concavity = 0.01;
 };
 
 /// Multiplies each merge event's saliency by min(1, absorbed area / min_part_area), the absorbed cluster's
@@ -56,12 +57,10 @@ struct PartCountOptions {
 /// small clusters early; cut_by_threshold is unaffected (it recomputes saliency from the spill heights).
 void discount_small_parts(MergeHierarchy& hierarchy, double min_part_area);
 
-/// The automatic count (documented rule): sort the events' saliencies descending, s_1 >= s_2 >= ...; among
-/// k = 1 .. max_parts - 1 with s_k >= min_saliency take the k with the largest relative jump
-/// s_k / max(s_{k+1}, jump_floor) (the smaller k on a tie; s_{k+1} = 0 past the last event) and return
-/// k + 1: the cut keeps the k merges that stand out above the rest. 1 when no event reaches min_saliency (a
-/// sphere, a torus: one part). Read the hierarchy after discount_small_parts. Throws OptionError for options
-/// out of range.
+/// The automatic count (documented rule): 1 + the number of merge events whose saliency is at least
+/// min_saliency, at most max_parts. Each such merge joins two clusters that a concave fold at least that deep
+/// keeps apart. 1 when no event reaches min_saliency (a sphere, a torus: one part). Read the hierarchy after
+/// discount_small_parts. Throws OptionError for options out of range.
 int automatic_region_count(const MergeHierarchy& hierarchy, const PartCountOptions& options = {});
 
 /// discount_small_parts on seg's hierarchy, then recut at automatic_region_count, or at 1 region per
@@ -72,8 +71,10 @@ int cut_at_automatic_count(Segmentation& seg, const PartCountOptions& options = 
                            double concavity_ratio = -1);
 
 /// segment(mesh, options), then cut_at_automatic_count: parts without knowing their count. `options` is
-/// usually mode_options(SegmentMode::kParts); its threshold and regions are not used. With kConcave on the
-/// vertex graph the heights and the concavity ratio come from one quadric pass.
+/// usually mode_options(SegmentMode::kParts); its threshold is not used. With `options.regions` > 0 the count
+/// is given instead: the hierarchy gets the same small-part discount (so slivers and noise pockets merge
+/// before parts) and is cut at that count, with no concavity gate. With kConcave on the vertex graph the
+/// heights and the concavity ratio come from one quadric pass.
 Segmentation segment_parts(const Mesh& mesh,
                            const SegmentOptions& options = mode_options(SegmentMode::kParts),
                            const PartCountOptions& count = {});
