@@ -284,10 +284,16 @@ size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>*
       const std::hash<double> h;
       return h(x + 0.0) * 73856093u ^ h(y + 0.0) * 19349663u ^ h(z + 0.0) * 83492791u;
     }
-    const int64_t ix = static_cast<int64_t>(std::floor(x / cell)) + dx;
-    const int64_t iy = static_cast<int64_t>(std::floor(y / cell)) + dy;
-    const int64_t iz = static_cast<int64_t>(std::floor(z / cell)) + dz;
-    return static_cast<size_t>(ix * 73856093LL ^ iy * 19349663LL ^ iz * 83492791LL);
+    // Cell indices in double, clamped before the conversion: a tolerance far below the coordinates' size
+    // (1e-20 of the diagonal) gives quotients beyond int64. Clamped points share a cell, so a neighbour within
+    // the tolerance is still found (only the hashing gets coarser).
+    auto index = [cell](double v, int d) {
+      const double q = std::floor(v / cell) + d;
+      const double limit = 4.0e18;
+      return static_cast<uint64_t>(static_cast<int64_t>(std::max(-limit, std::min(limit, q))));
+    };
+    const uint64_t ix = index(x, dx), iy = index(y, dy), iz = index(z, dz);
+    return static_cast<size_t>(ix * 73856093ULL ^ iy * 19349663ULL ^ iz * 83492791ULL);
   };
   std::unordered_multimap<size_t, int32_t> grid;
   grid.reserve(nv);
