@@ -26,7 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const Mesh& m = loaded.mesh;
   if (m.n_faces() == 0) fuzz::invariant_failed("load_mesh returned a mesh without faces");
-  if (m.n_vertices() != loaded.report.vertices_read) fuzz::invariant_failed("vertex count differs from the report");
+  // Every vertex of the file is in the mesh (isolated ones too) but the STL corners joined on reading.
+  if (m.n_vertices() + loaded.report.stl_joined_vertices != loaded.report.vertices_read) {
+    fuzz::invariant_failed("vertex count differs from the report");
+  }
   for (auto v : m.vertices()) {
     const Vec3& p = m.point(v);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
