@@ -409,7 +409,7 @@ namespace {
 // (fans and long slivers), so such a face holds no vertex to form a basin on the vertex graph, whatever the
 // share of vertices on creases (fillets and cylinders add vertices away from every crease). A quad split in
 // two on a smooth tessellation is a patch of two. 0.05 degrees is far above the rounding of a planar face
-// written in single precision and below the angle between neighbouring faces of a smooth mesh (a 64,000-face
+// written in single precision and below the angle between neighbouring faces of a smooth mesh (a 128,000-face
 // torus has 1-degree patches over 93% of its area, 0.05-degree ones over 1%).
 double hollow_planar_area_fraction(const Topology& t) {
   const double flat = 0.05 * kPi / 180.0;
