@@ -410,7 +410,8 @@ namespace {
 // share of vertices on creases (fillets and cylinders add vertices away from every crease). A quad split in
 // two on a smooth tessellation is a patch of two. 0.05 degrees is far above the rounding of a planar face
 // written in single precision and below the angle between neighbouring faces of a smooth mesh (a 128,000-face
-// torus has 1-degree patches over 93% of its area, 0.05-degree ones over 1%).
+// torus has 1-degree patches over 93% of its area, 0.05-degree ones over 1%). Below one half the value
+// returned may be an upper bound instead (the caller only compares it with one half).
 double hollow_planar_area_fraction(const Topology& t) {
   const double flat = 0.05 * kPi / 180.0;
   // Jittered and scanned meshes often have no flat edge at all: then there is no patch to find, and the
@@ -420,20 +421,29 @@ double hollow_planar_area_fraction(const Topology& t) {
     any_flat = t.edge_angle(e) <= flat && t.edge_face[2 * e + 1] >= 0;
   }
   if (!any_flat) return 0.0;
+  auto is_flat = [&](int32_t e) { return t.edge_face[2 * e + 1] >= 0 && t.edge_face[2 * e] >= 0 && t.edge_angle(e) <= flat; };
+  std::vector<char> bent(t.vertex_count, 0);  // on an edge that is not flat (or on a border)
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (!is_flat(e)) bent[t.edge_vertex[2 * e]] = bent[t.edge_vertex[2 * e + 1]] = 1;
+  }
+  // A face of a patch with no vertex inside has its three corners bent. The area of such faces bounds the
+  // answer from above; on a dense mesh (planar parts with vertices inside them, a million faces of the
+  // generated CAD part) it is far below one half, and the patches need not be found.
+  double bound = 0, total = 0;
+  for (int32_t f = 0; f < t.face_count; ++f) {
+    total += t.face_area[f];
+    const int32_t* c = &t.tri[3 * f];
+    if (bent[c[0]] && bent[c[1]] && bent[c[2]]) bound += t.face_area[f];
+  }
+  if (!(bound >= 0.5 * total)) return total > 0 ? bound / total : 0.0;  // an upper bound, below one half
   std::vector<int32_t> parent(t.face_count);
   for (int32_t f = 0; f < t.face_count; ++f) parent[f] = f;
   auto find = [&](int32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  std::vector<char> bent(t.vertex_count, 0);
   for (int32_t e = 0; e < t.edge_count; ++e) {
-    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
-    if (f0 >= 0 && f1 >= 0 && t.edge_angle(e) <= flat) {
-      parent[find(f0)] = find(f1);
-    } else {
-      bent[t.edge_vertex[2 * e]] = bent[t.edge_vertex[2 * e + 1]] = 1;
-    }
+    if (is_flat(e)) parent[find(t.edge_face[2 * e])] = find(t.edge_face[2 * e + 1]);
   }
   std::vector<int32_t> size(t.face_count, 0);
   std::vector<char> has_inside(t.face_count, 0);
@@ -441,13 +451,12 @@ double hollow_planar_area_fraction(const Topology& t) {
   for (int32_t v = 0; v < t.vertex_count; ++v) {
     if (t.vf_offset[v] < t.vf_offset[v + 1] && !bent[v]) has_inside[find(t.vf[t.vf_offset[v]])] = 1;
   }
-  double hollow = 0, total = 0;
+  double hollow = 0;
   for (int32_t f = 0; f < t.face_count; ++f) {
     const int32_t r = find(f);
-    total += t.face_area[f];
     if (size[r] >= 3 && !has_inside[r]) hollow += t.face_area[f];
   }
-  return total > 0 ? hollow / total : 0.0;
+  return hollow / total;
 }
 
 // The first two tests of GraphKind::kAuto: too few vertices, or most of them on creases.
