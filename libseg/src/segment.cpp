@@ -414,14 +414,14 @@ namespace {
 // returned may be an upper bound instead (the caller only compares it with one half).
 double hollow_planar_area_fraction(const Topology& t) {
   const double flat = 0.05 * kPi / 180.0;
+  auto is_flat = [&](int32_t e) {
+    return t.edge_face[2 * e] >= 0 && t.edge_face[2 * e + 1] >= 0 && t.edge_angle(e) <= flat;
+  };
   // Jittered and scanned meshes often have no flat edge at all: then there is no patch to find, and the
   // passes over every face and vertex below are skipped.
   bool any_flat = false;
-  for (int32_t e = 0; e < t.edge_count && !any_flat; ++e) {
-    any_flat = t.edge_angle(e) <= flat && t.edge_face[2 * e + 1] >= 0;
-  }
+  for (int32_t e = 0; e < t.edge_count && !any_flat; ++e) any_flat = is_flat(e);
   if (!any_flat) return 0.0;
-  auto is_flat = [&](int32_t e) { return t.edge_face[2 * e + 1] >= 0 && t.edge_face[2 * e] >= 0 && t.edge_angle(e) <= flat; };
   std::vector<char> bent(t.vertex_count, 0);  // on an edge that is not flat (or on a border)
   for (int32_t e = 0; e < t.edge_count; ++e) {
     if (!is_flat(e)) bent[t.edge_vertex[2 * e]] = bent[t.edge_vertex[2 * e + 1]] = 1;
