@@ -137,10 +137,6 @@ SegmentationScore score_segmentation(const std::vector<int32_t>& pred,
   return mean;
 }
 
-}  // namespace basin
-
-namespace basin {
-
 CreaseAgreement crease_agreement(const Topology& topo, const std::vector<int32_t>& face_labels, double sharp_deg,
                                  double bent_deg) {
   if (face_labels.size() != static_cast<size_t>(topo.face_count)) {
@@ -168,6 +164,8 @@ CreaseAgreement crease_agreement(const Topology& topo, const std::vector<int32_t
     }
   }
   CreaseAgreement out;
+  out.sharp_deg = sharp_deg;
+  out.bent_deg = bent_deg;
   out.sharp_length = sharp_len;
   out.boundary_length = boundary_len;
   if (sharp_len > 0) out.crease_recall = sharp_cut / sharp_len;

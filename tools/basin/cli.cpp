@@ -219,8 +219,8 @@ std::string segmentation_json(const Segmentation& seg, const SegmentOptions& o, 
                     {"boundary_precision", c.boundary_precision},
                     {"sharp_length", c.sharp_length},
                     {"boundary_length", c.boundary_length},
-                    {"sharp_angle_deg", 60.0},
-                    {"bent_angle_deg", 1.0}};
+                    {"sharp_angle_deg", c.sharp_deg},
+                    {"bent_angle_deg", c.bent_deg}};
   }
   j["timings_s"] = {{"height", seg.timings.height},       {"graph", seg.timings.graph},
                     {"watershed", seg.timings.watershed}, {"merge", seg.timings.merge},

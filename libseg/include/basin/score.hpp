@@ -54,6 +54,7 @@ struct CreaseAgreement {
   /// The share of the region-boundary length that lies on bent edges (exterior angle above `bent_deg`): 1
   /// when no boundary crosses a flat face; 1 when there is no boundary.
   double boundary_precision = 1;
+  double sharp_deg = 0, bent_deg = 0;  ///< the angles the figures were taken at
   double sharp_length = 0;     ///< total length of the sharp edges
   double boundary_length = 0;  ///< total length of the region boundaries
 };
