@@ -356,6 +356,11 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   report["diagonal"] = r.diagonal;
   report["stop"] = basin::to_string(r.stop);
   report["refused"] = refusals_dict(r.refused);
+  py::dict given_up;
+  given_up["relaxation"] = basin::to_string(r.relaxation);
+  given_up["regions_merged"] = r.regions_merged;
+  given_up["corners_removed"] = r.corners_removed;
+  report["given_up"] = given_up;
   report["seconds_decimate"] = r.seconds();
   report["source_vertex"] = labels_out(std::move(r.source_vertex));
   py::object labels_result = py::none();
@@ -482,7 +487,8 @@ Returns (V2, F2, labels2, report). labels: region ids per face or per vertex (to
 labels_per="face"|"vertex"); labels2 carries them to the output (None without labels). Stops at target_faces
 faces, else at ceil(ratio * faces), or earlier before a collapse whose error exceeds max_error. policy defaults
 to "preserve" with labels, "none" without. report: faces/vertices before and after, target_faces, collapses,
-max_error, max_error_relative, stop, refused (by reason), skipped_faces, seconds, and source_vertex (per output
+max_error, max_error_relative, stop, refused (by reason), given_up (what preserve gave up to reach the target:
+relaxation, regions_merged, corners_removed), skipped_faces, seconds, and source_vertex (per output
 vertex, its index in V, to carry other attributes over). The older keywords faces, absolute, feature_angle,
 corner_angle and max_normal_angle still name target_faces, max_error_absolute and the *_deg options.
 Options, as `basin decimate`'s flags (keyword=default (range): doc; None: the default):

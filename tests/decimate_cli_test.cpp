@@ -62,6 +62,10 @@ TEST(DecimateCli, ReducesKeepsBoundariesAndRefusesBadInput) {
   EXPECT_EQ(kinds, part.n_vertices()) << "every input vertex has a kind";
   EXPECT_GT(j["vertex_kinds"]["boundary"].get<size_t>(), 0u) << "preserve found region boundaries";
   EXPECT_GT(j["timings_s"]["segment"].get<double>(), 0) << "no label file: the input was segmented";
+  // Reached at 20% with every constraint held: nothing given up.
+  EXPECT_EQ(j["given_up"]["relaxation"], "none");
+  EXPECT_EQ(j["given_up"]["regions_merged"], 0u);
+  EXPECT_EQ(j["given_up"]["corners_removed"], 0u);
 
   EXPECT_EQ(
       run_cli("decimate " + in + " " + dir.file("b.ply") + " --preserve-boundaries=lock --faces 100 -q"), 0);

@@ -208,6 +208,20 @@ TEST(Decimate, TetrahedronCannotShrink) {
   EXPECT_GT(r.refused.topology, 0u);
 }
 
+// A tetrahedron's faces stand 54.7 degrees from the cube's: beyond the 45-degree drift limit, which gives way
+// when nothing else can collapse, so the limit never stops a run by itself.
+TEST(Decimate, DriftLimitGivesWayWhenNothingElseCollapses) {
+  for (const double drift : {45.0, 10.0}) {
+    Mesh m = make_sparse_cube().mesh;
+    DecimateOptions o;
+    o.target_faces = 4;
+    o.max_drift_angle_deg = drift;
+    const DecimateReport r = decimate(m, o);
+    EXPECT_EQ(r.faces_after, 4u) << drift;
+    EXPECT_EQ(r.stop, StopReason::kTargetReached) << drift;
+  }
+}
+
 TEST(Decimate, BadOptionsAreRefused) {
   Mesh m = make_cube(shape_options(4)).mesh;
   DecimateOptions o;
@@ -228,6 +242,9 @@ TEST(Decimate, BadOptionsAreRefused) {
   o.feature_angle_deg = 200;
   EXPECT_THROW(decimate(m, o), OptionError);
   o.feature_angle_deg = 60;
+  o.max_drift_angle_deg = 0;
+  EXPECT_THROW(decimate(m, o), OptionError);
+  o.max_drift_angle_deg = 45;
   o.threads = -1;
   EXPECT_THROW(decimate(m, o), OptionError);
   o.threads = 0;
@@ -316,6 +333,50 @@ TEST(Decimate, FineCubeWithPreserveEndsAsTheTwelveTriangleCube) {
   EXPECT_LT(corners, 8u) << rn.faces_after << " faces";
   EXPECT_LT(rn.faces_after, 12u);
   std::printf("cube none: %zu faces, %zu of 8 corners in place\n", rn.faces_after, corners);
+}
+
+// Issue 14: preserve degrades gracefully. A region of less than 1% of the area (a few faces in the middle of
+// one side) may not hold the cube above its 12 triangles: preserve merges it into the side and goes on, and
+// says so. The six sides, each a sixth of the area, keep their boundaries.
+TEST(Decimate, PreserveMergesRegionsUnderOnePercentToReachItsTarget) {
+  const Shape s = make_cube(shape_options(16));
+  std::vector<int32_t> labels(s.face_patch.begin(), s.face_patch.end());
+  Mesh probe = s.mesh;
+  size_t relabelled = 0;
+  for (auto f : probe.faces()) {  // the faces of side 0 nearest its centre
+    if (labels[f.idx()] != 0) continue;
+    Vec3 c(0, 0, 0);
+    for (auto v : probe.fv_range(f)) c += probe.point(v) / 3.0;
+    Vec3 centre(0, 0, 0);
+    int n = 0;
+    for (auto g : probe.faces()) {
+      if (labels[g.idx()] != 0) continue;
+      for (auto v : probe.fv_range(g)) centre += probe.point(v), ++n;
+    }
+    centre /= n;
+    if ((c - centre).norm() < 0.2) labels[f.idx()] = 7, ++relabelled;
+  }
+  ASSERT_GT(relabelled, 2u);
+  ASSERT_LT(relabelled, probe.n_faces() / 100);
+  DecimateOptions o;
+  o.target_faces = 12;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.face_labels = labels;
+  Mesh m = s.mesh;
+  const DecimateReport r = decimate(m, o);
+  EXPECT_EQ(r.faces_after, 12u);
+  EXPECT_EQ(r.relaxation, Relaxation::kSmallRegions);
+  EXPECT_EQ(r.regions_merged, 1u);
+  EXPECT_EQ(cube_corners(m), 8u);
+  const std::set<int32_t> left(r.face_labels.begin(), r.face_labels.end());
+  EXPECT_EQ(left.size(), 6u);
+  // lock keeps its strict meaning: no merge, an early stop.
+  Mesh l = s.mesh;
+  DecimateOptions lo = o;
+  lo.policy = BoundaryPolicy::kLock;
+  const DecimateReport rl = decimate(l, lo);
+  EXPECT_GT(rl.faces_after, 12u);
+  EXPECT_EQ(rl.relaxation, Relaxation::kNone);
 }
 
 // ---- issue 3: labels that follow no crease (the six patches of a cube-sphere) ----

@@ -192,6 +192,7 @@ typedef struct basin_decimate_options {
   basin_cost cost;         /* BASIN_COST_QUADRIC */
   double curvature_weight; /* 4: with BASIN_COST_CURVATURE, the weight of the curvature, >= 0 */
   int32_t threads;         /* 0: OpenMP's default; threads for costing edges, 0..1024 (same output) */
+  double max_drift_angle_deg; /* 45: no face ends further from its input normal while others can go, (0, 180] */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */

@@ -174,6 +174,7 @@ const CField<basin_decimate_options> kDecimateFields[] = {
     BASIN_C_FIELD(basin_decimate_options, corner_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, feature_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, max_normal_angle_deg),
+    BASIN_C_FIELD(basin_decimate_options, max_drift_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, min_quality),
     BASIN_C_FIELD(basin_decimate_options, threads),
 };

@@ -30,11 +30,6 @@ int thread_count(const DecimateOptions& o, size_t count) {
 #endif
 }
 
-void add(Refusals& r, const Refusals& o) {
-  r.locked += o.locked, r.boundary += o.boundary, r.border += o.border, r.topology += o.topology;
-  r.normal_flip += o.normal_flip, r.degenerate += o.degenerate, r.quality += o.quality, r.curve += o.curve;
-}
-
 }  // namespace
 
 // ---- costs ----
@@ -310,7 +305,7 @@ void CandidateList::cost_edges(size_t count, const int32_t* list, Keep keep, dou
   for (int t = 0; t < lanes; ++t) {
     Lane& lane = lanes_[static_cast<size_t>(t)];
     if (lane.out != &cand_) cand_.insert(cand_.end(), lane.buffer.begin(), lane.buffer.end());
-    add(refused, lane.refused);
+    refused += lane.refused;
     error_stopped = error_stopped || lane.error_stopped;
   }
 }

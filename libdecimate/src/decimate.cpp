@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "basin/error.hpp"
 #include "boundary_curves.hpp"
@@ -187,7 +188,10 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
     if (made > 0) {
       window_scale = 1;
     } else if (window == candidates.size()) {
-      break;  // every candidate was tried on the current mesh: none is legal
+      // Every candidate was tried on the current mesh and none is legal: go on with the drift limit relaxed,
+      // else stop.
+      if (!s.legality.relax_drift()) break;
+      window_scale = 1;
     } else {
       window_scale *= 4;
     }
@@ -200,11 +204,10 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
   if (o.progress && !o.progress(1.0)) throw Cancelled();
 }
 
-}  // namespace
-
-DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
+/// One decimation with the constraints as the options give them; `corners`, if given, gets the input's corner
+/// vertices.
+DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::vector<int32_t>* corners = nullptr) {
   const auto t0 = Clock::now();
-  validate(options);
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
   // weak order only over numbers) undefined. segment() refuses the same range.
@@ -231,7 +234,11 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   r.faces_before = mesh.n_faces();
   r.vertices_before = mesh.n_vertices();
   r.diagonal = bbox_diagonal(mesh);
-  for (VertexKind k : constraints.vertex_kind) ++r.vertex_kinds[static_cast<int>(k)];
+  for (size_t v = 0; v < constraints.vertex_kind.size(); ++v) {
+    const VertexKind k = constraints.vertex_kind[v];
+    ++r.vertex_kinds[static_cast<int>(k)];
+    if (corners && k == VertexKind::kCorner) corners->push_back(static_cast<int32_t>(v));
+  }
   const double by_ratio = std::ceil(options.ratio * static_cast<double>(r.faces_before));
   r.target_faces = options.target_faces > 0 ? options.target_faces : static_cast<size_t>(by_ratio);
   const double max_error =
@@ -257,11 +264,136 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   return r;
 }
 
+/// Face labels with every region of less than `min_share` of the area merged into the neighbour it shares the
+/// longest boundary with, smallest region first; `merged` counts the regions that went. A region without a
+/// neighbour (a part of its own) stays.
+std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> labels, double min_share,
+                                         size_t& merged) {
+  merged = 0;
+  std::map<int32_t, double> area;
+  double total = 0;
+  for (auto f : mesh.faces()) {
+    auto it = mesh.cfv_iter(f);
+    const Vec3 a = mesh.point(*it), b = mesh.point(*++it), c = mesh.point(*++it);
+    const double s = 0.5 * ((b - a) % (c - a)).norm();
+    area[labels[f.idx()]] += s;
+    total += s;
+  }
+  for (;;) {
+    // The smallest region under the share that has a neighbour.
+    std::map<int32_t, std::map<int32_t, double>> shared;  // label -> neighbour -> boundary length
+    for (auto e : mesh.edges()) {
+      if (mesh.is_boundary(e)) continue;
+      const int32_t x = labels[mesh.face_handle(mesh.halfedge_handle(e, 0)).idx()];
+      const int32_t y = labels[mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()];
+      if (x == y) continue;
+      const double len = mesh.calc_edge_length(e);
+      shared[x][y] += len;
+      shared[y][x] += len;
+    }
+    int32_t small = 0, into = 0;
+    double smallest = min_share * total;
+    bool found = false;
+    for (const auto& [label, neighbours] : shared) {
+      if (area[label] >= smallest) continue;
+      smallest = area[label];
+      small = label;
+      found = true;
+      double longest = -1;
+      for (const auto& [n, len] : neighbours) {
+        if (len > longest) longest = len, into = n;
+      }
+    }
+    if (!found) return labels;
+    for (int32_t& l : labels) {
+      if (l == small) l = into;
+    }
+    area[into] += area[small];
+    area.erase(small);
+    ++merged;
+  }
+}
+
+/// `next` ran on the output of `r`: one report for both.
+void append_stage(DecimateReport& r, const DecimateReport& next) {
+  r.collapses += next.collapses;
+  r.sweeps += next.sweeps;
+  r.max_error = std::max(r.max_error, next.max_error);
+  r.max_error_relative = r.diagonal > 0 ? r.max_error / r.diagonal : 0;
+  r.stop = next.stop;
+  r.refused += next.refused;
+  r.faces_after = next.faces_after;
+  r.vertices_after = next.vertices_after;
+  r.face_labels = next.face_labels;
+  r.vertex_labels = next.vertex_labels;
+  std::vector<int32_t> source(next.source_vertex.size());
+  for (size_t i = 0; i < source.size(); ++i) source[i] = r.source_vertex[next.source_vertex[i]];
+  r.source_vertex = std::move(source);
+  r.seconds_setup += next.seconds_setup;
+  r.seconds_collapse += next.seconds_collapse;
+  r.seconds_output += next.seconds_output;
+}
+
+}  // namespace
+
+// Under preserve a run that stops short of its target with no legal collapse left goes on with less kept, a
+// step at a time, each only if the one before stops short too: creases that are not region boundaries no
+// longer count as curves; then regions under 1% of the area merge into a neighbour. A
+// region of 1% or more stays one patch with the same neighbours: where only those boundaries are left, the
+// run stops short (the fine cube ends as the 12-triangle cube). Each step starts from the output of the one
+// before (its quadrics from that mesh). lock keeps its strict meaning and its early stop.
+DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
+  validate(options);
+  if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(mesh, options);
+  std::vector<int32_t> corners;  // the input's, to count those given up
+  DecimateReport r = decimate_once(mesh, options, &corners);
+  DecimateOptions o = options;
+  o.target_faces = r.target_faces;
+  o.progress = nullptr;
+  if (!std::isinf(o.max_error)) {
+    o.max_error = options.max_error_absolute ? options.max_error : options.max_error * r.diagonal;
+    o.max_error_absolute = true;
+  }
+  for (Relaxation step : {Relaxation::kCreases, Relaxation::kSmallRegions}) {
+    if (r.stop != StopReason::kNoLegalCollapse || r.faces_after <= r.target_faces) break;
+    switch (step) {
+      case Relaxation::kCreases: o.feature_angle_deg = 180; break;
+      case Relaxation::kSmallRegions:
+        if (r.face_labels.empty()) continue;
+        r.face_labels = merge_small_regions(mesh, r.face_labels, 0.01, r.regions_merged);
+        if (r.regions_merged == 0) continue;
+        break;
+      case Relaxation::kNone: break;
+    }
+    o.face_labels = r.face_labels;
+    o.vertex_labels = r.vertex_labels;
+    // The curve tolerance is a fraction of the diagonal: the input's, not this stage's.
+    const double diagonal = bbox_diagonal(mesh);
+    if (diagonal > 0) o.curve_tolerance = std::min(1.0, options.curve_tolerance * r.diagonal / diagonal);
+    const DecimateReport next = decimate_once(mesh, o);
+    append_stage(r, next);
+    r.relaxation = step;
+  }
+  std::vector<char> kept(r.vertices_before, 0);
+  for (int32_t v : r.source_vertex) kept[static_cast<size_t>(v)] = 1;
+  for (int32_t v : corners) r.corners_removed += !kept[static_cast<size_t>(v)];
+  return r;
+}
+
 const char* to_string(StopReason s) {
   switch (s) {
     case StopReason::kTargetReached: return "target reached";
     case StopReason::kErrorBound: return "error bound reached";
     case StopReason::kNoLegalCollapse: return "no legal collapse left";
+  }
+  return "?";
+}
+
+const char* to_string(Relaxation s) {
+  switch (s) {
+    case Relaxation::kNone: return "none";
+    case Relaxation::kCreases: return "creases";
+    case Relaxation::kSmallRegions: return "small regions";
   }
   return "?";
 }

@@ -61,6 +61,11 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
       real_row<&D::max_normal_angle_deg>("max_normal_angle_deg", "--max-normal-angle",
                                          "No face normal may turn more than this (degrees) in one collapse",
                                          "degrees", R::above(0, 180)),
+      real_row<&D::max_drift_angle_deg>(
+          "max_drift_angle_deg", "--max-drift-angle",
+          "No face may end further than this (degrees) from its input orientation while other collapses "
+          "remain (then 90)",
+          "degrees", R::above(0, 180)),
       real_row<&D::min_quality>(
           "min_quality", "--min-quality",
           "No collapse may make a face of lower quality (1: equilateral; 0 refuses only "

@@ -33,7 +33,15 @@ Legality::Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, Input
     : mesh_(mesh), curves_(curves), normals_(std::move(normals)), min_quality_(options.min_quality) {
   cos_max_angle_ = std::cos(options.max_normal_angle_deg * kPi / 180.0);
   cos_max_angle_sq_ = cos_max_angle_ * cos_max_angle_;
+  cos_drift_ = std::max(0.0, std::cos(options.max_drift_angle_deg * kPi / 180.0));
+  cos_drift_sq_ = cos_drift_ * cos_drift_;
   mark_.assign(mesh.vertex_count(), 0);
+}
+
+bool Legality::relax_drift() {
+  if (cos_drift_ <= 0) return false;
+  cos_drift_ = cos_drift_sq_ = 0;
+  return true;
 }
 
 uint32_t Legality::next_epoch() {
@@ -72,9 +80,12 @@ Verdict Legality::check_face(int32_t f, int32_t moved, const Vec3& p, int32_t mo
     const double d = dot(n_old, n_new), rhs = cos_max_angle_sq_ * oo * nn;
     if (cos_max_angle_ >= 0 ? (d < 0 || d * d < rhs) : (d < 0 && d * d > rhs)) return Verdict::kFlip;
   }
-  // Turns of up to the limit could add up to a fold over many collapses: never more than 90 degrees from the
-  // face's input orientation either.
-  if (dot(normals_.face[f], n_new) < 0) return Verdict::kFlip;
+  // Turns of up to the limit could add up over many collapses: a face that has drifted far from its input
+  // orientation is the start of a fold, or of a tent across a smooth part whose vertices all stay on their
+  // planes (the quadrics do not see a face's interior). Never beyond the drift limit while the run has other
+  // collapses, never beyond 90 degrees.
+  const double drift = dot(normals_.face[f], n_new);  // |n_new| cos(angle to the input normal)
+  if (drift < 0 || drift * drift < cos_drift_sq_ * nn) return Verdict::kFlip;
   // Nor may it face away from the input surface at all three of its corners (a fold across a crease that
   // each single collapse made only a little worse).
   const std::vector<Vec3>& vn = normals_.vertex;

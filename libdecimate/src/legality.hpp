@@ -31,6 +31,10 @@ class Legality {
   /// Every check of collapsing edge (a, b), a < b, by `move` (with kFree, both ends go to `free_point`).
   Verdict check(int32_t a, int32_t b, Move move, const Vec3& free_point);
 
+  /// Drops the drift limit (max_drift_angle_deg) to 90 degrees, for a run that has no legal collapse left
+  /// under it. Returns false if it was 90 or more already (nothing to relax).
+  bool relax_drift();
+
   /// What check() reads of face f beyond the mesh arrays.
   void prefetch_face(int32_t f) const { prefetch(&normals_.face[f]); }
 
@@ -44,6 +48,8 @@ class Legality {
   const InputNormals normals_;
   double cos_max_angle_ = 0.5;
   double cos_max_angle_sq_ = 0.25;
+  double cos_drift_ = 0;  ///< no face may end further than acos(this) from its input normal
+  double cos_drift_sq_ = 0;
   double min_quality_ = 0;
   /// Scratch for the link condition: vertices marked with the current epoch are a's neighbours.
   std::vector<uint32_t> mark_;

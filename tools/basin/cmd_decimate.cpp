@@ -53,6 +53,11 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
   j["max_error"] = r.max_error;
   j["max_error_relative"] = r.max_error_relative;
   j["stop"] = to_string(r.stop);
+  if (o.policy == BoundaryPolicy::kPreserve) {
+    j["given_up"] = {{"relaxation", to_string(r.relaxation)},
+                     {"regions_merged", r.regions_merged},
+                     {"corners_removed", r.corners_removed}};
+  }
   j["refused"] = {{"locked", r.refused.locked},         {"boundary", r.refused.boundary},
                   {"border", r.refused.border},         {"topology", r.refused.topology},
                   {"normal_flip", r.refused.normal_flip}, {"degenerate", r.refused.degenerate},

@@ -84,6 +84,12 @@ struct DecimateOptions {
   /// labels miss or that end inside a region survive; in [0, 180], 180 turns it off. Ignored by other policies.
   double feature_angle_deg = 60.0;
   double max_normal_angle_deg = 60.0;  ///< no face normal may turn more than this in one collapse; (0, 180]
+  /// No face may end further than this (degrees) from its input orientation, in (0, 180]; once no collapse is
+  /// legal under this limit it becomes 90 degrees for the rest of the run (a face never faces away from its
+  /// input), so the limit shapes the order of the collapses and never the face count reached. The default,
+  /// 45, halved plain mode's Hausdorff error against OpenMesh's on the corpus (bench/results/quality.md) by
+  /// refusing the slow drift that builds tents and folds across smooth parts; 90 or more turns it off.
+  double max_drift_angle_deg = 45.0;
   /// No collapse may create a face of quality below this, quality = 4 sqrt(3) area / (sum of squared edge
   /// lengths), 1 for an equilateral triangle; in [0, 1). 0 refuses only zero-area faces.
   double min_quality = 0.0;
@@ -100,6 +106,14 @@ enum class StopReason {
   kNoLegalCollapse, ///< every edge left is refused by a constraint or a legality check
 };
 
+/// What preserve gave up to reach its target (each step is taken only when the one before stopped short with
+/// no legal collapse left; see decimate()).
+enum class Relaxation {
+  kNone,          ///< nothing: every constraint held to the end
+  kCreases,       ///< creases that are not region boundaries were no longer kept as curves
+  kSmallRegions,  ///< regions under 1% of the area were merged into a neighbour (regions_merged)
+};
+
 /// Collapses refused, by reason. A candidate is counted each time it is refused (a refused edge is examined
 /// again when its neighbourhood changes), so these are counts of refusals, not of distinct edges.
 struct Refusals {
@@ -112,6 +126,11 @@ struct Refusals {
   size_t quality = 0;     ///< a face would fall below min_quality
   size_t curve = 0;       ///< a collapse along a border or boundary curve would merge or split that curve
   size_t total() const { return locked + boundary + border + topology + normal_flip + degenerate + quality + curve; }
+  Refusals& operator+=(const Refusals& o) {
+    locked += o.locked, boundary += o.boundary, border += o.border, topology += o.topology;
+    normal_flip += o.normal_flip, degenerate += o.degenerate, quality += o.quality, curve += o.curve;
+    return *this;
+  }
 };
 
 struct DecimateReport {
@@ -130,6 +149,9 @@ struct DecimateReport {
   std::vector<int32_t> face_labels;    ///< labels of the output faces (when labels were given)
   std::vector<int32_t> vertex_labels;  ///< labels of the output vertices (when vertex labels were given)
   std::vector<int32_t> source_vertex;  ///< per output vertex: its index in the input
+  Relaxation relaxation = Relaxation::kNone;  ///< preserve: the last constraint it gave up
+  size_t regions_merged = 0;  ///< preserve: regions merged into a neighbour (Relaxation::kSmallRegions)
+  size_t corners_removed = 0; ///< preserve: input corner vertices (which preserve never moves) not in the output
   double seconds_setup = 0, seconds_collapse = 0, seconds_output = 0;
   double seconds() const { return seconds_setup + seconds_collapse + seconds_output; }
 };
@@ -142,6 +164,7 @@ struct DecimateReport {
 DecimateReport decimate(Mesh& mesh, const DecimateOptions& options = {});
 
 const char* to_string(StopReason s);
+const char* to_string(Relaxation s);
 const char* to_string(Placement p);
 Placement parse_placement(const std::string& s);  ///< "optimal", "endpoint"; throws OptionError
 

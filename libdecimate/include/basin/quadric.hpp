@@ -56,7 +56,12 @@ struct Quadric {
     const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
     const double det = a00 * c00 + a01 * c01 + a02 * c02;
     const double scale = a00 + a11 + a22;
-    if (!(std::fabs(det) > 1e-9 * scale * scale * scale)) return false;
+    // 1e-6 (1e-9 before): below it the solve follows noise along a weakly pinned direction (a crease line, a
+    // cylinder's axis) and can move a vertex a long way for almost no error. With legality's drift limit it
+    // took plain mode from 10 of 52 corpus cells worse than OpenMesh to 7 (bench/results/quality.md). Its
+    // cost: on the dense 1M-face sphere at 10% the error rises from 2.5e-5 to 4.6e-5 of the diagonal
+    // (OpenMesh 4.5e-5), where nearly flat patches now take an endpoint or the midpoint (bench/README.md).
+    if (!(std::fabs(det) > 1e-6 * scale * scale * scale)) return false;
     const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
     const double inv = -1.0 / det;
     x = Vec3(inv * (c00 * b0 + c01 * b1 + c02 * b2), inv * (c01 * b0 + c11 * b1 + c12 * b2),
