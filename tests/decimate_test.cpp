@@ -160,6 +160,66 @@ TEST(Constraints, FeatureEdgesAreCurvesUnderPreserve) {
   EXPECT_EQ(classify(s.mesh, o).count(VertexKind::kInterior), s.mesh.n_vertices()) << "features off";
 }
 
+// A region boundary follows mesh edges: on an irregular triangulation it zigzags from vertex to vertex where the
+// region's outline runs straight. Under preserve only the outline's own corner (the L's 90 degrees) is a corner,
+// not the zigzag's; the turn is measured over three curve edges each way.
+TEST(Constraints, AZigzagBoundaryTurnsOnlyAtItsOutlinesCorner) {
+  const int n = 24;
+  MeshArrays a;
+  uint32_t seed = 7;
+  auto rnd = [&seed] { seed = seed * 1664525u + 1013904223u; return (seed >> 8) / 16777216.0; };
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const bool inner = i > 0 && i < n && j > 0 && j < n;
+      a.positions.push_back((i + (inner ? 0.6 * (rnd() - 0.5) : 0)) / n);
+      a.positions.push_back((j + (inner ? 0.6 * (rnd() - 0.5) : 0)) / n);
+      a.positions.push_back(0);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int v = j * (n + 1) + i, r = v + 1, u = v + n + 1, ur = u + 1;
+      if (rnd() < 0.5) {
+        a.triangles.insert(a.triangles.end(), {v, r, ur, v, ur, u});
+      } else {
+        a.triangles.insert(a.triangles.end(), {v, r, u, r, ur, u});
+      }
+    }
+  }
+  const Mesh m = from_arrays(a);
+  ConstraintOptions o;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.keep_borders = true;
+  for (auto f : m.faces()) {  // the L: the quarter x, y > 0.5 against the rest, by face centroid
+    Vec3 c(0, 0, 0);
+    for (auto v : m.fv_range(f)) c += m.point(v) / 3.0;
+    o.face_labels.push_back(c[0] > 0.5 && c[1] > 0.5 ? 1 : 0);
+  }
+  const Constraints c = classify(m, o);
+  size_t boundary = 0, zigzag = 0;
+  std::vector<Vec3> corners;
+  for (auto v : m.vertices()) {
+    const VertexKind k = c.vertex_kind[v.idx()];
+    if (m.is_boundary(v)) continue;  // the arms' ends on the mesh border are corners too
+    boundary += k == VertexKind::kBoundary;
+    if (k == VertexKind::kCorner) corners.push_back(m.point(v));
+    if (k != VertexKind::kBoundary) continue;
+    std::vector<Vec3> ends;  // the vertex's two neighbours along the boundary
+    for (auto h : m.voh_range(v)) {
+      if (o.face_labels[m.face_handle(h).idx()] != o.face_labels[m.opposite_face_handle(h).idx()]) {
+        ends.push_back(m.point(m.to_vertex_handle(h)));
+      }
+    }
+    ASSERT_EQ(ends.size(), 2u);
+    const Vec3 in = m.point(v) - ends[0], out = ends[1] - m.point(v);
+    zigzag += (in | out) < 0.5 * in.norm() * out.norm();
+  }
+  EXPECT_GT(boundary, 20u) << "the L's two arms";
+  EXPECT_GE(zigzag, 2u) << "boundary vertices where the curve turns more than 60 degrees from edge to edge";
+  ASSERT_EQ(corners.size(), 1u) << "the outline's corner alone";
+  EXPECT_LT((corners[0] - Vec3(0.5, 0.5, 0)).norm(), 2.0 / n);
+}
+
 TEST(Constraints, KeptBordersAreLockedAndFreedBordersMoveAlongThem) {
   const Mesh m = square_with_centre();
   ConstraintOptions o;

@@ -1,6 +1,7 @@
 #include "basin/constraints.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "basin/error.hpp"
@@ -59,6 +60,53 @@ bool sharp_turn(const Vec3& prev, const Vec3& v, const Vec3& next, double cos_ma
   const Vec3 a = v - prev, b = next - v;
   const double la = a.norm(), lb = b.norm();
   return la > 0 && lb > 0 && (a | b) < cos_max * la * lb;
+}
+
+using VH = OpenMesh::VertexHandle;
+
+/// How many curve edges each way the turn of a boundary curve is measured over under preserve.
+constexpr int kTurnSpan = 3;
+
+/// The point kTurnSpan steps from v along its curve, away from `first` (v's neighbour on that side), or the
+/// nearer corner or junction where the curve ends first.
+Vec3 along_curve(const Mesh& mesh, const std::vector<std::array<int32_t, 2>>& along,
+                 const std::vector<VertexKind>& kind, int32_t v, int32_t first) {
+  int32_t prev = v, cur = first;
+  for (int step = 1; step < kTurnSpan && kind[cur] == VertexKind::kBoundary; ++step) {
+    const std::array<int32_t, 2>& n = along[cur];
+    const int32_t next = n[0] == prev ? n[1] : n[0];
+    if (next < 0 || next == v) break;
+    prev = cur;
+    cur = next;
+  }
+  return mesh.point(VH(cur));
+}
+
+/// Under preserve, a boundary vertex is a corner where its curve turns sharply over kTurnSpan edges each way,
+/// and turns there more than at its two neighbours: a region boundary follows mesh edges, and on an irregular
+/// triangulation it zigzags by 60 degrees and more from vertex to vertex where the curve itself runs straight.
+/// The neighbours' turns are read before any vertex changes kind.
+void mark_turning_corners(const Mesh& mesh, const std::vector<std::array<int32_t, 2>>& along, double cos_corner,
+                          std::vector<VertexKind>& kind) {
+  const size_t nv = along.size();
+  std::vector<double> turn(nv, 2.0);  // cosine of the turn; 2: not a boundary vertex
+  for (size_t i = 0; i < nv; ++i) {
+    if (kind[i] != VertexKind::kBoundary) continue;
+    const int32_t v = static_cast<int32_t>(i);
+    const Vec3 p = mesh.point(VH(v));
+    const Vec3 a = p - along_curve(mesh, along, kind, v, along[i][0]);
+    const Vec3 b = along_curve(mesh, along, kind, v, along[i][1]) - p;
+    const double la = a.norm(), lb = b.norm();
+    turn[i] = la > 0 && lb > 0 ? (a | b) / (la * lb) : 1.0;
+  }
+  for (size_t i = 0; i < nv; ++i) {
+    if (kind[i] != VertexKind::kBoundary || !(turn[i] < cos_corner)) continue;
+    const double t0 = turn[static_cast<size_t>(along[i][0])], t1 = turn[static_cast<size_t>(along[i][1])];
+    // Sharper than both neighbours (ties go to the smaller index, so a symmetric corner keeps one vertex).
+    const bool beats0 = turn[i] < t0 || (turn[i] == t0 && static_cast<int32_t>(i) < along[i][0]);
+    const bool beats1 = turn[i] < t1 || (turn[i] == t1 && static_cast<int32_t>(i) < along[i][1]);
+    if (beats0 && beats1) kind[i] = VertexKind::kCorner;
+  }
 }
 
 }  // namespace
@@ -142,6 +190,9 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   const double cos_corner = std::cos(o.corner_angle_deg * 3.14159265358979323846 / 180.0);
   c.vertex_kind.assign(nv, VertexKind::kInterior);
   std::vector<int32_t> labels;
+  // Per boundary vertex, its two neighbours along the curve (for the turn over a span, below).
+  std::vector<std::array<int32_t, 2>> along;
+  if (face_policy && o.policy == BoundaryPolicy::kPreserve) along.assign(nv, {-1, -1});
   for (auto v : mesh.vertices()) {
     VertexKind& kind = c.vertex_kind[v.idx()];
     const Fan fan = fan_of(mesh, v);
@@ -166,13 +217,13 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       continue;
     }
     int boundary_edges = 0;
-    Vec3 ends[2];
+    int32_t ends[2] = {-1, -1};
     for (auto h : mesh.voh_range(v)) {
       const auto e = mesh.edge_handle(h);
       if (!mesh.is_boundary(e) &&
           (c.face_label[mesh.face_handle(h).idx()] != c.face_label[mesh.opposite_face_handle(h).idx()] ||
            (!sharp.empty() && sharp[e.idx()]))) {
-        if (boundary_edges < 2) ends[boundary_edges] = mesh.point(mesh.to_vertex_handle(h));
+        if (boundary_edges < 2) ends[boundary_edges] = mesh.to_vertex_handle(h).idx();
         ++boundary_edges;
       }
     }
@@ -180,10 +231,15 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     // border. Anything else (three regions, a curve touching itself or ending, a curve meeting the border) is a
     // corner.
     kind = (distinct <= 2 && boundary_edges == 2 && !border) ? VertexKind::kBoundary : VertexKind::kCorner;
-    if (kind == VertexKind::kBoundary && sharp_turn(ends[0], mesh.point(v), ends[1], cos_corner)) {
-      kind = VertexKind::kCorner;
+    if (kind == VertexKind::kBoundary) {
+      if (!along.empty()) {
+        along[v.idx()] = {ends[0], ends[1]};
+      } else if (sharp_turn(mesh.point(VH(ends[0])), mesh.point(v), mesh.point(VH(ends[1])), cos_corner)) {
+        kind = VertexKind::kCorner;
+      }
     }
   }
+  if (!along.empty()) mark_turning_corners(mesh, along, cos_corner, c.vertex_kind);
   if (!o.keep_borders) {
     for (auto v : mesh.vertices()) {
       if (c.vertex_kind[v.idx()] != VertexKind::kBorder) continue;

@@ -58,7 +58,9 @@ struct ConstraintOptions {
   std::vector<int32_t> vertex_labels;  ///< one label per vertex, or empty
   bool keep_borders = true;            ///< mesh border vertices never move
   /// A curve vertex (border or boundary) where the curve turns by more than this (degrees) is a corner: the
-  /// curve's own geometric corners stay, even where labels put the junction of three regions a ring away.
+  /// curve's own geometric corners stay, even where labels put the junction of three regions a ring away. Under
+  /// preserve a region boundary's turn is measured over three curve edges each way, and only where it turns
+  /// more than at its two neighbours: a boundary that follows mesh edges zigzags on an irregular triangulation.
   double corner_angle_deg = 60.0;
   /// Under preserve: an edge whose two faces' normals differ by more than this (degrees) is a constraint curve
   /// like a region boundary (a crease the labels may miss, or one that ends inside a region); 180 turns it off.
