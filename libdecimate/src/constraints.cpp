@@ -109,6 +109,46 @@ void mark_turning_corners(const Mesh& mesh, const std::vector<std::array<int32_t
   }
 }
 
+/// Sets of sharp edges, connected through shared vertices, with fewer edges than this are not creases.
+/// The corpus (bench/results/quality.md): preserve / best peer 1.114 with every sharp edge a curve, 1.024 with
+/// 4, 1.016 with 8; 4 keeps a CAD part's small isolated rims (a hexagonal hole's six edges) as creases.
+constexpr uint32_t kMinFeatureEdges = 4;
+
+/// A crease is a chain of sharp edges; an edge sharp on its own, or with one or two others, is noise (a scan's
+/// spike, a fold of the input), and as a curve it would pin its vertices as corners. Clears the sharp edges of
+/// every set of them, connected through shared vertices, with fewer than kMinFeatureEdges edges. Joining sharp
+/// edges through edges bent half as much (hysteresis) was tried: it joins a scan's noise too (preserve / best
+/// peer 1.040 against 1.024). Returns whether any sharp edge is left.
+bool drop_short_features(const Mesh& mesh, std::vector<uint8_t>& sharp) {
+  const size_t nv = mesh.n_vertices();
+  std::vector<int32_t> parent(nv);
+  for (size_t i = 0; i < nv; ++i) parent[i] = static_cast<int32_t>(i);
+  auto find = [&parent](int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (auto e : mesh.edges()) {
+    if (!sharp[e.idx()]) continue;
+    const auto h = mesh.halfedge_handle(e, 0);
+    const int32_t a = find(mesh.from_vertex_handle(h).idx()), b = find(mesh.to_vertex_handle(h).idx());
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<uint32_t> edges(nv, 0);  // per set (its root): sharp edges
+  for (auto e : mesh.edges()) {
+    if (sharp[e.idx()]) ++edges[find(mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx())];
+  }
+  bool any = false;
+  for (auto e : mesh.edges()) {
+    if (!sharp[e.idx()]) continue;
+    if (edges[find(mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx())] < kMinFeatureEdges) {
+      sharp[e.idx()] = 0;
+    } else {
+      any = true;
+    }
+  }
+  return any;
+}
+
 }  // namespace
 
 size_t Constraints::count(VertexKind k) const {
@@ -168,6 +208,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       const Vec3& n1 = normals[mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()];
       if (n0.sqrnorm() > 0 && n1.sqrnorm() > 0 && (n0 | n1) < cos_feature) sharp[e.idx()] = any = 1;
     }
+    if (any) any = drop_short_features(mesh, sharp);
     if (any) {
       c.face_feature.assign(nf, 0);
       for (auto f : mesh.faces()) {
