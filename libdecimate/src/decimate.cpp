@@ -266,7 +266,7 @@ DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::ve
 
 /// Face labels with every region of less than `min_share` of the area merged into the neighbour it shares the
 /// longest boundary with, smallest region first; `merged` counts the regions that went. A region without a
-/// neighbour (a part of its own) stays.
+/// neighbour (a part of its own) stays. One pass over the edges: the regions' adjacency is merged as they are.
 std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> labels, double min_share,
                                          size_t& merged) {
   merged = 0;
@@ -279,39 +279,47 @@ std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> 
     area[labels[f.idx()]] += s;
     total += s;
   }
-  for (;;) {
-    // The smallest region under the share that has a neighbour.
-    std::map<int32_t, std::map<int32_t, double>> shared;  // label -> neighbour -> boundary length
-    for (auto e : mesh.edges()) {
-      if (mesh.is_boundary(e)) continue;
-      const int32_t x = labels[mesh.face_handle(mesh.halfedge_handle(e, 0)).idx()];
-      const int32_t y = labels[mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()];
-      if (x == y) continue;
-      const double len = mesh.calc_edge_length(e);
-      shared[x][y] += len;
-      shared[y][x] += len;
+  std::map<int32_t, std::map<int32_t, double>> shared;  // label -> neighbour -> boundary length
+  for (auto e : mesh.edges()) {
+    if (mesh.is_boundary(e)) continue;
+    const int32_t x = labels[mesh.face_handle(mesh.halfedge_handle(e, 0)).idx()];
+    const int32_t y = labels[mesh.face_handle(mesh.halfedge_handle(e, 1)).idx()];
+    if (x == y) continue;
+    const double len = mesh.calc_edge_length(e);
+    shared[x][y] += len;
+    shared[y][x] += len;
+  }
+  std::map<int32_t, int32_t> into;  // a merged label -> the label it went into (followed to the end)
+  auto find = [&into](int32_t l) {
+    for (auto it = into.find(l); it != into.end(); it = into.find(l)) l = it->second;
+    return l;
+  };
+  std::vector<std::pair<double, int32_t>> order;  // smallest first; ties by label
+  for (const auto& [label, a] : area) order.emplace_back(a, label);
+  std::sort(order.begin(), order.end());
+  for (const auto& [unused, label] : order) {
+    if (area[label] >= min_share * total) continue;  // grown past the share by what merged into it
+    std::map<int32_t, double> lengths;               // by the current label of each neighbour
+    for (const auto& [n, len] : shared[label]) {
+      const int32_t now = find(n);
+      if (now != label) lengths[now] += len;
     }
-    int32_t small = 0, into = 0;
-    double smallest = min_share * total;
-    bool found = false;
-    for (const auto& [label, neighbours] : shared) {
-      if (area[label] >= smallest) continue;
-      smallest = area[label];
-      small = label;
-      found = true;
-      double longest = -1;
-      for (const auto& [n, len] : neighbours) {
-        if (len > longest) longest = len, into = n;
-      }
+    if (lengths.empty()) continue;
+    int32_t to = lengths.begin()->first;
+    for (const auto& [n, len] : lengths) {
+      if (len > lengths[to]) to = n;
     }
-    if (!found) return labels;
-    for (int32_t& l : labels) {
-      if (l == small) l = into;
+    into[label] = to;
+    area[to] += area[label];
+    for (const auto& [n, len] : lengths) {
+      if (n != to) shared[to][n] += len;
     }
-    area[into] += area[small];
-    area.erase(small);
     ++merged;
   }
+  if (merged > 0) {
+    for (int32_t& l : labels) l = find(l);
+  }
+  return labels;
 }
 
 /// `next` ran on the output of `r`: one report for both.
