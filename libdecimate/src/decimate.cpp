@@ -273,9 +273,7 @@ std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> 
   std::map<int32_t, double> area;
   double total = 0;
   for (auto f : mesh.faces()) {
-    auto it = mesh.cfv_iter(f);
-    const Vec3 a = mesh.point(*it), b = mesh.point(*++it), c = mesh.point(*++it);
-    const double s = 0.5 * ((b - a) % (c - a)).norm();
+    const double s = face_area(mesh, f);
     area[labels[f.idx()]] += s;
     total += s;
   }
