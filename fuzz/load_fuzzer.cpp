@@ -26,9 +26,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const Mesh& m = loaded.mesh;
   if (m.n_faces() == 0) fuzz::invariant_failed("load_mesh returned a mesh without faces");
-  // Every vertex of the file is in the mesh (isolated ones too) but the STL corners joined on reading.
-  if (m.n_vertices() + loaded.report.stl_joined_vertices != loaded.report.vertices_read) {
+  // Every vertex of the file is in the mesh (isolated ones too) but the STL corners joined on reading and,
+  // in a file with attributes, the copies at one position welded (with the unused vertices).
+  if (m.n_vertices() + loaded.report.stl_joined_vertices + loaded.report.welded_vertices !=
+      loaded.report.vertices_read) {
     fuzz::invariant_failed("vertex count differs from the report");
+  }
+  // Attributes, where there are any, name a wedge for every corner.
+  const CornerAttributes& a = loaded.attributes;
+  if (!a.empty()) {
+    if (a.corners.size() != 3 * m.n_faces()) fuzz::invariant_failed("attributes do not cover every corner");
+    for (int32_t w : a.corners) {
+      if (w < 0 || static_cast<size_t>(w) >= a.wedge_count()) fuzz::invariant_failed("a corner's wedge is out of range");
+    }
+    for (float x : a.values) {
+      if (!std::isfinite(x)) fuzz::invariant_failed("an attribute value is not finite");
+    }
   }
   for (auto v : m.vertices()) {
     const Vec3& p = m.point(v);

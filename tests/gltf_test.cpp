@@ -258,7 +258,7 @@ TEST(Gltf, WhatCannotBeCarriedIsReported) {
   const int nrm = doc.accessor(doc.view(std::vector<float>(12, 0.f)), kFloat, 4, "VEC3");
   const int uv = doc.accessor(doc.view(std::vector<float>(8, 0.f)), kFloat, 4, "VEC2");
   const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
-  doc.primitive({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}, {"COLOR_0", nrm}}},
+  doc.primitive({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}, {"COLOR_0", nrm}, {"_EXTRA", uv}}},
                  {"indices", idx},
                  {"targets", {{{"POSITION", nrm}}}}});
   doc.primitive({{"attributes", {{"POSITION", pos}}}, {"mode", 1}});
@@ -268,9 +268,14 @@ TEST(Gltf, WhatCannotBeCarriedIsReported) {
   const LoadedMesh m = load_mesh(doc.write(d, "extras", "external"));
   EXPECT_EQ(m.mesh.n_faces(), 2u);
   const auto& n = m.report.not_carried;
-  EXPECT_EQ(n.at("glTF NORMAL attributes"), 1u);
-  EXPECT_EQ(n.at("glTF TEXCOORD_0 attributes"), 1u);
-  EXPECT_EQ(n.at("glTF COLOR_0 attributes"), 1u);
+  // Normals, texture coordinates and colours are carried (as per-corner attributes); other attributes not.
+  EXPECT_EQ(n.count("glTF NORMAL attributes"), 0u);
+  EXPECT_EQ(n.count("glTF TEXCOORD_0 attributes"), 0u);
+  EXPECT_EQ(n.count("glTF COLOR_0 attributes"), 0u);
+  EXPECT_NE(m.attributes.channel("NORMAL"), nullptr);
+  EXPECT_NE(m.attributes.channel("TEXCOORD_0"), nullptr);
+  EXPECT_NE(m.attributes.channel("COLOR_0"), nullptr);
+  EXPECT_EQ(n.at("glTF _EXTRA attributes"), 1u);
   EXPECT_EQ(n.at("glTF morph targets"), 1u);
   EXPECT_EQ(n.at("glTF line primitives (LINES, LINE_LOOP, LINE_STRIP)"), 1u);
   EXPECT_EQ(n.at("glTF POINTS primitives"), 1u);
@@ -473,6 +478,110 @@ TEST(Gltf, CliDecimateKeepsMaterialsApart) {
   save_mesh(cube.mesh, d.file("one.ply"));
   EXPECT_EQ(run_cli("decimate " + d.file("one.ply") + " " + d.file("x.glb") + " --labels-from materials"), 1);
   EXPECT_EQ(run_cli("decimate " + in + " " + d.file("x.glb") + " --labels-from colours"), 2);
+}
+
+
+// A textured quad: NORMAL, TEXCOORD_0, a material whose base colour is a texture, its image in a buffer view.
+TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {
+  test::TempDir d;
+  Doc doc;
+  const int pos = doc.positions(kQuad);
+  const int nrm = doc.accessor(doc.view(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}), kFloat, 4, "VEC3");
+  const int uv = doc.accessor(doc.view(std::vector<float>{0, 0, 0.5f, 0, 0.5f, 0.5f, 0, 0.5f}), kFloat, 4, "VEC2");
+  const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+  const std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 1, 2, 3, 4, 5, 6, 7, 8};
+  const int image_view = doc.view(png);
+  doc.j["images"] = {{{"bufferView", image_view}, {"mimeType", "image/png"}, {"name", "skin"}}};
+  doc.j["samplers"] = {{{"magFilter", 9729}}};
+  doc.j["textures"] = {{{"source", 0}, {"sampler", 0}}};
+  doc.j["materials"] = {{{"name", "painted"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  doc.primitive({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}},
+                 {"indices", idx},
+                 {"material", 0}});
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  for (const char* how : {"glb", "data"}) {
+    SCOPED_TRACE(how);
+    const LoadedMesh in = load_mesh(doc.write(d, std::string("tex-") + how, how));
+    ASSERT_EQ(in.attributes.channels.size(), 2u);
+    ASSERT_TRUE(in.gltf_assets != nullptr);
+    EXPECT_TRUE(in.report.not_carried.empty()) << in.report.not_carried.begin()->first;
+    std::vector<int32_t> material(in.mesh.n_faces(), 0);
+    SaveOptions so;
+    so.attributes = &in.attributes;
+    so.gltf_assets = in.gltf_assets.get();
+    so.face_labels = &material;
+    for (const char* ext : {".glb", ".gltf"}) {
+      const std::string out = d.file(std::string("out-") + how + ext);
+      save_mesh(in.mesh, out, so);
+      const LoadedMesh back = load_mesh(out);
+      ASSERT_EQ(back.mesh.n_faces(), 2u);
+      ASSERT_EQ(back.attributes.stride, in.attributes.stride);
+      // The same attributes at every corner (by position: the vertex order may differ).
+      for (auto f : back.mesh.faces()) {
+        int k = 0;
+        for (auto v : back.mesh.fv_range(f)) {
+          const float* a = back.attributes.wedge(back.attributes.corners[3 * f.idx() + k++]);
+          const Vec3 p = back.mesh.point(v);
+          EXPECT_FLOAT_EQ(a[3], static_cast<float>(p[0] * 0.5)) << ext;  // u = x / 2
+          EXPECT_FLOAT_EQ(a[4], static_cast<float>(p[1] * 0.5)) << ext;
+          EXPECT_FLOAT_EQ(a[2], 1.0f);
+        }
+      }
+      ASSERT_TRUE(back.gltf_assets != nullptr);
+      ASSERT_EQ(back.materials.size(), 1u);
+      EXPECT_EQ(back.materials[0].name, "painted");
+      EXPECT_EQ(back.face_materials, std::vector<int32_t>(2, 0));
+      // The image's bytes, embedded: saved again, the file holds them.
+      std::ifstream file(out, std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+      if (std::string(ext) == ".glb") {
+        EXPECT_NE(bytes.find(std::string(png.begin(), png.end())), std::string::npos);
+      } else {
+        EXPECT_NE(bytes.find("\"images\""), std::string::npos);
+        EXPECT_NE(bytes.find("\"baseColorTexture\""), std::string::npos);
+      }
+    }
+  }
+}
+
+TEST(Gltf, BadAttributesNameTheirAccessor) {
+  test::TempDir d;
+  {
+    Doc doc;
+    const int pos = doc.positions(kQuad);
+    const int uv = doc.accessor(doc.view(std::vector<float>(6, 0.f)), kFloat, 3, "VEC2");
+    doc.primitive({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}});
+    load_error(doc.write(d, "short-uv", "glb"), "TEXCOORD_0 (accessor 1) has 3 elements, POSITION has 4");
+  }
+  {
+    Doc doc;
+    const int pos = doc.positions(kQuad);
+    std::vector<float> values(8, 0.f);
+    values[5] = std::nanf("");
+    const int uv = doc.accessor(doc.view(values), kFloat, 4, "VEC2");
+    doc.primitive({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}});
+    EXPECT_EQ(load_error(doc.write(d, "nan-uv", "glb"), "TEXCOORD_0 (accessor 1) element 2 is not a number"),
+              IoError::Kind::kBadCoordinates);
+  }
+  {
+    Doc doc;
+    const int pos = doc.positions(kQuad);
+    const int nrm = doc.accessor(doc.view(std::vector<float>(8, 0.f)), kFloat, 4, "VEC2");
+    doc.primitive({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}});
+    load_error(doc.write(d, "vec2-normal", "glb"), "wrong element type for NORMAL");
+  }
+  {
+    // A texture file that is missing: loaded, and reported as not carried.
+    Doc doc;
+    const int pos = doc.positions(kQuad);
+    doc.j["images"] = {{{"uri", "missing.png"}}};
+    doc.j["textures"] = {{{"source", 0}}};
+    const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+    doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
+    const LoadedMesh m = load_mesh(doc.write(d, "missing-image", "data"));
+    EXPECT_EQ(m.report.not_carried.count("glTF image files not found (the output refers to them by URI)"), 1u);
+  }
 }
 
 }  // namespace

@@ -27,11 +27,78 @@ TEST(Obj, EveryCornerFormGivesTheSameFaces) {
   const std::vector<std::string> faces = {"f 1 2 3\nf 1 3 4\n", "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n",
                                           "f 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
                                           "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n"};
-  for (const std::string& f : faces) {
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const std::string& f = faces[i];
     const LoadedMesh m = load_text(d, "forms.obj", kQuadVertices + tex + nrm + f);
     EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}})) << f;
-    EXPECT_EQ(m.report.not_carried.at("OBJ texture coordinates (vt lines)"), 4u);
-    EXPECT_EQ(m.report.not_carried.at("OBJ normals (vn lines)"), 1u);
+    // The references a form has are carried as attributes (v flipped, as glTF has it); unused lines reported.
+    const bool has_vt = i == 1 || i == 3, has_vn = i == 2 || i == 3;
+    EXPECT_EQ(m.attributes.channel("TEXCOORD_0") != nullptr, has_vt) << f;
+    EXPECT_EQ(m.attributes.channel("NORMAL") != nullptr, has_vn) << f;
+    if (!has_vt && !has_vn) {
+      EXPECT_EQ(m.report.not_carried.at("OBJ texture coordinates no face uses (vt lines)"), 4u);
+      EXPECT_EQ(m.report.not_carried.at("OBJ normals no face uses (vn lines)"), 1u);
+    }
+    if (has_vt) {
+      const AttributeChannel& c = *m.attributes.channel("TEXCOORD_0");
+      // Corner 2 of face 0 is vertex 3 of the file, vt 3 = (1, 1): v flipped to 0.
+      const float* uv = m.attributes.wedge(m.attributes.corners[2]) + c.offset;
+      EXPECT_FLOAT_EQ(uv[0], 1.0f);
+      EXPECT_FLOAT_EQ(uv[1], 0.0f);
+    }
+  }
+}
+
+TEST(Obj, AttributesAndMaterialLibrariesGoThroughAnObjOutput) {
+  test::TempDir in_dir, out_dir;
+  test::write_text(in_dir.file("skin.mtl"), "newmtl painted\nKd 1 1 1\nmap_Kd my texture.png\n");
+  test::write_text(in_dir.file("my texture.png"), "not really a png");
+  const LoadedMesh m = load_text(in_dir, "textured.obj",
+                                 std::string("mtllib skin.mtl\n") + kQuadVertices + "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+                                 "usemtl painted\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n");
+  ASSERT_EQ(m.material_libraries.size(), 1u);
+  SaveOptions so;
+  so.attributes = &m.attributes;
+  so.material_libraries = &m.material_libraries;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  const std::string out = out_dir.file("low.obj");
+  save_mesh(m.mesh, out, so);
+  EXPECT_TRUE(std::filesystem::exists(out_dir.file("skin.mtl")));
+  EXPECT_TRUE(std::filesystem::exists(out_dir.file("my texture.png")));
+  const LoadedMesh back = load_mesh(out);
+  ASSERT_EQ(back.attributes.stride, m.attributes.stride);
+  EXPECT_EQ(back.materials.size(), 1u);
+  EXPECT_EQ(back.materials[0].name, "painted");
+  for (size_t c = 0; c < back.attributes.corners.size(); ++c) {
+    const float* a = back.attributes.wedge(back.attributes.corners[c]);
+    const float* b = m.attributes.wedge(m.attributes.corners[c]);
+    for (int k = 0; k < m.attributes.stride; ++k) EXPECT_FLOAT_EQ(a[k], b[k]);
+  }
+}
+
+// What the load fuzzer found once: a file with attributes welds its copies of a position, and drops unused
+// vertices, and the report counts every one (the vertices read are the mesh's plus those welded).
+TEST(Obj, AttributesWeldCopiesAndCountThem) {
+  test::TempDir d;
+  const LoadedMesh m = load_text(d, "copies.obj",
+                                 "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 1 0 0\nv 1 1 0\nv 5 5 5\n"
+                                 "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                                 "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\nf 6/1 5/2 7/3\n");
+  EXPECT_EQ(m.mesh.n_vertices(), 5u);
+  EXPECT_EQ(m.mesh.n_vertices() + m.report.welded_vertices, m.report.vertices_read);
+  EXPECT_EQ(m.attributes.corners.size(), 9u);
+}
+
+TEST(Obj, BadAttributeReferencesNameTheLine) {
+  test::TempDir d;
+  EXPECT_THROW(load_text(d, "vt-range.obj", std::string(kQuadVertices) + "vt 0 0\nf 1/1 2/2 3/1\n"), IoError);
+  try {
+    load_text(d, "vt-nan.obj", std::string(kQuadVertices) + "vt nan 0\nf 1/1 2/1 3/1\n");
+    ADD_FAILURE() << "loaded";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.kind(), IoError::Kind::kBadCoordinates);
+    EXPECT_NE(std::string(e.what()).find("line 5"), std::string::npos) << e.what();
   }
 }
 

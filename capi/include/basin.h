@@ -193,6 +193,7 @@ typedef struct basin_decimate_options {
   double curvature_weight; /* 4: with BASIN_COST_CURVATURE, the weight of the curvature, >= 0 */
   int32_t threads;         /* 0: OpenMP's default; threads for costing edges, 0..1024 (same output) */
   double max_drift_angle_deg; /* 45: no face ends further from its input normal while others can go, (0, 180] */
+  double seam_weight;      /* 1: weight of the deviation along a texture or normal seam, >= 0 */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */

@@ -170,6 +170,7 @@ const CField<basin_decimate_options> kDecimateFields[] = {
     BASIN_C_FIELD(basin_decimate_options, keep_borders),
     BASIN_C_FIELD(basin_decimate_options, curve_weight),
     BASIN_C_FIELD(basin_decimate_options, crease_weight),
+    BASIN_C_FIELD(basin_decimate_options, seam_weight),
     BASIN_C_FIELD(basin_decimate_options, curve_tolerance),
     BASIN_C_FIELD(basin_decimate_options, corner_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, feature_angle_deg),

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 #include "basin/error.hpp"
 #include "io_internal.hpp"
@@ -117,6 +118,7 @@ class Reader {
     }
     for (const std::string& e : model_.extensionsUsed) ++out_.not_carried["glTF extension " + e + " (ignored)"];
     read_materials();
+    plan_attributes();
     instance_scene();
     for (size_t m = 0; m < model_.meshes.size(); ++m) {
       if (!instanced_[m]) {
@@ -127,8 +129,14 @@ class Reader {
     count("glTF animations", model_.animations.size());
     count("glTF skins (bind pose loaded, not skinned)", model_.skins.size());
     count("glTF cameras", model_.cameras.size());
-    count("glTF images (textures)", model_.images.size());
     if (!any_material_) out_.polygon_material.clear();
+    if (out_.attributes.stride > 0) {
+      for (const auto& [name, n] : missing_) {
+        out_.not_carried["glTF primitives without " + name + " (written with defaults)"] += n;
+      }
+    } else {
+      out_.attributes = {};
+    }
     return std::move(out_);
   }
 
@@ -149,11 +157,112 @@ class Reader {
       m.roughness = pbr.roughnessFactor;
       m.double_sided = g.doubleSided;
       out_.materials.push_back(m);
-      const int textures = (pbr.baseColorTexture.index >= 0) + (pbr.metallicRoughnessTexture.index >= 0) +
-                           (g.normalTexture.index >= 0) + (g.occlusionTexture.index >= 0) +
-                           (g.emissiveTexture.index >= 0);
-      count("glTF material texture references", static_cast<size_t>(textures));
     }
+  }
+
+  // The channels of the wedges: every attribute basin carries that some triangle primitive has, in a fixed
+  // order.
+  void plan_attributes() {
+    std::map<std::string, bool> present;
+    for (const gltf::Mesh& g : model_.meshes) {
+      for (const gltf::Primitive& p : g.primitives) {
+        for (const auto& [name, accessor] : p.attributes) present[name] = true;
+      }
+    }
+    for (const Channel& c : kChannels) {
+      if (!present.count(c.name)) continue;
+      out_.attributes.add_channel(c.name, c.kind, c.width);
+    }
+  }
+
+  struct Channel {
+    const char* name;
+    AttributeKind kind;
+    int width;
+  };
+  static constexpr Channel kChannels[] = {{"NORMAL", AttributeKind::kNormal, 3},
+                                          {"TEXCOORD_0", AttributeKind::kTexcoord, 2},
+                                          {"TEXCOORD_1", AttributeKind::kTexcoord, 2},
+                                          {"COLOR_0", AttributeKind::kColor, 4},
+                                          {"TANGENT", AttributeKind::kTangent, 4}};
+  static bool carried(const std::string& name) {
+    for (const Channel& c : kChannels) {
+      if (name == c.name) return true;
+    }
+    return false;
+  }
+
+  // Appends one wedge per vertex of the primitive (its attributes, transformed like its positions); returns
+  // the first one's index.
+  int64_t read_wedges(const gltf::Primitive& prim, const Mat4& m, size_t nv, const std::string& what) {
+    CornerAttributes& a = out_.attributes;
+    const int64_t first = static_cast<int64_t>(a.wedge_count());
+    if (first + static_cast<int64_t>(nv) > std::numeric_limits<int32_t>::max()) fail(Kind::kParse, "more than 2^31 wedges");
+    const size_t stride = static_cast<size_t>(a.stride);
+    const size_t at = a.values.size();
+    a.values.resize(at + nv * stride, 0.0f);
+    // Normals go by the inverse transpose of the linear part (its cofactor matrix, up to scale), tangents by
+    // the linear part itself; both are made unit length.
+    const double* l = m.data();
+    auto col = [&](int c, int r) { return l[4 * c + r]; };
+    double cof[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+        cof[r][c] = col(c1, r1) * col(c2, r2) - col(c2, r1) * col(c1, r2);
+      }
+    for (const AttributeChannel& ch : a.channels) {
+      const auto it = prim.attributes.find(ch.name);
+      float* row0 = a.values.data() + at + static_cast<size_t>(ch.offset);
+      if (it == prim.attributes.end()) {
+        ++missing_[ch.name];
+        for (size_t i = 0; i < nv; ++i) {
+          float* x = row0 + i * stride;
+          if (ch.kind == AttributeKind::kNormal) x[2] = 1.0f;
+          if (ch.kind == AttributeKind::kColor) x[0] = x[1] = x[2] = x[3] = 1.0f;
+          if (ch.kind == AttributeKind::kTangent) x[0] = x[3] = 1.0f;
+        }
+        continue;
+      }
+      const std::string name = what + " " + ch.name;
+      const AccessorView v = view_of(it->second, name);
+      const gltf::Accessor& acc = model_.accessors[it->second];
+      const std::string label = name + " (accessor " + std::to_string(it->second) + ")";
+      if (v.count != nv) {
+        fail(Kind::kParse, label + " has " + std::to_string(v.count) + " elements, POSITION has " + std::to_string(nv));
+      }
+      const int comps = gltf::GetNumComponentsInType(static_cast<uint32_t>(acc.type));
+      const bool type_ok = ch.kind == AttributeKind::kNormal    ? acc.type == TINYGLTF_TYPE_VEC3
+                           : ch.kind == AttributeKind::kTexcoord ? acc.type == TINYGLTF_TYPE_VEC2
+                           : ch.kind == AttributeKind::kColor
+                               ? (acc.type == TINYGLTF_TYPE_VEC3 || acc.type == TINYGLTF_TYPE_VEC4)
+                               : acc.type == TINYGLTF_TYPE_VEC4;
+      if (!type_ok) fail(Kind::kParse, label + " has the wrong element type for " + ch.name);
+      const size_t cs = component_size(v.component);
+      for (size_t i = 0; i < nv; ++i) {
+        double x[4] = {0, 0, 0, 1};
+        if (v.data) {
+          for (int k = 0; k < comps; ++k) x[k] = read_component(v.element(i) + k * cs, v.component, v.normalized);
+        }
+        for (int k = 0; k < comps; ++k) {
+          if (!std::isfinite(x[k])) {
+            fail(Kind::kBadCoordinates, label + " element " + std::to_string(i) + " is not a number or infinite");
+          }
+        }
+        if (ch.kind == AttributeKind::kNormal || ch.kind == AttributeKind::kTangent) {
+          double y[3];
+          for (int r = 0; r < 3; ++r) {
+            y[r] = ch.kind == AttributeKind::kNormal ? cof[r][0] * x[0] + cof[r][1] * x[1] + cof[r][2] * x[2]
+                                                      : col(0, r) * x[0] + col(1, r) * x[1] + col(2, r) * x[2];
+          }
+          const double len = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+          for (int r = 0; r < 3; ++r) x[r] = len > 0 ? y[r] / len : y[r];
+        }
+        float* out = row0 + i * stride;
+        for (int k = 0; k < ch.width; ++k) out[k] = static_cast<float>(x[k]);
+      }
+    }
+    return first;
   }
 
   // Every mesh instanced by the default scene's node trees, at the nodes' world transforms.
@@ -297,7 +406,7 @@ class Reader {
         continue;
       }
       for (const auto& [name, accessor] : prim.attributes) {
-        if (name != "POSITION") ++out_.not_carried["glTF " + name + " attributes"];
+        if (name != "POSITION" && !carried(name)) ++out_.not_carried["glTF " + name + " attributes"];
       }
       count("glTF morph targets", prim.targets.size());
       if (prim.material >= static_cast<int>(model_.materials.size())) {
@@ -307,6 +416,7 @@ class Reader {
       any_material_ |= material >= 0;
       const int64_t base = vertices_of(pos->second, m, instance, what);
       const size_t nv = model_.accessors[pos->second].count;
+      if (out_.attributes.stride > 0) wedge_shift_ = read_wedges(prim, m, nv, what) - base;
       // The primitive's vertex sequence: its indices, or 0..nv-1.
       std::vector<uint32_t> index;
       if (prim.indices >= 0) {
@@ -336,6 +446,11 @@ class Reader {
 
   void add_triangle(int64_t a, int64_t b, int64_t c, int32_t material) {
     out_.corners.insert(out_.corners.end(), {static_cast<int32_t>(a), static_cast<int32_t>(b), static_cast<int32_t>(c)});
+    if (out_.attributes.stride > 0) {
+      out_.attributes.corners.insert(out_.attributes.corners.end(),
+                                     {static_cast<int32_t>(a + wedge_shift_), static_cast<int32_t>(b + wedge_shift_),
+                                      static_cast<int32_t>(c + wedge_shift_)});
+    }
     out_.polygon_start.push_back(static_cast<uint32_t>(out_.corners.size()));
     out_.polygon_material.push_back(material);
     ++out_.faces_read;
@@ -365,6 +480,8 @@ class Reader {
   std::map<std::pair<int, int64_t>, int64_t> placed_;  // (POSITION accessor, instance) -> its first vertex
   int64_t instances_ = 0;
   bool any_material_ = false;
+  int64_t wedge_shift_ = 0;              // the current primitive's wedge index minus its vertex index
+  std::map<std::string, size_t> missing_;  // channel -> primitives without it
 };
 
 std::vector<unsigned char> read_bytes(const std::string& path) {
@@ -404,15 +521,82 @@ void check_glb(const std::string& path, const std::vector<unsigned char>& b) {
 
 }  // namespace
 
+}  // namespace basin::detail
+
+namespace basin {
+// What a glTF output carries over from its input unchanged.
+struct GltfAssets {
+  std::vector<basin_tinygltf::Material> materials;
+  std::vector<basin_tinygltf::Texture> textures;
+  std::vector<basin_tinygltf::Sampler> samplers;
+  std::vector<basin_tinygltf::Image> images;
+  /// Per image: its encoded bytes (PNG, JPEG, ...), embedded in the output; empty where the file was not
+  /// found (the output keeps the image's URI).
+  std::vector<std::vector<unsigned char>> image_bytes;
+  std::vector<std::string> extensions_used, extensions_required;
+};
+}  // namespace basin
+
+namespace basin::detail {
+
+namespace {
+
+// An image's MIME type from its first bytes (the file's own word, when it has one, wins).
+std::string sniff_mime(const std::vector<unsigned char>& b, const std::string& given) {
+  if (!given.empty()) return given;
+  if (b.size() >= 8 && std::memcmp(b.data(), "\x89PNG", 4) == 0) return "image/png";
+  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+  if (b.size() >= 12 && std::memcmp(b.data(), "RIFF", 4) == 0 && std::memcmp(b.data() + 8, "WEBP", 4) == 0)
+    return "image/webp";
+  return "application/octet-stream";
+}
+
+std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model,
+                                            std::map<int, std::vector<unsigned char>>& loaded,
+                                            std::map<std::string, size_t>& not_carried) {
+  if (model.materials.empty() && model.images.empty() && model.textures.empty()) return nullptr;
+  auto a = std::make_shared<GltfAssets>();
+  a->materials = model.materials;
+  a->textures = model.textures;
+  a->samplers = model.samplers;
+  a->images = model.images;
+  a->image_bytes.resize(model.images.size());
+  for (size_t i = 0; i < a->images.size(); ++i) {
+    auto it = loaded.find(static_cast<int>(i));
+    if (it == loaded.end()) {
+      ++not_carried["glTF image files not found (the output refers to them by URI)"];
+      continue;
+    }
+    a->image_bytes[i] = std::move(it->second);
+    a->images[i].mimeType = sniff_mime(a->image_bytes[i], a->images[i].mimeType);
+  }
+  for (const std::string& e : model.extensionsUsed) {
+    if (e != "KHR_mesh_quantization") a->extensions_used.push_back(e);
+  }
+  for (const std::string& e : model.extensionsRequired) {
+    if (e != "KHR_mesh_quantization") a->extensions_required.push_back(e);
+  }
+  return a;
+}
+
+}  // namespace
+
 RawPolygons read_gltf(const std::string& path, bool binary) {
   const std::vector<unsigned char> bytes = read_bytes(path);
   // The content decides, not the extension: a .gltf holding GLB bytes (or the reverse) still reads.
   binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   if (binary) check_glb(path, bytes);
   gltf::TinyGLTF loader;
+  // Images are not decoded: their encoded bytes are kept for the output.
+  std::map<int, std::vector<unsigned char>> image_bytes;
   loader.SetImageLoader(
-      [](gltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; },
-      nullptr);
+      [](gltf::Image*, const int index, std::string*, std::string*, int, int, const unsigned char* data, int size,
+         void* user) {
+        auto& store = *static_cast<std::map<int, std::vector<unsigned char>>*>(user);
+        if (data && size > 0) store[index].assign(data, data + size);
+        return true;
+      },
+      &image_bytes);
   gltf::Model model;
   std::string err, warn;
   std::string dir = std::filesystem::path(path).parent_path().string();
@@ -429,7 +613,9 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
     const std::string first = err.substr(0, err.find('\n'));
     throw IoError(Kind::kParse, path, "cannot be parsed as glTF: " + (first.empty() ? std::string("malformed") : first));
   }
-  return Reader(path, model).run();
+  RawPolygons raw = Reader(path, model).run();
+  raw.gltf_assets = assets_of(model, image_bytes, raw.not_carried);
+  return raw;
 }
 
 namespace {
@@ -474,18 +660,51 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
   gltf::Buffer buffer;
   std::vector<unsigned char>& bin = buffer.data;
 
-  // One POSITION accessor for all primitives, so shared vertices stay shared.
+  // One POSITION accessor for all primitives, so shared vertices stay shared. With attributes a vertex is a
+  // distinct (position, wedge) pair, numbered in the order the faces first use it.
+  const CornerAttributes* attr = options.attributes && !options.attributes->empty() ? options.attributes : nullptr;
+  if (attr && attr->corners.size() != 3 * mesh.n_faces()) {
+    throw OptionError("attributes: " + std::to_string(attr->corners.size()) + " corner wedges for " +
+                      std::to_string(mesh.n_faces()) + " faces");
+  }
   std::vector<int64_t> number(mesh.n_vertices(), -1);
+  std::vector<int64_t> corner_number;   // with attributes: per face corner, its output vertex
+  std::vector<int32_t> vertex_of, wedge_of;  // with attributes: per output vertex
   size_t nv = 0;
   std::vector<double> lo(3, std::numeric_limits<double>::max()), hi(3, -std::numeric_limits<double>::max());
-  for (auto v : mesh.vertices()) {
-    number[v.idx()] = static_cast<int64_t>(nv++);
-    const Vec3& p = mesh.point(v);
+  auto put_position = [&](const Vec3& p) {
     for (int k = 0; k < 3; ++k) {
       const float x = static_cast<float>(p[k]);
       append(bin, x);
       lo[k] = std::min(lo[k], static_cast<double>(x));
       hi[k] = std::max(hi[k], static_cast<double>(x));
+    }
+  };
+  if (attr) {
+    std::unordered_map<uint64_t, int64_t> pair_number;
+    corner_number.resize(3 * mesh.n_faces());
+    for (auto f : mesh.faces()) {
+      int k = 0;
+      for (auto v : mesh.fv_range(f)) {
+        const int32_t w = attr->corners[3 * f.idx() + k];
+        if (w < 0 || static_cast<size_t>(w) >= attr->wedge_count()) {
+          throw OptionError("attributes: wedge " + std::to_string(w) + " out of range");
+        }
+        const uint64_t key = (static_cast<uint64_t>(v.idx()) << 32) | static_cast<uint32_t>(w);
+        const auto it = pair_number.emplace(key, static_cast<int64_t>(nv));
+        if (it.second) {
+          ++nv;
+          vertex_of.push_back(v.idx());
+          wedge_of.push_back(w);
+          put_position(mesh.point(v));
+        }
+        corner_number[3 * f.idx() + k++] = it.first->second;
+      }
+    }
+  } else {
+    for (auto v : mesh.vertices()) {
+      number[v.idx()] = static_cast<int64_t>(nv++);
+      put_position(mesh.point(v));
     }
   }
   if (nv == 0) lo.assign(3, 0), hi.assign(3, 0);
@@ -506,6 +725,31 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     a.maxValues = hi;
     model.accessors.push_back(a);
   }
+  // One accessor per attribute channel, in the same vertex order.
+  std::vector<std::pair<std::string, int>> channel_accessors;
+  if (attr) {
+    for (const AttributeChannel& ch : attr->channels) {
+      while (bin.size() % 4) bin.push_back(0);
+      const int width = ch.kind == AttributeKind::kColor ? 4 : ch.width;
+      gltf::BufferView view;
+      view.buffer = 0;
+      view.byteOffset = bin.size();
+      for (size_t i = 0; i < nv; ++i) {
+        const float* x = attr->wedge(wedge_of[i]) + ch.offset;
+        for (int k = 0; k < width; ++k) append(bin, k < ch.width ? x[k] : 1.0f);
+      }
+      view.byteLength = bin.size() - view.byteOffset;
+      view.target = TINYGLTF_TARGET_ARRAY_BUFFER;
+      model.bufferViews.push_back(view);
+      gltf::Accessor a;
+      a.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+      a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+      a.count = nv;
+      a.type = width == 2 ? TINYGLTF_TYPE_VEC2 : width == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
+      model.accessors.push_back(a);
+      channel_accessors.emplace_back(ch.name, static_cast<int>(model.accessors.size() - 1));
+    }
+  }
 
   // The faces of each label, in face order; labels ascending.
   std::vector<std::pair<int32_t, std::vector<uint32_t>>> groups;
@@ -518,7 +762,11 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
       const int32_t l = label[f.idx()];
       auto& g = std::lower_bound(groups.begin(), groups.end(), l,
                                  [](const auto& a, int32_t b) { return a.first < b; })->second;
-      for (auto v : mesh.fv_range(f)) g.push_back(static_cast<uint32_t>(number[v.idx()]));
+      if (attr) {
+        for (int k = 0; k < 3; ++k) g.push_back(static_cast<uint32_t>(corner_number[3 * f.idx() + k]));
+      } else {
+        for (auto v : mesh.fv_range(f)) g.push_back(static_cast<uint32_t>(number[v.idx()]));
+      }
     }
   }
   const bool small = nv <= 65535;
@@ -542,6 +790,7 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     model.accessors.push_back(a);
     gltf::Primitive prim;
     prim.attributes["POSITION"] = 0;
+    for (const auto& [name, accessor] : channel_accessors) prim.attributes[name] = accessor;
     prim.indices = static_cast<int>(model.accessors.size() - 1);
     prim.mode = TINYGLTF_MODE_TRIANGLES;
     prim.material = l >= 0 ? l : -1;
@@ -549,9 +798,37 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
   }
   while (bin.size() % 4) bin.push_back(0);
 
+  // The input's materials, textures and images as they were, the images' bytes embedded.
+  const GltfAssets* assets = options.gltf_assets;
+  if (assets) {
+    model.materials = assets->materials;
+    model.textures = assets->textures;
+    model.samplers = assets->samplers;
+    model.extensionsUsed = assets->extensions_used;
+    model.extensionsRequired = assets->extensions_required;
+    for (size_t i = 0; i < assets->images.size(); ++i) {
+      gltf::Image image = assets->images[i];
+      const std::vector<unsigned char>& bytes = assets->image_bytes[i];
+      if (!bytes.empty()) {
+        while (bin.size() % 4) bin.push_back(0);
+        gltf::BufferView view;
+        view.buffer = 0;
+        view.byteOffset = bin.size();
+        bin.insert(bin.end(), bytes.begin(), bytes.end());
+        view.byteLength = bytes.size();
+        model.bufferViews.push_back(view);
+        image.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+        image.uri.clear();
+      } else {
+        image.bufferView = -1;
+      }
+      model.images.push_back(std::move(image));
+    }
+    while (bin.size() % 4) bin.push_back(0);
+  }
   // Materials 0..max label: carried over where given, generic otherwise (coloured like the faces).
   const int32_t max_label = label.empty() ? -1 : *std::max_element(label.begin(), label.end());
-  for (int32_t l = 0; l <= max_label; ++l) {
+  for (int32_t l = assets ? static_cast<int32_t>(model.materials.size()) : 0; l <= max_label; ++l) {
     gltf::Material g;
     MaterialInfo m;
     if (options.materials && l < static_cast<int32_t>(options.materials->size())) {

@@ -273,7 +273,20 @@ std::vector<std::string> readable_formats() {
   return {"obj", "off", "ply", "stl", "gltf", "glb"};
 }
 
+namespace {
+size_t weld(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels,
+            std::vector<int32_t>* corner_values);
+}  // namespace
+
 size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels) {
+  return weld(arrays, tolerance, face_labels, nullptr);
+}
+
+namespace {
+
+// weld_vertices, with per-corner values (3 per face) following the faces kept.
+size_t weld(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels,
+            std::vector<int32_t>* corner_values) {
   const size_t nv = arrays.vertex_count();
   std::vector<int32_t> remap(nv, -1);
   // Grid hashing: cells of size `tolerance` (or exact positions for tolerance 0); a vertex joins the first
@@ -338,16 +351,18 @@ size_t weld_vertices(MeshArrays& arrays, double tolerance, std::vector<int32_t>*
     if (a == b || b == c || a == c) continue;
     tris.insert(tris.end(), {a, b, c});
     if (face_labels) (*face_labels)[kept] = (*face_labels)[f];
+    if (corner_values) {
+      for (int k = 0; k < 3; ++k) (*corner_values)[3 * kept + k] = (*corner_values)[3 * f + k];
+    }
     ++kept;
   }
   if (face_labels) face_labels->resize(kept);
+  if (corner_values) corner_values->resize(3 * kept);
   const size_t removed = nv - out_pos.size() / 3;
   arrays.positions = std::move(out_pos);
   arrays.triangles = std::move(tris);
   return removed;
 }
-
-namespace {
 
 // STL (and OBJ, OFF and PLY on request) through OpenMesh's readers, checked against what the file declares.
 detail::RawPolygons read_with_openmesh(const std::string& path, const std::string& ext) {
@@ -433,7 +448,8 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     }
   }
   const bool labelled = !raw.polygon_material.empty();
-  std::vector<int32_t> labels;
+  const bool attributed = raw.attributes.stride > 0;
+  std::vector<int32_t> labels, wedges;  // per triangle; per triangle corner
   MeshArrays arrays;
   arrays.positions = std::move(raw.positions);
   arrays.triangles.reserve(3 * r.faces_read);
@@ -457,9 +473,14 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     for (size_t k = 1; k + 1 < n; ++k) {
       arrays.triangles.insert(arrays.triangles.end(), {poly[0], poly[k], poly[k + 1]});
       if (labelled) labels.push_back(raw.polygon_material[f]);
+      if (attributed) {
+        const int32_t* w = raw.attributes.corners.data() + raw.polygon_start[f];
+        wedges.insert(wedges.end(), {w[0], w[k], w[k + 1]});
+      }
     }
   }
   raw.corners = {};
+  raw.attributes.corners = {};
   r.duplicate_vertices = count_duplicate_positions(arrays.positions);
   const bool join_stl = ext == "stl" && !options.weld && options.stl_join_tolerance > 0;
   if (options.weld || join_stl) {
@@ -475,18 +496,46 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
     }
     const size_t before_faces = arrays.face_count();
-    const size_t removed = weld_vertices(arrays, tolerance * diag, labelled ? &labels : nullptr);
+    const size_t removed =
+        weld(arrays, tolerance * diag, labelled ? &labels : nullptr, attributed ? &wedges : nullptr);
     (options.weld ? r.welded_vertices : r.stl_joined_vertices) = removed;
+    r.degenerate_faces += before_faces - arrays.face_count();
+  } else if (attributed) {
+    // Attributes part at seams, where an exporter writes one vertex per side: joined at identical positions,
+    // a seam is an edge inside the surface, not a border.
+    const size_t before_faces = arrays.face_count();
+    r.welded_vertices = weld(arrays, 0.0, labelled ? &labels : nullptr, &wedges);
     r.degenerate_faces += before_faces - arrays.face_count();
   }
   BuildReport build;
   // Built in place: an OpenMesh mesh has no move assignment, and a copy costs as much as the build.
-  LoadedMesh out{from_arrays(arrays, &build), std::move(r), {}, {}};
+  LoadedMesh out{from_arrays(arrays, &build), std::move(r), {}, {}, {}, {}, {}};
   out.report.degenerate_faces += build.degenerate_faces;
   out.report.nonmanifold_faces = build.nonmanifold_faces;
   if (labelled) {
     out.face_materials = labels_of_built_faces(arrays, out.mesh, labels);
     out.materials = std::move(raw.materials);
+  }
+  if (attributed) {
+    // The built faces are the triangles from_arrays did not skip, each starting at any of its corners.
+    out.attributes = std::move(raw.attributes);
+    out.attributes.corners.assign(3 * out.mesh.n_faces(), 0);
+    size_t skip = 0, t = 0;
+    for (auto f : out.mesh.faces()) {
+      while (skip < build.skipped_faces.size() && static_cast<size_t>(build.skipped_faces[skip]) == t) ++skip, ++t;
+      const int32_t* tri = &arrays.triangles[3 * t];
+      int k = 0;
+      for (auto v : out.mesh.fv_range(f)) {
+        int r0 = 0;
+        while (r0 < 3 && tri[r0] != v.idx()) ++r0;
+        out.attributes.corners[3 * f.idx() + k++] = wedges[3 * t + (r0 < 3 ? r0 : 0)];
+      }
+      ++t;
+    }
+  }
+  out.gltf_assets = std::move(raw.gltf_assets);
+  for (const std::string& lib : raw.material_libraries) {
+    out.material_libraries.push_back((fs::path(path).parent_path() / lib).string());
   }
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
   for (auto v : out.mesh.vertices()) out.report.isolated_vertices += out.mesh.is_isolated(v);
@@ -591,7 +640,7 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
                       " does not match " + std::to_string(mesh.n_faces()) + " faces");
   }
   if (ext == "obj") {
-    write_file_atomic(path, detail::obj_text(mesh));
+    write_file_atomic(path, detail::obj_text(mesh, options, path));
     return;
   }
   if (ext == "gltf" || ext == "glb") {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +26,10 @@ struct RawPolygons {
   size_t faces_read = 0;          ///< faces in the file, including those dropped below
   size_t dropped_degenerate = 0;  ///< faces the reader dropped (fewer than 3 distinct corners)
   std::map<std::string, size_t> not_carried;
+  /// Per-corner attributes: attributes.corners holds one wedge per entry of `corners` (empty: none).
+  CornerAttributes attributes;
+  std::shared_ptr<const GltfAssets> gltf_assets;
+  std::vector<std::string> material_libraries;  ///< OBJ mtllib names, as the file writes them
   size_t polygon_count() const { return polygon_start.empty() ? 0 : polygon_start.size() - 1; }
 };
 
@@ -95,7 +100,9 @@ RawPolygons read_gltf(const std::string& path, bool binary);
 /// The glTF (or, with `binary`, GLB) bytes of `mesh`: one primitive per face label. Throws IoError(kWrite).
 std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, const SaveOptions& options);
 
-/// OBJ text of `mesh`: "v" lines (shortest round-trip doubles), then "f" lines, deleted elements skipped.
-std::string obj_text(const Mesh& mesh);
+/// OBJ text of `mesh`: "v" lines (shortest round-trip doubles), "vt" and "vn" lines for its attributes, then
+/// "f" lines (usemtl groups where faces have named materials), deleted elements skipped. The material libraries
+/// of `options` are copied beside `path`, with the textures they name.
+std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::string& path);
 
 }  // namespace basin::detail

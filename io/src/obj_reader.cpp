@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <string_view>
+#include <unordered_map>
 
 #include "basin/error.hpp"
 #include "file_bytes.hpp"
@@ -77,6 +78,7 @@ class ObjParser {
     }
     check_forward_references();
     if (!has_material_) out_.polygon_material.clear();
+    build_attributes();
     return std::move(out_);
   }
 
@@ -109,9 +111,9 @@ class ObjParser {
     } else if (kw == "f") {
       parse_face(s, e);
     } else if (kw == "vt") {
-      ++out_.not_carried["OBJ texture coordinates (vt lines)"];
+      parse_floats(s, e, 2, 3, "texture coordinate", vt_);
     } else if (kw == "vn") {
-      ++out_.not_carried["OBJ normals (vn lines)"];
+      parse_floats(s, e, 3, 3, "normal", vn_);
     } else if (kw == "vp") {
       ++out_.not_carried["OBJ parameter-space vertices (vp lines)"];
     } else if (kw == "l") {
@@ -120,9 +122,13 @@ class ObjParser {
       ++out_.not_carried["OBJ point elements (p lines)"];
     } else if (kw == "usemtl") {
       use_material(s, e);
-    } else if (kw == "o" || kw == "g" || kw == "s" || kw == "mtllib") {
-      // Object and group names, smoothing groups and the material library name the same triangles; a
-      // material library's contents are not read (materials are carried by name only).
+    } else if (kw == "mtllib") {
+      // The library's materials are carried by name (usemtl); the file itself, and the textures it names, go
+      // beside an OBJ output.
+      const std::string name = rest_of_line(s, e);
+      if (!name.empty()) out_.material_libraries.push_back(name);
+    } else if (kw == "o" || kw == "g" || kw == "s") {
+      // Object and group names and smoothing groups name the same triangles.
     } else {
       ++out_.not_carried["unrecognised OBJ statements (curves, surfaces, ...)"];
     }
@@ -146,6 +152,41 @@ class ObjParser {
     if (!std::isfinite(x)) fail(Kind::kBadCoordinates, "vertex has a NaN or infinite coordinate");
     s = r.ptr;
     return x;
+  }
+
+  // The rest of a line without its comment and its surrounding blanks.
+  static std::string rest_of_line(const char* s, const char* e) {
+    s = skip_blanks(s, e);
+    const char* t = e;
+    for (const char* h = s; h < e; ++h) {
+      if (*h == '#') {
+        t = h;
+        break;
+      }
+    }
+    while (t > s && is_blank(t[-1])) --t;
+    return std::string(s, t);
+  }
+
+  // `min` to `max` numbers of a vt or vn line; the first `keep` (min) are stored.
+  void parse_floats(const char* s, const char* e, int min, int max, const char* what, std::vector<float>& out) {
+    for (int k = 0; k < max; ++k) {
+      s = skip_blanks(s, e);
+      if (s == e || *s == '#') {
+        if (k < min) fail(Kind::kParse, std::string(what) + " has " + std::to_string(k) + " values, " + std::to_string(min) + " needed");
+        break;
+      }
+      const char* t = s;
+      if (*t == '+') ++t;
+      double x = 0;
+      const auto r = std::from_chars(t, e, x);
+      if (r.ec != std::errc() || !at_token_end(r.ptr, e)) {
+        fail(Kind::kParse, std::string(what) + " cannot be read ('" + token_at(s, e) + "')");
+      }
+      if (!std::isfinite(x)) fail(Kind::kBadCoordinates, std::string(what) + " has a NaN or infinite value");
+      if (k < min) out.push_back(static_cast<float>(x));
+      s = r.ptr;
+    }
   }
 
   void parse_vertex(const char* s, const char* e) {
@@ -172,15 +213,14 @@ class ObjParser {
       s = skip_blanks(s, e);
       if (s == e || *s == '#') break;
       const char* corner = s;
-      int64_t v = 0, ignored = 0;
+      int64_t v = 0, vt = 0, vn = 0;
       if (!parse_index(s, e, v)) fail(Kind::kParse, "face corner '" + token_at(corner, e) + "' is not a vertex index");
-      // Texture and normal references are read (so a malformed corner is caught) and not kept.
       if (s < e && *s == '/') {
         ++s;
-        parse_index(s, e, ignored);
+        parse_index(s, e, vt);
         if (s < e && *s == '/') {
           ++s;
-          if (!parse_index(s, e, ignored)) fail(Kind::kParse, "face corner '" + token_at(corner, e) + "' has no normal index after '//'");
+          if (!parse_index(s, e, vn)) fail(Kind::kParse, "face corner '" + token_at(corner, e) + "' has no normal index after '//'");
         }
       }
       if (!at_token_end(s, e)) fail(Kind::kParse, "face corner '" + token_at(corner, e) + "' cannot be read");
@@ -202,9 +242,82 @@ class ObjParser {
       } else {
         fail(Kind::kBadIndex, "vertex index 0 (OBJ counts from 1)");
       }
+      const size_t before = out_.corners.size();
       add_polygon_corner(out_, start, static_cast<int32_t>(index));
+      if (out_.corners.size() > before) {
+        corner_vt_.push_back(attribute_index(vt, static_cast<int64_t>(vt_.size() / 2), "texture coordinate"));
+        corner_vn_.push_back(attribute_index(vn, static_cast<int64_t>(vn_.size() / 3), "normal"));
+      }
     }
-    if (end_polygon(out_, start, path_)) out_.polygon_material.push_back(material_);
+    if (end_polygon(out_, start, path_)) {
+      out_.polygon_material.push_back(material_);
+    } else {
+      corner_vt_.resize(out_.corners.size());
+      corner_vn_.resize(out_.corners.size());
+    }
+  }
+
+  // A corner's vt or vn reference as a 0-based index (-1: none); relative ones count back from the last read.
+  int64_t attribute_index(int64_t i, int64_t read_so_far, const char* what) {
+    if (i == 0) return -1;
+    if (i < 0) {
+      const int64_t r = read_so_far + i;
+      if (r < 0) fail(Kind::kBadIndex, std::string("relative ") + what + " index " + std::to_string(i) + " reaches before the first");
+      return r;
+    }
+    max_attribute_line_ = std::max(max_attribute_line_, line_no_);
+    return i - 1;
+  }
+
+  // The corners' (vt, vn) pairs as wedges: NORMAL and TEXCOORD_0 (v flipped: glTF's v runs down the image,
+  // OBJ's up), for the corners that name them; the others get defaults, counted.
+  void build_attributes() {
+    const bool has_vt = std::any_of(corner_vt_.begin(), corner_vt_.end(), [](int64_t i) { return i >= 0; });
+    const bool has_vn = std::any_of(corner_vn_.begin(), corner_vn_.end(), [](int64_t i) { return i >= 0; });
+    if (!has_vt && !has_vn) {
+      if (!vt_.empty()) out_.not_carried["OBJ texture coordinates no face uses (vt lines)"] += vt_.size() / 2;
+      if (!vn_.empty()) out_.not_carried["OBJ normals no face uses (vn lines)"] += vn_.size() / 3;
+      return;
+    }
+    CornerAttributes& a = out_.attributes;
+    if (has_vn) a.add_channel("NORMAL", AttributeKind::kNormal, 3);
+    if (has_vt) a.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+    const int64_t nt = static_cast<int64_t>(vt_.size() / 2), nn = static_cast<int64_t>(vn_.size() / 3);
+    std::unordered_map<uint64_t, int32_t> wedge;
+    size_t missing_vt = 0, missing_vn = 0;
+    a.corners.reserve(corner_vt_.size());
+    for (size_t c = 0; c < corner_vt_.size(); ++c) {
+      const int64_t t = has_vt ? corner_vt_[c] : -1, n = has_vn ? corner_vn_[c] : -1;
+      if (t >= nt || n >= nn) {
+        throw IoError(Kind::kBadIndex, path_,
+                      "a face uses " + std::string(t >= nt ? "texture coordinate" : "normal") + " index " +
+                          std::to_string((t >= nt ? t : n) + 1) + " but the file has " +
+                          std::to_string(t >= nt ? nt : nn) + " (last such reference by line " +
+                          std::to_string(max_attribute_line_) + ")");
+      }
+      missing_vt += has_vt && t < 0;
+      missing_vn += has_vn && n < 0;
+      const uint64_t key = (static_cast<uint64_t>(t + 1) << 32) | static_cast<uint64_t>(n + 1);
+      const auto it = wedge.emplace(key, static_cast<int32_t>(a.wedge_count()));
+      if (it.second) {
+        if (has_vn) {
+          if (n >= 0) {
+            const double x = vn_[3 * n], y = vn_[3 * n + 1], z = vn_[3 * n + 2];
+            const double l = std::sqrt(x * x + y * y + z * z);
+            for (double w : {x, y, z}) a.values.push_back(static_cast<float>(l > 0 ? w / l : w));
+          } else {
+            a.values.insert(a.values.end(), {0.0f, 0.0f, 1.0f});
+          }
+        }
+        if (has_vt) {
+          a.values.push_back(t >= 0 ? vt_[2 * t] : 0.0f);
+          a.values.push_back(t >= 0 ? 1.0f - vt_[2 * t + 1] : 0.0f);
+        }
+      }
+      a.corners.push_back(it.first->second);
+    }
+    if (missing_vt) out_.not_carried["OBJ face corners without texture coordinates (0, 0 written)"] += missing_vt;
+    if (missing_vn) out_.not_carried["OBJ face corners without normals (+z written)"] += missing_vn;
   }
 
   void record_forward(int64_t v) {
@@ -227,16 +340,7 @@ class ObjParser {
   }
 
   void use_material(const char* s, const char* e) {
-    s = skip_blanks(s, e);
-    const char* t = e;
-    for (const char* h = s; h < e; ++h) {
-      if (*h == '#') {
-        t = h;
-        break;
-      }
-    }
-    while (t > s && is_blank(t[-1])) --t;
-    const std::string name(s, t);
+    const std::string name = rest_of_line(s, e);
     has_material_ = true;
     for (size_t i = 0; i < out_.materials.size(); ++i) {
       if (out_.materials[i].name == name) {
@@ -258,6 +362,9 @@ class ObjParser {
   std::vector<std::pair<int64_t, int64_t>> forward_lines_;
   int32_t material_ = -1;
   bool has_material_ = false;
+  std::vector<float> vt_, vn_;                // u v per vt line; x y z per vn line
+  std::vector<int64_t> corner_vt_, corner_vn_;  // per corner kept: 0-based vt and vn index, -1 for none
+  int64_t max_attribute_line_ = 0;
 };
 
 }  // namespace

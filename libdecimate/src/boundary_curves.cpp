@@ -65,25 +65,31 @@ void BoundaryCurves::record_curve_collapse(int32_t v, int32_t w, int32_t x) {
   removed_[segment_key(x, w)] = std::move(between);
 }
 
-void BoundaryCurves::set_feature_across(int32_t u, int32_t v, int32_t not_f, bool on) {
+void BoundaryCurves::set_bit_across(std::vector<uint8_t>& bits, int32_t u, int32_t v, int32_t not_f, bool on) {
   for (int32_t g : mesh_.faces(u)) {
     if (g == not_f || !mesh_.has_vertex(g, v)) continue;
     const uint8_t bit = mesh_.edge_bit(g, u, v);
-    c_.face_feature[g] = static_cast<uint8_t>(on ? c_.face_feature[g] | bit : c_.face_feature[g] & ~bit);
+    bits[g] = static_cast<uint8_t>(on ? bits[g] | bit : bits[g] & ~bit);
+  }
+}
+
+void BoundaryCurves::merge_bits(std::vector<uint8_t>& bits, int32_t gone, int32_t keep) {
+  if (bits.empty()) return;
+  // A dying face (gone, keep, c) merges its edges (gone, c) and (keep, c) into one: the faces across them
+  // become neighbours, and the merged edge is a feature (seam) if either was (legality allows at most one
+  // curve).
+  for (int32_t f : mesh_.faces(gone)) {
+    if (!mesh_.has_vertex(f, keep)) continue;
+    const int32_t c = mesh_.third(f, gone, keep);
+    const bool on = (bits[f] & (mesh_.edge_bit(f, gone, c) | mesh_.edge_bit(f, keep, c))) != 0;
+    set_bit_across(bits, gone, c, f, on);
+    set_bit_across(bits, keep, c, f, on);
   }
 }
 
 void BoundaryCurves::merge_features(int32_t gone, int32_t keep) {
-  if (c_.face_feature.empty()) return;
-  // A dying face (gone, keep, c) merges its edges (gone, c) and (keep, c) into one: the faces across them
-  // become neighbours, and the merged edge is a feature if either was (legality allows at most one curve).
-  for (int32_t f : mesh_.faces(gone)) {
-    if (!mesh_.has_vertex(f, keep)) continue;
-    const int32_t c = mesh_.third(f, gone, keep);
-    const bool on = (c_.face_feature[f] & (mesh_.edge_bit(f, gone, c) | mesh_.edge_bit(f, keep, c))) != 0;
-    set_feature_across(gone, c, f, on);
-    set_feature_across(keep, c, f, on);
-  }
+  merge_bits(c_.face_feature, gone, keep);
+  merge_bits(c_.face_seam, gone, keep);
 }
 
 }  // namespace basin::detail

@@ -30,6 +30,9 @@ class BoundaryCurves {
     if (n == 2 && !c_.face_feature.empty() && (c_.face_feature[f[0]] & mesh_.edge_bit(f[0], u, v))) {
       return EdgeKind::kBoundary;
     }
+    if (n == 2 && !c_.face_seam.empty() && (c_.face_seam[f[0]] & mesh_.edge_bit(f[0], u, v))) {
+      return EdgeKind::kBoundary;
+    }
     return EdgeKind::kInner;
   }
   /// edge_kind without looking for the faces where it can: a border, boundary or feature edge has curve,
@@ -52,6 +55,15 @@ class BoundaryCurves {
     return false;
   }
 
+  /// Whether edge (u, v) is a seam (ConstraintOptions::seam_edges).
+  bool is_seam_edge(int32_t u, int32_t v) const {
+    if (c_.face_seam.empty()) return false;
+    for (int32_t f : mesh_.faces(u)) {
+      if (mesh_.has_vertex(f, v)) return (c_.face_seam[f] & mesh_.edge_bit(f, u, v)) != 0;
+    }
+    return false;
+  }
+
   /// v's other neighbour along the curve of kind `ek` through v and w (-1 if none).
   int32_t other_curve_neighbour(int32_t v, int32_t w, EdgeKind ek) const;
   /// How far the input curve through v ends from the chord that replaces v's two segments when v moves into w
@@ -61,14 +73,16 @@ class BoundaryCurves {
   }
   /// v moved into w along the curve x - v - w: the new segment x-w stands for all the input vertices between.
   void record_curve_collapse(int32_t v, int32_t w, int32_t x);
-  /// Before `gone` collapses into `keep`: each dying face's two merging edges pass their feature bit on.
+  /// Before `gone` collapses into `keep`: each dying face's two merging edges pass their feature and seam bits
+  /// on.
   void merge_features(int32_t gone, int32_t keep);
 
  private:
   double chord_deviation(int32_t v, int32_t w, int32_t x) const;
   /// The input curve vertices removed from between curve neighbours u and v (empty if none).
   const std::vector<int32_t>* removed_between(int32_t u, int32_t v) const;
-  void set_feature_across(int32_t u, int32_t v, int32_t not_f, bool on);
+  void merge_bits(std::vector<uint8_t>& bits, int32_t gone, int32_t keep);
+  void set_bit_across(std::vector<uint8_t>& bits, int32_t u, int32_t v, int32_t not_f, bool on);
 
   const CollapseMesh& mesh_;
   Constraints c_;

@@ -52,8 +52,10 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
   assign_large(normals.vertex, nv, Vec3(0, 0, 0));
   std::vector<double> area2;  // twice each face's area
   assign_large(area2, nf);
-  const bool curves_move =
-      o_.curve_weight > 0 && (!o_.keep_borders || o_.policy == BoundaryPolicy::kPreserve);
+  // Boundary curves move (along themselves) under preserve, and seams under any policy.
+  const bool boundaries_move =
+      o_.policy == BoundaryPolicy::kPreserve || !curves_.constraints().face_seam.empty();
+  const bool curves_move = o_.curve_weight > 0 && (!o_.keep_borders || boundaries_move);
   const long nfl = static_cast<long>(nf), nvl = static_cast<long>(nv);
   std::vector<Vec3>& face_normal = normals.face;
   std::vector<Vec3>& vertex_normal = normals.vertex;
@@ -87,12 +89,16 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
         if (u != v && w != v) continue;
         const EdgeKind ek = curves_.edge_kind(u, w);
         const bool curve = (ek == EdgeKind::kBorder && !o_.keep_borders) ||
-                           (ek == EdgeKind::kBoundary && o_.policy == BoundaryPolicy::kPreserve);
+                           (ek == EdgeKind::kBoundary && boundaries_move);
         if (!curve) continue;
         const Vec3 e = mesh_.position(w) - mesh_.position(u);
         const Vec3 m = cross(e, n);
         const double ml = m.norm();
-        if (ml > 0) q += Quadric::plane(m / ml, mesh_.position(u), o_.curve_weight * e.sqrnorm());
+        // A seam's planes take the seam's weight (DecimateOptions::seam_weight), every other curve's the
+        // curve weight.
+        const bool seam = ek == EdgeKind::kBoundary && curves_.is_seam_edge(u, w) && !curves_.is_feature_edge(u, w);
+        const double weight = seam ? o_.seam_weight : o_.curve_weight;
+        if (ml > 0) q += Quadric::plane(m / ml, mesh_.position(u), weight * e.sqrnorm());
       }
     }
   }
@@ -147,6 +153,7 @@ int CollapseCosts::placements(int32_t a, int32_t b, CollapseOption* out, EdgeKin
     const double raw = curves_.curve_deviation(moving, target, ek);
     // A label boundary's deviation within the tolerance counts as it is; beyond, with its weight.
     const double weight = curves_.is_feature_edge(moving, target) ? o_.crease_weight
+                          : curves_.is_seam_edge(moving, target)  ? o_.seam_weight
                           : raw <= curve_tolerance_               ? std::min(1.0, o_.curve_weight)
                                                                   : o_.curve_weight;
     const double dev = weight * raw;

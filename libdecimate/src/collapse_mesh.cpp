@@ -102,7 +102,8 @@ void CollapseMesh::collapse(int32_t gone, int32_t keep, const Vec3& p) {
 }
 
 void CollapseMesh::write(Mesh& mesh, const std::vector<int32_t>& face_label,
-                         const std::vector<int32_t>& vertex_label, DecimateReport& r) const {
+                         const std::vector<int32_t>& vertex_label, const std::vector<uint8_t>& face_seam,
+                         DecimateReport& r) const {
   MeshArrays out;
   std::vector<int32_t> index(pos_.size(), -1);
   for (size_t v = 0; v < pos_.size(); ++v) {
@@ -113,8 +114,10 @@ void CollapseMesh::write(Mesh& mesh, const std::vector<int32_t>& face_label,
   }
   const size_t nf = tri_.size() / 3;
   r.face_labels.clear();
+  r.source_face.clear();
   for (size_t f = 0; f < nf; ++f) {
     if (!face_alive_[f]) continue;
+    r.source_face.push_back(static_cast<int32_t>(f));
     for (int k = 0; k < 3; ++k) out.triangles.push_back(index[tri_[3 * f + k]]);
     if (!face_label.empty()) r.face_labels.push_back(face_label[f]);
   }
@@ -128,6 +131,25 @@ void CollapseMesh::write(Mesh& mesh, const std::vector<int32_t>& face_label,
     // The legality checks exist so that this cannot happen; say so loudly rather than shift the labels.
     throw MeshError("decimate: internal error: " + std::to_string(build.faces_in - build.faces_added) +
                     " output faces were refused as non-manifold or degenerate");
+  }
+  r.seam_edges.clear();
+  if (!face_seam.empty()) {
+    // The output face's corners may start at another corner than this mesh's: move each bit with its edge.
+    r.seam_edges.assign(result.n_faces(), 0);
+    for (auto fh : result.faces()) {
+      const int32_t f = r.source_face[fh.idx()];
+      const uint8_t bits = face_seam[f];
+      if (!bits) continue;
+      int32_t out_corner[3], k = 0;
+      for (auto v : result.fv_range(fh)) out_corner[k++] = v.idx();
+      for (int j = 0; j < 3; ++j) {
+        if (!(bits & (1u << j))) continue;
+        const int32_t from = index[tri_[3 * f + j]];
+        for (int i = 0; i < 3; ++i) {
+          if (out_corner[i] == from) r.seam_edges[fh.idx()] |= static_cast<uint8_t>(1u << i);
+        }
+      }
+    }
   }
   result.update_face_normals();
   mesh = std::move(result);

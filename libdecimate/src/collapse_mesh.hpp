@@ -101,10 +101,11 @@ class CollapseMesh {
   /// `gone` disappears into `keep`, which moves to p: the faces on the edge die, gone's others take keep.
   void collapse(int32_t gone, int32_t keep, const Vec3& p);
 
-  /// Writes the live part to `mesh` (survivors in input order), with the labels that travel along, into `r`
-  /// (source_vertex, face_labels, vertex_labels).
+  /// Writes the live part to `mesh` (survivors in input order), with what travels along into `r`
+  /// (source_vertex, source_face, face_labels, vertex_labels, seam_edges: `face_seam` per input face, in this
+  /// mesh's corner order, rewritten to the output faces' own corner order).
   void write(Mesh& mesh, const std::vector<int32_t>& face_label, const std::vector<int32_t>& vertex_label,
-             DecimateReport& r) const;
+             const std::vector<uint8_t>& face_seam, DecimateReport& r) const;
 
   void prefetch_vertex(int32_t v) const {
     prefetch(&list_begin_[v]);

@@ -149,6 +149,29 @@ bool drop_short_features(const Mesh& mesh, std::vector<uint8_t>& sharp) {
   return any;
 }
 
+/// The bit of halfedge h's edge in face f's mask: bit j for the edge from its j-th corner (face-vertex order)
+/// to its (j + 1)-th, found by the halfedge's from-vertex.
+uint8_t bit_of(const Mesh& mesh, Mesh::FaceHandle f, Mesh::HalfedgeHandle h) {
+  const auto from = mesh.from_vertex_handle(h);
+  int j = 0;
+  for (auto v : mesh.fv_range(f)) {
+    if (v == from) return static_cast<uint8_t>(1u << j);
+    ++j;
+  }
+  return 0;
+}
+
+/// Per face, the bits of its edges that `on` (per mesh edge) marks.
+std::vector<uint8_t> face_bits(const Mesh& mesh, const std::vector<uint8_t>& on) {
+  std::vector<uint8_t> bits(mesh.n_faces(), 0);
+  for (auto f : mesh.faces()) {
+    for (auto h : mesh.fh_range(f)) {
+      if (on[mesh.edge_handle(h).idx()]) bits[f.idx()] |= bit_of(mesh, f, h);
+    }
+  }
+  return bits;
+}
+
 }  // namespace
 
 size_t Constraints::count(VertexKind k) const {
@@ -210,30 +233,48 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     }
     if (any) any = drop_short_features(mesh, sharp);
     if (any) {
-      c.face_feature.assign(nf, 0);
-      for (auto f : mesh.faces()) {
-        int corner[3], k = 0;
-        for (auto v : mesh.fv_range(f)) corner[k++] = v.idx();
-        for (auto h : mesh.fh_range(f)) {
-          if (!sharp[mesh.edge_handle(h).idx()]) continue;
-          // The bit of the edge from corner j to corner j + 1, found by its from-vertex.
-          const int from = mesh.from_vertex_handle(h).idx();
-          for (int j = 0; j < 3; ++j) {
-            if (corner[j] == from) c.face_feature[f.idx()] |= static_cast<uint8_t>(1u << j);
-          }
-        }
-      }
+      c.face_feature = face_bits(mesh, sharp);
     } else {
       sharp.clear();
     }
   }
+
+  // Seams (any policy): curves like the feature edges, but never dropped as short or relaxed away.
+  bool seams = false;
+  if (!o.seam_edges.empty()) {
+    if (o.seam_edges.size() != nf) {
+      throw OptionError("seam edges: " + std::to_string(o.seam_edges.size()) + " face masks for " +
+                        std::to_string(nf) + " faces");
+    }
+    std::vector<uint8_t> seam(mesh.n_edges(), 0);
+    for (auto f : mesh.faces()) {
+      const uint8_t bits = o.seam_edges[f.idx()];
+      if (!bits) continue;
+      for (auto h : mesh.fh_range(f)) {
+        if ((bits & bit_of(mesh, f, h)) && !mesh.is_boundary(mesh.edge_handle(h))) {
+          seam[mesh.edge_handle(h).idx()] = 1;
+          seams = true;
+        }
+      }
+    }
+    if (seams) {
+      c.face_seam = face_bits(mesh, seam);
+      if (sharp.empty()) {
+        sharp = std::move(seam);
+      } else {
+        for (size_t e = 0; e < sharp.size(); ++e) sharp[e] |= seam[e];
+      }
+    }
+  }
+  // Whether any vertex can be on a curve other than a mesh border.
+  const bool curves = face_policy || seams;
 
   const double cos_corner = std::cos(o.corner_angle_deg * 3.14159265358979323846 / 180.0);
   c.vertex_kind.assign(nv, VertexKind::kInterior);
   std::vector<int32_t> labels;
   // Per boundary vertex, its two neighbours along the curve (for the turn over a span, below).
   std::vector<std::array<int32_t, 2>> along;
-  if (face_policy && o.policy == BoundaryPolicy::kPreserve) along.assign(nv, {-1, -1});
+  if ((face_policy && o.policy == BoundaryPolicy::kPreserve) || seams) along.assign(nv, {-1, -1});
   for (auto v : mesh.vertices()) {
     VertexKind& kind = c.vertex_kind[v.idx()];
     const Fan fan = fan_of(mesh, v);
@@ -243,17 +284,20 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       continue;
     }
     kind = border ? (o.keep_borders ? VertexKind::kLocked : VertexKind::kBorder) : VertexKind::kInterior;
-    if (!face_policy) continue;
-    labels.clear();
-    for (auto f : mesh.vf_range(v)) labels.push_back(c.face_label[f.idx()]);
-    std::sort(labels.begin(), labels.end());
-    const size_t distinct = static_cast<size_t>(std::unique(labels.begin(), labels.end()) - labels.begin());
+    if (!curves) continue;
+    size_t distinct = 1;
+    if (face_policy) {
+      labels.clear();
+      for (auto f : mesh.vf_range(v)) labels.push_back(c.face_label[f.idx()]);
+      std::sort(labels.begin(), labels.end());
+      distinct = static_cast<size_t>(std::unique(labels.begin(), labels.end()) - labels.begin());
+    }
     bool on_feature = false;
     if (!sharp.empty()) {
       for (auto e : mesh.ve_range(v)) on_feature = on_feature || sharp[e.idx()];
     }
     if (distinct < 2 && !on_feature) continue;
-    if (o.policy == BoundaryPolicy::kLock) {
+    if (o.policy == BoundaryPolicy::kLock && face_policy) {
       kind = VertexKind::kLocked;
       continue;
     }
@@ -262,7 +306,8 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     for (auto h : mesh.voh_range(v)) {
       const auto e = mesh.edge_handle(h);
       if (!mesh.is_boundary(e) &&
-          (c.face_label[mesh.face_handle(h).idx()] != c.face_label[mesh.opposite_face_handle(h).idx()] ||
+          ((face_policy &&
+            c.face_label[mesh.face_handle(h).idx()] != c.face_label[mesh.opposite_face_handle(h).idx()]) ||
            (!sharp.empty() && sharp[e.idx()]))) {
         if (boundary_edges < 2) ends[boundary_edges] = mesh.to_vertex_handle(h).idx();
         ++boundary_edges;

@@ -227,6 +227,7 @@ DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::ve
   co.keep_borders = options.keep_borders;
   co.corner_angle_deg = options.corner_angle_deg;
   co.feature_angle_deg = options.feature_angle_deg;
+  co.seam_edges = options.seam_edges;
   co.edge_rules = false;
   Constraints constraints = classify(mesh, co);
 
@@ -256,7 +257,8 @@ DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::ve
   collapse_in_passes(stages, options, r.target_faces, max_error, r);
   r.seconds_collapse = seconds_since(t1);
   const auto t2 = Clock::now();
-  arrays.write(mesh, curves.constraints().face_label, curves.constraints().vertex_label, r);
+  arrays.write(mesh, curves.constraints().face_label, curves.constraints().vertex_label,
+               curves.constraints().face_seam, r);
   r.faces_after = mesh.n_faces();
   r.vertices_after = mesh.n_vertices();
   r.max_error_relative = r.diagonal > 0 ? r.max_error / r.diagonal : 0;
@@ -332,6 +334,10 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
   r.vertices_after = next.vertices_after;
   r.face_labels = next.face_labels;
   r.vertex_labels = next.vertex_labels;
+  r.seam_edges = next.seam_edges;
+  std::vector<int32_t> faces(next.source_face.size());
+  for (size_t i = 0; i < faces.size(); ++i) faces[i] = r.source_face[next.source_face[i]];
+  r.source_face = std::move(faces);
   std::vector<int32_t> source(next.source_vertex.size());
   for (size_t i = 0; i < source.size(); ++i) source[i] = r.source_vertex[next.source_vertex[i]];
   r.source_vertex = std::move(source);
@@ -373,6 +379,7 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
     }
     o.face_labels = r.face_labels;
     o.vertex_labels = r.vertex_labels;
+    if (!options.seam_edges.empty()) o.seam_edges = r.seam_edges;
     // The curve tolerance is a fraction of the diagonal: the input's, not this stage's.
     const double diagonal = bbox_diagonal(mesh);
     if (diagonal > 0) o.curve_tolerance = std::min(1.0, options.curve_tolerance * r.diagonal / diagonal);

@@ -44,6 +44,9 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
       real_row<&D::crease_weight>("crease_weight", "--crease-weight",
                                   "Weight of the deviation along a curve that is a crease", "",
                                   R::at_least(0)),
+      real_row<&D::seam_weight>("seam_weight", "--seam-weight",
+                                "Weight of the deviation along a texture or normal seam", "",
+                                R::at_least(0)),
       real_row<&D::curve_tolerance>(
           "curve_tolerance", "--curve-tolerance",
           "Under preserve, a boundary on smooth surface simplifies as freely as the surface "

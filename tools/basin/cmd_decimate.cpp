@@ -36,7 +36,7 @@ std::vector<int32_t> read_label_file(const std::string& path, size_t expected, c
 }
 
 std::string report_json(const DecimateReport& r, const DecimateOptions& o, const std::string& input,
-                        double load_s, double segment_s) {
+                        double load_s, double segment_s, const CornerAttributes& attributes, size_t wedges_in) {
   using nlohmann::json;
   json j;
   j["input"] = input;
@@ -53,6 +53,16 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
   j["max_error"] = r.max_error;
   j["max_error_relative"] = r.max_error_relative;
   j["stop"] = to_string(r.stop);
+  if (!attributes.empty()) {
+    json names = json::array();
+    for (const AttributeChannel& c : attributes.channels) names.push_back(c.name);
+    size_t seams = 0;
+    for (uint8_t b : r.seam_edges) seams += (b & 1) + ((b >> 1) & 1) + ((b >> 2) & 1);
+    j["attributes"] = {{"channels", names},
+                       {"wedges", {{"before", wedges_in}, {"after", attributes.wedge_count()}}},
+                       {"seam_edges_after", seams / 2},
+                       {"hard_edges_given_up", r.hard_edges_given_up}};
+  }
   if (o.policy == BoundaryPolicy::kPreserve) {
     j["given_up"] = {{"relaxation", to_string(r.relaxation)},
                      {"regions_merged", r.regions_merged},
@@ -109,12 +119,15 @@ int run_decimate(const DecimateArgs& a) {
       return true;
     };
   }
-  const DecimateReport r = decimate(in.mesh, o);
-  a.work.save(in.mesh, r, a.output, &materials);
+  const size_t wedges_in = in.attributes.wedge_count();
+  const DecimateReport r = decimate_loaded(in, o);
+  a.work.save(in.mesh, r, a.output, &materials, &in);
   if (!a.write_labels.empty()) {
     write_labels(a.write_labels, std::vector<int>(r.face_labels.begin(), r.face_labels.end()));
   }
-  if (!a.json.empty()) write_file_atomic(a.json, report_json(r, o, a.input, load_s, segment_s));
+  if (!a.json.empty()) {
+    write_file_atomic(a.json, report_json(r, o, a.input, load_s, segment_s, in.attributes, wedges_in));
+  }
   if (!a.quiet) {
     std::cout << std::fixed << std::setprecision(3) << a.input << ": " << r.faces_before << " -> " << r.faces_after
               << " faces (" << r.vertices_before << " -> " << r.vertices_after << " vertices), boundaries "

@@ -1,6 +1,7 @@
 // The per-file work of `basin decimate` and `basin segment` (see mesh_work.hpp).
 #include "mesh_work.hpp"
 
+#include "basin/attribute_transfer.hpp"
 #include "basin/error.hpp"
 #include "volume_input.hpp"
 
@@ -89,7 +90,7 @@ DecimateOptions DecimateWork::to_options() const {
 }
 
 void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-                        MaterialLabels* materials) const {
+                        MaterialLabels* materials, const LoadedMesh* in) const {
   SaveOptions so;
   so.binary = binary;
   std::vector<Rgb> colours;
@@ -98,7 +99,29 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
     so.face_colors = &colours;
   }
   if (materials) materials->apply(report.face_labels, so);
+  std::vector<int32_t> face_material;
+  if (in) {
+    // A textured asset's faces keep the materials they had, each the material of the input face it was.
+    if (!in->attributes.empty()) so.attributes = &in->attributes;
+    if (in->gltf_assets) so.gltf_assets = in->gltf_assets.get();
+    if (!in->material_libraries.empty()) so.material_libraries = &in->material_libraries;
+    if (in->gltf_assets || !in->material_libraries.empty()) {
+      face_material.assign(mesh.n_faces(), -1);
+      if (!in->face_materials.empty()) {
+        for (size_t f = 0; f < face_material.size(); ++f) {
+          face_material[f] = in->face_materials[static_cast<size_t>(report.source_face[f])];
+        }
+      }
+      so.face_labels = &face_material;
+      so.materials = &in->materials;
+    }
+  }
   save_mesh(mesh, output, so);
+}
+
+DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options) {
+  if (in.attributes.empty()) return decimate(in.mesh, options);
+  return decimate(in.mesh, in.attributes, options);
 }
 
 FileResult DecimateWork::run(const std::string& input, const std::string& output) const {
@@ -114,8 +137,8 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
     o.face_labels = labels_from(in.mesh, s, &r.regions);
   }
   o.face_labels = materials.combine(o.face_labels);
-  const DecimateReport d = decimate(in.mesh, o);
-  save(in.mesh, d, output, &materials);
+  const DecimateReport d = decimate_loaded(in, o);
+  save(in.mesh, d, output, &materials, &in);
   r.faces_in = d.faces_before;
   r.faces_out = d.faces_after;
   r.error = d.max_error_relative;

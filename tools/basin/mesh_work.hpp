@@ -59,9 +59,11 @@ struct DecimateWork {
   /// Whether the mesh is segmented first: a boundary policy and no labels given.
   bool segments() const { return !preserve.empty(); }
   /// Writes the decimated mesh, with one colour per region when `report` carries labels, and each face's
-  /// material when `materials` is active.
+  /// material when `materials` is active. With `in` (the loaded input, its attributes now the output's):
+  /// the attributes, and for glTF the input's materials, textures and images, each face with the material
+  /// of the input face it was.
   void save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-            MaterialLabels* materials = nullptr) const;
+            MaterialLabels* materials = nullptr, const LoadedMesh* in = nullptr) const;
   /// Loads `input`, segments it when segments(), decimates and writes `output`. Throws like the command.
   FileResult run(const std::string& input, const std::string& output) const;
 
@@ -74,6 +76,10 @@ struct DecimateWork {
   CLI::Option* max_error_option_ = nullptr;
   CLI::Option* preserve_option_ = nullptr;
 };
+
+/// decimate() on a loaded mesh: with its attributes when it has them (seams kept, attributes carried into
+/// in.attributes), else positions only.
+DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options);
 
 /// Colours one per face from region ids (region_colour).
 std::vector<Rgb> region_colours(const std::vector<int32_t>& labels);

@@ -4,9 +4,11 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "basin/attributes.hpp"
 #include "basin/mesh.hpp"
 
 namespace basin {
@@ -54,6 +56,10 @@ struct LoadReport {
   std::vector<std::string> warnings() const;
 };
 
+/// A glTF file's materials, textures, samplers and images (their encoded bytes), kept as the file has them so
+/// that a glTF output carries them unchanged (opaque: only the io library reads it).
+struct GltfAssets;
+
 struct LoadedMesh {
   Mesh mesh;
   LoadReport report;
@@ -61,6 +67,15 @@ struct LoadedMesh {
   /// material; OBJ: its usemtl, numbered in order of first use), -1 for none. Empty when the file names none.
   std::vector<int32_t> face_materials;
   std::vector<MaterialInfo> materials;
+  /// Per-corner attributes (glTF NORMAL, TEXCOORD_0, TEXCOORD_1, COLOR_0, TANGENT; OBJ vn and vt, as NORMAL
+  /// and TEXCOORD_0 with v running down the image as in glTF), one wedge index per corner of `mesh`; empty
+  /// when the file has none. A file with attributes has its vertices at identical
+  /// positions welded (counted in LoadReport::welded_vertices), so a seam is an interior edge of the mesh.
+  CornerAttributes attributes;
+  /// glTF: the file's materials, textures and images, for SaveOptions::gltf_assets (null for other formats).
+  std::shared_ptr<const GltfAssets> gltf_assets;
+  /// OBJ: the material libraries (mtllib) the file names, as paths from the working directory.
+  std::vector<std::string> material_libraries;
 };
 
 /// Extensions load_mesh accepts (lower case, without dot).
@@ -90,6 +105,15 @@ struct SaveOptions {
   /// glTF: the materials that labels index (e.g. LoadedMesh::materials); a label beyond them gets a generic
   /// material named "region-<label>", coloured by face_colors where given.
   const std::vector<MaterialInfo>* materials = nullptr;
+  /// Per-corner attributes of `mesh` (one wedge per corner): glTF writes them as vertex attributes (a vertex
+  /// per distinct position and wedge), other formats leave them out.
+  const CornerAttributes* attributes = nullptr;
+  /// glTF: the input's materials, textures, samplers and images (LoadedMesh::gltf_assets), written unchanged,
+  /// images embedded; face_labels then index these materials instead of `materials`.
+  const GltfAssets* gltf_assets = nullptr;
+  /// OBJ: material libraries (LoadedMesh::material_libraries) to copy beside the output, with the textures
+  /// they name, and to name in mtllib lines; face_labels then give each face's usemtl from `materials`.
+  const std::vector<std::string>* material_libraries = nullptr;
 };
 
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a

@@ -65,6 +65,13 @@ struct ConstraintOptions {
   /// Under preserve: an edge whose two faces' normals differ by more than this (degrees) is a constraint curve
   /// like a region boundary (a crease the labels may miss, or one that ends inside a region); 180 turns it off.
   double feature_angle_deg = 60.0;
+  /// Seam edges, whatever the policy: per face, bit k set when the edge from its k-th to its (k+1)-th corner (in
+  /// OpenMesh's face-vertex order) is a seam, an interior edge where per-corner attributes (texture
+  /// coordinates, normals) part. A seam is a constraint curve like a region boundary under preserve (its
+  /// vertices move only along it, its ends, junctions and sharp turns never), so both sides are simplified
+  /// together and the attributes never tear. A bit on either face of an edge makes it a seam; bits on border
+  /// edges are ignored (borders are curves already). Empty: no seams.
+  std::vector<uint8_t> seam_edges;
   /// Whether to fill Constraints::edge_rule (a pass over every edge; the collapse loop does not read it, so
   /// decimate() turns it off).
   bool edge_rules = true;
@@ -88,6 +95,9 @@ struct Constraints {
   /// Per face (preserve with feature edges): bit k set when the edge from its k-th to its (k+1)-th corner (in
   /// OpenMesh's face-vertex order) is sharper than the feature angle. Empty when there is none.
   std::vector<uint8_t> face_feature;
+  /// Per face: the same bits for the seams (ConstraintOptions::seam_edges, on both faces of each seam edge).
+  /// Empty when there is none.
+  std::vector<uint8_t> face_seam;
   size_t count(VertexKind k) const;
 };
 

@@ -52,6 +52,10 @@ struct DecimateOptions {
   BoundaryPolicy policy = BoundaryPolicy::kNone;
   std::vector<int32_t> face_labels;    ///< one per face, or empty; travel with the faces (report.face_labels)
   std::vector<int32_t> vertex_labels;  ///< one per vertex, or empty; travel with the vertices
+  /// Seam edges, kept as constraint curves under every policy (see ConstraintOptions::seam_edges): per face,
+  /// bit k for the edge from its k-th to its (k+1)-th corner. Empty: none. seam_edges_of() in
+  /// basin/attributes.hpp finds them from per-corner attributes.
+  std::vector<uint8_t> seam_edges;
   Placement placement = Placement::kOptimal;
   CostKind cost = CostKind::kQuadric;
   double curvature_weight = 4.0;  ///< with kCurvatureWeighted; >= 0
@@ -69,6 +73,11 @@ struct DecimateOptions {
   /// The default, 3, kept fandisk's creases best under preserve among the weights tried (bench/README.md,
   /// Decimation).
   double crease_weight = 3.0;
+  /// The same for the deviation along a seam that is not a crease (DecimateOptions::seam_edges), >= 0: both
+  /// sides of a seam move together, so its course bends the texture mapping near it without tearing it, and
+  /// the surface needs the vertices more than the seam's exact course. The default, 1, counts the deviation
+  /// as it is; bench/README.md (Textured assets) has the figures for it and other weights.
+  double seam_weight = 1.0;
   /// A collapse along a curve that is not a crease (a label boundary on smooth surface, a border that may move)
   /// whose deviation stays within this fraction of the bounding-box diagonal counts that deviation unweighted:
   /// such boundaries are simplified as freely as the surface while they stay this close to their course, and
@@ -149,9 +158,14 @@ struct DecimateReport {
   std::vector<int32_t> face_labels;    ///< labels of the output faces (when labels were given)
   std::vector<int32_t> vertex_labels;  ///< labels of the output vertices (when vertex labels were given)
   std::vector<int32_t> source_vertex;  ///< per output vertex: its index in the input
+  std::vector<int32_t> source_face;    ///< per output face: the input face it was (faces survive, reshaped)
+  std::vector<uint8_t> seam_edges;     ///< per output face: its seam bits (when seams were given)
   Relaxation relaxation = Relaxation::kNone;  ///< preserve: the last constraint it gave up
   size_t regions_merged = 0;  ///< preserve: regions merged into a neighbour (Relaxation::kSmallRegions)
   size_t corners_removed = 0; ///< preserve: input corner vertices (which preserve never moves) not in the output
+  /// With attributes (basin/attribute_transfer.hpp): hard normal edges no longer kept as seams, because the
+  /// run could not reach its target with them (0: every seam kept).
+  size_t hard_edges_given_up = 0;
   double seconds_setup = 0, seconds_collapse = 0, seconds_output = 0;
   double seconds() const { return seconds_setup + seconds_collapse + seconds_output; }
 };

@@ -467,6 +467,96 @@ NormalDeviation normal_deviation(const Mesh& reference, const Mesh& other, const
   return compare(reference, other, options, false, true).normals;
 }
 
+namespace {
+
+// Barycentric weights of p (a point on or near triangle a, b, c) by the areas of the sub-triangles in its
+// plane; a degenerate triangle gives its first corner.
+void barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, double w[3]) {
+  const Vec3 v0 = b - a, v1 = c - a, v2 = p - a;
+  const double d00 = v0 | v0, d01 = v0 | v1, d11 = v1 | v1, d20 = v2 | v0, d21 = v2 | v1;
+  const double den = d00 * d11 - d01 * d01;
+  if (!(den > 0)) {
+    w[0] = 1, w[1] = w[2] = 0;
+    return;
+  }
+  w[1] = std::clamp((d11 * d20 - d01 * d21) / den, 0.0, 1.0);
+  w[2] = std::clamp((d00 * d21 - d01 * d20) / den, 0.0, 1.0 - w[1]);
+  w[0] = 1 - w[1] - w[2];
+}
+
+const AttributeChannel& channel_of(const Mesh& mesh, const CornerAttributes& a, const std::string& name,
+                                   const char* which) {
+  const AttributeChannel* c = a.channel(name);
+  if (!c) throw OptionError(std::string("attribute_error: the ") + which + " mesh has no " + name);
+  if (a.corners.size() != 3 * mesh.n_faces()) {
+    throw OptionError(std::string("attribute_error: the ") + which + " mesh's attributes do not fit its faces");
+  }
+  for (int32_t w : a.corners) {
+    if (w < 0 || static_cast<size_t>(w) >= a.wedge_count()) {
+      throw OptionError(std::string("attribute_error: the ") + which + " mesh has a wedge out of range");
+    }
+  }
+  return *c;
+}
+
+// The channel's value at barycentric weights w of face f.
+void value_at(const Mesh& mesh, const CornerAttributes& a, const AttributeChannel& c, int32_t f, const double w[3],
+              double* out) {
+  (void)mesh;
+  for (int i = 0; i < c.width; ++i) out[i] = 0;
+  for (int k = 0; k < 3; ++k) {
+    const float* x = a.wedge(a.corners[3 * static_cast<size_t>(f) + k]) + c.offset;
+    for (int i = 0; i < c.width; ++i) out[i] += w[k] * x[i];
+  }
+}
+
+void corners_of(const Mesh& mesh, int32_t f, Vec3 p[3]) {
+  int k = 0;
+  for (auto v : mesh.fv_range(Mesh::FaceHandle(f))) p[k++] = mesh.point(v);
+}
+
+}  // namespace
+
+AttributeError attribute_error(const Mesh& reference, const CornerAttributes& ra, const Mesh& other,
+                               const CornerAttributes& oa, const std::string& channel,
+                               const SampleOptions& options) {
+  const AttributeChannel& rc = channel_of(reference, ra, channel, "reference");
+  const AttributeChannel& oc = channel_of(other, oa, channel, "other");
+  if (rc.width != oc.width) throw OptionError("attribute_error: " + channel + " has different widths");
+  const detail::TriangleBvh bvh(reference);
+  const SurfaceSamples samples = sample_surface(other, options.samples, options.seed);
+  std::vector<double> diff(samples.points.size());
+  const long n = static_cast<long>(samples.points.size());
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1024)
+#endif
+  for (long i = 0; i < n; ++i) {
+    const Vec3& p = samples.points[i];
+    Vec3 t[3];
+    double w[3], a[4], b[4];
+    corners_of(other, samples.faces[i], t);
+    barycentric(p, t[0], t[1], t[2], w);
+    value_at(other, oa, oc, samples.faces[i], w, a);
+    const detail::ClosestPoint c = bvh.closest(p);
+    corners_of(reference, c.index, t);
+    barycentric(c.point, t[0], t[1], t[2], w);
+    value_at(reference, ra, rc, c.index, w, b);
+    double d2 = 0;
+    for (int k = 0; k < rc.width; ++k) d2 += (a[k] - b[k]) * (a[k] - b[k]);
+    diff[i] = std::sqrt(d2);
+  }
+  AttributeError e;
+  e.samples = diff.size();
+  if (diff.empty()) return e;
+  double sum = 0;
+  for (double d : diff) sum += d, e.max = std::max(e.max, d);
+  e.mean = sum / static_cast<double>(diff.size());
+  const size_t k95 = std::min(diff.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(diff.size())));
+  std::nth_element(diff.begin(), diff.begin() + static_cast<long>(k95), diff.end());
+  e.p95 = diff[k95];
+  return e;
+}
+
 SurfaceComparison compare_surfaces(const Mesh& reference, const Mesh& other, const SampleOptions& options) {
   return compare(reference, other, options, true, true);
 }

@@ -7,8 +7,10 @@
 // in absolute units. Everything here is deterministic: the same meshes and options give the same numbers.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "basin/attributes.hpp"
 #include "basin/mesh.hpp"
 
 namespace basin {
@@ -56,6 +58,21 @@ struct SurfaceComparison {
 };
 SurfaceComparison compare_surfaces(const Mesh& reference, const Mesh& other,
                                    const SampleOptions& options = {});
+
+/// How far the attributes of `other` (a decimated `reference`) are from the reference's: at area-weighted
+/// samples of `other`, the difference between its interpolated attribute and the reference's at the closest
+/// point of the reference surface (Euclidean, in the attribute's units: texture widths for texture
+/// coordinates, unit-vector lengths for normals). A sample whose closest point lies across a seam compares
+/// against the other side, so the upper percentiles near seams are an upper bound.
+struct AttributeError {
+  double mean = 0, p95 = 0, max = 0;
+  size_t samples = 0;
+};
+/// Throws OptionError when either mesh lacks the channel or its attributes do not fit it, MeshError as
+/// mesh_distance.
+AttributeError attribute_error(const Mesh& reference, const CornerAttributes& reference_attributes,
+                               const Mesh& other, const CornerAttributes& other_attributes,
+                               const std::string& channel, const SampleOptions& options = {});
 
 /// Points on a mesh surface, spread by area (see mesh_distance); `faces[i]` is the face handle index of point
 /// i.

@@ -1,0 +1,274 @@
+// Per-corner attributes through decimation: seams found where corners differ, kept as curves under every
+// policy, and the output's attributes taken from the input surface on each corner's own side of every seam.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "basin/attribute_transfer.hpp"
+#include "basin/decimate.hpp"
+#include "basin/error.hpp"
+#include "basin/io.hpp"
+#include "basin/metrics.hpp"
+#include "test_helpers.hpp"
+
+namespace basin {
+namespace {
+
+// A height field over the unit square, n x n cells, z = a gentle bump, with texture coordinates (x, y) on
+// the faces left of x = 1/2 and (x + 10, y) on those right of it: the grid line x = 1/2 is a seam.
+struct Textured {
+  Mesh mesh;
+  CornerAttributes attributes;
+};
+
+double height(double x, double y) { return 0.08 * std::sin(3.0 * x) * std::cos(2.0 * y); }
+
+Textured seamed_sheet(int n) {
+  MeshArrays a;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const double x = static_cast<double>(i) / n, y = static_cast<double>(j) / n;
+      a.positions.insert(a.positions.end(), {x, y, height(x, y)});
+    }
+  }
+  auto id = [n](int i, int j) { return static_cast<int32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      a.triangles.insert(a.triangles.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      a.triangles.insert(a.triangles.end(), {id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  Textured t;
+  t.mesh = from_arrays(a);
+  t.attributes.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+  // Wedges: one per vertex for each side (the seam's vertices have both).
+  const size_t nv = t.mesh.n_vertices();
+  for (int side = 0; side < 2; ++side) {
+    for (size_t v = 0; v < nv; ++v) {
+      const Vec3 p = t.mesh.point(Mesh::VertexHandle(static_cast<int>(v)));
+      t.attributes.values.push_back(static_cast<float>(p[0] + 10.0 * side));
+      t.attributes.values.push_back(static_cast<float>(p[1]));
+    }
+  }
+  for (auto f : t.mesh.faces()) {
+    double cx = 0;
+    for (auto v : t.mesh.fv_range(f)) cx += t.mesh.point(v)[0] / 3;
+    const int side = cx > 0.5 ? 1 : 0;
+    for (auto v : t.mesh.fv_range(f)) {
+      t.attributes.corners.push_back(static_cast<int32_t>(side * nv + static_cast<size_t>(v.idx())));
+    }
+  }
+  return t;
+}
+
+const float* uv_of(const CornerAttributes& a, size_t face, int k) {
+  return a.wedge(a.corners[3 * face + static_cast<size_t>(k)]);
+}
+
+TEST(Attributes, SeamsAreTheEdgesWhereCornersDiffer) {
+  const Textured t = seamed_sheet(8);
+  const std::vector<uint8_t> seams = seam_edges_of(t.mesh, t.attributes);
+  size_t sides = 0;
+  for (auto f : t.mesh.faces()) {
+    int k = 0;
+    Vec3 p[3];
+    for (auto v : t.mesh.fv_range(f)) p[k++] = t.mesh.point(v);
+    for (int j = 0; j < 3; ++j) {
+      if (!(seams[f.idx()] & (1u << j))) continue;
+      ++sides;
+      EXPECT_NEAR(p[j][0], 0.5, 1e-12);
+      EXPECT_NEAR(p[(j + 1) % 3][0], 0.5, 1e-12);
+    }
+  }
+  EXPECT_EQ(sides, 2u * 8u);  // 8 seam edges, seen from both faces
+  CornerAttributes bad = t.attributes;
+  bad.corners.pop_back();
+  EXPECT_THROW(seam_edges_of(t.mesh, bad), OptionError);
+  bad = t.attributes;
+  bad.corners[0] = static_cast<int32_t>(bad.wedge_count());
+  EXPECT_THROW(seam_edges_of(t.mesh, bad), OptionError);
+}
+
+// Each output corner's texture coordinates are those of its own side at its position, the seam stays a
+// straight line with both sides on it, and no face holds coordinates of both sides (a tear).
+void expect_seam_kept(const Mesh& out, const CornerAttributes& a) {
+  for (auto f : out.faces()) {
+    int k = 0;
+    double cx = 0;
+    int right = 0;
+    for (auto v : out.fv_range(f)) {
+      const Vec3 p = out.point(v);
+      cx += p[0] / 3;
+      const float* uv = uv_of(a, static_cast<size_t>(f.idx()), k++);
+      const int side = uv[0] > 5 ? 1 : 0;
+      right += side;
+      EXPECT_NEAR(uv[0] - 10.0 * side, p[0], 2e-3) << "face " << f.idx();
+      EXPECT_NEAR(uv[1], p[1], 2e-3) << "face " << f.idx();
+    }
+    EXPECT_TRUE(right == 0 || right == 3) << "face " << f.idx() << " holds both sides of the seam";
+    EXPECT_EQ(right == 3, cx > 0.5) << "face " << f.idx();
+  }
+}
+
+TEST(Attributes, DecimationKeepsSeamsWholeUnderEveryPolicy) {
+  for (BoundaryPolicy policy : {BoundaryPolicy::kNone, BoundaryPolicy::kPreserve}) {
+    Textured t = seamed_sheet(32);
+    DecimateOptions o;
+    o.ratio = 0.05;
+    o.policy = policy;
+    if (policy != BoundaryPolicy::kNone) o.face_labels.assign(t.mesh.n_faces(), 0);
+    o.keep_borders = false;
+    const DecimateReport r = decimate(t.mesh, t.attributes, o);
+    SCOPED_TRACE(to_string(policy));
+    EXPECT_EQ(r.stop, StopReason::kTargetReached);
+    EXPECT_LE(r.faces_after, r.target_faces);
+    ASSERT_EQ(t.attributes.corners.size(), 3 * t.mesh.n_faces());
+    expect_seam_kept(t.mesh, t.attributes);
+    // Every output vertex on x = 1/2 has two wedges (one per side), every other vertex one.
+    std::map<int, std::set<int32_t>> wedges;
+    size_t k = 0;
+    for (auto f : t.mesh.faces()) {
+      for (auto v : t.mesh.fv_range(f)) wedges[v.idx()].insert(t.attributes.corners[k++]);
+    }
+    for (const auto& [v, w] : wedges) {
+      const bool on_seam = std::fabs(t.mesh.point(Mesh::VertexHandle(v))[0] - 0.5) < 1e-9;
+      EXPECT_EQ(w.size(), on_seam ? 2u : 1u) << "vertex " << v;
+    }
+  }
+}
+
+TEST(Attributes, WithoutAttributesDecimationIsUnchanged) {
+  const Textured t = seamed_sheet(16);
+  Mesh plain = t.mesh, with_empty = t.mesh;
+  DecimateOptions o;
+  o.ratio = 0.2;
+  CornerAttributes none;
+  const DecimateReport a = decimate(plain, o);
+  const DecimateReport b = decimate(with_empty, none, o);
+  EXPECT_EQ(test::faces_of(plain), test::faces_of(with_empty));
+  EXPECT_EQ(a.source_vertex, b.source_vertex);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST(Attributes, SeamEdgesAloneKeepACurveInPlainMode) {
+  // The seam bits without attributes: the decimator keeps the line x = 1/2 as a curve.
+  Textured t = seamed_sheet(24);
+  DecimateOptions o;
+  o.ratio = 0.05;
+  o.seam_edges = seam_edges_of(t.mesh, t.attributes);
+  const DecimateReport r = decimate(t.mesh, o);
+  ASSERT_EQ(r.seam_edges.size(), t.mesh.n_faces());
+  size_t sides = 0;
+  for (auto f : t.mesh.faces()) {
+    Vec3 p[3];
+    int k = 0;
+    for (auto v : t.mesh.fv_range(f)) p[k++] = t.mesh.point(v);
+    for (int j = 0; j < 3; ++j) {
+      if (!(r.seam_edges[f.idx()] & (1u << j))) continue;
+      ++sides;
+      EXPECT_NEAR(p[j][0], 0.5, 1e-12);
+      EXPECT_NEAR(p[(j + 1) % 3][0], 0.5, 1e-12);
+    }
+  }
+  EXPECT_GE(sides, 2u);
+  EXPECT_EQ(sides % 2, 0u);
+  EXPECT_EQ(r.source_face.size(), t.mesh.n_faces());
+  std::vector<uint8_t> wrong(3, 0);
+  Mesh m = seamed_sheet(4).mesh;
+  o.seam_edges = wrong;
+  EXPECT_THROW(decimate(m, o), OptionError);
+}
+
+TEST(Attributes, NormalsStayUnitAndFollowTheSurface) {
+  ShapeOptions so;
+  so.density = 24;
+  Mesh sphere = make_sphere(so).mesh;
+  CornerAttributes a;
+  a.add_channel("NORMAL", AttributeKind::kNormal, 3);
+  for (auto v : sphere.vertices()) {
+    Vec3 n = sphere.point(v);
+    n.normalize();
+    a.values.insert(a.values.end(), {static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
+  }
+  for (auto f : sphere.faces()) {
+    for (auto v : sphere.fv_range(f)) a.corners.push_back(v.idx());
+  }
+  EXPECT_EQ(seam_edges_of(sphere, a), std::vector<uint8_t>(sphere.n_faces(), 0));
+  DecimateOptions o;
+  o.ratio = 0.1;
+  decimate(sphere, a, o);
+  size_t k = 0;
+  for (auto f : sphere.faces()) {
+    for (auto v : sphere.fv_range(f)) {
+      const float* n = a.wedge(a.corners[k++]);
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      EXPECT_NEAR(len, 1.0, 1e-5);
+      Vec3 radial = sphere.point(v);
+      radial.normalize();
+      EXPECT_GT(radial[0] * n[0] + radial[1] * n[1] + radial[2] * n[2], 0.99);
+    }
+  }
+  // Corners around a vertex with no seam share one wedge.
+  EXPECT_EQ(a.wedge_count(), sphere.n_vertices());
+}
+
+TEST(Attributes, AttributeErrorMeasuresTheTextureMapping) {
+  Textured t = seamed_sheet(16);
+  const Textured input = seamed_sheet(16);
+  SampleOptions so;
+  so.samples = 20000;
+  const AttributeError same = attribute_error(input.mesh, input.attributes, t.mesh, t.attributes, "TEXCOORD_0", so);
+  EXPECT_LT(same.p95, 1e-6);
+  DecimateOptions o;
+  o.ratio = 0.1;
+  decimate(t.mesh, t.attributes, o);
+  const AttributeError e = attribute_error(input.mesh, input.attributes, t.mesh, t.attributes, "TEXCOORD_0", so);
+  EXPECT_LT(e.p95, 0.01);
+  EXPECT_GT(e.samples, 0u);
+  // Coordinates shifted by 0.1 show as an error of 0.1.
+  CornerAttributes shifted = t.attributes;
+  for (size_t i = 0; i < shifted.values.size(); i += 2) shifted.values[i] += 0.1f;
+  const AttributeError s = attribute_error(input.mesh, input.attributes, t.mesh, shifted, "TEXCOORD_0", so);
+  EXPECT_NEAR(s.p95, 0.1, 0.02);
+  EXPECT_THROW(attribute_error(input.mesh, input.attributes, t.mesh, t.attributes, "NORMAL", so), OptionError);
+}
+
+// ---- Real assets (../shared/assets) ----
+
+std::string shared_asset(const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(BASIN_SHARED_MESHES).parent_path() / "assets" / name;
+  return std::filesystem::exists(p) ? p.string() : "";
+}
+
+TEST(Attributes, TheDuckKeepsItsTextureAtATenth) {
+  const std::string duck = shared_asset("Duck.glb");
+  if (duck.empty()) GTEST_SKIP() << "../shared/assets/Duck.glb not found; skipped";
+  test::TempDir d;
+  const std::string out = d.file("duck.glb");
+  const std::string cmd = std::string(BASIN_CLI) + " decimate '" + duck + "' '" + out + "' --ratio 0.1 -q";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const LoadedMesh in = load_mesh(duck), low = load_mesh(out);
+  EXPECT_LE(low.mesh.n_faces(), in.mesh.n_faces() * 15 / 100);
+  ASSERT_NE(low.attributes.channel("TEXCOORD_0"), nullptr);
+  ASSERT_NE(low.attributes.channel("NORMAL"), nullptr);
+  ASSERT_TRUE(low.gltf_assets != nullptr);
+  EXPECT_EQ(low.materials.size(), in.materials.size());
+  SampleOptions so;
+  so.samples = 50000;
+  const AttributeError uv = attribute_error(in.mesh, in.attributes, low.mesh, low.attributes, "TEXCOORD_0", so);
+  EXPECT_LE(uv.p95, 0.01);
+  // Positions only, the seams welded away: the shape any decimator can reach at this count.
+  Mesh welded = in.mesh;
+  DecimateOptions o;
+  o.target_faces = low.mesh.n_faces();
+  decimate(welded, o);
+  const double h = mesh_distance(in.mesh, low.mesh, so).hausdorff;
+  const double h_welded = mesh_distance(in.mesh, welded, so).hausdorff;
+  EXPECT_LE(h, 1.5 * h_welded) << "textured " << h << ", positions only " << h_welded;
+}
+
+}  // namespace
+}  // namespace basin
