@@ -14,9 +14,11 @@ foreach(src ${BASIN_BENCH_SOURCES})
 endforeach()
 # The decimation peers (Debian packages, called through peers.hpp): the decimate bench and the corpus table.
 find_package(meshoptimizer REQUIRED)
-if(TARGET decimate_bench)
-  target_link_libraries(decimate_bench PRIVATE meshoptimizer::meshoptimizer OpenMeshTools)
-endif()
+foreach(bench decimate_bench attributes_bench)
+  if(TARGET ${bench})
+    target_link_libraries(${bench} PRIVATE meshoptimizer::meshoptimizer OpenMeshTools)
+  endif()
+endforeach()
 # bench/quality (issue 14): every corpus mesh of corpus.tsv decimated by basin and the peers to the same face
 # counts, measured, one table. A plain program, not a Google Benchmark binary; run it through the script
 # bench/quality.

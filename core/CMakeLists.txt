@@ -2,6 +2,7 @@
 # (basin/error.hpp), and, private to the libraries, the memory and thread helpers under internal/.
 basin_add_library(core
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/mesh.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/memory.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/src/attributes.cpp
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include
   PUBLIC OpenMeshCore
   PRIVATE $<BUILD_INTERFACE:basin_internal>

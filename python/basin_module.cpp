@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -20,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "basin/attribute_transfer.hpp"
 #include "basin/decimate.hpp"
 #include "basin/decimate_options.hpp"
 #include "basin/error.hpp"
@@ -298,6 +300,24 @@ py::dict refusals_dict(const basin::Refusals& r) {
   return d;
 }
 
+/// The report fields every decimating function gives.
+py::dict report_dict(const basin::DecimateReport& r, size_t skipped) {
+  py::dict report;
+  report["faces_before"] = r.faces_before;
+  report["faces_after"] = r.faces_after;
+  report["vertices_before"] = r.vertices_before;
+  report["vertices_after"] = r.vertices_after;
+  report["target_faces"] = r.target_faces;
+  report["collapses"] = r.collapses;
+  report["skipped_faces"] = skipped;
+  report["max_error"] = r.max_error;
+  report["max_error_relative"] = r.max_error_relative;
+  report["diagonal"] = r.diagonal;
+  report["stop"] = basin::to_string(r.stop);
+  report["refused"] = refusals_dict(r.refused);
+  return report;
+}
+
 py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& labels_in,
                    std::optional<std::string> labels_per, const py::kwargs& options) {
   const auto t0 = Clock::now();
@@ -343,19 +363,7 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
     out = basin::to_arrays(mesh);
   }
 
-  py::dict report;
-  report["faces_before"] = r.faces_before;
-  report["faces_after"] = r.faces_after;
-  report["vertices_before"] = r.vertices_before;
-  report["vertices_after"] = r.vertices_after;
-  report["target_faces"] = r.target_faces;
-  report["collapses"] = r.collapses;
-  report["skipped_faces"] = skipped;
-  report["max_error"] = r.max_error;
-  report["max_error_relative"] = r.max_error_relative;
-  report["diagonal"] = r.diagonal;
-  report["stop"] = basin::to_string(r.stop);
-  report["refused"] = refusals_dict(r.refused);
+  py::dict report = report_dict(r, skipped);
   py::dict given_up;
   given_up["relaxation"] = basin::to_string(r.relaxation);
   given_up["regions_merged"] = r.regions_merged;
@@ -369,6 +377,152 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   report["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
   return py::make_tuple(positions_out(std::move(out.positions)), indices_out(std::move(out.triangles)),
                         labels_result, report);
+}
+
+// ---- Textured meshes ----
+
+/// The kind of an attribute by its name: normal, uv*/texcoord*, color*/colour*, tangent; anything else is
+/// interpolated as it is.
+basin::AttributeKind kind_of(const std::string& name) {
+  auto starts = [&name](const char* p) { return name.rfind(p, 0) == 0; };
+  if (name == "normal" || name == "normals") return basin::AttributeKind::kNormal;
+  if (starts("uv") || starts("texcoord")) return basin::AttributeKind::kTexcoord;
+  if (starts("color") || starts("colour")) return basin::AttributeKind::kColor;
+  if (starts("tangent")) return basin::AttributeKind::kTangent;
+  return basin::AttributeKind::kOther;
+}
+
+/// A split-vertex mesh (one vertex per position and attribute set) with its attributes, welded, ready to go.
+struct TexturedInput {
+  basin::Mesh mesh;
+  basin::CornerAttributes attributes;
+  std::vector<int32_t> split_of_welded;  ///< per welded vertex, the first input vertex at its position
+  size_t skipped = 0;
+};
+
+TexturedInput read_textured(const py::handle& v, const py::handle& f, const py::dict& attributes,
+                            const py::object& labels_in, basin::DecimateOptions& o) {
+  basin::MeshArrays split = read_mesh(v, f);
+  const size_t nv = split.vertex_count();
+  TexturedInput in;
+  basin::CornerAttributes& a = in.attributes;
+  std::vector<py::array_t<float, py::array::c_style | py::array::forcecast>> arrays;
+  for (const auto& [key, value] : attributes) {
+    const std::string name = py::str(key);
+    auto arr = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!arr || arr.ndim() != 2 || static_cast<size_t>(arr.shape(0)) != nv || arr.shape(1) < 1 || arr.shape(1) > 4) {
+      throw basin::OptionError("attribute '" + name + "' must be an (n, 1..4) array, one row per vertex of V");
+    }
+    a.add_channel(name, kind_of(name), static_cast<int>(arr.shape(1)));
+    arrays.push_back(std::move(arr));
+  }
+  std::vector<float> values(nv * static_cast<size_t>(a.stride));
+  for (size_t c = 0; c < arrays.size(); ++c) {
+    const basin::AttributeChannel& ch = a.channels[c];
+    const float* src = arrays[c].data();
+    for (size_t i = 0; i < nv; ++i) {
+      for (int k = 0; k < ch.width; ++k) {
+        const float x = src[i * static_cast<size_t>(ch.width) + static_cast<size_t>(k)];
+        if (!std::isfinite(x)) {
+          throw basin::MeshError("attribute '" + ch.name + "': vertex " + std::to_string(i) + " is not finite");
+        }
+        values[i * static_cast<size_t>(a.stride) + static_cast<size_t>(ch.offset + k)] = x;
+      }
+    }
+  }
+  std::vector<int32_t> labels;
+  if (!labels_in.is_none()) {
+    labels = read_labels(labels_in);
+    if (labels.size() != split.face_count()) {
+      throw basin::OptionError(std::to_string(labels.size()) + " labels for " + std::to_string(split.face_count()) +
+                               " faces (textured meshes take labels per face)");
+    }
+  }
+  py::gil_scoped_release unlocked;
+  basin::MeshArrays welded = split;
+  std::vector<int32_t> corner_wedges, welded_of;
+  if (a.stride > 0) {
+    welded = basin::weld_split_vertices(split, values, a, corner_wedges, &welded_of);
+    in.split_of_welded.assign(welded.vertex_count(), -1);
+    for (size_t i = 0; i < welded_of.size(); ++i) {
+      int32_t& first = in.split_of_welded[static_cast<size_t>(welded_of[i])];
+      if (first < 0) first = static_cast<int32_t>(i);
+    }
+  }
+  basin::BuildReport build;
+  in.mesh = basin::from_arrays_with_faces(welded, build);
+  in.skipped = build.skipped_faces.size();
+  if (a.stride > 0) a.corners = basin::corners_of_built_faces(welded, in.mesh, build, corner_wedges);
+  if (!labels.empty()) o.face_labels = basin::values_of_added_faces(labels, build);
+  return in;
+}
+
+/// (V2, F2, attributes2, labels2, report) of one decimated level, its vertices split where attributes part.
+py::tuple textured_out(const basin::Mesh& mesh, const basin::CornerAttributes& a, basin::DecimateReport r,
+                       const TexturedInput& in, bool labelled) {
+  std::vector<float> values;
+  std::vector<int32_t> vertex_of;
+  basin::MeshArrays out = basin::split_vertices(mesh, a, values, &vertex_of);
+  const size_t nv = out.vertex_count();
+  py::dict attrs;
+  for (const basin::AttributeChannel& ch : a.channels) {
+    std::vector<float> column(nv * static_cast<size_t>(ch.width));
+    for (size_t i = 0; i < nv; ++i) {
+      for (int k = 0; k < ch.width; ++k) {
+        column[i * static_cast<size_t>(ch.width) + static_cast<size_t>(k)] =
+            values[i * static_cast<size_t>(a.stride) + static_cast<size_t>(ch.offset + k)];
+      }
+    }
+    attrs[py::str(ch.name)] = hand_over(std::move(column), {static_cast<py::ssize_t>(nv), ch.width});
+  }
+  std::vector<int32_t> source(nv);
+  for (size_t i = 0; i < nv; ++i) {
+    const int32_t w = r.source_vertex[static_cast<size_t>(vertex_of[i])];
+    source[i] = in.split_of_welded.empty() ? w : in.split_of_welded[static_cast<size_t>(w)];
+  }
+  py::dict report = report_dict(r, in.skipped);
+  size_t sides = 0;
+  for (uint8_t b : r.seam_edges) sides += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
+  report["seam_edges"] = sides / 2;
+  report["hard_edges_given_up"] = r.hard_edges_given_up;
+  report["source_vertex"] = labels_out(std::move(source));
+  py::object labels_result = py::none();
+  if (labelled) labels_result = labels_out(std::move(r.face_labels));
+  return py::make_tuple(positions_out(std::move(out.positions)), indices_out(std::move(out.triangles)), attrs,
+                        labels_result, report);
+}
+
+py::tuple decimate_textured(const py::handle& v, const py::handle& f, const py::dict& attributes,
+                            const py::object& labels_in, const py::kwargs& options) {
+  basin::DecimateOptions o;
+  if (!labels_in.is_none()) o.policy = basin::BoundaryPolicy::kPreserve;
+  apply_keywords("decimate_textured", basin::decimate_option_table(), options, o);
+  TexturedInput in = read_textured(v, f, attributes, labels_in, o);
+  basin::DecimateReport r;
+  {
+    py::gil_scoped_release unlocked;
+    r = basin::decimate(in.mesh, in.attributes, o);
+  }
+  return textured_out(in.mesh, in.attributes, std::move(r), in, !labels_in.is_none());
+}
+
+py::list decimate_lods(const py::handle& v, const py::handle& f, const std::vector<double>& ratios,
+                       const py::object& attributes_in, const py::object& labels_in, const py::kwargs& options) {
+  basin::DecimateOptions o;
+  if (!labels_in.is_none()) o.policy = basin::BoundaryPolicy::kPreserve;
+  apply_keywords("decimate_lods", basin::decimate_option_table(), options, o);
+  const py::dict attributes = attributes_in.is_none() ? py::dict() : py::dict(attributes_in);
+  TexturedInput in = read_textured(v, f, attributes, labels_in, o);
+  std::vector<basin::Lod> lods;
+  {
+    py::gil_scoped_release unlocked;
+    lods = basin::decimate_lods(in.mesh, in.attributes, o, ratios);
+  }
+  py::list out;
+  for (basin::Lod& lod : lods) {
+    out.append(textured_out(lod.mesh, lod.attributes, std::move(lod.report), in, !labels_in.is_none()));
+  }
+  return out;
 }
 
 py::tuple load(const std::string& path, bool weld, double weld_tolerance) {
@@ -495,6 +649,21 @@ Options, as `basin decimate`'s flags (keyword=default (range): doc; None: the de
 )" + keyword_docs(basin::decimate_option_table());
   m.def("decimate", &decimate, "V"_a, "F"_a, "labels"_a = py::none(), py::kw_only(),
         "labels_per"_a = py::none(), decimate_doc.c_str());
+
+  m.def("decimate_textured", &decimate_textured, "V"_a, "F"_a, "attributes"_a, "labels"_a = py::none(),
+        R"(Decimates a mesh whose vertices carry attributes, as GPU buffers hold them (a seam's vertices twice).
+
+attributes: {name: (n, w) float array}, one row per vertex of V; the name tells the kind: "normal", "uv*" or
+"texcoord*", "color*", "tangent*", else interpolated as it is. Vertices at identical positions are joined, the
+seams (where corners' attributes part) kept as curves, and the output split again where its attributes part.
+Returns (V2, F2, attributes2, labels2, report); labels per face (None without). report: faces_before,
+faces_after, target_faces, max_error, max_error_relative, stop, refused, seam_edges, hard_edges_given_up,
+skipped_faces, source_vertex (per output vertex, a vertex of V at its position). Options as decimate's.)");
+  m.def("decimate_lods", &decimate_lods, "V"_a, "F"_a, "ratios"_a, "attributes"_a = py::none(),
+        "labels"_a = py::none(),
+        R"(A LOD chain in one run: one (V2, F2, attributes2, labels2, report) per ratio (decreasing, each in
+(0, 1)), each level continuing the collapses of the one before. attributes, labels and options as
+decimate_textured's (attributes None: positions only).)");
 
   m.def(
       "options",

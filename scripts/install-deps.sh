@@ -3,7 +3,7 @@
 # Runs as root without interaction (CI and fresh developer machines).
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libopenmesh-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-      libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev
+      libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpng-dev libjpeg-dev
       clang libclang-rt-14-dev libomp-14-dev)  # clang, its libFuzzer and OpenMP runtimes: scripts/fuzz-smoke.sh
 pkgs+=(libtinyobjloader-dev)  # the OBJ reader bench/io_bench measures ours against
 pkgs+=(libtinygltf-dev)  # glTF in and out (its header, compiled into libbasin_io; JSON by nlohmann-json)

@@ -2,6 +2,7 @@
 // policy, and the output's attributes taken from the input surface on each corner's own side of every seam.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -12,6 +13,7 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/metrics.hpp"
+#include "basin/render.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
@@ -236,6 +238,60 @@ TEST(Attributes, AttributeErrorMeasuresTheTextureMapping) {
   EXPECT_THROW(attribute_error(input.mesh, input.attributes, t.mesh, t.attributes, "NORMAL", so), OptionError);
 }
 
+TEST(Attributes, ALodChainIsNestedAndCarriesTheAttributesToEveryLevel) {
+  const Textured t = seamed_sheet(40);
+  DecimateOptions o;
+  o.keep_borders = false;
+  const std::vector<Lod> lods = decimate_lods(t.mesh, t.attributes, o, {0.5, 0.25, 0.1});
+  ASSERT_EQ(lods.size(), 3u);
+  const size_t n = t.mesh.n_faces();
+  const size_t want[3] = {n / 2, n / 4, n / 10};
+  for (size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_LE(lods[i].mesh.n_faces(), want[i]);
+    EXPECT_GE(lods[i].mesh.n_faces() + 2, want[i]);
+    ASSERT_EQ(lods[i].attributes.corners.size(), 3 * lods[i].mesh.n_faces());
+    expect_seam_kept(lods[i].mesh, lods[i].attributes);
+    EXPECT_EQ(lods[i].report.source_face.size(), lods[i].mesh.n_faces());
+    if (i == 0) continue;
+    // Nested: every vertex of a level is a vertex of the level before (the same input vertex).
+    std::set<int32_t> before(lods[i - 1].report.source_vertex.begin(), lods[i - 1].report.source_vertex.end());
+    for (int32_t v : lods[i].report.source_vertex) EXPECT_TRUE(before.count(v)) << v;
+  }
+  // Without attributes the levels are the same chain.
+  const std::vector<Lod> plain = decimate_lods(t.mesh, CornerAttributes{}, o, {0.5, 0.25, 0.1});
+  ASSERT_EQ(plain.size(), 3u);
+  EXPECT_TRUE(plain[2].attributes.empty());
+  EXPECT_THROW(decimate_lods(t.mesh, t.attributes, o, {0.25, 0.5}), OptionError);
+  EXPECT_THROW(decimate_lods(t.mesh, t.attributes, o, {1.0}), OptionError);
+  EXPECT_THROW(decimate_lods(t.mesh, t.attributes, o, {}), OptionError);
+}
+
+TEST(Attributes, ALodChainUnderPreserveKeepsItsRegions) {
+  Textured t = seamed_sheet(32);
+  DecimateOptions o;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.keep_borders = false;
+  o.face_labels.resize(t.mesh.n_faces());
+  for (auto f : t.mesh.faces()) {
+    double cy = 0;
+    for (auto v : t.mesh.fv_range(f)) cy += t.mesh.point(v)[1] / 3;
+    o.face_labels[f.idx()] = cy > 0.5 ? 1 : 0;
+  }
+  const std::vector<Lod> lods = decimate_lods(t.mesh, t.attributes, o, {0.4, 0.1});
+  ASSERT_EQ(lods.size(), 2u);
+  for (const Lod& lod : lods) {
+    EXPECT_EQ(lod.report.stop, StopReason::kTargetReached);
+    ASSERT_EQ(lod.report.face_labels.size(), lod.mesh.n_faces());
+    expect_seam_kept(lod.mesh, lod.attributes);
+    for (auto f : lod.mesh.faces()) {
+      double cy = 0;
+      for (auto v : lod.mesh.fv_range(f)) cy += lod.mesh.point(v)[1] / 3;
+      EXPECT_EQ(lod.report.face_labels[f.idx()], cy > 0.5 ? 1 : 0);
+    }
+  }
+}
+
 // ---- Real assets (../shared/assets) ----
 
 std::string shared_asset(const std::string& name) {
@@ -268,6 +324,59 @@ TEST(Attributes, TheDuckKeepsItsTextureAtATenth) {
   const double h = mesh_distance(in.mesh, low.mesh, so).hausdorff;
   const double h_welded = mesh_distance(in.mesh, welded, so).hausdorff;
   EXPECT_LE(h, 1.5 * h_welded) << "textured " << h << ", positions only " << h_welded;
+}
+
+// basin render draws a textured asset with its texture: JPEG through an OBJ's library (a file name with a
+// space), PNG inside a glTF. Most of the picture's surface is then far from the untextured grey.
+TEST(Attributes, RenderDrawsTheBaseColourTexture) {
+  for (const char* name : {"fuze.obj", "Duck.glb"}) {
+    const std::string asset = shared_asset(name);
+    if (asset.empty()) GTEST_SKIP() << "../shared/assets/" << name << " not found; skipped";
+    test::TempDir d;
+    for (const char* flag : {"", " --untextured"}) {
+      const std::string png = d.file(std::string("r") + (*flag ? "u" : "t") + ".png");
+      const std::string cmd = std::string(BASIN_CLI) + " render '" + asset + "' '" + png + "' -q --size 200x150" + flag;
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      const Image img = read_png(png);
+      size_t coloured = 0, surface = 0;
+      for (int y = 0; y < img.height; ++y) {
+        for (int x = 0; x < img.width; ++x) {
+          const Rgb c = img.at(x, y);
+          if (c == Rgb{255, 255, 255}) continue;
+          ++surface;
+          const int spread = std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]});
+          coloured += spread > 40;
+        }
+      }
+      SCOPED_TRACE(std::string(name) + flag);
+      ASSERT_GT(surface, 1000u);
+      if (*flag) {
+        EXPECT_EQ(coloured, 0u);
+      } else {
+        EXPECT_GT(coloured, surface / 2);
+      }
+    }
+  }
+}
+
+TEST(Attributes, TheDucksLodChainWritesThreeLevels) {
+  const std::string duck = shared_asset("Duck.glb");
+  if (duck.empty()) GTEST_SKIP() << "../shared/assets/Duck.glb not found; skipped";
+  test::TempDir d;
+  const std::string cmd = std::string(BASIN_CLI) + " decimate '" + duck + "' '" + d.file("duck.glb") +
+                          "' --lods 0.5,0.25,0.1 -q --json '" + d.file("duck.json") + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_FALSE(std::filesystem::exists(d.file("duck.glb")));
+  const double ratio[3] = {0.5, 0.25, 0.1};
+  for (int i = 0; i < 3; ++i) {
+    const LoadedMesh lod = load_mesh(d.file("duck_LOD" + std::to_string(i + 1) + ".glb"));
+    EXPECT_NEAR(static_cast<double>(lod.mesh.n_faces()), ratio[i] * 4212, 0.1 * ratio[i] * 4212);
+    EXPECT_NE(lod.attributes.channel("TEXCOORD_0"), nullptr);
+    EXPECT_TRUE(lod.gltf_assets != nullptr);
+  }
+  const std::string bad = std::string(BASIN_CLI) + " decimate '" + duck + "' '" + d.file("x.glb") +
+                          "' --lods 0.25,0.5 -q 2>/dev/null";
+  EXPECT_NE(std::system(bad.c_str()), 0);
 }
 
 }  // namespace

@@ -536,12 +536,141 @@ static void test_option_table_fields(void) {
   cube_mesh_free(&cube);
 }
 
+/* A sheet of n x n cells in z = 0 split by the line x = 1/2 into two UV islands, as a GPU buffer holds it: the
+ * seam's vertices come twice, with u = x on the left and u = x + 10 on the right, v = y. */
+typedef struct sheet {
+  float* positions; /* x, y, z */
+  float* uv;
+  uint32_t* indices;
+  size_t vertex_count, face_count;
+} sheet;
+
+static int sheet_make(int n, sheet* s) {
+  const int half = n / 2;
+  size_t v = 0, f = 0;
+  int i, j, side;
+  s->vertex_count = (size_t)(n + 1) * (size_t)(n + 1) + (size_t)(n + 1);
+  s->face_count = 2 * (size_t)n * (size_t)n;
+  s->positions = malloc(3 * sizeof(float) * s->vertex_count);
+  s->uv = malloc(2 * sizeof(float) * s->vertex_count);
+  s->indices = malloc(3 * sizeof(uint32_t) * s->face_count);
+  if (!s->positions || !s->uv || !s->indices) return -1;
+  /* Left vertices (columns 0..half), then right vertices (columns half..n). */
+  for (side = 0; side < 2; ++side) {
+    for (j = 0; j <= n; ++j) {
+      for (i = side ? half : 0; i <= (side ? n : half); ++i) {
+        s->positions[3 * v] = (float)i / (float)n;
+        s->positions[3 * v + 1] = (float)j / (float)n;
+        s->positions[3 * v + 2] = 0.05f * (float)((i * 7 + j * 3) % 5) / 5.0f;
+        s->uv[2 * v] = (float)i / (float)n + (side ? 10.0f : 0.0f);
+        s->uv[2 * v + 1] = (float)j / (float)n;
+        ++v;
+      }
+    }
+  }
+  s->vertex_count = v;
+  for (j = 0; j < n; ++j) {
+    for (i = 0; i < n; ++i) {
+      const int right = i >= half;
+      const int width = right ? n - half + 1 : half + 1;
+      const uint32_t base = right ? (uint32_t)((n + 1) * (half + 1)) : 0;
+      const int c = right ? i - half : i;
+      const uint32_t a = base + (uint32_t)(j * width + c), b = a + 1, d = a + (uint32_t)width, e = d + 1;
+      s->indices[3 * f] = a, s->indices[3 * f + 1] = b, s->indices[3 * f + 2] = e, ++f;
+      s->indices[3 * f] = a, s->indices[3 * f + 1] = e, s->indices[3 * f + 2] = d, ++f;
+    }
+  }
+  return 0;
+}
+
+static void sheet_free(sheet* s) {
+  free(s->positions);
+  free(s->uv);
+  free(s->indices);
+}
+
+/* Every output vertex's u is its x on its island (x < 1/2 with u < 5, else u - 10); no face spans both. */
+static size_t torn(const basin_textured_result* r) {
+  size_t bad = 0, f, k;
+  const float* p = (const float*)r->mesh.positions;
+  for (f = 0; f < r->mesh.face_count; ++f) {
+    int right = 0;
+    for (k = 0; k < 3; ++k) {
+      const uint32_t v = r->mesh.indices[3 * f + k];
+      const float u = r->attributes[v * r->attribute_width];
+      const int side = u > 5.0f;
+      right += side;
+      if (fabsf(u - (side ? 10.0f : 0.0f) - p[3 * v]) > 2e-3f) ++bad;
+    }
+    if (right != 0 && right != 3) ++bad;
+  }
+  return bad;
+}
+
+static void test_textured(void) {
+  sheet s;
+  basin_mesh m;
+  basin_attribute uv;
+  basin_decimate_options o;
+  basin_textured_result r, lods[2];
+  const double ratios[2] = {0.5, 0.1};
+  basin_status st;
+  CHECK(sheet_make(24, &s) == 0, "sheet");
+  m.positions = s.positions;
+  m.position_type = BASIN_FLOAT32;
+  m.position_stride = 0;
+  m.vertex_count = s.vertex_count;
+  m.indices = s.indices;
+  m.face_count = s.face_count;
+  uv.data = s.uv;
+  uv.stride = 0;
+  uv.width = 2;
+  uv.kind = BASIN_ATTRIBUTE_TEXCOORD;
+  basin_decimate_options_default(&o);
+  o.ratio = 0.1;
+  o.keep_borders = 0;
+  st = basin_decimate_textured(&m, &uv, 1, NULL, &o, NULL, &r);
+  CHECK(st == BASIN_OK, "%s", basin_last_error());
+  if (st == BASIN_OK) {
+    CHECK(r.mesh.report.stop == BASIN_STOP_TARGET_REACHED, "stop %d", (int)r.mesh.report.stop);
+    CHECK(r.mesh.face_count <= (s.face_count + 9) / 10, "%zu faces", r.mesh.face_count);
+    CHECK(r.attribute_width == 2, "%zu", r.attribute_width);
+    CHECK(r.seam_edges >= 1, "%zu seam edges", r.seam_edges);
+    CHECK(torn(&r) == 0, "%zu torn corners", torn(&r));
+    basin_textured_result_free(&r);
+    CHECK(r.attributes == NULL && r.mesh.positions == NULL, "freed");
+  }
+  st = basin_decimate_lods(&m, &uv, 1, NULL, &o, ratios, 2, NULL, lods);
+  CHECK(st == BASIN_OK, "%s", basin_last_error());
+  if (st == BASIN_OK) {
+    CHECK(lods[0].mesh.face_count > lods[1].mesh.face_count, "%zu %zu", lods[0].mesh.face_count,
+          lods[1].mesh.face_count);
+    CHECK(torn(&lods[0]) == 0 && torn(&lods[1]) == 0, "torn LOD");
+    basin_textured_result_free(&lods[0]);
+    basin_textured_result_free(&lods[1]);
+  }
+  /* Bad attributes fail with a message, and the result holds nothing. */
+  uv.width = 3;
+  st = basin_decimate_textured(&m, &uv, 1, NULL, &o, NULL, &r);
+  CHECK(st == BASIN_ERROR_INVALID_ARGUMENT, "status %d", (int)st);
+  CHECK(strstr(basin_last_error(), "width") != NULL, "%s", basin_last_error());
+  CHECK(r.attributes == NULL && r.mesh.positions == NULL, "buffers after a failure");
+  uv.width = 2;
+  s.uv[5] = NAN;
+  st = basin_decimate_textured(&m, &uv, 1, NULL, &o, NULL, &r);
+  CHECK(st == BASIN_ERROR_INVALID_MESH, "status %d", (int)st);
+  st = basin_decimate_lods(&m, &uv, 1, NULL, &o, NULL, 0, NULL, lods);
+  CHECK(st == BASIN_ERROR_INVALID_ARGUMENT, "status %d", (int)st);
+  sheet_free(&s);
+}
+
 int main(void) {
   test_version();
   test_segment_cube();
   test_decimate_cube();
   test_invalid_input();
   test_option_table_fields();
+  test_textured();
   if (failures)
     fprintf(stderr, "%d check(s) failed\n", failures);
   else

@@ -59,6 +59,57 @@ TEST(Ply, AsciiWithExtrasAndOtherElements) {
   EXPECT_EQ(test::faces_of(first.mesh), kQuadFaces);
 }
 
+TEST(Ply, VertexNormalsTextureCoordinatesAndColoursAreAttributes) {
+  test::TempDir d;
+  const LoadedMesh m = load_text(
+      d,
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nproperty float s\nproperty float t\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n"
+      "0 0 0 0 0 2 0 0 255 0 0\n1 0 0 0 0 1 1 0 0 255 0\n1 1 0 0 0 1 1 1 0 0 255\n0 1 0 0 0 1 0 1 255 255 255\n"
+      "4 0 1 2 3\n");
+  EXPECT_TRUE(m.report.not_carried.empty());
+  ASSERT_NE(m.attributes.channel("NORMAL"), nullptr);
+  ASSERT_NE(m.attributes.channel("TEXCOORD_0"), nullptr);
+  ASSERT_NE(m.attributes.channel("COLOR_0"), nullptr);
+  const CornerAttributes& a = m.attributes;
+  // Vertex 2: its normal made unit, (s, t) = (1, 1) with t flipped to glTF's v = 0, blue.
+  for (auto f : m.mesh.faces()) {
+    int k = 0;
+    for (auto v : m.mesh.fv_range(f)) {
+      const float* x = a.wedge(a.corners[3 * static_cast<size_t>(f.idx()) + static_cast<size_t>(k++)]);
+      if (v.idx() != 2) continue;
+      EXPECT_FLOAT_EQ(x[a.channel("NORMAL")->offset + 2], 1.0f);
+      EXPECT_FLOAT_EQ(x[a.channel("TEXCOORD_0")->offset], 1.0f);
+      EXPECT_FLOAT_EQ(x[a.channel("TEXCOORD_0")->offset + 1], 0.0f);
+      EXPECT_FLOAT_EQ(x[a.channel("COLOR_0")->offset + 2], 1.0f);
+    }
+  }
+  // Written and read back, ASCII and binary: the same attributes at every corner.
+  for (bool binary : {false, true}) {
+    SaveOptions so;
+    so.binary = binary;
+    so.attributes = &m.attributes;
+    const std::string out = d.file(binary ? "b.ply" : "a.ply");
+    save_mesh(m.mesh, out, so);
+    const LoadedMesh back = load_mesh(out);
+    ASSERT_EQ(back.attributes.stride, a.stride);
+    ASSERT_EQ(back.mesh.n_faces(), m.mesh.n_faces());
+    for (size_t c = 0; c < a.corners.size(); ++c) {
+      const float* x = a.wedge(a.corners[c]);
+      const float* y = back.attributes.wedge(back.attributes.corners[c]);
+      for (int i = 0; i < a.stride; ++i) EXPECT_NEAR(x[i], y[i], 1e-6) << "corner " << c << " value " << i;
+    }
+  }
+  // A NaN attribute names the vertex.
+  EXPECT_THROW(load_text(d, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty float u\nproperty float v\nelement face 1\n"
+                            "property list uchar int vertex_indices\nend_header\n0 0 0 nan 0\n1 0 0 0 0\n"
+                            "0 1 0 0 0\n3 0 1 2\n"),
+               IoError);
+}
+
 TEST(Ply, BinaryInBothByteOrdersAndEveryType) {
   test::TempDir d;
   for (bool big : {false, true}) {

@@ -103,6 +103,55 @@ TEST(Render, CubeFromACornerShowsThreeRegions) {
   EXPECT_GT(colours_except(render(make_sphere().mesh, lit), lit.background).size(), 50u);
 }
 
+// A quad facing the front view with u = x, v = 1 - z over a 2 x 2 texture: each quarter of the picture takes
+// its texel's colour (v runs down the image, as glTF has it), through PNG and JPEG alike.
+TEST(Render, TexturesAreSampledAtTheCornersCoordinates) {
+  MeshArrays a;
+  a.positions = {0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 0, 1};
+  a.triangles = {0, 1, 2, 0, 2, 3};
+  const Mesh quad = from_arrays(a);
+  CornerAttributes uv;
+  uv.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+  for (auto v : quad.vertices()) {
+    const Vec3 p = quad.point(v);
+    uv.values.push_back(static_cast<float>(p[0]));
+    uv.values.push_back(static_cast<float>(1 - p[2]));
+  }
+  for (auto f : quad.faces()) {
+    for (auto v : quad.fv_range(f)) uv.corners.push_back(v.idx());
+  }
+  test::TempDir d;
+  Image texture(2, 2, {0, 0, 0});
+  texture.set(0, 0, {255, 0, 0});    // top left: red
+  texture.set(1, 0, {0, 255, 0});    // top right: green
+  texture.set(0, 1, {0, 0, 255});    // bottom left: blue
+  texture.set(1, 1, {255, 255, 0});  // bottom right: yellow
+  write_png(d.file("t.png"), texture);
+  std::ifstream file(d.file("t.png"), std::ios::binary);
+  const std::vector<unsigned char> png((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::vector<Image> textures = {decode_image(png, "t.png")};
+  ASSERT_EQ(textures[0].width, 2);
+  const std::vector<int32_t> face_texture = {0, 0};
+  RenderOptions o;
+  o.width = o.height = 100;
+  o.view = View::kFront;
+  o.shading = Shading::kUnlit;
+  o.attributes = &uv;
+  o.textures = &textures;
+  o.face_texture = &face_texture;
+  const Image img = render(quad, o);
+  EXPECT_EQ(img.at(30, 30), (Rgb{255, 0, 0}));
+  EXPECT_EQ(img.at(70, 30), (Rgb{0, 255, 0}));
+  EXPECT_EQ(img.at(30, 70), (Rgb{0, 0, 255}));
+  EXPECT_EQ(img.at(70, 70), (Rgb{255, 255, 0}));
+  // A face without a texture keeps its colour; bytes that are no image are an error naming them.
+  const std::vector<int32_t> none = {-1, -1};
+  o.face_texture = &none;
+  EXPECT_EQ(render(quad, o).at(30, 30), o.colour);
+  EXPECT_THROW(decode_image({1, 2, 3, 4}, "junk.bin"), IoError);
+  EXPECT_THROW(decode_image({0xFF, 0xD8, 0xFF, 0, 0}, "broken.jpg"), IoError);
+}
+
 // A small mesh far from the origin fills the default view, centred.
 TEST(Render, DefaultViewFramesAnOffCentreMesh) {
   Mesh m = make_cube().mesh;

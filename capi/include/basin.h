@@ -239,6 +239,55 @@ BASIN_API basin_status basin_decimate(const basin_mesh* mesh, const int32_t* lab
  * fine. */
 BASIN_API void basin_decimate_result_free(basin_decimate_result* result);
 
+/* ---- Textured meshes (basin/attribute_transfer.hpp: seams kept, attributes carried) and LOD chains ---- */
+
+typedef enum basin_attribute_kind {
+  BASIN_ATTRIBUTE_NORMAL = 0,   /* 3 floats, unit length */
+  BASIN_ATTRIBUTE_TEXCOORD = 1, /* 2 floats (u, v) */
+  BASIN_ATTRIBUTE_COLOR = 2,    /* 3 or 4 floats */
+  BASIN_ATTRIBUTE_TANGENT = 3,  /* 4 floats: unit xyz and the handedness w */
+  BASIN_ATTRIBUTE_OTHER = 4     /* interpolated as they are */
+} basin_attribute_kind;
+
+/* One per-vertex attribute of a mesh whose vertices are split at its seams, as glTF and GPU buffers hold them
+ * (one vertex per position and attribute set). The library joins the vertices at identical positions, so the
+ * seams are interior edges kept as curves, and splits the output again. */
+typedef struct basin_attribute {
+  const float* data; /* vertex_count elements of `width` floats */
+  size_t stride;     /* bytes from one vertex to the next; 0 = tightly packed */
+  int32_t width;     /* 1..4 */
+  basin_attribute_kind kind;
+} basin_attribute;
+
+/* A decimated textured mesh: `mesh` as basin_decimate gives it (labels per face), its vertices split where its
+ * attributes part, and their attributes. */
+typedef struct basin_textured_result {
+  basin_decimate_result mesh; /* source_vertex: per output vertex, an input vertex at its position */
+  float* attributes;          /* mesh.vertex_count rows of attribute_width floats, the channels in order */
+  size_t attribute_width;
+  size_t seam_edges;          /* seam edges of the output */
+  size_t hard_edges_given_up; /* hard normal edges not kept, to reach the target */
+} basin_textured_result;
+
+/* Decimates a mesh with per-vertex attributes (attribute_count 0: positions only). `face_labels` NULL or one
+ * per face. On failure *result holds no buffer. */
+BASIN_API basin_status basin_decimate_textured(const basin_mesh* mesh, const basin_attribute* attributes,
+                                               size_t attribute_count, const int32_t* face_labels,
+                                               const basin_decimate_options* options,
+                                               const basin_allocator* allocator, basin_textured_result* result);
+
+/* A LOD chain in one run: results[i] is the level at ratios[i] (decreasing, each in (0, 1)) of the input's
+ * faces, each level continuing the collapses of the one before; options' ratio and target_faces are not
+ * used. `results` holds lod_count results; on failure none holds a buffer. */
+BASIN_API basin_status basin_decimate_lods(const basin_mesh* mesh, const basin_attribute* attributes,
+                                           size_t attribute_count, const int32_t* face_labels,
+                                           const basin_decimate_options* options, const double* ratios,
+                                           size_t lod_count, const basin_allocator* allocator,
+                                           basin_textured_result* results);
+
+/* Releases a textured result's buffers (NULL or empty is fine). */
+BASIN_API void basin_textured_result_free(basin_textured_result* result);
+
 #ifdef __cplusplus
 }
 #endif

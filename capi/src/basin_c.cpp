@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "basin/attribute_transfer.hpp"
 #include "basin/decimate.hpp"
 #include "basin/decimate_options.hpp"
 #include "basin/error.hpp"
@@ -334,6 +335,25 @@ class Buffers {
   std::vector<void*> owned_;
 };
 
+/// The output positions in the caller's scalar type.
+void* positions_buffer(const basin::MeshArrays& out, basin_scalar type, Buffers& buffers) {
+  const size_t n = out.positions.size();
+  if (type == BASIN_FLOAT64) {
+    double* p = buffers.make<double>(n, "positions");
+    std::copy(out.positions.begin(), out.positions.end(), p);
+    return p;
+  }
+  float* p = buffers.make<float>(n, "positions");
+  for (size_t i = 0; i < n; ++i) p[i] = static_cast<float>(out.positions[i]);
+  return p;
+}
+
+uint32_t* indices_buffer(const basin::MeshArrays& out, Buffers& buffers) {
+  uint32_t* indices = buffers.make<uint32_t>(out.triangles.size(), "indices");
+  for (size_t i = 0; i < out.triangles.size(); ++i) indices[i] = static_cast<uint32_t>(out.triangles[i]);
+  return indices;
+}
+
 basin_decimate_report c_report(const basin::DecimateReport& r, size_t skipped) {
   basin_decimate_report c{};
   c.faces_before = r.faces_before;
@@ -475,18 +495,8 @@ basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin
     Buffers buffers(alloc);
     const size_t nv = out.vertex_count(), nf = out.face_count();
     const basin_scalar type = mesh->position_type;
-    void* positions = nullptr;
-    if (type == BASIN_FLOAT64) {
-      double* p = buffers.make<double>(3 * nv, "positions");
-      std::copy(out.positions.begin(), out.positions.end(), p);
-      positions = p;
-    } else {
-      float* p = buffers.make<float>(3 * nv, "positions");
-      for (size_t i = 0; i < out.positions.size(); ++i) p[i] = static_cast<float>(out.positions[i]);
-      positions = p;
-    }
-    uint32_t* indices = buffers.make<uint32_t>(3 * nf, "indices");
-    for (size_t i = 0; i < out.triangles.size(); ++i) indices[i] = static_cast<uint32_t>(out.triangles[i]);
+    void* positions = positions_buffer(out, type, buffers);
+    uint32_t* indices = indices_buffer(out, buffers);
     int32_t* out_labels = nullptr;
     if (labels != nullptr) {
       const std::vector<int32_t>& l = label_kind == BASIN_LABELS_PER_FACE ? r.face_labels : r.vertex_labels;
@@ -528,3 +538,179 @@ void basin_decimate_result_free(basin_decimate_result* result) {
 }
 
 }  // extern "C"
+
+namespace {
+
+/// The C attributes as wedge rows, one per input vertex, and their channels.
+basin::CornerAttributes read_attributes(const basin_mesh* mesh, const basin_attribute* attributes, size_t count,
+                                        std::vector<float>& values) {
+  basin::CornerAttributes a;
+  if (count > 0 && attributes == nullptr) throw ArgumentError("attributes is NULL with attribute_count > 0");
+  if (count > 16) throw ArgumentError("attribute_count " + std::to_string(count) + " is more than 16");
+  static const basin::AttributeKind kinds[] = {basin::AttributeKind::kNormal, basin::AttributeKind::kTexcoord,
+                                               basin::AttributeKind::kColor, basin::AttributeKind::kTangent,
+                                               basin::AttributeKind::kOther};
+  static const char* names[] = {"NORMAL", "TEXCOORD", "COLOR", "TANGENT", "OTHER"};
+  for (size_t i = 0; i < count; ++i) {
+    const basin_attribute& at = attributes[i];
+    const std::string which = "attribute " + std::to_string(i);
+    if (at.data == nullptr) throw ArgumentError(which + ": data is NULL");
+    if (at.width < 1 || at.width > 4) throw ArgumentError(which + ": width " + std::to_string(at.width) + " is not 1..4");
+    checked_enum<basin_attribute_kind>(at.kind, 5, "attribute kind");
+    const size_t need = at.kind == BASIN_ATTRIBUTE_NORMAL ? 3 : at.kind == BASIN_ATTRIBUTE_TEXCOORD ? 2
+                        : at.kind == BASIN_ATTRIBUTE_TANGENT                                ? 4
+                                                                                            : 0;
+    if (need && static_cast<size_t>(at.width) != need) {
+      throw ArgumentError(which + ": width " + std::to_string(at.width) + " for a kind that has " + std::to_string(need));
+    }
+    if (at.stride != 0 && at.stride < sizeof(float) * static_cast<size_t>(at.width)) {
+      throw ArgumentError(which + ": stride " + std::to_string(at.stride) + " is shorter than an element");
+    }
+    a.add_channel(std::string(names[at.kind]) + "_" + std::to_string(i), kinds[at.kind], at.width);
+  }
+  const size_t nv = mesh->vertex_count;
+  values.assign(nv * static_cast<size_t>(a.stride), 0.0f);
+  for (size_t i = 0; i < count; ++i) {
+    const basin_attribute& at = attributes[i];
+    const size_t stride = at.stride ? at.stride : sizeof(float) * static_cast<size_t>(at.width);
+    const auto* base = reinterpret_cast<const unsigned char*>(at.data);
+    for (size_t v = 0; v < nv; ++v) {
+      float x[4];
+      std::memcpy(x, base + v * stride, sizeof(float) * static_cast<size_t>(at.width));
+      for (int k = 0; k < at.width; ++k) {
+        if (!std::isfinite(x[k])) {
+          throw basin::MeshError("attribute " + std::to_string(i) + ": vertex " + std::to_string(v) +
+                                 " has a NaN or infinite value");
+        }
+        values[v * static_cast<size_t>(a.stride) + static_cast<size_t>(a.channels[i].offset + k)] = x[k];
+      }
+    }
+  }
+  return a;
+}
+
+/// One level's buffers, split at its seams, into `result` (owned by `buffers` until released).
+void fill_textured(const basin::Mesh& m, const basin::CornerAttributes& attributes, const basin::DecimateReport& r,
+                   const std::vector<int32_t>& split_of_welded, basin_scalar type, size_t skipped, Buffers& buffers,
+                   const basin_allocator& alloc, basin_textured_result& result) {
+  std::vector<float> values;
+  std::vector<int32_t> vertex_of;
+  const basin::MeshArrays out = basin::split_vertices(m, attributes, values, &vertex_of);
+  const size_t nv = out.vertex_count(), nf = out.face_count();
+  void* positions = positions_buffer(out, type, buffers);
+  uint32_t* indices = indices_buffer(out, buffers);
+  int32_t* labels = nullptr;
+  if (!r.face_labels.empty()) {
+    labels = buffers.make<int32_t>(r.face_labels.size(), "labels");
+    std::copy(r.face_labels.begin(), r.face_labels.end(), labels);
+  }
+  uint32_t* source = buffers.make<uint32_t>(nv, "source_vertex");
+  for (size_t i = 0; i < nv; ++i) {
+    const int32_t welded = r.source_vertex[static_cast<size_t>(vertex_of[i])];
+    source[i] = static_cast<uint32_t>(split_of_welded.empty() ? welded : split_of_welded[static_cast<size_t>(welded)]);
+  }
+  float* attr = buffers.make<float>(values.size(), "attributes");
+  if (attr) std::copy(values.begin(), values.end(), attr);
+  result.mesh.positions = positions;
+  result.mesh.position_type = type;
+  result.mesh.vertex_count = nv;
+  result.mesh.indices = indices;
+  result.mesh.face_count = nf;
+  result.mesh.labels = labels;
+  result.mesh.source_vertex = source;
+  result.mesh.allocator = alloc;
+  result.mesh.report = c_report(r, skipped);
+  result.attributes = attr;
+  result.attribute_width = static_cast<size_t>(attributes.stride);
+  size_t sides = 0;
+  for (uint8_t b : r.seam_edges) sides += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
+  result.seam_edges = sides / 2;
+  result.hard_edges_given_up = r.hard_edges_given_up;
+}
+
+/// basin_decimate_textured and basin_decimate_lods: `ratios` empty for one result at the options' target.
+void decimate_textured(const basin_mesh* mesh, const basin_attribute* attributes, size_t attribute_count,
+                       const int32_t* face_labels, const basin_decimate_options* options,
+                       const std::vector<double>& ratios, const basin_allocator* allocator,
+                       basin_textured_result* results) {
+  const auto t0 = Clock::now();
+  basin_allocator alloc{default_alloc, default_free, nullptr};
+  if (allocator != nullptr) {
+    if (allocator->alloc == nullptr || allocator->free == nullptr) {
+      throw ArgumentError("allocator has a NULL alloc or free function");
+    }
+    alloc = *allocator;
+  }
+  const basin_decimate_options o = read_options(options, basin_decimate_options_default, "basin_decimate_options");
+  basin::DecimateOptions d = decimate_options(o);
+  const basin::MeshArrays split = read_mesh(mesh);
+  std::vector<float> values;
+  basin::CornerAttributes a = read_attributes(mesh, attributes, attribute_count, values);
+  basin::MeshArrays arrays = split;
+  std::vector<int32_t> corner_wedges, welded_of, split_of_welded;
+  if (a.stride > 0) {
+    arrays = basin::weld_split_vertices(split, values, a, corner_wedges, &welded_of);
+    split_of_welded.assign(arrays.vertex_count(), -1);
+    for (size_t i = 0; i < welded_of.size(); ++i) {
+      if (split_of_welded[static_cast<size_t>(welded_of[i])] < 0) split_of_welded[static_cast<size_t>(welded_of[i])] = static_cast<int32_t>(i);
+    }
+  }
+  basin::BuildReport build;
+  basin::Mesh m = basin::from_arrays_with_faces(arrays, build);
+  if (a.stride > 0) a.corners = basin::corners_of_built_faces(arrays, m, build, corner_wedges);
+  if (face_labels != nullptr) {
+    d.face_labels = basin::values_of_added_faces(std::vector<int32_t>(face_labels, face_labels + arrays.face_count()), build);
+  }
+  Buffers buffers(alloc);
+  const size_t skipped = build.skipped_faces.size();
+  if (ratios.empty()) {
+    const basin::DecimateReport r = basin::decimate(m, a, d);
+    fill_textured(m, a, r, split_of_welded, mesh->position_type, skipped, buffers, alloc, results[0]);
+  } else {
+    const std::vector<basin::Lod> lods = basin::decimate_lods(m, a, d, ratios);
+    for (size_t i = 0; i < lods.size(); ++i) {
+      fill_textured(lods[i].mesh, lods[i].attributes, lods[i].report, split_of_welded, mesh->position_type, skipped,
+                    buffers, alloc, results[i]);
+    }
+  }
+  buffers.release();
+  const size_t n = ratios.empty() ? 1 : ratios.size();
+  for (size_t i = 0; i < n; ++i) results[i].mesh.report.seconds = seconds_since(t0);
+}
+
+}  // namespace
+
+basin_status basin_decimate_textured(const basin_mesh* mesh, const basin_attribute* attributes,
+                                     size_t attribute_count, const int32_t* face_labels,
+                                     const basin_decimate_options* options, const basin_allocator* allocator,
+                                     basin_textured_result* result) {
+  if (result != nullptr) *result = basin_textured_result{};
+  return guarded("basin_decimate_textured", [&] {
+    if (result == nullptr) throw ArgumentError("result is NULL");
+    decimate_textured(mesh, attributes, attribute_count, face_labels, options, {}, allocator, result);
+  });
+}
+
+basin_status basin_decimate_lods(const basin_mesh* mesh, const basin_attribute* attributes, size_t attribute_count,
+                                 const int32_t* face_labels, const basin_decimate_options* options,
+                                 const double* ratios, size_t lod_count, const basin_allocator* allocator,
+                                 basin_textured_result* results) {
+  if (results != nullptr) {
+    for (size_t i = 0; i < lod_count; ++i) results[i] = basin_textured_result{};
+  }
+  return guarded("basin_decimate_lods", [&] {
+    if (results == nullptr) throw ArgumentError("results is NULL");
+    if (ratios == nullptr || lod_count == 0) throw ArgumentError("no ratios (ratios NULL or lod_count 0)");
+    decimate_textured(mesh, attributes, attribute_count, face_labels, options,
+                      std::vector<double>(ratios, ratios + lod_count), allocator, results);
+  });
+}
+
+void basin_textured_result_free(basin_textured_result* result) {
+  if (result == nullptr) return;
+  const basin_allocator a = result->mesh.allocator;
+  if (a.free != nullptr && result->attributes != nullptr) a.free(result->attributes, a.user_data);
+  result->attributes = nullptr;
+  result->attribute_width = 0;
+  basin_decimate_result_free(&result->mesh);
+}

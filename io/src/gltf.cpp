@@ -535,6 +535,21 @@ struct GltfAssets {
   std::vector<std::vector<unsigned char>> image_bytes;
   std::vector<std::string> extensions_used, extensions_required;
 };
+/// The base colour texture of each material of a glTF's assets (empty where there is none).
+std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& a) {
+  std::vector<EncodedImage> out(a.materials.size());
+  for (size_t m = 0; m < a.materials.size(); ++m) {
+    const int t = a.materials[m].pbrMetallicRoughness.baseColorTexture.index;
+    if (t < 0 || t >= static_cast<int>(a.textures.size())) continue;
+    const int i = a.textures[static_cast<size_t>(t)].source;
+    if (i < 0 || i >= static_cast<int>(a.images.size())) continue;
+    out[m].source = "glTF image " + std::to_string(i);
+    out[m].mime = a.images[static_cast<size_t>(i)].mimeType;
+    out[m].bytes = a.image_bytes[static_cast<size_t>(i)];
+  }
+  return out;
+}
+
 }  // namespace basin
 
 namespace basin::detail {

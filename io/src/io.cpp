@@ -519,19 +519,7 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   if (attributed) {
     // The built faces are the triangles from_arrays did not skip, each starting at any of its corners.
     out.attributes = std::move(raw.attributes);
-    out.attributes.corners.assign(3 * out.mesh.n_faces(), 0);
-    size_t skip = 0, t = 0;
-    for (auto f : out.mesh.faces()) {
-      while (skip < build.skipped_faces.size() && static_cast<size_t>(build.skipped_faces[skip]) == t) ++skip, ++t;
-      const int32_t* tri = &arrays.triangles[3 * t];
-      int k = 0;
-      for (auto v : out.mesh.fv_range(f)) {
-        int r0 = 0;
-        while (r0 < 3 && tri[r0] != v.idx()) ++r0;
-        out.attributes.corners[3 * f.idx() + k++] = wedges[3 * t + (r0 < 3 ? r0 : 0)];
-      }
-      ++t;
-    }
+    out.attributes.corners = corners_of_built_faces(arrays, out.mesh, build, wedges);
   }
   out.gltf_assets = std::move(raw.gltf_assets);
   for (const std::string& lib : raw.material_libraries) {
@@ -651,8 +639,43 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
   if (options.binary) opt += OpenMesh::IO::Options::Binary;
   Mesh copy;
   const Mesh* to_write = &mesh;
+  const CornerAttributes* attr = options.attributes && !options.attributes->empty() ? options.attributes : nullptr;
+  if (attr && ext == "ply") {
+    // PLY holds attributes per vertex: a vertex per distinct (position, wedge), its normal, texture
+    // coordinates (v up, as PLY writers have it) and colour (bytes).
+    std::vector<float> values;
+    const MeshArrays split = split_vertices(mesh, *attr, values);
+    copy = from_arrays(split);
+    const size_t stride = static_cast<size_t>(attr->stride);
+    if (const AttributeChannel* n = attr->channel("NORMAL")) {
+      copy.request_vertex_normals();
+      for (auto v : copy.vertices()) {
+        const float* x = values.data() + static_cast<size_t>(v.idx()) * stride + static_cast<size_t>(n->offset);
+        copy.set_normal(v, Vec3(x[0], x[1], x[2]));
+      }
+      opt += OpenMesh::IO::Options::VertexNormal;
+    }
+    if (const AttributeChannel* t = attr->channel("TEXCOORD_0")) {
+      copy.request_vertex_texcoords2D();
+      for (auto v : copy.vertices()) {
+        const float* x = values.data() + static_cast<size_t>(v.idx()) * stride + static_cast<size_t>(t->offset);
+        copy.set_texcoord2D(v, Mesh::TexCoord2D(x[0], 1.0f - x[1]));
+      }
+      opt += OpenMesh::IO::Options::VertexTexCoord;
+    }
+    if (const AttributeChannel* c = attr->channel("COLOR_0")) {
+      copy.request_vertex_colors();
+      for (auto v : copy.vertices()) {
+        const float* x = values.data() + static_cast<size_t>(v.idx()) * stride + static_cast<size_t>(c->offset);
+        auto byte = [](float f) { return static_cast<unsigned char>(std::lround(std::clamp(f, 0.0f, 1.0f) * 255)); };
+        copy.set_color(v, Mesh::Color(byte(x[0]), byte(x[1]), byte(x[2])));
+      }
+      opt += OpenMesh::IO::Options::VertexColor;
+    }
+    to_write = &copy;
+  }
   if (options.face_colors && (ext == "ply" || ext == "off")) {
-    copy = mesh;
+    if (to_write != &copy) copy = mesh;
     copy.request_face_colors();
     for (auto f : copy.faces()) {
       const Rgb& c = (*options.face_colors)[f.idx()];
@@ -673,6 +696,30 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable?)");
   }
   commit_temp(tmp, path);
+}
+
+std::vector<EncodedImage> base_color_textures(const LoadedMesh& in) {
+  if (in.gltf_assets) {
+    std::vector<EncodedImage> out = gltf_base_color_textures(*in.gltf_assets);
+    out.resize(in.materials.size());
+    return out;
+  }
+  std::vector<EncodedImage> out(in.materials.size());
+  for (const std::string& lib : in.material_libraries) {
+    for (const detail::MtlTexture& t : detail::material_library_textures(lib)) {
+      if (t.key != "map_Kd") continue;
+      for (size_t m = 0; m < in.materials.size(); ++m) {
+        if (in.materials[m].name != t.material || !out[m].bytes.empty()) continue;
+        const fs::path file = fs::path(lib).parent_path() / t.file;
+        out[m].source = file.string();
+        std::ifstream f(file, std::ios::binary);
+        out[m].bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+        const std::string ext = lower_extension(file.string());
+        out[m].mime = ext == "png" ? "image/png" : ext == "jpg" || ext == "jpeg" ? "image/jpeg" : "";
+      }
+    }
+  }
+  return out;
 }
 
 std::vector<int> read_labels(const std::string& path) {

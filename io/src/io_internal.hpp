@@ -13,7 +13,20 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 
+namespace basin {
+/// The base colour texture of each material of a glTF's assets (empty where there is none).
+std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& assets);
+}  // namespace basin
+
 namespace basin::detail {
+
+/// A texture statement of an OBJ material library: the material it belongs to, its key (map_Kd, bump, ...)
+/// and the file it names (relative to the library).
+struct MtlTexture {
+  std::string material, key, file;
+};
+/// The texture statements of a material library (none when it cannot be read).
+std::vector<MtlTexture> material_library_textures(const std::string& library);
 
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.

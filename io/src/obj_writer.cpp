@@ -29,39 +29,6 @@ void put_index(std::string& out, int64_t i) {
   out.append(buf, r.ptr);
 }
 
-/// The file names a material library's statements refer to (map_Kd, bump, ...): the last token of the line,
-/// or the rest of it after the options when the name has spaces (a file that exists beside the library).
-std::vector<std::string> texture_files(const fs::path& library) {
-  std::vector<std::string> out;
-  std::ifstream in(library);
-  std::string line;
-  while (std::getline(in, line)) {
-    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    if (key.rfind("map_", 0) != 0 && key != "bump" && key != "disp" && key != "decal" && key != "refl" &&
-        key != "norm") {
-      continue;
-    }
-    std::vector<std::string> tokens;
-    for (std::string t; words >> t;) tokens.push_back(t);
-    if (tokens.empty()) continue;
-    // Longest tail of tokens that names an existing file (names with spaces), else the last token.
-    std::string name = tokens.back();
-    for (size_t from = 0; from < tokens.size(); ++from) {
-      std::string tail = tokens[from];
-      for (size_t k = from + 1; k < tokens.size(); ++k) tail += " " + tokens[k];
-      if (fs::exists(library.parent_path() / tail)) {
-        name = tail;
-        break;
-      }
-    }
-    out.push_back(name);
-  }
-  return out;
-}
-
 void copy_beside(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   if (!fs::exists(from, ec) || fs::equivalent(from, to, ec)) return;
@@ -74,6 +41,44 @@ void copy_beside(const fs::path& from, const fs::path& to) {
 
 }  // namespace
 
+// A texture statement's file is the last token of the line, or the rest of it after the options when the name
+// has spaces (the longest tail of tokens that names a file beside the library).
+std::vector<MtlTexture> material_library_textures(const std::string& library) {
+  std::vector<MtlTexture> out;
+  const fs::path lib(library);
+  std::ifstream in(lib);
+  std::string line, material;
+  while (std::getline(in, line)) {
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    std::vector<std::string> tokens;
+    for (std::string t; words >> t;) tokens.push_back(t);
+    if (key == "newmtl") {
+      material.clear();
+      for (size_t k = 0; k < tokens.size(); ++k) material += (k ? " " : "") + tokens[k];
+      continue;
+    }
+    if (key.rfind("map_", 0) != 0 && key != "bump" && key != "disp" && key != "decal" && key != "refl" &&
+        key != "norm") {
+      continue;
+    }
+    if (tokens.empty()) continue;
+    std::string name = tokens.back();
+    for (size_t from = 0; from < tokens.size(); ++from) {
+      std::string tail = tokens[from];
+      for (size_t k = from + 1; k < tokens.size(); ++k) tail += " " + tokens[k];
+      if (fs::exists(lib.parent_path() / tail)) {
+        name = tail;
+        break;
+      }
+    }
+    out.push_back({material, key, name});
+  }
+  return out;
+}
+
 std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::string& path) {
   std::string out;
   out.reserve(mesh.n_vertices() * 60 + mesh.n_faces() * 24 + 64);
@@ -84,7 +89,9 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
     for (const std::string& lib : *options.material_libraries) {
       const fs::path src(lib);
       copy_beside(src, dir / src.filename());
-      for (const std::string& tex : texture_files(src)) copy_beside(src.parent_path() / tex, dir / tex);
+      for (const MtlTexture& tex : material_library_textures(lib)) {
+        copy_beside(src.parent_path() / tex.file, dir / tex.file);
+      }
       out += "mtllib " + src.filename().string() + "\n";
     }
   }

@@ -89,6 +89,25 @@ class PlyParser {
       if (e.name == "vertex") vertex_count_ = e.count;
     }
     for (const Element& e : elements_) read_element(e);
+    CornerAttributes& a = out_.attributes;
+    if (a.stride > 0) {
+      // One wedge per vertex; texture v flipped to glTF's convention (PLY's, like OBJ's, runs up the image);
+      // colours as written (sRGB bytes, taken as they are).
+      if (const AttributeChannel* t = a.channel("TEXCOORD_0")) {
+        for (size_t w = 0; w < a.wedge_count(); ++w) {
+          float& v = a.values[w * static_cast<size_t>(a.stride) + static_cast<size_t>(t->offset) + 1];
+          v = 1.0f - v;
+        }
+      }
+      if (const AttributeChannel* n = a.channel("NORMAL")) {
+        for (size_t w = 0; w < a.wedge_count(); ++w) {
+          float* x = a.values.data() + w * static_cast<size_t>(a.stride) + static_cast<size_t>(n->offset);
+          const double l = std::sqrt(double(x[0]) * x[0] + double(x[1]) * x[1] + double(x[2]) * x[2]);
+          if (l > 0) x[0] = float(x[0] / l), x[1] = float(x[1] / l), x[2] = float(x[2] / l);
+        }
+      }
+      a.corners = out_.corners;
+    }
     return std::move(out_);
   }
 
@@ -264,9 +283,13 @@ class PlyParser {
     int xyz[3] = {-1, -1, -1};
     int indices = -1;
     std::string others;
+    // Per-vertex attributes: property -> (row offset); channels NORMAL, TEXCOORD_0, COLOR_0 as present.
+    std::vector<int> slot(e.properties.size(), -1);
+    std::vector<double> scale(e.properties.size(), 1.0);
+    if (is_vertex) plan_vertex_attributes(e, slot, scale);
     for (size_t k = 0; k < e.properties.size(); ++k) {
       const Property& p = e.properties[k];
-      bool used = false;
+      bool used = slot[k] >= 0;
       if (is_vertex && !p.is_list()) {
         for (int c = 0; c < 3; ++c) {
           if (p.name == std::string(1, static_cast<char>('x' + c))) xyz[c] = static_cast<int>(k), used = true;
@@ -302,6 +325,9 @@ class PlyParser {
                              " bytes), " + std::to_string(bytes_left()) + " bytes follow");
     }
     if (is_vertex) out_.positions.reserve(3 * static_cast<size_t>(e.count));
+    CornerAttributes& attr = out_.attributes;
+    const size_t stride = static_cast<size_t>(attr.stride);
+    if (is_vertex && stride > 0) attr.values.assign(stride * static_cast<size_t>(e.count), 0.0f);
     if (is_face) {
       out_.polygon_start.reserve(static_cast<size_t>(e.count) + 1);
       out_.corners.reserve(3 * static_cast<size_t>(e.count));
@@ -321,6 +347,11 @@ class PlyParser {
           }
           for (int c = 0; c < 3; ++c) {
             if (xyz[c] == static_cast<int>(k)) x[c] = v;
+          }
+          if (slot[k] >= 0) {
+            if (!std::isfinite(v)) fail_body(Kind::kBadCoordinates, e, row, p.name + " is NaN or infinite");
+            attr.values[static_cast<size_t>(row) * stride + static_cast<size_t>(slot[k])] =
+                static_cast<float>(v * scale[k]);
           }
           continue;
         }
@@ -369,6 +400,46 @@ class PlyParser {
         }
         out_.positions.insert(out_.positions.end(), {x[0], x[1], x[2]});
       }
+    }
+  }
+
+  // Which vertex properties are attributes: nx ny nz; u v (s t, texture_u texture_v, texture_s texture_t);
+  // red green blue [alpha] (integers scaled to 0..1). A channel is taken only when all its components are there.
+  void plan_vertex_attributes(const Element& e, std::vector<int>& slot, std::vector<double>& scale) {
+    auto find = [&e](std::initializer_list<const char*> names) {
+      for (const char* n : names) {
+        for (size_t k = 0; k < e.properties.size(); ++k) {
+          if (!e.properties[k].is_list() && e.properties[k].name == n) return static_cast<int>(k);
+        }
+      }
+      return -1;
+    };
+    const int nx = find({"nx"}), ny = find({"ny"}), nz = find({"nz"});
+    const int u = find({"u", "s", "texture_u", "texture_s"}), v = find({"v", "t", "texture_v", "texture_t"});
+    const int r = find({"red", "diffuse_red"}), g = find({"green", "diffuse_green"}),
+              b = find({"blue", "diffuse_blue"}), a = find({"alpha", "diffuse_alpha"});
+    CornerAttributes& attr = out_.attributes;
+    auto take = [&](std::initializer_list<int> props, const char* name, AttributeKind kind, int width) {
+      for (int k : props) {
+        if (k < 0) return;
+      }
+      const int offset = attr.stride;
+      attr.add_channel(name, kind, width);
+      int i = 0;
+      for (int k : props) {
+        slot[static_cast<size_t>(k)] = offset + i++;
+        const Type t = e.properties[static_cast<size_t>(k)].type;
+        if (kind == AttributeKind::kColor && !is_float(t)) {
+          scale[static_cast<size_t>(k)] = t == Type::kUint16 || t == Type::kInt16 ? 1.0 / 65535.0 : 1.0 / 255.0;
+        }
+      }
+    };
+    take({nx, ny, nz}, "NORMAL", AttributeKind::kNormal, 3);
+    take({u, v}, "TEXCOORD_0", AttributeKind::kTexcoord, 2);
+    if (a >= 0) {
+      take({r, g, b, a}, "COLOR_0", AttributeKind::kColor, 4);
+    } else {
+      take({r, g, b}, "COLOR_0", AttributeKind::kColor, 3);
     }
   }
 

@@ -6,9 +6,10 @@
 #include <cmath>
 #include <cstring>
 #include <map>
-#include <queue>
+#include <memory>
 
 #include "basin/error.hpp"
+#include "basin/internal/threads.hpp"
 
 namespace basin {
 
@@ -141,45 +142,60 @@ double closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Ve
   return at(1 - v - t, v, t);
 }
 
-/// Best-first search over the input faces reachable from a start face without crossing a seam, nearest
-/// first, for the closest point to a query.
-class SideSearch {
- public:
-  SideSearch(const Mesh& mesh, const std::vector<FaceCorners>& fc, const std::vector<uint8_t>& seams)
-      : mesh_(mesh), fc_(fc), mark_(mesh.n_faces(), 0) {
-    // Per face, its three neighbours across edges that are neither seams nor borders (-1 where none).
-    across_.assign(3 * mesh.n_faces(), -1);
-    for (auto f : mesh.faces()) {
-      for (auto h : mesh.fh_range(f)) {
-        const int k = corner_of(fc[f.idx()], mesh.from_vertex_handle(h).idx());
-        const auto e = mesh.edge_handle(h);
-        if (k < 0 || mesh.is_boundary(e) || is_seam(mesh, fc, seams, e)) continue;
-        across_[3 * f.idx() + k] = mesh.opposite_face_handle(h).idx();
+/// The input faces and, per face, its three neighbours across edges that are neither seams nor borders (-1
+/// where none): the graph a corner's search walks on. Built once per input, read by every search.
+struct SideGraph {
+  SideGraph(const Mesh& m, const std::vector<FaceCorners>& corners, const std::vector<uint8_t>& seams)
+      : mesh(m), fc(corners), across(3 * m.n_faces(), -1) {
+    for (auto f : m.faces()) {
+      for (auto h : m.fh_range(f)) {
+        const int k = corner_of(fc[f.idx()], m.from_vertex_handle(h).idx());
+        const auto e = m.edge_handle(h);
+        if (k < 0 || m.is_boundary(e) || is_seam(m, fc, seams, e)) continue;
+        across[3 * f.idx() + k] = m.opposite_face_handle(h).idx();
       }
     }
   }
+  double distance(const Vec3& p, int32_t f, double w[3]) const {
+    const FaceCorners& c = fc[f];
+    using VH = Mesh::VertexHandle;
+    return closest_on_triangle(p, mesh.point(VH(c.v[0])), mesh.point(VH(c.v[1])), mesh.point(VH(c.v[2])), w);
+  }
+  const Mesh& mesh;
+  const std::vector<FaceCorners>& fc;
+  std::vector<int32_t> across;
+};
+
+/// Best-first search over the input faces reachable from a start face without crossing a seam, nearest
+/// first, for the closest point to a query. One per thread (its marks and heap are its own).
+class SideSearch {
+ public:
+  explicit SideSearch(const SideGraph& g) : g_(g), mark_(g.mesh.n_faces(), 0) {}
 
   /// The closest face to p reachable from `start`, with p's barycentric weights on it.
   int32_t closest(const Vec3& p, int32_t start, double w[3]) {
+    // Most corners lie on the face they start from (a vertex that did not move, on its own face).
+    if (g_.distance(p, start, w) == 0) return start;
     if (++epoch_ == 0) {
       std::fill(mark_.begin(), mark_.end(), 0);
       epoch_ = 1;
     }
-    using Item = std::pair<double, int32_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    heap_.clear();
     auto push = [&](int32_t f) {
       if (f < 0 || mark_[f] == epoch_) return;
       mark_[f] = epoch_;
       double tw[3];
-      queue.emplace(distance(p, f, tw), f);
+      heap_.emplace_back(g_.distance(p, f, tw), f);
+      std::push_heap(heap_.begin(), heap_.end(), std::greater<Item>());
     };
     push(start);
     double best = std::numeric_limits<double>::infinity();
     int32_t best_face = start;
     int popped = 0;
-    while (!queue.empty()) {
-      const auto [d, f] = queue.top();
-      queue.pop();
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), std::greater<Item>());
+      const auto [d, f] = heap_.back();
+      heap_.pop_back();
       // The faces left are all further than the closest point found by more than its own distance: the
       // surface around it has been seen. (A cap bounds the search on a mesh of slivers.)
       if (d > 4 * best + 1e-30 || ++popped > kMaxFaces) break;
@@ -187,26 +203,19 @@ class SideSearch {
         best = d;
         best_face = f;
       }
-      for (int k = 0; k < 3; ++k) push(across_[3 * f + k]);
+      for (int k = 0; k < 3; ++k) push(g_.across[3 * f + k]);
     }
-    distance(p, best_face, w);
+    g_.distance(p, best_face, w);
     return best_face;
   }
 
  private:
   static constexpr int kMaxFaces = 4096;
-
-  double distance(const Vec3& p, int32_t f, double w[3]) const {
-    const FaceCorners& c = fc_[f];
-    using VH = Mesh::VertexHandle;
-    return closest_on_triangle(p, mesh_.point(VH(c.v[0])), mesh_.point(VH(c.v[1])), mesh_.point(VH(c.v[2])), w);
-  }
-
-  const Mesh& mesh_;
-  const std::vector<FaceCorners>& fc_;
-  std::vector<int32_t> across_;
+  using Item = std::pair<double, int32_t>;
+  const SideGraph& g_;
   std::vector<uint32_t> mark_;
   uint32_t epoch_ = 0;
+  std::vector<Item> heap_;
 };
 
 /// Whether two corners' transferred values are one value (for sharing a wedge): within ten times what
@@ -338,53 +347,113 @@ size_t edges_of(const std::vector<uint8_t>& seams) {
 
 std::vector<uint8_t> seam_edges_of(const Mesh& mesh, const CornerAttributes& a) { return seams_of(mesh, a, true); }
 
-CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& in,
-                                     const std::vector<uint8_t>& input_seams, const Mesh& output,
-                                     const DecimateReport& report) {
-  check_fits(input, in, "attributes");
+namespace {
+
+/// What every transfer from one input reads: its corners, its flat-shaded faces and its side graph.
+struct InputSide {
+  InputSide(const Mesh& input, const CornerAttributes& in, const std::vector<uint8_t>& seams)
+      : mesh(input), attributes(in), fc(corners_of(input)), flat(flat_faces(input, fc, in)), graph(input, fc, seams) {}
+  const Mesh& mesh;
+  const CornerAttributes& attributes;
+  std::vector<FaceCorners> fc;
+  std::vector<uint8_t> flat;
+  SideGraph graph;
+};
+
+/// transfer_attributes from a prepared input; `threads` as DecimateOptions::threads.
+CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const DecimateReport& report,
+                               int threads = 0) {
+  const Mesh& input = side.mesh;
+  const CornerAttributes& in = side.attributes;
   if (report.source_face.size() != output.n_faces()) {
     throw OptionError("transfer_attributes: the report's source faces do not match the output mesh");
   }
-  const std::vector<FaceCorners> in_fc = corners_of(input), out_fc = corners_of(output);
-  SideSearch search(input, in_fc, input_seams);
+  for (int32_t g : report.source_face) {
+    if (g < 0 || static_cast<size_t>(g) >= input.n_faces()) {
+      throw OptionError("transfer_attributes: source face " + std::to_string(g) + " is not an input face");
+    }
+  }
+  const std::vector<FaceCorners> out_fc = corners_of(output);
   const int stride = in.stride;
   const size_t nf = output.n_faces();
   // An output face is flat-shaded where the input face it was is: its normals are its own face normal.
-  const std::vector<uint8_t> in_flat = flat_faces(input, in_fc, in);
   std::vector<uint8_t> flat;
-  if (!in_flat.empty()) {
+  if (!side.flat.empty()) {
     flat.assign(nf, 0);
-    for (size_t f = 0; f < nf; ++f) {
-      const int32_t g = report.source_face[f];
-      if (g >= 0 && static_cast<size_t>(g) < in_flat.size()) flat[f] = in_flat[static_cast<size_t>(g)];
-    }
+    for (size_t f = 0; f < nf; ++f) flat[f] = side.flat[static_cast<size_t>(report.source_face[f])];
   }
 
-  // Each output corner's values at its point of the input surface, on its own side of the seams.
+  // Each output corner's values at its point of the input surface, on its own side of the seams. Corners are
+  // independent: threads take blocks of faces, each with its own search state.
   std::vector<float> corner_values(3 * nf * static_cast<size_t>(stride), 0.0f);
-  for (auto f : output.faces()) {
-    const int32_t start = report.source_face[f.idx()];
-    if (start < 0 || static_cast<size_t>(start) >= input.n_faces()) {
-      throw OptionError("transfer_attributes: source face " + std::to_string(start) + " is not an input face");
-    }
+  const long nfl = static_cast<long>(nf);
+  // A vertex on no seam and no flat face has one value for all its corners: searched once, from its first
+  // face (which also keeps its corners from landing on two sides of a seam nearby).
+  const size_t nv = output.n_vertices();
+  std::vector<uint8_t> per_corner(nv, 0);
+  std::vector<int32_t> first_face(nv, -1);
+  for (size_t f = 0; f < nf; ++f) {
+    const uint8_t bits = report.seam_edges.empty() ? 0 : report.seam_edges[f];
     for (int k = 0; k < 3; ++k) {
-      const Vec3& p = output.point(Mesh::VertexHandle(out_fc[f.idx()].v[k]));
-      double w[3];
-      const int32_t g = search.closest(p, start, w);
-      float* out = corner_values.data() + (3 * static_cast<size_t>(f.idx()) + k) * static_cast<size_t>(stride);
-      for (int j = 0; j < 3; ++j) {
-        const float* src = in.wedge(in.corners[3 * g + j]);
-        for (int i = 0; i < stride; ++i) out[i] += static_cast<float>(w[j] * src[i]);
-      }
+      const int32_t v = out_fc[f].v[k];
+      if (first_face[v] < 0) first_face[v] = static_cast<int32_t>(f);
+      if ((!flat.empty() && flat[f]) || (bits & (1u << k)) || (bits & (1u << ((k + 2) % 3)))) per_corner[v] = 1;
     }
-    if (!flat.empty() && flat[f.idx()]) {
-      const Vec3 n = face_normal(output, out_fc[f.idx()]);
-      for (const AttributeChannel& ch : in.channels) {
-        if (ch.kind != AttributeKind::kNormal || ch.width < 3) continue;
-        for (int k = 0; k < 3; ++k) {
-          float* x = corner_values.data() + (3 * static_cast<size_t>(f.idx()) + k) * static_cast<size_t>(stride) +
-                     ch.offset;
-          x[0] = static_cast<float>(n[0]), x[1] = static_cast<float>(n[1]), x[2] = static_cast<float>(n[2]);
+  }
+  std::vector<float> vertex_values(nv * static_cast<size_t>(stride), 0.0f);
+  auto interpolate = [&](SideSearch& search, const Vec3& p, int32_t start, float* out) {
+    double w[3];
+    const int32_t g = search.closest(p, start, w);
+    for (int j = 0; j < 3; ++j) {
+      const float* src = in.wedge(in.corners[3 * static_cast<size_t>(g) + static_cast<size_t>(j)]);
+      for (int i = 0; i < stride; ++i) out[i] += static_cast<float>(w[j] * src[i]);
+    }
+  };
+  const long nvl = static_cast<long>(nv);
+#ifdef _OPENMP
+  const int team = nf < static_cast<size_t>(kParallelMinElements) ? 1
+                   : threads > 0                                   ? threads
+                                                                   : std::max(1, omp_get_max_threads());
+#pragma omp parallel num_threads(team)
+#else
+  (void)threads;
+#endif
+  {
+    SideSearch search(side.graph);
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1024)
+#endif
+    for (long vl = 0; vl < nvl; ++vl) {
+      const size_t v = static_cast<size_t>(vl);
+      if (per_corner[v] || first_face[v] < 0) continue;
+      interpolate(search, output.point(Mesh::VertexHandle(static_cast<int>(v))),
+                  report.source_face[static_cast<size_t>(first_face[v])],
+                  vertex_values.data() + v * static_cast<size_t>(stride));
+    }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1024)
+#endif
+    for (long fl = 0; fl < nfl; ++fl) {
+      const size_t f = static_cast<size_t>(fl);
+      const int32_t start = report.source_face[f];
+      for (int k = 0; k < 3; ++k) {
+        const int32_t v = out_fc[f].v[k];
+        float* out = corner_values.data() + (3 * f + static_cast<size_t>(k)) * static_cast<size_t>(stride);
+        if (per_corner[v]) {
+          interpolate(search, output.point(Mesh::VertexHandle(v)), start, out);
+        } else {
+          std::copy_n(vertex_values.data() + static_cast<size_t>(v) * static_cast<size_t>(stride), stride, out);
+        }
+      }
+      if (!flat.empty() && flat[f]) {
+        const Vec3 n = face_normal(output, out_fc[f]);
+        for (const AttributeChannel& ch : in.channels) {
+          if (ch.kind != AttributeKind::kNormal || ch.width < 3) continue;
+          for (int k = 0; k < 3; ++k) {
+            float* x = corner_values.data() + (3 * f + static_cast<size_t>(k)) * static_cast<size_t>(stride) +
+                       ch.offset;
+            x[0] = static_cast<float>(n[0]), x[1] = static_cast<float>(n[1]), x[2] = static_cast<float>(n[2]);
+          }
         }
       }
     }
@@ -469,6 +538,16 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 // A run that stops short of its target with every hard normal edge kept (a mesh whose normals part at most
 // of its edges pins most of its vertices as the seams' corners) runs again from the input with the texture
 // seams alone; the normals across the hard edges it gave up are then interpolated like any others.
+}  // namespace
+
+CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& in,
+                                     const std::vector<uint8_t>& input_seams, const Mesh& output,
+                                     const DecimateReport& report) {
+  check_fits(input, in, "attributes");
+  const InputSide side(input, in, input_seams);
+  return transfer_from(side, output, report);
+}
+
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options) {
   if (attributes.empty()) return decimate(mesh, options);
   if (!options.seam_edges.empty() && options.seam_edges.size() != mesh.n_faces()) {
@@ -493,8 +572,67 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
       r.hard_edges_given_up = given_up;
     }
   }
-  attributes = transfer_attributes(input, attributes, o.seam_edges, mesh, r);
+  check_fits(input, attributes, "attributes");
+  const InputSide side(input, attributes, o.seam_edges);
+  attributes = transfer_from(side, mesh, r, options.threads);
   return r;
+}
+
+std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attributes, const DecimateOptions& options,
+                               const std::vector<double>& ratios) {
+  if (ratios.empty()) throw OptionError("LODs: no ratio given");
+  std::vector<size_t> targets;
+  for (size_t i = 0; i < ratios.size(); ++i) {
+    if (!(ratios[i] > 0 && ratios[i] < 1) || (i > 0 && !(ratios[i] < ratios[i - 1]))) {
+      throw OptionError("LODs: ratios must be decreasing, each in (0, 1)");
+    }
+    targets.push_back(std::max<size_t>(
+        1, static_cast<size_t>(std::ceil(ratios[i] * static_cast<double>(mesh.n_faces())))));
+  }
+  for (size_t i = 1; i < targets.size(); ++i) {
+    if (targets[i] >= targets[i - 1]) throw OptionError("LODs: two ratios give the same face count");
+  }
+  const bool attributed = !attributes.empty();
+  if (attributed && !options.seam_edges.empty() && options.seam_edges.size() != mesh.n_faces()) {
+    throw OptionError("seam edges: " + std::to_string(options.seam_edges.size()) + " face masks for " +
+                      std::to_string(mesh.n_faces()) + " faces");
+  }
+  auto with_given = [&options](std::vector<uint8_t> seams) {
+    for (size_t f = 0; f < options.seam_edges.size(); ++f) seams[f] |= options.seam_edges[f];
+    return seams;
+  };
+  DecimateOptions o = options;
+  if (attributed) o.seam_edges = with_given(seam_edges_of(mesh, attributes));
+  if (attributed) check_fits(mesh, attributes, "attributes");
+  std::vector<Lod> out;
+  // Each level's attributes are carried in its callback, which runs beside the collapses of the next level.
+  auto run = [&]() {
+    out.clear();
+    std::unique_ptr<InputSide> side;  // built by the first level's callback (the callbacks run one at a time)
+    Mesh work = mesh;
+    decimate_chain(work, o, targets, [&](size_t, const Mesh& level, const DecimateReport& r) {
+      Lod lod{level, {}, r};
+      if (attributed) {
+        if (!side) side = std::make_unique<InputSide>(mesh, attributes, o.seam_edges);
+        lod.attributes = transfer_from(*side, lod.mesh, lod.report, options.threads);
+      }
+      out.push_back(std::move(lod));
+    });
+  };
+  run();
+  // As decimate() with attributes: short of the deepest target with every hard edge kept, the whole chain
+  // runs again with the texture seams alone.
+  const DecimateReport& last = out.back().report;
+  if (attributed && last.stop == StopReason::kNoLegalCollapse && last.faces_after > last.target_faces) {
+    std::vector<uint8_t> texture_seams = with_given(seams_of(mesh, attributes, false));
+    const size_t given_up = edges_of(o.seam_edges) - edges_of(texture_seams);
+    if (given_up > 0) {
+      o.seam_edges = std::move(texture_seams);
+      run();
+      for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
+    }
+  }
+  return out;
 }
 
 }  // namespace basin

@@ -101,58 +101,70 @@ void CollapseMesh::collapse(int32_t gone, int32_t keep, const Vec3& p) {
   vertex_alive_[gone] = 0;
 }
 
-void CollapseMesh::write(Mesh& mesh, const std::vector<int32_t>& face_label,
-                         const std::vector<int32_t>& vertex_label, const std::vector<uint8_t>& face_seam,
-                         DecimateReport& r) const {
-  MeshArrays out;
+CollapseMesh::Snapshot CollapseMesh::take(const std::vector<int32_t>& face_label,
+                                          const std::vector<int32_t>& vertex_label,
+                                          const std::vector<uint8_t>& face_seam) const {
+  Snapshot snap;
+  MeshArrays& out = snap.arrays;
   std::vector<int32_t> index(pos_.size(), -1);
   for (size_t v = 0; v < pos_.size(); ++v) {
     if (!vertex_alive_[v]) continue;
-    index[v] = static_cast<int32_t>(r.source_vertex.size());
-    r.source_vertex.push_back(static_cast<int32_t>(v));
+    index[v] = static_cast<int32_t>(snap.source_vertex.size());
+    snap.source_vertex.push_back(static_cast<int32_t>(v));
     for (int k = 0; k < 3; ++k) out.positions.push_back(pos_[v][k]);
   }
   const size_t nf = tri_.size() / 3;
-  r.face_labels.clear();
-  r.source_face.clear();
   for (size_t f = 0; f < nf; ++f) {
     if (!face_alive_[f]) continue;
-    r.source_face.push_back(static_cast<int32_t>(f));
+    snap.source_face.push_back(static_cast<int32_t>(f));
     for (int k = 0; k < 3; ++k) out.triangles.push_back(index[tri_[3 * f + k]]);
-    if (!face_label.empty()) r.face_labels.push_back(face_label[f]);
+    if (!face_label.empty()) snap.face_labels.push_back(face_label[f]);
+    if (!face_seam.empty()) snap.face_seam.push_back(face_seam[f]);
   }
   if (!vertex_label.empty()) {
-    r.vertex_labels.clear();
-    for (int32_t v : r.source_vertex) r.vertex_labels.push_back(vertex_label[v]);
+    for (int32_t v : snap.source_vertex) snap.vertex_labels.push_back(vertex_label[v]);
   }
-  BuildReport build;
-  Mesh result = from_arrays(out, &build);
-  if (build.faces_added != build.faces_in) {
+  return snap;
+}
+
+void CollapseMesh::build(Snapshot&& snap, Mesh& mesh, DecimateReport& r) {
+  BuildReport report;
+  Mesh result = from_arrays(snap.arrays, &report);
+  if (report.faces_added != report.faces_in) {
     // The legality checks exist so that this cannot happen; say so loudly rather than shift the labels.
-    throw MeshError("decimate: internal error: " + std::to_string(build.faces_in - build.faces_added) +
+    throw MeshError("decimate: internal error: " + std::to_string(report.faces_in - report.faces_added) +
                     " output faces were refused as non-manifold or degenerate");
   }
   r.seam_edges.clear();
-  if (!face_seam.empty()) {
-    // The output face's corners may start at another corner than this mesh's: move each bit with its edge.
+  if (!snap.face_seam.empty()) {
+    // The output face's corners may start at another corner than the snapshot's: move each bit with its edge.
     r.seam_edges.assign(result.n_faces(), 0);
     for (auto fh : result.faces()) {
-      const int32_t f = r.source_face[fh.idx()];
-      const uint8_t bits = face_seam[f];
+      const uint8_t bits = snap.face_seam[fh.idx()];
       if (!bits) continue;
       int32_t out_corner[3], k = 0;
       for (auto v : result.fv_range(fh)) out_corner[k++] = v.idx();
       for (int j = 0; j < 3; ++j) {
         if (!(bits & (1u << j))) continue;
-        const int32_t from = index[tri_[3 * f + j]];
+        const int32_t from = snap.arrays.triangles[3 * static_cast<size_t>(fh.idx()) + j];
         for (int i = 0; i < 3; ++i) {
           if (out_corner[i] == from) r.seam_edges[fh.idx()] |= static_cast<uint8_t>(1u << i);
         }
       }
     }
   }
+  r.source_vertex = std::move(snap.source_vertex);
+  r.source_face = std::move(snap.source_face);
+  r.face_labels = std::move(snap.face_labels);
+  if (!snap.vertex_labels.empty()) r.vertex_labels = std::move(snap.vertex_labels);
   result.update_face_normals();
   mesh = std::move(result);
+}
+
+void CollapseMesh::write(Mesh& mesh, const std::vector<int32_t>& face_label,
+                         const std::vector<int32_t>& vertex_label, const std::vector<uint8_t>& face_seam,
+                         DecimateReport& r) const {
+  build(take(face_label, vertex_label, face_seam), mesh, r);
 }
 
 }  // namespace basin::detail

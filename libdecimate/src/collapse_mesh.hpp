@@ -107,6 +107,18 @@ class CollapseMesh {
   void write(Mesh& mesh, const std::vector<int32_t>& face_label, const std::vector<int32_t>& vertex_label,
              const std::vector<uint8_t>& face_seam, DecimateReport& r) const;
 
+  /// The live part as write() takes it, copied out so that building the mesh (the slow half of write) can
+  /// run elsewhere while the collapses go on.
+  struct Snapshot {
+    MeshArrays arrays;
+    std::vector<int32_t> source_vertex, source_face, face_labels, vertex_labels;
+    std::vector<uint8_t> face_seam;  ///< per output face, in the snapshot's corner order
+  };
+  Snapshot take(const std::vector<int32_t>& face_label, const std::vector<int32_t>& vertex_label,
+                const std::vector<uint8_t>& face_seam) const;
+  /// The mesh of a snapshot, with what travels along into `r`.
+  static void build(Snapshot&& snap, Mesh& mesh, DecimateReport& r);
+
   void prefetch_vertex(int32_t v) const {
     prefetch(&list_begin_[v]);
     prefetch(&list_size_[v]);

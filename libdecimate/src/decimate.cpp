@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
+#include <memory>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -141,17 +143,23 @@ void collapse(Stages& s, const Candidate& cand, const CollapseOption& chosen, Ed
 // collapse made is costed exactly and the order stays close to a greedy heap's without a heap's churn. The
 // window of a pass is the cheapest `needed` edges (each collapse removes at most two faces), so late passes,
 // which need few collapses, are nearly greedy.
+/// Where collapse_in_passes left off, so that a run to a lower target goes on from there (LOD chains).
+struct PassState {
+  uint32_t pass = 0;           ///< passes made; 0: the candidates are not collected yet
+  bool error_stopped = false;  ///< a candidate was dropped for exceeding the error bound
+};
+
 void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, double max_error,
-                        DecimateReport& r) {
+                        DecimateReport& r, PassState& state) {
   CandidateList& candidates = s.candidates;
   const double max_error_sq = max_error * max_error;
   const size_t faces0 = s.mesh.live_faces();
   const size_t planned = faces0 > target ? faces0 - target : 1;
-  bool error_stopped = false;
+  bool& error_stopped = state.error_stopped;
   size_t window_scale = 1;  // grows while whole windows are refused
-  uint32_t pass = 0;
+  uint32_t& pass = state.pass;
   size_t next_progress = 4096;
-  candidates.collect(max_error_sq, r.refused, error_stopped);
+  if (pass == 0) candidates.collect(max_error_sq, r.refused, error_stopped);
   while (s.mesh.live_faces() > target) {
     if (pass > 0) candidates.update(pass, max_error_sq, r.refused, error_stopped);
     if (candidates.empty()) break;
@@ -205,8 +213,10 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
 }
 
 /// One decimation with the constraints as the options give them; `corners`, if given, gets the input's corner
-/// vertices.
-DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::vector<int32_t>* corners = nullptr) {
+/// vertices. With `levels` (face targets above the options' own, decreasing) and `on_level`, the run stops at
+/// each level on its way and hands over the mesh it has there (a copy; the run goes on from its own state).
+DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::vector<int32_t>* corners = nullptr,
+                             const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr) {
   const auto t0 = Clock::now();
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
@@ -253,16 +263,47 @@ DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::ve
   CandidateList candidates(arrays, curves, costs, options);
   Stages stages{arrays, curves, costs, legality, candidates};
   r.seconds_setup = seconds_since(t0);
+  PassState state;
+  auto finish = [&](Mesh& out, DecimateReport& rep) {
+    const auto t2 = Clock::now();
+    arrays.write(out, curves.constraints().face_label, curves.constraints().vertex_label,
+                 curves.constraints().face_seam, rep);
+    rep.faces_after = out.n_faces();
+    rep.vertices_after = out.n_vertices();
+    rep.max_error_relative = rep.diagonal > 0 ? rep.max_error / rep.diagonal : 0;
+    rep.seconds_output = seconds_since(t2);
+  };
+  // Each level's mesh is built, and handed over, on a thread of its own while the collapses go on (building
+  // an OpenMesh mesh is most of a level's cost); the levels reach the callback in order, each after the one
+  // before.
+  std::shared_future<void> handed;
+  if (levels && on_level) {
+    for (size_t i = 0; i < levels->size(); ++i) {
+      const auto t1 = Clock::now();
+      collapse_in_passes(stages, options, (*levels)[i], max_error, r, state);
+      r.seconds_collapse += seconds_since(t1);
+      auto level = std::make_shared<DecimateReport>(r);
+      level->target_faces = (*levels)[i];
+      auto snap = std::make_shared<CollapseMesh::Snapshot>(arrays.take(
+          curves.constraints().face_label, curves.constraints().vertex_label, curves.constraints().face_seam));
+      handed = std::async(std::launch::async, [i, level, snap, before = handed, on_level]() {
+                 const auto t2 = Clock::now();
+                 Mesh out;
+                 CollapseMesh::build(std::move(*snap), out, *level);
+                 level->faces_after = out.n_faces();
+                 level->vertices_after = out.n_vertices();
+                 level->max_error_relative = level->diagonal > 0 ? level->max_error / level->diagonal : 0;
+                 level->seconds_output = seconds_since(t2);
+                 if (before.valid()) before.get();
+                 (*on_level)(i, out, *level);
+               }).share();
+    }
+  }
   const auto t1 = Clock::now();
-  collapse_in_passes(stages, options, r.target_faces, max_error, r);
-  r.seconds_collapse = seconds_since(t1);
-  const auto t2 = Clock::now();
-  arrays.write(mesh, curves.constraints().face_label, curves.constraints().vertex_label,
-               curves.constraints().face_seam, r);
-  r.faces_after = mesh.n_faces();
-  r.vertices_after = mesh.n_vertices();
-  r.max_error_relative = r.diagonal > 0 ? r.max_error / r.diagonal : 0;
-  r.seconds_output = seconds_since(t2);
+  collapse_in_passes(stages, options, r.target_faces, max_error, r, state);
+  r.seconds_collapse += seconds_since(t1);
+  finish(mesh, r);
+  if (handed.valid()) handed.get();  // rethrows what a level's build or callback threw
   return r;
 }
 
@@ -390,6 +431,50 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   std::vector<char> kept(r.vertices_before, 0);
   for (int32_t v : r.source_vertex) kept[static_cast<size_t>(v)] = 1;
   for (int32_t v : corners) r.corners_removed += !kept[static_cast<size_t>(v)];
+  return r;
+}
+
+// A chain's levels are one run's stops on its way down: the quadrics, the curves' records and the drift
+// limit go on from each level to the next. Under preserve, whose relaxation steps restart from a stage's
+// output, each level is a decimate() of the level before, its report composed with theirs.
+DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const std::vector<size_t>& targets,
+                              const LevelCallback& on_level) {
+  validate(options);
+  if (targets.empty()) throw OptionError("decimate_chain: no level to reach");
+  for (size_t i = 0; i < targets.size(); ++i) {
+    if (targets[i] == 0 || (i > 0 && targets[i] >= targets[i - 1])) {
+      throw OptionError("decimate_chain: level face counts must be positive and decreasing");
+    }
+  }
+  if (options.policy != BoundaryPolicy::kPreserve) {
+    DecimateOptions o = options;
+    o.target_faces = targets.back();
+    const std::vector<size_t> levels(targets.begin(), targets.end() - 1);
+    DecimateReport r = decimate_once(mesh, o, nullptr, &levels, &on_level);
+    on_level(targets.size() - 1, mesh, r);
+    return r;
+  }
+  DecimateReport r;
+  DecimateOptions o = options;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    o.target_faces = targets[i];
+    const DecimateReport next = decimate(mesh, o);
+    if (i == 0) {
+      r = next;
+    } else {
+      const size_t corners_removed = r.corners_removed;
+      append_stage(r, next);
+      r.target_faces = next.target_faces;
+      r.relaxation = std::max(r.relaxation, next.relaxation);
+      r.regions_merged += next.regions_merged;
+      r.corners_removed = corners_removed + next.corners_removed;
+    }
+    on_level(i, mesh, r);
+    // The next level's labels and seams are this one's output's.
+    o.face_labels = next.face_labels;
+    o.vertex_labels = next.vertex_labels;
+    o.seam_edges = next.seam_edges;
+  }
   return r;
 }
 

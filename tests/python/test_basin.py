@@ -294,5 +294,69 @@ class OptionTable(unittest.TestCase):
         self.assertFalse(np.array_equal(noisy, calm), "noise= changed nothing")
 
 
+def seamed_sheet(n=24):
+    """A sheet split at x = 1/2 into two UV islands, as a GPU buffer holds it: the seam's vertices twice, with
+    u = x on the left and u = x + 10 on the right."""
+    half = n // 2
+    V, UV, index = [], [], {}
+    for side in (0, 1):
+        for j in range(n + 1):
+            for i in range(half if side else 0, (n if side else half) + 1):
+                index[(side, i, j)] = len(V)
+                x, y = i / n, j / n
+                V.append((x, y, 0.04 * np.sin(5 * x) * np.cos(3 * y)))
+                UV.append((x + 10 * side, y))
+    F = []
+    for j in range(n):
+        for i in range(n):
+            s = 1 if i >= half else 0
+            a, b = index[(s, i, j)], index[(s, i + 1, j)]
+            c, d = index[(s, i + 1, j + 1)], index[(s, i, j + 1)]
+            F += [(a, b, c), (a, c, d)]
+    return np.array(V), np.array(F), np.array(UV, dtype=np.float32)
+
+
+class Textured(unittest.TestCase):
+    def check_islands(self, V2, F2, uv2):
+        for face in F2:
+            u = uv2[face, 0]
+            right = u > 5
+            self.assertTrue(right.all() or not right.any(), "a face spans both islands")
+            np.testing.assert_allclose(u - 10 * right, V2[face, 0], atol=2e-3)
+
+    def test_seams_are_kept_and_uvs_carried(self):
+        V, F, UV = seamed_sheet()
+        V2, F2, attrs, labels2, report = basin.decimate_textured(V, F, {"uv": UV}, ratio=0.1, keep_borders=False)
+        self.assertIsNone(labels2)
+        self.assertEqual(report["stop"], "target reached")
+        self.assertLessEqual(len(F2), int(np.ceil(0.1 * len(F))))
+        self.assertEqual(attrs["uv"].shape, (len(V2), 2))
+        self.assertGreater(report["seam_edges"], 0)
+        self.check_islands(V2, F2, attrs["uv"])
+        self.assertEqual(report["source_vertex"].shape, (len(V2),))
+        with self.assertRaisesRegex(basin.OptionError, "uv"):
+            basin.decimate_textured(V, F, {"uv": UV[:-1]})
+        bad = UV.copy()
+        bad[3, 0] = np.nan
+        with self.assertRaises(basin.MeshError):
+            basin.decimate_textured(V, F, {"uv": bad})
+
+    def test_lod_chain(self):
+        V, F, UV = seamed_sheet()
+        normals = np.tile(np.array([[0, 0, 1]], dtype=np.float32), (len(V), 1))
+        lods = basin.decimate_lods(V, F, [0.5, 0.25, 0.1], attributes={"uv": UV, "normal": normals},
+                                   keep_borders=False)
+        self.assertEqual(len(lods), 3)
+        counts = [len(F2) for _, F2, _, _, _ in lods]
+        self.assertTrue(counts[0] > counts[1] > counts[2], counts)
+        for V2, F2, attrs, _, _ in lods:
+            self.check_islands(V2, F2, attrs["uv"])
+            np.testing.assert_allclose(np.linalg.norm(attrs["normal"], axis=1), 1.0, atol=1e-5)
+        plain = basin.decimate_lods(V, F, [0.5, 0.1])
+        self.assertEqual(len(plain), 2)
+        with self.assertRaises(basin.OptionError):
+            basin.decimate_lods(V, F, [0.1, 0.5])
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=1)

@@ -226,6 +226,12 @@ std::string done_record(const Job& j, const FileResult& r, const Stamp& out) {
   return s.str();
 }
 
+/// The file that stands for `j`'s output: the output itself, or with --lods its deepest level (written last).
+std::string written_file(const BatchArgs& a, const Job& j) {
+  if (a.command != "segment" && !a.work.lods.empty()) return lod_path(j.output, a.work.lod_ratios().size() - 1);
+  return j.output;
+}
+
 /// True when `j`'s output is complete and up to date: its record matches the key and the output is the file
 /// the record describes. Fills in the summary from the record.
 bool up_to_date(const BatchArgs& a, Job& j) {
@@ -240,7 +246,7 @@ bool up_to_date(const BatchArgs& a, Job& j) {
   std::string error;
   FileResult r;
   if (!(rest >> recorded.size >> recorded.mtime_ns >> r.faces_in >> r.faces_out >> r.regions >> error)) return false;
-  const Stamp out = stamp(j.output);
+  const Stamp out = stamp(written_file(a, j));
   if (!out.exists || out.size != recorded.size || out.mtime_ns != recorded.mtime_ns) return false;
   r.error = std::strtod(error.c_str(), nullptr);
   j.result = r;
@@ -291,10 +297,11 @@ std::string work_one(const BatchArgs& a, const Job& j) {
     } else {
       r = a.work.run(j.input, j.output);
       message = "stop: " + r.stop;
+      if (!a.work.lods.empty()) message += ", " + std::to_string(a.work.lod_ratios().size()) + " LODs";
       if (r.regions > 0) message += ", " + std::to_string(r.regions) + " regions";
     }
     for (const std::string& w : r.warnings) message += "; warning: " + w;
-    write_file_atomic(done_path(a, j), done_record(j, r, stamp(j.output)));
+    write_file_atomic(done_path(a, j), done_record(j, r, stamp(written_file(a, j))));
     status = "ok";
   } catch (const std::bad_alloc&) {
     message = j.input + ": out of memory";

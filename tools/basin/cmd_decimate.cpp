@@ -10,6 +10,7 @@
 #include <memory>
 #include <unistd.h>
 
+#include "basin/attribute_transfer.hpp"
 #include "basin/decimate.hpp"
 #include "basin/error.hpp"
 #include "cli.hpp"
@@ -83,6 +84,47 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
   return j.dump(2) + "\n";
 }
 
+// --lods: every level written beside OUT (lod_path), with its labels where asked; the JSON is the deepest
+// level's report with a "lods" list of every level.
+int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& o, MaterialLabels& materials,
+                  double load_s, double segment_s, size_t wedges_in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<Lod> levels = a.work.run_lods(in, o, a.input, a.output, &materials);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (size_t i = 0; i < levels.size() && !a.write_labels.empty(); ++i) {
+    const std::vector<int32_t>& l = levels[i].report.face_labels;
+    write_labels(lod_path(a.write_labels, i), std::vector<int>(l.begin(), l.end()));
+  }
+  const Lod& deepest = levels.back();
+  if (!a.json.empty()) {
+    nlohmann::json j = nlohmann::json::parse(
+        report_json(deepest.report, o, a.input, load_s, segment_s, deepest.attributes, wedges_in));
+    nlohmann::json list = nlohmann::json::array();
+    for (size_t i = 0; i < levels.size(); ++i) {
+      const DecimateReport& r = levels[i].report;
+      list.push_back({{"file", lod_path(a.output, i)},
+                      {"target_faces", r.target_faces},
+                      {"faces", r.faces_after},
+                      {"vertices", r.vertices_after},
+                      {"max_error_relative", r.max_error_relative},
+                      {"stop", to_string(r.stop)}});
+    }
+    j["lods"] = list;
+    j["timings_s"]["lods"] = seconds;
+    write_file_atomic(a.json, j.dump(2) + "\n");
+  }
+  if (!a.quiet) {
+    std::cout << std::fixed << a.input << ": " << deepest.report.faces_before << " faces ->";
+    for (size_t i = 0; i < levels.size(); ++i) {
+      std::cout << (i ? ", " : " ") << levels[i].report.faces_after << " (" << lod_path(a.output, i) << ")";
+    }
+    std::cout << "; deepest stop: " << to_string(deepest.report.stop) << ", largest error " << std::setprecision(6)
+              << deepest.report.max_error_relative << " of the diagonal; " << std::setprecision(3) << seconds
+              << " s\n";
+  }
+  return kExitOk;
+}
+
 int run_decimate(const DecimateArgs& a) {
   DecimateOptions o = a.work.to_options();
   const SegmentOptions seg_options = a.work.seg.to_options();
@@ -120,6 +162,7 @@ int run_decimate(const DecimateArgs& a) {
     };
   }
   const size_t wedges_in = in.attributes.wedge_count();
+  if (!a.work.lods.empty()) return run_lod_chain(a, in, o, materials, load_s, segment_s, wedges_in);
   const DecimateReport r = decimate_loaded(in, o);
   a.work.save(in.mesh, r, a.output, &materials, &in);
   if (!a.write_labels.empty()) {

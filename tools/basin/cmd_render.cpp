@@ -11,7 +11,7 @@ namespace basin::cli {
 namespace {
 struct RenderArgs {
   std::string input, output, face_labels, view = "iso", shading = "flat", size = "800x600";
-  bool wireframe = false, boundaries = false, quiet = false;
+  bool wireframe = false, boundaries = false, quiet = false, untextured = false;
   LoadFlags load;
 };
 
@@ -37,6 +37,21 @@ int run_render(const RenderArgs& a) {
     ro.face_colours = &colours;
     if (a.boundaries) ro.lines.push_back({label_boundary_segments(in.mesh, labels), {0, 0, 0}, 2});
   }
+  // A textured mesh is drawn with its base colour textures (unless region colours are asked for).
+  FaceTextures textures;
+  if (colours.empty() && !a.untextured && in.attributes.channel("TEXCOORD_0")) {
+    std::vector<int32_t> materials = in.face_materials;
+    if (materials.empty()) materials.assign(in.mesh.n_faces(), 0);
+    textures = face_textures(in, materials);
+    for (const std::string& w : textures.warnings) {
+      if (!a.quiet) std::cerr << "basin: " << a.input << ": warning: " << w << "\n";
+    }
+    if (textures.any()) {
+      ro.attributes = &in.attributes;
+      ro.textures = &textures.textures;
+      ro.face_texture = &textures.face_texture;
+    }
+  }
   write_png(a.output, render(in.mesh, ro));
   if (!a.quiet) {
     std::cout << a.input << ": " << in.mesh.n_faces() << " faces, view " << a.view << ", " << ro.width << "x"
@@ -53,6 +68,8 @@ void add_render_command(CLI::App& app, std::function<int()>* run) {
   sub->add_option("--face-labels", args->face_labels, "One region id per face: one colour per region");
   sub->add_flag("--boundaries", args->boundaries, "With --face-labels: draw the region boundaries");
   sub->add_flag("--wireframe", args->wireframe, "Draw every edge, so the vertex layout shows");
+  sub->add_flag("--untextured", args->untextured,
+                "Draw a textured mesh (texture coordinates and a base colour texture) in plain grey");
   sub->add_option("--view", args->view, "iso (front-right-top corner), front, back, left, right, top, bottom")
       ->capture_default_str();
   sub->add_option("--shading", args->shading, "flat, smooth (across edges below 40 degrees), unlit")

@@ -5,6 +5,9 @@
 #include "basin/error.hpp"
 #include "volume_input.hpp"
 
+#include <cstdlib>
+#include <filesystem>
+
 namespace basin::cli {
 
 std::vector<Rgb> region_colours(const std::vector<int32_t>& labels) {
@@ -57,9 +60,49 @@ void DecimateWork::add_to(CLI::App& app) {
          "An input with 2+ materials (glTF, OBJ usemtl): auto keeps their boundaries besides the regions', "
          "materials keeps theirs alone (no segmentation), segmentation ignores them")
       ->capture_default_str();
+  app.add_option("--lods", lods,
+                 "A LOD chain in one run: ratios, decreasing (0.5,0.25,0.1); writes OUT's <stem>_LOD1.<ext>, "
+                 "_LOD2, ... instead of OUT");
   seg.add_to(app);
   crease.add_to(app);
   load.add_to(app);
+}
+
+std::vector<double> DecimateWork::lod_ratios() const {
+  std::vector<double> out;
+  if (lods.empty()) return out;
+  size_t at = 0;
+  while (at <= lods.size()) {
+    const size_t comma = std::min(lods.find(',', at), lods.size());
+    const std::string item = lods.substr(at, comma - at);
+    char* end = nullptr;
+    const double r = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !(r > 0 && r < 1) ||
+        (!out.empty() && !(r < out.back()))) {
+      throw UsageError("--lods needs decreasing ratios in (0, 1), comma-separated (e.g. 0.5,0.25,0.1), not '" +
+                       lods + "'");
+    }
+    out.push_back(r);
+    at = comma + 1;
+  }
+  return out;
+}
+
+std::string lod_path(const std::string& output, size_t level) {
+  const std::filesystem::path p(output);
+  const std::string name = p.stem().string() + "_LOD" + std::to_string(level + 1) + p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+std::vector<Lod> DecimateWork::run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
+                                        const std::string& output, MaterialLabels* materials) const {
+  const std::vector<double> ratios = lod_ratios();
+  for (size_t i = 0; i < ratios.size(); ++i) refuse_overwrite(input, lod_path(output, i));
+  std::vector<Lod> levels = decimate_lods(in.mesh, in.attributes, o, ratios);
+  for (size_t i = 0; i < levels.size(); ++i) {
+    save(levels[i].mesh, levels[i].report, lod_path(output, i), materials, &in, &levels[i].attributes);
+  }
+  return levels;
 }
 
 std::vector<int32_t> DecimateWork::labels_from(const Mesh& mesh, const Segmentation& s, size_t* regions) const {
@@ -79,6 +122,7 @@ void DecimateWork::finish_parse() {
 
 DecimateOptions DecimateWork::to_options() const {
   DecimateOptions o = values;
+  lod_ratios();  // a bad list fails before the file is read
   o.policy = preserve.empty() ? BoundaryPolicy::kNone : parse_boundary_policy(preserve);
   validate(o);
   crease.to_options();  // bad crease-merge flags fail before the file is read
@@ -90,7 +134,7 @@ DecimateOptions DecimateWork::to_options() const {
 }
 
 void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-                        MaterialLabels* materials, const LoadedMesh* in) const {
+                        MaterialLabels* materials, const LoadedMesh* in, const CornerAttributes* attributes) const {
   SaveOptions so;
   so.binary = binary;
   std::vector<Rgb> colours;
@@ -102,7 +146,7 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
   std::vector<int32_t> face_material;
   if (in) {
     // A textured asset's faces keep the materials they had, each the material of the input face it was.
-    if (!in->attributes.empty()) so.attributes = &in->attributes;
+    if (!in->attributes.empty()) so.attributes = attributes ? attributes : &in->attributes;
     if (in->gltf_assets) so.gltf_assets = in->gltf_assets.get();
     if (!in->material_libraries.empty()) so.material_libraries = &in->material_libraries;
     if (in->gltf_assets || !in->material_libraries.empty()) {
@@ -137,8 +181,13 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
     o.face_labels = labels_from(in.mesh, s, &r.regions);
   }
   o.face_labels = materials.combine(o.face_labels);
-  const DecimateReport d = decimate_loaded(in, o);
-  save(in.mesh, d, output, &materials, &in);
+  DecimateReport d;
+  if (!lods.empty()) {
+    d = run_lods(in, o, input, output, &materials).back().report;
+  } else {
+    d = decimate_loaded(in, o);
+    save(in.mesh, d, output, &materials, &in);
+  }
   r.faces_in = d.faces_before;
   r.faces_out = d.faces_after;
   r.error = d.max_error_relative;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "basin/attribute_transfer.hpp"
 #include "basin/decimate.hpp"
 #include "basin/decimate_options.hpp"
 #include "basin/io.hpp"
@@ -48,7 +49,11 @@ struct DecimateWork {
   SegmentFlags seg;
   CreaseMergeFlags crease;
   LoadFlags load;
+  std::string lods;  ///< --lods: ratios of a LOD chain, "0.5,0.25,0.1" (empty: one output)
   void add_to(CLI::App& app);
+  /// The --lods ratios (empty without the flag). Throws UsageError for a list that is not decreasing ratios
+  /// in (0, 1).
+  std::vector<double> lod_ratios() const;
   /// The labels to decimate with from a segmentation this command made: crease-merged unless turned off
   /// (CreaseMergeFlags). `regions` gets their count.
   std::vector<int32_t> labels_from(const Mesh& mesh, const Segmentation& s, size_t* regions) const;
@@ -63,7 +68,12 @@ struct DecimateWork {
   /// the attributes, and for glTF the input's materials, textures and images, each face with the material
   /// of the input face it was.
   void save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-            MaterialLabels* materials = nullptr, const LoadedMesh* in = nullptr) const;
+            MaterialLabels* materials = nullptr, const LoadedMesh* in = nullptr,
+            const CornerAttributes* attributes = nullptr) const;
+  /// With --lods: decimates `in` to every level in one run and writes each to lod_path(output, i). Returns
+  /// the levels (the last is the deepest).
+  std::vector<Lod> run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
+                            const std::string& output, MaterialLabels* materials) const;
   /// Loads `input`, segments it when segments(), decimates and writes `output`. Throws like the command.
   FileResult run(const std::string& input, const std::string& output) const;
 
@@ -80,6 +90,10 @@ struct DecimateWork {
 /// decimate() on a loaded mesh: with its attributes when it has them (seams kept, attributes carried into
 /// in.attributes), else positions only.
 DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options);
+
+/// Where LOD `level` (0 for the first) of a chain written as `output` goes: <stem>_LOD<level + 1>.<ext> beside
+/// it, the naming Unity and Unreal import as LOD groups.
+std::string lod_path(const std::string& output, size_t level);
 
 /// Colours one per face from region ids (region_colour).
 std::vector<Rgb> region_colours(const std::vector<int32_t>& labels);

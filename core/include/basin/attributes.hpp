@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "basin/mesh.hpp"
+
 namespace basin {
 
 enum class AttributeKind : uint8_t {
@@ -48,5 +50,27 @@ struct CornerAttributes {
     stride += width;
   }
 };
+
+/// Corner wedges per face of `arrays` (3 per face, in the arrays' corner order) as the corners of `mesh`, which
+/// from_arrays(arrays) built (`build` its report): the skipped faces' corners go, and each face's corners follow
+/// the face-vertex order the mesh gave it.
+std::vector<int32_t> corners_of_built_faces(const MeshArrays& arrays, const Mesh& mesh, const BuildReport& build,
+                                            const std::vector<int32_t>& corner_wedges);
+
+/// A mesh whose vertices carry their attributes, as index buffers hold them (glTF, the C API, numpy): one vertex
+/// per position and attribute row, so a seam's vertices come twice. Joins the vertices at identical positions
+/// (a seam becomes an interior edge) and makes each input vertex a wedge: `attributes` (its channels and
+/// stride set by the caller) gets `vertex_values` (stride per input vertex) as its rows and, per face of the
+/// returned arrays, the corners' wedges in `corner_wedges`. `welded_of`, if given, gets each input vertex's
+/// welded vertex. Faces keep their order and corners (some may become degenerate; from_arrays skips them).
+MeshArrays weld_split_vertices(const MeshArrays& split, const std::vector<float>& vertex_values,
+                               CornerAttributes& attributes, std::vector<int32_t>& corner_wedges,
+                               std::vector<int32_t>* welded_of = nullptr);
+
+/// The reverse: one vertex per distinct (vertex, wedge) pair of `mesh`, in the order the faces first use
+/// them, with its attribute row in `values`; `vertex_of`, if given, gets each split vertex's mesh vertex.
+/// Without attributes (empty) it is to_arrays(mesh), each vertex its own.
+MeshArrays split_vertices(const Mesh& mesh, const CornerAttributes& attributes, std::vector<float>& values,
+                          std::vector<int32_t>* vertex_of = nullptr);
 
 }  // namespace basin

@@ -78,6 +78,18 @@ struct LoadedMesh {
   std::vector<std::string> material_libraries;
 };
 
+/// An image file's bytes as they are encoded (PNG, JPEG, ...), and where it came from.
+struct EncodedImage {
+  std::string source;              ///< the file, or "<file>: image N" for an image inside a glTF
+  std::string mime;                ///< "image/png", "image/jpeg", ... ("" where unknown)
+  std::vector<unsigned char> bytes;  ///< empty: the material has no base colour texture, or it was not found
+};
+
+/// Per material of `in` (LoadedMesh::materials, in order): its base colour texture, the image glTF's
+/// baseColorTexture or an OBJ library's map_Kd names (the file read beside the library). Materials without
+/// one, and textures whose file is missing, get empty bytes.
+std::vector<EncodedImage> base_color_textures(const LoadedMesh& in);
+
 /// Extensions load_mesh accepts (lower case, without dot).
 std::vector<std::string> readable_formats();
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+
 #include "basin/attributes.hpp"
 #include "basin/decimate.hpp"
 #include "basin/mesh.hpp"
@@ -32,5 +33,18 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 /// from the input with the texture and colour seams alone (DecimateReport::hard_edges_given_up). Without
 /// attributes (empty) it is decimate() itself.
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options);
+
+/// One level of a LOD chain: its mesh, its attributes (empty when the input had none) and its report.
+struct Lod {
+  Mesh mesh;
+  CornerAttributes attributes;
+  DecimateReport report;
+};
+
+/// A LOD chain in one run (decimate_chain): one level per ratio (of the input's faces, decreasing, in (0, 1)),
+/// each continuing the collapses of the one before, with the attributes carried to every level as decimate()
+/// carries them. Throws as decimate_chain, and OptionError for ratios that are not decreasing in (0, 1).
+std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attributes, const DecimateOptions& options,
+                               const std::vector<double>& ratios);
 
 }  // namespace basin

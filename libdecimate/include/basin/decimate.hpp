@@ -177,6 +177,18 @@ struct DecimateReport {
 /// in magnitude; Cancelled if the progress callback says so.
 DecimateReport decimate(Mesh& mesh, const DecimateOptions& options = {});
 
+/// Called by decimate_chain with each level: its index, the mesh at that level and the report up to it.
+using LevelCallback = std::function<void(size_t level, const Mesh& mesh, const DecimateReport& report)>;
+
+/// Decimates `mesh` through each face count of `targets` (decreasing), handing each level's mesh to
+/// `on_level` as the run passes it: one run, each level continuing the collapses of the one before (nested
+/// LODs, in not much more time than the deepest level alone); `mesh` ends at the last level, and the report
+/// returned is the last level's. The options' ratio and target_faces are not used; the report's source_vertex
+/// and source_face name the input's vertices and faces at every level. Throws as decimate(), and OptionError
+/// for no targets or targets that are not positive and decreasing.
+DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const std::vector<size_t>& targets,
+                              const LevelCallback& on_level);
+
 const char* to_string(StopReason s);
 const char* to_string(Relaxation s);
 const char* to_string(Placement p);

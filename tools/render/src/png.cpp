@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <random>
 
@@ -49,25 +51,12 @@ void write_png(const std::string& path, const Image& image) {
 Image read_png(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError(IoError::Kind::kNotFound, path, "no such file");
-  png_image png;
-  std::memset(&png, 0, sizeof png);
-  png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&png, path.c_str())) {
-    const std::string why = png.message;
-    png_image_free(&png);
-    throw IoError(IoError::Kind::kParse, path, "not a readable PNG (" + why + ")");
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), "\x89PNG", 4) != 0) {
+    throw IoError(IoError::Kind::kParse, path, "not a readable PNG (no PNG signature)");
   }
-  png.format = PNG_FORMAT_RGB;
-  Image img;
-  img.width = static_cast<int>(png.width);
-  img.height = static_cast<int>(png.height);
-  img.rgb.resize(PNG_IMAGE_SIZE(png));
-  if (!png_image_finish_read(&png, nullptr, img.rgb.data(), 0, nullptr)) {
-    const std::string why = png.message;
-    png_image_free(&png);
-    throw IoError(IoError::Kind::kParse, path, "broken PNG (" + why + ")");
-  }
-  return img;
+  return decode_image(bytes, path);
 }
 
 }  // namespace basin

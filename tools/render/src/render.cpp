@@ -181,10 +181,31 @@ Image render(const Mesh& mesh, const RenderOptions& o) {
   const Vec3 light = unit_or_zero(cam.dir + cam.up * 0.45 - cam.right * 0.3);
   auto shade = [&](const Vec3& n) { return 0.25 + 0.75 * std::abs(OpenMesh::dot(n, light)); };
 
+  // Texture coordinates per corner, where there is a texture to sample.
+  const AttributeChannel* uv_channel = nullptr;
+  if (o.attributes && o.textures && o.face_texture && !o.attributes->empty()) {
+    if (o.attributes->corners.size() != 3 * mesh.n_faces() || o.face_texture->size() != mesh.n_faces()) {
+      throw MeshError("render: the texture attributes do not fit the mesh's faces");
+    }
+    uv_channel = o.attributes->channel("TEXCOORD_0");
+  }
   for (Mesh::FaceHandle f : mesh.faces()) {
     Vec3 s[3];
     int k = 0;
     for (Mesh::VertexHandle v : mesh.fv_range(f)) s[k++] = cam.project(mesh.point(v));
+    const Image* tex = nullptr;
+    float uv[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+    if (uv_channel) {
+      const int32_t t = (*o.face_texture)[f.idx()];
+      if (t >= 0 && static_cast<size_t>(t) < o.textures->size() && (*o.textures)[t].width > 0) {
+        tex = &(*o.textures)[t];
+        for (int c = 0; c < 3; ++c) {
+          const float* x = o.attributes->wedge(o.attributes->corners[3 * static_cast<size_t>(f.idx()) + c]);
+          uv[c][0] = x[uv_channel->offset];
+          uv[c][1] = x[uv_channel->offset + 1];
+        }
+      }
+    }
     const double area = (s[1][0] - s[0][0]) * (s[2][1] - s[0][1]) - (s[2][0] - s[0][0]) * (s[1][1] - s[0][1]);
     if (!(std::abs(area) > 1e-12)) continue;  // seen edge-on
     const Rgb base = o.face_colours ? (*o.face_colours)[f.idx()] : o.colour;
@@ -215,8 +236,18 @@ Image render(const Mesh& mesh, const RenderOptions& o) {
           const Vec3* cn = &corner_n[3 * f.idx()];
           lit = shade(unit_or_zero(cn[0] * w0 + cn[1] * w1 + cn[2] * w2));
         }
+        Rgb colour = base;
+        if (tex) {
+          const double u = w0 * uv[0][0] + w1 * uv[1][0] + w2 * uv[2][0];
+          const double v = w0 * uv[0][1] + w1 * uv[1][1] + w2 * uv[2][1];
+          auto wrap = [](double t, int n) {
+            const int i = static_cast<int>(std::floor((t - std::floor(t)) * n));
+            return std::min(std::max(i, 0), n - 1);
+          };
+          colour = tex->at(wrap(u, tex->width), wrap(v, tex->height));
+        }
         img.set(x, y,
-                {shade_channel(base[0], lit), shade_channel(base[1], lit), shade_channel(base[2], lit)});
+                {shade_channel(colour[0], lit), shade_channel(colour[1], lit), shade_channel(colour[2], lit)});
       }
     }
   }

@@ -66,6 +66,12 @@ struct RenderOptions {
   Rgb wire_colour{20, 20, 20};
   double wire_opacity = 0.55;
   std::vector<LineSet> lines;  ///< drawn after the wireframe
+  /// Texture mapping: where `attributes` has TEXCOORD_0 and a face's entry of `face_texture` (indexed by face
+  /// handle) names one of `textures`, the face's colour at each pixel is that image's texel at the
+  /// interpolated (u, v) (v down the image, as glTF has it; wrapped; nearest texel), shaded like any colour.
+  const CornerAttributes* attributes = nullptr;
+  const std::vector<Image>* textures = nullptr;
+  const std::vector<int32_t>* face_texture = nullptr;
   /// Points the view frames (with a 5% margin); when empty, the mesh's own vertices (a tight fit). Pass the
   /// same points (say, the input's vertices) to render several meshes at the same scale and place.
   std::vector<Vec3> frame_points;
@@ -90,5 +96,24 @@ void draw_text(Image& image, int x, int y, const std::string& text, Rgb colour, 
 void write_png(const std::string& path, const Image& image);
 /// Reads a PNG of any colour type as 8-bit RGB (alpha dropped). Throws IoError.
 Image read_png(const std::string& path);
+/// Decodes a PNG or JPEG from its bytes as 8-bit RGB; `what` names it in the IoError a bad image throws.
+Image decode_image(const std::vector<unsigned char>& bytes, const std::string& what);
+
+/// The base colour textures of a loaded mesh, decoded (base_color_textures), and each face's texture (its
+/// material's; -1 for none): what RenderOptions::textures and face_texture take. A texture that cannot be
+/// decoded is left out (its faces untextured) and named in `warnings`.
+struct FaceTextures {
+  std::vector<Image> textures;
+  std::vector<int32_t> face_texture;
+  std::vector<std::string> warnings;
+  bool any() const {
+    for (const Image& t : textures) {
+      if (t.width > 0) return true;
+    }
+    return false;
+  }
+};
+/// `face_materials` per face of the mesh drawn (the loaded mesh's own, or those of a decimated one).
+FaceTextures face_textures(const LoadedMesh& in, const std::vector<int32_t>& face_materials);
 
 }  // namespace basin

@@ -1,0 +1,155 @@
+// Textured decimation speed (issue 16): positions only, with UVs and normals (seams kept, attributes carried),
+// and a LOD chain (0.5, 0.25, 0.1) against its deepest level alone, on a generated irregular sphere with a UV
+// seam along a meridian; and meshoptimizer's meshopt_simplify on the same mesh with the seam's vertices split,
+// as a glTF holds it (it keeps seams where copies share a position), in the same binary.
+//
+// Read the ratios: Textured / Positions (the issue's bar: 1.5x), LodChain / Textured (1.3x).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+
+#include "basin/attribute_transfer.hpp"
+#include "basin/decimate.hpp"
+#include "basin/metrics.hpp"
+#include "bench_shapes.hpp"
+#include "peers.hpp"
+
+namespace {
+
+struct Textured {
+  basin::Mesh mesh;
+  basin::CornerAttributes attributes;
+};
+
+// The irregular sphere with radial normals and spherical texture coordinates (u from the longitude, v from the
+// latitude); faces across the meridian u = 0 take u + 1 at their corners west of it, so the meridian is a seam.
+const Textured& textured_sphere(int64_t faces) {
+  static std::map<int64_t, Textured> cache;
+  auto it = cache.find(faces);
+  if (it != cache.end()) return it->second;
+  Textured& t = cache[faces];
+  t.mesh = basin::bench::irregular_shape("sphere", faces);
+  basin::CornerAttributes& a = t.attributes;
+  a.add_channel("NORMAL", basin::AttributeKind::kNormal, 3);
+  a.add_channel("TEXCOORD_0", basin::AttributeKind::kTexcoord, 2);
+  constexpr double kPi = 3.14159265358979323846;
+  std::map<std::pair<int, int>, int32_t> wedge;  // (vertex, shifted) -> wedge
+  for (auto f : t.mesh.faces()) {
+    double u[3];
+    basin::Vec3 n[3];
+    int k = 0;
+    for (auto v : t.mesh.fv_range(f)) {
+      n[k] = t.mesh.point(v).normalized();
+      u[k] = std::atan2(n[k][1], n[k][0]) / (2 * kPi) + 0.5;
+      ++k;
+    }
+    const bool wraps = std::fabs(u[0] - u[1]) > 0.5 || std::fabs(u[1] - u[2]) > 0.5 || std::fabs(u[0] - u[2]) > 0.5;
+    k = 0;
+    for (auto v : t.mesh.fv_range(f)) {
+      const int shifted = wraps && u[k] < 0.5 ? 1 : 0;
+      const auto key = std::make_pair(v.idx(), shifted);
+      auto w = wedge.find(key);
+      if (w == wedge.end()) {
+        w = wedge.emplace(key, static_cast<int32_t>(a.wedge_count())).first;
+        const double vv = std::acos(std::max(-1.0, std::min(1.0, n[k][2]))) / kPi;
+        a.values.insert(a.values.end(), {static_cast<float>(n[k][0]), static_cast<float>(n[k][1]),
+                                         static_cast<float>(n[k][2]), static_cast<float>(u[k] + shifted),
+                                         static_cast<float>(vv)});
+      }
+      a.corners.push_back(w->second);
+      ++k;
+    }
+  }
+  return t;
+}
+
+void report(benchmark::State& state, const basin::Mesh& in, const basin::Mesh& out) {
+  basin::SampleOptions so;
+  so.samples = 100000;
+  state.counters["hausdorff"] = basin::mesh_distance(in, out, so).hausdorff;
+  state.counters["faces_out"] = static_cast<double>(out.n_faces());
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * in.n_faces()));
+}
+
+void BM_Positions(benchmark::State& state) {
+  const Textured& t = textured_sphere(state.range(0));
+  basin::Mesh out;
+  for (auto _ : state) {
+    state.PauseTiming();
+    out = t.mesh;
+    state.ResumeTiming();
+    basin::DecimateOptions o;
+    o.ratio = 0.1;
+    basin::decimate(out, o);
+  }
+  report(state, t.mesh, out);
+}
+
+void BM_Textured(benchmark::State& state) {
+  const Textured& t = textured_sphere(state.range(0));
+  basin::Mesh out;
+  basin::CornerAttributes attributes;
+  for (auto _ : state) {
+    state.PauseTiming();
+    out = t.mesh;
+    attributes = t.attributes;
+    state.ResumeTiming();
+    basin::DecimateOptions o;
+    o.ratio = 0.1;
+    basin::decimate(out, attributes, o);
+  }
+  report(state, t.mesh, out);
+  basin::SampleOptions so;
+  so.samples = 100000;
+  state.counters["uv_p95"] =
+      basin::attribute_error(t.mesh, t.attributes, out, attributes, "TEXCOORD_0", so).p95;
+}
+
+void BM_LodChain(benchmark::State& state) {
+  const Textured& t = textured_sphere(state.range(0));
+  std::vector<basin::Lod> lods;
+  for (auto _ : state) {
+    basin::DecimateOptions o;
+    lods = basin::decimate_lods(t.mesh, t.attributes, o, {0.5, 0.25, 0.1});
+  }
+  report(state, t.mesh, lods.back().mesh);
+}
+
+// meshopt_simplify on the split-vertex buffer (one vertex per wedge), to the same face count.
+void BM_MeshoptSplit(benchmark::State& state) {
+  const Textured& t = textured_sphere(state.range(0));
+  std::vector<float> positions;
+  std::vector<unsigned> index(t.attributes.corners.begin(), t.attributes.corners.end());
+  std::vector<basin::Vec3> at(t.attributes.wedge_count());
+  size_t k = 0;
+  for (auto f : t.mesh.faces()) {
+    for (auto v : t.mesh.fv_range(f)) at[static_cast<size_t>(t.attributes.corners[k++])] = t.mesh.point(v);
+  }
+  for (const basin::Vec3& p : at) {
+    for (int c = 0; c < 3; ++c) positions.push_back(static_cast<float>(p[c]));
+  }
+  const size_t target = static_cast<size_t>(std::ceil(0.1 * static_cast<double>(t.mesh.n_faces()))) * 3;
+  std::vector<unsigned> dst(index.size());
+  size_t n = 0;
+  for (auto _ : state) {
+    n = meshopt_simplify(dst.data(), index.data(), index.size(), positions.data(), at.size(), 3 * sizeof(float),
+                         target, 1.0f);
+    benchmark::DoNotOptimize(dst.data());
+  }
+  state.counters["faces_out"] = static_cast<double>(n / 3);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * t.mesh.n_faces()));
+}
+
+void Sizes(benchmark::internal::Benchmark* b) {
+  for (int64_t faces : {100000, 1000000}) b->Arg(faces);
+  b->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Positions)->Apply(Sizes);
+BENCHMARK(BM_Textured)->Apply(Sizes);
+BENCHMARK(BM_LodChain)->Apply(Sizes);
+BENCHMARK(BM_MeshoptSplit)->Apply(Sizes);
+BENCHMARK_MAIN();
