@@ -9,6 +9,7 @@
 #include <set>
 
 #include "basin/attribute_transfer.hpp"
+#include "basin/compare.hpp"
 #include "basin/decimate.hpp"
 #include "basin/error.hpp"
 #include "basin/io.hpp"
@@ -290,6 +291,33 @@ TEST(Attributes, ALodChainUnderPreserveKeepsItsRegions) {
       EXPECT_EQ(lod.report.face_labels[f.idx()], cy > 0.5 ? 1 : 0);
     }
   }
+}
+
+TEST(Attributes, CompareMeasuresTheAttributesOfEveryMethod) {
+  const Textured t = seamed_sheet(24);
+  CompareOptions co;
+  co.ratios = {0.2};
+  co.samples.samples = 20000;
+  co.face_labels.resize(t.mesh.n_faces());
+  for (auto f : t.mesh.faces()) {
+    double cy = 0;
+    for (auto v : t.mesh.fv_range(f)) cy += t.mesh.point(v)[1] / 3;
+    co.face_labels[f.idx()] = cy > 0.5 ? 1 : 0;
+  }
+  co.attributes = &t.attributes;
+  const Comparison c = compare_decimations(t.mesh, co);
+  ASSERT_EQ(c.runs.size(), 1u);
+  for (const MethodResult& m : c.runs[0].methods) {
+    SCOPED_TRACE(to_string(m.policy));
+    EXPECT_TRUE(m.has_uv_error);
+    EXPECT_FALSE(m.has_normal_error);
+    EXPECT_LT(m.uv_error.p95, 0.01);
+    ASSERT_EQ(m.attributes.corners.size(), 3 * m.mesh.n_faces());
+    expect_seam_kept(m.mesh, m.attributes);
+  }
+  const std::string md = comparison_markdown(c, "sheet");
+  EXPECT_NE(md.find("| method | UV error |"), std::string::npos);
+  EXPECT_NE(comparison_json(c, "sheet").find("\"uv_error\""), std::string::npos);
 }
 
 // ---- Real assets (../shared/assets) ----

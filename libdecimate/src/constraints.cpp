@@ -297,7 +297,8 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       for (auto e : mesh.ve_range(v)) on_feature = on_feature || sharp[e.idx()];
     }
     if (distinct < 2 && !on_feature) continue;
-    if (o.policy == BoundaryPolicy::kLock && face_policy) {
+    // Lock holds region boundaries still; a seam away from them moves along itself, as under any policy.
+    if (o.policy == BoundaryPolicy::kLock && face_policy && distinct >= 2) {
       kind = VertexKind::kLocked;
       continue;
     }

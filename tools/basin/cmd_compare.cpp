@@ -46,10 +46,23 @@ int run_compare(const CompareArgs& a) {
 
   Mesh mesh;
   std::string name;
+  LoadedMesh in;
+  FaceTextures textures;
   if (!a.input.empty()) {
     refuse_overwrite(a.input, a.out_dir);
-    mesh = load_input(a.input, a.load, a.quiet).mesh;
+    in = load_input(a.input, a.load, a.quiet);
+    mesh = in.mesh;
     name = a.input;
+    // A textured input: attributes carried and measured, pictures textured.
+    if (!in.attributes.empty()) {
+      co.attributes = &in.attributes;
+      if (in.attributes.channel("TEXCOORD_0")) {
+        std::vector<int32_t> materials = in.face_materials;
+        if (materials.empty()) materials.assign(mesh.n_faces(), 0);
+        textures = face_textures(in, materials);
+        if (textures.any()) files.textures = &textures;
+      }
+    }
   } else {
     // The built-in default, as `basin demo` makes it: irregular and rotated.
     ShapeOptions so;

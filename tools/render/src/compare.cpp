@@ -111,6 +111,7 @@ Comparison compare_decimations(const Mesh& input, const CompareOptions& o) {
   for (const Segment3& s : boundary) c.boundary_length += (s.b - s.a).norm();
   for (const Segment3& s : creases) c.crease_length += (s.b - s.a).norm();
 
+  const bool attributed = o.attributes && !o.attributes->empty();
   for (double ratio : o.ratios) {
     RatioResult run;
     run.ratio = ratio;
@@ -124,10 +125,25 @@ Comparison compare_decimations(const Mesh& input, const CompareOptions& o) {
       d.face_labels = c.face_labels;  // carried along by `none` too, so its output can be coloured
       d.placement = o.placement;
       const auto t0 = std::chrono::steady_clock::now();
-      m.report = decimate(m.mesh, d);
+      if (attributed) {
+        m.attributes = *o.attributes;
+        m.report = decimate(m.mesh, m.attributes, d);
+      } else {
+        m.report = decimate(m.mesh, d);
+      }
       m.seconds = seconds_since(t0);
       run.target_faces = m.report.target_faces;
       m.surface = compare_surfaces(input, m.mesh, o.samples);
+      if (attributed) {
+        for (const AttributeChannel& ch : o.attributes->channels) {
+          const bool uv = ch.kind == AttributeKind::kTexcoord && !m.has_uv_error;
+          const bool normal = ch.kind == AttributeKind::kNormal && !m.has_normal_error;
+          if (!uv && !normal) continue;
+          const AttributeError e = attribute_error(input, *o.attributes, m.mesh, m.attributes, ch.name, o.samples);
+          (uv ? m.uv_error : m.normal_error) = e;
+          (uv ? m.has_uv_error : m.has_normal_error) = true;
+        }
+      }
       const std::vector<Segment3> edges = mesh_edge_segments(m.mesh);
       m.boundary = boundary_keeping(boundary, edges, tol, spacing);
       m.creases = boundary_keeping(creases, edges, tol, spacing);
@@ -174,6 +190,21 @@ std::string comparison_markdown(const Comparison& c, const std::string& input_na
         << (c.crease_length > 0 ? fixed(m.creases.kept_fraction, 4) : "n/a") << " | " << fixed(m.seconds, 3)
         << " | " << to_string(m.report.stop) << " | ![" << to_string(m.policy) << "]("
         << method_picture_name(c, r, k) << ") |\n";
+    }
+    if (!run.methods.empty() && (run.methods[0].has_uv_error || run.methods[0].has_normal_error)) {
+      s << "\nAttributes, at samples of each output against the input's closest point (95th percentile / "
+           "mean / max): texture coordinates in texture widths, normals in unit-vector lengths.\n\n"
+        << "| method | UV error | normal error | seam edges | hard edges given up |\n|---|---|---|---|---|\n";
+      for (const MethodResult& m : run.methods) {
+        auto err = [](bool has, const AttributeError& e) {
+          return has ? fixed(e.p95, 4) + " / " + fixed(e.mean, 4) + " / " + fixed(e.max, 3) : std::string("n/a");
+        };
+        size_t sides = 0;
+        for (uint8_t b : m.report.seam_edges) sides += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
+        s << "| " << to_string(m.policy) << " | " << err(m.has_uv_error, m.uv_error) << " | "
+          << err(m.has_normal_error, m.normal_error) << " | " << sides / 2 << " | " << m.report.hard_edges_given_up
+          << " |\n";
+      }
     }
     for (const MethodResult& m : run.methods) {
       if (m.report.faces_after > run.target_faces) {
@@ -233,6 +264,13 @@ std::string comparison_json(const Comparison& c, const std::string& input_name) 
           {"normal_mean_deg", m.surface.normals.mean_deg},
           {"normal_p95_deg", m.surface.normals.p95_deg},
           {"normal_max_deg", m.surface.normals.max_deg},
+          {"uv_error", m.has_uv_error ? nlohmann::json{{"p95", m.uv_error.p95}, {"mean", m.uv_error.mean},
+                                                        {"max", m.uv_error.max}}
+                                      : nlohmann::json(nullptr)},
+          {"normal_error", m.has_normal_error ? nlohmann::json{{"p95", m.normal_error.p95},
+                                                                {"mean", m.normal_error.mean},
+                                                                {"max", m.normal_error.max}}
+                                              : nlohmann::json(nullptr)},
           {"boundary_kept", m.boundary.kept_fraction},
           {"boundary_hausdorff", number(m.boundary.hausdorff)},
           {"crease_kept", m.creases.kept_fraction},
@@ -297,7 +335,19 @@ void write_comparison(const Comparison& c, const Mesh& input, const std::string&
       const MethodResult& m = c.runs[r].methods[k];
       RenderOptions mo = ro;
       std::vector<Rgb> out_colours;
-      if (m.report.face_labels.size() == m.mesh.n_faces()) {
+      std::vector<int32_t> face_texture;
+      if (files.textures && files.textures->any() && !m.attributes.empty() &&
+          m.report.source_face.size() == m.mesh.n_faces()) {
+        // Textured: each face with the texture of the input face it was.
+        for (int32_t g : m.report.source_face) {
+          face_texture.push_back(static_cast<size_t>(g) < files.textures->face_texture.size()
+                                     ? files.textures->face_texture[static_cast<size_t>(g)]
+                                     : -1);
+        }
+        mo.attributes = &m.attributes;
+        mo.textures = &files.textures->textures;
+        mo.face_texture = &face_texture;
+      } else if (m.report.face_labels.size() == m.mesh.n_faces()) {
         out_colours = colours_of(m.report.face_labels);
         mo.face_colours = &out_colours;
       }

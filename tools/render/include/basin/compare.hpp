@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "basin/attribute_transfer.hpp"
 #include "basin/decimate.hpp"
 #include "basin/metrics.hpp"
 #include "basin/render.hpp"
@@ -30,6 +31,10 @@ struct CompareOptions {
   double boundary_spacing = 0.0005;   ///< spacing of the samples along boundaries, fraction of the diagonal
   double crease_angle_deg = 60;       ///< input edges sharper than this are the creases measured
   Placement placement = Placement::kOptimal;
+  /// The input's per-corner attributes (null or empty: none). With them every method decimates with the
+  /// seams kept and the attributes carried (basin/attribute_transfer.hpp), and the outputs' texture
+  /// coordinate and normal errors are measured (attribute_error).
+  const CornerAttributes* attributes = nullptr;
 };
 
 /// One decimation and its measurements.
@@ -41,6 +46,10 @@ struct MethodResult {
   BoundaryKeeping boundary;   ///< the input's region boundaries against the output's edges (absolute units)
   BoundaryKeeping creases;    ///< the input's creases against the output's edges (absolute units)
   double seconds = 0;         ///< decimation, wall clock
+  CornerAttributes attributes;  ///< the output's, with CompareOptions::attributes
+  /// With attributes: the error of the first texture coordinates and of the normals, where the input has them.
+  bool has_uv_error = false, has_normal_error = false;
+  AttributeError uv_error, normal_error;
 };
 
 struct RatioResult {
@@ -80,6 +89,9 @@ struct ReportFiles {
   int width = 640, height = 480;  ///< of each picture
   View view = View::kIso;
   LabelColours colours;  ///< null: a built-in palette
+  /// Textured pictures: the input's textures and each input face's (face_textures); the outputs' faces take
+  /// the texture of the input face they were. Null: region colours.
+  const FaceTextures* textures = nullptr;
 };
 
 /// Writes into `dir` (which must exist): report.md, report.json, segmentation.png (the input, one colour per
