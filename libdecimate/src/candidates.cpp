@@ -123,6 +123,18 @@ void CollapseCosts::build_curvature() {
   }
 }
 
+// Out of line: placements() runs for every candidate, this only for moves along a curve, and inlined here it
+// made the common path slower (bench/README.md, Textured assets).
+double CollapseCosts::weighted_curve_deviation(int32_t moving, int32_t target, EdgeKind ek) const {
+  const double raw = curves_.curve_deviation(moving, target, ek);
+  // A label boundary's deviation within the tolerance counts as it is; beyond, with its weight.
+  const double weight = curves_.is_feature_edge(moving, target) ? o_.crease_weight
+                        : curves_.is_seam_edge(moving, target)  ? o_.seam_weight
+                        : raw <= curve_tolerance_               ? std::min(1.0, o_.curve_weight)
+                                                                : o_.curve_weight;
+  return weight * raw;
+}
+
 int CollapseCosts::placements(int32_t a, int32_t b, CollapseOption* out, EdgeKind* kind_out, bool all) const {
   const VertexKind ka = curves_.kind(a), kb = curves_.kind(b);
   const EdgeKind ek = curves_.quick_edge_kind(a, b);
@@ -150,13 +162,7 @@ int CollapseCosts::placements(int32_t a, int32_t b, CollapseOption* out, EdgeKin
   auto add_curve_move = [&](Move m, int32_t moving, int32_t target) {
     add(m, mesh_.position(target));
     if (ek == EdgeKind::kInner || o_.curve_weight <= 0) return;
-    const double raw = curves_.curve_deviation(moving, target, ek);
-    // A label boundary's deviation within the tolerance counts as it is; beyond, with its weight.
-    const double weight = curves_.is_feature_edge(moving, target) ? o_.crease_weight
-                          : curves_.is_seam_edge(moving, target)  ? o_.seam_weight
-                          : raw <= curve_tolerance_               ? std::min(1.0, o_.curve_weight)
-                                                                  : o_.curve_weight;
-    const double dev = weight * raw;
+    const double dev = weighted_curve_deviation(moving, target, ek);
     CollapseOption& opt = out[n - 1];
     if (dev * dev > opt.error) {
       opt.error = dev * dev;

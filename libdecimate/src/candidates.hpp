@@ -51,6 +51,11 @@ class CollapseCosts {
   /// the cheapest (the global minimum of a positive definite quadric, and every option of an inner edge
   /// shares the bias and curvature factor), and the fallbacks are costed only if its collapse is refused.
   int placements(int32_t a, int32_t b, CollapseOption* out, EdgeKind* kind_out, bool all = false) const;
+  /// The deviation of a move along a curve of kind `ek`, times the weight of its kind of curve.
+#if defined(__GNUC__) || defined(__clang__)
+  __attribute__((noinline))
+#endif
+  double weighted_curve_deviation(int32_t moving, int32_t target, EdgeKind ek) const;
 
   /// `gone` collapses into `keep`: keep's quadric takes gone's planes, its curvature the larger.
   void merge(int32_t gone, int32_t keep) {

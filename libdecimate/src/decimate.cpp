@@ -155,9 +155,11 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
   const double max_error_sq = max_error * max_error;
   const size_t faces0 = s.mesh.live_faces();
   const size_t planned = faces0 > target ? faces0 - target : 1;
-  bool& error_stopped = state.error_stopped;
+  // Locals in the loop (a reference would be reloaded after every store it might alias), back in `state` at
+  // the end.
+  bool error_stopped = state.error_stopped;
   size_t window_scale = 1;  // grows while whole windows are refused
-  uint32_t& pass = state.pass;
+  uint32_t pass = state.pass;
   size_t next_progress = 4096;
   if (pass == 0) candidates.collect(max_error_sq, r.refused, error_stopped);
   while (s.mesh.live_faces() > target) {
@@ -204,6 +206,8 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
       window_scale *= 4;
     }
   }
+  state.pass = pass;
+  state.error_stopped = error_stopped;
   if (s.mesh.live_faces() <= target) {
     r.stop = StopReason::kTargetReached;
   } else {
