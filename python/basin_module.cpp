@@ -392,20 +392,13 @@ basin::AttributeKind kind_of(const std::string& name) {
   return basin::AttributeKind::kOther;
 }
 
-/// A split-vertex mesh (one vertex per position and attribute set) with its attributes, welded, ready to go.
-struct TexturedInput {
-  basin::Mesh mesh;
-  basin::CornerAttributes attributes;
-  std::vector<int32_t> split_of_welded;  ///< per welded vertex, the first input vertex at its position
-  size_t skipped = 0;
-};
-
-TexturedInput read_textured(const py::handle& v, const py::handle& f, const py::dict& attributes,
-                            const py::object& labels_in, basin::DecimateOptions& o) {
+/// A split-vertex mesh (one vertex per position and attribute set) with its attributes, joined, ready to go;
+/// per-face labels into `o`.
+basin::SplitMesh read_textured(const py::handle& v, const py::handle& f, const py::dict& attributes,
+                               const py::object& labels_in, basin::DecimateOptions& o) {
   basin::MeshArrays split = read_mesh(v, f);
   const size_t nv = split.vertex_count();
-  TexturedInput in;
-  basin::CornerAttributes& a = in.attributes;
+  basin::CornerAttributes a;
   std::vector<py::array_t<float, py::array::c_style | py::array::forcecast>> arrays;
   for (const auto& [key, value] : attributes) {
     const std::string name = py::str(key);
@@ -439,27 +432,14 @@ TexturedInput read_textured(const py::handle& v, const py::handle& f, const py::
     }
   }
   py::gil_scoped_release unlocked;
-  basin::MeshArrays welded = split;
-  std::vector<int32_t> corner_wedges, welded_of;
-  if (a.stride > 0) {
-    welded = basin::weld_split_vertices(split, values, a, corner_wedges, &welded_of);
-    in.split_of_welded.assign(welded.vertex_count(), -1);
-    for (size_t i = 0; i < welded_of.size(); ++i) {
-      int32_t& first = in.split_of_welded[static_cast<size_t>(welded_of[i])];
-      if (first < 0) first = static_cast<int32_t>(i);
-    }
-  }
-  basin::BuildReport build;
-  in.mesh = basin::from_arrays_with_faces(welded, build);
-  in.skipped = build.skipped_faces.size();
-  if (a.stride > 0) a.corners = basin::corners_of_built_faces(welded, in.mesh, build, corner_wedges);
-  if (!labels.empty()) o.face_labels = basin::values_of_added_faces(labels, build);
+  basin::SplitMesh in = basin::from_split_arrays(split, values, a);
+  if (!labels.empty()) o.face_labels = basin::values_of_added_faces(labels, in.build);
   return in;
 }
 
 /// (V2, F2, attributes2, labels2, report) of one decimated level, its vertices split where attributes part.
 py::tuple textured_out(const basin::Mesh& mesh, const basin::CornerAttributes& a, basin::DecimateReport r,
-                       const TexturedInput& in, bool labelled) {
+                       const basin::SplitMesh& in, bool labelled) {
   std::vector<float> values;
   std::vector<int32_t> vertex_of;
   basin::MeshArrays out = basin::split_vertices(mesh, a, values, &vertex_of);
@@ -478,12 +458,10 @@ py::tuple textured_out(const basin::Mesh& mesh, const basin::CornerAttributes& a
   std::vector<int32_t> source(nv);
   for (size_t i = 0; i < nv; ++i) {
     const int32_t w = r.source_vertex[static_cast<size_t>(vertex_of[i])];
-    source[i] = in.split_of_welded.empty() ? w : in.split_of_welded[static_cast<size_t>(w)];
+    source[i] = in.first_split_vertex.empty() ? w : in.first_split_vertex[static_cast<size_t>(w)];
   }
-  py::dict report = report_dict(r, in.skipped);
-  size_t sides = 0;
-  for (uint8_t b : r.seam_edges) sides += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
-  report["seam_edges"] = sides / 2;
+  py::dict report = report_dict(r, in.build.skipped_faces.size());
+  report["seam_edges"] = basin::seam_edge_count(r.seam_edges);
   report["hard_edges_given_up"] = r.hard_edges_given_up;
   report["source_vertex"] = labels_out(std::move(source));
   py::object labels_result = py::none();
@@ -497,7 +475,7 @@ py::tuple decimate_textured(const py::handle& v, const py::handle& f, const py::
   basin::DecimateOptions o;
   if (!labels_in.is_none()) o.policy = basin::BoundaryPolicy::kPreserve;
   apply_keywords("decimate_textured", basin::decimate_option_table(), options, o);
-  TexturedInput in = read_textured(v, f, attributes, labels_in, o);
+  basin::SplitMesh in = read_textured(v, f, attributes, labels_in, o);
   basin::DecimateReport r;
   {
     py::gil_scoped_release unlocked;
@@ -512,7 +490,7 @@ py::list decimate_lods(const py::handle& v, const py::handle& f, const std::vect
   if (!labels_in.is_none()) o.policy = basin::BoundaryPolicy::kPreserve;
   apply_keywords("decimate_lods", basin::decimate_option_table(), options, o);
   const py::dict attributes = attributes_in.is_none() ? py::dict() : py::dict(attributes_in);
-  TexturedInput in = read_textured(v, f, attributes, labels_in, o);
+  basin::SplitMesh in = read_textured(v, f, attributes, labels_in, o);
   std::vector<basin::Lod> lods;
   {
     py::gil_scoped_release unlocked;

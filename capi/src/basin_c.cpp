@@ -622,9 +622,7 @@ void fill_textured(const basin::Mesh& m, const basin::CornerAttributes& attribut
   result.mesh.report = c_report(r, skipped);
   result.attributes = attr;
   result.attribute_width = static_cast<size_t>(attributes.stride);
-  size_t sides = 0;
-  for (uint8_t b : r.seam_edges) sides += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
-  result.seam_edges = sides / 2;
+  result.seam_edges = basin::seam_edge_count(r.seam_edges);
   result.hard_edges_given_up = r.hard_edges_given_up;
 }
 
@@ -645,32 +643,23 @@ void decimate_textured(const basin_mesh* mesh, const basin_attribute* attributes
   basin::DecimateOptions d = decimate_options(o);
   const basin::MeshArrays split = read_mesh(mesh);
   std::vector<float> values;
-  basin::CornerAttributes a = read_attributes(mesh, attributes, attribute_count, values);
-  basin::MeshArrays arrays = split;
-  std::vector<int32_t> corner_wedges, welded_of, split_of_welded;
-  if (a.stride > 0) {
-    arrays = basin::weld_split_vertices(split, values, a, corner_wedges, &welded_of);
-    split_of_welded.assign(arrays.vertex_count(), -1);
-    for (size_t i = 0; i < welded_of.size(); ++i) {
-      if (split_of_welded[static_cast<size_t>(welded_of[i])] < 0) split_of_welded[static_cast<size_t>(welded_of[i])] = static_cast<int32_t>(i);
-    }
-  }
-  basin::BuildReport build;
-  basin::Mesh m = basin::from_arrays_with_faces(arrays, build);
-  if (a.stride > 0) a.corners = basin::corners_of_built_faces(arrays, m, build, corner_wedges);
+  const basin::CornerAttributes channels = read_attributes(mesh, attributes, attribute_count, values);
+  basin::SplitMesh in = basin::from_split_arrays(split, values, channels);
   if (face_labels != nullptr) {
-    d.face_labels = basin::values_of_added_faces(std::vector<int32_t>(face_labels, face_labels + arrays.face_count()), build);
+    d.face_labels =
+        basin::values_of_added_faces(std::vector<int32_t>(face_labels, face_labels + split.face_count()), in.build);
   }
   Buffers buffers(alloc);
-  const size_t skipped = build.skipped_faces.size();
+  const size_t skipped = in.build.skipped_faces.size();
   if (ratios.empty()) {
-    const basin::DecimateReport r = basin::decimate(m, a, d);
-    fill_textured(m, a, r, split_of_welded, mesh->position_type, skipped, buffers, alloc, results[0]);
+    const basin::DecimateReport r = basin::decimate(in.mesh, in.attributes, d);
+    fill_textured(in.mesh, in.attributes, r, in.first_split_vertex, mesh->position_type, skipped, buffers, alloc,
+                  results[0]);
   } else {
-    const std::vector<basin::Lod> lods = basin::decimate_lods(m, a, d, ratios);
+    const std::vector<basin::Lod> lods = basin::decimate_lods(in.mesh, in.attributes, d, ratios);
     for (size_t i = 0; i < lods.size(); ++i) {
-      fill_textured(lods[i].mesh, lods[i].attributes, lods[i].report, split_of_welded, mesh->position_type, skipped,
-                    buffers, alloc, results[i]);
+      fill_textured(lods[i].mesh, lods[i].attributes, lods[i].report, in.first_split_vertex, mesh->position_type,
+                    skipped, buffers, alloc, results[i]);
     }
   }
   buffers.release();

@@ -46,39 +46,49 @@ struct PositionHash {
 
 }  // namespace
 
-MeshArrays weld_split_vertices(const MeshArrays& split, const std::vector<float>& vertex_values,
-                               CornerAttributes& attributes, std::vector<int32_t>& corner_wedges,
-                               std::vector<int32_t>* welded_of) {
-  const size_t nv = split.vertex_count();
-  if (attributes.stride <= 0 || vertex_values.size() != nv * static_cast<size_t>(attributes.stride)) {
-    throw MeshError("attributes: " + std::to_string(vertex_values.size()) + " values for " + std::to_string(nv) +
-                    " vertices of " + std::to_string(attributes.stride));
+SplitMesh from_split_arrays(const MeshArrays& split, const std::vector<float>& vertex_values,
+                            const CornerAttributes& channels) {
+  SplitMesh out;
+  if (channels.stride <= 0) {
+    out.mesh = from_arrays_with_faces(split, out.build);
+    return out;
   }
-  MeshArrays out;
+  const size_t nv = split.vertex_count();
+  if (vertex_values.size() != nv * static_cast<size_t>(channels.stride)) {
+    throw MeshError("attributes: " + std::to_string(vertex_values.size()) + " values for " + std::to_string(nv) +
+                    " vertices of " + std::to_string(channels.stride));
+  }
+  MeshArrays welded;
   std::vector<int32_t> remap(nv, -1);
   std::unordered_map<PositionKey, int32_t, PositionHash> seen;
   seen.reserve(nv);
   for (size_t i = 0; i < nv; ++i) {
     const PositionKey k{split.positions[3 * i] + 0.0, split.positions[3 * i + 1] + 0.0,
                         split.positions[3 * i + 2] + 0.0};
-    const auto it = seen.emplace(k, static_cast<int32_t>(out.vertex_count()));
-    if (it.second) out.positions.insert(out.positions.end(), {k.x, k.y, k.z});
+    const auto it = seen.emplace(k, static_cast<int32_t>(welded.vertex_count()));
+    if (it.second) {
+      welded.positions.insert(welded.positions.end(), {k.x, k.y, k.z});
+      out.first_split_vertex.push_back(static_cast<int32_t>(i));
+    }
     remap[i] = it.first->second;
   }
-  out.triangles.resize(split.triangles.size());
-  corner_wedges.resize(split.triangles.size());
+  // Each corner's wedge is the input vertex it named.
+  std::vector<int32_t> corner_wedges(split.triangles.size());
+  welded.triangles.resize(split.triangles.size());
   for (size_t c = 0; c < split.triangles.size(); ++c) {
     const int32_t v = split.triangles[c];
     if (v < 0 || static_cast<size_t>(v) >= nv) {
       throw MeshError("face " + std::to_string(c / 3) + " uses vertex index " + std::to_string(v) +
                       ", out of range");
     }
-    out.triangles[c] = remap[static_cast<size_t>(v)];
+    welded.triangles[c] = remap[static_cast<size_t>(v)];
     corner_wedges[c] = v;
   }
-  attributes.values = vertex_values;
-  attributes.corners.clear();
-  if (welded_of) *welded_of = std::move(remap);
+  out.mesh = from_arrays_with_faces(welded, out.build);
+  out.attributes.channels = channels.channels;
+  out.attributes.stride = channels.stride;
+  out.attributes.values = vertex_values;
+  out.attributes.corners = corners_of_built_faces(welded, out.mesh, out.build, corner_wedges);
   return out;
 }
 

@@ -337,13 +337,26 @@ std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, bool 
   return seams;
 }
 
-size_t edges_of(const std::vector<uint8_t>& seams) {
-  size_t n = 0;
-  for (uint8_t b : seams) n += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
-  return n / 2;  // each seam edge is seen from both its faces
+/// The seams of `attributes` (with or without the hard edges) joined with the caller's own seam bits; throws
+/// OptionError for the caller's bits or attributes not fitting the mesh.
+std::vector<uint8_t> seams_with_given(const Mesh& mesh, const CornerAttributes& attributes,
+                                      const DecimateOptions& options, bool hard_edges) {
+  if (!options.seam_edges.empty() && options.seam_edges.size() != mesh.n_faces()) {
+    throw OptionError("seam edges: " + std::to_string(options.seam_edges.size()) + " face masks for " +
+                      std::to_string(mesh.n_faces()) + " faces");
+  }
+  std::vector<uint8_t> seams = seams_of(mesh, attributes, hard_edges);
+  for (size_t f = 0; f < options.seam_edges.size(); ++f) seams[f] |= options.seam_edges[f];
+  return seams;
 }
 
 }  // namespace
+
+size_t seam_edge_count(const std::vector<uint8_t>& seams) {
+  size_t n = 0;
+  for (uint8_t b : seams) n += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
+  return n / 2;
+}
 
 std::vector<uint8_t> seam_edges_of(const Mesh& mesh, const CornerAttributes& a) { return seams_of(mesh, a, true); }
 
@@ -550,21 +563,13 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options) {
   if (attributes.empty()) return decimate(mesh, options);
-  if (!options.seam_edges.empty() && options.seam_edges.size() != mesh.n_faces()) {
-    throw OptionError("seam edges: " + std::to_string(options.seam_edges.size()) + " face masks for " +
-                      std::to_string(mesh.n_faces()) + " faces");
-  }
-  auto with_given = [&options](std::vector<uint8_t> seams) {
-    for (size_t f = 0; f < options.seam_edges.size(); ++f) seams[f] |= options.seam_edges[f];
-    return seams;
-  };
   const Mesh input = mesh;
   DecimateOptions o = options;
-  o.seam_edges = with_given(seam_edges_of(mesh, attributes));
+  o.seam_edges = seams_with_given(mesh, attributes, options, true);
   DecimateReport r = decimate(mesh, o);
   if (r.stop == StopReason::kNoLegalCollapse && r.faces_after > r.target_faces) {
-    std::vector<uint8_t> texture_seams = with_given(seams_of(input, attributes, false));
-    const size_t given_up = edges_of(o.seam_edges) - edges_of(texture_seams);
+    std::vector<uint8_t> texture_seams = seams_with_given(input, attributes, options, false);
+    const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
     if (given_up > 0) {
       mesh = input;
       o.seam_edges = std::move(texture_seams);
@@ -572,8 +577,7 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
       r.hard_edges_given_up = given_up;
     }
   }
-  check_fits(input, attributes, "attributes");
-  const InputSide side(input, attributes, o.seam_edges);
+  const InputSide side(input, attributes, o.seam_edges);  // (the attributes fit: seams_with_given checked)
   attributes = transfer_from(side, mesh, r, options.threads);
   return r;
 }
@@ -593,17 +597,8 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     if (targets[i] >= targets[i - 1]) throw OptionError("LODs: two ratios give the same face count");
   }
   const bool attributed = !attributes.empty();
-  if (attributed && !options.seam_edges.empty() && options.seam_edges.size() != mesh.n_faces()) {
-    throw OptionError("seam edges: " + std::to_string(options.seam_edges.size()) + " face masks for " +
-                      std::to_string(mesh.n_faces()) + " faces");
-  }
-  auto with_given = [&options](std::vector<uint8_t> seams) {
-    for (size_t f = 0; f < options.seam_edges.size(); ++f) seams[f] |= options.seam_edges[f];
-    return seams;
-  };
   DecimateOptions o = options;
-  if (attributed) o.seam_edges = with_given(seam_edges_of(mesh, attributes));
-  if (attributed) check_fits(mesh, attributes, "attributes");
+  if (attributed) o.seam_edges = seams_with_given(mesh, attributes, options, true);
   std::vector<Lod> out;
   // Each level's attributes are carried in its callback, which runs beside the collapses of the next level.
   auto run = [&]() {
@@ -624,8 +619,8 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
   // runs again with the texture seams alone.
   const DecimateReport& last = out.back().report;
   if (attributed && last.stop == StopReason::kNoLegalCollapse && last.faces_after > last.target_faces) {
-    std::vector<uint8_t> texture_seams = with_given(seams_of(mesh, attributes, false));
-    const size_t given_up = edges_of(o.seam_edges) - edges_of(texture_seams);
+    std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, options, false);
+    const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
     if (given_up > 0) {
       o.seam_edges = std::move(texture_seams);
       run();

@@ -57,11 +57,9 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
   if (!attributes.empty()) {
     json names = json::array();
     for (const AttributeChannel& c : attributes.channels) names.push_back(c.name);
-    size_t seams = 0;
-    for (uint8_t b : r.seam_edges) seams += (b & 1) + ((b >> 1) & 1) + ((b >> 2) & 1);
     j["attributes"] = {{"channels", names},
                        {"wedges", {{"before", wedges_in}, {"after", attributes.wedge_count()}}},
-                       {"seam_edges_after", seams / 2},
+                       {"seam_edges_after", seam_edge_count(r.seam_edges)},
                        {"hard_edges_given_up", r.hard_edges_given_up}};
   }
   if (o.policy == BoundaryPolicy::kPreserve) {

@@ -57,15 +57,24 @@ struct CornerAttributes {
 std::vector<int32_t> corners_of_built_faces(const MeshArrays& arrays, const Mesh& mesh, const BuildReport& build,
                                             const std::vector<int32_t>& corner_wedges);
 
-/// A mesh whose vertices carry their attributes, as index buffers hold them (glTF, the C API, numpy): one vertex
-/// per position and attribute row, so a seam's vertices come twice. Joins the vertices at identical positions
-/// (a seam becomes an interior edge) and makes each input vertex a wedge: `attributes` (its channels and
-/// stride set by the caller) gets `vertex_values` (stride per input vertex) as its rows and, per face of the
-/// returned arrays, the corners' wedges in `corner_wedges`. `welded_of`, if given, gets each input vertex's
-/// welded vertex. Faces keep their order and corners (some may become degenerate; from_arrays skips them).
-MeshArrays weld_split_vertices(const MeshArrays& split, const std::vector<float>& vertex_values,
-                               CornerAttributes& attributes, std::vector<int32_t>& corner_wedges,
-                               std::vector<int32_t>* welded_of = nullptr);
+/// A mesh whose vertices carry their attributes, as index buffers hold them (glTF, the C API, numpy), joined
+/// into a basin::Mesh with wedges.
+struct SplitMesh {
+  Mesh mesh;
+  /// A wedge per input vertex (its row of the values), a wedge per corner of `mesh`; empty without channels.
+  CornerAttributes attributes;
+  BuildReport build;  ///< from_arrays_with_faces's, over the input's faces in their order
+  /// Per mesh vertex, the first input vertex at its position (empty without channels: the same vertices).
+  std::vector<int32_t> first_split_vertex;
+};
+
+/// Builds the mesh of `split`, whose vertices come once per position and attribute row (a seam's twice), with
+/// `vertex_values` (channels.stride per input vertex): the vertices at identical positions are joined, so a
+/// seam is an interior edge, and each input vertex becomes a wedge. `channels` gives the channels and stride
+/// (its values and corners are not read); without channels the vertices are not joined. Throws MeshError as
+/// from_arrays_with_faces, and for values that do not fit.
+SplitMesh from_split_arrays(const MeshArrays& split, const std::vector<float>& vertex_values,
+                            const CornerAttributes& channels);
 
 /// The reverse: one vertex per distinct (vertex, wedge) pair of `mesh`, in the order the faces first use
 /// them, with its attribute row in `values`; `vertex_of`, if given, gets each split vertex's mesh vertex.

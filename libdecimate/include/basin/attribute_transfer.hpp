@@ -18,6 +18,10 @@ namespace basin {
 /// not fit the mesh (corners not 3 per face, a wedge index out of range).
 std::vector<uint8_t> seam_edges_of(const Mesh& mesh, const CornerAttributes& attributes);
 
+/// The seam edges a face mask of seam bits (seam_edges_of, DecimateReport::seam_edges) marks: each is seen
+/// from both its faces.
+size_t seam_edge_count(const std::vector<uint8_t>& seam_edges);
+
 /// The attributes of `output`, the decimated `input` (`report` is its DecimateReport, with source_face and,
 /// where the input had seams, seam_edges). Each corner's values are those of the input surface's closest
 /// point to it, searched from the face the output face was, across edges that are not seams, so a corner

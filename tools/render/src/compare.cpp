@@ -199,10 +199,8 @@ std::string comparison_markdown(const Comparison& c, const std::string& input_na
         auto err = [](bool has, const AttributeError& e) {
           return has ? fixed(e.p95, 4) + " / " + fixed(e.mean, 4) + " / " + fixed(e.max, 3) : std::string("n/a");
         };
-        size_t sides = 0;
-        for (uint8_t b : m.report.seam_edges) sides += (b & 1u) + ((b >> 1) & 1u) + ((b >> 2) & 1u);
         s << "| " << to_string(m.policy) << " | " << err(m.has_uv_error, m.uv_error) << " | "
-          << err(m.has_normal_error, m.normal_error) << " | " << sides / 2 << " | " << m.report.hard_edges_given_up
+          << err(m.has_normal_error, m.normal_error) << " | " << seam_edge_count(m.report.seam_edges) << " | " << m.report.hard_edges_given_up
           << " |\n";
       }
     }
