@@ -151,6 +151,24 @@ TEST(FuzzRegression, PlyUnknownKeywordAndTypeAreRefused) {
   expect_parse_error(d.file("count.ply"));
 }
 
+// The load fuzzer once found a colour of 1e90 (a uchar property, written as text): finite as a double, infinite
+// as the float an attribute holds. It is refused, naming the vertex.
+TEST(FuzzRegression, PlyAttributeBeyondAFloatIsRefused) {
+  TempDir d;
+  write_text(d.file("huge.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\n"
+             "property list uchar int vertex_indices\nend_header\n0 0 0 1 2 3\n1 0 0 4 5 6\n"
+             "0 1 0 7 8 1e90\n3 0 1 2\n");
+  try {
+    (void)load_mesh(d.file("huge.ply"));
+    ADD_FAILURE() << "loaded";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.kind(), IoError::Kind::kBadCoordinates);
+    EXPECT_NE(std::string(e.what()).find("vertex 2"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FuzzRegression, PlyListCountBeyondTheFileIsRefused) {
   TempDir d;
   const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"

@@ -249,6 +249,8 @@ class Reader {
             fail(Kind::kBadCoordinates, label + " element " + std::to_string(i) + " is not a number or infinite");
           }
         }
+        // Written as floats below: a transformed value beyond a float's range (normals and tangents are made
+        // unit length first) would be infinite.
         if (ch.kind == AttributeKind::kNormal || ch.kind == AttributeKind::kTangent) {
           double y[3];
           for (int r = 0; r < 3; ++r) {
@@ -259,7 +261,12 @@ class Reader {
           for (int r = 0; r < 3; ++r) x[r] = len > 0 ? y[r] / len : y[r];
         }
         float* out = row0 + i * stride;
-        for (int k = 0; k < ch.width; ++k) out[k] = static_cast<float>(x[k]);
+        for (int k = 0; k < ch.width; ++k) {
+          out[k] = static_cast<float>(x[k]);
+          if (!std::isfinite(out[k])) {
+            fail(Kind::kBadCoordinates, label + " element " + std::to_string(i) + " is beyond a float's range");
+          }
+        }
       }
     }
     return first;

@@ -183,7 +183,10 @@ class ObjParser {
       if (r.ec != std::errc() || !at_token_end(r.ptr, e)) {
         fail(Kind::kParse, std::string(what) + " cannot be read ('" + token_at(s, e) + "')");
       }
-      if (!std::isfinite(x)) fail(Kind::kBadCoordinates, std::string(what) + " has a NaN or infinite value");
+      // Attributes are floats: a value beyond a float's range is as unusable as a NaN.
+      if (!std::isfinite(static_cast<float>(x))) {
+        fail(Kind::kBadCoordinates, std::string(what) + " has a NaN or infinite value, or one beyond a float's range");
+      }
       if (k < min) out.push_back(static_cast<float>(x));
       s = r.ptr;
     }

@@ -349,9 +349,12 @@ class PlyParser {
             if (xyz[c] == static_cast<int>(k)) x[c] = v;
           }
           if (slot[k] >= 0) {
-            if (!std::isfinite(v)) fail_body(Kind::kBadCoordinates, e, row, p.name + " is NaN or infinite");
-            attr.values[static_cast<size_t>(row) * stride + static_cast<size_t>(slot[k])] =
-                static_cast<float>(v * scale[k]);
+            // Attributes are floats: a value beyond a float's range is as unusable as a NaN.
+            const float f = static_cast<float>(v * scale[k]);
+            if (!std::isfinite(f)) {
+              fail_body(Kind::kBadCoordinates, e, row, p.name + " is NaN, infinite or beyond a float's range");
+            }
+            attr.values[static_cast<size_t>(row) * stride + static_cast<size_t>(slot[k])] = f;
           }
           continue;
         }
