@@ -75,21 +75,24 @@ void report(benchmark::State& state, const basin::Mesh& in, const basin::Mesh& o
 void BM_Positions(benchmark::State& state) {
   const Textured& t = textured_sphere(state.range(0));
   basin::Mesh out;
+  double collapse_seconds = 0;
   for (auto _ : state) {
     state.PauseTiming();
     out = t.mesh;
     state.ResumeTiming();
     basin::DecimateOptions o;
     o.ratio = 0.1;
-    basin::decimate(out, o);
+    collapse_seconds += basin::decimate(out, o).seconds();
   }
   report(state, t.mesh, out);
+  state.counters["decimate_s"] = collapse_seconds / static_cast<double>(state.iterations());
 }
 
 void BM_Textured(benchmark::State& state) {
   const Textured& t = textured_sphere(state.range(0));
   basin::Mesh out;
   basin::CornerAttributes attributes;
+  double collapse_seconds = 0;
   for (auto _ : state) {
     state.PauseTiming();
     out = t.mesh;
@@ -97,9 +100,11 @@ void BM_Textured(benchmark::State& state) {
     state.ResumeTiming();
     basin::DecimateOptions o;
     o.ratio = 0.1;
-    basin::decimate(out, attributes, o);
+    collapse_seconds += basin::decimate(out, attributes, o).seconds();
   }
   report(state, t.mesh, out);
+  // The decimation itself; the rest of the time is carrying the attributes to the output.
+  state.counters["decimate_s"] = collapse_seconds / static_cast<double>(state.iterations());
   basin::SampleOptions so;
   so.samples = 100000;
   state.counters["uv_p95"] =

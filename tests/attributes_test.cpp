@@ -239,6 +239,70 @@ TEST(Attributes, AttributeErrorMeasuresTheTextureMapping) {
   EXPECT_THROW(attribute_error(input.mesh, input.attributes, t.mesh, t.attributes, "NORMAL", so), OptionError);
 }
 
+// A flat square whose texture mapping is stretched near x = 1/2 (u = x + 0.1 tanh((x - 1/2) / 0.05)): the
+// surface gives every collapse the same cost, so only the texture coordinates' error (Hoppe's appearance
+// quadric, DecimateOptions::uv_weight) can keep the vertices where the mapping bends.
+TEST(Attributes, TheUvWeightKeepsVerticesWhereTheMappingBends) {
+  const int n = 48;
+  MeshArrays a;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      a.positions.insert(a.positions.end(), {static_cast<double>(i) / n, static_cast<double>(j) / n, 0.0});
+    }
+  }
+  auto id = [n](int i, int j) { return static_cast<int32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      a.triangles.insert(a.triangles.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      a.triangles.insert(a.triangles.end(), {id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  const Mesh mesh = from_arrays(a);
+  CornerAttributes uv;
+  uv.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+  for (auto v : mesh.vertices()) {
+    const Vec3 p = mesh.point(v);
+    uv.values.push_back(static_cast<float>(p[0] + 0.1 * std::tanh((p[0] - 0.5) / 0.05)));
+    uv.values.push_back(static_cast<float>(p[1]));
+  }
+  for (auto f : mesh.faces()) {
+    for (auto v : mesh.fv_range(f)) uv.corners.push_back(v.idx());
+  }
+  SampleOptions so;
+  so.samples = 20000;
+  auto uv_error = [&](double weight) {
+    Mesh m = mesh;
+    CornerAttributes out = uv;
+    DecimateOptions o;
+    o.ratio = 0.1;
+    o.keep_borders = false;
+    o.uv_weight = weight;
+    const DecimateReport r = decimate(m, out, o);
+    EXPECT_EQ(r.stop, StopReason::kTargetReached);
+    return attribute_error(mesh, uv, m, out, "TEXCOORD_0", so).mean;
+  };
+  const double without = uv_error(0.0), with = uv_error(1.0);
+  EXPECT_LT(with, 0.25 * without) << "UV error " << with << " with the weight, " << without << " without";
+}
+
+TEST(Attributes, CornerValuesThatDoNotFitAreRefused) {
+  Textured t = seamed_sheet(4);
+  DecimateOptions o;
+  o.corner_value_width = 2;
+  o.corner_values.assign(3 * t.mesh.n_faces() * 2 - 1, 0.0f);
+  Mesh m = t.mesh;
+  EXPECT_THROW(decimate(m, o), OptionError);
+  o.corner_values.assign(3 * t.mesh.n_faces() * 2, 0.0f);
+  o.corner_values[5] = std::nanf("");
+  EXPECT_THROW(decimate(m, o), OptionError);
+  o.corner_value_width = 17;
+  o.corner_values.assign(3 * t.mesh.n_faces() * 17, 0.0f);
+  EXPECT_THROW(decimate(m, o), OptionError);
+  DecimateOptions w;
+  w.uv_weight = -1;
+  EXPECT_THROW(decimate(m, t.attributes, w), OptionError);
+}
+
 TEST(Attributes, ALodChainIsNestedAndCarriesTheAttributesToEveryLevel) {
   const Textured t = seamed_sheet(40);
   DecimateOptions o;

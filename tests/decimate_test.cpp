@@ -430,6 +430,18 @@ TEST(Decimate, PreserveMergesRegionsUnderOnePercentToReachItsTarget) {
   EXPECT_EQ(cube_corners(m), 8u);
   const std::set<int32_t> left(r.face_labels.begin(), r.face_labels.end());
   EXPECT_EQ(left.size(), 6u);
+  // With corner values (one per corner, its vertex's height) each stage takes the values of the mesh it starts
+  // from, and the run ends the same way.
+  DecimateOptions vo = o;
+  vo.corner_value_width = 1;
+  for (auto f : s.mesh.faces()) {
+    for (auto v : s.mesh.fv_range(f)) vo.corner_values.push_back(static_cast<float>(s.mesh.point(v)[2]));
+  }
+  Mesh mv = s.mesh;
+  const DecimateReport rv = decimate(mv, vo);
+  EXPECT_EQ(rv.faces_after, 12u);
+  EXPECT_EQ(rv.relaxation, Relaxation::kSmallRegions);
+  EXPECT_EQ(cube_corners(mv), 8u);
   // lock keeps its strict meaning: no merge, an early stop.
   Mesh l = s.mesh;
   DecimateOptions lo = o;

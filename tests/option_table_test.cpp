@@ -74,7 +74,8 @@ TEST(OptionTable, EverySegmentAndDecimateFieldHasARow) {
   EXPECT_EQ(
       dec, (std::set<std::string>{"ratio", "target_faces", "max_error", "max_error_absolute", "policy",
                                   "placement", "cost", "curvature_weight", "keep_borders", "curve_weight",
-                                  "crease_weight", "seam_weight", "curve_tolerance", "corner_angle_deg",
+                                  "crease_weight", "seam_weight", "uv_weight", "normal_weight", "color_weight",
+                                  "curve_tolerance", "corner_angle_deg",
                                   "feature_angle_deg",
                                   "max_normal_angle_deg", "max_drift_angle_deg", "min_quality", "threads"}));
 }

@@ -194,6 +194,11 @@ typedef struct basin_decimate_options {
   int32_t threads;         /* 0: OpenMP's default; threads for costing edges, 0..1024 (same output) */
   double max_drift_angle_deg; /* 45: no face ends further from its input normal while others can go, (0, 180] */
   double seam_weight;      /* 1: weight of the deviation along a texture or normal seam, >= 0 */
+  /* With attributes (basin_decimate_textured, basin_decimate_lods): how much a change of each kind of value
+     counts in a collapse's cost, a difference of 1 as this times the diagonal; 0 leaves it out, >= 0. */
+  double uv_weight;        /* 0.1: texture coordinates (1 = a texture's width) */
+  double normal_weight;    /* 0: unit normals (a difference of 1 is 60 degrees) */
+  double color_weight;     /* 0.1: colours (channels in [0, 1]) */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */

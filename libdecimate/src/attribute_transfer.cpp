@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <map>
 #include <memory>
 
@@ -553,6 +554,52 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
 // seams alone; the normals across the hard edges it gave up are then interpolated like any others.
 }  // namespace
 
+namespace {
+
+/// The corner values that join the cost (DecimateOptions::corner_values): the texture coordinates, normals
+/// and colours of `a`, each times its weight and the bounding-box diagonal, after the options' own. Tangents
+/// follow the normals and UVs and are left out.
+void add_cost_values(const Mesh& mesh, const CornerAttributes& a, DecimateOptions& o) {
+  struct Pick {
+    int offset, width;
+    double scale;
+  };
+  const double diagonal = bbox_diagonal(mesh);
+  std::vector<Pick> picks;
+  size_t width = 0;
+  for (const AttributeChannel& c : a.channels) {
+    const double w = c.kind == AttributeKind::kTexcoord ? o.uv_weight
+                     : c.kind == AttributeKind::kNormal ? o.normal_weight
+                     : c.kind == AttributeKind::kColor  ? o.color_weight
+                                                        : 0.0;
+    if (!(w > 0)) continue;
+    picks.push_back(Pick{c.offset, c.width, w * diagonal});
+    width += static_cast<size_t>(c.width);
+  }
+  if (width == 0 || !(diagonal > 0)) return;
+  const size_t given = o.corner_values.empty() ? 0 : o.corner_value_width;
+  const size_t corners = 3 * mesh.n_faces(), stride = given + width;
+  std::vector<float> values(corners * stride);
+  const long n = static_cast<long>(corners);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) if (n > 3 * kParallelMinElements)
+#endif
+  for (long cl = 0; cl < n; ++cl) {
+    const size_t c = static_cast<size_t>(cl);
+    float* out = values.data() + c * stride;
+    if (given > 0) std::copy_n(o.corner_values.data() + c * given, given, out);
+    out += given;
+    const float* row = a.wedge(a.corners[c]);
+    for (const Pick& p : picks) {
+      for (int k = 0; k < p.width; ++k) *out++ = static_cast<float>(p.scale * row[p.offset + k]);
+    }
+  }
+  o.corner_values = std::move(values);
+  o.corner_value_width = stride;
+}
+
+}  // namespace
+
 CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& in,
                                      const std::vector<uint8_t>& input_seams, const Mesh& output,
                                      const DecimateReport& report) {
@@ -563,9 +610,13 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options) {
   if (attributes.empty()) return decimate(mesh, options);
-  const Mesh input = mesh;
+  // The input is copied (for the transfer, and for the run again without hard edges) while its seams and
+  // corner values are found: all three only read it.
+  std::future<Mesh> copy = std::async(std::launch::async, [&mesh]() { return Mesh(mesh); });
   DecimateOptions o = options;
   o.seam_edges = seams_with_given(mesh, attributes, options, true);
+  add_cost_values(mesh, attributes, o);
+  const Mesh input = copy.get();
   DecimateReport r = decimate(mesh, o);
   if (r.stop == StopReason::kNoLegalCollapse && r.faces_after > r.target_faces) {
     std::vector<uint8_t> texture_seams = seams_with_given(input, attributes, options, false);
@@ -598,7 +649,10 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
   }
   const bool attributed = !attributes.empty();
   DecimateOptions o = options;
-  if (attributed) o.seam_edges = seams_with_given(mesh, attributes, options, true);
+  if (attributed) {
+    o.seam_edges = seams_with_given(mesh, attributes, options, true);
+    add_cost_values(mesh, attributes, o);
+  }
   std::vector<Lod> out;
   // Each level's attributes are carried in its callback, which runs beside the collapses of the next level.
   auto run = [&]() {

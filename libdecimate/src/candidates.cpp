@@ -102,6 +102,112 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
       }
     }
   }
+  if (o_.corner_value_width > 0 && !o_.corner_values.empty()) build_value_quadrics(area2);
+}
+
+// Hoppe 1999, 3 (memory-efficient form): a face interpolates each value linearly, s_j(x) = g_j.x + d_j with
+// g_j in the face's plane; a vertex's quadric is the area-weighted sum over its faces of (s_j - s_j(x))^2 in
+// (x, s). Only vertices whose corners hold one set of values get one (a seam's vertices keep their curve
+// instead). The fields are functions of x - origin so that d_j does not grow with the distance from it.
+void CollapseCosts::build_value_quadrics(const std::vector<double>& area2) {
+  const size_t m = o_.corner_value_width, nv = mesh_.vertex_count();
+  value_width_ = m;
+  value_stride_ = 11 + 4 * m;
+  Vec3 lo = mesh_.position(0), hi = lo;
+  for (size_t v = 1; v < nv; ++v) {
+    const Vec3& p = mesh_.position(static_cast<int32_t>(v));
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  }
+  values_origin_ = 0.5 * (lo + hi);
+  assign_large(values_, nv * value_stride_, 0.0);
+  holds_values_.assign(nv, 0);
+  const float* cv = o_.corner_values.data();
+  const std::vector<uint8_t>& seam = curves_.constraints().face_seam;
+  const long nvl = static_cast<long>(nv);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nv))
+#endif
+  for (long vl = 0; vl < nvl; ++vl) {
+    const int32_t v = static_cast<int32_t>(vl);
+    const float* first = nullptr;
+    bool holds = true;
+    for (int32_t f : mesh_.faces(v)) {
+      const int32_t* t = mesh_.corners(f);
+      const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+      if (!seam.empty() &&
+          (seam[f] & (mesh_.edge_bit(f, v, t[(k + 1) % 3]) | mesh_.edge_bit(f, t[(k + 2) % 3], v)))) {
+        holds = false;
+        break;
+      }
+      const float* c = cv + (3 * static_cast<size_t>(f) + k) * m;
+      if (!first) {
+        first = c;
+      } else if (!std::equal(c, c + m, first)) {
+        holds = false;
+        break;
+      }
+    }
+    if (!holds || !first) continue;
+    holds_values_[v] = 1;
+    double* q = &values_[static_cast<size_t>(v) * value_stride_];
+    for (int32_t f : mesh_.faces(v)) {
+      if (!(area2[f] > 0)) continue;
+      const double area = 0.5 * area2[f];
+      const int32_t* t = mesh_.corners(f);
+      const Vec3 p0 = mesh_.position(t[0]) - values_origin_;
+      const Vec3 e1 = mesh_.position(t[1]) - mesh_.position(t[0]);
+      const Vec3 e2 = mesh_.position(t[2]) - mesh_.position(t[0]);
+      const double g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2);
+      const double det = g11 * g22 - g12 * g12;
+      if (!(det > 1e-12 * g11 * g22)) continue;  // a sliver: its gradients are noise
+      q[10] += area;
+      const float* c = cv + 3 * static_cast<size_t>(f) * m;
+      const double inv = 1.0 / det;
+      for (size_t j = 0; j < m; ++j) {
+        const double s0 = c[j], d1 = c[m + j] - s0, d2 = c[2 * m + j] - s0;
+        // The gradient in the plane: g.e1 = d1, g.e2 = d2.
+        const double x = (g22 * d1 - g12 * d2) * inv, y = (g11 * d2 - g12 * d1) * inv;
+        const Vec3 g = x * e1 + y * e2;
+        const double d = s0 - dot(g, p0);
+        q[0] += area * g[0] * g[0], q[1] += area * g[0] * g[1], q[2] += area * g[0] * g[2];
+        q[3] += area * g[1] * g[1], q[4] += area * g[1] * g[2], q[5] += area * g[2] * g[2];
+        q[6] += area * d * g[0], q[7] += area * d * g[1], q[8] += area * d * g[2];
+        q[9] += area * d * d;
+        double* gd = q + 11 + 4 * j;
+        gd[0] += area * g[0], gd[1] += area * g[1], gd[2] += area * g[2], gd[3] += area * d;
+      }
+    }
+  }
+}
+
+// The sum of a's and b's value quadrics with each value at its best for the point (s_j = (G_j.x + D_j) / area),
+// which leaves a quadric in x alone: A - sum G G' / area, b - sum G D / area, c - sum D^2 / area.
+bool CollapseCosts::value_quadric(int32_t a, int32_t b, Quadric& out) const {
+  const bool ha = holds_values_[a] != 0, hb = holds_values_[b] != 0;
+  if (!ha && !hb) return false;
+  const double* q = &values_[static_cast<size_t>(ha ? a : b) * value_stride_];
+  double sum[kMaxValueStride];
+  if (ha && hb) {  // one loop the compiler vectorises
+    const double* r = &values_[static_cast<size_t>(b) * value_stride_];
+    for (size_t i = 0; i < value_stride_; ++i) sum[i] = q[i] + r[i];
+    q = sum;
+  }
+  const double area = q[10];
+  if (!(area > 0)) return false;
+  const double inv = 1.0 / area;
+  double a00 = q[0], a01 = q[1], a02 = q[2], a11 = q[3], a12 = q[4], a22 = q[5];
+  double b0 = q[6], b1 = q[7], b2 = q[8], c = q[9];
+  for (const double* g = q + 11; g < q + value_stride_; g += 4) {
+    const double h0 = g[0] * inv, h1 = g[1] * inv, h2 = g[2] * inv, d = g[3];
+    a00 -= g[0] * h0, a01 -= g[0] * h1, a02 -= g[0] * h2;
+    a11 -= g[1] * h1, a12 -= g[1] * h2, a22 -= g[2] * h2;
+    b0 -= d * h0, b1 -= d * h1, b2 -= d * h2;
+    c -= d * d * inv;
+  }
+  out.a00 = a00, out.a01 = a01, out.a02 = a02, out.a11 = a11, out.a12 = a12, out.a22 = a22;
+  out.b0 = b0, out.b1 = b1, out.b2 = b2, out.c = c;
+  out.weight = area;
+  return true;
 }
 
 // Largest angle between two face normals around each vertex, over pi (CostKind::kCurvatureWeighted).
@@ -136,6 +242,12 @@ double CollapseCosts::weighted_curve_deviation(int32_t moving, int32_t target, E
 }
 
 int CollapseCosts::placements(int32_t a, int32_t b, CollapseOption* out, EdgeKind* kind_out, bool all) const {
+  // Two instances, so that a mesh without corner values runs the code it ran before they existed.
+  return values_.empty() ? place<false>(a, b, out, kind_out, all) : place<true>(a, b, out, kind_out, all);
+}
+
+template <bool kValues>
+int CollapseCosts::place(int32_t a, int32_t b, CollapseOption* out, EdgeKind* kind_out, bool all) const {
   const VertexKind ka = curves_.kind(a), kb = curves_.kind(b);
   const EdgeKind ek = curves_.quick_edge_kind(a, b);
   if (kind_out) *kind_out = ek;
@@ -152,10 +264,15 @@ int CollapseCosts::placements(int32_t a, int32_t b, CollapseOption* out, EdgeKin
   // Heckbert rank them: ranked by the mean, a vertex that has gathered a large area would spread a deviation
   // over it and move cheaply however far that put a small part of it. The mean stays the reported error.
   const double scale = q.weight > 0 ? q.weight : 1.0;
+  // With corner values, their error joins the distance in the cost (not in the error, which stays a
+  // distance), and the minimiser is the combined quadric's.
+  Quadric vq;
+  const bool values = kValues && value_quadric(a, b, vq);
   int n = 0;
   auto add = [&](Move m, const Vec3& p) {
     const double e = q.error(p) * inv_w;
-    out[n++] = CollapseOption{(e * curve_factor + bias) * scale, e, m, p};
+    const double ev = kValues && values ? vq.error(p - values_origin_) * inv_w : 0.0;
+    out[n++] = CollapseOption{((e + ev) * curve_factor + bias) * scale, e, ev, m, p};
   };
   // Along a curve the surface error alone is a mean over the faces around the vertex; the curve's own
   // deviation (how far the input curve ends from the new chord) is what keeps borders and boundaries true.
@@ -166,14 +283,30 @@ int CollapseCosts::placements(int32_t a, int32_t b, CollapseOption* out, EdgeKin
     CollapseOption& opt = out[n - 1];
     if (dev * dev > opt.error) {
       opt.error = dev * dev;
-      opt.cost = (opt.error * curve_factor + bias) * scale;
+      opt.cost = ((opt.error + opt.attribute_error) * curve_factor + bias) * scale;
     }
   };
   const bool free = o_.placement == Placement::kOptimal && can_merge_freely(ka, kb, ek);
   Vec3 p;
   const Vec3 mid = 0.5 * (pa + pb);
+  bool solved = false;
+  if (free) {
+    if (kValues && values) {
+      // vq is a quadric in y = x - o; in x its matrix is the same and its linear part b - A o.
+      const Vec3& o = values_origin_;
+      Quadric placing = q;
+      placing.a00 += vq.a00, placing.a01 += vq.a01, placing.a02 += vq.a02;
+      placing.a11 += vq.a11, placing.a12 += vq.a12, placing.a22 += vq.a22;
+      placing.b0 += vq.b0 - (vq.a00 * o[0] + vq.a01 * o[1] + vq.a02 * o[2]);
+      placing.b1 += vq.b1 - (vq.a01 * o[0] + vq.a11 * o[1] + vq.a12 * o[2]);
+      placing.b2 += vq.b2 - (vq.a02 * o[0] + vq.a12 * o[1] + vq.a22 * o[2]);
+      solved = placing.minimiser(p);
+    } else {
+      solved = q.minimiser(p);
+    }
+  }
   // The minimiser of an ill-conditioned system can land far away; keep it only near the edge.
-  const bool minimiser = free && q.minimiser(p) && (p - mid).sqrnorm() <= 4 * (pa - pb).sqrnorm();
+  const bool minimiser = solved && (p - mid).sqrnorm() <= 4 * (pa - pb).sqrnorm();
   if (minimiser && !all) {
     add(Move::kFree, p);
     return n;

@@ -22,6 +22,7 @@ constexpr size_t kPrefetchVertex = 12, kPrefetchList = 6, kPrefetchFaces = 3;
 struct CollapseOption {
   double cost;
   double error;  ///< squared RMS distance (quadric error over weight), without the curvature weighting
+  double attribute_error;  ///< the corner values' error over the same weight (0 without corner values)
   Move move;
   Vec3 point;
 };
@@ -38,6 +39,10 @@ inline bool cheaper(const Candidate& x, const Candidate& y) {
   if (x.a != y.a) return x.a < y.a;
   return x.b < y.b;
 }
+
+/// Corner values a vertex's value quadric may hold (DecimateOptions::corner_value_width at most this).
+constexpr size_t kMaxValues = 16;
+constexpr size_t kMaxValueStride = 11 + 4 * kMaxValues;
 
 class CollapseCosts {
  public:
@@ -61,17 +66,39 @@ class CollapseCosts {
   void merge(int32_t gone, int32_t keep) {
     quadric_[keep] += quadric_[gone];
     if (!curvature_.empty()) curvature_[keep] = std::max(curvature_[keep], curvature_[gone]);
+    if (!holds_values_.empty() && holds_values_[keep]) {
+      // A vertex on a seam holds no value quadric (its sides' values differ): what gone gathered stays out.
+      double* k = &values_[static_cast<size_t>(keep) * value_stride_];
+      const double* g = &values_[static_cast<size_t>(gone) * value_stride_];
+      for (size_t i = 0; i < value_stride_; ++i) k[i] += g[i];
+    }
   }
 
   void prefetch_vertex(int32_t v) const {
     prefetch(&quadric_[v]);
     prefetch(reinterpret_cast<const char*>(&quadric_[v]) + 64);
+    prefetch_values(v);
   }
-  void prefetch_quadric(int32_t v) const { prefetch(&quadric_[v]); }
+  void prefetch_quadric(int32_t v) const {
+    prefetch(&quadric_[v]);
+    prefetch_values(v);
+  }
+  /// v's value quadric, when there are corner values.
+  void prefetch_values(int32_t v) const {
+    if (value_stride_ == 0) return;
+    const char* p = reinterpret_cast<const char*>(&values_[static_cast<size_t>(v) * value_stride_]);
+    for (size_t off = 0; off < value_stride_ * sizeof(double); off += 64) prefetch(p + off);
+  }
 
  private:
   void build_quadrics(InputNormals& normals);
   void build_curvature();
+  void build_value_quadrics(const std::vector<double>& area2);
+  template <bool kValues>
+  int place(int32_t a, int32_t b, CollapseOption* out, EdgeKind* kind_out, bool all) const;
+  /// The value quadric of a and b together, its best value eliminated: the 3D quadric `out` in coordinates
+  /// from values_origin_. Returns false where neither holds one.
+  bool value_quadric(int32_t a, int32_t b, Quadric& out) const;
 
   const CollapseMesh& mesh_;
   const BoundaryCurves& curves_;
@@ -79,6 +106,13 @@ class CollapseCosts {
   double curve_tolerance_ = 0;
   std::vector<Quadric> quadric_;  ///< per vertex
   std::vector<float> curvature_;  ///< per vertex, with CostKind::kCurvatureWeighted (else empty)
+  // With corner values (DecimateOptions::corner_values), per vertex, Hoppe's memory-efficient form for m
+  // values: sum over faces of area * (s_j - g_j.x - d_j)^2 for every value j, kept as the quadric in x of
+  // sum(g g', d g, d^2) (ten numbers), the area, and per value sum(area g) and sum(area d): 11 + 4m numbers.
+  size_t value_width_ = 0, value_stride_ = 0;
+  std::vector<double> values_;        ///< per vertex, value_stride_ numbers (empty without corner values)
+  std::vector<uint8_t> holds_values_; ///< per vertex: 1 where it holds a value quadric (off every seam)
+  Vec3 values_origin_{0, 0, 0};       ///< the value fields are functions of x - origin (the bounding box's centre)
 };
 
 class CandidateList {

@@ -234,6 +234,22 @@ DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::ve
       }
     }
   }
+  if (!options.corner_values.empty()) {
+    if (options.corner_value_width == 0 || options.corner_value_width > 16) {
+      throw OptionError("corner values: " + std::to_string(options.corner_value_width) +
+                        " values a corner (1 to 16)");
+    }
+    const size_t expect = 3 * mesh.n_faces() * options.corner_value_width;
+    if (options.corner_values.size() != expect) {
+      throw OptionError("corner values: " + std::to_string(options.corner_values.size()) + " for " +
+                        std::to_string(mesh.n_faces()) + " faces of " +
+                        std::to_string(options.corner_value_width) + " values a corner (" +
+                        std::to_string(expect) + " expected)");
+    }
+    for (float x : options.corner_values) {
+      if (!std::isfinite(x)) throw OptionError("corner values: a value that is not a finite number");
+    }
+  }
   ConstraintOptions co;
   co.policy = options.policy;
   co.face_labels = options.face_labels;
@@ -368,6 +384,43 @@ std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> 
 }
 
 /// `next` ran on the output of `r`: one report for both.
+/// Each face's three corners (vertex indices, in corner order).
+std::vector<int32_t> face_corners(const Mesh& mesh) {
+  std::vector<int32_t> tri;
+  tri.reserve(3 * mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    for (auto v : mesh.fv_range(f)) tri.push_back(v.idx());
+  }
+  return tri;
+}
+
+/// The corner values (DecimateOptions::corner_values, `width` a corner) of `out`, a decimation of the mesh
+/// whose corners were `tri` (report `r`): a corner takes its vertex's values on the face it was, or, where
+/// the collapses brought the vertex to that face, its values on a face it had (the one set of values of a
+/// vertex off the seams).
+std::vector<float> corner_values_after(const std::vector<int32_t>& tri, const std::vector<float>& values,
+                                       size_t width, const Mesh& out, const DecimateReport& r) {
+  std::vector<int32_t> any_corner(r.vertices_before, -1);
+  for (size_t c = 0; c < tri.size(); ++c) {
+    if (any_corner[static_cast<size_t>(tri[c])] < 0) any_corner[static_cast<size_t>(tri[c])] = static_cast<int32_t>(c);
+  }
+  std::vector<float> next;
+  next.reserve(3 * out.n_faces() * width);
+  for (auto f : out.faces()) {
+    const size_t from = static_cast<size_t>(r.source_face[static_cast<size_t>(f.idx())]);
+    for (auto v : out.fv_range(f)) {
+      const int32_t sv = r.source_vertex[static_cast<size_t>(v.idx())];
+      size_t c = static_cast<size_t>(any_corner[static_cast<size_t>(sv)]);
+      for (size_t k = 0; k < 3; ++k) {
+        if (tri[3 * from + k] == sv) c = 3 * from + k;
+      }
+      next.insert(next.end(), values.begin() + static_cast<long>(c * width),
+                  values.begin() + static_cast<long>((c + 1) * width));
+    }
+  }
+  return next;
+}
+
 void append_stage(DecimateReport& r, const DecimateReport& next) {
   r.collapses += next.collapses;
   r.sweeps += next.sweeps;
@@ -403,8 +456,11 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
   validate(options);
   if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(mesh, options);
   std::vector<int32_t> corners;  // the input's, to count those given up
+  const bool values = !options.corner_values.empty();
+  std::vector<int32_t> tri = values ? face_corners(mesh) : std::vector<int32_t>{};
   DecimateReport r = decimate_once(mesh, options, &corners);
   DecimateOptions o = options;
+  bool values_current = false;  // o.corner_values are the current mesh's
   o.target_faces = r.target_faces;
   o.progress = nullptr;
   if (!std::isinf(o.max_error)) {
@@ -428,7 +484,14 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
     // The curve tolerance is a fraction of the diagonal: the input's, not this stage's.
     const double diagonal = bbox_diagonal(mesh);
     if (diagonal > 0) o.curve_tolerance = std::min(1.0, options.curve_tolerance * r.diagonal / diagonal);
+    if (values && !values_current) {
+      // Each stage starts from the mesh before it: the corner values follow (r is the first stage's report).
+      o.corner_values = corner_values_after(tri, options.corner_values, options.corner_value_width, mesh, r);
+      values_current = true;
+    }
+    if (values) tri = face_corners(mesh);
     const DecimateReport next = decimate_once(mesh, o);
+    if (values) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     append_stage(r, next);
     r.relaxation = step;
   }
@@ -462,7 +525,9 @@ DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const 
   DecimateOptions o = options;
   for (size_t i = 0; i < targets.size(); ++i) {
     o.target_faces = targets[i];
+    const std::vector<int32_t> tri = o.corner_values.empty() ? std::vector<int32_t>{} : face_corners(mesh);
     const DecimateReport next = decimate(mesh, o);
+    if (!tri.empty()) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     if (i == 0) {
       r = next;
     } else {

@@ -47,6 +47,16 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
       real_row<&D::seam_weight>("seam_weight", "--seam-weight",
                                 "Weight of the deviation along a texture or normal seam", "",
                                 R::at_least(0)),
+      real_row<&D::uv_weight>("uv_weight", "--uv-weight",
+                              "With attributes: how much a change of the texture coordinates costs (1 "
+                              "texture width as this times the diagonal; 0: not in the cost)",
+                              "", R::at_least(0)),
+      real_row<&D::normal_weight>("normal_weight", "--normal-weight",
+                                  "With attributes: the same for normals (a difference of 1 is 60 degrees)", "",
+                                  R::at_least(0)),
+      real_row<&D::color_weight>("color_weight", "--color-weight",
+                                 "With attributes: the same for colours (channels in [0, 1])", "",
+                                 R::at_least(0)),
       real_row<&D::curve_tolerance>(
           "curve_tolerance", "--curve-tolerance",
           "Under preserve, a boundary on smooth surface simplifies as freely as the surface "

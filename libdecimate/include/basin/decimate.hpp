@@ -78,6 +78,30 @@ struct DecimateOptions {
   /// the surface needs the vertices more than the seam's exact course. The default, 1, counts the deviation
   /// as it is; bench/README.md (Textured assets) has the figures for it and other weights.
   double seam_weight = 1.0;
+  /// Per-corner values whose change counts in the cost of a collapse beside the distance, with the error of
+  /// Hoppe's memory-efficient appearance quadric (Hoppe, "New Quadric Metric for Simplifying Meshes with
+  /// Appearance Attributes", IEEE Visualization 1999): over the faces a vertex has gathered, how far apart the
+  /// faces' linear interpolations of the values land at the vertex's new point (the best single value there
+  /// standing in for the interpolated one). `corner_value_width` values per corner, three corners per face in
+  /// corner order, each already weighted and in mesh units (a value that differs by 1 counts as a distance
+  /// of 1). A vertex on a seam (seam_edges), or whose corners do not all hold the same values, has no such
+  /// term: the seam is its constraint. Empty: the cost is the distance alone. decimate() with attributes
+  /// (basin/attribute_transfer.hpp) fills them from the UVs, normals and colours with the weights below.
+  std::vector<float> corner_values;
+  size_t corner_value_width = 0;
+  /// With attributes: how much a change of the texture coordinates counts, a difference of 1 (a texture's
+  /// width) as a distance of this times the bounding-box diagonal; >= 0, 0 leaves them out of the cost. The
+  /// default, 0.1, lowered the UV error on 12 textured assets at three ratios (geometric mean: -6% mean,
+  /// -14% 95th percentile) with Hausdorff -5% and RMS -2%; 1 lowers the UV error further and costs the shape
+  /// 12% (bench/README.md, Textured assets).
+  double uv_weight = 0.1;
+  /// The same for unit normals (a difference of 1 is 60 degrees). The default, 0, leaves them out: on the same
+  /// assets 0.01 lowered the normal error 5% and raised the UV error's 95th percentile 4% and RMS 2%; the
+  /// output's normals come from the input surface either way (transfer_attributes).
+  double normal_weight = 0.0;
+  /// The same for colours (channels in [0, 1]); the default follows the UVs' (no asset at hand has colours
+  /// that vary over its surface to measure it on).
+  double color_weight = 0.1;
   /// A collapse along a curve that is not a crease (a label boundary on smooth surface, a border that may move)
   /// whose deviation stays within this fraction of the bounding-box diagonal counts that deviation unweighted:
   /// such boundaries are simplified as freely as the surface while they stay this close to their course, and
