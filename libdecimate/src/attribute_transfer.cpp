@@ -551,7 +551,24 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
 
 // A run that stops short of its target with every hard normal edge kept (a mesh whose normals part at most
 // of its edges pins most of its vertices as the seams' corners) runs again from the input with the texture
-// seams alone; the normals across the hard edges it gave up are then interpolated like any others.
+// seams alone; the normals across the hard edges it gave up are then interpolated like any others. So does a
+// run that reaches its target at a large error (kHardEdgeErrorFloor), which keeps the second run only if the
+// hard edges cost the shape: on a VR controller of six primitives (12,483 faces at 10%) the hard edges' corners
+// and seams left so little free that a part folded in, 14.7% of the diagonal against 1.2% with the texture
+// seams alone (bench/README.md, Textured assets).
+
+/// The largest collapse error (of the diagonal) above which a run with hard edges is tried without them.
+constexpr double kHardEdgeErrorFloor = 0.005;
+
+bool stopped_short(const DecimateReport& r) {
+  return r.stop == StopReason::kNoLegalCollapse && r.faces_after > r.target_faces;
+}
+
+/// Whether `without` (the same run with the texture seams alone) is worth the hard edges it gives up: it
+/// reaches the target too and its largest error is under half of `with`'s.
+bool hard_edges_cost_the_shape(const DecimateReport& with, const DecimateReport& without) {
+  return !stopped_short(without) && without.max_error_relative < 0.5 * with.max_error_relative;
+}
 }  // namespace
 
 namespace {
@@ -618,14 +635,21 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
   add_cost_values(mesh, attributes, o);
   const Mesh input = copy.get();
   DecimateReport r = decimate(mesh, o);
-  if (r.stop == StopReason::kNoLegalCollapse && r.faces_after > r.target_faces) {
+  const bool short_of_target = stopped_short(r);
+  if (short_of_target || r.max_error_relative > kHardEdgeErrorFloor) {
     std::vector<uint8_t> texture_seams = seams_with_given(input, attributes, options, false);
     const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
     if (given_up > 0) {
-      mesh = input;
-      o.seam_edges = std::move(texture_seams);
-      r = decimate(mesh, o);
-      r.hard_edges_given_up = given_up;
+      Mesh again = input;
+      DecimateOptions t = o;
+      t.seam_edges = std::move(texture_seams);
+      DecimateReport rt = decimate(again, t);
+      if (short_of_target || hard_edges_cost_the_shape(r, rt)) {
+        mesh = std::move(again);
+        o = std::move(t);
+        r = std::move(rt);
+        r.hard_edges_given_up = given_up;
+      }
     }
   }
   const InputSide side(input, attributes, o.seam_edges);  // (the attributes fit: seams_with_given checked)
@@ -669,16 +693,22 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     });
   };
   run();
-  // As decimate() with attributes: short of the deepest target with every hard edge kept, the whole chain
-  // runs again with the texture seams alone.
-  const DecimateReport& last = out.back().report;
-  if (attributed && last.stop == StopReason::kNoLegalCollapse && last.faces_after > last.target_faces) {
+  // As decimate() with attributes: short of the deepest target with every hard edge kept, or there at a large
+  // error, the whole chain runs again with the texture seams alone (kept if the hard edges cost the shape).
+  const DecimateReport last = out.back().report;
+  const bool short_of_target = stopped_short(last);
+  if (attributed && (short_of_target || last.max_error_relative > kHardEdgeErrorFloor)) {
     std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, options, false);
     const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
     if (given_up > 0) {
+      std::vector<Lod> with_hard_edges = std::move(out);
       o.seam_edges = std::move(texture_seams);
       run();
-      for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
+      if (short_of_target || hard_edges_cost_the_shape(last, out.back().report)) {
+        for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
+      } else {
+        out = std::move(with_hard_edges);
+      }
     }
   }
   return out;

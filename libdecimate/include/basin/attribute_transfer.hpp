@@ -34,9 +34,11 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 
 /// decimate() with attributes: the seams of `attributes` join options.seam_edges, and `attributes` becomes
 /// the output's. Where the run stops short of its target with every hard normal edge kept, it runs again
-/// from the input with the texture and colour seams alone (DecimateReport::hard_edges_given_up). The
-/// texture coordinates, normals and colours count in the cost (DecimateOptions::uv_weight, normal_weight,
-/// color_weight). Without attributes (empty) it is decimate() itself.
+/// from the input with the texture and colour seams alone (DecimateReport::hard_edges_given_up); where it
+/// reaches the target with a largest error above 0.5% of the diagonal it runs again too, and keeps that run
+/// if its largest error is under half. The texture coordinates, normals and colours count in the cost
+/// (DecimateOptions::uv_weight, normal_weight, color_weight). Without attributes (empty) it is decimate()
+/// itself.
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options);
 
 /// One level of a LOD chain: its mesh, its attributes (empty when the input had none) and its report.
