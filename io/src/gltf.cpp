@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -109,6 +110,9 @@ class Reader {
   Reader(const std::string& path, const gltf::Model& model) : path_(path), model_(model) {
     out_.polygon_start.push_back(0);
   }
+
+  /// After run(): per material (-1: none), the channels its triangle primitives had.
+  const std::map<int32_t, std::set<std::string>>& channels_of_material() const { return channels_of_material_; }
 
   RawPolygons run() {
     for (const std::string& e : model_.extensionsRequired) {
@@ -421,6 +425,10 @@ class Reader {
       }
       const int32_t material = prim.material >= 0 ? prim.material : -1;
       any_material_ |= material >= 0;
+      std::set<std::string>& had = channels_of_material_[material];
+      for (const auto& [name, accessor] : prim.attributes) {
+        if (carried(name)) had.insert(name);
+      }
       const int64_t base = vertices_of(pos->second, m, instance, what);
       const size_t nv = model_.accessors[pos->second].count;
       if (out_.attributes.stride > 0) wedge_shift_ = read_wedges(prim, m, nv, what) - base;
@@ -489,6 +497,7 @@ class Reader {
   bool any_material_ = false;
   int64_t wedge_shift_ = 0;              // the current primitive's wedge index minus its vertex index
   std::map<std::string, size_t> missing_;  // channel -> primitives without it
+  std::map<int32_t, std::set<std::string>> channels_of_material_;
 };
 
 std::vector<unsigned char> read_bytes(const std::string& path) {
@@ -541,6 +550,10 @@ struct GltfAssets {
   /// found (the output keeps the image's URI).
   std::vector<std::vector<unsigned char>> image_bytes;
   std::vector<std::string> extensions_used, extensions_required;
+  /// Per material (-1: faces without one), the attribute channels that the file's triangle primitives of that
+  /// material had: the output primitive of a material writes those alone. A material not listed writes every
+  /// channel.
+  std::map<int32_t, std::set<std::string>> channels_of_material;
 };
 /// The base colour texture of each material of a glTF's assets (empty where there is none).
 std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& a) {
@@ -575,9 +588,11 @@ std::string sniff_mime(const std::vector<unsigned char>& b, const std::string& g
 
 std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model,
                                             std::map<int, std::vector<unsigned char>>& loaded,
-                                            std::map<std::string, size_t>& not_carried) {
+                                            std::map<std::string, size_t>& not_carried,
+                                            const std::map<int32_t, std::set<std::string>>& channels) {
   if (model.materials.empty() && model.images.empty() && model.textures.empty()) return nullptr;
   auto a = std::make_shared<GltfAssets>();
+  a->channels_of_material = channels;
   a->materials = model.materials;
   a->textures = model.textures;
   a->samplers = model.samplers;
@@ -635,8 +650,9 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
     const std::string first = err.substr(0, err.find('\n'));
     throw IoError(Kind::kParse, path, "cannot be parsed as glTF: " + (first.empty() ? std::string("malformed") : first));
   }
-  RawPolygons raw = Reader(path, model).run();
-  raw.gltf_assets = assets_of(model, image_bytes, raw.not_carried);
+  Reader reader(path, model);
+  RawPolygons raw = reader.run();
+  raw.gltf_assets = assets_of(model, image_bytes, raw.not_carried, reader.channels_of_material());
   return raw;
 }
 
@@ -747,10 +763,40 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     a.maxValues = hi;
     model.accessors.push_back(a);
   }
-  // One accessor per attribute channel, in the same vertex order.
+  // The faces of each label, in face order; labels ascending.
+  std::vector<std::pair<int32_t, std::vector<uint32_t>>> groups;
+  {
+    std::vector<int32_t> distinct(label);
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    for (int32_t l : distinct) groups.push_back({l, {}});
+    for (auto f : mesh.faces()) {
+      const int32_t l = label[f.idx()];
+      auto& g = std::lower_bound(groups.begin(), groups.end(), l,
+                                 [](const auto& a, int32_t b) { return a.first < b; })->second;
+      if (attr) {
+        for (int k = 0; k < 3; ++k) g.push_back(static_cast<uint32_t>(corner_number[3 * f.idx() + k]));
+      } else {
+        for (auto v : mesh.fv_range(f)) g.push_back(static_cast<uint32_t>(number[v.idx()]));
+      }
+    }
+  }
+  // The input's materials, textures and images, when given: the labels are its material indices.
+  const GltfAssets* assets = options.gltf_assets;
+  // Whether the primitive of label `l` writes channel `name`: with the input's assets, where the input's
+  // primitives of that material had it; every channel where nothing is known.
+  auto writes = [assets](int32_t l, const std::string& name) {
+    if (!assets) return true;
+    const auto it = assets->channels_of_material.find(l >= 0 ? l : -1);
+    return it == assets->channels_of_material.end() || it->second.count(name) > 0;
+  };
+
+  // One accessor per attribute channel that some primitive writes, in the same vertex order.
   std::vector<std::pair<std::string, int>> channel_accessors;
   if (attr) {
     for (const AttributeChannel& ch : attr->channels) {
+      const auto used = [&](const auto& g) { return writes(g.first, ch.name); };
+      if (std::none_of(groups.begin(), groups.end(), used)) continue;
       while (bin.size() % 4) bin.push_back(0);
       const int width = ch.kind == AttributeKind::kColor ? 4 : ch.width;
       gltf::BufferView view;
@@ -773,24 +819,6 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     }
   }
 
-  // The faces of each label, in face order; labels ascending.
-  std::vector<std::pair<int32_t, std::vector<uint32_t>>> groups;
-  {
-    std::vector<int32_t> distinct(label);
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    for (int32_t l : distinct) groups.push_back({l, {}});
-    for (auto f : mesh.faces()) {
-      const int32_t l = label[f.idx()];
-      auto& g = std::lower_bound(groups.begin(), groups.end(), l,
-                                 [](const auto& a, int32_t b) { return a.first < b; })->second;
-      if (attr) {
-        for (int k = 0; k < 3; ++k) g.push_back(static_cast<uint32_t>(corner_number[3 * f.idx() + k]));
-      } else {
-        for (auto v : mesh.fv_range(f)) g.push_back(static_cast<uint32_t>(number[v.idx()]));
-      }
-    }
-  }
   const bool small = nv <= 65535;
   gltf::Mesh out_mesh;
   for (const auto& [l, corners] : groups) {
@@ -812,7 +840,9 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     model.accessors.push_back(a);
     gltf::Primitive prim;
     prim.attributes["POSITION"] = 0;
-    for (const auto& [name, accessor] : channel_accessors) prim.attributes[name] = accessor;
+    for (const auto& [name, accessor] : channel_accessors) {
+      if (writes(l, name)) prim.attributes[name] = accessor;
+    }
     prim.indices = static_cast<int>(model.accessors.size() - 1);
     prim.mode = TINYGLTF_MODE_TRIANGLES;
     prim.material = l >= 0 ? l : -1;
@@ -821,7 +851,6 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
   while (bin.size() % 4) bin.push_back(0);
 
   // The input's materials, textures and images as they were, the images' bytes embedded.
-  const GltfAssets* assets = options.gltf_assets;
   if (assets) {
     model.materials = assets->materials;
     model.textures = assets->textures;

@@ -57,7 +57,8 @@ struct LoadReport {
 };
 
 /// A glTF file's materials, textures, samplers and images (their encoded bytes), kept as the file has them so
-/// that a glTF output carries them unchanged (opaque: only the io library reads it).
+/// that a glTF output carries them unchanged, and per material the attribute channels its primitives had, so
+/// that each output primitive writes only those (opaque: only the io library reads it).
 struct GltfAssets;
 
 struct LoadedMesh {
@@ -121,7 +122,9 @@ struct SaveOptions {
   /// per distinct position and wedge), other formats leave them out.
   const CornerAttributes* attributes = nullptr;
   /// glTF: the input's materials, textures, samplers and images (LoadedMesh::gltf_assets), written unchanged,
-  /// images embedded; face_labels then index these materials instead of `materials`.
+  /// images embedded; face_labels then index these materials instead of `materials`, and the primitive of a
+  /// material writes only the attribute channels the input's primitives of that material had (without
+  /// assets, and for a label beyond the input's materials, every channel).
   const GltfAssets* gltf_assets = nullptr;
   /// OBJ: material libraries (LoadedMesh::material_libraries) to copy beside the output, with the textures
   /// they name, and to name in mtllib lines; face_labels then give each face's usemtl from `materials`.
