@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "basin/decimate.hpp"
 #include "basin/error.hpp"
@@ -543,6 +545,126 @@ TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {
       }
     }
   }
+}
+
+// An n x n grid of quads over [x0, x0 + 1] x [0, 1] at z = 0, a primitive of `doc` with vertices of its own,
+// NORMAL (+z) and TEXCOORD_0 (u = x / 2, v = y) as asked, and `material` (-1: none).
+json grid_primitive(Doc& doc, int n, float x0, bool normal, bool uv, int material) {
+  std::vector<float> xyz, nrm, tex;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const float x = x0 + static_cast<float>(i) / static_cast<float>(n), y = static_cast<float>(j) / static_cast<float>(n);
+      xyz.insert(xyz.end(), {x, y, 0.0f});
+      nrm.insert(nrm.end(), {0.0f, 0.0f, 1.0f});
+      tex.insert(tex.end(), {x / 2, y});
+    }
+  }
+  std::vector<uint16_t> idx;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const auto a = static_cast<uint16_t>(j * (n + 1) + i);
+      const auto b = static_cast<uint16_t>(a + 1), c = static_cast<uint16_t>(a + n + 2), e = static_cast<uint16_t>(a + n + 1);
+      idx.insert(idx.end(), {a, b, c, a, c, e});
+    }
+  }
+  const size_t count = xyz.size() / 3;
+  json attributes = {{"POSITION", doc.positions(xyz)}};
+  if (normal) attributes["NORMAL"] = doc.accessor(doc.view(nrm), kFloat, count, "VEC3");
+  if (uv) attributes["TEXCOORD_0"] = doc.accessor(doc.view(tex), kFloat, count, "VEC2");
+  json p = {{"attributes", attributes}, {"indices", doc.indices(idx, kShort)}};
+  if (material >= 0) p["material"] = material;
+  return p;
+}
+
+// The attributes each primitive of a written .gltf names, by the primitive's material (-1: none).
+std::map<int, std::set<std::string>> attributes_by_material(const std::string& path) {
+  std::ifstream in(path);
+  const json j = json::parse(in);
+  std::map<int, std::set<std::string>> out;
+  for (const json& p : j["meshes"][0]["primitives"]) {
+    std::set<std::string>& names = out[p.value("material", -1)];
+    for (const auto& item : p["attributes"].items()) names.insert(item.key());
+  }
+  return out;
+}
+
+// The reader fills a channel a primitive lacks with defaults; the writer leaves it out again, per material: a
+// material's primitive writes the channels its input primitives had (their union), faces without a material
+// being a group of their own. Kept through `basin decimate`; a mesh without that knowledge writes every channel.
+TEST(Gltf, EachMaterialWritesOnlyTheChannelsItsPrimitivesHad) {
+  test::TempDir d;
+  Doc doc;
+  doc.primitive(grid_primitive(doc, 4, 0, true, true, 0));     // textured
+  doc.primitive(grid_primitive(doc, 4, 1, false, false, 1));   // plain: neither
+  doc.primitive(grid_primitive(doc, 4, 2, false, false, 0));   // textured material, its other primitive
+  doc.primitive(grid_primitive(doc, 4, 3, true, false, -1));   // no material, normals alone
+  const std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 1, 2, 3, 4};
+  doc.j["images"] = {{{"bufferView", doc.view(png)}, {"mimeType", "image/png"}}};
+  doc.j["textures"] = {{{"source", 0}}};
+  doc.j["materials"] = {{{"name", "painted"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}},
+                        {{"name", "plain"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.4, 0.6, 1}}}}}};
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const std::string input = doc.write(d, "mixed", "glb");
+  const LoadedMesh in = load_mesh(input);
+  ASSERT_TRUE(in.attributes.channel("NORMAL") && in.attributes.channel("TEXCOORD_0"));
+  ASSERT_TRUE(in.gltf_assets != nullptr);
+  EXPECT_EQ(in.report.not_carried.at("glTF primitives without TEXCOORD_0 (written with defaults)"), 3u);
+  const std::map<int, std::set<std::string>> expected = {
+      {-1, {"POSITION", "NORMAL"}}, {0, {"POSITION", "NORMAL", "TEXCOORD_0"}}, {1, {"POSITION"}}};
+
+  SaveOptions so;
+  so.attributes = &in.attributes;
+  so.gltf_assets = in.gltf_assets.get();
+  so.face_labels = &in.face_materials;
+  save_mesh(in.mesh, d.file("out.gltf"), so);
+  EXPECT_EQ(attributes_by_material(d.file("out.gltf")), expected);
+  // Read back, the same faces per material, the texture coordinates where the file had them; written again,
+  // the same channels.
+  const LoadedMesh back = load_mesh(d.file("out.gltf"));
+  ASSERT_EQ(back.mesh.n_faces(), in.mesh.n_faces());
+  for (int32_t m : {-1, 0, 1}) {
+    EXPECT_EQ(std::count(back.face_materials.begin(), back.face_materials.end(), m),
+              std::count(in.face_materials.begin(), in.face_materials.end(), m)) << m;
+  }
+  const AttributeChannel* uv = back.attributes.channel("TEXCOORD_0");
+  ASSERT_TRUE(uv != nullptr);
+  for (auto f : back.mesh.faces()) {
+    int k = 0;
+    for (auto v : back.mesh.fv_range(f)) {
+      const float* a = back.attributes.wedge(back.attributes.corners[3 * f.idx() + k++]);
+      const double x = back.mesh.point(v)[0];
+      if (back.face_materials[f.idx()] == 0 && x < 1.5) {
+        EXPECT_FLOAT_EQ(a[uv->offset], static_cast<float>(x / 2));
+      }
+    }
+  }
+  SaveOptions again = so;
+  again.attributes = &back.attributes;
+  again.gltf_assets = back.gltf_assets.get();
+  again.face_labels = &back.face_materials;
+  save_mesh(back.mesh, d.file("again.gltf"), again);
+  EXPECT_EQ(attributes_by_material(d.file("again.gltf")), expected);
+
+  // Through `basin decimate`, faces removed and reordered: each material keeps its channels.
+  for (const char* flags : {" --ratio 0.3", " --ratio 0.3 --preserve-boundaries", " --ratio 0.3 --labels-from segmentation"}) {
+    ASSERT_EQ(run_cli("decimate " + input + " " + d.file("low.gltf") + flags), 0) << flags;
+    EXPECT_EQ(attributes_by_material(d.file("low.gltf")), expected) << flags;
+    EXPECT_LT(load_mesh(d.file("low.gltf")).mesh.n_faces(), in.mesh.n_faces()) << flags;
+  }
+
+  // Without the input's assets nothing is known: every primitive writes every channel, as before.
+  SaveOptions plain;
+  plain.attributes = &in.attributes;
+  plain.face_labels = &in.face_materials;
+  plain.materials = &in.materials;
+  save_mesh(in.mesh, d.file("plain.gltf"), plain);
+  const std::set<std::string> every = {"POSITION", "NORMAL", "TEXCOORD_0"};
+  EXPECT_EQ(attributes_by_material(d.file("plain.gltf")), (std::map<int, std::set<std::string>>{{-1, every}, {0, every}, {1, every}}));
+  SaveOptions unlabelled;
+  unlabelled.attributes = &in.attributes;
+  save_mesh(in.mesh, d.file("one.gltf"), unlabelled);
+  EXPECT_EQ(attributes_by_material(d.file("one.gltf")), (std::map<int, std::set<std::string>>{{-1, every}}));
 }
 
 TEST(Gltf, BadAttributesNameTheirAccessor) {
