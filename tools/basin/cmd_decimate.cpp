@@ -84,6 +84,21 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
 
 // --lods: every level written beside OUT (lod_path), with its labels where asked; the JSON is the deepest
 // level's report with a "lods" list of every level.
+/// A run that stopped above its target says so on stderr, with what pinned it when that is the kept mesh
+/// borders (a mesh of many open pieces, foliage cards, loose faces): `level` names a LOD level ("" for none).
+void warn_short(const std::string& input, const DecimateReport& r, const DecimateOptions& o, const std::string& level) {
+  if (r.faces_after <= r.target_faces) return;
+  std::cerr << "basin: " << input << ": warning: " << level << "stopped at " << r.faces_after
+            << " faces for a target of " << r.target_faces << " (" << to_string(r.stop) << ")";
+  const size_t locked = r.vertex_kinds[static_cast<int>(VertexKind::kLocked)];
+  if (o.keep_borders && 4 * locked > r.vertices_before) {
+    std::cerr << ": " << locked << " of its " << r.vertices_before
+              << " vertices are on mesh borders, which never move (--keep-borders=false lets them move along "
+                 "the border)";
+  }
+  std::cerr << "\n";
+}
+
 int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& o, MaterialLabels& materials,
                   double load_s, double segment_s, size_t wedges_in) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -112,6 +127,9 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
     write_file_atomic(a.json, j.dump(2) + "\n");
   }
   if (!a.quiet) {
+    for (size_t i = 0; i < levels.size(); ++i) {
+      warn_short(a.input, levels[i].report, o, "LOD" + std::to_string(i + 1) + " ");
+    }
     std::cout << std::fixed << a.input << ": " << deepest.report.faces_before << " faces ->";
     for (size_t i = 0; i < levels.size(); ++i) {
       std::cout << (i ? ", " : " ") << levels[i].report.faces_after << " (" << lod_path(a.output, i) << ")";
@@ -170,6 +188,7 @@ int run_decimate(const DecimateArgs& a) {
     write_file_atomic(a.json, report_json(r, o, a.input, load_s, segment_s, in.attributes, wedges_in));
   }
   if (!a.quiet) {
+    warn_short(a.input, r, o, "");
     std::cout << std::fixed << std::setprecision(3) << a.input << ": " << r.faces_before << " -> " << r.faces_after
               << " faces (" << r.vertices_before << " -> " << r.vertices_after << " vertices), boundaries "
               << to_string(o.policy);
