@@ -16,6 +16,7 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/shapes.hpp"
+#include "process_helpers.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
@@ -694,7 +695,7 @@ TEST(Gltf, BadAttributesNameTheirAccessor) {
     load_error(doc.write(d, "vec2-normal", "glb"), "wrong element type for NORMAL");
   }
   {
-    // A texture file that is missing: loaded, and reported as not carried.
+    // A texture file that is missing: loaded, and reported, naming the file.
     Doc doc;
     const int pos = doc.positions(kQuad);
     doc.j["images"] = {{{"uri", "missing.png"}}};
@@ -702,8 +703,108 @@ TEST(Gltf, BadAttributesNameTheirAccessor) {
     const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
     doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
     const LoadedMesh m = load_mesh(doc.write(d, "missing-image", "data"));
-    EXPECT_EQ(m.report.not_carried.count("glTF image files not found (the output refers to them by URI)"), 1u);
+    ASSERT_EQ(m.report.missing_files.size(), 1u);
+    EXPECT_NE(m.report.missing_files[0].find(d.file("missing.png") + " not found"), std::string::npos);
   }
+}
+
+// The JSON of a written .gltf or .glb.
+json json_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.rfind("glTF", 0) != 0) return json::parse(bytes);
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  return json::parse(bytes.substr(20, length));
+}
+
+// Images in files beside a .gltf (a plain name, a percent-escaped one, one in a subfolder with a '+', one
+// named with Windows separators) and one missing: the four are read, as their materials' base colour
+// textures, and embedded in a .glb or .gltf output; the missing one is a warning naming its file, and the
+// mesh still loads and decimates. A .gltf output in the input's folder writes nothing beside itself.
+TEST(Gltf, ExternalImageFilesAreReadAndEmbedded) {
+  test::TempDir d;
+  std::filesystem::create_directories(d.path / "tex" / "wood");
+  std::filesystem::create_directories(d.path / "out");
+  const std::vector<std::string> uris = {"plain.png", "my%20image.png", "tex/wood/grain+1.png",
+                                         "tex\\wood\\knot.png", "missing.png"};
+  const std::vector<std::string> files = {"plain.png", "my image.png", "tex/wood/grain+1.png",
+                                          "tex/wood/knot.png"};
+  std::vector<std::vector<unsigned char>> images;
+  Doc doc;
+  for (size_t i = 0; i < uris.size(); ++i) {
+    const int m = static_cast<int>(i);
+    doc.primitive(grid_primitive(doc, 2, static_cast<float>(i), true, true, m));
+    doc.j["images"].push_back({{"uri", uris[i]}});
+    doc.j["textures"].push_back({{"source", m}});
+    doc.j["materials"].push_back({{"name", "m" + std::to_string(i)},
+                                  {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", m}}}}}});
+    if (i >= files.size()) continue;
+    images.push_back({0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, static_cast<unsigned char>(i), 7, 7, 7});
+    std::ofstream(d.path / files[i], std::ios::binary)
+        .write(reinterpret_cast<const char*>(images[i].data()),
+               static_cast<std::streamsize>(images[i].size()));
+  }
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const std::string input = doc.write(d, "scene", "external");
+  const std::vector<std::string> before = test::list_dir(d.path.string());
+
+  const LoadedMesh in = load_mesh(input);
+  ASSERT_TRUE(in.gltf_assets != nullptr);
+  ASSERT_EQ(in.report.missing_files.size(), 1u);
+  const std::string missing = in.report.missing_files[0];
+  EXPECT_NE(missing.find("glTF image 4: file " + d.file("missing.png") + " not found"), std::string::npos)
+      << missing;
+  const std::vector<std::string> warnings = in.report.warnings();
+  EXPECT_EQ(std::count(warnings.begin(), warnings.end(), missing), 1);
+  auto expect_textures = [&](const LoadedMesh& m, const std::string& what) {
+    const std::vector<EncodedImage> t = base_color_textures(m);
+    ASSERT_EQ(t.size(), uris.size()) << what;
+    for (size_t i = 0; i < images.size(); ++i) {
+      EXPECT_EQ(t[i].bytes, images[i]) << what << " " << uris[i];
+      EXPECT_EQ(t[i].mime, "image/png") << what << " " << uris[i];
+    }
+    EXPECT_TRUE(t[4].bytes.empty()) << what;
+  };
+  expect_textures(in, "input");
+
+  // Written elsewhere, the images travel inside the output; the missing one keeps its URI.
+  SaveOptions so;
+  so.attributes = &in.attributes;
+  so.gltf_assets = in.gltf_assets.get();
+  so.face_labels = &in.face_materials;
+  for (const char* name : {"out/copy.glb", "out/copy.gltf"}) {
+    save_mesh(in.mesh, d.file(name), so);
+    const json j = json_of(d.file(name));
+    for (size_t i = 0; i < images.size(); ++i) {
+      EXPECT_FALSE(j["images"][i].contains("uri")) << name << " " << i;
+      EXPECT_TRUE(j["images"][i].contains("bufferView")) << name << " " << i;
+    }
+    EXPECT_EQ(j["images"][4].value("uri", ""), "missing.png") << name;
+    expect_textures(load_mesh(d.file(name)), name);
+  }
+  EXPECT_EQ(test::list_dir(d.file("out")), (std::vector<std::string>{"copy.glb", "copy.gltf"}));
+
+  // `basin decimate` to a .gltf in the input's folder: reduced, one warning line for the missing image, and
+  // nothing beside the output changed.
+  std::string err;
+  ASSERT_EQ(test::run_cli("decimate " + input + " " + d.file("low.gltf") + " --ratio 0.5", &err), 0) << err;
+  EXPECT_NE(err.find("warning: " + missing + "\n"), std::string::npos) << err;
+  EXPECT_EQ(err.find("not found", err.find("not found") + 1), std::string::npos) << err;
+  std::vector<std::string> after = before;
+  after.push_back("low.gltf");
+  std::sort(after.begin(), after.end());
+  EXPECT_EQ(test::list_dir(d.path.string()), after);
+  for (size_t i = 0; i < images.size(); ++i) {
+    EXPECT_EQ(test::read_bytes((d.path / files[i]).string()),
+              std::string(images[i].begin(), images[i].end()));
+  }
+  const LoadedMesh low = load_mesh(d.file("low.gltf"));
+  EXPECT_LT(low.mesh.n_faces(), in.mesh.n_faces());
+  expect_textures(low, "decimated");
+  for (size_t i = 0; i < images.size(); ++i)
+    EXPECT_FALSE(json_of(d.file("low.gltf"))["images"][i].contains("uri")) << i;
 }
 
 }  // namespace

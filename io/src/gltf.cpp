@@ -586,9 +586,62 @@ std::string sniff_mime(const std::vector<unsigned char>& b, const std::string& g
   return "application/octet-stream";
 }
 
-std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model,
+// The path that a URI reference names, relative to the asset: percent-escapes decoded (`my%20image.png` is
+// "my image.png"; a '+' stays a '+', as in any path) and '\' read as a separator, as Windows exporters write
+// it. Empty for a URI with a scheme (http:, file:, ...) or an absolute path: an asset's files lie beside it.
+std::string relative_path_of_uri(const std::string& uri) {
+  auto hex = [](char c) {
+    return c >= '0' && c <= '9'   ? c - '0'
+           : c >= 'a' && c <= 'f' ? c - 'a' + 10
+           : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                  : -1;
+  };
+  std::string path;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      path += static_cast<char>(16 * hex(uri[i + 1]) + hex(uri[i + 2]));
+      i += 2;
+    } else {
+      path += uri[i];
+    }
+  }
+  path = forward_slashes(path);
+  const size_t colon = uri.find(':');
+  if (path.empty() || path[0] == '/' || (colon != std::string::npos && colon < uri.find('/'))) return "";
+  return path;
+}
+
+// The bytes of the external image `uri` of image `index`, read from `dir`; empty (and a line in
+// `missing_files` naming the file) where it cannot be.
+std::vector<unsigned char> read_external_image(const std::string& dir, const std::string& uri, size_t index,
+                                               std::vector<std::string>& missing_files) {
+  const std::string what = "glTF image " + std::to_string(index);
+  const std::string keeps = " (the output refers to it by its URI, " + uri + ")";
+  const std::string relative = relative_path_of_uri(uri);
+  if (relative.empty()) {
+    missing_files.push_back(what + ": " + uri + " is not a relative path, not read" + keeps);
+    return {};
+  }
+  const std::filesystem::path file = std::filesystem::path(dir) / relative;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    missing_files.push_back(what + ": file " + file.string() + " not found" + keeps);
+    return {};
+  }
+  std::vector<unsigned char> bytes;
+  try {
+    bytes = read_bytes(file.string());
+  } catch (const IoError&) {
+    missing_files.push_back(what + ": file " + file.string() + " cannot be read" + keeps);
+    return {};
+  }
+  if (bytes.empty()) missing_files.push_back(what + ": file " + file.string() + " is empty" + keeps);
+  return bytes;
+}
+
+std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model, const std::string& dir,
                                             std::map<int, std::vector<unsigned char>>& loaded,
-                                            std::map<std::string, size_t>& not_carried,
+                                            RawPolygons& raw,
                                             const std::map<int32_t, std::set<std::string>>& channels) {
   if (model.materials.empty() && model.images.empty() && model.textures.empty()) return nullptr;
   auto a = std::make_shared<GltfAssets>();
@@ -599,13 +652,15 @@ std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model,
   a->images = model.images;
   a->image_bytes.resize(model.images.size());
   for (size_t i = 0; i < a->images.size(); ++i) {
+    // A buffer view's or a data: URI's bytes came through the image loader; a file is read here.
     auto it = loaded.find(static_cast<int>(i));
-    if (it == loaded.end()) {
-      ++not_carried["glTF image files not found (the output refers to them by URI)"];
-      continue;
+    if (it != loaded.end()) {
+      a->image_bytes[i] = std::move(it->second);
+    } else if (a->images[i].bufferView < 0 && !a->images[i].uri.empty()) {
+      a->image_bytes[i] = read_external_image(dir, a->images[i].uri, i, raw.missing_files);
     }
-    a->image_bytes[i] = std::move(it->second);
-    a->images[i].mimeType = sniff_mime(a->image_bytes[i], a->images[i].mimeType);
+    if (!a->image_bytes[i].empty())
+      a->images[i].mimeType = sniff_mime(a->image_bytes[i], a->images[i].mimeType);
   }
   for (const std::string& e : model.extensionsUsed) {
     if (e != "KHR_mesh_quantization") a->extensions_used.push_back(e);
@@ -624,7 +679,8 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
   binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   if (binary) check_glb(path, bytes);
   gltf::TinyGLTF loader;
-  // Images are not decoded: their encoded bytes are kept for the output.
+  // Images are not decoded: their encoded bytes are kept for the output. Those in buffer views and data: URIs
+  // come through this loader; external files are read by assets_of.
   std::map<int, std::vector<unsigned char>> image_bytes;
   loader.SetImageLoader(
       [](gltf::Image*, const int index, std::string*, std::string*, int, int, const unsigned char* data, int size,
@@ -652,7 +708,7 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
   }
   Reader reader(path, model);
   RawPolygons raw = reader.run();
-  raw.gltf_assets = assets_of(model, image_bytes, raw.not_carried, reader.channels_of_material());
+  raw.gltf_assets = assets_of(model, dir, image_bytes, raw, reader.channels_of_material());
   return raw;
 }
 

@@ -20,6 +20,15 @@ std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& assets);
 
 namespace basin::detail {
 
+/// A file name as an asset writes it, with each backslash made a '/': Windows exporters separate folders
+/// with '\' (`.\wood.jpg`, `textures\a.png`), which is no separator elsewhere.
+inline std::string forward_slashes(std::string name) {
+  for (char& c : name) {
+    if (c == '\\') c = '/';
+  }
+  return name;
+}
+
 /// A texture statement of an OBJ material library: the material it belongs to, its key (map_Kd, bump, ...)
 /// and the file it names (relative to the library).
 struct MtlTexture {
@@ -39,6 +48,7 @@ struct RawPolygons {
   size_t faces_read = 0;          ///< faces in the file, including those dropped below
   size_t dropped_degenerate = 0;  ///< faces the reader dropped (fewer than 3 distinct corners)
   std::map<std::string, size_t> not_carried;
+  std::vector<std::string> missing_files;  ///< LoadReport::missing_files
   /// Per-corner attributes: attributes.corners holds one wedge per entry of `corners` (empty: none).
   CornerAttributes attributes;
   std::shared_ptr<const GltfAssets> gltf_assets;
