@@ -9,6 +9,7 @@
 #include "basin/io.hpp"
 #include "basin/shapes.hpp"
 #include "io_test_helpers.hpp"
+#include "process_helpers.hpp"
 
 namespace basin {
 namespace {
@@ -75,6 +76,95 @@ TEST(Obj, AttributesAndMaterialLibrariesGoThroughAnObjOutput) {
     const float* b = m.attributes.wedge(m.attributes.corners[c]);
     for (int k = 0; k < m.attributes.stride; ++k) EXPECT_FLOAT_EQ(a[k], b[k]);
   }
+}
+
+// A material library written on Windows (`.\wood.jpg`, a subfolder with a space in the name, `mtllib
+// .\scene.mtl`, CRLF line ends) and a texture that is missing. The textures found are read (the base colour
+// textures) and copied beside an OBJ output, whose library names them with '/'; the missing one is one
+// warning line naming the library and the texture, and the mesh still loads and decimates.
+TEST(Obj, WindowsSeparatorsInMaterialLibrariesAndMissingTextures) {
+  test::TempDir in_dir, out_dir;
+  std::filesystem::create_directories(in_dir.path / "textures");
+  test::write_text(in_dir.file("scene.mtl"),
+                   "newmtl wood\r\nKd 1 1 1\r\nmap_Kd .\\wood.jpg\r\n"
+                   "newmtl skin\r\nmap_Kd -s 1 1 1 textures\\skin a.png\r\n"
+                   "newmtl gone\r\nmap_Kd textures\\gone.png\r\n");
+  test::write_text(in_dir.file("wood.jpg"), "wood bytes");
+  test::write_text(in_dir.file("textures/skin a.png"), "skin bytes");
+  // Per material a flat 4 x 4 grid of quads with vertices of its own, texture coordinates = position.
+  constexpr int kN = 4;
+  std::string obj = "mtllib .\\scene.mtl\n";
+  for (int m = 0; m < 3; ++m) {
+    for (int j = 0; j <= kN; ++j) {
+      for (int i = 0; i <= kN; ++i) {
+        obj += "v " + std::to_string(i + (kN + 1) * m) + " " + std::to_string(j) + " 0\n";
+        obj += "vt " + std::to_string(i * 0.25) + " " + std::to_string(j * 0.25) + "\n";
+      }
+    }
+  }
+  const char* names[] = {"wood", "skin", "gone"};
+  for (int m = 0; m < 3; ++m) {
+    obj += std::string("usemtl ") + names[m] + "\n";
+    auto at = [&](int i, int j) {
+      const std::string k = std::to_string(m * (kN + 1) * (kN + 1) + j * (kN + 1) + i + 1);
+      return " " + k + "/" + k;
+    };
+    for (int j = 0; j < kN; ++j) {
+      for (int i = 0; i < kN; ++i)
+        obj += "f" + at(i, j) + at(i + 1, j) + at(i + 1, j + 1) + at(i, j + 1) + "\n";
+    }
+  }
+  const LoadedMesh m = load_text(in_dir, "scene.obj", obj);
+  ASSERT_EQ(m.materials.size(), 3u);
+  ASSERT_EQ(m.report.missing_files.size(), 1u);
+  const std::string missing = m.report.missing_files[0];
+  EXPECT_EQ(
+      missing.rfind(
+          in_dir.file("scene.mtl") + ": map_Kd texture textures\\gone.png (material gone) not found", 0),
+      0u)
+      << missing;
+  const std::vector<EncodedImage> t = base_color_textures(m);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(std::string(t[0].bytes.begin(), t[0].bytes.end()), "wood bytes");
+  EXPECT_EQ(std::string(t[1].bytes.begin(), t[1].bytes.end()), "skin bytes");
+  EXPECT_TRUE(t[2].bytes.empty());
+
+  SaveOptions so;
+  so.attributes = &m.attributes;
+  so.material_libraries = &m.material_libraries;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  save_mesh(m.mesh, out_dir.file("copy.obj"), so);
+  EXPECT_EQ(test::read_bytes(out_dir.file("wood.jpg")), "wood bytes");
+  EXPECT_EQ(test::read_bytes(out_dir.file("textures/skin a.png")), "skin bytes");
+  EXPECT_FALSE(std::filesystem::exists(out_dir.file("textures/gone.png")));
+  EXPECT_EQ(test::read_bytes(out_dir.file("scene.mtl")),
+            "newmtl wood\r\nKd 1 1 1\r\nmap_Kd ./wood.jpg\r\n"
+            "newmtl skin\r\nmap_Kd -s 1 1 1 textures/skin a.png\r\n"
+            "newmtl gone\r\nmap_Kd textures/gone.png\r\n");
+  const LoadedMesh back = load_mesh(out_dir.file("copy.obj"));
+  EXPECT_EQ(base_color_textures(back)[1].bytes, t[1].bytes);
+  ASSERT_EQ(back.report.missing_files.size(), 1u);
+  EXPECT_NE(back.report.missing_files[0].find("textures/gone.png (material gone) not found"),
+            std::string::npos);
+
+  // Through `basin decimate`: reduced, with one warning line for the missing texture.
+  std::string err;
+  ASSERT_EQ(
+      test::run_cli("decimate " + in_dir.file("scene.obj") + " " + out_dir.file("low.obj") + " --ratio 0.5",
+                    &err),
+      0)
+      << err;
+  EXPECT_NE(err.find("warning: " + missing + "\n"), std::string::npos) << err;
+  EXPECT_EQ(err.find("not found", err.find("not found") + 1), std::string::npos) << err;
+  EXPECT_LT(load_mesh(out_dir.file("low.obj")).mesh.n_faces(), m.mesh.n_faces());
+
+  // A library that is not there at all is a warning too.
+  const LoadedMesh lone =
+      load_text(in_dir, "lone.obj", std::string("mtllib nowhere.mtl\n") + kQuadVertices + "f 1 2 3\n");
+  ASSERT_EQ(lone.report.missing_files.size(), 1u);
+  EXPECT_NE(lone.report.missing_files[0].find(in_dir.file("nowhere.mtl") + " (mtllib) not found"),
+            std::string::npos);
 }
 
 // What the load fuzzer found once: a file with attributes welds its copies of a position, and drops unused

@@ -525,8 +525,11 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   }
   out.gltf_assets = std::move(raw.gltf_assets);
   for (const std::string& lib : raw.material_libraries) {
-    out.material_libraries.push_back((fs::path(path).parent_path() / lib).string());
+    const fs::path library = fs::path(path).parent_path() / detail::forward_slashes(lib);
+    out.material_libraries.push_back(library.lexically_normal().string());
   }
+  const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
+  out.report.missing_files.insert(out.report.missing_files.end(), missing.begin(), missing.end());
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
   for (auto v : out.mesh.vertices()) out.report.isolated_vertices += out.mesh.is_isolated(v);
   if (out.mesh.n_faces() == 0)

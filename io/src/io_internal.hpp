@@ -29,13 +29,17 @@ inline std::string forward_slashes(std::string name) {
   return name;
 }
 
-/// A texture statement of an OBJ material library: the material it belongs to, its key (map_Kd, bump, ...)
-/// and the file it names (relative to the library).
+/// A texture statement of an OBJ material library: the material it belongs to, its key (map_Kd, bump, ...),
+/// the file it names as the library writes it, and that file relative to the library, with '/' separators.
 struct MtlTexture {
-  std::string material, key, file;
+  std::string material, key, written, file;
+  bool found = false;  ///< whether `file` is beside the library
 };
 /// The texture statements of a material library (none when it cannot be read).
 std::vector<MtlTexture> material_library_textures(const std::string& library);
+/// One line per material library (paths from the working directory) that cannot be read, and per texture a
+/// library names whose file is not beside it.
+std::vector<std::string> missing_material_files(const std::vector<std::string>& libraries);
 
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.

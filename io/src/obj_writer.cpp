@@ -2,6 +2,7 @@
 // (std::to_chars), so a mesh written and read back is the same mesh; OpenMesh's writer rounds to float first.
 // With attributes, vt and vn lines and v/t/n corners; with materials, usemtl groups and the input's material
 // libraries (and the textures they name) beside the output.
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -29,14 +30,43 @@ void put_index(std::string& out, int64_t i) {
   out.append(buf, r.ptr);
 }
 
-void copy_beside(const fs::path& from, const fs::path& to) {
+// Whether a material library statement's key names a texture file.
+bool is_texture_key(const std::string& key) {
+  return key.rfind("map_", 0) == 0 || key == "bump" || key == "disp" || key == "decal" || key == "refl" ||
+         key == "norm";
+}
+
+// `bytes` written to `to`, unless `from` is that very file (an output beside its input leaves the input's
+// files alone).
+void write_beside(const fs::path& from, const fs::path& to, const std::string& bytes) {
   std::error_code ec;
-  if (!fs::exists(from, ec) || fs::equivalent(from, to, ec)) return;
-  std::ifstream in(from, std::ios::binary);
+  if (fs::equivalent(from, to, ec)) return;
+  fs::create_directories(to.parent_path(), ec);
+  write_file_atomic(to.string(), bytes);
+}
+
+std::string bytes_of(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
   std::ostringstream bytes;
   bytes << in.rdbuf();
-  fs::create_directories(to.parent_path(), ec);
-  write_file_atomic(to.string(), bytes.str());
+  return bytes.str();
+}
+
+// A material library as its copy beside an output has it: the file names of its texture statements with '/'
+// where the input wrote '\' (so that the copy reads anywhere), every other line as it was.
+std::string library_for_output(const fs::path& lib) {
+  std::string text = bytes_of(lib), out;
+  out.reserve(text.size());
+  for (size_t at = 0; at < text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size() - 1) + 1;
+    std::string line = text.substr(at, end - at);
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    out += is_texture_key(key) ? forward_slashes(line) : line;
+    at = end;
+  }
+  return out;
 }
 
 }  // namespace
@@ -60,21 +90,36 @@ std::vector<MtlTexture> material_library_textures(const std::string& library) {
       for (size_t k = 0; k < tokens.size(); ++k) material += (k ? " " : "") + tokens[k];
       continue;
     }
-    if (key.rfind("map_", 0) != 0 && key != "bump" && key != "disp" && key != "decal" && key != "refl" &&
-        key != "norm") {
-      continue;
-    }
-    if (tokens.empty()) continue;
-    std::string name = tokens.back();
-    for (size_t from = 0; from < tokens.size(); ++from) {
+    if (!is_texture_key(key) || tokens.empty()) continue;
+    MtlTexture t{material, key, tokens.back(), forward_slashes(tokens.back()), false};
+    for (size_t from = 0; from < tokens.size() && !t.found; ++from) {
       std::string tail = tokens[from];
       for (size_t k = from + 1; k < tokens.size(); ++k) tail += " " + tokens[k];
-      if (fs::exists(lib.parent_path() / tail)) {
-        name = tail;
-        break;
+      std::error_code ec;
+      if (fs::is_regular_file(lib.parent_path() / forward_slashes(tail), ec)) {
+        t = {material, key, tail, forward_slashes(tail), true};
       }
     }
-    out.push_back({material, key, name});
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<std::string> missing_material_files(const std::vector<std::string>& libraries) {
+  std::vector<std::string> out;
+  for (const std::string& lib : libraries) {
+    std::error_code ec;
+    if (!fs::is_regular_file(lib, ec)) {
+      out.push_back("material library " + lib +
+                    " (mtllib) not found: its textures are not copied beside an output");
+      continue;
+    }
+    for (const MtlTexture& t : material_library_textures(lib)) {
+      if (t.found) continue;
+      const fs::path looked = (fs::path(lib).parent_path() / t.file).lexically_normal();
+      out.push_back(lib + ": " + t.key + " texture " + t.written + " (material " + t.material +
+                    ") not found at " + looked.string() + " (not copied beside an output)");
+    }
   }
   return out;
 }
@@ -88,9 +133,11 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
     const fs::path dir = fs::path(path).parent_path();
     for (const std::string& lib : *options.material_libraries) {
       const fs::path src(lib);
-      copy_beside(src, dir / src.filename());
+      std::error_code ec;
+      if (fs::is_regular_file(src, ec)) write_beside(src, dir / src.filename(), library_for_output(src));
       for (const MtlTexture& tex : material_library_textures(lib)) {
-        copy_beside(src.parent_path() / tex.file, dir / tex.file);
+        const fs::path from = src.parent_path() / tex.file;
+        if (tex.found) write_beside(from, dir / tex.file, bytes_of(from));
       }
       out += "mtllib " + src.filename().string() + "\n";
     }

@@ -52,8 +52,9 @@ struct LoadReport {
   /// targets, line and point primitives, ...), each with how many (primitives, lines or objects): dropped,
   /// but counted, never silently.
   std::map<std::string, size_t> not_carried;
-  /// Files that the mesh file names and that were not found or could not be read (glTF image files), one
-  /// line each naming the file and what follows without it. The mesh loads all the same.
+  /// Files that the mesh file names and that were not found or could not be read (glTF image files, OBJ
+  /// material libraries and the textures they name), one line each naming the file and what follows without
+  /// it. The mesh loads all the same.
   std::vector<std::string> missing_files;
   /// Human-readable notes, one per kind of problem found and one per missing file (empty for a clean file).
   std::vector<std::string> warnings() const;
