@@ -104,6 +104,16 @@ struct Doc {
   }
 };
 
+// The JSON of a written .gltf or .glb.
+json json_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.rfind("glTF", 0) != 0) return json::parse(bytes);
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  return json::parse(bytes.substr(20, length));
+}
+
 // A unit quad (two triangles) in the z = 0 plane.
 const std::vector<float> kQuad = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
 
@@ -370,7 +380,9 @@ TEST(Gltf, BadFilesGiveTypedErrors) {
   doc = quad();
   doc.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
   doc.j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-  EXPECT_EQ(load_error(doc.write(d, "draco", "glb"), "needs extension KHR_draco_mesh_compression"), K::kParse);
+  EXPECT_EQ(load_error(doc.write(d, "draco", "glb"),
+                       "glTF extension KHR_draco_mesh_compression is required and not supported"),
+            K::kParse);
   doc = quad();
   doc.j["accessors"][0]["sparse"] = {{"count", 1},
                                      {"indices", {{"bufferView", 1}, {"componentType", kShort}}},
@@ -380,6 +392,71 @@ TEST(Gltf, BadFilesGiveTypedErrors) {
   doc.j["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}};
   doc.j["scenes"] = {{{"nodes", {0}}}};
   EXPECT_EQ(load_error(doc.write(d, "cycle", "glb"), "appears twice"), K::kParse);
+}
+
+// Compressed files as exporters write them: Draco (the primitive's accessors have no buffer view, its data in
+// the extension's own) and meshopt (buffer views in a fallback buffer that has no bytes). tinygltf refuses
+// them before the reader sees extensionsRequired, with "accessor[0] invalid bufferView"; the error is one
+// line naming the file and the extension, with the way out. Another required extension is named without it.
+TEST(Gltf, CompressedFilesAreRefusedNamingTheExtension) {
+  test::TempDir d;
+  Doc draco;
+  const int packed = draco.view(std::vector<uint8_t>(64, 7));
+  draco.j["accessors"] = {
+      {{"componentType", kShort}, {"count", 6}, {"type", "SCALAR"}},
+      {{"componentType", kFloat}, {"count", 4}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}};
+  draco.primitive(
+      {{"attributes", {{"POSITION", 1}}},
+       {"indices", 0},
+       {"extensions",
+        {{"KHR_draco_mesh_compression", {{"bufferView", packed}, {"attributes", {{"POSITION", 0}}}}}}}});
+  draco.j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  draco.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+
+  Doc meshopt;
+  const int pos = meshopt.positions(kQuad);
+  const int idx = meshopt.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+  meshopt.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
+  meshopt.j["extensionsUsed"] = {"EXT_meshopt_compression"};
+  meshopt.j["extensionsRequired"] = {"EXT_meshopt_compression"};
+
+  const std::string hint =
+      " is required and not supported (decompress the file first, e.g. with glTF-Transform)";
+  for (const char* how : {"glb", "external"}) {
+    SCOPED_TRACE(how);
+    const std::string a = draco.write(d, std::string("draco-") + how, how);
+    EXPECT_EQ(load_error(a, "glTF extension KHR_draco_mesh_compression" + hint), IoError::Kind::kParse);
+    // Meshopt: every buffer view is the compressed copy's, in a buffer 1 of the declared size and no bytes.
+    const std::string b = meshopt.write(d, std::string("meshopt-") + how, how);
+    if (std::string(how) == "external") {
+      json j = json_of(b);
+      j["buffers"].push_back(
+          {{"byteLength", 256}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+      for (json& v : j["bufferViews"]) {
+        v["extensions"] = {
+            {"EXT_meshopt_compression",
+             {{"buffer", 0}, {"byteLength", 8}, {"byteStride", 4}, {"count", 2}, {"mode", "ATTRIBUTES"}}}};
+        v["buffer"] = 1;
+      }
+      test::write_text(b, j.dump());
+    }
+    EXPECT_EQ(load_error(b, "glTF extension EXT_meshopt_compression" + hint), IoError::Kind::kParse);
+  }
+  // Through `basin decimate`: exit 1, the one line.
+  std::string err;
+  EXPECT_EQ(test::run_cli("decimate " + d.file("draco-external.gltf") + " " + d.file("out.glb"), &err), 1);
+  EXPECT_EQ(err, "basin: " + d.file("draco-external.gltf") + ": glTF extension KHR_draco_mesh_compression" +
+                     hint + "\n");
+  EXPECT_FALSE(std::filesystem::exists(d.file("out.glb")));
+  // Another extension basin does not read: named, with no word of decompressing.
+  meshopt.j["extensionsUsed"] = meshopt.j["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+  const std::string other = meshopt.write(d, "instancing", "glb");
+  load_error(other, "glTF extension EXT_mesh_gpu_instancing is required and not supported");
+  try {
+    load_mesh(other);
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()).find("decompress"), std::string::npos) << e.what();
+  }
 }
 
 // Decimating a two-material mesh with its materials as the labels keeps every material boundary: each output
@@ -706,16 +783,6 @@ TEST(Gltf, BadAttributesNameTheirAccessor) {
     ASSERT_EQ(m.report.missing_files.size(), 1u);
     EXPECT_NE(m.report.missing_files[0].find(d.file("missing.png") + " not found"), std::string::npos);
   }
-}
-
-// The JSON of a written .gltf or .glb.
-json json_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.rfind("glTF", 0) != 0) return json::parse(bytes);
-  uint32_t length = 0;
-  std::memcpy(&length, bytes.data() + 12, 4);
-  return json::parse(bytes.substr(20, length));
 }
 
 // Images in files beside a .gltf (a plain name, a percent-escaped one, one in a subfolder with a '+', one

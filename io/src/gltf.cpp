@@ -13,6 +13,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <nlohmann/json.hpp>
+
 #include "basin/error.hpp"
 #include "io_internal.hpp"
 #include "tiny_gltf_config.hpp"
@@ -105,6 +107,19 @@ struct AccessorView {
   const unsigned char* element(size_t i) const { return data + i * stride; }
 };
 
+// Throws for the first extension that a file requires and basin does not read, naming it in one line; for a
+// compressed file, with the way out.
+void refuse_required_extensions(const std::string& path, const std::vector<std::string>& required) {
+  for (const std::string& e : required) {
+    if (e == "KHR_mesh_quantization" || e == "KHR_materials_emissive_strength") continue;
+    const bool compression =
+        e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression";
+    throw IoError(Kind::kParse, path,
+                  "glTF extension " + e + " is required and not supported" +
+                      (compression ? " (decompress the file first, e.g. with glTF-Transform)" : ""));
+  }
+}
+
 class Reader {
  public:
   Reader(const std::string& path, const gltf::Model& model) : path_(path), model_(model) {
@@ -115,11 +130,7 @@ class Reader {
   const std::map<int32_t, std::set<std::string>>& channels_of_material() const { return channels_of_material_; }
 
   RawPolygons run() {
-    for (const std::string& e : model_.extensionsRequired) {
-      if (e != "KHR_mesh_quantization" && e != "KHR_materials_emissive_strength") {
-        fail(Kind::kParse, "needs extension " + e + ", which basin does not read");
-      }
-    }
+    refuse_required_extensions(path_, model_.extensionsRequired);
     for (const std::string& e : model_.extensionsUsed) ++out_.not_carried["glTF extension " + e + " (ignored)"];
     read_materials();
     plan_attributes();
@@ -576,6 +587,26 @@ namespace basin::detail {
 
 namespace {
 
+// The extensions that the JSON of a file tinygltf could not parse requires, as far as they can be read. A
+// compressed primitive's accessors have no buffer view, which tinygltf refuses ("accessor[0] invalid
+// bufferView") before a reader could look at extensionsRequired.
+std::vector<std::string> required_extensions_of(const std::vector<unsigned char>& bytes, bool binary) {
+  size_t begin = 0, end = bytes.size();
+  if (binary) {  // check_glb has checked the JSON chunk's bounds
+    begin = 20;
+    end = 20 + static_cast<size_t>(le32(&bytes[12]));
+  }
+  const nlohmann::json j =
+      nlohmann::json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(begin),
+                            bytes.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
+  std::vector<std::string> out;
+  if (!j.is_object() || !j.contains("extensionsRequired") || !j["extensionsRequired"].is_array()) return out;
+  for (const nlohmann::json& e : j["extensionsRequired"]) {
+    if (e.is_string()) out.push_back(e.get<std::string>());
+  }
+  return out;
+}
+
 // An image's MIME type from its first bytes (the file's own word, when it has one, wins).
 std::string sniff_mime(const std::vector<unsigned char>& b, const std::string& given) {
   if (!given.empty()) return given;
@@ -703,6 +734,7 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
     err = e.what();
   }
   if (!ok) {
+    refuse_required_extensions(path, required_extensions_of(bytes, binary));
     const std::string first = err.substr(0, err.find('\n'));
     throw IoError(Kind::kParse, path, "cannot be parsed as glTF: " + (first.empty() ? std::string("malformed") : first));
   }
