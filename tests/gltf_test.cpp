@@ -687,7 +687,12 @@ TEST(Gltf, EachMaterialWritesOnlyTheChannelsItsPrimitivesHad) {
   const LoadedMesh in = load_mesh(input);
   ASSERT_TRUE(in.attributes.channel("NORMAL") && in.attributes.channel("TEXCOORD_0"));
   ASSERT_TRUE(in.gltf_assets != nullptr);
-  EXPECT_EQ(in.report.not_carried.at("glTF primitives without TEXCOORD_0 (written with defaults)"), 3u);
+  // Reported as given a default, not as dropped.
+  EXPECT_EQ(in.report.defaults_given.at(
+                "glTF primitives without TEXCOORD_0, which others have: given (0, 0); a glTF "
+                "output names TEXCOORD_0 only on the materials whose primitives had it"),
+            3u);
+  EXPECT_EQ(in.report.not_carried.count("glTF primitives without TEXCOORD_0 (written with defaults)"), 0u);
   const std::map<int, std::set<std::string>> expected = {
       {-1, {"POSITION", "NORMAL"}}, {0, {"POSITION", "NORMAL", "TEXCOORD_0"}}, {1, {"POSITION"}}};
 
@@ -743,6 +748,59 @@ TEST(Gltf, EachMaterialWritesOnlyTheChannelsItsPrimitivesHad) {
   unlabelled.attributes = &in.attributes;
   save_mesh(in.mesh, d.file("one.gltf"), unlabelled);
   EXPECT_EQ(attributes_by_material(d.file("one.gltf")), (std::map<int, std::set<std::string>>{{-1, every}}));
+}
+
+// magicleap-two.glb's case: COLOR_0 on one material's primitives only. The others are given white, and the
+// warning says so, and what a glTF output does (names COLOR_0 on that material alone), never "dropped".
+TEST(Gltf, ChannelsMissingOnSomePrimitivesAreReportedAsGivenDefaults) {
+  test::TempDir d;
+  Doc doc;
+  doc.primitive(grid_primitive(doc, 4, 0, true, true, 0));
+  doc.primitive(grid_primitive(doc, 4, 1, true, true, 0));
+  json coloured = grid_primitive(doc, 4, 2, true, true, 1);
+  coloured["attributes"]["COLOR_0"] =
+      doc.accessor(doc.view(std::vector<float>(4 * 25, 0.5f)), kFloat, 25, "VEC4");
+  doc.primitive(coloured);
+  doc.j["materials"] = {{{"name", "plain"}}, {{"name", "painted"}}};
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const std::string input = doc.write(d, "colours", "glb");
+  const std::string line =
+      "2 glTF primitives without COLOR_0, which others have: given white; a glTF output names "
+      "COLOR_0 only on the materials whose primitives had it";
+  const LoadedMesh in = load_mesh(input);
+  EXPECT_TRUE(in.report.not_carried.empty()) << in.report.not_carried.begin()->first;
+  const std::vector<std::string> warnings = in.report.warnings();
+  EXPECT_NE(std::find(warnings.begin(), warnings.end(), line), warnings.end());
+  for (const std::string& w : warnings) EXPECT_EQ(w.find("dropped"), std::string::npos) << w;
+  // The white the plain faces were given.
+  const AttributeChannel* colour = in.attributes.channel("COLOR_0");
+  ASSERT_TRUE(colour != nullptr);
+  for (size_t f = 0; f < in.face_materials.size(); ++f) {
+    const float* c = in.attributes.wedge(in.attributes.corners[3 * f]) + colour->offset;
+    EXPECT_FLOAT_EQ(c[0], in.face_materials[f] == 0 ? 1.0f : 0.5f) << f;
+  }
+
+  // What the line says of a glTF output holds through `basin decimate`, whose stderr has the line as it is.
+  std::string err;
+  ASSERT_EQ(test::run_cli("decimate " + input + " " + d.file("low.gltf") + " --ratio 0.5", &err), 0) << err;
+  EXPECT_NE(err.find("warning: " + line + "\n"), std::string::npos) << err;
+  EXPECT_EQ(err.find("dropped"), std::string::npos) << err;
+  const std::map<int, std::set<std::string>> expected = {
+      {0, {"POSITION", "NORMAL", "TEXCOORD_0"}}, {1, {"POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0"}}};
+  EXPECT_EQ(attributes_by_material(d.file("low.gltf")), expected);
+
+  // OBJ corners without the vt or vn that other corners have: given a default, said the same way.
+  const std::string obj = d.file("partial.obj");
+  test::write_text(obj,
+                   "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\n"
+                   "f 1/1/1 2/2/1 3/3/1\nf 1 3 4\n");
+  const LoadedMesh partial = load_mesh(obj);
+  EXPECT_TRUE(partial.report.not_carried.empty()) << partial.report.not_carried.begin()->first;
+  EXPECT_EQ(partial.report.defaults_given,
+            (std::map<std::string, size_t>{
+                {"OBJ face corners without normals, which others have: given +z", 3},
+                {"OBJ face corners without texture coordinates, which others have: given (0, 0)", 3}}));
 }
 
 TEST(Gltf, BadAttributesNameTheirAccessor) {

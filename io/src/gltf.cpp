@@ -146,8 +146,14 @@ class Reader {
     count("glTF cameras", model_.cameras.size());
     if (!any_material_) out_.polygon_material.clear();
     if (out_.attributes.stride > 0) {
-      for (const auto& [name, n] : missing_) {
-        out_.not_carried["glTF primitives without " + name + " (written with defaults)"] += n;
+      // The defaults stand in while decimating, and an OBJ or PLY output writes them; a glTF output leaves
+      // the channel out again where the material never had it.
+      for (const Channel& c : kChannels) {
+        const auto it = missing_.find(c.name);
+        if (it == missing_.end()) continue;
+        out_.defaults_given["glTF primitives without " + it->first + ", which others have: given " + c.fill +
+                            "; a glTF output names " + it->first +
+                            " only on the materials whose primitives had it"] += it->second;
       }
     } else {
       out_.attributes = {};
@@ -194,12 +200,13 @@ class Reader {
     const char* name;
     AttributeKind kind;
     int width;
+    const char* fill;  // the default a primitive without it gets (read_wedges), in words
   };
-  static constexpr Channel kChannels[] = {{"NORMAL", AttributeKind::kNormal, 3},
-                                          {"TEXCOORD_0", AttributeKind::kTexcoord, 2},
-                                          {"TEXCOORD_1", AttributeKind::kTexcoord, 2},
-                                          {"COLOR_0", AttributeKind::kColor, 4},
-                                          {"TANGENT", AttributeKind::kTangent, 4}};
+  static constexpr Channel kChannels[] = {{"NORMAL", AttributeKind::kNormal, 3, "+z"},
+                                          {"TEXCOORD_0", AttributeKind::kTexcoord, 2, "(0, 0)"},
+                                          {"TEXCOORD_1", AttributeKind::kTexcoord, 2, "(0, 0)"},
+                                          {"COLOR_0", AttributeKind::kColor, 4, "white"},
+                                          {"TANGENT", AttributeKind::kTangent, 4, "+x"}};
   static bool carried(const std::string& name) {
     for (const Channel& c : kChannels) {
       if (name == c.name) return true;

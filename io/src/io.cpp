@@ -266,6 +266,9 @@ std::vector<std::string> LoadReport::warnings() const {
   for (const auto& [what, n] : not_carried) {
     if (n) w.push_back(std::to_string(n) + " " + what + ": not carried (dropped)");
   }
+  for (const auto& [what, n] : defaults_given) {
+    if (n) w.push_back(std::to_string(n) + " " + what);
+  }
   w.insert(w.end(), missing_files.begin(), missing_files.end());
   return w;
 }
@@ -441,6 +444,7 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   r.faces_read = raw.polygon_count();
   r.degenerate_faces = raw.dropped_degenerate;
   r.not_carried = std::move(raw.not_carried);
+  r.defaults_given = std::move(raw.defaults_given);
   r.missing_files = std::move(raw.missing_files);
   if (r.faces_read == 0) throw IoError(Kind::kEmpty, path, "mesh has no faces");
   for (size_t i = 0; i < raw.positions.size(); ++i) {

@@ -52,7 +52,8 @@ struct RawPolygons {
   size_t faces_read = 0;          ///< faces in the file, including those dropped below
   size_t dropped_degenerate = 0;  ///< faces the reader dropped (fewer than 3 distinct corners)
   std::map<std::string, size_t> not_carried;
-  std::vector<std::string> missing_files;  ///< LoadReport::missing_files
+  std::map<std::string, size_t> defaults_given;  ///< LoadReport::defaults_given
+  std::vector<std::string> missing_files;        ///< LoadReport::missing_files
   /// Per-corner attributes: attributes.corners holds one wedge per entry of `corners` (empty: none).
   CornerAttributes attributes;
   std::shared_ptr<const GltfAssets> gltf_assets;

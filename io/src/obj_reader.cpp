@@ -319,8 +319,10 @@ class ObjParser {
       }
       a.corners.push_back(it.first->second);
     }
-    if (missing_vt) out_.not_carried["OBJ face corners without texture coordinates (0, 0 written)"] += missing_vt;
-    if (missing_vn) out_.not_carried["OBJ face corners without normals (+z written)"] += missing_vn;
+    auto& given = out_.defaults_given;
+    if (missing_vt)
+      given["OBJ face corners without texture coordinates, which others have: given (0, 0)"] += missing_vt;
+    if (missing_vn) given["OBJ face corners without normals, which others have: given +z"] += missing_vn;
   }
 
   void record_forward(int64_t v) {

@@ -52,6 +52,11 @@ struct LoadReport {
   /// targets, line and point primitives, ...), each with how many (primitives, lines or objects): dropped,
   /// but counted, never silently.
   std::map<std::string, size_t> not_carried;
+  /// What some elements of the file lack that others have, each with how many: a glTF primitive without a
+  /// channel (NORMAL, TEXCOORD_0, COLOR_0, ...) that other primitives have, OBJ face corners without the vt
+  /// or vn that others have. Nothing is dropped: they are given a default value, which the text names with
+  /// what an output does.
+  std::map<std::string, size_t> defaults_given;
   /// Files that the mesh file names and that were not found or could not be read (glTF image files, OBJ
   /// material libraries and the textures they name), one line each naming the file and what follows without
   /// it. The mesh loads all the same.
