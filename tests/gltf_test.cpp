@@ -16,6 +16,7 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/shapes.hpp"
+#include "process_helpers.hpp"
 #include "test_helpers.hpp"
 
 namespace basin {
@@ -102,6 +103,16 @@ struct Doc {
     return path;
   }
 };
+
+// The JSON of a written .gltf or .glb.
+json json_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.rfind("glTF", 0) != 0) return json::parse(bytes);
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  return json::parse(bytes.substr(20, length));
+}
 
 // A unit quad (two triangles) in the z = 0 plane.
 const std::vector<float> kQuad = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
@@ -369,7 +380,9 @@ TEST(Gltf, BadFilesGiveTypedErrors) {
   doc = quad();
   doc.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
   doc.j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-  EXPECT_EQ(load_error(doc.write(d, "draco", "glb"), "needs extension KHR_draco_mesh_compression"), K::kParse);
+  EXPECT_EQ(load_error(doc.write(d, "draco", "glb"),
+                       "glTF extension KHR_draco_mesh_compression is required and not supported"),
+            K::kParse);
   doc = quad();
   doc.j["accessors"][0]["sparse"] = {{"count", 1},
                                      {"indices", {{"bufferView", 1}, {"componentType", kShort}}},
@@ -379,6 +392,71 @@ TEST(Gltf, BadFilesGiveTypedErrors) {
   doc.j["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}};
   doc.j["scenes"] = {{{"nodes", {0}}}};
   EXPECT_EQ(load_error(doc.write(d, "cycle", "glb"), "appears twice"), K::kParse);
+}
+
+// Compressed files as exporters write them: Draco (the primitive's accessors have no buffer view, its data in
+// the extension's own) and meshopt (buffer views in a fallback buffer that has no bytes). tinygltf refuses
+// them before the reader sees extensionsRequired, with "accessor[0] invalid bufferView"; the error is one
+// line naming the file and the extension, with the way out. Another required extension is named without it.
+TEST(Gltf, CompressedFilesAreRefusedNamingTheExtension) {
+  test::TempDir d;
+  Doc draco;
+  const int packed = draco.view(std::vector<uint8_t>(64, 7));
+  draco.j["accessors"] = {
+      {{"componentType", kShort}, {"count", 6}, {"type", "SCALAR"}},
+      {{"componentType", kFloat}, {"count", 4}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}};
+  draco.primitive(
+      {{"attributes", {{"POSITION", 1}}},
+       {"indices", 0},
+       {"extensions",
+        {{"KHR_draco_mesh_compression", {{"bufferView", packed}, {"attributes", {{"POSITION", 0}}}}}}}});
+  draco.j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  draco.j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+
+  Doc meshopt;
+  const int pos = meshopt.positions(kQuad);
+  const int idx = meshopt.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+  meshopt.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
+  meshopt.j["extensionsUsed"] = {"EXT_meshopt_compression"};
+  meshopt.j["extensionsRequired"] = {"EXT_meshopt_compression"};
+
+  const std::string hint =
+      " is required and not supported (decompress the file first, e.g. with glTF-Transform)";
+  for (const char* how : {"glb", "external"}) {
+    SCOPED_TRACE(how);
+    const std::string a = draco.write(d, std::string("draco-") + how, how);
+    EXPECT_EQ(load_error(a, "glTF extension KHR_draco_mesh_compression" + hint), IoError::Kind::kParse);
+    // Meshopt: every buffer view is the compressed copy's, in a buffer 1 of the declared size and no bytes.
+    const std::string b = meshopt.write(d, std::string("meshopt-") + how, how);
+    if (std::string(how) == "external") {
+      json j = json_of(b);
+      j["buffers"].push_back(
+          {{"byteLength", 256}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+      for (json& v : j["bufferViews"]) {
+        v["extensions"] = {
+            {"EXT_meshopt_compression",
+             {{"buffer", 0}, {"byteLength", 8}, {"byteStride", 4}, {"count", 2}, {"mode", "ATTRIBUTES"}}}};
+        v["buffer"] = 1;
+      }
+      test::write_text(b, j.dump());
+    }
+    EXPECT_EQ(load_error(b, "glTF extension EXT_meshopt_compression" + hint), IoError::Kind::kParse);
+  }
+  // Through `basin decimate`: exit 1, the one line.
+  std::string err;
+  EXPECT_EQ(test::run_cli("decimate " + d.file("draco-external.gltf") + " " + d.file("out.glb"), &err), 1);
+  EXPECT_EQ(err, "basin: " + d.file("draco-external.gltf") + ": glTF extension KHR_draco_mesh_compression" +
+                     hint + "\n");
+  EXPECT_FALSE(std::filesystem::exists(d.file("out.glb")));
+  // Another extension basin does not read: named, with no word of decompressing.
+  meshopt.j["extensionsUsed"] = meshopt.j["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+  const std::string other = meshopt.write(d, "instancing", "glb");
+  load_error(other, "glTF extension EXT_mesh_gpu_instancing is required and not supported");
+  try {
+    load_mesh(other);
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()).find("decompress"), std::string::npos) << e.what();
+  }
 }
 
 // Decimating a two-material mesh with its materials as the labels keeps every material boundary: each output
@@ -609,7 +687,12 @@ TEST(Gltf, EachMaterialWritesOnlyTheChannelsItsPrimitivesHad) {
   const LoadedMesh in = load_mesh(input);
   ASSERT_TRUE(in.attributes.channel("NORMAL") && in.attributes.channel("TEXCOORD_0"));
   ASSERT_TRUE(in.gltf_assets != nullptr);
-  EXPECT_EQ(in.report.not_carried.at("glTF primitives without TEXCOORD_0 (written with defaults)"), 3u);
+  // Reported as given a default, not as dropped.
+  EXPECT_EQ(in.report.defaults_given.at(
+                "glTF primitives without TEXCOORD_0, which others have: given (0, 0); a glTF "
+                "output names TEXCOORD_0 only on the materials whose primitives had it"),
+            3u);
+  EXPECT_EQ(in.report.not_carried.count("glTF primitives without TEXCOORD_0 (written with defaults)"), 0u);
   const std::map<int, std::set<std::string>> expected = {
       {-1, {"POSITION", "NORMAL"}}, {0, {"POSITION", "NORMAL", "TEXCOORD_0"}}, {1, {"POSITION"}}};
 
@@ -667,6 +750,59 @@ TEST(Gltf, EachMaterialWritesOnlyTheChannelsItsPrimitivesHad) {
   EXPECT_EQ(attributes_by_material(d.file("one.gltf")), (std::map<int, std::set<std::string>>{{-1, every}}));
 }
 
+// magicleap-two.glb's case: COLOR_0 on one material's primitives only. The others are given white, and the
+// warning says so, and what a glTF output does (names COLOR_0 on that material alone), never "dropped".
+TEST(Gltf, ChannelsMissingOnSomePrimitivesAreReportedAsGivenDefaults) {
+  test::TempDir d;
+  Doc doc;
+  doc.primitive(grid_primitive(doc, 4, 0, true, true, 0));
+  doc.primitive(grid_primitive(doc, 4, 1, true, true, 0));
+  json coloured = grid_primitive(doc, 4, 2, true, true, 1);
+  coloured["attributes"]["COLOR_0"] =
+      doc.accessor(doc.view(std::vector<float>(4 * 25, 0.5f)), kFloat, 25, "VEC4");
+  doc.primitive(coloured);
+  doc.j["materials"] = {{{"name", "plain"}}, {{"name", "painted"}}};
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const std::string input = doc.write(d, "colours", "glb");
+  const std::string line =
+      "2 glTF primitives without COLOR_0, which others have: given white; a glTF output names "
+      "COLOR_0 only on the materials whose primitives had it";
+  const LoadedMesh in = load_mesh(input);
+  EXPECT_TRUE(in.report.not_carried.empty()) << in.report.not_carried.begin()->first;
+  const std::vector<std::string> warnings = in.report.warnings();
+  EXPECT_NE(std::find(warnings.begin(), warnings.end(), line), warnings.end());
+  for (const std::string& w : warnings) EXPECT_EQ(w.find("dropped"), std::string::npos) << w;
+  // The white the plain faces were given.
+  const AttributeChannel* colour = in.attributes.channel("COLOR_0");
+  ASSERT_TRUE(colour != nullptr);
+  for (size_t f = 0; f < in.face_materials.size(); ++f) {
+    const float* c = in.attributes.wedge(in.attributes.corners[3 * f]) + colour->offset;
+    EXPECT_FLOAT_EQ(c[0], in.face_materials[f] == 0 ? 1.0f : 0.5f) << f;
+  }
+
+  // What the line says of a glTF output holds through `basin decimate`, whose stderr has the line as it is.
+  std::string err;
+  ASSERT_EQ(test::run_cli("decimate " + input + " " + d.file("low.gltf") + " --ratio 0.5", &err), 0) << err;
+  EXPECT_NE(err.find("warning: " + line + "\n"), std::string::npos) << err;
+  EXPECT_EQ(err.find("dropped"), std::string::npos) << err;
+  const std::map<int, std::set<std::string>> expected = {
+      {0, {"POSITION", "NORMAL", "TEXCOORD_0"}}, {1, {"POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0"}}};
+  EXPECT_EQ(attributes_by_material(d.file("low.gltf")), expected);
+
+  // OBJ corners without the vt or vn that other corners have: given a default, said the same way.
+  const std::string obj = d.file("partial.obj");
+  test::write_text(obj,
+                   "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\n"
+                   "f 1/1/1 2/2/1 3/3/1\nf 1 3 4\n");
+  const LoadedMesh partial = load_mesh(obj);
+  EXPECT_TRUE(partial.report.not_carried.empty()) << partial.report.not_carried.begin()->first;
+  EXPECT_EQ(partial.report.defaults_given,
+            (std::map<std::string, size_t>{
+                {"OBJ face corners without normals, which others have: given +z", 3},
+                {"OBJ face corners without texture coordinates, which others have: given (0, 0)", 3}}));
+}
+
 TEST(Gltf, BadAttributesNameTheirAccessor) {
   test::TempDir d;
   {
@@ -694,7 +830,7 @@ TEST(Gltf, BadAttributesNameTheirAccessor) {
     load_error(doc.write(d, "vec2-normal", "glb"), "wrong element type for NORMAL");
   }
   {
-    // A texture file that is missing: loaded, and reported as not carried.
+    // A texture file that is missing: loaded, and reported, naming the file.
     Doc doc;
     const int pos = doc.positions(kQuad);
     doc.j["images"] = {{{"uri", "missing.png"}}};
@@ -702,8 +838,98 @@ TEST(Gltf, BadAttributesNameTheirAccessor) {
     const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
     doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
     const LoadedMesh m = load_mesh(doc.write(d, "missing-image", "data"));
-    EXPECT_EQ(m.report.not_carried.count("glTF image files not found (the output refers to them by URI)"), 1u);
+    ASSERT_EQ(m.report.missing_files.size(), 1u);
+    EXPECT_NE(m.report.missing_files[0].find(d.file("missing.png") + " not found"), std::string::npos);
   }
+}
+
+// Images in files beside a .gltf (a plain name, a percent-escaped one, one in a subfolder with a '+', one
+// named with Windows separators) and one missing: the four are read, as their materials' base colour
+// textures, and embedded in a .glb or .gltf output; the missing one is a warning naming its file, and the
+// mesh still loads and decimates. A .gltf output in the input's folder writes nothing beside itself.
+TEST(Gltf, ExternalImageFilesAreReadAndEmbedded) {
+  test::TempDir d;
+  std::filesystem::create_directories(d.path / "tex" / "wood");
+  std::filesystem::create_directories(d.path / "out");
+  const std::vector<std::string> uris = {"plain.png", "my%20image.png", "tex/wood/grain+1.png",
+                                         "tex\\wood\\knot.png", "missing.png"};
+  const std::vector<std::string> files = {"plain.png", "my image.png", "tex/wood/grain+1.png",
+                                          "tex/wood/knot.png"};
+  std::vector<std::vector<unsigned char>> images;
+  Doc doc;
+  for (size_t i = 0; i < uris.size(); ++i) {
+    const int m = static_cast<int>(i);
+    doc.primitive(grid_primitive(doc, 2, static_cast<float>(i), true, true, m));
+    doc.j["images"].push_back({{"uri", uris[i]}});
+    doc.j["textures"].push_back({{"source", m}});
+    doc.j["materials"].push_back({{"name", "m" + std::to_string(i)},
+                                  {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", m}}}}}});
+    if (i >= files.size()) continue;
+    images.push_back({0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, static_cast<unsigned char>(i), 7, 7, 7});
+    std::ofstream(d.path / files[i], std::ios::binary)
+        .write(reinterpret_cast<const char*>(images[i].data()),
+               static_cast<std::streamsize>(images[i].size()));
+  }
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const std::string input = doc.write(d, "scene", "external");
+  const std::vector<std::string> before = test::list_dir(d.path.string());
+
+  const LoadedMesh in = load_mesh(input);
+  ASSERT_TRUE(in.gltf_assets != nullptr);
+  ASSERT_EQ(in.report.missing_files.size(), 1u);
+  const std::string missing = in.report.missing_files[0];
+  EXPECT_NE(missing.find("glTF image 4: file " + d.file("missing.png") + " not found"), std::string::npos)
+      << missing;
+  const std::vector<std::string> warnings = in.report.warnings();
+  EXPECT_EQ(std::count(warnings.begin(), warnings.end(), missing), 1);
+  auto expect_textures = [&](const LoadedMesh& m, const std::string& what) {
+    const std::vector<EncodedImage> t = base_color_textures(m);
+    ASSERT_EQ(t.size(), uris.size()) << what;
+    for (size_t i = 0; i < images.size(); ++i) {
+      EXPECT_EQ(t[i].bytes, images[i]) << what << " " << uris[i];
+      EXPECT_EQ(t[i].mime, "image/png") << what << " " << uris[i];
+    }
+    EXPECT_TRUE(t[4].bytes.empty()) << what;
+  };
+  expect_textures(in, "input");
+
+  // Written elsewhere, the images travel inside the output; the missing one keeps its URI.
+  SaveOptions so;
+  so.attributes = &in.attributes;
+  so.gltf_assets = in.gltf_assets.get();
+  so.face_labels = &in.face_materials;
+  for (const char* name : {"out/copy.glb", "out/copy.gltf"}) {
+    save_mesh(in.mesh, d.file(name), so);
+    const json j = json_of(d.file(name));
+    for (size_t i = 0; i < images.size(); ++i) {
+      EXPECT_FALSE(j["images"][i].contains("uri")) << name << " " << i;
+      EXPECT_TRUE(j["images"][i].contains("bufferView")) << name << " " << i;
+    }
+    EXPECT_EQ(j["images"][4].value("uri", ""), "missing.png") << name;
+    expect_textures(load_mesh(d.file(name)), name);
+  }
+  EXPECT_EQ(test::list_dir(d.file("out")), (std::vector<std::string>{"copy.glb", "copy.gltf"}));
+
+  // `basin decimate` to a .gltf in the input's folder: reduced, one warning line for the missing image, and
+  // nothing beside the output changed.
+  std::string err;
+  ASSERT_EQ(test::run_cli("decimate " + input + " " + d.file("low.gltf") + " --ratio 0.5", &err), 0) << err;
+  EXPECT_NE(err.find("warning: " + missing + "\n"), std::string::npos) << err;
+  EXPECT_EQ(err.find("not found", err.find("not found") + 1), std::string::npos) << err;
+  std::vector<std::string> after = before;
+  after.push_back("low.gltf");
+  std::sort(after.begin(), after.end());
+  EXPECT_EQ(test::list_dir(d.path.string()), after);
+  for (size_t i = 0; i < images.size(); ++i) {
+    EXPECT_EQ(test::read_bytes((d.path / files[i]).string()),
+              std::string(images[i].begin(), images[i].end()));
+  }
+  const LoadedMesh low = load_mesh(d.file("low.gltf"));
+  EXPECT_LT(low.mesh.n_faces(), in.mesh.n_faces());
+  expect_textures(low, "decimated");
+  for (size_t i = 0; i < images.size(); ++i)
+    EXPECT_FALSE(json_of(d.file("low.gltf"))["images"][i].contains("uri")) << i;
 }
 
 }  // namespace

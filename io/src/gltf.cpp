@@ -13,6 +13,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <nlohmann/json.hpp>
+
 #include "basin/error.hpp"
 #include "io_internal.hpp"
 #include "tiny_gltf_config.hpp"
@@ -105,6 +107,19 @@ struct AccessorView {
   const unsigned char* element(size_t i) const { return data + i * stride; }
 };
 
+// Throws for the first extension that a file requires and basin does not read, naming it in one line; for a
+// compressed file, with the way out.
+void refuse_required_extensions(const std::string& path, const std::vector<std::string>& required) {
+  for (const std::string& e : required) {
+    if (e == "KHR_mesh_quantization" || e == "KHR_materials_emissive_strength") continue;
+    const bool compression =
+        e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression";
+    throw IoError(Kind::kParse, path,
+                  "glTF extension " + e + " is required and not supported" +
+                      (compression ? " (decompress the file first, e.g. with glTF-Transform)" : ""));
+  }
+}
+
 class Reader {
  public:
   Reader(const std::string& path, const gltf::Model& model) : path_(path), model_(model) {
@@ -115,11 +130,7 @@ class Reader {
   const std::map<int32_t, std::set<std::string>>& channels_of_material() const { return channels_of_material_; }
 
   RawPolygons run() {
-    for (const std::string& e : model_.extensionsRequired) {
-      if (e != "KHR_mesh_quantization" && e != "KHR_materials_emissive_strength") {
-        fail(Kind::kParse, "needs extension " + e + ", which basin does not read");
-      }
-    }
+    refuse_required_extensions(path_, model_.extensionsRequired);
     for (const std::string& e : model_.extensionsUsed) ++out_.not_carried["glTF extension " + e + " (ignored)"];
     read_materials();
     plan_attributes();
@@ -135,8 +146,14 @@ class Reader {
     count("glTF cameras", model_.cameras.size());
     if (!any_material_) out_.polygon_material.clear();
     if (out_.attributes.stride > 0) {
-      for (const auto& [name, n] : missing_) {
-        out_.not_carried["glTF primitives without " + name + " (written with defaults)"] += n;
+      // The defaults stand in while decimating, and an OBJ or PLY output writes them; a glTF output leaves
+      // the channel out again where the material never had it.
+      for (const Channel& c : kChannels) {
+        const auto it = missing_.find(c.name);
+        if (it == missing_.end()) continue;
+        out_.defaults_given["glTF primitives without " + it->first + ", which others have: given " + c.fill +
+                            "; a glTF output names " + it->first +
+                            " only on the materials whose primitives had it"] += it->second;
       }
     } else {
       out_.attributes = {};
@@ -183,12 +200,13 @@ class Reader {
     const char* name;
     AttributeKind kind;
     int width;
+    const char* fill;  // the default a primitive without it gets (read_wedges), in words
   };
-  static constexpr Channel kChannels[] = {{"NORMAL", AttributeKind::kNormal, 3},
-                                          {"TEXCOORD_0", AttributeKind::kTexcoord, 2},
-                                          {"TEXCOORD_1", AttributeKind::kTexcoord, 2},
-                                          {"COLOR_0", AttributeKind::kColor, 4},
-                                          {"TANGENT", AttributeKind::kTangent, 4}};
+  static constexpr Channel kChannels[] = {{"NORMAL", AttributeKind::kNormal, 3, "+z"},
+                                          {"TEXCOORD_0", AttributeKind::kTexcoord, 2, "(0, 0)"},
+                                          {"TEXCOORD_1", AttributeKind::kTexcoord, 2, "(0, 0)"},
+                                          {"COLOR_0", AttributeKind::kColor, 4, "white"},
+                                          {"TANGENT", AttributeKind::kTangent, 4, "+x"}};
   static bool carried(const std::string& name) {
     for (const Channel& c : kChannels) {
       if (name == c.name) return true;
@@ -576,6 +594,26 @@ namespace basin::detail {
 
 namespace {
 
+// The extensions that the JSON of a file tinygltf could not parse requires, as far as they can be read. A
+// compressed primitive's accessors have no buffer view, which tinygltf refuses ("accessor[0] invalid
+// bufferView") before a reader could look at extensionsRequired.
+std::vector<std::string> required_extensions_of(const std::vector<unsigned char>& bytes, bool binary) {
+  size_t begin = 0, end = bytes.size();
+  if (binary) {  // check_glb has checked the JSON chunk's bounds
+    begin = 20;
+    end = 20 + static_cast<size_t>(le32(&bytes[12]));
+  }
+  const nlohmann::json j =
+      nlohmann::json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(begin),
+                            bytes.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
+  std::vector<std::string> out;
+  if (!j.is_object() || !j.contains("extensionsRequired") || !j["extensionsRequired"].is_array()) return out;
+  for (const nlohmann::json& e : j["extensionsRequired"]) {
+    if (e.is_string()) out.push_back(e.get<std::string>());
+  }
+  return out;
+}
+
 // An image's MIME type from its first bytes (the file's own word, when it has one, wins).
 std::string sniff_mime(const std::vector<unsigned char>& b, const std::string& given) {
   if (!given.empty()) return given;
@@ -586,9 +624,62 @@ std::string sniff_mime(const std::vector<unsigned char>& b, const std::string& g
   return "application/octet-stream";
 }
 
-std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model,
+// The path that a URI reference names, relative to the asset: percent-escapes decoded (`my%20image.png` is
+// "my image.png"; a '+' stays a '+', as in any path) and '\' read as a separator, as Windows exporters write
+// it. Empty for a URI with a scheme (http:, file:, ...) or an absolute path: an asset's files lie beside it.
+std::string relative_path_of_uri(const std::string& uri) {
+  auto hex = [](char c) {
+    return c >= '0' && c <= '9'   ? c - '0'
+           : c >= 'a' && c <= 'f' ? c - 'a' + 10
+           : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                  : -1;
+  };
+  std::string path;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      path += static_cast<char>(16 * hex(uri[i + 1]) + hex(uri[i + 2]));
+      i += 2;
+    } else {
+      path += uri[i];
+    }
+  }
+  path = forward_slashes(path);
+  const size_t colon = uri.find(':');
+  if (path.empty() || path[0] == '/' || (colon != std::string::npos && colon < uri.find('/'))) return "";
+  return path;
+}
+
+// The bytes of the external image `uri` of image `index`, read from `dir`; empty (and a line in
+// `missing_files` naming the file) where it cannot be.
+std::vector<unsigned char> read_external_image(const std::string& dir, const std::string& uri, size_t index,
+                                               std::vector<std::string>& missing_files) {
+  const std::string what = "glTF image " + std::to_string(index);
+  const std::string keeps = " (the output refers to it by its URI, " + uri + ")";
+  const std::string relative = relative_path_of_uri(uri);
+  if (relative.empty()) {
+    missing_files.push_back(what + ": " + uri + " is not a relative path, not read" + keeps);
+    return {};
+  }
+  const std::filesystem::path file = std::filesystem::path(dir) / relative;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    missing_files.push_back(what + ": file " + file.string() + " not found" + keeps);
+    return {};
+  }
+  std::vector<unsigned char> bytes;
+  try {
+    bytes = read_bytes(file.string());
+  } catch (const IoError&) {
+    missing_files.push_back(what + ": file " + file.string() + " cannot be read" + keeps);
+    return {};
+  }
+  if (bytes.empty()) missing_files.push_back(what + ": file " + file.string() + " is empty" + keeps);
+  return bytes;
+}
+
+std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model, const std::string& dir,
                                             std::map<int, std::vector<unsigned char>>& loaded,
-                                            std::map<std::string, size_t>& not_carried,
+                                            RawPolygons& raw,
                                             const std::map<int32_t, std::set<std::string>>& channels) {
   if (model.materials.empty() && model.images.empty() && model.textures.empty()) return nullptr;
   auto a = std::make_shared<GltfAssets>();
@@ -599,13 +690,15 @@ std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model,
   a->images = model.images;
   a->image_bytes.resize(model.images.size());
   for (size_t i = 0; i < a->images.size(); ++i) {
+    // A buffer view's or a data: URI's bytes came through the image loader; a file is read here.
     auto it = loaded.find(static_cast<int>(i));
-    if (it == loaded.end()) {
-      ++not_carried["glTF image files not found (the output refers to them by URI)"];
-      continue;
+    if (it != loaded.end()) {
+      a->image_bytes[i] = std::move(it->second);
+    } else if (a->images[i].bufferView < 0 && !a->images[i].uri.empty()) {
+      a->image_bytes[i] = read_external_image(dir, a->images[i].uri, i, raw.missing_files);
     }
-    a->image_bytes[i] = std::move(it->second);
-    a->images[i].mimeType = sniff_mime(a->image_bytes[i], a->images[i].mimeType);
+    if (!a->image_bytes[i].empty())
+      a->images[i].mimeType = sniff_mime(a->image_bytes[i], a->images[i].mimeType);
   }
   for (const std::string& e : model.extensionsUsed) {
     if (e != "KHR_mesh_quantization") a->extensions_used.push_back(e);
@@ -624,7 +717,8 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
   binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   if (binary) check_glb(path, bytes);
   gltf::TinyGLTF loader;
-  // Images are not decoded: their encoded bytes are kept for the output.
+  // Images are not decoded: their encoded bytes are kept for the output. Those in buffer views and data: URIs
+  // come through this loader; external files are read by assets_of.
   std::map<int, std::vector<unsigned char>> image_bytes;
   loader.SetImageLoader(
       [](gltf::Image*, const int index, std::string*, std::string*, int, int, const unsigned char* data, int size,
@@ -647,12 +741,13 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
     err = e.what();
   }
   if (!ok) {
+    refuse_required_extensions(path, required_extensions_of(bytes, binary));
     const std::string first = err.substr(0, err.find('\n'));
     throw IoError(Kind::kParse, path, "cannot be parsed as glTF: " + (first.empty() ? std::string("malformed") : first));
   }
   Reader reader(path, model);
   RawPolygons raw = reader.run();
-  raw.gltf_assets = assets_of(model, image_bytes, raw.not_carried, reader.channels_of_material());
+  raw.gltf_assets = assets_of(model, dir, image_bytes, raw, reader.channels_of_material());
   return raw;
 }
 

@@ -266,6 +266,10 @@ std::vector<std::string> LoadReport::warnings() const {
   for (const auto& [what, n] : not_carried) {
     if (n) w.push_back(std::to_string(n) + " " + what + ": not carried (dropped)");
   }
+  for (const auto& [what, n] : defaults_given) {
+    if (n) w.push_back(std::to_string(n) + " " + what);
+  }
+  w.insert(w.end(), missing_files.begin(), missing_files.end());
   return w;
 }
 
@@ -440,6 +444,8 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   r.faces_read = raw.polygon_count();
   r.degenerate_faces = raw.dropped_degenerate;
   r.not_carried = std::move(raw.not_carried);
+  r.defaults_given = std::move(raw.defaults_given);
+  r.missing_files = std::move(raw.missing_files);
   if (r.faces_read == 0) throw IoError(Kind::kEmpty, path, "mesh has no faces");
   for (size_t i = 0; i < raw.positions.size(); ++i) {
     if (!std::isfinite(raw.positions[i])) {
@@ -523,8 +529,11 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   }
   out.gltf_assets = std::move(raw.gltf_assets);
   for (const std::string& lib : raw.material_libraries) {
-    out.material_libraries.push_back((fs::path(path).parent_path() / lib).string());
+    const fs::path library = fs::path(path).parent_path() / detail::forward_slashes(lib);
+    out.material_libraries.push_back(library.lexically_normal().string());
   }
+  const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
+  out.report.missing_files.insert(out.report.missing_files.end(), missing.begin(), missing.end());
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
   for (auto v : out.mesh.vertices()) out.report.isolated_vertices += out.mesh.is_isolated(v);
   if (out.mesh.n_faces() == 0)

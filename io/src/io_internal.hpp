@@ -20,13 +20,26 @@ std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& assets);
 
 namespace basin::detail {
 
-/// A texture statement of an OBJ material library: the material it belongs to, its key (map_Kd, bump, ...)
-/// and the file it names (relative to the library).
+/// A file name as an asset writes it, with each backslash made a '/': Windows exporters separate folders
+/// with '\' (`.\wood.jpg`, `textures\a.png`), which is no separator elsewhere.
+inline std::string forward_slashes(std::string name) {
+  for (char& c : name) {
+    if (c == '\\') c = '/';
+  }
+  return name;
+}
+
+/// A texture statement of an OBJ material library: the material it belongs to, its key (map_Kd, bump, ...),
+/// the file it names as the library writes it, and that file relative to the library, with '/' separators.
 struct MtlTexture {
-  std::string material, key, file;
+  std::string material, key, written, file;
+  bool found = false;  ///< whether `file` is beside the library
 };
 /// The texture statements of a material library (none when it cannot be read).
 std::vector<MtlTexture> material_library_textures(const std::string& library);
+/// One line per material library (paths from the working directory) that cannot be read, and per texture a
+/// library names whose file is not beside it.
+std::vector<std::string> missing_material_files(const std::vector<std::string>& libraries);
 
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.
@@ -39,6 +52,8 @@ struct RawPolygons {
   size_t faces_read = 0;          ///< faces in the file, including those dropped below
   size_t dropped_degenerate = 0;  ///< faces the reader dropped (fewer than 3 distinct corners)
   std::map<std::string, size_t> not_carried;
+  std::map<std::string, size_t> defaults_given;  ///< LoadReport::defaults_given
+  std::vector<std::string> missing_files;        ///< LoadReport::missing_files
   /// Per-corner attributes: attributes.corners holds one wedge per entry of `corners` (empty: none).
   CornerAttributes attributes;
   std::shared_ptr<const GltfAssets> gltf_assets;
