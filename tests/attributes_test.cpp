@@ -218,6 +218,97 @@ TEST(Attributes, NormalsStayUnitAndFollowTheSurface) {
   EXPECT_EQ(a.wedge_count(), sphere.n_vertices());
 }
 
+// A thin plate's two sides joined round one edge: a sheet over a bumpy height field folded back on itself at
+// x = 1 (a half round a thousandth thick), open at x = 0. Its normals are smooth, turning round the fold, and
+// its texture is one chart, u = x / 2 above and 1 - x / 2 below, so no seam parts the two sides.
+struct FoldedPlate {
+  Mesh mesh;
+  CornerAttributes attributes;
+  static constexpr double kThickness = 0.001;
+  static double mid(double x, double y) { return 0.3 * std::sin(3.0 * x) * std::cos(2.0 * y); }
+};
+
+FoldedPlate folded_plate(int n) {
+  // Columns across x: the upper side left to right, the fold, the lower side right to left; each is (x,
+  // offset from the mid surface, u, angle of the normal from the upper side's).
+  struct Column {
+    double x, offset, u, angle;
+  };
+  const double h = FoldedPlate::kThickness / 2;
+  std::vector<Column> columns;
+  for (int i = 0; i <= n; ++i) columns.push_back({static_cast<double>(i) / n, h, 0.5 * i / n, 0});
+  for (int k = 1; k < 4; ++k) {
+    const double a = M_PI * k / 4;
+    columns.push_back({1 + h * std::sin(a), h * std::cos(a), 0.5, a});
+  }
+  for (int i = n; i >= 0; --i) columns.push_back({static_cast<double>(i) / n, -h, 1 - 0.5 * i / n, M_PI});
+  FoldedPlate p;
+  MeshArrays a;
+  p.attributes.add_channel("NORMAL", AttributeKind::kNormal, 3);
+  p.attributes.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+  for (const Column& c : columns) {
+    for (int j = 0; j <= n; ++j) {
+      const double y = static_cast<double>(j) / n, x = std::min(c.x, 1.0), e = 1e-6;
+      a.positions.insert(a.positions.end(), {c.x, y, FoldedPlate::mid(x, y) + c.offset});
+      Vec3 up(-(FoldedPlate::mid(x + e, y) - FoldedPlate::mid(x - e, y)) / (2 * e),
+              -(FoldedPlate::mid(x, y + e) - FoldedPlate::mid(x, y - e)) / (2 * e), 1);
+      up.normalize();
+      const Vec3 nv = (std::cos(c.angle) * up + std::sin(c.angle) * Vec3(1, 0, 0)).normalized();
+      p.attributes.values.insert(p.attributes.values.end(),
+                                 {static_cast<float>(nv[0]), static_cast<float>(nv[1]),
+                                  static_cast<float>(nv[2]), static_cast<float>(c.u), static_cast<float>(y)});
+    }
+  }
+  auto id = [n](size_t c, int j) {
+    return static_cast<int32_t>(c * static_cast<size_t>(n + 1) + static_cast<size_t>(j));
+  };
+  for (size_t c = 0; c + 1 < columns.size(); ++c) {
+    for (int j = 0; j < n; ++j) {
+      a.triangles.insert(a.triangles.end(), {id(c, j), id(c + 1, j), id(c + 1, j + 1)});
+      a.triangles.insert(a.triangles.end(), {id(c, j), id(c + 1, j + 1), id(c, j + 1)});
+    }
+  }
+  p.mesh = from_arrays(a);
+  for (auto f : p.mesh.faces()) {
+    for (auto v : p.mesh.fv_range(f)) p.attributes.corners.push_back(v.idx());
+  }
+  return p;
+}
+
+// Decimated, many corners of the plate lie nearer its other side than their own, and next to the fold the
+// other side is reachable without crossing a seam. Each corner still takes its own side's values: a normal
+// along its face's winding, and its side's texture coordinate.
+TEST(Attributes, CornersOfAThinPlateTakeTheValuesOfTheirOwnSide) {
+  FoldedPlate p = folded_plate(24);
+  EXPECT_EQ(seam_edges_of(p.mesh, p.attributes), std::vector<uint8_t>(p.mesh.n_faces(), 0));
+  DecimateOptions o;
+  o.ratio = 0.1;
+  decimate(p.mesh, p.attributes, o);
+  const AttributeChannel* uv = p.attributes.channel("TEXCOORD_0");
+  ASSERT_NE(uv, nullptr);
+  size_t nearer_the_other_side = 0, against = 0, sided = 0;
+  double worst_u = 0;
+  for (auto f : p.mesh.faces()) {
+    Vec3 q[3];
+    int k = 0;
+    for (auto v : p.mesh.fv_range(f)) q[k++] = p.mesh.point(v);
+    const Vec3 n = ((q[1] - q[0]) % (q[2] - q[0])).normalized();
+    for (k = 0; k < 3; ++k) {
+      const float* x = p.attributes.wedge(p.attributes.corners[3 * f.idx() + k]);
+      if (n[0] * x[0] + n[1] * x[1] + n[2] * x[2] <= 0) ++against;
+      if (std::fabs(n[2]) < 0.5) continue;  // a face round the fold
+      ++sided;
+      const bool upper = n[2] > 0;
+      const double px = std::min(q[k][0], 1.0);
+      if ((q[k][2] > FoldedPlate::mid(px, q[k][1])) != upper) ++nearer_the_other_side;
+      worst_u = std::max(worst_u, std::fabs(x[uv->offset] - (upper ? px / 2 : 1 - px / 2)));
+    }
+  }
+  EXPECT_GT(nearer_the_other_side, sided / 10);
+  EXPECT_EQ(against, 0u);
+  EXPECT_LT(worst_u, 0.01);
+}
+
 TEST(Attributes, AttributeErrorMeasuresTheTextureMapping) {
   Textured t = seamed_sheet(16);
   const Textured input = seamed_sheet(16);

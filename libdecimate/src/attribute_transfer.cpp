@@ -142,12 +142,27 @@ double closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Ve
   return at(1 - v - t, v, t);
 }
 
+Vec3 face_normal(const Mesh& mesh, const FaceCorners& c);
+
 /// The input faces and, per face, its three neighbours across edges that are neither seams nor borders (-1
-/// where none): the graph a corner's search walks on. Built once per input, read by every search.
+/// where none): the graph a corner's search walks on, with the way each face faces. Built once per input,
+/// read by every search.
 struct SideGraph {
-  SideGraph(const Mesh& m, const std::vector<FaceCorners>& corners, const std::vector<uint8_t>& seams)
-      : mesh(m), fc(corners), across(3 * m.n_faces(), -1) {
+  SideGraph(const Mesh& m, const std::vector<FaceCorners>& corners, const std::vector<uint8_t>& seams,
+            const CornerAttributes& attributes)
+      : mesh(m), fc(corners), across(3 * m.n_faces(), -1), normal(m.n_faces()) {
+    for (const AttributeChannel& c : attributes.channels) {
+      if (c.kind != AttributeKind::kNormal || c.width < 3 || shading) continue;
+      shading = &attributes;
+      shading_offset = c.offset;
+    }
+    Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (auto v : m.vertices()) lo.minimize(m.point(v)), hi.maximize(m.point(v));
+    // Squared distances closer than this (a millionth of the diagonal, squared) are one distance: the
+    // rounding of two faces' closest points to one vertex or edge of both.
+    if (m.n_vertices() > 0) same_distance = 1e-12 * (hi - lo).sqrnorm();
     for (auto f : m.faces()) {
+      normal[f.idx()] = face_normal(m, fc[f.idx()]);
       for (auto h : m.fh_range(f)) {
         const int k = corner_of(fc[f.idx()], m.from_vertex_handle(h).idx());
         const auto e = m.edge_handle(h);
@@ -161,9 +176,27 @@ struct SideGraph {
     using VH = Mesh::VertexHandle;
     return closest_on_triangle(p, mesh.point(VH(c.v[0])), mesh.point(VH(c.v[1])), mesh.point(VH(c.v[2])), w);
   }
+  /// How far the input surface at weights w of face f faces along `facing` (a unit vector): the component
+  /// of f's normal, or of the shading normal there where that is less (the input's first NORMAL channel,
+  /// where it has one).
+  double along(int32_t f, const double w[3], const Vec3& facing) const {
+    double a = normal[f] | facing;
+    if (!shading || !(a > 0)) return a;
+    double n[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      const float* x = shading->wedge(shading->corners[3 * static_cast<size_t>(f) + static_cast<size_t>(k)]);
+      for (int i = 0; i < 3; ++i) n[i] += w[k] * x[shading_offset + i];
+    }
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    return l > 0 ? std::min(a, (n[0] * facing[0] + n[1] * facing[1] + n[2] * facing[2]) / l) : a;
+  }
   const Mesh& mesh;
   const std::vector<FaceCorners>& fc;
   std::vector<int32_t> across;
+  std::vector<Vec3> normal;  ///< unit face normals (zero for a degenerate face)
+  double same_distance = 0;
+  const CornerAttributes* shading = nullptr;
+  int shading_offset = 0;
 };
 
 /// Best-first search over the input faces reachable from a start face without crossing a seam, nearest
@@ -172,10 +205,16 @@ class SideSearch {
  public:
   explicit SideSearch(const SideGraph& g) : g_(g), mark_(g.mesh.n_faces(), 0) {}
 
-  /// The closest face to p reachable from `start`, with p's barycentric weights on it.
-  int32_t closest(const Vec3& p, int32_t start, double w[3]) {
+  /// The closest face to p reachable from `start`, with p's barycentric weights on it, among the faces that
+  /// face the way of `facing` (the unit normal of the output face whose corner p is; zero: any face). Where a
+  /// surface is thin or folds back (a plate's two sides, a shell's rim, the faces around a hard edge) the
+  /// closest point of all may lie on a face turned away from the output face, whose values are another
+  /// side's: a facing face within `reach` (a squared distance, the output face's extent) is taken first.
+  /// Faces at one distance (around a vertex or an edge they share) go to the one nearest to facing.
+  int32_t closest(const Vec3& p, int32_t start, double w[3], const Vec3& facing, double reach) {
+    const bool oriented = facing.sqrnorm() > 0;
     // Most corners lie on the face they start from (a vertex that did not move, on its own face).
-    if (g_.distance(p, start, w) == 0) return start;
+    if (g_.distance(p, start, w) == 0 && (!oriented || g_.along(start, w, facing) > 0)) return start;
     if (++epoch_ == 0) {
       std::fill(mark_.begin(), mark_.end(), 0);
       epoch_ = 1;
@@ -189,27 +228,46 @@ class SideSearch {
       std::push_heap(heap_.begin(), heap_.end(), std::greater<Item>());
     };
     push(start);
-    double best = std::numeric_limits<double>::infinity();
-    int32_t best_face = start;
+    Best any, along_facing;
     int popped = 0;
     while (!heap_.empty()) {
       std::pop_heap(heap_.begin(), heap_.end(), std::greater<Item>());
       const auto [d, f] = heap_.back();
       heap_.pop_back();
       // The faces left are all further than the closest point found by more than its own distance: the
-      // surface around it has been seen. (A cap bounds the search on a mesh of slivers.)
-      if (d > 4 * best + 1e-30 || ++popped > kMaxFaces) break;
-      if (d < best) {
-        best = d;
-        best_face = f;
+      // surface around it has been seen. Until a face turned the corner's way is found, the search goes on
+      // to the output face's extent. (A cap bounds the search on a mesh of slivers.)
+      const double bound = along_facing.face >= 0 ? along_facing.d
+                           : oriented             ? std::max(any.d, reach / 4)
+                                                  : any.d;
+      if (d > 4 * bound + g_.same_distance + 1e-30 || ++popped > kMaxFaces) break;
+      // (How a face faces matters only to one that may be the closest of some kind.)
+      if (d <= any.d + g_.same_distance || (oriented && d <= along_facing.d + g_.same_distance)) {
+        double tw[3];
+        g_.distance(p, f, tw);
+        const double along = g_.along(f, tw, facing);
+        any.offer(d, along, f, g_.same_distance);
+        if (oriented && along > 0) along_facing.offer(d, along, f, g_.same_distance);
       }
       for (int k = 0; k < 3; ++k) push(g_.across[3 * f + k]);
     }
+    const int32_t best_face = along_facing.face >= 0 ? along_facing.face : any.face >= 0 ? any.face : start;
     g_.distance(p, best_face, w);
     return best_face;
   }
 
  private:
+  /// The closest face found so far, and how far the surface there faces along the output face: of faces at
+  /// one distance (SideGraph::same_distance), the one turned nearest to the output face's direction.
+  struct Best {
+    double d = std::numeric_limits<double>::infinity(), along = -2;
+    int32_t face = -1;
+    void offer(double d_new, double along_new, int32_t f, double tie) {
+      if (d_new < d - tie || (d_new <= d + tie && along_new > along)) {
+        d = std::min(d, d_new), along = along_new, face = f;
+      }
+    }
+  };
   static constexpr int kMaxFaces = 4096;
   using Item = std::pair<double, int32_t>;
   const SideGraph& g_;
@@ -365,7 +423,11 @@ namespace {
 /// What every transfer from one input reads: its corners, its flat-shaded faces and its side graph.
 struct InputSide {
   InputSide(const Mesh& input, const CornerAttributes& in, const std::vector<uint8_t>& seams)
-      : mesh(input), attributes(in), fc(corners_of(input)), flat(flat_faces(input, fc, in)), graph(input, fc, seams) {}
+      : mesh(input),
+        attributes(in),
+        fc(corners_of(input)),
+        flat(flat_faces(input, fc, in)),
+        graph(input, fc, seams, in) {}
   const Mesh& mesh;
   const CornerAttributes& attributes;
   std::vector<FaceCorners> fc;
@@ -413,14 +475,29 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
       if ((!flat.empty() && flat[f]) || (bits & (1u << k)) || (bits & (1u << ((k + 2) % 3)))) per_corner[v] = 1;
     }
   }
+  // Per output face: its unit normal, the way its corners' input faces should face, and its longest edge
+  // squared, how far a corner may look for one.
+  std::vector<Vec3> facing(nf);
+  std::vector<double> reach(nf, 0.0);
+  for (size_t f = 0; f < nf; ++f) {
+    facing[f] = face_normal(output, out_fc[f]);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 e = output.point(Mesh::VertexHandle(out_fc[f].v[k])) -
+                     output.point(Mesh::VertexHandle(out_fc[f].v[(k + 1) % 3]));
+      reach[f] = std::max(reach[f], e.sqrnorm());
+    }
+  }
   std::vector<float> vertex_values(nv * static_cast<size_t>(stride), 0.0f);
-  auto interpolate = [&](SideSearch& search, const Vec3& p, int32_t start, float* out) {
-    double w[3];
-    const int32_t g = search.closest(p, start, w);
+  // Where a vertex's values came from: the input face, and the weights on it.
+  std::vector<int32_t> vertex_source(nv, -1);
+  std::vector<double> vertex_weights(3 * nv, 0.0);
+  auto interpolate = [&](SideSearch& search, const Vec3& p, int32_t start, size_t f, float* out, double* w) {
+    const int32_t g = search.closest(p, start, w, facing[f], reach[f]);
     for (int j = 0; j < 3; ++j) {
       const float* src = in.wedge(in.corners[3 * static_cast<size_t>(g) + static_cast<size_t>(j)]);
       for (int i = 0; i < stride; ++i) out[i] += static_cast<float>(w[j] * src[i]);
     }
+    return g;
   };
   const long nvl = static_cast<long>(nv);
 #ifdef _OPENMP
@@ -439,9 +516,10 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
     for (long vl = 0; vl < nvl; ++vl) {
       const size_t v = static_cast<size_t>(vl);
       if (per_corner[v] || first_face[v] < 0) continue;
-      interpolate(search, output.point(Mesh::VertexHandle(static_cast<int>(v))),
-                  report.source_face[static_cast<size_t>(first_face[v])],
-                  vertex_values.data() + v * static_cast<size_t>(stride));
+      const size_t f = static_cast<size_t>(first_face[v]);
+      vertex_source[v] =
+          interpolate(search, output.point(Mesh::VertexHandle(static_cast<int>(v))), report.source_face[f], f,
+                      vertex_values.data() + v * static_cast<size_t>(stride), vertex_weights.data() + 3 * v);
     }
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1024)
@@ -452,8 +530,12 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
       for (int k = 0; k < 3; ++k) {
         const int32_t v = out_fc[f].v[k];
         float* out = corner_values.data() + (3 * f + static_cast<size_t>(k)) * static_cast<size_t>(stride);
-        if (per_corner[v]) {
-          interpolate(search, output.point(Mesh::VertexHandle(v)), start, out);
+        // A vertex's values serve the corners of faces turned the way of the input surface they came from;
+        // a face turned the other way (across a thin part's rim, a fold) looks on its own side.
+        if (per_corner[v] || (facing[f].sqrnorm() > 0 &&
+                              side.graph.along(vertex_source[v], &vertex_weights[3 * v], facing[f]) <= 0)) {
+          double w[3];
+          interpolate(search, output.point(Mesh::VertexHandle(v)), start, f, out, w);
         } else {
           std::copy_n(vertex_values.data() + static_cast<size_t>(v) * static_cast<size_t>(stride), stride, out);
         }

@@ -25,8 +25,10 @@ size_t seam_edge_count(const std::vector<uint8_t>& seam_edges);
 /// The attributes of `output`, the decimated `input` (`report` is its DecimateReport, with source_face and,
 /// where the input had seams, seam_edges). Each corner's values are those of the input surface's closest
 /// point to it, searched from the face the output face was, across edges that are not seams, so a corner
-/// takes its values from its own side of every seam; the corners of a vertex between the same seams share
-/// one wedge (their mean). Normals and tangents are made unit length again. `input_seams` is
+/// takes its values from its own side of every seam, and from input faces turned the way of the corner's
+/// face (their face and shading normals) where one lies within that face's extent, so the two sides of a
+/// thin part keep their own values; the corners of a vertex between the same seams share one wedge (their
+/// mean). Normals and tangents are made unit length again. `input_seams` is
 /// seam_edges_of(input, in).
 CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& in,
                                      const std::vector<uint8_t>& input_seams, const Mesh& output,
