@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <future>
 #include <map>
 #include <memory>
 
@@ -709,33 +708,34 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options) {
   if (attributes.empty()) return decimate(mesh, options);
-  // The input is copied (for the transfer, and for the run again without hard edges) while its seams and
-  // corner values are found: all three only read it.
-  std::future<Mesh> copy = std::async(std::launch::async, [&mesh]() { return Mesh(mesh); });
+  // The input stays as it is until the end: the transfer reads it, and so does a run again without hard edges.
   DecimateOptions o = options;
   o.seam_edges = seams_with_given(mesh, attributes, options, true);
   add_cost_values(mesh, attributes, o);
-  const Mesh input = copy.get();
-  DecimateReport r = decimate(mesh, o);
+  Mesh out;
+  DecimateReport r = decimate(mesh, out, o);
   const bool short_of_target = stopped_short(r);
   if (short_of_target || r.max_error_relative > kHardEdgeErrorFloor) {
-    std::vector<uint8_t> texture_seams = seams_with_given(input, attributes, options, false);
+    std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, options, false);
     const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
     if (given_up > 0) {
-      Mesh again = input;
+      Mesh again;
       DecimateOptions t = o;
       t.seam_edges = std::move(texture_seams);
-      DecimateReport rt = decimate(again, t);
+      DecimateReport rt = decimate(mesh, again, t);
       if (short_of_target || hard_edges_cost_the_shape(r, rt)) {
-        mesh = std::move(again);
+        out = std::move(again);
         o = std::move(t);
         r = std::move(rt);
         r.hard_edges_given_up = given_up;
       }
     }
   }
-  const InputSide side(input, attributes, o.seam_edges);  // (the attributes fit: seams_with_given checked)
-  attributes = transfer_from(side, mesh, r, options.threads);
+  {
+    const InputSide side(mesh, attributes, o.seam_edges);  // (the attributes fit: seams_with_given checked)
+    attributes = transfer_from(side, out, r, options.threads);
+  }
+  mesh = std::move(out);
   return r;
 }
 

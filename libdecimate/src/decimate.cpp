@@ -219,7 +219,8 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
 /// One decimation with the constraints as the options give them; `corners`, if given, gets the input's corner
 /// vertices. With `levels` (face targets above the options' own, decreasing) and `on_level`, the run stops at
 /// each level on its way and hands over the mesh it has there (a copy; the run goes on from its own state).
-DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::vector<int32_t>* corners = nullptr,
+DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptions& options,
+                             std::vector<int32_t>* corners = nullptr,
                              const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr) {
   const auto t0 = Clock::now();
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
@@ -322,7 +323,7 @@ DecimateReport decimate_once(Mesh& mesh, const DecimateOptions& options, std::ve
   const auto t1 = Clock::now();
   collapse_in_passes(stages, options, r.target_faces, max_error, r, state);
   r.seconds_collapse += seconds_since(t1);
-  finish(mesh, r);
+  finish(output, r);  // (output may be mesh itself: the arrays hold all that is read of it)
   if (handed.valid()) handed.get();  // rethrows what a level's build or callback threw
   return r;
 }
@@ -452,13 +453,17 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
 // region of 1% or more stays one patch with the same neighbours: where only those boundaries are left, the
 // run stops short (the fine cube ends as the 12-triangle cube). Each step starts from the output of the one
 // before (its quadrics from that mesh). lock keeps its strict meaning and its early stop.
-DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
+DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) { return decimate(mesh, mesh, options); }
+
+DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& options) {
   validate(options);
-  if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(mesh, options);
+  if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(input, output, options);
   std::vector<int32_t> corners;  // the input's, to count those given up
   const bool values = !options.corner_values.empty();
-  std::vector<int32_t> tri = values ? face_corners(mesh) : std::vector<int32_t>{};
-  DecimateReport r = decimate_once(mesh, options, &corners);
+  std::vector<int32_t> tri = values ? face_corners(input) : std::vector<int32_t>{};
+  DecimateReport r = decimate_once(input, output, options, &corners);
+  // Each later stage starts from the one before: output.
+  Mesh& mesh = output;
   DecimateOptions o = options;
   bool values_current = false;  // o.corner_values are the current mesh's
   o.target_faces = r.target_faces;
@@ -490,7 +495,7 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
       values_current = true;
     }
     if (values) tri = face_corners(mesh);
-    const DecimateReport next = decimate_once(mesh, o);
+    const DecimateReport next = decimate_once(mesh, mesh, o);
     if (values) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     append_stage(r, next);
     r.relaxation = step;
@@ -517,7 +522,7 @@ DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const 
     DecimateOptions o = options;
     o.target_faces = targets.back();
     const std::vector<size_t> levels(targets.begin(), targets.end() - 1);
-    DecimateReport r = decimate_once(mesh, o, nullptr, &levels, &on_level);
+    DecimateReport r = decimate_once(mesh, mesh, o, nullptr, &levels, &on_level);
     on_level(targets.size() - 1, mesh, r);
     return r;
   }

@@ -201,6 +201,9 @@ struct DecimateReport {
 /// in magnitude; Cancelled if the progress callback says so.
 DecimateReport decimate(Mesh& mesh, const DecimateOptions& options = {});
 
+/// decimate() into `output`, leaving `input` as it is (no copy of it is made; `output` may be `input`).
+DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& options);
+
 /// Called by decimate_chain with each level: its index, the mesh at that level and the report up to it.
 using LevelCallback = std::function<void(size_t level, const Mesh& mesh, const DecimateReport& report)>;
 
