@@ -782,15 +782,20 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
   if (attributed && (short_of_target || last.max_error_relative > kHardEdgeErrorFloor)) {
     std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, options, false);
     const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
-    if (given_up > 0) {
-      std::vector<Lod> with_hard_edges = std::move(out);
+    // Short of the target the chain runs again; at a large error first the deepest level alone (the
+    // collapses without the levels' transfers) says whether the hard edges cost the shape.
+    bool again = short_of_target;
+    if (!again && given_up > 0) {
+      DecimateOptions t = o;
+      t.seam_edges = texture_seams;
+      t.target_faces = targets.back();
+      Mesh probe;
+      again = hard_edges_cost_the_shape(last, decimate(mesh, probe, t));
+    }
+    if (again && given_up > 0) {
       o.seam_edges = std::move(texture_seams);
       run();
-      if (short_of_target || hard_edges_cost_the_shape(last, out.back().report)) {
-        for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
-      } else {
-        out = std::move(with_hard_edges);
-      }
+      for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
     }
   }
   return out;
