@@ -560,6 +560,48 @@ TEST(Gltf, CliDecimateKeepsMaterialsApart) {
   EXPECT_EQ(run_cli("decimate " + in + " " + d.file("x.glb") + " --labels-from colours"), 2);
 }
 
+// A textured input's open borders move along themselves unless --keep-borders is given: a flat textured sheet,
+// whose straight border costs nothing to simplify, keeps all 4n of its border vertices only when asked to.
+TEST(Gltf, CliLetsATexturedAssetsBordersMoveUnlessAskedToKeepThem) {
+  test::TempDir d;
+  const int n = 16;
+  MeshArrays a;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) a.positions.insert(a.positions.end(), {double(i) / n, double(j) / n, 0.0});
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int32_t v = j * (n + 1) + i;
+      a.triangles.insert(a.triangles.end(), {v, v + 1, v + n + 2, v, v + n + 2, v + n + 1});
+    }
+  }
+  const Mesh sheet = from_arrays(a);
+  CornerAttributes uv;
+  uv.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+  for (auto v : sheet.vertices()) {
+    uv.values.push_back(static_cast<float>(sheet.point(v)[0]));
+    uv.values.push_back(static_cast<float>(sheet.point(v)[1]));
+  }
+  for (auto f : sheet.faces()) {
+    for (auto v : sheet.fv_range(f)) uv.corners.push_back(v.idx());
+  }
+  SaveOptions so;
+  so.attributes = &uv;
+  const std::string in = d.file("sheet.glb");
+  save_mesh(sheet, in, so);
+  auto border_vertices = [](const std::string& path) {
+    const LoadedMesh m = load_mesh(path);
+    EXPECT_FALSE(m.attributes.empty()) << path;
+    size_t k = 0;
+    for (auto v : m.mesh.vertices()) k += m.mesh.is_boundary(v) ? 1 : 0;
+    return k;
+  };
+  ASSERT_EQ(border_vertices(in), size_t(4 * n));
+  ASSERT_EQ(run_cli("decimate " + in + " " + d.file("moved.glb") + " --ratio 0.1"), 0);
+  EXPECT_LT(border_vertices(d.file("moved.glb")), size_t(2 * n));
+  ASSERT_EQ(run_cli("decimate " + in + " " + d.file("kept.glb") + " --ratio 0.1 --keep-borders"), 0);
+  EXPECT_EQ(border_vertices(d.file("kept.glb")), size_t(4 * n));
+}
 
 // A textured quad: NORMAL, TEXCOORD_0, a material whose base colour is a texture, its image in a buffer view.
 TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {

@@ -56,6 +56,7 @@ int run_compare(const CompareArgs& a) {
     // A textured input: attributes carried and measured, pictures textured.
     if (!in.attributes.empty()) {
       co.attributes = &in.attributes;
+      co.keep_borders = false;  // as basin decimate lets a textured asset's borders move (DecimateWork::for_input)
       if (in.attributes.channel("TEXCOORD_0")) {
         std::vector<int32_t> materials = in.face_materials;
         if (materials.empty()) materials.assign(mesh.n_faces(), 0);

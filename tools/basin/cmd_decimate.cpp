@@ -177,6 +177,7 @@ int run_decimate(const DecimateArgs& a) {
       return true;
     };
   }
+  o = a.work.for_input(std::move(o), in);
   const size_t wedges_in = in.attributes.wedge_count();
   if (!a.work.lods.empty()) return run_lod_chain(a, in, o, materials, load_s, segment_s, wedges_in);
   const DecimateReport r = decimate_loaded(in, o);

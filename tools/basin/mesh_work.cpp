@@ -52,6 +52,7 @@ void DecimateWork::add_to(CLI::App& app) {
     CLI::Option* option = add_table_option(app, row, values);
     if (name == "ratio") ratio_option = option;
     if (name == "max_error") max_error_option_ = option;
+    if (name == "keep_borders") keep_borders_option_ = option;
     if (name == "target_faces") option->excludes(ratio_option);
   }
   app.add_flag("--binary", binary, "Binary output where the format has it (ply, stl)");
@@ -163,6 +164,17 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
   save_mesh(mesh, output, so);
 }
 
+// A textured asset's open borders are where its parts stop (sheets, cards, the rims of separate pieces), not
+// seams to a neighbour tile: held in place they pinned most of what a small multi-part asset keeps at 10%
+// (a VR controller of 8 primitives: 4.9% Hausdorff held, 1.8% moving along themselves; on 12 assets at 25, 10
+// and 5%, geometric means 0.815x Hausdorff and 0.687x UV error p95; bench/README.md, Textured assets).
+DecimateOptions DecimateWork::for_input(DecimateOptions o, const LoadedMesh& in) const {
+  if (!in.attributes.empty() && (keep_borders_option_ == nullptr || keep_borders_option_->count() == 0)) {
+    o.keep_borders = false;
+  }
+  return o;
+}
+
 DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options) {
   if (in.attributes.empty()) return decimate(in.mesh, options);
   return decimate(in.mesh, in.attributes, options);
@@ -181,6 +193,7 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
     o.face_labels = labels_from(in.mesh, s, &r.regions);
   }
   o.face_labels = materials.combine(o.face_labels);
+  o = for_input(std::move(o), in);
   DecimateReport d;
   if (!lods.empty()) {
     d = run_lods(in, o, input, output, &materials).back().report;

@@ -85,6 +85,12 @@ struct DecimateWork {
   }
   CLI::Option* max_error_option_ = nullptr;
   CLI::Option* preserve_option_ = nullptr;
+  CLI::Option* keep_borders_option_ = nullptr;
+
+ public:
+  /// `o` for the mesh `in` loaded: an input with attributes (a textured asset) lets its mesh borders move
+  /// along themselves unless --keep-borders was given (see docs/cli.md, Textured assets).
+  DecimateOptions for_input(DecimateOptions o, const LoadedMesh& in) const;
 };
 
 /// decimate() on a loaded mesh: with its attributes when it has them (seams kept, attributes carried into
