@@ -111,7 +111,6 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
 // instead). The fields are functions of x - origin so that d_j does not grow with the distance from it.
 void CollapseCosts::build_value_quadrics(const std::vector<double>& area2) {
   const size_t m = o_.corner_value_width, nv = mesh_.vertex_count();
-  value_width_ = m;
   value_stride_ = 11 + 4 * m;
   Vec3 lo = mesh_.position(0), hi = lo;
   for (size_t v = 1; v < nv; ++v) {

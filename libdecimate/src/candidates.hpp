@@ -109,7 +109,7 @@ class CollapseCosts {
   // With corner values (DecimateOptions::corner_values), per vertex, Hoppe's memory-efficient form for m
   // values: sum over faces of area * (s_j - g_j.x - d_j)^2 for every value j, kept as the quadric in x of
   // sum(g g', d g, d^2) (ten numbers), the area, and per value sum(area g) and sum(area d): 11 + 4m numbers.
-  size_t value_width_ = 0, value_stride_ = 0;
+  size_t value_stride_ = 0;  ///< 11 + 4 * DecimateOptions::corner_value_width
   std::vector<double> values_;        ///< per vertex, value_stride_ numbers (empty without corner values)
   std::vector<uint8_t> holds_values_; ///< per vertex: 1 where it holds a value quadric (off every seam)
   Vec3 values_origin_{0, 0, 0};       ///< the value fields are functions of x - origin (the bounding box's centre)
