@@ -385,16 +385,6 @@ std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> 
 }
 
 /// `next` ran on the output of `r`: one report for both.
-/// Each face's three corners (vertex indices, in corner order).
-std::vector<int32_t> face_corners(const Mesh& mesh) {
-  std::vector<int32_t> tri;
-  tri.reserve(3 * mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    for (auto v : mesh.fv_range(f)) tri.push_back(v.idx());
-  }
-  return tri;
-}
-
 /// The corner values (DecimateOptions::corner_values, `width` a corner) of `out`, a decimation of the mesh
 /// whose corners were `tri` (report `r`): a corner takes its vertex's values on the face it was, or, where
 /// the collapses brought the vertex to that face, its values on a face it had (the one set of values of a
@@ -460,7 +450,7 @@ DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& 
   if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(input, output, options);
   std::vector<int32_t> corners;  // the input's, to count those given up
   const bool values = !options.corner_values.empty();
-  std::vector<int32_t> tri = values ? face_corners(input) : std::vector<int32_t>{};
+  std::vector<int32_t> tri = values ? to_arrays(input).triangles : std::vector<int32_t>{};
   DecimateReport r = decimate_once(input, output, options, &corners);
   // Each later stage starts from the one before: output.
   Mesh& mesh = output;
@@ -494,7 +484,7 @@ DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& 
       o.corner_values = corner_values_after(tri, options.corner_values, options.corner_value_width, mesh, r);
       values_current = true;
     }
-    if (values) tri = face_corners(mesh);
+    if (values) tri = to_arrays(mesh).triangles;
     const DecimateReport next = decimate_once(mesh, mesh, o);
     if (values) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     append_stage(r, next);
@@ -530,7 +520,7 @@ DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const 
   DecimateOptions o = options;
   for (size_t i = 0; i < targets.size(); ++i) {
     o.target_faces = targets[i];
-    const std::vector<int32_t> tri = o.corner_values.empty() ? std::vector<int32_t>{} : face_corners(mesh);
+    const std::vector<int32_t> tri = o.corner_values.empty() ? std::vector<int32_t>{} : to_arrays(mesh).triangles;
     const DecimateReport next = decimate(mesh, o);
     if (!tri.empty()) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     if (i == 0) {
