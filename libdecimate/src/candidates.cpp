@@ -14,8 +14,10 @@ namespace basin::detail {
 namespace {
 
 constexpr double kLengthBias = 1e-6;
-/// Below this many vertices to cost, one thread does it (starting threads would cost more than it saves).
-constexpr size_t kParallelMinVertices = 4096;
+/// Below this many vertices (or faces) to cost, one thread does it: starting threads would cost more than it
+/// saves, and their workers spin for milliseconds after each parallel loop, on the core that a LOD chain's
+/// level thread or a batch's other job needs.
+constexpr size_t kParallelMinVertices = 20000;
 /// Vertices a thread takes at a time when costing edges in parallel.
 constexpr size_t kCostChunk = 1024;
 
