@@ -702,5 +702,44 @@ TEST(Decimate, Deterministic) {
   }
 }
 
+// A chain from a const input into the caller's meshes gives the levels the chain in place gives, builds each
+// level where the caller keeps it, and leaves the input as it was; under preserve too.
+TEST(Decimate, AChainIntoTheCallersMeshesIsTheChainInPlace) {
+  const Shape s = make_cad_part(shape_options(12));
+  const MeshArrays input = to_arrays(s.mesh);
+  const std::vector<size_t> targets = {s.mesh.n_faces() / 2, s.mesh.n_faces() / 5, s.mesh.n_faces() / 20};
+  for (BoundaryPolicy policy : {BoundaryPolicy::kNone, BoundaryPolicy::kPreserve}) {
+    SCOPED_TRACE(static_cast<int>(policy));
+    DecimateOptions o;
+    o.policy = policy;
+    if (policy == BoundaryPolicy::kPreserve) o.face_labels.assign(s.face_patch.begin(), s.face_patch.end());
+    std::vector<MeshArrays> in_place;
+    Mesh work = s.mesh;
+    decimate_chain(work, o, targets,
+                   [&](size_t, const Mesh& level, const DecimateReport&) { in_place.push_back(to_arrays(level)); });
+    std::vector<Mesh> kept(targets.size() - 1);
+    Mesh output;
+    std::vector<MeshArrays> into(targets.size());
+    std::vector<const Mesh*> handed(targets.size(), nullptr);
+    decimate_chain(
+        s.mesh, output, o, targets, [&](size_t i) -> Mesh& { return kept[i]; },
+        [&](size_t i, const Mesh& level, const DecimateReport& r) {
+          handed[i] = &level;
+          into[i] = to_arrays(level);
+          EXPECT_EQ(r.faces_after, level.n_faces());
+        });
+    ASSERT_EQ(in_place.size(), targets.size());
+    for (size_t i = 0; i < targets.size(); ++i) {
+      SCOPED_TRACE(i);
+      EXPECT_EQ(handed[i], i + 1 < targets.size() ? &kept[i] : &output);
+      EXPECT_EQ(into[i].positions, in_place[i].positions);
+      EXPECT_EQ(into[i].triangles, in_place[i].triangles);
+    }
+    EXPECT_EQ(to_arrays(output).triangles, in_place.back().triangles);
+    EXPECT_EQ(to_arrays(s.mesh).positions, input.positions);
+    EXPECT_EQ(to_arrays(s.mesh).triangles, input.triangles);
+  }
+}
+
 }  // namespace
 }  // namespace basin

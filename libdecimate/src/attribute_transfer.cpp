@@ -760,19 +760,22 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     add_cost_values(mesh, attributes, o);
   }
   std::vector<Lod> out;
-  // Each level's attributes are carried in its callback, which runs beside the collapses of the next level.
+  // Each level is built into its place in `out`, and its attributes are carried in its callback, which runs
+  // beside the collapses of the next level.
   auto run = [&]() {
     out.clear();
+    out.resize(targets.size());
     std::unique_ptr<InputSide> side;  // built by the first level's callback (the callbacks run one at a time)
-    Mesh work = mesh;
-    decimate_chain(work, o, targets, [&](size_t, const Mesh& level, const DecimateReport& r) {
-      Lod lod{level, {}, r};
-      if (attributed) {
-        if (!side) side = std::make_unique<InputSide>(mesh, attributes, o.seam_edges);
-        lod.attributes = transfer_from(*side, lod.mesh, lod.report, options.threads);
-      }
-      out.push_back(std::move(lod));
-    });
+    decimate_chain(
+        mesh, out.back().mesh, o, targets, [&](size_t i) -> Mesh& { return out[i].mesh; },
+        [&](size_t i, const Mesh&, const DecimateReport& r) {
+          Lod& lod = out[i];
+          lod.report = r;
+          if (attributed) {
+            if (!side) side = std::make_unique<InputSide>(mesh, attributes, o.seam_edges);
+            lod.attributes = transfer_from(*side, lod.mesh, lod.report, options.threads);
+          }
+        });
   };
   run();
   // As decimate() with attributes: short of the deepest target with every hard edge kept, or there at a large

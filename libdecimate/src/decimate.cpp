@@ -218,10 +218,12 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
 
 /// One decimation with the constraints as the options give them; `corners`, if given, gets the input's corner
 /// vertices. With `levels` (face targets above the options' own, decreasing) and `on_level`, the run stops at
-/// each level on its way and hands over the mesh it has there (a copy; the run goes on from its own state).
+/// each level on its way and hands over the mesh it has there (a copy; the run goes on from its own state),
+/// built into `level_mesh`'s mesh for that level when it is given.
 DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptions& options,
                              std::vector<int32_t>* corners = nullptr,
-                             const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr) {
+                             const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr,
+                             const LevelMesh* level_mesh = nullptr) {
   const auto t0 = Clock::now();
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
@@ -307,9 +309,10 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
       level->target_faces = (*levels)[i];
       auto snap = std::make_shared<CollapseMesh::Snapshot>(arrays.take(
           curves.constraints().face_label, curves.constraints().vertex_label, curves.constraints().face_seam));
-      handed = std::async(std::launch::async, [i, level, snap, before = handed, on_level]() {
+      handed = std::async(std::launch::async, [i, level, snap, before = handed, on_level, level_mesh]() {
                  const auto t2 = Clock::now();
-                 Mesh out;
+                 Mesh own;
+                 Mesh& out = level_mesh ? (*level_mesh)(i) : own;
                  CollapseMesh::build(std::move(*snap), out, *level);
                  level->faces_after = out.n_faces();
                  level->vertices_after = out.n_vertices();
@@ -501,6 +504,12 @@ DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& 
 // output, each level is a decimate() of the level before, its report composed with theirs.
 DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const std::vector<size_t>& targets,
                               const LevelCallback& on_level) {
+  return decimate_chain(mesh, mesh, options, targets, nullptr, on_level);
+}
+
+DecimateReport decimate_chain(const Mesh& input, Mesh& output, const DecimateOptions& options,
+                              const std::vector<size_t>& targets, const LevelMesh& level_mesh,
+                              const LevelCallback& on_level) {
   validate(options);
   if (targets.empty()) throw OptionError("decimate_chain: no level to reach");
   for (size_t i = 0; i < targets.size(); ++i) {
@@ -512,12 +521,15 @@ DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const 
     DecimateOptions o = options;
     o.target_faces = targets.back();
     const std::vector<size_t> levels(targets.begin(), targets.end() - 1);
-    DecimateReport r = decimate_once(mesh, mesh, o, nullptr, &levels, &on_level);
-    on_level(targets.size() - 1, mesh, r);
+    DecimateReport r =
+        decimate_once(input, output, o, nullptr, &levels, &on_level, level_mesh ? &level_mesh : nullptr);
+    on_level(targets.size() - 1, output, r);
     return r;
   }
   DecimateReport r;
   DecimateOptions o = options;
+  if (&output != &input) output = input;
+  Mesh& mesh = output;
   for (size_t i = 0; i < targets.size(); ++i) {
     o.target_faces = targets[i];
     const std::vector<int32_t> tri = o.corner_values.empty() ? std::vector<int32_t>{} : to_arrays(mesh).triangles;
@@ -533,7 +545,13 @@ DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const 
       r.regions_merged += next.regions_merged;
       r.corners_removed = corners_removed + next.corners_removed;
     }
-    on_level(i, mesh, r);
+    if (level_mesh && i + 1 < targets.size()) {
+      Mesh& kept = level_mesh(i);  // the run goes on in `mesh`: the level is a copy
+      kept = mesh;
+      on_level(i, kept, r);
+    } else {
+      on_level(i, mesh, r);
+    }
     // The next level's labels and seams are this one's output's.
     o.face_labels = next.face_labels;
     o.vertex_labels = next.vertex_labels;

@@ -44,14 +44,15 @@ std::vector<int32_t> MaterialLabels::combine(const std::vector<int32_t>& labels)
   return out;
 }
 
-void MaterialLabels::apply(const std::vector<int32_t>& output_labels, SaveOptions& so) {
+void MaterialLabels::apply(const std::vector<int32_t>& output_labels, SaveOptions& so,
+                           std::vector<int32_t>& storage) const {
   if (!active_) return;
-  output_materials_.resize(output_labels.size());
+  storage.resize(output_labels.size());
   for (size_t f = 0; f < output_labels.size(); ++f) {
     const int32_t l = output_labels[f];
-    output_materials_[f] = l >= 0 && static_cast<size_t>(l) < material_of_label_.size() ? material_of_label_[l] : -1;
+    storage[f] = l >= 0 && static_cast<size_t>(l) < material_of_label_.size() ? material_of_label_[l] : -1;
   }
-  so.face_labels = &output_materials_;
+  so.face_labels = &storage;
   so.materials = &materials_;
 }
 

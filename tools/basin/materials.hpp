@@ -28,8 +28,9 @@ class MaterialLabels {
   /// `labels` is one per face, or empty (every face label 0). Inactive: `labels` unchanged.
   std::vector<int32_t> combine(const std::vector<int32_t>& labels);
   /// Points `so` at each output face's material (from its decimated label) and at the input's materials, so a
-  /// glTF output keeps them. Inactive: leaves `so` alone. `so` then refers to this object's storage.
-  void apply(const std::vector<int32_t>& output_labels, SaveOptions& so);
+  /// glTF output keeps them. Inactive: leaves `so` alone. `so` then refers to `storage` and to this object,
+  /// so that several outputs can be saved at once.
+  void apply(const std::vector<int32_t>& output_labels, SaveOptions& so, std::vector<int32_t>& storage) const;
 
  private:
   LabelsFrom mode_;
@@ -38,7 +39,6 @@ class MaterialLabels {
   std::vector<int32_t> face_materials_;
   std::vector<MaterialInfo> materials_;
   std::vector<int32_t> material_of_label_;  ///< per combined label: its material
-  std::vector<int32_t> output_materials_;
 };
 
 }  // namespace basin::cli

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 
 namespace basin::cli {
 
@@ -96,13 +97,20 @@ std::string lod_path(const std::string& output, size_t level) {
 }
 
 std::vector<Lod> DecimateWork::run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
-                                        const std::string& output, MaterialLabels* materials) const {
+                                        const std::string& output, const MaterialLabels* materials) const {
   const std::vector<double> ratios = lod_ratios();
   for (size_t i = 0; i < ratios.size(); ++i) refuse_overwrite(input, lod_path(output, i));
   std::vector<Lod> levels = decimate_lods(in.mesh, in.attributes, o, ratios);
-  for (size_t i = 0; i < levels.size(); ++i) {
-    save(levels[i].mesh, levels[i].report, lod_path(output, i), materials, &in, &levels[i].attributes);
+  // The levels are written at once, the deepest on this thread (a level's file is its own).
+  std::vector<std::future<void>> saving;
+  for (size_t i = 0; i + 1 < levels.size(); ++i) {
+    saving.push_back(std::async(std::launch::async, [&, i]() {
+      save(levels[i].mesh, levels[i].report, lod_path(output, i), materials, &in, &levels[i].attributes);
+    }));
   }
+  const size_t last = levels.size() - 1;
+  save(levels[last].mesh, levels[last].report, lod_path(output, last), materials, &in, &levels[last].attributes);
+  for (std::future<void>& s : saving) s.get();  // rethrows what a save threw
   return levels;
 }
 
@@ -135,7 +143,7 @@ DecimateOptions DecimateWork::to_options() const {
 }
 
 void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-                        MaterialLabels* materials, const LoadedMesh* in, const CornerAttributes* attributes) const {
+                        const MaterialLabels* materials, const LoadedMesh* in, const CornerAttributes* attributes) const {
   SaveOptions so;
   so.binary = binary;
   std::vector<Rgb> colours;
@@ -143,7 +151,8 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
     colours = region_colours(report.face_labels);
     so.face_colors = &colours;
   }
-  if (materials) materials->apply(report.face_labels, so);
+  std::vector<int32_t> output_materials;
+  if (materials) materials->apply(report.face_labels, so, output_materials);
   std::vector<int32_t> face_material;
   if (in) {
     // A textured asset's faces keep the materials they had, each the material of the input face it was.

@@ -68,12 +68,12 @@ struct DecimateWork {
   /// the attributes, and for glTF the input's materials, textures and images, each face with the material
   /// of the input face it was.
   void save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-            MaterialLabels* materials = nullptr, const LoadedMesh* in = nullptr,
+            const MaterialLabels* materials = nullptr, const LoadedMesh* in = nullptr,
             const CornerAttributes* attributes = nullptr) const;
   /// With --lods: decimates `in` to every level in one run and writes each to lod_path(output, i). Returns
   /// the levels (the last is the deepest).
   std::vector<Lod> run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
-                            const std::string& output, MaterialLabels* materials) const;
+                            const std::string& output, const MaterialLabels* materials) const;
   /// Loads `input`, segments it when segments(), decimates and writes `output`. Throws like the command.
   FileResult run(const std::string& input, const std::string& output) const;
 

@@ -216,6 +216,17 @@ using LevelCallback = std::function<void(size_t level, const Mesh& mesh, const D
 DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const std::vector<size_t>& targets,
                               const LevelCallback& on_level);
 
+/// Where decimate_chain builds a level (all but the last): the caller's mesh for level `i`, so that a level
+/// is built where it is kept, with no copy. Called once per level, from the thread that builds it.
+using LevelMesh = std::function<Mesh&(size_t level)>;
+
+/// decimate_chain from `input` (left as it is, unless it is `output`) into `output`, which ends at the last
+/// level; each other level is built into `level_mesh(level)` (empty: into a mesh of the chain's own) and
+/// handed to `on_level` there.
+DecimateReport decimate_chain(const Mesh& input, Mesh& output, const DecimateOptions& options,
+                              const std::vector<size_t>& targets, const LevelMesh& level_mesh,
+                              const LevelCallback& on_level);
+
 const char* to_string(StopReason s);
 const char* to_string(Relaxation s);
 const char* to_string(Placement p);
