@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <map>
 #include <memory>
 
@@ -712,8 +713,13 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
   DecimateOptions o = options;
   o.seam_edges = seams_with_given(mesh, attributes, options, true);
   add_cost_values(mesh, attributes, o);
+  // What the transfer reads of the input is built on a thread of its own while the collapses, which use one
+  // core, run.
+  std::future<std::unique_ptr<InputSide>> building = std::async(
+      std::launch::async, [&]() { return std::make_unique<InputSide>(mesh, attributes, o.seam_edges); });
   Mesh out;
   DecimateReport r = decimate(mesh, out, o);
+  std::unique_ptr<InputSide> side = building.get();  // (before o changes: it reads o.seam_edges)
   const bool short_of_target = stopped_short(r);
   if (short_of_target || r.max_error_relative > kHardEdgeErrorFloor) {
     std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, options, false);
@@ -728,13 +734,12 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
         o = std::move(t);
         r = std::move(rt);
         r.hard_edges_given_up = given_up;
+        side = std::make_unique<InputSide>(mesh, attributes, o.seam_edges);  // the sides of the seams kept
       }
     }
   }
-  {
-    const InputSide side(mesh, attributes, o.seam_edges);  // (the attributes fit: seams_with_given checked)
-    attributes = transfer_from(side, out, r, options.threads);
-  }
+  attributes = transfer_from(*side, out, r, options.threads);  // (the attributes fit: seams_with_given checked)
+  side.reset();
   mesh = std::move(out);
   return r;
 }
@@ -765,14 +770,21 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
   auto run = [&]() {
     out.clear();
     out.resize(targets.size());
-    std::unique_ptr<InputSide> side;  // built by the first level's callback (the callbacks run one at a time)
+    // What the transfers read of the input is built beside the collapses to the first level; the callbacks
+    // run one at a time, the first takes it.
+    std::future<std::unique_ptr<InputSide>> building;
+    if (attributed) {
+      building = std::async(std::launch::async,
+                            [&]() { return std::make_unique<InputSide>(mesh, attributes, o.seam_edges); });
+    }
+    std::unique_ptr<InputSide> side;
     decimate_chain(
         mesh, out.back().mesh, o, targets, [&](size_t i) -> Mesh& { return out[i].mesh; },
         [&](size_t i, const Mesh&, const DecimateReport& r) {
           Lod& lod = out[i];
           lod.report = r;
           if (attributed) {
-            if (!side) side = std::make_unique<InputSide>(mesh, attributes, o.seam_edges);
+            if (!side) side = building.get();
             lod.attributes = transfer_from(*side, lod.mesh, lod.report, options.threads);
           }
         });
