@@ -7,7 +7,6 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <map>
 
 #include "basin/attribute_transfer.hpp"
 #include "basin/decimate.hpp"
@@ -16,53 +15,6 @@
 #include "peers.hpp"
 
 namespace {
-
-struct Textured {
-  basin::Mesh mesh;
-  basin::CornerAttributes attributes;
-};
-
-// The irregular sphere with radial normals and spherical texture coordinates (u from the longitude, v from the
-// latitude); faces across the meridian u = 0 take u + 1 at their corners west of it, so the meridian is a seam.
-const Textured& textured_sphere(int64_t faces) {
-  static std::map<int64_t, Textured> cache;
-  auto it = cache.find(faces);
-  if (it != cache.end()) return it->second;
-  Textured& t = cache[faces];
-  t.mesh = basin::bench::irregular_shape("sphere", faces);
-  basin::CornerAttributes& a = t.attributes;
-  a.add_channel("NORMAL", basin::AttributeKind::kNormal, 3);
-  a.add_channel("TEXCOORD_0", basin::AttributeKind::kTexcoord, 2);
-  constexpr double kPi = 3.14159265358979323846;
-  std::map<std::pair<int, int>, int32_t> wedge;  // (vertex, shifted) -> wedge
-  for (auto f : t.mesh.faces()) {
-    double u[3];
-    basin::Vec3 n[3];
-    int k = 0;
-    for (auto v : t.mesh.fv_range(f)) {
-      n[k] = t.mesh.point(v).normalized();
-      u[k] = std::atan2(n[k][1], n[k][0]) / (2 * kPi) + 0.5;
-      ++k;
-    }
-    const bool wraps = std::fabs(u[0] - u[1]) > 0.5 || std::fabs(u[1] - u[2]) > 0.5 || std::fabs(u[0] - u[2]) > 0.5;
-    k = 0;
-    for (auto v : t.mesh.fv_range(f)) {
-      const int shifted = wraps && u[k] < 0.5 ? 1 : 0;
-      const auto key = std::make_pair(v.idx(), shifted);
-      auto w = wedge.find(key);
-      if (w == wedge.end()) {
-        w = wedge.emplace(key, static_cast<int32_t>(a.wedge_count())).first;
-        const double vv = std::acos(std::max(-1.0, std::min(1.0, n[k][2]))) / kPi;
-        a.values.insert(a.values.end(), {static_cast<float>(n[k][0]), static_cast<float>(n[k][1]),
-                                         static_cast<float>(n[k][2]), static_cast<float>(u[k] + shifted),
-                                         static_cast<float>(vv)});
-      }
-      a.corners.push_back(w->second);
-      ++k;
-    }
-  }
-  return t;
-}
 
 void report(benchmark::State& state, const basin::Mesh& in, const basin::Mesh& out) {
   basin::SampleOptions so;
@@ -73,7 +25,7 @@ void report(benchmark::State& state, const basin::Mesh& in, const basin::Mesh& o
 }
 
 void BM_Positions(benchmark::State& state) {
-  const Textured& t = textured_sphere(state.range(0));
+  const basin::bench::Textured& t = basin::bench::textured_sphere(state.range(0));
   basin::Mesh out;
   double collapse_seconds = 0;
   for (auto _ : state) {
@@ -89,7 +41,7 @@ void BM_Positions(benchmark::State& state) {
 }
 
 void BM_Textured(benchmark::State& state) {
-  const Textured& t = textured_sphere(state.range(0));
+  const basin::bench::Textured& t = basin::bench::textured_sphere(state.range(0));
   basin::Mesh out;
   basin::CornerAttributes attributes;
   double collapse_seconds = 0;
@@ -112,7 +64,7 @@ void BM_Textured(benchmark::State& state) {
 }
 
 void BM_LodChain(benchmark::State& state) {
-  const Textured& t = textured_sphere(state.range(0));
+  const basin::bench::Textured& t = basin::bench::textured_sphere(state.range(0));
   std::vector<basin::Lod> lods;
   for (auto _ : state) {
     basin::DecimateOptions o;
@@ -123,7 +75,7 @@ void BM_LodChain(benchmark::State& state) {
 
 // meshopt_simplify on the split-vertex buffer (one vertex per wedge), to the same face count.
 void BM_MeshoptSplit(benchmark::State& state) {
-  const Textured& t = textured_sphere(state.range(0));
+  const basin::bench::Textured& t = basin::bench::textured_sphere(state.range(0));
   std::vector<float> positions;
   std::vector<unsigned> index(t.attributes.corners.begin(), t.attributes.corners.end());
   std::vector<basin::Vec3> at(t.attributes.wedge_count());

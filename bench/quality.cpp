@@ -3,6 +3,11 @@
 // all to the same face count, each output measured against the input; one table as CSV and Markdown, with
 // summary lines that make issue 14's quality bars visible. Run through the wrapper script bench/quality.
 //
+// Textured assets (kind `asset`) get two more rows: basin with their attributes (`textured`, as `basin
+// decimate` runs it: seams kept, attributes carried, open borders free to move along themselves) and
+// meshoptimizer on the split-vertex buffer a glTF holds (`meshopt-uv`: one vertex per wedge, so its seams
+// are where copies share a position), each with the UV and normal error of issue 16 beside the distances.
+//
 // Labels are what `basin decimate --preserve-boundaries preserve` decimates with: the features-mode
 // segmentation, then the crease merge. Distances are fractions of the input's bounding-box diagonal; boundary
 // and crease keeping use basin compare's tolerance, spacing and crease angle (CompareOptions).
@@ -25,6 +30,7 @@
 #include <omp.h>
 #endif
 
+#include "basin/attribute_transfer.hpp"
 #include "basin/compare.hpp"
 #include "basin/crease_merge.hpp"
 #include "basin/decimate.hpp"
@@ -41,10 +47,14 @@ namespace {
 namespace fs = std::filesystem;
 using basin::Mesh;
 
-enum class Method { kPlain, kLock, kPreserve, kMeshopt, kMeshoptRegions, kOpenMesh };
-constexpr Method kAllMethods[] = {Method::kPlain,   Method::kLock,           Method::kPreserve,
-                                  Method::kMeshopt, Method::kMeshoptRegions, Method::kOpenMesh};
+enum class Method { kPlain, kLock, kPreserve, kMeshopt, kMeshoptRegions, kOpenMesh, kTextured, kMeshoptUv };
+constexpr Method kAllMethods[] = {Method::kPlain,    Method::kLock,           Method::kPreserve,
+                                  Method::kMeshopt,  Method::kMeshoptRegions, Method::kOpenMesh,
+                                  Method::kTextured, Method::kMeshoptUv};
 constexpr Method kPeers[] = {Method::kMeshopt, Method::kMeshoptRegions, Method::kOpenMesh};
+
+/// The methods that decimate a mesh with its attributes: they run on textured assets only.
+bool with_attributes(Method m) { return m == Method::kTextured || m == Method::kMeshoptUv; }
 
 const char* name_of(Method m) {
   switch (m) {
@@ -60,6 +70,10 @@ const char* name_of(Method m) {
       return "meshopt-regions";
     case Method::kOpenMesh:
       return "openmesh";
+    case Method::kTextured:
+      return "textured";
+    case Method::kMeshoptUv:
+      return "meshopt-uv";
   }
   return "?";
 }
@@ -76,7 +90,8 @@ struct Args {
 
 const char* const kUsage =
     "usage: quality --manifest FILE [--shared DIR] [--out DIR] [--ratios 0.1,0.02,0.01] [--only REGEX]\n"
-    "               [--methods plain,lock,preserve,meshopt,meshopt-regions,openmesh] [--samples N]\n"
+    "               [--methods plain,lock,preserve,meshopt,meshopt-regions,openmesh,textured,meshopt-uv]\n"
+    "               [--samples N]\n"
     "               [--threads N] [--max-faces N]\n";
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -173,10 +188,12 @@ std::vector<Entry> read_manifest(const std::string& path) {
   return entries;
 }
 
-/// `shape:NAME:DENSITY[:irregular,rotate]`, `bench:NAME:FACES` or a path relative to the shared folder (kind
-/// `asset`: welded on load, as `basin --weld` does, since UV seams split its vertices). Returns false, with
-/// `skip` saying why, for a mesh that is not there or is over `max_faces`.
-bool load_entry(const Entry& e, const Args& a, Mesh& mesh, std::string& skip) {
+/// `shape:NAME:DENSITY[:irregular,rotate]`, `bench:NAME:FACES`, `textured:sphere:FACES` (bench_shapes.hpp's
+/// sphere with normals and a UV seam, into `mesh` and `textured`) or a path relative to the shared folder (kind
+/// `asset`: welded on load, as `basin --weld` does, since UV seams split its vertices; and into `textured`
+/// with its attributes, as `basin decimate` loads it). Returns false, with `skip` saying why, for a mesh that
+/// is not there or is over `max_faces`.
+bool load_entry(const Entry& e, const Args& a, Mesh& mesh, basin::LoadedMesh& textured, std::string& skip) {
   const std::vector<std::string> f = split(e.source, ':');
   if (f[0] == "shape" && (f.size() == 3 || f.size() == 4)) {
     basin::ShapeOptions o;
@@ -193,6 +210,11 @@ bool load_entry(const Entry& e, const Args& a, Mesh& mesh, std::string& skip) {
       }
     }
     mesh = basin::make_shape(f[1], o).mesh;
+  } else if (f[0] == "textured" && f.size() == 3 && f[1] == "sphere") {
+    const basin::bench::Textured& t = basin::bench::textured_sphere(std::stol(f[2]));
+    mesh = t.mesh;
+    textured.mesh = t.mesh;
+    textured.attributes = t.attributes;
   } else if (f[0] == "bench" && f.size() == 3) {
     const size_t faces = std::stoul(f[2]);
     if (a.max_faces > 0 && faces > a.max_faces) {
@@ -213,6 +235,7 @@ bool load_entry(const Entry& e, const Args& a, Mesh& mesh, std::string& skip) {
     basin::LoadOptions lo;
     lo.weld = e.kind == "asset";
     mesh = basin::load_mesh(path.string(), lo).mesh;
+    if (e.kind == "asset") textured = basin::load_mesh(path.string());
   }
   if (a.max_faces > 0 && mesh.n_faces() > a.max_faces) {
     skip = "over --max-faces";
@@ -233,6 +256,9 @@ struct Row {
   std::string stop;
   basin::SurfaceComparison surface;
   double crease_kept = NAN, boundary_kept = NAN;  ///< NaN: the input has no such curve
+  /// With attributes: the 95th percentile of the UV error (texture widths) and of the normal error (unit-vector
+  /// distance) at the output's samples (basin::attribute_error); NaN where the method or the input has none.
+  double uv_p95 = NAN, normal_p95 = NAN;
   double seconds = 0;
   std::string note;
   bool ok = false;  ///< measured (false: the method or the measurement threw; `stop` says why)
@@ -241,16 +267,18 @@ struct Row {
 /// What every method of one mesh is measured against.
 struct Reference {
   const Mesh* mesh = nullptr;
+  const basin::LoadedMesh* textured = nullptr;  ///< a textured asset as loaded with its attributes, or null
   std::vector<int32_t> labels;
   size_t regions = 0;
   std::vector<basin::Segment3> boundary, creases;
   double tolerance = 0, spacing = 0;  ///< absolute
 };
 
-Reference make_reference(const Mesh& mesh) {
+Reference make_reference(const Mesh& mesh, const basin::LoadedMesh& textured) {
   const basin::CompareOptions co;
   Reference r;
   r.mesh = &mesh;
+  if (!textured.attributes.empty()) r.textured = &textured;
   basin::CreaseMergeReport merge;
   r.labels = basin::merge_smooth_boundaries(
       mesh, basin::segment(mesh, basin::mode_options(basin::SegmentMode::kFeatures)).face_labels,
@@ -272,8 +300,27 @@ const char* peer_stop(size_t faces, size_t target) {
   return faces <= target ? "target reached" : "stopped short";
 }
 
-/// Runs `method` to `target` faces; fills faces, stop, seconds and note, and returns the output to measure.
-Mesh run_method(const Reference& ref, Method method, size_t target, double ratio, int threads, Row& row) {
+/// meshopt_run, timed, with the faces it reached and its stop in `row`; returns the indices written to `dst`.
+size_t timed_meshopt(const basin::bench::MeshoptInput& mi, size_t target, std::vector<unsigned>& dst, Row& row) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const size_t n = basin::bench::meshopt_run(mi, target, dst);
+  row.seconds = seconds_since(t0);
+  row.faces = n / 3;
+  row.stop = peer_stop(row.faces, target);
+  return n;
+}
+
+/// A peer's output faces that the mesh could not take, in the row's note.
+void note_left_out(const basin::BuildReport& built, Row& row) {
+  if (built.nonmanifold_faces + built.degenerate_faces == 0) return;
+  row.note = std::to_string(built.nonmanifold_faces + built.degenerate_faces) +
+             " non-manifold or degenerate faces left out of the measurement";
+}
+
+/// Runs `method` to `target` faces; fills faces, stop, seconds and note, and returns the output to measure
+/// (with its attributes in `attributes`, for the methods with_attributes()).
+Mesh run_method(const Reference& ref, Method method, size_t target, double ratio, int threads, Row& row,
+                basin::CornerAttributes& attributes) {
   const Mesh& in = *ref.mesh;
   Mesh out;
   switch (method) {
@@ -301,18 +348,11 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       const basin::bench::MeshoptInput mi = method == Method::kMeshopt
                                                 ? basin::bench::meshopt_input(in)
                                                 : basin::bench::meshopt_input_split(in, ref.labels);
-      std::vector<unsigned> dst(mi.indices.size());
-      const auto t0 = std::chrono::steady_clock::now();
-      const size_t n = basin::bench::meshopt_run(mi, target, dst);
-      row.seconds = seconds_since(t0);
-      row.faces = n / 3;
-      row.stop = peer_stop(row.faces, target);
+      std::vector<unsigned> dst;
+      const size_t n = timed_meshopt(mi, target, dst, row);
       basin::BuildReport built;
       out = basin::bench::meshopt_output(in, mi, dst, n, &built);
-      if (built.nonmanifold_faces + built.degenerate_faces > 0) {
-        row.note = std::to_string(built.nonmanifold_faces + built.degenerate_faces) +
-                   " non-manifold or degenerate faces left out of the measurement";
-      }
+      note_left_out(built, row);
       break;
     }
     case Method::kOpenMesh: {
@@ -324,14 +364,70 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       row.stop = peer_stop(row.faces, target);
       break;
     }
+    case Method::kTextured: {
+      // As basin decimate runs a file with attributes (DecimateWork::for_input): its open borders move.
+      basin::DecimateOptions o;
+      o.ratio = ratio;
+      o.target_faces = target;
+      o.threads = threads;
+      o.keep_borders = false;
+      out = ref.textured->mesh;
+      attributes = ref.textured->attributes;
+      const auto t0 = std::chrono::steady_clock::now();
+      const basin::DecimateReport r = basin::decimate(out, attributes, o);
+      row.seconds = seconds_since(t0);
+      row.faces = r.faces_after;
+      row.stop = basin::to_string(r.stop);
+      if (r.hard_edges_given_up > 0) row.note = std::to_string(r.hard_edges_given_up) + " hard edges given up";
+      break;
+    }
+    case Method::kMeshoptUv: {
+      // One vertex per wedge at its vertex's position, as a glTF buffer holds the asset.
+      const basin::LoadedMesh& t = *ref.textured;
+      const basin::MeshArrays a = basin::to_arrays(t.mesh);
+      const basin::CornerAttributes& ta = t.attributes;
+      basin::bench::MeshoptInput mi;
+      mi.source_vertex.assign(ta.wedge_count(), 0);
+      for (size_t c = 0; c < ta.corners.size(); ++c) {
+        mi.source_vertex[static_cast<size_t>(ta.corners[c])] = static_cast<unsigned>(a.triangles[c]);
+      }
+      for (unsigned v : mi.source_vertex) {
+        for (int k = 0; k < 3; ++k) mi.positions.push_back(static_cast<float>(a.positions[3 * v + k]));
+      }
+      mi.indices.assign(ta.corners.begin(), ta.corners.end());
+      std::vector<unsigned> dst;
+      const size_t n = timed_meshopt(mi, target, dst, row);
+      basin::MeshArrays b;
+      b.positions = a.positions;
+      b.triangles.resize(n);
+      for (size_t c = 0; c < n; ++c) b.triangles[c] = static_cast<int32_t>(mi.source_vertex[dst[c]]);
+      basin::BuildReport built;
+      out = basin::from_arrays(b, &built);
+      attributes.channels = ta.channels;
+      attributes.stride = ta.stride;
+      attributes.values = ta.values;
+      const std::vector<int32_t> wedges(dst.begin(), dst.begin() + static_cast<long>(n));
+      attributes.corners = basin::corners_of_built_faces(b, out, built, wedges);
+      note_left_out(built, row);
+      break;
+    }
   }
   return out;
 }
 
-void measure(const Reference& ref, const Mesh& out, size_t samples, Row& row) {
+void measure(const Reference& ref, const Mesh& out, const basin::CornerAttributes& attributes, size_t samples,
+             Row& row) {
   basin::SampleOptions so;
   so.samples = samples;
   row.surface = basin::compare_surfaces(*ref.mesh, out, so);
+  if (with_attributes(row.method)) {
+    const basin::LoadedMesh& t = *ref.textured;
+    for (const basin::AttributeChannel& c : t.attributes.channels) {
+      double& p95 = c.name == "TEXCOORD_0" ? row.uv_p95 : row.normal_p95;
+      if (c.name != "TEXCOORD_0" && c.name != "NORMAL") continue;
+      p95 = basin::attribute_error(t.mesh, t.attributes, out, attributes, c.name, so).p95;
+    }
+  }
   const std::vector<basin::Segment3> edges = basin::mesh_edge_segments(out);
   if (!ref.boundary.empty()) {
     row.boundary_kept =
@@ -373,7 +469,8 @@ std::string csv_field(const std::string& s) {
 const char* const kCsvHeader =
     "mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,"
     "rms,"
-    "rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,seconds,note";
+    "rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,uv_p95,normal_error_p95,"
+    "seconds,note";
 
 std::string csv(const std::vector<Row>& rows) {
   std::ostringstream s;
@@ -387,7 +484,8 @@ std::string csv(const std::vector<Row>& rows) {
       << (m ? num(d.backward.max, 6) : "") << "," << (m ? num(d.rms, 6) : "") << ","
       << (m ? num(d.forward.rms, 6) : "") << "," << (m ? num(d.backward.rms, 6) : "") << ","
       << (m ? num(r.surface.normals.mean_deg) : "") << "," << (m ? num(r.surface.normals.p95_deg) : "") << ","
-      << (m ? num(r.crease_kept) : "") << "," << (m ? num(r.boundary_kept) : "") << "," << num(r.seconds)
+      << (m ? num(r.crease_kept) : "") << "," << (m ? num(r.boundary_kept) : "") << ","
+      << (m ? num(r.uv_p95) : "") << "," << (m ? num(r.normal_p95) : "") << "," << num(r.seconds)
       << "," << csv_field(r.note) << "\n";
   }
   return s.str();
@@ -396,8 +494,9 @@ std::string csv(const std::vector<Row>& rows) {
 std::string markdown_table(const std::vector<Row>& rows) {
   std::ostringstream s;
   s << "| mesh | faces | ratio | target | method | faces reached | stop | Hausdorff % (in→out / out→in) | "
-       "RMS % (in→out / out→in) | normal dev. mean / p95 (°) | crease kept | boundary kept | time (s) |\n"
-    << "|---|---:|---:|---:|---|---:|---|---|---|---|---:|---:|---:|\n";
+       "RMS % (in→out / out→in) | normal dev. mean / p95 (°) | crease kept | boundary kept | "
+       "UV / normal error p95 | time (s) |\n"
+    << "|---|---:|---:|---:|---|---:|---|---|---|---|---:|---:|---|---:|\n";
   for (const Row& r : rows) {
     const basin::DistanceReport& d = r.surface.distance;
     s << "| " << r.mesh << " | " << r.faces_in << " | " << r.ratio << " | " << r.target << " | "
@@ -407,9 +506,10 @@ std::string markdown_table(const std::vector<Row>& rows) {
       s << " | " << percent(d.hausdorff) << " (" << percent(d.forward.max) << " / " << percent(d.backward.max)
         << ") | " << percent(d.rms) << " (" << percent(d.forward.rms) << " / " << percent(d.backward.rms)
         << ") | " << fixed(r.surface.normals.mean_deg, 2) << " / " << fixed(r.surface.normals.p95_deg, 1)
-        << " | " << fixed(r.crease_kept, 3) << " | " << fixed(r.boundary_kept, 3);
+        << " | " << fixed(r.crease_kept, 3) << " | " << fixed(r.boundary_kept, 3) << " | "
+        << (with_attributes(r.method) ? fixed(r.uv_p95, 4) + " / " + fixed(r.normal_p95, 3) : "");
     } else {
-      s << " | | | | | ";
+      s << " | | | | | | ";
     }
     s << " | " << fixed(r.seconds, 3) << " |\n";
   }
@@ -566,6 +666,35 @@ std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::
     if (n > 0) lines.push_back("preserve's boundary kept below 0.99 at 10% in " + count_of(below, n));
   }
 
+  // Textured assets (issue 16): the shape against the positions-only run, the UV error against its bar, and
+  // the shape against meshoptimizer on the same split-vertex buffer.
+  {
+    std::vector<std::pair<double, std::string>> shape, peer;
+    std::vector<std::string> over, uv_over;
+    size_t uv_n = 0;
+    for (const Cell& c : judged) {
+      if (!c.rows.count(Method::kTextured)) continue;
+      const Row* t = c.rows.at(Method::kTextured);
+      if (c.rows.count(Method::kPlain)) {
+        shape.emplace_back(hausdorff(t) / hausdorff(c.rows.at(Method::kPlain)), cell_name(c));
+        if (shape.back().first > 1.5) over.push_back(cell_name(c) + ": " + fixed(shape.back().first, 2) + "x");
+      }
+      if (c.rows.count(Method::kMeshoptUv)) {
+        peer.emplace_back(hausdorff(t) / hausdorff(c.rows.at(Method::kMeshoptUv)), cell_name(c));
+      }
+      if (std::isfinite(t->uv_p95)) {
+        ++uv_n;
+        if (t->uv_p95 > 0.01) uv_over.push_back(cell_name(c) + ": " + fixed(t->uv_p95, 4));
+      }
+    }
+    if (!shape.empty()) {
+      lines.push_back("textured / plain Hausdorff: " + geomean_worst(shape) + "; above 1.50 in " +
+                      count_of(over, shape.size()));
+    }
+    if (uv_n > 0) lines.push_back("textured UV error p95 above 0.01 in " + count_of(uv_over, uv_n));
+    if (!peer.empty()) lines.push_back("textured / meshopt-uv Hausdorff: " + geomean_worst(peer));
+  }
+
   // plain against OpenMesh's Decimater, cell by cell.
   {
     std::vector<std::string> worse;
@@ -663,20 +792,22 @@ int main(int argc, char** argv) {
     for (const Entry& e : read_manifest(a.manifest)) {
       if (!std::regex_search(e.name, only)) continue;
       Mesh mesh;
+      basin::LoadedMesh textured;
       std::string skip;
-      if (!load_entry(e, a, mesh, skip)) {
+      if (!load_entry(e, a, mesh, textured, skip)) {
         if (told.insert(skip).second) std::cerr << "quality: skipping " << e.name << ": " << skip << "\n";
         run.skipped.push_back(e.name + " (" + skip + ")");
         continue;
       }
       ++run.meshes;
       const auto t_mesh = std::chrono::steady_clock::now();
-      const Reference ref = make_reference(mesh);
+      const Reference ref = make_reference(mesh, textured);
       std::cerr << e.name << ": " << mesh.n_faces() << " faces, " << ref.regions << " regions\n";
       for (double ratio : a.ratios) {
         const size_t target = std::max<size_t>(
             1, static_cast<size_t>(std::llround(ratio * static_cast<double>(mesh.n_faces()))));
         for (Method m : a.methods) {
+          if (with_attributes(m) && !ref.textured) continue;
           Row row;
           row.mesh = e.name;
           row.kind = e.kind;
@@ -686,13 +817,14 @@ int main(int argc, char** argv) {
           row.target = target;
           row.method = m;
           Mesh out;
+          basin::CornerAttributes attributes;
           try {
-            out = run_method(ref, m, target, ratio, a.threads, row);
+            out = run_method(ref, m, target, ratio, a.threads, row, attributes);
           } catch (const std::exception& ex) {
             row.stop = std::string("failed: ") + ex.what();
           }
           try {
-            if (row.stop.rfind("failed", 0) != 0) measure(ref, out, a.samples, row);
+            if (row.stop.rfind("failed", 0) != 0) measure(ref, out, attributes, a.samples, row);
           } catch (const std::exception& ex) {
             row.note = std::string("not measured: ") + ex.what();
           }

@@ -9,15 +9,21 @@ rm -rf "$out"
   exit 1
 }
 csv=$out/quality.csv
-want='mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,rms,rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,seconds,note'
+want='mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,rms,rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,uv_p95,normal_error_p95,seconds,note'
 got=$(head -n 1 "$csv")
 [[ $got == "$want" ]] || { echo "CSV header: $got"; echo "expected:   $want"; exit 1; }
 rows=$(tail -n +2 "$csv" | wc -l)
-[[ $rows == 6 ]] || { echo "expected 6 rows (one per method), got $rows"; cat "$csv"; exit 1; }
-for method in plain lock preserve meshopt meshopt-regions openmesh; do
+# The cube: one row per method but the two with attributes; the textured sphere: all eight.
+[[ $rows == 14 ]] || { echo "expected 14 rows (6 for the cube, 8 for the sphere), got $rows"; cat "$csv"; exit 1; }
+for method in plain lock preserve meshopt meshopt-regions openmesh textured meshopt-uv; do
   # Each method measured: a Hausdorff distance in column 10.
   awk -F, -v m="$method" '$7 == m && $10 != "" { found = 1 } END { exit !found }' "$csv" ||
     { echo "no measured row for $method"; cat "$csv"; exit 1; }
+done
+for method in textured meshopt-uv; do
+  # With attributes: a UV error in column 20, on the sphere only.
+  awk -F, -v m="$method" '$7 == m && $1 == "textured-sphere" && $20 != "" { found = 1 } END { exit !found }' "$csv" ||
+    { echo "no UV error for $method"; cat "$csv"; exit 1; }
 done
 grep -q '^## Summary' "$out/quality.md" || { echo "no summary in quality.md"; exit 1; }
 echo "quality_smoke: ok"
