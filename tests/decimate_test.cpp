@@ -2,9 +2,11 @@
 // meshes (issue 3, "Tests that must hold"), and the invariants over every shape and shared mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "basin/constraints.hpp"
@@ -395,6 +397,172 @@ TEST(Decimate, FineCubeWithPreserveEndsAsTheTwelveTriangleCube) {
   std::printf("cube none: %zu faces, %zu of 8 corners in place\n", rn.faces_after, corners);
 }
 
+// ---- issue 14: what preserve gave up, in the report ----
+
+/// A flat nx-by-ny grid of unit squares, two triangles each, labelled 0 below the row of vertices at y = ny/2
+/// and 1 above, with that row's middle vertex lifted `bump` out of the plane.
+Mesh two_label_grid(int nx, int ny, double bump, std::vector<int32_t>& labels) {
+  MeshArrays a;
+  for (int y = 0; y <= ny; ++y) {
+    for (int x = 0; x <= nx; ++x) {
+      a.positions.insert(a.positions.end(), {double(x), double(y), x == nx / 2 && y == ny / 2 ? bump : 0.0});
+    }
+  }
+  labels.clear();
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      const int32_t v = y * (nx + 1) + x;
+      a.triangles.insert(a.triangles.end(), {v, v + 1, v + nx + 2, v, v + nx + 2, v + nx + 1});
+      labels.insert(labels.end(), 2, y < ny / 2 ? 0 : 1);
+    }
+  }
+  return from_arrays(a);
+}
+
+/// The input vertices between faces of two labels that the output (its report's source_vertex) lacks.
+size_t boundary_vertices_gone(const Mesh& in, const std::vector<int32_t>& labels, const DecimateReport& r) {
+  const std::set<int32_t> kept(r.source_vertex.begin(), r.source_vertex.end());
+  size_t gone = 0;
+  for (auto v : in.vertices()) {
+    std::set<int32_t> around;
+    for (auto f : in.vf_range(v)) around.insert(labels[f.idx()]);
+    gone += around.size() > 1 && !kept.count(v.idx());
+  }
+  return gone;
+}
+
+/// The largest distance of a removed input boundary vertex to the nearest output boundary edge anywhere
+/// between the same two labels (no regions merged): a lower bound of DecimateReport::boundary_deviation, in
+/// mesh units.
+double nearest_boundary_distance(const Mesh& in, const std::vector<int32_t>& labels, const Mesh& out,
+                                 const DecimateReport& r) {
+  auto pair_of = [](int32_t a, int32_t b) { return std::make_pair(std::min(a, b), std::max(a, b)); };
+  std::map<std::pair<int32_t, int32_t>, std::vector<std::pair<Vec3, Vec3>>> segments;
+  for (auto e : out.edges()) {
+    if (out.is_boundary(e)) continue;
+    const auto h = out.halfedge_handle(e, 0);
+    const int32_t a = r.face_labels[out.face_handle(h).idx()];
+    const int32_t b = r.face_labels[out.opposite_face_handle(h).idx()];
+    if (a == b) continue;
+    segments[pair_of(a, b)].push_back(
+        {out.point(out.from_vertex_handle(h)), out.point(out.to_vertex_handle(h))});
+  }
+  const std::set<int32_t> kept(r.source_vertex.begin(), r.source_vertex.end());
+  double worst = 0;
+  for (auto e : in.edges()) {
+    if (in.is_boundary(e)) continue;
+    const auto h = in.halfedge_handle(e, 0);
+    const int32_t a = labels[in.face_handle(h).idx()], b = labels[in.opposite_face_handle(h).idx()];
+    if (a == b) continue;
+    for (auto v : {in.from_vertex_handle(h), in.to_vertex_handle(h)}) {
+      if (kept.count(v.idx())) continue;
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& [p, q] : segments[pair_of(a, b)]) {
+        const Vec3 pq = q - p;
+        const double t = std::clamp(dot(in.point(v) - p, pq) / pq.sqrnorm(), 0.0, 1.0);
+        d = std::min(d, (in.point(v) - (p + t * pq)).norm());
+      }
+      worst = std::max(worst, d);
+    }
+  }
+  return worst;
+}
+
+// A straight boundary across a flat grid, but for one vertex lifted out of the plane: preserve at the fewest
+// faces it can reach replaces the boundary by the one segment between its ends, so the boundary's deviation
+// is exactly the lift, and the two regions are beyond the tolerance when the lift is.
+TEST(Decimate, PreserveReportsTheBoundaryItSimplifiedBeyondTheTolerance) {
+  for (const double bump : {0.05, 0.005, 0.0}) {
+    std::vector<int32_t> labels;
+    const Mesh in = two_label_grid(8, 4, bump, labels);
+    DecimateOptions o;
+    o.policy = BoundaryPolicy::kPreserve;
+    o.face_labels = labels;
+    o.keep_borders = false;
+    o.target_faces = 4;  // the two halves' quads: their 4 corners and the boundary's 2 ends are corners
+    Mesh m;
+    const DecimateReport r = decimate(in, m, o);
+    ASSERT_EQ(r.faces_after, 4u) << "bump " << bump;
+    EXPECT_EQ(r.relaxation, Relaxation::kNone);
+    EXPECT_EQ(r.boundary_vertices_removed, 7u) << "the row's 9 vertices less its ends";
+    EXPECT_EQ(r.boundary_vertices_removed, boundary_vertices_gone(in, labels, r));
+    EXPECT_EQ(r.corners_removed, 0u);
+    EXPECT_NEAR(r.boundary_deviation * r.diagonal, bump, 1e-12)
+        << "the lift, from the boundary's one segment";
+    EXPECT_EQ(r.regions_beyond_tolerance,
+              (bump / r.diagonal > o.curve_tolerance ? std::vector<int32_t>{0, 1} : std::vector<int32_t>{}))
+        << "bump " << bump << " of a diagonal " << r.diagonal;
+  }
+  // Nothing collapsed, or no policy that keeps boundaries: nothing to report.
+  std::vector<int32_t> labels;
+  const Mesh in = two_label_grid(8, 4, 0.05, labels);
+  for (BoundaryPolicy policy : {BoundaryPolicy::kPreserve, BoundaryPolicy::kNone, BoundaryPolicy::kLock}) {
+    DecimateOptions o;
+    o.policy = policy;
+    o.face_labels = labels;
+    o.ratio = policy == BoundaryPolicy::kPreserve ? 1.0 : 0.1;
+    Mesh m;
+    const DecimateReport r = decimate(in, m, o);
+    EXPECT_EQ(r.boundary_vertices_removed, 0u) << to_string(policy);
+    EXPECT_EQ(r.boundary_deviation, 0.0) << to_string(policy);
+    EXPECT_TRUE(r.regions_beyond_tolerance.empty()) << to_string(policy);
+  }
+}
+
+// The six patches of a sphere decimated far: their boundaries, arcs of great circles, become few chords, each
+// further from its arc than the tolerance; at 20% they keep to it (the constraint's tolerance,
+// curve_tolerance, is the report's). The report's measure is never below the distance to the nearest output
+// boundary.
+TEST(Decimate, PreserveReportsEveryRegionWhoseArcsBecameChords) {
+  const Shape s = make_sphere(shape_options(20, true, true));
+  const std::vector<int32_t> labels(s.face_patch.begin(), s.face_patch.end());
+  for (const double ratio : {0.2, 0.005}) {
+    DecimateOptions o;
+    o.policy = BoundaryPolicy::kPreserve;
+    o.face_labels = labels;
+    o.ratio = ratio;
+    Mesh m;
+    const DecimateReport r = decimate(s.mesh, m, o);
+    EXPECT_EQ(r.relaxation, Relaxation::kNone);
+    EXPECT_EQ(r.boundary_vertices_removed, boundary_vertices_gone(s.mesh, labels, r));
+    EXPECT_GT(r.boundary_vertices_removed, 0u);
+    const double nearest = nearest_boundary_distance(s.mesh, labels, m, r);
+    EXPECT_GE(r.boundary_deviation * r.diagonal, nearest - 1e-12);
+    std::printf(
+        "sphere patches at %.1f%%: %zu faces, %zu boundary vertices removed, deviation %.5f (nearest "
+        "%.5f) of the diagonal, %zu regions beyond %.3f\n",
+        ratio * 100, r.faces_after, r.boundary_vertices_removed, r.boundary_deviation, nearest / r.diagonal,
+        r.regions_beyond_tolerance.size(), o.curve_tolerance);
+    if (ratio == 0.2) {
+      EXPECT_TRUE(r.regions_beyond_tolerance.empty());
+      EXPECT_LE(r.boundary_deviation, o.curve_tolerance);
+    } else {
+      EXPECT_EQ(r.regions_beyond_tolerance, (std::vector<int32_t>{0, 1, 2, 3, 4, 5}));
+      EXPECT_GT(r.boundary_deviation, o.curve_tolerance);
+    }
+  }
+}
+
+// A LOD chain's levels say what they gave up of the chain's input, not of the level before.
+TEST(Decimate, PreserveChainLevelsReportWhatTheyGaveUpOfTheInput) {
+  const Shape s = make_sphere(shape_options(20, true, true));
+  const std::vector<int32_t> labels(s.face_patch.begin(), s.face_patch.end());
+  DecimateOptions o;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.face_labels = labels;
+  Mesh m = s.mesh;
+  std::vector<DecimateReport> levels;
+  decimate_chain(m, o, {s.mesh.n_faces() / 4, s.mesh.n_faces() / 200},
+                 [&](size_t, const Mesh&, const DecimateReport& r) { levels.push_back(r); });
+  ASSERT_EQ(levels.size(), 2u);
+  for (const DecimateReport& r : levels) {
+    EXPECT_EQ(r.boundary_vertices_removed, boundary_vertices_gone(s.mesh, labels, r));
+  }
+  EXPECT_LT(levels[0].boundary_vertices_removed, levels[1].boundary_vertices_removed);
+  EXPECT_LE(levels[0].boundary_deviation, levels[1].boundary_deviation);
+  EXPECT_EQ(levels[1].regions_beyond_tolerance, (std::vector<int32_t>{0, 1, 2, 3, 4, 5}));
+}
+
 // Issue 14: preserve degrades gracefully. A region of less than 1% of the area (a few faces in the middle of
 // one side) may not hold the cube above its 12 triangles: preserve merges it into the side and goes on, and
 // says so. The six sides, each a sixth of the area, keep their boundaries.
@@ -430,6 +598,12 @@ TEST(Decimate, PreserveMergesRegionsUnderOnePercentToReachItsTarget) {
   EXPECT_EQ(cube_corners(m), 8u);
   const std::set<int32_t> left(r.face_labels.begin(), r.face_labels.end());
   EXPECT_EQ(left.size(), 6u);
+  // The small region's boundary went with it, uncounted by the deviation; the sides' boundaries are the
+  // cube's straight edges, so what is left of them is where it was.
+  EXPECT_EQ(r.boundary_vertices_removed, boundary_vertices_gone(s.mesh, labels, r));
+  EXPECT_GT(r.boundary_vertices_removed, 0u);
+  EXPECT_LT(r.boundary_deviation, 1e-9);
+  EXPECT_TRUE(r.regions_beyond_tolerance.empty());
   // With corner values (one per corner, its vertex's height) each stage takes the values of the mesh it starts
   // from, and the run ends the same way.
   DecimateOptions vo = o;

@@ -8,13 +8,6 @@ namespace basin::detail {
 
 namespace {
 
-double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double l = ab.sqrnorm();
-  const double t = l > 0 ? std::clamp(dot(p - a, ab) / l, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
 uint64_t segment_key(int32_t u, int32_t v) {
   return (static_cast<uint64_t>(std::min(u, v)) << 32) | static_cast<uint32_t>(std::max(u, v));
 }

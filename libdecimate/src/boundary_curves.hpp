@@ -3,6 +3,7 @@
 // feature edges) and how far a collapse along a curve takes it from its input course. It owns the
 // classification (basin/constraints.hpp) and keeps its per-face feature bits and the record of what each
 // curve segment stands for true as collapses go.
+#include <algorithm>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -11,6 +12,14 @@
 #include "collapse_mesh.hpp"
 
 namespace basin::detail {
+
+/// The distance of p to the segment a-b.
+inline double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l = ab.sqrnorm();
+  const double t = l > 0 ? std::clamp(dot(p - a, ab) / l, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
 
 class BoundaryCurves {
  public:

@@ -20,6 +20,7 @@
 #include "boundary_curves.hpp"
 #include "candidates.hpp"
 #include "collapse_mesh.hpp"
+#include "given_up.hpp"
 #include "legality.hpp"
 
 namespace basin {
@@ -216,12 +217,14 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
   if (o.progress && !o.progress(1.0)) throw Cancelled();
 }
 
-/// One decimation with the constraints as the options give them; `corners`, if given, gets the input's corner
-/// vertices. With `levels` (face targets above the options' own, decreasing) and `on_level`, the run stops at
-/// each level on its way and hands over the mesh it has there (a copy; the run goes on from its own state).
+/// One decimation with the constraints as the options give them; `record`, if given, gets the input's corner
+/// vertices and region boundaries. With `levels` (face targets above the options' own, decreasing) and
+/// `on_level`, the run stops at each level on its way and hands over the mesh it has there (a copy; the run
+/// goes on from its own state).
 DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptions& options,
-                             std::vector<int32_t>* corners = nullptr,
-                             const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr) {
+                             detail::InputRecord* record = nullptr,
+                             const std::vector<size_t>* levels = nullptr,
+                             const LevelCallback* on_level = nullptr) {
   const auto t0 = Clock::now();
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
@@ -261,6 +264,7 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   co.seam_edges = options.seam_edges;
   co.edge_rules = false;
   Constraints constraints = classify(mesh, co);
+  if (record) detail::record_boundaries(mesh, constraints.face_label, *record);
 
   DecimateReport r;
   r.faces_before = mesh.n_faces();
@@ -269,7 +273,7 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   for (size_t v = 0; v < constraints.vertex_kind.size(); ++v) {
     const VertexKind k = constraints.vertex_kind[v];
     ++r.vertex_kinds[static_cast<int>(k)];
-    if (corners && k == VertexKind::kCorner) corners->push_back(static_cast<int32_t>(v));
+    if (record && k == VertexKind::kCorner) record->corners.push_back(static_cast<int32_t>(v));
   }
   const double by_ratio = std::ceil(options.ratio * static_cast<double>(r.faces_before));
   r.target_faces = options.target_faces > 0 ? options.target_faces : static_cast<size_t>(by_ratio);
@@ -329,10 +333,11 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
 }
 
 /// Face labels with every region of less than `min_share` of the area merged into the neighbour it shares the
-/// longest boundary with, smallest region first; `merged` counts the regions that went. A region without a
-/// neighbour (a part of its own) stays. One pass over the edges: the regions' adjacency is merged as they are.
+/// longest boundary with, smallest region first; `merged` counts the regions that went and `renamed` gets
+/// where each went. A region without a neighbour (a part of its own) stays. One pass over the edges: the
+/// regions' adjacency is merged as they are.
 std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> labels, double min_share,
-                                         size_t& merged) {
+                                         size_t& merged, detail::Renamed& renamed) {
   merged = 0;
   std::map<int32_t, double> area;
   double total = 0;
@@ -381,6 +386,7 @@ std::vector<int32_t> merge_small_regions(const Mesh& mesh, std::vector<int32_t> 
   if (merged > 0) {
     for (int32_t& l : labels) l = find(l);
   }
+  for (const auto& [label, unused] : into) renamed[label] = find(label);
   return labels;
 }
 
@@ -435,23 +441,21 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
   r.seconds_output += next.seconds_output;
 }
 
-}  // namespace
-
 // Under preserve a run that stops short of its target with no legal collapse left goes on with less kept, a
 // step at a time, each only if the one before stops short too: creases that are not region boundaries no
 // longer count as curves; then regions under 1% of the area merge into a neighbour. A
 // region of 1% or more stays one patch with the same neighbours: where only those boundaries are left, the
 // run stops short (the fine cube ends as the 12-triangle cube). Each step starts from the output of the one
 // before (its quadrics from that mesh). lock keeps its strict meaning and its early stop.
-DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) { return decimate(mesh, mesh, options); }
-
-DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& options) {
-  validate(options);
-  if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(input, output, options);
-  std::vector<int32_t> corners;  // the input's, to count those given up
+//
+/// decimate() under preserve, its relaxation steps included, without the measures of what it gave up:
+/// `record`, if given, gets the input's corners and boundaries, and `renamed` what the steps merged (composed
+/// with what it held).
+DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const DecimateOptions& options,
+                                 detail::InputRecord* record, detail::Renamed& renamed) {
   const bool values = !options.corner_values.empty();
   std::vector<int32_t> tri = values ? to_arrays(input).triangles : std::vector<int32_t>{};
-  DecimateReport r = decimate_once(input, output, options, &corners);
+  DecimateReport r = decimate_once(input, output, options, record);
   // Each later stage starts from the one before: output.
   Mesh& mesh = output;
   DecimateOptions o = options;
@@ -466,11 +470,14 @@ DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& 
     if (r.stop != StopReason::kNoLegalCollapse || r.faces_after <= r.target_faces) break;
     switch (step) {
       case Relaxation::kCreases: o.feature_angle_deg = 180; break;
-      case Relaxation::kSmallRegions:
+      case Relaxation::kSmallRegions: {
         if (r.face_labels.empty()) continue;
-        r.face_labels = merge_small_regions(mesh, r.face_labels, 0.01, r.regions_merged);
+        detail::Renamed merged;
+        r.face_labels = merge_small_regions(mesh, r.face_labels, 0.01, r.regions_merged, merged);
         if (r.regions_merged == 0) continue;
+        detail::compose_renamed(renamed, merged);
         break;
+      }
       case Relaxation::kNone: break;
     }
     o.face_labels = r.face_labels;
@@ -490,15 +497,29 @@ DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& 
     append_stage(r, next);
     r.relaxation = step;
   }
-  std::vector<char> kept(r.vertices_before, 0);
-  for (int32_t v : r.source_vertex) kept[static_cast<size_t>(v)] = 1;
-  for (int32_t v : corners) r.corners_removed += !kept[static_cast<size_t>(v)];
+  return r;
+}
+
+}  // namespace
+
+DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
+  return decimate(mesh, mesh, options);
+}
+
+DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& options) {
+  validate(options);
+  if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(input, output, options);
+  detail::InputRecord record;  // the input's corners and boundaries, to measure what was given up
+  detail::Renamed renamed;
+  DecimateReport r = preserve_in_steps(input, output, options, &record, renamed);
+  detail::measure_given_up(record, output, renamed, options.curve_tolerance * r.diagonal, r);
   return r;
 }
 
 // A chain's levels are one run's stops on its way down: the quadrics, the curves' records and the drift
 // limit go on from each level to the next. Under preserve, whose relaxation steps restart from a stage's
-// output, each level is a decimate() of the level before, its report composed with theirs.
+// output, each level runs decimate()'s steps on the level before, its report composed with theirs, and what
+// it gave up is measured against the chain's input.
 DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const std::vector<size_t>& targets,
                               const LevelCallback& on_level) {
   validate(options);
@@ -518,21 +539,22 @@ DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const 
   }
   DecimateReport r;
   DecimateOptions o = options;
+  detail::InputRecord record;  // the first level's input: every level says what it gave up of it
+  detail::Renamed renamed;
   for (size_t i = 0; i < targets.size(); ++i) {
     o.target_faces = targets[i];
     const std::vector<int32_t> tri = o.corner_values.empty() ? std::vector<int32_t>{} : to_arrays(mesh).triangles;
-    const DecimateReport next = decimate(mesh, o);
+    const DecimateReport next = preserve_in_steps(mesh, mesh, o, i == 0 ? &record : nullptr, renamed);
     if (!tri.empty()) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     if (i == 0) {
       r = next;
     } else {
-      const size_t corners_removed = r.corners_removed;
       append_stage(r, next);
       r.target_faces = next.target_faces;
       r.relaxation = std::max(r.relaxation, next.relaxation);
       r.regions_merged += next.regions_merged;
-      r.corners_removed = corners_removed + next.corners_removed;
     }
+    detail::measure_given_up(record, mesh, renamed, options.curve_tolerance * r.diagonal, r);
     on_level(i, mesh, r);
     // The next level's labels and seams are this one's output's.
     o.face_labels = next.face_labels;

@@ -187,6 +187,18 @@ struct DecimateReport {
   Relaxation relaxation = Relaxation::kNone;  ///< preserve: the last constraint it gave up
   size_t regions_merged = 0;  ///< preserve: regions merged into a neighbour (Relaxation::kSmallRegions)
   size_t corners_removed = 0; ///< preserve: input corner vertices (which preserve never moves) not in the output
+  /// preserve: input vertices on a region boundary (an edge between faces of two labels) not in the output.
+  size_t boundary_vertices_removed = 0;
+  /// preserve: how far, over the diagonal, the output's region boundaries end from the input's: the largest
+  /// distance of a removed boundary vertex to the output boundary between the same two regions (to the output
+  /// segment that replaced its stretch of curve: the two's Hausdorff distance; where no one segment did, to
+  /// the nearest output boundary segment between those regions at the stretch's surviving ends). Boundaries a
+  /// relaxation step merged away are not measured (regions_merged counts them). 0 when nothing was removed.
+  double boundary_deviation = 0;
+  /// preserve: the output labels of the regions (ascending) with a boundary that ends further than
+  /// curve_tolerance from its input course by that measure, or that lost a stretch of boundary altogether (no
+  /// output boundary between the same regions at its ends). Empty when every boundary kept to the tolerance.
+  std::vector<int32_t> regions_beyond_tolerance;
   /// With attributes (basin/attribute_transfer.hpp): hard normal edges no longer kept as seams, because the
   /// run could not reach its target with them (0: every seam kept).
   size_t hard_edges_given_up = 0;
