@@ -368,6 +368,9 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   given_up["relaxation"] = basin::to_string(r.relaxation);
   given_up["regions_merged"] = r.regions_merged;
   given_up["corners_removed"] = r.corners_removed;
+  given_up["boundary_vertices_removed"] = r.boundary_vertices_removed;
+  given_up["boundary_deviation"] = r.boundary_deviation;
+  given_up["regions_beyond_tolerance"] = r.regions_beyond_tolerance;
   report["given_up"] = given_up;
   report["seconds_decimate"] = r.seconds();
   report["source_vertex"] = labels_out(std::move(r.source_vertex));
@@ -620,7 +623,9 @@ labels_per="face"|"vertex"); labels2 carries them to the output (None without la
 faces, else at ceil(ratio * faces), or earlier before a collapse whose error exceeds max_error. policy defaults
 to "preserve" with labels, "none" without. report: faces/vertices before and after, target_faces, collapses,
 max_error, max_error_relative, stop, refused (by reason), given_up (what preserve gave up to reach the target:
-relaxation, regions_merged, corners_removed), skipped_faces, seconds, and source_vertex (per output
+relaxation, regions_merged, corners_removed, boundary_vertices_removed, boundary_deviation as a fraction of the
+diagonal, and regions_beyond_tolerance, the labels of the regions whose boundary ended further than
+curve_tolerance from its course), skipped_faces, seconds, and source_vertex (per output
 vertex, its index in V, to carry other attributes over). The older keywords faces, absolute, feature_angle,
 corner_angle and max_normal_angle still name target_faces, max_error_absolute and the *_deg options.
 Options, as `basin decimate`'s flags (keyword=default (range): doc; None: the default):

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "basin/decimate.hpp"
 #include "basin/io.hpp"
 #include "basin/metrics.hpp"
 #include "basin/shapes.hpp"
@@ -66,6 +67,8 @@ TEST(DecimateCli, ReducesKeepsBoundariesAndRefusesBadInput) {
   EXPECT_EQ(j["given_up"]["relaxation"], "none");
   EXPECT_EQ(j["given_up"]["regions_merged"], 0u);
   EXPECT_EQ(j["given_up"]["corners_removed"], 0u);
+  EXPECT_GT(j["given_up"]["boundary_vertices_removed"].get<size_t>(), 0u);
+  EXPECT_TRUE(j["given_up"]["regions_beyond_tolerance"].is_array());
 
   EXPECT_EQ(
       run_cli("decimate " + in + " " + dir.file("b.ply") + " --preserve-boundaries=lock --faces 100 -q"), 0);
@@ -87,15 +90,46 @@ TEST(DecimateCli, ReducesKeepsBoundariesAndRefusesBadInput) {
   EXPECT_EQ(run_cli("decimate " + dir.file("missing.ply") + " " + dir.file("c.ply")), 1);
 }
 
+/// An irregular sphere of `density` in `dir` as sphere.ply, its six patches as labels in patches.txt.
+Shape sphere_with_patches(const test::TempDir& dir, int density) {
+  Shape sphere = make_sphere(test::irregular(density, 1));
+  save_mesh(sphere.mesh, dir.file("sphere.ply"));
+  write_labels(dir.file("patches.txt"), sphere.face_patch);
+  return sphere;
+}
+
+// Issue 14: the JSON's given_up says which regions' boundaries preserve simplified beyond the curve
+// tolerance, as the library's report does: far down, each great-circle arc of the sphere's six patches is a
+// few chords.
+TEST(DecimateCli, JsonSaysWhichBoundariesWentBeyondTheTolerance) {
+  test::TempDir dir;
+  const Shape sphere = sphere_with_patches(dir, 20);
+  const std::string in = dir.file("sphere.ply");
+  ASSERT_EQ(
+      run_cli("decimate " + in + " " + dir.file("out.ply") + " --face-labels " + dir.file("patches.txt") +
+              " --preserve-boundaries --ratio 0.005 -q --json " + dir.file("r.json")),
+      0);
+  const nlohmann::json g = read_json(dir.file("r.json"))["given_up"];
+  DecimateOptions o;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.face_labels.assign(sphere.face_patch.begin(), sphere.face_patch.end());
+  o.ratio = 0.005;
+  Mesh m = load_mesh(in).mesh;
+  const DecimateReport r = decimate(m, o);
+  EXPECT_EQ(g["boundary_vertices_removed"], r.boundary_vertices_removed);
+  EXPECT_GT(r.boundary_vertices_removed, 0u);
+  EXPECT_DOUBLE_EQ(g["boundary_deviation"].get<double>(), r.boundary_deviation);
+  EXPECT_GT(r.boundary_deviation, o.curve_tolerance);
+  EXPECT_EQ(g["regions_beyond_tolerance"], nlohmann::json(std::vector<int>{0, 1, 2, 3, 4, 5}));
+}
+
 // The sphere's six patches as labels: their boundaries are great circles on smooth surface, where
 // --curve-tolerance applies. At 20% the default simplifies them along themselves (each stays within 0.1% of
 // the diagonal of its course); 0 weighs every boundary collapse, and all 288 boundary edges stay.
 TEST(DecimateCli, CurveToleranceZeroHoldsSmoothBoundariesBack) {
   test::TempDir dir;
-  const Shape sphere = make_sphere(test::irregular(24, 1));
+  const Shape sphere = sphere_with_patches(dir, 24);
   const std::string in = dir.file("sphere.ply");
-  save_mesh(sphere.mesh, in);
-  write_labels(dir.file("patches.txt"), sphere.face_patch);
   const size_t input_edges = label_boundary_segments(sphere.mesh, sphere.face_patch).size();
   auto boundary_edges = [&](const std::string& flags) {
     const std::string out = dir.file("out.ply"), labels = dir.file("out.txt");

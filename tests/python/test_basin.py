@@ -141,6 +141,28 @@ class Decimate(unittest.TestCase):
         self.assertEqual(L2.shape, (len(V2),))
         np.testing.assert_array_equal(L2, labels[report["source_vertex"]])
 
+    def test_given_up(self):
+        # The cube's sides as labels: their boundaries are its straight edges, kept where they were.
+        V, F, patch = cube(16)
+        _, _, _, report = basin.decimate(V, F, patch, ratio=0.05)
+        g = report["given_up"]
+        self.assertEqual(g["relaxation"], "none")
+        self.assertEqual(g["regions_merged"], 0)
+        self.assertEqual(g["corners_removed"], 0)
+        self.assertGreater(g["boundary_vertices_removed"], 0)
+        self.assertLess(g["boundary_deviation"], 1e-9)
+        self.assertEqual(g["regions_beyond_tolerance"], [])
+        # Diagonal stripes: staircase boundaries, which a far decimation replaces by chords.
+        stripes = np.floor((V[F].mean(axis=1).sum(axis=1) + 3) * 1.5).astype(np.int32)
+        _, _, L2, report = basin.decimate(V, F, stripes, ratio=0.02)
+        g = report["given_up"]
+        self.assertGreater(g["boundary_vertices_removed"], 0)
+        self.assertGreater(g["boundary_deviation"], 0.001)  # the default curve_tolerance
+        beyond = g["regions_beyond_tolerance"]
+        self.assertTrue(beyond)
+        self.assertEqual(beyond, sorted(set(beyond)))
+        self.assertLessEqual(set(beyond), set(L2.tolist()))
+
     def test_max_error_stops_early(self):
         V, F, _ = basin.shape("sphere", density=12)
         _, F2, _, report = basin.decimate(V, F, ratio=0.01, max_error=1e-3)

@@ -65,7 +65,10 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
   if (o.policy == BoundaryPolicy::kPreserve) {
     j["given_up"] = {{"relaxation", to_string(r.relaxation)},
                      {"regions_merged", r.regions_merged},
-                     {"corners_removed", r.corners_removed}};
+                     {"corners_removed", r.corners_removed},
+                     {"boundary_vertices_removed", r.boundary_vertices_removed},
+                     {"boundary_deviation", r.boundary_deviation},
+                     {"regions_beyond_tolerance", r.regions_beyond_tolerance}};
   }
   j["refused"] = {{"locked", r.refused.locked},         {"boundary", r.refused.boundary},
                   {"border", r.refused.border},         {"topology", r.refused.topology},
