@@ -5,8 +5,10 @@
 # (basin_NAME_objects) and linked twice:
 #   basin_NAME         static archive libbasin_NAME.a: what the tools, tests and benchmarks link (aliases basin::NAME
 #                      and basin::NAME_static), exported as basin::NAME_static;
-#   basin_NAME_shared  shared library libbasin_NAME.so.0.1.0 with SONAME libbasin_NAME.so.0 (alias
-#                      basin::NAME_shared), exported as basin::NAME_shared.
+#   basin_NAME_shared  shared library libbasin_NAME.so.0.2.0 with SONAME libbasin_NAME.so.0.2 (alias
+#                      basin::NAME_shared), exported as basin::NAME_shared. While the major version is 0 a
+#                      minor version may change the ABI (as 0.2.0 did basin.h's reports), so the SONAME
+#                      carries the minor version too.
 # A second configure with BUILD_SHARED_LIBS would compile everything twice and give one install tree two build
 # directories to agree; here both variants come from the same objects, so they cannot differ.
 # PUBLIC/PRIVATE are ordinary dependencies of both variants; BASIN_PUBLIC/BASIN_PRIVATE name other basin libraries,
@@ -66,7 +68,11 @@ function(basin_add_library name)
   add_library(basin::${name} ALIAS ${base})
   # Installed beside each other, the shared libraries find their siblings through $ORIGIN, so a tree installed
   # under any prefix (or moved) works without LD_LIBRARY_PATH.
-  set_target_properties(${base}_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  set(soversion ${PROJECT_VERSION_MAJOR})
+  if(PROJECT_VERSION_MAJOR EQUAL 0)
+    set(soversion ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  endif()
+  set_target_properties(${base}_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${soversion}
                                                   INSTALL_RPATH "$ORIGIN")
   set_property(GLOBAL APPEND PROPERTY BASIN_INSTALL_TARGETS ${base} ${base}_shared)
   install(DIRECTORY ${arg_INCLUDE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}

@@ -328,6 +328,82 @@ static void test_decimate_cube(void) {
   cube_mesh_free(&cube);
 }
 
+/* What preserve gave up (issue 14). The cube's sides as labels: their boundaries are its straight edges, so
+ * removing boundary vertices moves no boundary, and nothing else is given up. Diagonal stripes as labels:
+ * their boundaries are staircases of mesh edges, which a far decimation replaces by chords beyond the
+ * tolerance. */
+static void test_decimate_gives_up(void) {
+  cube_mesh cube;
+  basin_mesh mesh;
+  basin_decimate_options options;
+  basin_decimate_result result;
+  counting_allocator counter;
+  basin_allocator allocator;
+  int32_t* stripes;
+  size_t f, i;
+  basin_status s;
+  CHECK(cube_mesh_make(16, &cube) == 0, "cube");
+  mesh = view_of(&cube);
+  basin_decimate_options_default(&options);
+  options.policy = BASIN_POLICY_PRESERVE;
+  options.ratio = 0.05;
+  s = basin_decimate(&mesh, cube.side, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+  CHECK(s == BASIN_OK, "%s", basin_last_error());
+  CHECK(result.report.stop == BASIN_STOP_TARGET_REACHED, "stop %d", (int)result.report.stop);
+  CHECK(result.report.relaxation == BASIN_RELAXATION_NONE, "relaxation %d", (int)result.report.relaxation);
+  CHECK(result.report.regions_merged == 0 && result.report.corners_removed == 0, "%zu merged, %zu corners",
+        result.report.regions_merged, result.report.corners_removed);
+  CHECK(result.report.boundary_vertices_removed > 0, "%zu", result.report.boundary_vertices_removed);
+  CHECK(result.report.boundary_deviation < 1e-12, "deviation %g", result.report.boundary_deviation);
+  CHECK(result.report.regions_beyond_tolerance == 0 && result.regions_beyond_tolerance == NULL, "%zu regions",
+        result.report.regions_beyond_tolerance);
+  basin_decimate_result_free(&result);
+
+  stripes = (int32_t*)malloc(cube.face_count * sizeof *stripes);
+  for (f = 0; f < cube.face_count; ++f) {
+    double sum = 0;
+    for (i = 0; i < 3; ++i) {
+      const double* p = cube.positions + 3 * cube.indices[3 * f + i];
+      sum += (p[0] + p[1] + p[2]) / 3;
+    }
+    stripes[f] = (int32_t)floor((sum + 3) * 1.5); /* 0..8 across the cube */
+  }
+  memset(&counter, 0, sizeof counter);
+  allocator.alloc = counting_alloc;
+  allocator.free = counting_free;
+  allocator.user_data = &counter;
+  options.ratio = 0.02;
+  s = basin_decimate(&mesh, stripes, BASIN_LABELS_PER_FACE, &options, &allocator, &result);
+  CHECK(s == BASIN_OK, "%s", basin_last_error());
+  if (s == BASIN_OK) {
+    const basin_decimate_report* r = &result.report;
+    printf(
+        "stripes at 2%%: %zu faces, relaxation %d, %zu merged, %zu corners and %zu boundary vertices "
+        "removed, deviation %g, %zu regions beyond the tolerance\n",
+        result.face_count, (int)r->relaxation, r->regions_merged, r->corners_removed,
+        r->boundary_vertices_removed, r->boundary_deviation, r->regions_beyond_tolerance);
+    CHECK(r->boundary_vertices_removed > 0, "%zu", r->boundary_vertices_removed);
+    CHECK(r->boundary_deviation > options.curve_tolerance, "deviation %g", r->boundary_deviation);
+    CHECK(r->regions_beyond_tolerance > 0 && result.regions_beyond_tolerance != NULL, "%zu regions",
+          r->regions_beyond_tolerance);
+    /* The labels, ascending, each of a region the output has; one buffer more from the allocator. */
+    for (i = 0; i < r->regions_beyond_tolerance; ++i) {
+      const int32_t l = result.regions_beyond_tolerance[i];
+      int found = 0;
+      CHECK(i == 0 || result.regions_beyond_tolerance[i - 1] < l, "not ascending at %zu", i);
+      for (f = 0; f < result.face_count; ++f) found |= result.labels[f] == l;
+      CHECK(found, "region %d is not in the output", (int)l);
+    }
+    CHECK(counter.allocs == 5, "%zu allocations", counter.allocs);
+    basin_decimate_result_free(&result);
+    CHECK(counter.frees == 5 && counter.live_bytes == 0, "%zu frees, %zu bytes live", counter.frees,
+          counter.live_bytes);
+    CHECK(result.regions_beyond_tolerance == NULL, "freed result keeps its regions");
+  }
+  free(stripes);
+  cube_mesh_free(&cube);
+}
+
 /* Every bad input gives its status and a message naming the problem; nothing crashes. */
 static void test_invalid_input(void) {
   cube_mesh cube;
@@ -668,6 +744,7 @@ int main(void) {
   test_version();
   test_segment_cube();
   test_decimate_cube();
+  test_decimate_gives_up();
   test_invalid_input();
   test_option_table_fields();
   test_textured();

@@ -14,7 +14,11 @@
  *
  * Thread safety: calls on different data may run concurrently; basin_last_error is per thread.
  * ABI: option structs begin with struct_size (set by the *_default functions), so a program built against an
- * older header keeps working with a newer library; fields are only ever appended. */
+ * older header keeps working with a newer library; fields are only ever appended. The structs the library
+ * fills (reports, results) have no struct_size: a field appended to one changes the ABI, and the library's
+ * minor version and soname with it while the major version is 0 (libbasin_c.so.0.2 since 0.2.0, whose
+ * basin_decimate_report and basin_decimate_result grew); a program is built against the header of the
+ * library it loads. */
 #ifndef BASIN_H
 #define BASIN_H
 
@@ -34,13 +38,13 @@ extern "C" {
 
 /* The version of this header. basin_version() tells the version of the library actually loaded. */
 #define BASIN_VERSION_MAJOR 0
-#define BASIN_VERSION_MINOR 1
+#define BASIN_VERSION_MINOR 2
 #define BASIN_VERSION_PATCH 0
-#define BASIN_VERSION_STRING "0.1.0"
+#define BASIN_VERSION_STRING "0.2.0"
 /* major * 10000 + minor * 100 + patch */
 #define BASIN_VERSION_NUMBER (BASIN_VERSION_MAJOR * 10000 + BASIN_VERSION_MINOR * 100 + BASIN_VERSION_PATCH)
 
-/* "0.1.0": the loaded library's version. */
+/* "0.2.0": the loaded library's version. */
 BASIN_API const char* basin_version(void);
 /* The loaded library's BASIN_VERSION_NUMBER. Compatible with this header when the major and minor agree. */
 BASIN_API uint32_t basin_version_number(void);
@@ -165,6 +169,14 @@ typedef enum basin_stop_reason {
   BASIN_STOP_NO_LEGAL_COLLAPSE = 2 /* every edge left is refused by a constraint or a legality check */
 } basin_stop_reason;
 
+/* What PRESERVE gave up to reach its target: each step is taken only when the one before stopped short with
+ * no legal collapse left. */
+typedef enum basin_relaxation {
+  BASIN_RELAXATION_NONE = 0,    /* nothing: every constraint held to the end */
+  BASIN_RELAXATION_CREASES = 1, /* creases that are not region boundaries were no longer kept as curves */
+  BASIN_RELAXATION_SMALL_REGIONS = 2 /* regions under 1% of the area were merged into a neighbour */
+} basin_relaxation;
+
 typedef enum basin_cost {
   BASIN_COST_QUADRIC = 0,  /* Garland-Heckbert quadric error */
   BASIN_COST_CURVATURE = 1 /* quadric error times (1 + curvature_weight * curvature): flat parts go first */
@@ -215,6 +227,18 @@ typedef struct basin_decimate_report {
       refused_degenerate, refused_quality, refused_curve, refused_total;
   double seconds_decimate; /* the decimation itself */
   double seconds;          /* wall time of the whole call, conversions included */
+  /* Since 0.2.0: what PRESERVE gave up to reach its target (all 0 under the other policies). */
+  basin_relaxation relaxation;      /* the last constraint it gave up */
+  size_t regions_merged;            /* regions merged into a neighbour (BASIN_RELAXATION_SMALL_REGIONS) */
+  size_t corners_removed;           /* input corner vertices (which PRESERVE never moves) not in the output */
+  size_t boundary_vertices_removed; /* input vertices on a region boundary (two labels) not in the output */
+  /* The largest distance, over the diagonal, of a removed boundary vertex to the output boundary between the
+     same two regions (to the output segment that replaced its stretch of curve, else the nearest such segment
+     at the stretch's ends); boundaries merged away are not measured. */
+  double boundary_deviation;
+  /* Regions with a boundary that ends further than curve_tolerance from its course by that measure, or that
+     lost a stretch of it; their labels are the result's regions_beyond_tolerance. */
+  size_t regions_beyond_tolerance;
 } basin_decimate_report;
 
 /* The new mesh. All buffers come from the allocator given to basin_decimate and are released together by
@@ -229,6 +253,8 @@ typedef struct basin_decimate_result {
   uint32_t* source_vertex; /* per output vertex: its index in the input, to carry other attributes over */
   basin_decimate_report report;
   basin_allocator allocator; /* how the buffers were allocated (filled in by basin_decimate) */
+  /* Since 0.2.0: the labels (ascending) of report.regions_beyond_tolerance regions; NULL if there is none. */
+  int32_t* regions_beyond_tolerance;
 } basin_decimate_result;
 
 BASIN_API void basin_decimate_options_default(basin_decimate_options* options);

@@ -379,7 +379,21 @@ basin_decimate_report c_report(const basin::DecimateReport& r, size_t skipped) {
   c.refused_curve = r.refused.curve;
   c.refused_total = r.refused.total();
   c.seconds_decimate = r.seconds();
+  c.relaxation = static_cast<basin_relaxation>(r.relaxation);
+  c.regions_merged = r.regions_merged;
+  c.corners_removed = r.corners_removed;
+  c.boundary_vertices_removed = r.boundary_vertices_removed;
+  c.boundary_deviation = r.boundary_deviation;
+  c.regions_beyond_tolerance = r.regions_beyond_tolerance.size();
   return c;
+}
+
+/// The report's regions_beyond_tolerance for a result (null when there is none).
+int32_t* regions_buffer(const basin::DecimateReport& r, Buffers& buffers) {
+  const std::vector<int32_t>& l = r.regions_beyond_tolerance;
+  int32_t* p = buffers.make<int32_t>(l.size(), "regions_beyond_tolerance");
+  std::copy(l.begin(), l.end(), p);
+  return p;
 }
 
 }  // namespace
@@ -508,6 +522,7 @@ basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin
     }
     uint32_t* source = buffers.make<uint32_t>(r.source_vertex.size(), "source_vertex");
     for (size_t i = 0; i < r.source_vertex.size(); ++i) source[i] = static_cast<uint32_t>(r.source_vertex[i]);
+    int32_t* regions = regions_buffer(r, buffers);
 
     buffers.release();
     result->positions = positions;
@@ -520,6 +535,7 @@ basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin
     result->allocator = alloc;
     result->report = c_report(r, build.skipped_faces.size());
     result->report.seconds = seconds_since(t0);
+    result->regions_beyond_tolerance = regions;
   });
 }
 
@@ -527,8 +543,9 @@ void basin_decimate_result_free(basin_decimate_result* result) {
   if (result == nullptr) return;
   const basin_allocator a = result->allocator;
   if (a.free != nullptr) {
-    for (void* p : {result->positions, static_cast<void*>(result->indices),
-                    static_cast<void*>(result->labels), static_cast<void*>(result->source_vertex)}) {
+    for (void* p :
+         {result->positions, static_cast<void*>(result->indices), static_cast<void*>(result->labels),
+          static_cast<void*>(result->source_vertex), static_cast<void*>(result->regions_beyond_tolerance)}) {
       if (p != nullptr) a.free(p, a.user_data);
     }
   }
@@ -536,6 +553,7 @@ void basin_decimate_result_free(basin_decimate_result* result) {
   result->indices = nullptr;
   result->labels = nullptr;
   result->source_vertex = nullptr;
+  result->regions_beyond_tolerance = nullptr;
   result->vertex_count = 0;
   result->face_count = 0;
 }
@@ -623,6 +641,7 @@ void fill_textured(const basin::Mesh& m, const basin::CornerAttributes& attribut
   result.mesh.source_vertex = source;
   result.mesh.allocator = alloc;
   result.mesh.report = c_report(r, skipped);
+  result.mesh.regions_beyond_tolerance = regions_buffer(r, buffers);
   result.attributes = attr;
   result.attribute_width = static_cast<size_t>(attributes.stride);
   result.seam_edges = basin::seam_edge_count(r.seam_edges);

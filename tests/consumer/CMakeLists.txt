@@ -5,11 +5,11 @@ cmake_minimum_required(VERSION 3.16)
 project(basin_consumer LANGUAGES C CXX)
 
 # basinConfigVersion.cmake must turn down a version this package is not (before 1.0, another minor is another API).
-find_package(basin 0.2 CONFIG QUIET)
+find_package(basin 0.1 CONFIG QUIET)
 if(basin_FOUND)
-  message(FATAL_ERROR "find_package(basin 0.2) accepted basin ${basin_VERSION}")
+  message(FATAL_ERROR "find_package(basin 0.1) accepted basin ${basin_VERSION}")
 endif()
-find_package(basin 0.1 CONFIG REQUIRED)
+find_package(basin 0.2 CONFIG REQUIRED)
 message(STATUS "basin ${basin_VERSION} from ${basin_DIR}")
 
 # The C++ program, compiled once, linked against the shared libraries (basin::seg, which brings io and volume as
