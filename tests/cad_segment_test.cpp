@@ -142,9 +142,9 @@ TEST(CadSegment, EdgeAnglesDoNotDependOnTheSmallestFeature) {
 TEST(CadSegment, CorpusPartsKeepTheirCreases) {
   BASIN_REQUIRE_SHARED_MESH(probe, "cad/box.STL");
   // busted.STL (a part with a broken-off, scan-like region) is the one still below: its vertex graph
-  // leaves a few isolated 61-67 degree edges inside regions (recall 0.789); held at that floor here so it
-  // cannot get worse while issue 15 stays open.
-  const std::map<std::string, double> recall_floor = {{"busted.STL", 0.78}};
+  // leaves a few isolated 61-67 degree edges inside regions (recall 0.849, 0.789 before the boundary
+  // refinement); held at that floor here so it cannot get worse while issue 15 stays open.
+  const std::map<std::string, double> recall_floor = {{"busted.STL", 0.84}};
   for (const char* name : {"20mm-xyz-cube.stl", "angle_block.STL", "box.STL", "busted.STL", "featuretype.STL",
                            "octagonal_pocket.stl", "round.stl", "torus.STL"}) {
     const std::string path = test::shared_mesh(std::string("cad/") + name);

@@ -6,8 +6,11 @@
 #include <map>
 #include <random>
 
+#include "basin/decimate.hpp"
 #include "basin/error.hpp"
 #include "basin/refine.hpp"
+#include "basin/score.hpp"
+#include "basin/segment.hpp"
 #include "basin/shapes.hpp"
 #include "basin/topology.hpp"
 #include "test_helpers.hpp"
@@ -16,6 +19,17 @@ namespace basin {
 namespace {
 
 using test::irregular;
+
+// Whether `labels` is `patch` up to renaming: a one-to-one map between the two sets of labels.
+bool same_partition(const std::vector<int32_t>& labels, const std::vector<int>& patch) {
+  std::map<int32_t, int> forward;
+  std::map<int, int32_t> backward;
+  for (size_t f = 0; f < labels.size(); ++f) {
+    if (forward.emplace(labels[f], patch[f]).first->second != patch[f]) return false;
+    if (backward.emplace(patch[f], labels[f]).first->second != labels[f]) return false;
+  }
+  return true;
+}
 
 // The number of edge-connected pieces of each label.
 std::map<int32_t, int> pieces(const Topology& t, const std::vector<int32_t>& labels) {
@@ -50,6 +64,35 @@ double weighted_boundary(const Topology& t, const std::vector<int32_t>& labels) 
     sum += length * std::max(0.0, std::cos(t.edge_angle(e)));
   }
   return sum;
+}
+
+// Issue 15, the hidden cube: on irregular, rotated cubes the face at each corner has all three corners on the
+// cube's edges, and the lowest-vertex rule gave it the region of a ridge vertex, often the side across a
+// crease; 97-98% of the boundary length then lay on the cube's edges and 9-10 vertices met three regions.
+// After the refinement the regions are the six sides exactly, and the decimator, keeping them, reaches the
+// 12-triangle cube.
+TEST(RefineBoundaries, IrregularCubesSegmentIntoTheirSidesExactly) {
+  for (int density : {16, 24, 40}) {
+    for (uint32_t seed : {1u, 2u, 3u, 7u}) {
+      const Shape s = make_cube(irregular(density, seed));
+      const Segmentation seg = segment(s.mesh);
+      ASSERT_EQ(seg.region_count(), 6u) << "density " << density << " seed " << seed;
+      EXPECT_TRUE(same_partition(seg.face_labels, s.face_patch)) << "density " << density << " seed " << seed;
+      const CreaseAgreement c = crease_agreement(*seg.topology, seg.face_labels);
+      EXPECT_DOUBLE_EQ(c.crease_recall, 1.0) << "density " << density << " seed " << seed;
+      EXPECT_DOUBLE_EQ(c.boundary_precision, 1.0) << "density " << density << " seed " << seed;
+
+      // Preserve keeps every boundary vertex on its boundary and every vertex where three regions meet.
+      DecimateOptions keep_sides;
+      keep_sides.policy = BoundaryPolicy::kPreserve;
+      keep_sides.face_labels = seg.face_labels;
+      keep_sides.target_faces = 12;
+      Mesh out;
+      const DecimateReport r = decimate(s.mesh, out, keep_sides);
+      EXPECT_EQ(r.faces_after, 12u) << "density " << density << " seed " << seed;
+      EXPECT_EQ(r.vertices_after, 8u) << "density " << density << " seed " << seed;
+    }
+  }
 }
 
 // On a regular cube labelled by its sides, any one face given any other side's label goes back to its own.

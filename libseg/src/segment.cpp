@@ -9,6 +9,7 @@
 #include "basin/error.hpp"
 #include "basin/internal/memory.hpp"
 #include "basin/internal/threads.hpp"
+#include "basin/refine.hpp"
 #include "basin/segment_options.hpp"
 
 namespace basin {
@@ -222,10 +223,11 @@ Merged merge_basins(const NodeGraph& g, const Basins& basins, const SegmentOptio
 struct Labels {
   std::vector<int32_t> face, vertex;
   std::vector<Region> regions;
+  RefineReport refinement;
 };
 
 Labels label_regions(const Topology& t, GraphKind kind, const std::vector<double>& nh,
-                     const MergeHierarchy& h, const Cut& cut) {
+                     const MergeHierarchy& h, const Cut& cut, const std::vector<double>& sharpness) {
   const bool by_edge = kind == GraphKind::kEdge;
   const std::vector<int32_t>& node_labels = cut.node_labels;
   // The node of face f's k-th corner (vertex) or side (edge).
@@ -250,6 +252,9 @@ Labels label_regions(const Topology& t, GraphKind kind, const std::vector<double
     if (lower(c, low)) low = c;
     labels[f] = node_labels[low];
   }
+  // A face whose corners (sides) all lie on ridges has no node inside a region, and the rule above may give
+  // it the region across a crease: the boundary refinement puts such boundaries back on the sharp edges.
+  out.refinement = refine_boundaries(t, sharpness, labels);
   const int32_t node_regions =
       cut.basin_region.empty() ? 0 : 1 + *std::max_element(cut.basin_region.begin(), cut.basin_region.end());
   std::vector<int32_t> id(node_regions, -1);
@@ -346,6 +351,7 @@ void store_cut(Segmentation& s, Cut cut, Labels labels) {
   s.face_labels = std::move(labels.face);
   s.vertex_labels = std::move(labels.vertex);
   s.regions = std::move(labels.regions);
+  s.refinement = labels.refinement;
 }
 
 bool sparse_by_creases(const Topology& t);
@@ -385,7 +391,12 @@ Segmentation run_stages(const Mesh& mesh, std::optional<std::vector<double>> giv
   s.timings.merge = clock.lap();
 
   report(o, 0.9, "labels");
-  Labels labels = label_regions(t, s.graph_kind, graph.height, merged.hierarchy, merged.cut);
+  // The concave heights cut along concave folds, so their boundaries move onto concave edges only.
+  if (o.height == HeightKind::kConcave || o.height == HeightKind::kConcaveDihedral) {
+    s.boundary_sharpness = concave_edge_height(t, HeightKind::kConcaveDihedral);
+  }
+  Labels labels = label_regions(t, s.graph_kind, graph.height, merged.hierarchy, merged.cut,
+                                s.boundary_sharpness.empty() ? t.edge_angles : s.boundary_sharpness);
   s.timings.labels = clock.lap();
 
   s.vertex_height = std::move(heights.vertex);
@@ -508,7 +519,9 @@ void recut(Segmentation& s, double threshold, int regions, double min_depth) {
   if (!(min_depth >= 0)) throw OptionError("minimum depth must be a number >= 0");
   if (regions < 0) throw OptionError("region count must be >= 0");
   Cut cut = cut_hierarchy(s.hierarchy, s.basins, s.height_range, threshold, regions, min_depth);
-  Labels labels = label_regions(*s.topology, s.graph_kind, s.node_height, s.hierarchy, cut);
+  Labels labels =
+      label_regions(*s.topology, s.graph_kind, s.node_height, s.hierarchy, cut,
+                    s.boundary_sharpness.empty() ? s.topology->edge_angles : s.boundary_sharpness);
   store_cut(s, std::move(cut), std::move(labels));
 }
 

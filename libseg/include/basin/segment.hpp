@@ -10,6 +10,7 @@
 #include "basin/graph.hpp"
 #include "basin/merge.hpp"
 #include "basin/mesh.hpp"
+#include "basin/refine.hpp"
 #include "basin/topology.hpp"
 #include "basin/watershed.hpp"
 
@@ -86,6 +87,10 @@ struct Segmentation {
   std::vector<int32_t> face_labels;   ///< face -> region, every face labelled
   std::vector<int32_t> vertex_labels; ///< vertex -> region (-1 for vertices no face uses)
   std::vector<Region> regions;
+  /// Per edge, the angle the boundary refinement reads (refine.hpp); empty for topology->edge_angles. With
+  /// the concave heights, each edge's concave angle (0 for a convex edge): boundaries go onto concave folds.
+  std::vector<double> boundary_sharpness;
+  RefineReport refinement;  ///< what the boundary refinement of the face labels did
   SegmentTimings timings;
   double height_range = 0;        ///< max - min of node_height
   double effective_threshold = 0; ///< the saliency threshold the cut used (0 for a count cut)
@@ -99,8 +104,10 @@ struct Segmentation {
 /// Face labels (documented rule): with the vertex graph a face takes the region its three vertices agree on,
 /// otherwise the region of its lowest-height vertex (ties: smaller vertex index); with the edge graph a face
 /// whose three edges share a region takes it (4.3), otherwise the region of its lowest-height edge. The
-/// lowest-vertex rule puts region boundaries on the crease rather than one ring beside it (DESIGN.md).
-/// Regions are numbered by their smallest face index.
+/// lowest-vertex rule puts region boundaries on the crease rather than one ring beside it (DESIGN.md). Then
+/// refine_boundaries (refine.hpp) moves faces next to a boundary to a neighbour's region where that puts the
+/// boundary on sharper edges (a face whose corners all lie on ridges, at a cube's corner, has no corner
+/// inside its region). Regions are numbered by their smallest face index.
 Segmentation segment(const Mesh& mesh, const SegmentOptions& options = {});
 
 /// segment() with the raw (unnormalised, >= 0) height of every vertex given by the caller instead of computed
