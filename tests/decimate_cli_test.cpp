@@ -240,7 +240,7 @@ TEST(DecimateCli, ThreadsSetsTheThreadCount) {
   if (test::thread_count(getpid()) == 0) GTEST_SKIP() << "no /proc/PID/status to count threads";
   test::TempDir dir;
   const std::string in = dir.file("sphere.ply");
-  save_mesh(make_sphere(test::irregular(64, 4)).mesh, in);
+  save_mesh(make_sphere(test::irregular(30, 4)).mesh, in);
   for (int threads : {1, 3}) {
     const pid_t pid =
         test::spawn_cli({"decimate", in, dir.file("out.ply"), "-q", "--threads", std::to_string(threads)});

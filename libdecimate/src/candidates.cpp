@@ -14,16 +14,18 @@ namespace basin::detail {
 namespace {
 
 constexpr double kLengthBias = 1e-6;
-/// Below this many vertices (or faces) to cost, one thread does it: starting threads would cost more than it
-/// saves, and their workers spin for milliseconds after each parallel loop, on the core that a LOD chain's
-/// level thread or a batch's other job needs.
-constexpr size_t kParallelMinVertices = 20000;
+/// Below this many vertices to cost, one thread does it (starting threads would cost more than it saves).
+constexpr size_t kParallelMinVertices = 4096;
+/// The same for the setup's loops over faces or vertices (normals, quadric sums), a fraction of a microsecond
+/// an item: below this many the threads would save less than their workers then spend spinning (milliseconds
+/// after each parallel loop, on the core that a LOD chain's level thread or a batch's other job needs).
+constexpr size_t kParallelMinSetup = 20000;
 /// Vertices a thread takes at a time when costing edges in parallel.
 constexpr size_t kCostChunk = 1024;
 
 /// How many threads a loop over `count` items should use.
-int thread_count(const DecimateOptions& o, size_t count) {
-  if (count < kParallelMinVertices) return 1;
+int thread_count(const DecimateOptions& o, size_t count, size_t min_count = kParallelMinVertices) {
+  if (count < min_count) return 1;
 #ifdef _OPENMP
   return o.threads > 0 ? o.threads : std::max(1, omp_get_max_threads());
 #else
@@ -62,7 +64,7 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
   std::vector<Vec3>& face_normal = normals.face;
   std::vector<Vec3>& vertex_normal = normals.vertex;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nf))
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nf, kParallelMinSetup))
 #endif
   for (long f = 0; f < nfl; ++f) {
     const Vec3 n2 = mesh_.face_cross(static_cast<int32_t>(f));
@@ -71,7 +73,7 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
     if (len > 0) face_normal[f] = n2 / len;
   }
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nv))
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nv, kParallelMinSetup))
 #endif
   for (long vl = 0; vl < nvl; ++vl) {
     const int32_t v = static_cast<int32_t>(vl);
@@ -126,7 +128,7 @@ void CollapseCosts::build_value_quadrics(const std::vector<double>& area2) {
   const std::vector<uint8_t>& seam = curves_.constraints().face_seam;
   const long nvl = static_cast<long>(nv);
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nv))
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(thread_count(o_, nv, kParallelMinSetup))
 #endif
   for (long vl = 0; vl < nvl; ++vl) {
     const int32_t v = static_cast<int32_t>(vl);
