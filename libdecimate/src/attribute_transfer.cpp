@@ -778,16 +778,21 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
                             [&]() { return std::make_unique<InputSide>(mesh, attributes, o.seam_edges); });
     }
     std::unique_ptr<InputSide> side;
+    // Each level's transfer runs on a thread of its own, so that the next level is built, and the collapses
+    // go on, beside it; the transfers only read the input side and write their own level.
+    std::vector<std::future<void>> transfers;
     decimate_chain(
         mesh, out.back().mesh, o, targets, [&](size_t i) -> Mesh& { return out[i].mesh; },
         [&](size_t i, const Mesh&, const DecimateReport& r) {
           Lod& lod = out[i];
           lod.report = r;
-          if (attributed) {
-            if (!side) side = building.get();
+          if (!attributed) return;
+          if (!side) side = building.get();
+          transfers.push_back(std::async(std::launch::async, [&lod, &side, &options]() {
             lod.attributes = transfer_from(*side, lod.mesh, lod.report, options.threads);
-          }
+          }));
         });
+    for (std::future<void>& t : transfers) t.get();  // rethrows what a transfer threw
   };
   run();
   // As decimate() with attributes: short of the deepest target with every hard edge kept, or there at a large
