@@ -618,20 +618,33 @@ std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::
                     "; above " + fixed(bar, 2) + " in " + count_of(over, v.size()));
   }
 
-  // preserve reaches the target: at most 1% of it plus 2 faces above.
+  // preserve reaches the target: at most 1% of it plus 2 faces above, wherever plain does (issue 14: "preserve
+  // reaches the requested face count whenever the plain run does"); the cells where plain stops short too are
+  // named apart.
   {
-    std::vector<std::string> short_of;
+    auto short_of_target = [](const Cell& c, const Row* r) {
+      return static_cast<double>(r->faces) > static_cast<double>(c.target) * 1.01 + 2;
+    };
+    std::vector<std::string> short_of, both_short;
     size_t n = 0;
     for (const Cell& c : judged) {
       if (!c.rows.count(Method::kPreserve)) continue;
-      ++n;
       const Row* r = c.rows.at(Method::kPreserve);
-      if (static_cast<double>(r->faces) > static_cast<double>(c.target) * 1.01 + 2) {
-        short_of.push_back(cell_name(c) + ": " + std::to_string(r->faces) + "/" + std::to_string(c.target));
+      const bool plain_short = c.rows.count(Method::kPlain) && short_of_target(c, c.rows.at(Method::kPlain));
+      const std::string faces = std::to_string(r->faces) + "/" + std::to_string(c.target);
+      if (plain_short) {
+        if (short_of_target(c, r)) both_short.push_back(cell_name(c) + ": " + faces);
+        continue;
       }
+      ++n;
+      if (short_of_target(c, r)) short_of.push_back(cell_name(c) + ": " + faces);
     }
-    if (n > 0)
-      lines.push_back("preserve more than 1% + 2 faces above the target in " + count_of(short_of, n));
+    if (n > 0) {
+      std::string line = "preserve more than 1% + 2 faces above the target where plain reaches it in " +
+                         count_of(short_of, n);
+      if (!both_short.empty()) line += "; where plain stops short too: " + count_of(both_short, both_short.size());
+      lines.push_back(line);
+    }
   }
 
   // Curves preserve keeps, against plain's.
