@@ -264,18 +264,45 @@ TEST(Parts, AutomaticCountRule) {
   discount_small_parts(h, 0.01);
   EXPECT_DOUBLE_EQ(h.events[3].saliency, 0.95 * 0.5);
   EXPECT_DOUBLE_EQ(h.events[0].saliency, 0.9);
-  // 0.9, 0.8, 0.475 and 0.05 all reach the default 0.02: 4 merges kept apart, 5 parts.
-  EXPECT_EQ(automatic_region_count(h), 5);
+  // The deepest (0.9) reaches min_saliency; the bar is a fifth of the second-deepest (0.8 x 0.2 = 0.16): 0.9,
+  // 0.8 and the discounted sliver (0.475) separate parts, the noise merge (0.05) does not: 4 parts.
+  EXPECT_EQ(automatic_region_count(h), 4);
   PartCountOptions o;
-  o.min_saliency = 0.06;  // the noise merge (0.05) no longer separates: 4 parts
+  o.relative_saliency = 0.05;  // bar max(0.01, 0.04): the noise merge separates too, 5 parts
+  EXPECT_EQ(automatic_region_count(h, o), 5);
+  o.relative_saliency = 0;
+  o.noise_saliency = 0.06;  // the absolute floor alone keeps the noise merge merged: 4 parts
   EXPECT_EQ(automatic_region_count(h, o), 4);
-  o.min_saliency = 0.6;  // only 0.9 and 0.8 separate parts; the discounted sliver (0.475) does not: 3 parts
+  o = PartCountOptions{};
+  o.relative_saliency = 0.7;  // bar 0.56: only 0.9 and 0.8 separate parts, 3
   EXPECT_EQ(automatic_region_count(h, o), 3);
   o.max_parts = 2;
   EXPECT_EQ(automatic_region_count(h, o), 2);
+  o = PartCountOptions{};
+  o.min_saliency = 0.95;  // no merge reaches it: one part, whatever the relative bar says
+  EXPECT_EQ(automatic_region_count(h, o), 1);
+  o = PartCountOptions{};
   o.max_parts = 0;
   EXPECT_THROW(automatic_region_count(h, o), OptionError);
+  o = PartCountOptions{};
+  o.relative_saliency = -1;
+  EXPECT_THROW(automatic_region_count(h, o), OptionError);
+  o = PartCountOptions{};
+  o.noise_saliency = -1;
+  EXPECT_THROW(automatic_region_count(h, o), OptionError);
   EXPECT_EQ(automatic_region_count(MergeHierarchy{}), 1);
+  // One merge: it is its own scale. The torus's deepest merge (0.014) is under min_saliency, a real fold not.
+  MergeHierarchy one;
+  one.basin_count = 2;
+  one.events = {{1, 0, 0, 1, 0, 0.014}};
+  EXPECT_EQ(automatic_region_count(one), 1);
+  one.events[0].saliency = 0.03;
+  EXPECT_EQ(automatic_region_count(one), 2);
+  // A single deep fold and noise under noise_saliency (a mechanical part: 0.64, then 0.001): 2 parts, not one
+  // per noise pocket as a bar of a fifth of the second-deepest (0.0002) alone would give.
+  one.basin_count = 4;
+  one.events = {{1, 0, 0, 1, 0, 0.64}, {2, 0, 0, 2, 0, 0.001}, {3, 0, 0, 3, 0, 0.0008}};
+  EXPECT_EQ(automatic_region_count(one), 2);
 }
 
 TEST(Parts, ModePresets) {
@@ -325,9 +352,10 @@ TEST(PartsReal, ArmadilloAndFertilityGiveAFewParts) {
 
 // The benchmark of human part segmentations (../shared/psb-train, issue 15): the first model of each class
 // (ids 6, 26, ...), parts mode with the humans' rounded mean count and with the automatic count, scored as
-// bench/psb scores them (area-weighted Rand index error, mean over each model's human segmentations, then over
-// the models). Before the given count got the small-part discount and the automatic count its threshold rule,
-// these 19 models gave 0.246 and 0.507; the whole split's figures are in bench/README.md.
+// bench/psb scores them (area-weighted Rand index error, mean over each model's human segmentations, then
+// over the models). Before the given count got the small-part discount and the automatic count its threshold
+// rule, these 19 models gave 0.246 and 0.507; with a fixed bar of 0.02 instead of the relative one, automatic
+// 0.215. The whole split's figures are in bench/README.md.
 TEST(PartsReal, BenchmarkModelsGivenAndAutomaticCount) {
   const std::filesystem::path psb = std::filesystem::path(BASIN_SHARED_MESHES) / ".." / "psb-train";
   if (!std::filesystem::is_directory(psb / "off")) GTEST_SKIP() << psb << " not found (../shared is absent); skipped";
@@ -364,7 +392,7 @@ TEST(PartsReal, BenchmarkModelsGivenAndAutomaticCount) {
   std::printf("[ parts    ] benchmark, first model of each class: given count %.3f, automatic %.3f\n", given,
               automatic);
   EXPECT_LE(given, 0.17);
-  EXPECT_LE(automatic, 0.25);
+  EXPECT_LE(automatic, 0.20);
 }
 
 }  // namespace

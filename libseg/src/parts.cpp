@@ -42,11 +42,30 @@ void discount_small_parts(MergeHierarchy& h, double min_part_area) {
 int automatic_region_count(const MergeHierarchy& h, const PartCountOptions& o) {
   if (o.max_parts < 1) throw OptionError("maximum part count must be >= 1");
   if (!(o.min_saliency >= 0)) throw OptionError("minimum saliency must be >= 0");
-  // Measured against the largest-jump rule this replaced (the k whose saliency stands out most over the
-  // next): on the benchmark's training split that rule stopped at the first big gap, 3.5 parts where the
-  // humans drew 7.8, Rand index error 0.43 (bench/README.md, Parts on a benchmark).
+  if (!(o.relative_saliency >= 0)) throw OptionError("relative saliency must be >= 0");
+  if (!(o.noise_saliency >= 0)) throw OptionError("noise saliency must be >= 0");
+  // The two deepest saliencies, in one pass.
+  double first = -std::numeric_limits<double>::infinity(), second = first;
+  for (const MergeEvent& e : h.events) {
+    if (e.saliency > first) {
+      second = first;
+      first = e.saliency;
+    } else if (e.saliency > second) {
+      second = e.saliency;
+    }
+  }
+  if (h.events.empty() || !(first >= o.min_saliency)) return 1;
+  // The bar is relative to the shape's own fold scale. A fixed bar in normalised units (the 99.9th percentile
+  // of the vertex heights is 1) missed the parts of scans whose sharpest pits set that scale (Armadillo: 6
+  // parts where the humans draw 18.6) and cut every fold of shapes whose many folds are all deep (Chair: 20.8
+  // for 8.6). The second-deepest merge, not the deepest: one outlier fold (the whole body absorbed into a
+  // deep pit, as on Armadillo 289: 0.925, then 0.026) must not set it. On the benchmark's training split the
+  // Rand index error went from 0.205 to 0.166 (bench/README.md, Parts on a benchmark); the largest-gap and
+  // knee rules did worse.
+  const double scale = h.events.size() > 1 ? second : first;
+  const double bar = std::max(o.noise_saliency, o.relative_saliency * scale);
   int salient = 0;
-  for (const MergeEvent& e : h.events) salient += e.saliency >= o.min_saliency;
+  for (const MergeEvent& e : h.events) salient += e.saliency >= bar;
   return std::min(salient, o.max_parts - 1) + 1;
 }
 

@@ -41,9 +41,17 @@ struct PartCountOptions {
   /// Clusters smaller than this fraction of the total area count as less salient in proportion: their merge
   /// saliency is multiplied by area / min_part_area, so slivers and noise pockets merge before real parts.
   double min_part_area = 0.01;
-  /// A merge whose (discounted) saliency reaches this, in normalised height units, separates two parts; the
-  /// automatic count is one more than the number of such merges.
+  /// The shape is one part unless its deepest (discounted) merge reaches this, in normalised height units:
+  /// the torus's deepest merge is 0.014 (estimator noise on a smooth ring), under the bar.
   double min_saliency = 0.02;
+  /// A merge separates two parts when its (discounted) saliency is at least this fraction of the shape's
+  /// fold scale, the second-deepest merge's saliency (the median of the three deepest; the deepest alone when
+  /// there is one merge). Parts are measured against the shape's own folds, not against the 99.9th percentile
+  /// of its vertex heights that normalises them, which a few sharp pits (a scan's pores) can set.
+  double relative_saliency = 0.2;
+  /// ... and at least this, in normalised height units: a shape with one deep fold (a second merge of 0.001)
+  /// keeps its estimator noise merged.
+  double noise_saliency = 0.01;
   int max_parts = 30;  ///< the count never exceeds this (>= 1)
   /// The shape is one part unless its concavity's robust maximum is at least this fraction of its convex
   /// curvature's (ConcaveHeights). On a convex shape the robust maximum is 0 (under 0.1% of its vertices have
@@ -57,10 +65,11 @@ struct PartCountOptions {
 /// small clusters early; cut_by_threshold is unaffected (it recomputes saliency from the spill heights).
 void discount_small_parts(MergeHierarchy& hierarchy, double min_part_area);
 
-/// The automatic count (documented rule): 1 + the number of merge events whose saliency is at least
-/// min_saliency, at most max_parts. Each such merge joins two clusters that a concave fold at least that deep
-/// keeps apart. 1 when no event reaches min_saliency (a sphere, a torus: one part). Read the hierarchy after
-/// discount_small_parts. Throws OptionError for options out of range.
+/// The automatic count (documented rule): 1 when no merge event's saliency reaches min_saliency (a sphere, a
+/// torus: one part); otherwise 1 + the number of events whose saliency is at least max(noise_saliency,
+/// relative_saliency x the second-deepest event's saliency), at most max_parts. Each such merge joins two
+/// clusters that a concave fold at least that deep keeps apart; with the defaults the deepest always counts.
+/// Read the hierarchy after discount_small_parts. Throws OptionError for options out of range.
 int automatic_region_count(const MergeHierarchy& hierarchy, const PartCountOptions& options = {});
 
 /// discount_small_parts on seg's hierarchy, then recut at automatic_region_count, or at 1 region per
