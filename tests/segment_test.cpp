@@ -45,6 +45,78 @@ INSTANTIATE_TEST_SUITE_P(Shapes, Fig11,
                                   std::to_string(std::get<1>(p.param));
                          });
 
+// A torus made the way another program would make one (issue 15): tube centre radius 1, tube radius 1 /
+// ratio, `around` segments around the tube and about square cells at the tube's top, every vertex (the
+// equators too) jittered by up to `jitter` of a cell in parameter space, a random diagonal per quad, a random
+// rotation. make_torus keeps its equators as unjittered patch borders and its R/r at 2.5. From a jitter of
+// about 0.28 two neighbouring points can cross, so some quads are no longer convex and a few triangles are
+// slivers or fold over: edges of 40-176 degrees on a smooth surface.
+Mesh irregular_torus(double ratio, int around, double jitter, uint32_t seed) {
+  const double r = 1.0 / ratio;
+  const int along = static_cast<int>(std::lround(around * ratio));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jit(-jitter, jitter);
+  // A uniformly random rotation: the unit quaternion (w, x, y, z) of four normal deviates.
+  std::normal_distribution<double> gauss;
+  double w = gauss(rng), x = gauss(rng), y = gauss(rng), z = gauss(rng);
+  const double n = std::sqrt(w * w + x * x + y * y + z * z);
+  w /= n, x /= n, y /= n, z /= n;
+  const double m[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                          {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                          {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+  constexpr double kTau = 6.283185307179586;
+  MeshArrays a;
+  for (int j = 0; j < around; ++j) {
+    for (int i = 0; i < along; ++i) {
+      const double phi = kTau * (i + jit(rng)) / along, theta = kTau * (j + jit(rng)) / around;
+      const double p[3] = {(1 + r * std::cos(theta)) * std::cos(phi),
+                           (1 + r * std::cos(theta)) * std::sin(phi), r * std::sin(theta)};
+      for (const auto& row : m) a.positions.push_back(row[0] * p[0] + row[1] * p[1] + row[2] * p[2]);
+    }
+  }
+  auto id = [&](int i, int j) { return (j % around) * along + i % along; };
+  for (int j = 0; j < around; ++j) {
+    for (int i = 0; i < along; ++i) {
+      const int32_t p = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      const bool other = jitter > 0 ? (rng() & 1) : (i + j) % 2 == 1;
+      if (other) {
+        a.triangles.insert(a.triangles.end(), {p, b, d, b, c, d});
+      } else {
+        a.triangles.insert(a.triangles.end(), {p, b, c, p, c, d});
+      }
+    }
+  }
+  return from_arrays(a);
+}
+
+// Fig. 11 on any torus (issue 15): two regions at the default options for R/r from 2 to 3.5, at three
+// densities, on regular and on irregular (slivers and folds included) rotated tessellations. Before the
+// crease floor left point defects alone (curvature.cpp, kMinCreaseVertices), the irregular ones came out as
+// one region: the few vertices of their sliver "creases" set the normalisation's scale.
+TEST(Segment, Fig11AnyTorusHasTwoRegions) {
+  for (double ratio : {2.0, 2.5, 3.0, 3.5}) {
+    for (int around : {24, 36, 48}) {
+      for (uint32_t seed = 0; seed <= 2; ++seed) {
+        const double jitter = seed == 0 ? 0.0 : 0.3;
+        const Segmentation seg = segment(irregular_torus(ratio, around, jitter, seed));
+        EXPECT_EQ(seg.region_count(), 2u) << "R/r " << ratio << ", " << around << " around the tube, "
+                                          << (seed == 0 ? "regular" : "irregular, seed ") << seed;
+      }
+    }
+  }
+  // R/r = 4 is recorded, not asserted: its ridge is (sqrt(1 + 1/25) - 1) / sqrt(1 + 1/9) = 0.0188 deep in
+  // normalised units, under the min_depth floor of 0.02, which the irregular make_torus at density 12 needs
+  // (its deepest noise basin is 0.0197 deep).
+  std::vector<double> depth;
+  for (uint32_t seed = 0; seed <= 2; ++seed) {
+    Segmentation seg = segment(irregular_torus(4.0, 36, seed == 0 ? 0.0 : 0.3, seed));
+    recut(seg, 0, 2);
+    depth.push_back(std::min(seg.regions[0].depth, seg.regions[1].depth));
+  }
+  std::printf("[fig11] R/r 4, 36 around the tube: the two halves are %.4f, %.4f, %.4f deep (floor %.3f)\n",
+              depth[0], depth[1], depth[2], SegmentOptions{}.min_depth);
+}
+
 // The regions found are the shapes' smooth patches: each region is (almost all of) one patch.
 TEST(Heights, RobustMaxIsTheSelectedPercentile) {
   // The one-pass heap and its fallback against a selection over a copy: random values, many ties, rising

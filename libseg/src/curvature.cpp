@@ -37,6 +37,42 @@ double covariance_height(const Topology& t, int32_t v) {
   return std::max(0.0, es.eigenvalues()[2]);
 }
 
+// A crease of the shape is a line of sharp edges. Sharp edges whose connected set (joined at shared vertices)
+// has fewer vertices than this are a point defect instead: a sliver or folded triangle on a smooth surface
+// (its normal tilted by the curvature across its short side), or a scan's noise. Their angle over the
+// distance between two face centroids is then no curvature of the surface, and at 10-50 times the curvature
+// around them a few such vertices (1% of a jittered torus's) set the 99.9th-percentile scale of
+// normalise_height and press the real field into a few percent of it. Two triangles with all their edges
+// sharp have 4 vertices; the creases of the generated shapes and of fandisk have tens and more.
+constexpr int32_t kMinCreaseVertices = 5;
+
+// Per edge: 1 for an edge sharper than `limit` whose connected set of sharp edges spans at least
+// kMinCreaseVertices vertices.
+std::vector<char> crease_line_edges(const Topology& t, double limit) {
+  std::vector<int32_t> parent(t.vertex_count);
+  for (int32_t v = 0; v < t.vertex_count; ++v) parent[v] = v;
+  auto find = [&](int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<char> sharp(t.edge_count, 0), on_sharp(t.vertex_count, 0);
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (t.edge_angle(e) <= limit) continue;
+    sharp[e] = 1;
+    const int32_t a = t.edge_vertex[2 * e], b = t.edge_vertex[2 * e + 1];
+    on_sharp[a] = on_sharp[b] = 1;
+    parent[find(a)] = find(b);
+  }
+  std::vector<int32_t> size(t.vertex_count, 0);
+  for (int32_t v = 0; v < t.vertex_count; ++v) {
+    if (on_sharp[v]) ++size[find(v)];
+  }
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (sharp[e]) sharp[e] = size[find(t.edge_vertex[2 * e])] >= kMinCreaseVertices;
+  }
+  return sharp;
+}
+
 }  // namespace
 
 std::vector<char> feature_vertices(const Topology& t, double feature_angle_deg) {
@@ -81,9 +117,10 @@ std::vector<double> raw_vertex_height(const Topology& t, HeightKind kind, double
           fit.fit_range(lo, std::min(t.vertex_count, lo + chunk), normal, store);
         }
       }
-      const double limit = feature_angle_deg * kPi / 180.0;
+      // The floor of the crease lines (not of point defects: kMinCreaseVertices).
+      const std::vector<char> crease = crease_line_edges(t, feature_angle_deg * kPi / 180.0);
       for (int32_t e = 0; e < t.edge_count; ++e) {
-        if (t.edge_angle(e) <= limit) continue;
+        if (!crease[e]) continue;
         const double c = raw_edge_height(t, e, kind);
         double& h0 = h[t.edge_vertex[2 * e]];
         double& h1 = h[t.edge_vertex[2 * e + 1]];

@@ -49,7 +49,9 @@ struct HeightOptions {
 /// Raw height per vertex (not normalised). Isolated vertices get 0. Edges sharper than `feature_angle_deg`
 /// are creases: for kTotal the quadric's 2-ring does not reach across a crease from a vertex off it (so a
 /// narrow band between two creases still looks flat from inside), and a vertex on a crease takes at least the
-/// crease's own curvature (raw_edge_height), which a quadric fitted across a crease underestimates.
+/// crease's own curvature (raw_edge_height), which a quadric fitted across a crease underestimates; not where
+/// the sharp edges are a point defect (a connected set of fewer than 5 vertices: a sliver or folded triangle on
+/// a smooth surface), whose angle is no curvature of the surface.
 std::vector<double> raw_vertex_height(const Topology& topo, HeightKind kind, double feature_angle_deg = 40.0);
 
 /// raw_vertex_height with `feature` = feature_vertices(topo, feature_angle_deg) already at hand (segment()
