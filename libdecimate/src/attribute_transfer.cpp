@@ -436,6 +436,14 @@ struct InputSide {
   SideGraph graph;
 };
 
+/// InputSide(input, in, seams) built on a thread of its own, to run beside the collapses (which use one core).
+/// The three must stay as they are until the future's result is taken.
+std::future<std::unique_ptr<InputSide>> build_side_beside(const Mesh& input, const CornerAttributes& in,
+                                                          const std::vector<uint8_t>& seams) {
+  return std::async(std::launch::async,
+                    [&input, &in, &seams]() { return std::make_unique<InputSide>(input, in, seams); });
+}
+
 /// transfer_attributes from a prepared input; `threads` as DecimateOptions::threads.
 CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const DecimateReport& report,
                                int threads = 0) {
@@ -713,10 +721,7 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
   DecimateOptions o = options;
   o.seam_edges = seams_with_given(mesh, attributes, options, true);
   add_cost_values(mesh, attributes, o);
-  // What the transfer reads of the input is built on a thread of its own while the collapses, which use one
-  // core, run.
-  std::future<std::unique_ptr<InputSide>> building = std::async(
-      std::launch::async, [&]() { return std::make_unique<InputSide>(mesh, attributes, o.seam_edges); });
+  std::future<std::unique_ptr<InputSide>> building = build_side_beside(mesh, attributes, o.seam_edges);
   Mesh out;
   DecimateReport r = decimate(mesh, out, o);
   std::unique_ptr<InputSide> side = building.get();  // (before o changes: it reads o.seam_edges)
@@ -773,10 +778,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     // What the transfers read of the input is built beside the collapses to the first level; the callbacks
     // run one at a time, the first takes it.
     std::future<std::unique_ptr<InputSide>> building;
-    if (attributed) {
-      building = std::async(std::launch::async,
-                            [&]() { return std::make_unique<InputSide>(mesh, attributes, o.seam_edges); });
-    }
+    if (attributed) building = build_side_beside(mesh, attributes, o.seam_edges);
     std::unique_ptr<InputSide> side;
     // Each level's transfer runs on a thread of its own, so that the next level is built, and the collapses
     // go on, beside it; the transfers only read the input side and write their own level.
