@@ -3,7 +3,7 @@
 add_library(basin_metrics STATIC src/metrics.cpp)
 add_library(basin::metrics ALIAS basin_metrics)
 target_include_directories(basin_metrics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(basin_metrics PUBLIC basin_core)
+target_link_libraries(basin_metrics PUBLIC basin_core $<BUILD_INTERFACE:basin_internal>)
 basin_warnings(basin_metrics)
 # Closest-point queries are independent per block of samples: OpenMP spreads them over the cores, with the same
 # result on any thread count (bench/metrics_bench).
