@@ -296,6 +296,7 @@ py::dict refusals_dict(const basin::Refusals& r) {
   d["degenerate"] = r.degenerate;
   d["quality"] = r.quality;
   d["curve"] = r.curve;
+  d["distance"] = r.distance;
   d["total"] = r.total();
   return d;
 }

@@ -12,6 +12,7 @@
 #include "basin/constraints.hpp"
 #include "basin/crease_merge.hpp"
 #include "basin/decimate.hpp"
+#include "basin/detail/bvh.hpp"
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/metrics.hpp"
@@ -284,6 +285,58 @@ TEST(Decimate, DriftLimitGivesWayWhenNothingElseCollapses) {
   }
 }
 
+// The largest distance, over the diagonal, from an output face's centroid or edge midpoint to the input.
+double farthest_face_point(const Mesh& input, const Mesh& output) {
+  const detail::TriangleBvh bvh(input);
+  double worst = 0;
+  for (Mesh::FaceHandle f : output.faces()) {
+    Vec3 q[3];
+    int k = 0;
+    for (Mesh::VertexHandle v : output.fv_range(f)) q[k++] = output.point(v);
+    const Vec3 points[4] = {(q[0] + q[1] + q[2]) / 3.0, 0.5 * (q[0] + q[1]), 0.5 * (q[1] + q[2]),
+                            0.5 * (q[2] + q[0])};
+    for (const Vec3& x : points) worst = std::max(worst, bvh.closest(x).distance);
+  }
+  return worst / bbox_diagonal(input);
+}
+
+// An irregular cube at 1%: with no distance limit a few faces end across a corner, 4% of the diagonal off
+// the surface though every corner of theirs is on it; under the default 1% limit none is farther than 1% at
+// a centroid or an edge midpoint, and the run reaches the same face count.
+TEST(Decimate, SurfaceDistanceLimitKeepsFacesOnTheInput) {
+  ShapeOptions so;
+  so.irregular = true;
+  so.jitter = 0.3;
+  so.seed = 3;
+  const Mesh input = make_cube(so).mesh;
+  DecimateOptions o;
+  o.ratio = 0.01;
+  ASSERT_EQ(o.max_surface_distance, 0.01);
+  Mesh limited = input;
+  const DecimateReport r = decimate(limited, o);
+  EXPECT_EQ(r.stop, StopReason::kTargetReached);
+  EXPECT_GT(r.refused.distance, 0u);
+  EXPECT_LE(farthest_face_point(input, limited), 0.01 * (1 + 1e-9));
+  o.max_surface_distance = 0;
+  Mesh free = input;
+  const DecimateReport rf = decimate(free, o);
+  EXPECT_EQ(rf.faces_after, r.faces_after);
+  EXPECT_EQ(rf.refused.distance, 0u);
+  EXPECT_GT(farthest_face_point(input, free), 0.02);
+}
+
+// Like the drift limit, the distance limit gives way when nothing else can collapse: the sparse cube still
+// ends as a tetrahedron, whose faces cut 19% of the diagonal into the cube.
+TEST(Decimate, SurfaceDistanceLimitGivesWayWhenNothingElseCollapses) {
+  Mesh m = make_sparse_cube().mesh;
+  DecimateOptions o;
+  o.target_faces = 4;
+  const DecimateReport r = decimate(m, o);
+  EXPECT_EQ(r.faces_after, 4u);
+  EXPECT_EQ(r.stop, StopReason::kTargetReached);
+  EXPECT_GT(r.refused.distance, 0u);
+}
+
 TEST(Decimate, BadOptionsAreRefused) {
   Mesh m = make_cube(shape_options(4)).mesh;
   DecimateOptions o;
@@ -307,6 +360,11 @@ TEST(Decimate, BadOptionsAreRefused) {
   o.max_drift_angle_deg = 0;
   EXPECT_THROW(decimate(m, o), OptionError);
   o.max_drift_angle_deg = 45;
+  for (double bad : {-0.01, 1.5, std::nan("")}) {
+    o.max_surface_distance = bad;
+    EXPECT_THROW(decimate(m, o), OptionError) << bad;
+  }
+  o.max_surface_distance = 0.01;
   o.threads = -1;
   EXPECT_THROW(decimate(m, o), OptionError);
   o.threads = 0;

@@ -77,7 +77,8 @@ TEST(OptionTable, EverySegmentAndDecimateFieldHasARow) {
                                   "crease_weight", "seam_weight", "uv_weight", "normal_weight", "color_weight",
                                   "curve_tolerance", "corner_angle_deg",
                                   "feature_angle_deg",
-                                  "max_normal_angle_deg", "max_drift_angle_deg", "min_quality", "threads"}));
+                                  "max_normal_angle_deg", "max_drift_angle_deg", "max_surface_distance",
+                                  "min_quality", "threads"}));
 }
 
 template <class Options>

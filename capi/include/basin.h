@@ -211,6 +211,9 @@ typedef struct basin_decimate_options {
   double uv_weight;        /* 0.1: texture coordinates (1 = a texture's width) */
   double normal_weight;    /* 0: unit normals (a difference of 1 is 60 degrees) */
   double color_weight;     /* 0.1: colours (channels in [0, 1]) */
+  /* Since 0.2.0: no face ends with its centroid or an edge midpoint farther than this (diagonals) from the
+     input surface while others can go (then the limit doubles); 0 = off, [0, 1]. */
+  double max_surface_distance; /* 0.01 */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */
@@ -239,6 +242,9 @@ typedef struct basin_decimate_report {
   /* Regions with a boundary that ends further than curve_tolerance from its course by that measure, or that
      lost a stretch of it; their labels are the result's regions_beyond_tolerance. */
   size_t regions_beyond_tolerance;
+  /* Since 0.2.0: collapses refused because a face would end farther than max_surface_distance from the input
+     (counted in refused_total too). */
+  size_t refused_distance;
 } basin_decimate_report;
 
 /* The new mesh. All buffers come from the allocator given to basin_decimate and are released together by

@@ -200,8 +200,8 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
       window_scale = 1;
     } else if (window == candidates.size()) {
       // Every candidate was tried on the current mesh and none is legal: go on with the drift limit relaxed,
-      // else stop.
-      if (!s.legality.relax_drift()) break;
+      // then with the distance limit doubled (again at each such stop), else stop.
+      if (!s.legality.relax_drift() && !s.legality.relax_distance()) break;
       window_scale = 1;
     } else {
       window_scale *= 4;
@@ -284,7 +284,7 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   BoundaryCurves curves(arrays, std::move(constraints));
   detail::InputNormals normals;  // measured with the quadrics, kept by legality
   CollapseCosts costs(arrays, curves, options, options.curve_tolerance * r.diagonal, normals);
-  Legality legality(arrays, curves, std::move(normals), options);
+  Legality legality(arrays, curves, std::move(normals), options, r.diagonal);
   CandidateList candidates(arrays, curves, costs, options);
   Stages stages{arrays, curves, costs, legality, candidates};
   r.seconds_setup = seconds_since(t0);

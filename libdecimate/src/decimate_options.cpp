@@ -79,6 +79,11 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
           "No face may end further than this (degrees) from its input orientation while other collapses "
           "remain (then 90)",
           "degrees", R::above(0, 180)),
+      real_row<&D::max_surface_distance>(
+          "max_surface_distance", "--max-surface-distance",
+          "No face may end farther than this fraction of the diagonal from the input surface while other "
+          "collapses remain (then it doubles; 0: off)",
+          "fraction of the diagonal", R::closed(0, 1)),
       real_row<&D::min_quality>(
           "min_quality", "--min-quality",
           "No collapse may make a face of lower quality (1: equilateral; 0 refuses only "

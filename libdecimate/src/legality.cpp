@@ -23,24 +23,46 @@ void count_refusal(Verdict v, Refusals& refused) {
     case Verdict::kQuality:
       ++refused.quality;
       break;
+    case Verdict::kDistance:
+      ++refused.distance;
+      break;
     case Verdict::kOk:
       break;
   }
 }
 
 Legality::Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
-                   const DecimateOptions& options)
-    : mesh_(mesh), curves_(curves), normals_(std::move(normals)), min_quality_(options.min_quality) {
+                   const DecimateOptions& options, double diagonal)
+    : mesh_(mesh),
+      curves_(curves),
+      normals_(std::move(normals)),
+      min_quality_(options.min_quality),
+      diagonal_(diagonal),
+      max_distance_(options.max_surface_distance * diagonal) {
   cos_max_angle_ = std::cos(options.max_normal_angle_deg * kPi / 180.0);
   cos_max_angle_sq_ = cos_max_angle_ * cos_max_angle_;
   cos_drift_ = std::max(0.0, std::cos(options.max_drift_angle_deg * kPi / 180.0));
   cos_drift_sq_ = cos_drift_ * cos_drift_;
   mark_.assign(mesh.vertex_count(), 0);
+  if (max_distance_ > 0) {
+    // With one thread asked for, it is built on the first query instead (if one comes).
+    const auto policy = options.threads == 1 ? std::launch::deferred : std::launch::async;
+    input_bvh_building_ = std::async(policy, [pos = mesh.positions(), tri = mesh.triangles()] {
+      return std::make_unique<TriangleBvh>(pos, tri);
+    });
+  }
 }
 
 bool Legality::relax_drift() {
   if (cos_drift_ <= 0) return false;
   cos_drift_ = cos_drift_sq_ = 0;
+  return true;
+}
+
+bool Legality::relax_distance() {
+  if (!(max_distance_ > 0)) return false;
+  max_distance_ *= 2;
+  if (max_distance_ > diagonal_) max_distance_ = 0;
   return true;
 }
 
@@ -102,6 +124,38 @@ Verdict Legality::check_face(int32_t f, int32_t moved, const Vec3& p, int32_t mo
     }
   }
   return Verdict::kOk;
+}
+
+// The quadrics keep a face's corners near the input's planes around them, never its interior: a face
+// stretched across a slot, along a simplified rim or over a concave part can end far inside or outside the
+// surface with every corner on it (and its normal the input's, so the drift limit does not see it either).
+// The points of a face farthest from its corners are its edge midpoints and its centroid; a point within the
+// limit of a corner is taken as near (as it is when the corner lies on the input), so only the midpoints of
+// edges longer than twice the limit, and the centroid of a face whose corners are all farther than the limit
+// from it, are looked up in the input's hierarchy. Small faces, the common case on a fine mesh, cost no
+// query. (Half the limit looked up many more points on the scans and refused the same collapses on the
+// textured assets.)
+bool Legality::far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2) {
+  Vec3 q[3];
+  const int32_t* t = mesh_.corners(f);
+  for (int k = 0; k < 3; ++k) q[k] = t[k] == moved ? p : t[k] == moved2 ? p2 : mesh_.position(t[k]);
+  const double limit_sq = max_distance_ * max_distance_;
+  Vec3 x[4];
+  int n = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (sub(q[k], q[(k + 1) % 3]).sqrnorm() > 4 * limit_sq) x[n++] = 0.5 * (q[k] + q[(k + 1) % 3]);
+  }
+  const Vec3 c = (q[0] + q[1] + q[2]) / 3.0;
+  if (sub(c, q[0]).sqrnorm() > limit_sq && sub(c, q[1]).sqrnorm() > limit_sq &&
+      sub(c, q[2]).sqrnorm() > limit_sq) {
+    x[n++] = c;
+  }
+  if (n == 0) return false;
+  if (!input_bvh_) input_bvh_ = input_bvh_building_.get();
+  for (int i = 0; i < n; ++i) {
+    if (!input_bvh_->any_within(x[i], max_distance_)) return true;
+  }
+  return false;
 }
 
 Verdict Legality::check(int32_t a, int32_t b, Move move, const Vec3& free_point) {
@@ -173,6 +227,17 @@ Verdict Legality::check(int32_t a, int32_t b, Move move, const Vec3& free_point)
       if (mesh_.has_vertex(f, moved)) continue;
       const Verdict v = check_face(f, moved, p, moved2, p, survivor);
       if (v != Verdict::kOk) return v;
+    }
+  }
+  // Last, as the dearest: the distance of every moved face to the input.
+  if (max_distance_ > 0) {
+    for (int32_t f : mesh_.faces(moved)) {
+      if (!mesh_.has_vertex(f, other) && far_from_input(f, moved, p, moved2, p)) return Verdict::kDistance;
+    }
+    if (moved2 >= 0) {
+      for (int32_t f : mesh_.faces(moved2)) {
+        if (!mesh_.has_vertex(f, moved) && far_from_input(f, moved, p, moved2, p)) return Verdict::kDistance;
+      }
     }
   }
   return Verdict::kOk;

@@ -1,18 +1,22 @@
 #pragma once
 // The decimator's legality stage: may this edge collapse with this placement? The link condition keeps the
 // surface a 2-manifold, the curve rule keeps every curve's course, and the face checks keep every moved face
-// a proper triangle turned no further than the limits allow from before the collapse and from the input.
+// a proper triangle turned no further than the limits allow from before the collapse and from the input, and
+// near the input surface.
 #include <cstdint>
+#include <future>
+#include <memory>
 #include <vector>
 
 #include "basin/decimate.hpp"
+#include "basin/internal/bvh.hpp"
 #include "boundary_curves.hpp"
 #include "collapse_mesh.hpp"
 
 namespace basin::detail {
 
 /// Why a collapse was refused (kOk: it was not).
-enum class Verdict { kOk, kTopology, kCurve, kFlip, kDegenerate, kQuality };
+enum class Verdict { kOk, kTopology, kCurve, kFlip, kDegenerate, kQuality, kDistance };
 
 /// Adds one refusal for `v` to its reason's count.
 void count_refusal(Verdict v, Refusals& refused);
@@ -25,8 +29,10 @@ struct InputNormals {
 
 class Legality {
  public:
+  /// `mesh` as given is the input (the surface the distance limit is measured to); `diagonal` its
+  /// bounding-box diagonal.
   Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
-           const DecimateOptions& options);
+           const DecimateOptions& options, double diagonal);
 
   /// Every check of collapsing edge (a, b), a < b, by `move` (with kFree, both ends go to `free_point`).
   Verdict check(int32_t a, int32_t b, Move move, const Vec3& free_point);
@@ -34,6 +40,9 @@ class Legality {
   /// Drops the drift limit (max_drift_angle_deg) to 90 degrees, for a run that has no legal collapse left
   /// under it. Returns false if it was 90 or more already (nothing to relax).
   bool relax_drift();
+  /// Doubles the distance limit (max_surface_distance), for a run with no legal collapse left under it; past
+  /// the diagonal it is off. Returns false if it was off already.
+  bool relax_distance();
 
   /// What check() reads of face f beyond the mesh arrays.
   void prefetch_face(int32_t f) const { prefetch(&normals_.face[f]); }
@@ -41,6 +50,9 @@ class Legality {
  private:
   Verdict check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2,
                      int32_t survivor) const;
+  /// Whether face f, moved as for check_face, has its centroid or an edge midpoint farther than the limit
+  /// from the input surface.
+  bool far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2);
   uint32_t next_epoch();
 
   const CollapseMesh& mesh_;
@@ -51,6 +63,12 @@ class Legality {
   double cos_drift_ = 0;  ///< no face may end further than acos(this) from its input normal
   double cos_drift_sq_ = 0;
   double min_quality_ = 0;
+  double diagonal_ = 0;
+  double max_distance_ = 0;  ///< in mesh units; 0: no distance limit
+  /// The input surface's hierarchy, built on a thread of its own while the run starts (the collapses run on
+  /// one thread) and taken on the first query; with options.threads 1, built then.
+  std::future<std::unique_ptr<TriangleBvh>> input_bvh_building_;
+  std::unique_ptr<TriangleBvh> input_bvh_;
   /// Scratch for the link condition: vertices marked with the current epoch are a's neighbours.
   std::vector<uint32_t> mark_;
   uint32_t epoch_ = 0;

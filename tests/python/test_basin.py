@@ -122,6 +122,7 @@ class Decimate(unittest.TestCase):
         self.assertLess(report["max_error_relative"], 1e-9)  # a cube's sides are planes
         self.assertGreater(report["seconds"], 0)
         self.assertIn("normal_flip", report["refused"])
+        self.assertIn("distance", report["refused"])
         for a in (V2, F2, L2, report["source_vertex"]):
             self.assertEqual(type(a.base).__name__, "PyCapsule")
 

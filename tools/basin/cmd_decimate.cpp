@@ -73,7 +73,8 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
   j["refused"] = {{"locked", r.refused.locked},         {"boundary", r.refused.boundary},
                   {"border", r.refused.border},         {"topology", r.refused.topology},
                   {"normal_flip", r.refused.normal_flip}, {"degenerate", r.refused.degenerate},
-                  {"quality", r.refused.quality},       {"curve", r.refused.curve}};
+                  {"quality", r.refused.quality},       {"curve", r.refused.curve},
+                  {"distance", r.refused.distance}};
   json kinds;
   for (int k = 0; k < 5; ++k) kinds[to_string(static_cast<VertexKind>(k))] = r.vertex_kinds[k];
   j["vertex_kinds"] = kinds;

@@ -123,13 +123,23 @@ struct DecimateOptions {
   /// 45, halved plain mode's Hausdorff error against OpenMesh's on the corpus (bench/results/quality.md) by
   /// refusing the slow drift that builds tents and folds across smooth parts; 90 or more turns it off.
   double max_drift_angle_deg = 45.0;
+  /// No face may end with its centroid or an edge midpoint farther than this fraction of the bounding-box
+  /// diagonal from the input surface, in [0, 1]; 0 turns the check off. The quadrics keep a face's corners
+  /// near the input, never its interior: without it, faces stretched along a simplified rim or across a slot
+  /// end inside or outside the part with every corner on its surface. Once no collapse is legal under the
+  /// limit it doubles (again at each such stop, off past the diagonal), so like the drift limit it shapes the
+  /// order of the collapses and never the face count reached. Points within the limit of a corner are not
+  /// looked up, so on a mesh whose faces stay small it costs no query. The default, 1%, was chosen on the
+  /// corpus table and the textured assets (bench/README.md, Decimation).
+  double max_surface_distance = 0.01;
   /// No collapse may create a face of quality below this, quality = 4 sqrt(3) area / (sum of squared edge
   /// lengths), 1 for an equilateral triangle; in [0, 1). 0 refuses only zero-area faces.
   double min_quality = 0.0;
   DecimateProgress progress;  ///< optional
   /// Threads for costing edges and summing quadrics (the collapses themselves run in order on one thread):
-  /// 0 takes OpenMP's default (OMP_NUM_THREADS, else every core), 1 runs serially. The output is the same for
-  /// any value. A farm that runs one process per core wants 1.
+  /// 0 takes OpenMP's default (OMP_NUM_THREADS, else every core), 1 runs serially. Above 1 (and at 0) one
+  /// more thread builds the input's closest-point hierarchy (max_surface_distance) beside the collapses. The
+  /// output is the same for any value. A farm that runs one process per core wants 1.
   int threads = 0;
 };
 
@@ -158,10 +168,14 @@ struct Refusals {
   size_t degenerate = 0;  ///< a face would get zero area
   size_t quality = 0;     ///< a face would fall below min_quality
   size_t curve = 0;       ///< a collapse along a border or boundary curve would merge or split that curve
-  size_t total() const { return locked + boundary + border + topology + normal_flip + degenerate + quality + curve; }
+  size_t distance = 0;    ///< a face would end farther than max_surface_distance from the input surface
+  size_t total() const {
+    return locked + boundary + border + topology + normal_flip + degenerate + quality + curve + distance;
+  }
   Refusals& operator+=(const Refusals& o) {
     locked += o.locked, boundary += o.boundary, border += o.border, topology += o.topology;
     normal_flip += o.normal_flip, degenerate += o.degenerate, quality += o.quality, curve += o.curve;
+    distance += o.distance;
     return *this;
   }
 };

@@ -283,7 +283,8 @@ std::string comparison_json(const Comparison& c, const std::string& input_name) 
             {"normal_flip", rf.normal_flip},
             {"degenerate", rf.degenerate},
             {"quality", rf.quality},
-            {"curve", rf.curve}}},
+            {"curve", rf.curve},
+            {"distance", rf.distance}}},
           {"picture", method_picture_name(c, r, k)},
       });
     }
