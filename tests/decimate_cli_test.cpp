@@ -234,9 +234,8 @@ TEST(DecimateCli, CreaseMergeAndThreads) {
       run_cli("decimate " + in + " " + dir.file("c.ply") + " --crease-fraction 2 --preserve-boundaries"), 2);
 }
 
-// --threads N runs the costing passes on N threads: the process has N threads at its busiest (OpenMP keeps
-// its team until exit), on a mesh above the size where the passes go parallel, and one more above 1 while the
-// input's closest-point hierarchy is built beside the collapses (with 1 it is built on the collapse thread).
+// --threads N runs the costing passes on N threads: the process has exactly N threads at its busiest (OpenMP
+// keeps its team until exit), on a mesh above the size where the passes go parallel.
 TEST(DecimateCli, ThreadsSetsTheThreadCount) {
   if (test::thread_count(getpid()) == 0) GTEST_SKIP() << "no /proc/PID/status to count threads";
   test::TempDir dir;
@@ -247,7 +246,7 @@ TEST(DecimateCli, ThreadsSetsTheThreadCount) {
         test::spawn_cli({"decimate", in, dir.file("out.ply"), "-q", "--threads", std::to_string(threads)});
     ASSERT_GT(pid, 0);
     int status = 0;
-    EXPECT_EQ(test::peak_threads(pid, &status), threads == 1 ? 1 : threads + 1) << "--threads " << threads;
+    EXPECT_EQ(test::peak_threads(pid, &status), threads) << "--threads " << threads;
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   }
 }

@@ -153,44 +153,19 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
   return a + ab * (vb / sum) + ac * (vc / sum);
 }
 
-TriangleBvh::TriangleBvh(const Mesh& mesh) : TriangleBvh(flatten(mesh)) {}
-
-TriangleBvh::TriangleBvh(const std::vector<Vec3>& positions, const std::vector<int32_t>& triangles)
-    : TriangleBvh([&] {
-        FlatTriangles t;
-        const size_t n = triangles.size() / 3;
-        t.corners.resize(9 * n);
-        t.ids.resize(n);
-        for (size_t f = 0; f < n; ++f) {
-          for (int k = 0; k < 3; ++k) {
-            const Vec3& p = positions[triangles[3 * f + k]];
-            for (int c = 0; c < 3; ++c) t.corners[9 * f + 3 * k + c] = p[c];
-          }
-          t.ids[f] = static_cast<int32_t>(f);
-        }
-        return t;
-      }()) {}
-
-TriangleBvh::TriangleBvh(FlatTriangles t) {
+TriangleBvh::TriangleBvh(const Mesh& mesh) {
+  FlatTriangles t = flatten(mesh);
   if (t.ids.empty()) throw MeshError("metrics: cannot build a hierarchy over a mesh with no face");
   nodes_ = build_hierarchy(t.corners, t.ids, 3);
   corners_ = std::move(t.corners);
   ids_ = std::move(t.ids);
 }
 
-Vec3 TriangleBvh::on_triangle(int32_t i, const Vec3& p) const {
-  const double* c = &corners_[9 * i];
-  return closest_point_on_triangle(p, load3(c), load3(c + 3), load3(c + 6));
-}
-
 ClosestPoint TriangleBvh::closest_within(const Vec3& p, double bound) const {
-  const auto on = [this](int32_t i, const Vec3& q) { return on_triangle(i, q); };
-  return traverse(nodes_, ids_, p, bound * bound, on);
-}
-
-bool TriangleBvh::any_within(const Vec3& p, double bound) const {
-  const auto on = [this](int32_t i, const Vec3& q) { return on_triangle(i, q); };
-  return traverse<true>(nodes_, ids_, p, bound * bound, on).index >= 0;
+  return traverse(nodes_, ids_, p, bound * bound, [this](int32_t i, const Vec3& q) {
+    const double* c = &corners_[9 * i];
+    return closest_point_on_triangle(q, load3(c), load3(c + 3), load3(c + 6));
+  });
 }
 
 ClosestPoint TriangleBvh::closest(const Vec3& p) const {

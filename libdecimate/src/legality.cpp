@@ -45,11 +45,8 @@ Legality::Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, Input
   cos_drift_sq_ = cos_drift_ * cos_drift_;
   mark_.assign(mesh.vertex_count(), 0);
   if (max_distance_ > 0) {
-    // With one thread asked for, it is built on the first query instead (if one comes).
-    const auto policy = options.threads == 1 ? std::launch::deferred : std::launch::async;
-    input_bvh_building_ = std::async(policy, [pos = mesh.positions(), tri = mesh.triangles()] {
-      return std::make_unique<TriangleBvh>(pos, tri);
-    });
+    max_distance_sq_ = max_distance_ * max_distance_;
+    input_ = std::make_unique<NearSurface>(mesh.positions(), mesh.triangles());
   }
 }
 
@@ -63,6 +60,7 @@ bool Legality::relax_distance() {
   if (!(max_distance_ > 0)) return false;
   max_distance_ *= 2;
   if (max_distance_ > diagonal_) max_distance_ = 0;
+  max_distance_sq_ = max_distance_ > 0 ? max_distance_ * max_distance_ : kNoLimit;
   return true;
 }
 
@@ -77,7 +75,7 @@ uint32_t Legality::next_epoch() {
 // Whether the face f, with vertex `moved` put at p (and `moved2` at p2), stays a proper triangle: no normal
 // turning more than the limit, no zero area, no quality loss below the floor.
 Verdict Legality::check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2,
-                             int32_t survivor) const {
+                             int32_t survivor) {
   Vec3 o[3], q[3];
   int32_t id[3];
   const int32_t* t = mesh_.corners(f);
@@ -92,7 +90,8 @@ Verdict Legality::check_face(int32_t f, int32_t moved, const Vec3& p, int32_t mo
   const Vec3 e1 = sub(q[1], q[0]), e2 = sub(q[2], q[0]), e3 = sub(q[2], q[1]);
   const Vec3 n_new = cross(e1, e2);
   const double nn = dot(n_new, n_new);
-  const double sq_new = dot(e1, e1) + dot(e2, e2) + dot(e3, e3);
+  const double s1 = dot(e1, e1), s2 = dot(e2, e2), s3 = dot(e3, e3);
+  const double sq_new = s1 + s2 + s3;
   // Quality 2 sqrt(3) |n| / sum of squared edges (1 for an equilateral triangle) below 1e-10: degenerate.
   if (!(sq_new > 0) || 12 * nn < 1e-20 * sq_new * sq_new) return Verdict::kDegenerate;
   const Vec3 n_old = cross(sub(o[1], o[0]), sub(o[2], o[0]));
@@ -123,6 +122,9 @@ Verdict Legality::check_face(int32_t f, int32_t moved, const Vec3& p, int32_t mo
       if (quality_new < quality_old) return Verdict::kQuality;
     }
   }
+  // A face with an edge longer than the distance limit may have points farther than it from every corner:
+  // looked up after every face has passed the cheap checks.
+  if (std::max({s1, s2, s3}) > max_distance_sq_) far_candidates_.push_back(f);
   return Verdict::kOk;
 }
 
@@ -132,14 +134,14 @@ Verdict Legality::check_face(int32_t f, int32_t moved, const Vec3& p, int32_t mo
 // The points of a face farthest from its corners are its edge midpoints and its centroid; a point within the
 // limit of a corner is taken as near (as it is when the corner lies on the input), so only the midpoints of
 // edges longer than twice the limit, and the centroid of a face whose corners are all farther than the limit
-// from it, are looked up in the input's hierarchy. Small faces, the common case on a fine mesh, cost no
-// query. (Half the limit looked up many more points on the scans and refused the same collapses on the
-// textured assets.)
+// from it, are looked up in the input's grid (near_surface.hpp). Small faces, the common case on a fine mesh,
+// cost no query. (Half the limit looked up many more points on the scans and refused the same collapses on
+// the textured assets.)
 bool Legality::far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2) {
   Vec3 q[3];
   const int32_t* t = mesh_.corners(f);
   for (int k = 0; k < 3; ++k) q[k] = t[k] == moved ? p : t[k] == moved2 ? p2 : mesh_.position(t[k]);
-  const double limit_sq = max_distance_ * max_distance_;
+  const double limit_sq = max_distance_sq_;
   Vec3 x[4];
   int n = 0;
   for (int k = 0; k < 3; ++k) {
@@ -151,9 +153,8 @@ bool Legality::far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t m
     x[n++] = c;
   }
   if (n == 0) return false;
-  if (!input_bvh_) input_bvh_ = input_bvh_building_.get();
   for (int i = 0; i < n; ++i) {
-    if (!input_bvh_->any_within(x[i], max_distance_)) return true;
+    if (!input_->within(x[i], max_distance_)) return true;
   }
   return false;
 }
@@ -212,6 +213,7 @@ Verdict Legality::check(int32_t a, int32_t b, Move move, const Vec3& free_point)
     }
   }
   // Geometry of every face that survives and moves.
+  far_candidates_.clear();
   const int32_t moved = move == Move::kBToA ? b : a;
   const int32_t other = move == Move::kBToA ? a : b;
   const Vec3 p = move == Move::kFree ? free_point : mesh_.position(other);
@@ -229,16 +231,9 @@ Verdict Legality::check(int32_t a, int32_t b, Move move, const Vec3& free_point)
       if (v != Verdict::kOk) return v;
     }
   }
-  // Last, as the dearest: the distance of every moved face to the input.
-  if (max_distance_ > 0) {
-    for (int32_t f : mesh_.faces(moved)) {
-      if (!mesh_.has_vertex(f, other) && far_from_input(f, moved, p, moved2, p)) return Verdict::kDistance;
-    }
-    if (moved2 >= 0) {
-      for (int32_t f : mesh_.faces(moved2)) {
-        if (!mesh_.has_vertex(f, moved) && far_from_input(f, moved, p, moved2, p)) return Verdict::kDistance;
-      }
-    }
+  // Last, as the dearest: the distance to the input of the moved faces large enough to need it.
+  for (int32_t f : far_candidates_) {
+    if (far_from_input(f, moved, p, moved2, p)) return Verdict::kDistance;
   }
   return Verdict::kOk;
 }

@@ -4,14 +4,14 @@
 // a proper triangle turned no further than the limits allow from before the collapse and from the input, and
 // near the input surface.
 #include <cstdint>
-#include <future>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include "basin/decimate.hpp"
-#include "basin/internal/bvh.hpp"
 #include "boundary_curves.hpp"
 #include "collapse_mesh.hpp"
+#include "near_surface.hpp"
 
 namespace basin::detail {
 
@@ -49,7 +49,7 @@ class Legality {
 
  private:
   Verdict check_face(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2,
-                     int32_t survivor) const;
+                     int32_t survivor);
   /// Whether face f, moved as for check_face, has its centroid or an edge midpoint farther than the limit
   /// from the input surface.
   bool far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2);
@@ -65,10 +65,10 @@ class Legality {
   double min_quality_ = 0;
   double diagonal_ = 0;
   double max_distance_ = 0;  ///< in mesh units; 0: no distance limit
-  /// The input surface's hierarchy, built on a thread of its own while the run starts (the collapses run on
-  /// one thread) and taken on the first query; with options.threads 1, built then.
-  std::future<std::unique_ptr<TriangleBvh>> input_bvh_building_;
-  std::unique_ptr<TriangleBvh> input_bvh_;
+  static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+  double max_distance_sq_ = kNoLimit;  ///< its square; infinite with no limit
+  std::vector<int32_t> far_candidates_;  ///< the moved faces of the collapse being checked that need a lookup
+  std::unique_ptr<NearSurface> input_;  ///< the input surface, when there is a distance limit
   /// Scratch for the link condition: vertices marked with the current epoch are a's neighbours.
   std::vector<uint32_t> mark_;
   uint32_t epoch_ = 0;

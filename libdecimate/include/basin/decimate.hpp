@@ -137,9 +137,8 @@ struct DecimateOptions {
   double min_quality = 0.0;
   DecimateProgress progress;  ///< optional
   /// Threads for costing edges and summing quadrics (the collapses themselves run in order on one thread):
-  /// 0 takes OpenMP's default (OMP_NUM_THREADS, else every core), 1 runs serially. Above 1 (and at 0) one
-  /// more thread builds the input's closest-point hierarchy (max_surface_distance) beside the collapses. The
-  /// output is the same for any value. A farm that runs one process per core wants 1.
+  /// 0 takes OpenMP's default (OMP_NUM_THREADS, else every core), 1 runs serially. The output is the same for
+  /// any value. A farm that runs one process per core wants 1.
   int threads = 0;
 };
 

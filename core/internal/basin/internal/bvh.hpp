@@ -1,11 +1,11 @@
 #pragma once
 // Private to the libraries: a bounding-volume hierarchy over a mesh's triangles for exact closest-point
-// queries, and the pieces of it other hierarchies reuse (the metrics' segment tree). The decimator asks it
-// whether a new face stays near the input surface; the metrics measure distances with it. Written here rather
-// than taken from Embree or CGAL: Embree's point queries work in single precision and leave the primitive
-// distance to a callback, so the exact part would be ours anyway, and CGAL's AABB tree would pull CGAL (a
-// large header-only dependency with its own kernel types) into libraries that need one query type. A
-// median-split tree over flat arrays in double precision is about 150 lines.
+// queries, and the pieces of it other hierarchies reuse (the metrics' segment tree); its exact closest point
+// on a triangle serves the decimator's surface distance check too. Written here rather than taken from Embree
+// or CGAL: Embree's point queries work in single precision and leave the primitive distance to a callback, so
+// the exact part would be ours anyway, and CGAL's AABB tree would pull CGAL (a large header-only dependency
+// with its own kernel types) into libraries that need one query type. A median-split tree over flat arrays in
+// double precision is about 150 lines.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -33,14 +33,6 @@ struct ClosestPoint {
   Vec3 point{0, 0, 0};  ///< the closest point on that primitive
 };
 
-/// A mesh's faces as flat arrays.
-struct FlatTriangles {
-  std::vector<double> corners;  // 9 per face
-  std::vector<int32_t> ids;     // face handle index
-};
-
-FlatTriangles flatten(const Mesh& mesh);
-
 /// Bounding-volume hierarchy over a mesh's triangles for exact closest-point queries. Built once (O(n log n),
 /// median splits along the longest axis of the centroids' box, up to 4 triangles a leaf), queried many times;
 /// queries are const and may run concurrently.
@@ -49,23 +41,14 @@ class TriangleBvh {
   /// Takes every non-deleted face of `mesh` (copies the positions; the mesh may change afterwards). Throws
   /// MeshError when the mesh has no face.
   explicit TriangleBvh(const Mesh& mesh);
-  /// The same over triangles given as arrays: corners `triangles[3 f + k]` into `positions`, ids the face
-  /// indices f. Throws MeshError when there is no triangle.
-  TriangleBvh(const std::vector<Vec3>& positions, const std::vector<int32_t>& triangles);
   /// The closest point of the surface to `p`. Exact (up to floating-point rounding).
   ClosestPoint closest(const Vec3& p) const;
   /// As closest(), but only looks for hits nearer than `bound`; index -1 and distance `bound` when there is
   /// none. A known upper bound (for example from a nearby query) prunes most of the tree.
   ClosestPoint closest_within(const Vec3& p, double bound) const;
-  /// Whether some point of the surface is nearer to `p` than `bound`: closest_within() that stops at the
-  /// first such hit.
-  bool any_within(const Vec3& p, double bound) const;
   size_t size() const { return ids_.size(); }
 
  private:
-  explicit TriangleBvh(FlatTriangles t);
-  Vec3 on_triangle(int32_t i, const Vec3& p) const;  ///< closest point to p on triangle i (leaf order)
-
   std::vector<BvhNode> nodes_;
   std::vector<double> corners_;  ///< 9 doubles per triangle, in leaf order
   std::vector<int32_t> ids_;     ///< face handle index per triangle, in leaf order
@@ -76,6 +59,13 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 /// Exact closest point on segment (a, b) to p.
 Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b);
 
+/// A mesh's faces as flat arrays.
+struct FlatTriangles {
+  std::vector<double> corners;  // 9 per face
+  std::vector<int32_t> ids;     // face handle index
+};
+
+FlatTriangles flatten(const Mesh& mesh);
 
 /// Builds the hierarchy over primitives given by `per` corner points each (3 doubles a point, `per` points a
 /// primitive in `points`), and permutes `points` and `ids` into leaf order.
@@ -97,8 +87,7 @@ inline double box_distance_sq(const BvhNode& n, const Vec3& p) {
 // Closest primitive to p among those nearer than sqrt(best_d2). `prim(i, p)` returns the closest point on
 // primitive i (leaf order). Children are visited nearer box first; a subtree is skipped when its box is no
 // nearer than the best hit so far, tested again when it is popped since the best may have shrunk meanwhile.
-// With `kFirst`, the first hit nearer than the bound is returned, not the closest.
-template <bool kFirst = false, typename ClosestOnPrimitive>
+template <typename ClosestOnPrimitive>
 ClosestPoint traverse(const std::vector<BvhNode>& nodes, const std::vector<int32_t>& ids, const Vec3& p,
                       double best_d2, ClosestOnPrimitive prim) {
   ClosestPoint best;
@@ -123,10 +112,6 @@ ClosestPoint traverse(const std::vector<BvhNode>& nodes, const std::vector<int32
           best_d2 = d2;
           best.index = ids[i];
           best.point = q;
-          if constexpr (kFirst) {
-            best.distance = std::sqrt(best_d2);
-            return best;
-          }
         }
       }
       continue;

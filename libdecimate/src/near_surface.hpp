@@ -1,0 +1,36 @@
+#pragma once
+// Whether a point lies within a distance of the input surface: the question the legality stage asks of the
+// points of a new face (max_surface_distance). A uniform grid of cells as wide as the distance, each holding
+// the input triangles that may reach into it, answers it exactly from the cells around the point. Unlike a
+// hierarchy of the whole input it is built in one pass over the triangles, with a few ids a triangle, and only
+// when a run first asks: on a fine mesh whose faces stay small, never.
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "basin/mesh.hpp"
+
+namespace basin::detail {
+
+class NearSurface {
+ public:
+  /// The input surface: `triangles` (3 corners a face) into `positions`, both kept.
+  NearSurface(std::vector<Vec3> positions, std::vector<int32_t> triangles);
+
+  /// Whether some point of the input surface is nearer to `p` than `distance` (> 0). Builds the grid on the
+  /// first call, with cells `distance` wide, and again, coarser, when `distance` has grown past twice that.
+  bool within(const Vec3& p, double distance);
+
+ private:
+  void build(double cell);
+  uint64_t key(int64_t i, int64_t j, int64_t k) const;
+  int64_t cell_of(double x, int axis) const;
+
+  std::vector<Vec3> pos_;
+  std::vector<int32_t> tri_;
+  double lo_[3] = {0, 0, 0}, hi_[3] = {0, 0, 0};  ///< the input's box
+  double cell_ = 0;  ///< 0: not built yet
+  std::unordered_map<uint64_t, std::vector<int32_t>> cells_;
+};
+
+}  // namespace basin::detail
