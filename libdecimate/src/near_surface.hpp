@@ -5,7 +5,6 @@
 // hierarchy of the whole input it is built in one pass over the triangles, with a few ids a triangle, and only
 // when a run first asks: on a fine mesh whose faces stay small, never.
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "basin/mesh.hpp"
@@ -25,12 +24,24 @@ class NearSurface {
   void build(double cell);
   uint64_t key(int64_t i, int64_t j, int64_t k) const;
   int64_t cell_of(double x, int axis) const;
+  /// The slot of a stored key (key + 1) in the table, or the empty slot where it would go.
+  size_t slot_of(uint64_t stored) const;
+  /// The cell's index, a new one for a cell not met yet.
+  uint32_t insert(uint64_t key);
+  /// The triangles listed in cell (i, j, k).
+  const int32_t* cell_triangles(int64_t i, int64_t j, int64_t k, const int32_t** end) const;
 
   std::vector<Vec3> pos_;
   std::vector<int32_t> tri_;
   double lo_[3] = {0, 0, 0}, hi_[3] = {0, 0, 0};  ///< the input's box
   double cell_ = 0;  ///< 0: not built yet
-  std::unordered_map<uint64_t, std::vector<int32_t>> cells_;
+  // Open addressing over the cells met (key + 1, 0 for an empty slot) and their indices; the triangles of
+  // cell c are list_[start_[c] .. start_[c + 1]).
+  std::vector<uint64_t> slot_key_;
+  std::vector<uint32_t> slot_cell_;
+  size_t cell_count_ = 0;
+  std::vector<uint32_t> start_;
+  std::vector<int32_t> list_;
 };
 
 }  // namespace basin::detail
