@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "point_defect.hpp"
 #include "ring_fit.hpp"
 #include "basin/internal/memory.hpp"
 #include "basin/internal/threads.hpp"
@@ -37,14 +38,8 @@ double covariance_height(const Topology& t, int32_t v) {
   return std::max(0.0, es.eigenvalues()[2]);
 }
 
-// A crease of the shape is a line of sharp edges. Sharp edges whose connected set (joined at shared vertices)
-// has fewer vertices than this are a point defect instead: a sliver or folded triangle on a smooth surface
-// (its normal tilted by the curvature across its short side), or a scan's noise. Their angle over the
-// distance between two face centroids is then no curvature of the surface, and at 10-50 times the curvature
-// around them a few such vertices (1% of a jittered torus's) set the 99.9th-percentile scale of
-// normalise_height and press the real field into a few percent of it. Two triangles with all their edges
-// sharp have 4 vertices; the creases of the generated shapes and of fandisk have tens and more.
-constexpr int32_t kMinCreaseVertices = 5;
+// The floor of the crease lines spares point defects (point_defect.hpp).
+using detail::kMinCreaseVertices;
 
 // Per edge: 1 for an edge sharper than `limit` whose connected set of sharp edges spans at least
 // kMinCreaseVertices vertices.
