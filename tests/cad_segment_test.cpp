@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 
 #include "basin/error.hpp"
 #include "basin/io.hpp"
@@ -141,10 +140,10 @@ TEST(CadSegment, EdgeAnglesDoNotDependOnTheSmallestFeature) {
 // issue 15 asks for crease recall and boundary precision of at least 0.95 on every one.
 TEST(CadSegment, CorpusPartsKeepTheirCreases) {
   BASIN_REQUIRE_SHARED_MESH(probe, "cad/box.STL");
-  // busted.STL (a part with a broken-off, scan-like region) is the one still below: its vertex graph
-  // leaves a few isolated 61-67 degree edges inside regions (recall 0.849, 0.789 before the boundary
-  // refinement); held at that floor here so it cannot get worse while issue 15 stays open.
-  const std::map<std::string, double> recall_floor = {{"busted.STL", 0.84}};
+  // busted.STL (a part with a broken-off, scan-like region) was the last below: a bevel one face wide on
+  // its rim, between a boundary crease and a 60.6-degree edge, had no vertex inside (recall 0.929; 0.849
+  // before the crease floor spared point defects, 0.789 before the boundary refinement). Its crease strip
+  // is a region now (split_crease_strips, refine.hpp): 1.000 / 0.991.
   for (const char* name : {"20mm-xyz-cube.stl", "angle_block.STL", "box.STL", "busted.STL", "featuretype.STL",
                            "octagonal_pocket.stl", "round.stl", "torus.STL"}) {
     const std::string path = test::shared_mesh(std::string("cad/") + name);
@@ -152,8 +151,7 @@ TEST(CadSegment, CorpusPartsKeepTheirCreases) {
     const LoadedMesh m = load_mesh(path);
     const Segmentation seg = segment(m.mesh);
     const CreaseAgreement c = crease_agreement(*seg.topology, seg.face_labels);
-    const auto floor = recall_floor.find(name);
-    EXPECT_GE(c.crease_recall, floor == recall_floor.end() ? 0.95 : floor->second) << name;
+    EXPECT_GE(c.crease_recall, 0.95) << name;
     EXPECT_GE(c.boundary_precision, 0.95) << name;
   }
   // The same part welded exactly by hand and as the CAD program wrote it segment alike.

@@ -188,6 +188,171 @@ TEST(RefineBoundaries, RegionsStayConnectedAndNoneIsLost) {
   }
 }
 
+// A prism along z over a trapezoid: the bottom A-B (patch 0), the slanted sides B-C (1) and D-A (3), a narrow
+// top C-D one cell wide (2, the bevel), and the two caps (4, 5). Every vertex of the bevel lies on one of its
+// two creases, so the vertex graph has no node inside it: busted.STL's rim (issue 15) drawn on purpose. The
+// height `h` of the section sets the bevel's creases: 65.8 degrees at h = 2, 45 at h = 0.9 (a marching-cubes
+// bevel of a right angle). Rows along z are jittered by `jitter` of a row, and each quad takes a random
+// diagonal.
+struct BevelPrism {
+  Mesh mesh;
+  std::vector<int> patch;
+};
+
+BevelPrism make_bevel_prism(double h, int n, uint32_t seed, double jitter) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> shift(-jitter, jitter);
+  const double length = 4;
+  // The section's outline, counter-clockwise, and the patch of the side from each point to the next.
+  std::vector<std::array<double, 2>> loop;
+  std::vector<int> side;
+  auto segment_of = [&](double x0, double y0, double x1, double y1, int cells, int patch) {
+    for (int i = 0; i < cells; ++i) {
+      const double t = static_cast<double>(i) / cells;
+      loop.push_back({x0 + t * (x1 - x0), y0 + t * (y1 - y0)});
+      side.push_back(patch);
+    }
+  };
+  segment_of(-1, 0, 1, 0, n, 0);
+  segment_of(1, 0, 0.1, h, n, 1);
+  segment_of(0.1, h, -0.1, h, 1, 2);
+  segment_of(-0.1, h, -1, 0, n, 3);
+  const int m = static_cast<int>(loop.size()), rows = 2 * n;
+  MeshArrays a;
+  BevelPrism out;
+  auto vertex = [&](double x, double y, double z) {
+    a.positions.insert(a.positions.end(), {x, y, z});
+    return static_cast<int32_t>(a.positions.size() / 3 - 1);
+  };
+  auto triangle = [&](int32_t p, int32_t q, int32_t r, int patch) {
+    a.triangles.insert(a.triangles.end(), {p, q, r});
+    out.patch.push_back(patch);
+  };
+  std::vector<std::vector<int32_t>> ring(rows + 1, std::vector<int32_t>(m));
+  for (int j = 0; j <= rows; ++j) {
+    const double z = length * (j + (j > 0 && j < rows ? shift(rng) : 0.0)) / rows;
+    for (int i = 0; i < m; ++i) ring[j][i] = vertex(loop[i][0], loop[i][1], z);
+  }
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < m; ++i) {
+      const int32_t v00 = ring[j][i], v10 = ring[j][(i + 1) % m], v01 = ring[j + 1][i],
+                    v11 = ring[j + 1][(i + 1) % m];
+      if (rng() % 2) {
+        triangle(v00, v10, v11, side[i]);
+        triangle(v00, v11, v01, side[i]);
+      } else {
+        triangle(v00, v10, v01, side[i]);
+        triangle(v10, v11, v01, side[i]);
+      }
+    }
+  }
+  // Each cap: the outline shrunk towards its centroid in three rings, then a fan.
+  double cx = 0, cy = 0;
+  for (const auto& p : loop) cx += p[0] / m, cy += p[1] / m;
+  for (int cap = 0; cap < 2; ++cap) {
+    const double z = cap ? length : 0;
+    std::vector<int32_t> outer = ring[cap ? rows : 0], inner(m);
+    for (int level = 1; level <= 3; ++level) {
+      const double f = 1.0 - level / 4.0;
+      for (int i = 0; i < m; ++i)
+        inner[i] = vertex(cx + f * (loop[i][0] - cx), cy + f * (loop[i][1] - cy), z);
+      for (int i = 0; i < m; ++i) {
+        const int i1 = (i + 1) % m;
+        if (cap) {
+          triangle(outer[i], outer[i1], inner[i1], 4 + cap);
+          triangle(outer[i], inner[i1], inner[i], 4 + cap);
+        } else {
+          triangle(outer[i], inner[i1], outer[i1], 4 + cap);
+          triangle(outer[i], inner[i], inner[i1], 4 + cap);
+        }
+      }
+      outer = inner;
+    }
+    const int32_t centre = vertex(cx, cy, z);
+    for (int i = 0; i < m; ++i) {
+      if (cap) {
+        triangle(outer[i], outer[(i + 1) % m], centre, 4 + cap);
+      } else {
+        triangle(outer[i], centre, outer[(i + 1) % m], 4 + cap);
+      }
+    }
+  }
+  BuildReport report;
+  out.mesh = from_arrays(a, &report);
+  EXPECT_EQ(report.faces_added, out.patch.size());
+  return out;
+}
+
+// Issue 15, busted.STL: a bevel one face wide between a crease the watershed found and a crease beside it
+// has no vertex inside, so no basin: its faces went to the regions around it and one of the two creases
+// lay inside a region (busted 0.929 of its sharp length between regions, this prism 0.83-0.86 for seeds
+// 1-4). It is a region of its own now: the prism's six patches exactly.
+TEST(CreaseStrips, ABevelBetweenTwoCreasesIsARegionOfItsOwn) {
+  for (int n : {6, 12, 20}) {
+    for (uint32_t seed : {1u, 2u, 3u, 4u}) {
+      for (double jitter : {0.0, 0.3}) {
+        const BevelPrism p = make_bevel_prism(2.0, n, seed, jitter);
+        const Segmentation seg = segment(p.mesh);
+        const std::string at =
+            "n " + std::to_string(n) + " seed " + std::to_string(seed) + " jitter " + std::to_string(jitter);
+        ASSERT_EQ(seg.graph_kind, GraphKind::kVertex) << at;
+        EXPECT_EQ(seg.refinement.strips, 1u) << at;
+        ASSERT_EQ(seg.region_count(), 6u) << at;
+        EXPECT_TRUE(same_partition(seg.face_labels, p.patch)) << at;
+        const CreaseAgreement c = crease_agreement(*seg.topology, seg.face_labels);
+        EXPECT_DOUBLE_EQ(c.crease_recall, 1.0) << at;
+        EXPECT_DOUBLE_EQ(c.boundary_precision, 1.0) << at;
+      }
+    }
+  }
+}
+
+// The labels the watershed gives such a bevel, by hand: all of it in the region on one side, or in pieces
+// on both sides. Either way split_crease_strips gives back the bevel as one region; the sides lose nothing
+// else.
+TEST(CreaseStrips, TheBevelComesBackWholeFromEitherSide) {
+  const BevelPrism p = make_bevel_prism(2.0, 8, 1, 0.0);
+  const Topology t = build_topology(p.mesh);
+  const std::vector<int32_t> truth(p.patch.begin(), p.patch.end());
+  for (int pieces_every : {0, 1, 3}) {
+    // The bevel's faces in region 3 (the side D-A), or alternating between 1 and 3 in runs.
+    std::vector<int32_t> labels = truth;
+    int k = 0;
+    for (int32_t f = 0; f < t.face_count; ++f) {
+      if (truth[f] != 2) continue;
+      labels[f] = pieces_every > 0 && (k++ / (2 * pieces_every)) % 2 ? 1 : 3;
+    }
+    const std::vector<int32_t> parents =
+        split_crease_strips(t, t.edge_angles, kStripCreaseDeg * M_PI / 180, labels);
+    ASSERT_EQ(parents.size(), 1u) << "pieces every " << pieces_every;
+    EXPECT_TRUE(parents[0] == 1 || parents[0] == 3) << "pieces every " << pieces_every;
+    for (int32_t f = 0; f < t.face_count; ++f) {
+      EXPECT_EQ(labels[f], truth[f] == 2 ? 6 : truth[f]) << "face " << f << ", pieces every " << pieces_every;
+    }
+  }
+  // The true patches have no bevel left inside a region: nothing to split.
+  std::vector<int32_t> labels = truth;
+  EXPECT_TRUE(split_crease_strips(t, t.edge_angles, kStripCreaseDeg * M_PI / 180, labels).empty());
+  EXPECT_EQ(labels, truth);
+  EXPECT_THROW(split_crease_strips(t, t.edge_angles, -1.0, labels), OptionError);
+  EXPECT_THROW(split_crease_strips(t, std::vector<double>(3, 0.0), 1.0, labels), OptionError);
+}
+
+// A bevel of two 45-degree edges is how a marching-cubes surface draws a right-angled edge: one crease, no
+// face of the shape. It stays with the sides (five regions); and a region count asked for is kept.
+TEST(CreaseStrips, MarchingCubesBevelsAndRegionCountsAreLeftAlone) {
+  for (uint32_t seed : {1u, 2u, 3u, 4u}) {
+    const Segmentation seg = segment(make_bevel_prism(0.9, 12, seed, 0.3).mesh);
+    EXPECT_EQ(seg.refinement.strips, 0u) << "seed " << seed;
+    EXPECT_EQ(seg.region_count(), 5u) << "seed " << seed;
+  }
+  SegmentOptions five;
+  five.regions = 5;
+  const Segmentation seg = segment(make_bevel_prism(2.0, 12, 1, 0.3).mesh, five);
+  EXPECT_EQ(seg.refinement.strips, 0u);
+  EXPECT_EQ(seg.region_count(), 5u);
+}
+
 TEST(RefineBoundaries, BadInputIsRefused) {
   const Shape s = make_sparse_cube();
   const Topology t = build_topology(s.mesh);

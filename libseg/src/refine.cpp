@@ -9,6 +9,7 @@
 #include <string>
 
 #include "basin/error.hpp"
+#include "point_defect.hpp"
 
 namespace basin {
 
@@ -20,28 +21,34 @@ int32_t across(const Topology& t, int32_t e, int32_t f) {
   return f0 == f ? f1 : f0;
 }
 
-// Whether the faces of f's region that share an edge with f stay connected to each other once f leaves the
-// region, through faces of the region around f's corners. Connected there means connected anywhere, so a
-// connected region stays connected; the converse need not hold, and a move this refuses is only not made.
-// `ring` and `stack` are scratch.
-bool stays_connected(const Topology& t, const std::vector<int32_t>& labels, int32_t f,
-                     std::vector<int32_t>& ring, std::vector<int32_t>& stack) {
-  const int32_t a = labels[f];
+// Whether the faces of region a that share an edge with the faces set[0..n) (members: in_set) stay connected
+// to each other once the set leaves a, through faces of a around the set's corners. Connected there means
+// connected anywhere, so a connected region stays connected; the converse need not hold, and a change this
+// refuses is only not made. `ring` and `stack` are scratch.
+template <class InSet>
+bool stays_connected_without(const Topology& t, const std::vector<int32_t>& labels, int32_t a,
+                             const int32_t* set, size_t n, InSet in_set, std::vector<int32_t>& ring,
+                             std::vector<int32_t>& stack) {
   int32_t first = -1, sides = 0;
-  for (int k = 0; k < 3; ++k) {
-    const int32_t g = across(t, t.face_edge[3 * f + k], f);
-    if (g >= 0 && labels[g] == a) {
-      ++sides;
-      if (first < 0) first = g;
+  for (size_t j = 0; j < n; ++j) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t g = across(t, t.face_edge[3 * set[j] + k], set[j]);
+      if (g >= 0 && !in_set(g) && labels[g] == a) {
+        ++sides;
+        if (first < 0) first = g;
+      }
     }
   }
   if (sides <= 1) return true;
   ring.clear();
-  for (int k = 0; k < 3; ++k) {
-    const int32_t v = t.tri[3 * f + k];
-    for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
-      const int32_t g = t.vf[i];
-      if (g != f && labels[g] == a && std::find(ring.begin(), ring.end(), g) == ring.end()) ring.push_back(g);
+  for (size_t j = 0; j < n; ++j) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = t.tri[3 * set[j] + k];
+      for (int32_t i = t.vf_offset[v]; i < t.vf_offset[v + 1]; ++i) {
+        const int32_t g = t.vf[i];
+        if (!in_set(g) && labels[g] == a && std::find(ring.begin(), ring.end(), g) == ring.end())
+          ring.push_back(g);
+      }
     }
   }
   // Depth-first search over the ring; a face reached is struck from it (set to -1).
@@ -59,11 +66,21 @@ bool stays_connected(const Topology& t, const std::vector<int32_t>& labels, int3
       stack.push_back(y);
     }
   }
-  for (int k = 0; k < 3; ++k) {
-    const int32_t g = across(t, t.face_edge[3 * f + k], f);
-    if (g >= 0 && labels[g] == a && std::find(ring.begin(), ring.end(), g) != ring.end()) return false;
+  for (size_t j = 0; j < n; ++j) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t g = across(t, t.face_edge[3 * set[j] + k], set[j]);
+      if (g >= 0 && !in_set(g) && labels[g] == a && std::find(ring.begin(), ring.end(), g) != ring.end())
+        return false;
+    }
   }
   return true;
+}
+
+// The refinement's test: whether f's region stays connected around f once f leaves it.
+bool stays_connected(const Topology& t, const std::vector<int32_t>& labels, int32_t f,
+                     std::vector<int32_t>& ring, std::vector<int32_t>& stack) {
+  return stays_connected_without(
+      t, labels, labels[f], &f, 1, [f](int32_t g) { return g == f; }, ring, stack);
 }
 
 // Face f's best move under the current labels: the region across one of its edges it may take (refine.hpp)
@@ -130,23 +147,30 @@ struct LaterMove {
   }
 };
 
-}  // namespace
-
-RefineReport refine_boundaries(const Topology& t, const std::vector<double>& sharpness,
-                               std::vector<int32_t>& labels) {
+// The checks both entry points make; returns 1 + the largest label.
+int32_t check_inputs(const Topology& t, const std::vector<double>& sharpness,
+                     const std::vector<int32_t>& labels, const std::string& name) {
   if (sharpness.size() != static_cast<size_t>(t.edge_count)) {
-    throw OptionError("refine_boundaries: " + std::to_string(sharpness.size()) + " edge angles for " +
+    throw OptionError(name + ": " + std::to_string(sharpness.size()) + " edge angles for " +
                       std::to_string(t.edge_count) + " edges");
   }
   if (labels.size() != static_cast<size_t>(t.face_count)) {
-    throw OptionError("refine_boundaries: " + std::to_string(labels.size()) + " labels for " +
+    throw OptionError(name + ": " + std::to_string(labels.size()) + " labels for " +
                       std::to_string(t.face_count) + " faces");
   }
   int32_t label_count = 0;
   for (int32_t l : labels) {
-    if (l < 0) throw OptionError("refine_boundaries: a face label is negative");
+    if (l < 0) throw OptionError(name + ": a face label is negative");
     label_count = std::max(label_count, l + 1);
   }
+  return label_count;
+}
+
+}  // namespace
+
+RefineReport refine_boundaries(const Topology& t, const std::vector<double>& sharpness,
+                               std::vector<int32_t>& labels) {
+  const int32_t label_count = check_inputs(t, sharpness, labels, "refine_boundaries");
   std::vector<int32_t> faces_of(label_count, 0);
   for (int32_t l : labels) ++faces_of[l];
 
@@ -195,6 +219,142 @@ RefineReport refine_boundaries(const Topology& t, const std::vector<double>& sha
     }
   }
   return report;
+}
+
+std::vector<int32_t> split_crease_strips(const Topology& t, const std::vector<double>& sharpness,
+                                         double crease_angle, std::vector<int32_t>& labels) {
+  const int32_t first_new = check_inputs(t, sharpness, labels, "split_crease_strips");
+  if (!(crease_angle >= 0 && crease_angle <= std::acos(-1.0))) {
+    throw OptionError("split_crease_strips: the crease angle is outside [0, pi]");
+  }
+  auto interior = [&](int32_t e) { return t.edge_face[2 * e] >= 0 && t.edge_face[2 * e + 1] >= 0; };
+  auto crease = [&](int32_t e) { return interior(e) && sharpness[e] > crease_angle; };
+  // Ridge vertices under the labels as given (a strip made below adds no ridge: its outline runs on edges
+  // whose vertices are ridge vertices already).
+  std::vector<char> ridge(t.vertex_count, 0);
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (!interior(e)) continue;
+    if (crease(e) || labels[t.edge_face[2 * e]] != labels[t.edge_face[2 * e + 1]]) {
+      ridge[t.edge_vertex[2 * e]] = ridge[t.edge_vertex[2 * e + 1]] = 1;
+    }
+  }
+  auto hollow = [&](int32_t f) {
+    return ridge[t.tri[3 * f]] && ridge[t.tri[3 * f + 1]] && ridge[t.tri[3 * f + 2]];
+  };
+
+  // Pass 1: the candidates, each the part of a strip inside one region, labelled first_new + k at once (so
+  // the next candidates of that region see it gone), with the region it came from.
+  std::vector<int32_t> from;
+  // `seen`: faces some flood has reached (each face is weighed in one candidate at most, so the pass is
+  // linear); `in_strip`: the current candidate's faces.
+  std::vector<char> seen(t.face_count, 0), in_strip(t.face_count, 0);
+  std::vector<int32_t> strip, ring, stack;
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (!crease(e)) continue;
+    const int32_t f0 = t.edge_face[2 * e], f1 = t.edge_face[2 * e + 1];
+    const int32_t a = labels[f0];
+    if (labels[f1] != a || a >= first_new) continue;
+    for (const int32_t f : {f0, f1}) {
+      if (seen[f] || !hollow(f)) continue;
+      // Faces of a with every corner on a ridge, joined across edges that are no creases.
+      strip.assign(1, f);
+      seen[f] = in_strip[f] = 1;
+      for (size_t i = 0; i < strip.size(); ++i) {
+        const int32_t g = strip[i];
+        for (int k = 0; k < 3; ++k) {
+          const int32_t d = t.face_edge[3 * g + k];
+          const int32_t h = across(t, d, g);
+          if (h < 0 || in_strip[h] || labels[h] != a || crease(d) || !hollow(h)) continue;
+          seen[h] = in_strip[h] = 1;
+          strip.push_back(h);
+        }
+      }
+      // The sharpest edge inside and the flattest to the rest of a.
+      double inside_max = 0, outside_min = std::numeric_limits<double>::infinity();
+      for (const int32_t g : strip) {
+        for (int k = 0; k < 3; ++k) {
+          const int32_t d = t.face_edge[3 * g + k];
+          const int32_t h = across(t, d, g);
+          if (h < 0) continue;
+          if (in_strip[h]) {
+            inside_max = std::max(inside_max, sharpness[d]);
+          } else if (labels[h] == a) {
+            outside_min = std::min(outside_min, sharpness[d]);
+          }
+        }
+      }
+      const int32_t other = f == f0 ? f1 : f0;
+      bool split = !in_strip[other] && outside_min > inside_max;
+      // The faces of a across the strip's outline must stay joined through the faces of a around it.
+      if (split) {
+        split = stays_connected_without(
+            t, labels, a, strip.data(), strip.size(), [&](int32_t g) { return in_strip[g] != 0; }, ring,
+            stack);
+      }
+      for (const int32_t g : strip) {
+        in_strip[g] = 0;
+        if (split) labels[g] = first_new + static_cast<int32_t>(from.size());
+      }
+      if (split) {
+        from.push_back(a);
+        break;  // the crease is a boundary now
+      }
+    }
+  }
+  const int32_t made = static_cast<int32_t>(from.size());
+  if (made == 0) return {};
+
+  // Pass 2: a bevel the labels had split between the regions on its two sides gave a candidate in each;
+  // candidates that meet across an edge that is no crease are one strip (named by the first found).
+  std::vector<int32_t> root(made);
+  for (int32_t k = 0; k < made; ++k) root[k] = k;
+  auto find = [&](int32_t x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  for (int32_t e = 0; e < t.edge_count; ++e) {
+    if (!interior(e) || crease(e)) continue;
+    const int32_t x = labels[t.edge_face[2 * e]] - first_new, y = labels[t.edge_face[2 * e + 1]] - first_new;
+    if (x < 0 || y < 0) continue;
+    const int32_t rx = find(x), ry = find(y);
+    root[std::max(rx, ry)] = std::min(rx, ry);
+  }
+  // Pass 3: a strip is kept when one of its candidates borders, across a crease, a region other than the
+  // one it came from (the crease the watershed found: the strip lies between it and the crease inside the
+  // region), and it spans at least kMinCreaseVertices vertices (fewer are a point defect: one or two
+  // triangles between sharp edges). The faces of the others go back where they were; the kept ones are
+  // numbered in the order found.
+  auto group_of = [&](int32_t f) { return labels[f] < first_new ? -1 : find(labels[f] - first_new); };
+  auto origin = [&](int32_t f) { return labels[f] < first_new ? labels[f] : from[labels[f] - first_new]; };
+  std::vector<std::vector<int32_t>> group_corners(made);
+  std::vector<char> beside_boundary_crease(made, 0);
+  for (int32_t f = 0; f < t.face_count; ++f) {
+    const int32_t k = group_of(f);
+    if (k < 0) continue;
+    auto& c = group_corners[k];
+    c.insert(c.end(), &t.tri[3 * f], &t.tri[3 * f] + 3);
+    for (int j = 0; j < 3; ++j) {
+      const int32_t d = t.face_edge[3 * f + j];
+      if (!crease(d)) continue;
+      const int32_t h = across(t, d, f);
+      if (group_of(h) != k && origin(h) != origin(f)) beside_boundary_crease[k] = 1;
+    }
+  }
+  std::vector<int32_t> number(made, -1), parents;
+  for (int32_t k = 0; k < made; ++k) {
+    if (find(k) != k || !beside_boundary_crease[k]) continue;
+    auto& c = group_corners[k];
+    std::sort(c.begin(), c.end());
+    if (std::unique(c.begin(), c.end()) - c.begin() < detail::kMinCreaseVertices) continue;
+    number[k] = static_cast<int32_t>(parents.size());
+    parents.push_back(from[k]);
+  }
+  for (int32_t& l : labels) {
+    if (l < first_new) continue;
+    const int32_t k = l - first_new, n = number[find(k)];
+    l = n < 0 ? from[k] : first_new + n;
+  }
+  return parents;
 }
 
 }  // namespace basin

@@ -184,6 +184,7 @@ NodeGraph build_node_graph(const Topology& t, GraphKind kind, const Heights& hei
 // A cut of the merge hierarchy: which region each basin and each node ends in.
 struct Cut {
   double effective_threshold = 0;     ///< see Segmentation
+  bool by_count = false;              ///< cut at a region count rather than a threshold
   std::vector<int32_t> basin_region;  ///< basin -> region
   std::vector<int32_t> node_labels;   ///< node -> region, -1 for isolated nodes
 };
@@ -191,6 +192,7 @@ struct Cut {
 Cut cut_hierarchy(const MergeHierarchy& h, const Basins& basins, double height_range, double threshold,
                   int regions, double min_depth) {
   Cut c;
+  c.by_count = regions > 0;
   c.effective_threshold = regions > 0 ? 0.0 : std::max(threshold * height_range, min_depth);
   c.basin_region = regions > 0 ? cut_by_count(h, regions) : cut_by_threshold(h, c.effective_threshold);
   const int32_t n = static_cast<int32_t>(basins.label.size());
@@ -226,8 +228,10 @@ struct Labels {
   RefineReport refinement;
 };
 
+// `crease_strips`: whether to split off the crease strips (split_crease_strips, refine.hpp).
 Labels label_regions(const Topology& t, GraphKind kind, const std::vector<double>& nh,
-                     const MergeHierarchy& h, const Cut& cut, const std::vector<double>& sharpness) {
+                     const MergeHierarchy& h, const Cut& cut, const std::vector<double>& sharpness,
+                     bool crease_strips) {
   const bool by_edge = kind == GraphKind::kEdge;
   const std::vector<int32_t>& node_labels = cut.node_labels;
   // The node of face f's k-th corner (vertex) or side (edge).
@@ -257,7 +261,22 @@ Labels label_regions(const Topology& t, GraphKind kind, const std::vector<double
   out.refinement = refine_boundaries(t, sharpness, labels);
   const int32_t node_regions =
       cut.basin_region.empty() ? 0 : 1 + *std::max_element(cut.basin_region.begin(), cut.basin_region.end());
-  std::vector<int32_t> id(node_regions, -1);
+  // A bevel between a crease the watershed found and one beside it has no node of the vertex graph inside
+  // it, and no move of the refinement separates both creases: such strips become regions of their own, each
+  // labelled after the node regions. Not when a region count is asked for (the count would not hold).
+  std::vector<int32_t> strip_parent;
+  if (crease_strips && !cut.by_count) {
+    const int32_t first = 1 + *std::max_element(labels.begin(), labels.end());
+    strip_parent = split_crease_strips(t, sharpness, kStripCreaseDeg * kPi / 180.0, labels);
+    out.refinement.strips = strip_parent.size();
+    // Strip k is numbered node_regions + k here (node regions that lost every face may lie above `first`).
+    if (!strip_parent.empty()) {
+      for (int32_t& l : labels) {
+        if (l >= first) l = node_regions + (l - first);
+      }
+    }
+  }
+  std::vector<int32_t> id(node_regions + strip_parent.size(), -1);
   int32_t count = 0;
   for (int32_t f = 0; f < t.face_count; ++f) {
     int32_t& r = id[labels[f]];
@@ -275,6 +294,13 @@ Labels label_regions(const Topology& t, GraphKind kind, const std::vector<double
     reg.id = id[r];
     reg.min_height = lo[r];
     reg.depth = depth[r];
+  }
+  // A strip is no basin: it reports the depth and minimum of the node region it was split from.
+  for (size_t k = 0; k < strip_parent.size(); ++k) {
+    Region& reg = out.regions[id[node_regions + k]];
+    reg.id = id[node_regions + k];
+    reg.min_height = lo[strip_parent[k]];
+    reg.depth = depth[strip_parent[k]];
   }
   // Three independent passes, one per free thread: the regions' faces and areas, their neighbours (distinct
   // members of the regions), and the vertex labels. Each is the serial pass it was, so nothing is summed in
@@ -395,8 +421,10 @@ Segmentation run_stages(const Mesh& mesh, std::optional<std::vector<double>> giv
   if (o.height == HeightKind::kConcave || o.height == HeightKind::kConcaveDihedral) {
     s.boundary_sharpness = concave_edge_height(t, HeightKind::kConcaveDihedral);
   }
+  // Crease strips are split off by the edge angles only: the concave heights' boundaries are parts.
   Labels labels = label_regions(t, s.graph_kind, graph.height, merged.hierarchy, merged.cut,
-                                s.boundary_sharpness.empty() ? t.edge_angles : s.boundary_sharpness);
+                                s.boundary_sharpness.empty() ? t.edge_angles : s.boundary_sharpness,
+                                s.boundary_sharpness.empty());
   s.timings.labels = clock.lap();
 
   s.vertex_height = std::move(heights.vertex);
@@ -519,9 +547,9 @@ void recut(Segmentation& s, double threshold, int regions, double min_depth) {
   if (!(min_depth >= 0)) throw OptionError("minimum depth must be a number >= 0");
   if (regions < 0) throw OptionError("region count must be >= 0");
   Cut cut = cut_hierarchy(s.hierarchy, s.basins, s.height_range, threshold, regions, min_depth);
-  Labels labels =
-      label_regions(*s.topology, s.graph_kind, s.node_height, s.hierarchy, cut,
-                    s.boundary_sharpness.empty() ? s.topology->edge_angles : s.boundary_sharpness);
+  Labels labels = label_regions(*s.topology, s.graph_kind, s.node_height, s.hierarchy, cut,
+                                s.boundary_sharpness.empty() ? s.topology->edge_angles : s.boundary_sharpness,
+                                s.boundary_sharpness.empty());
   store_cut(s, std::move(cut), std::move(labels));
 }
 

@@ -107,7 +107,9 @@ struct Segmentation {
 /// lowest-vertex rule puts region boundaries on the crease rather than one ring beside it (DESIGN.md). Then
 /// refine_boundaries (refine.hpp) moves faces next to a boundary to a neighbour's region where that puts the
 /// boundary on sharper edges (a face whose corners all lie on ridges, at a cube's corner, has no corner
-/// inside its region). Regions are numbered by their smallest face index.
+/// inside its region), and, unless a region count is given or the heights are concave, split_crease_strips
+/// makes a region of each bevel between two creases that no node lies inside (its Region reports the depth
+/// and minimum of the region it came from). Regions are numbered by their smallest face index.
 Segmentation segment(const Mesh& mesh, const SegmentOptions& options = {});
 
 /// segment() with the raw (unnormalised, >= 0) height of every vertex given by the caller instead of computed
