@@ -360,7 +360,7 @@ TEST(Decimate, BadOptionsAreRefused) {
   o.max_drift_angle_deg = 0;
   EXPECT_THROW(decimate(m, o), OptionError);
   o.max_drift_angle_deg = 45;
-  for (double bad : {-0.01, 1.5, std::nan("")}) {
+  for (double bad : {-0.01, 0.0005, 1.5, std::nan("")}) {
     o.max_surface_distance = bad;
     EXPECT_THROW(decimate(m, o), OptionError) << bad;
   }

@@ -212,7 +212,7 @@ typedef struct basin_decimate_options {
   double normal_weight;    /* 0: unit normals (a difference of 1 is 60 degrees) */
   double color_weight;     /* 0.1: colours (channels in [0, 1]) */
   /* Since 0.2.0: no face ends with its centroid or an edge midpoint farther than this (diagonals) from the
-     input surface while others can go (then the limit doubles); 0 = off, [0, 1]. */
+     input surface while others can go (then the limit doubles); 0 = off, else [0.001, 1]. */
   double max_surface_distance; /* 0.01 */
 } basin_decimate_options;
 

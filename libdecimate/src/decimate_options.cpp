@@ -83,7 +83,7 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
           "max_surface_distance", "--max-surface-distance",
           "No face may end farther than this fraction of the diagonal from the input surface while other "
           "collapses remain (then it doubles; 0: off)",
-          "fraction of the diagonal", R::closed(0, 1)),
+          "fraction of the diagonal", R::zero_or(0.001, 1)),
       real_row<&D::min_quality>(
           "min_quality", "--min-quality",
           "No collapse may make a face of lower quality (1: equilateral; 0 refuses only "

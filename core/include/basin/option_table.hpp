@@ -31,8 +31,11 @@ struct OptionRange {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_open = false, max_open = true;
+  bool or_zero = false;  ///< 0 is admitted too (a value that turns something off)
 
   static OptionRange closed(double lo, double hi) { return {lo, hi, false, false}; }
+  /// [lo, hi], or 0.
+  static OptionRange zero_or(double lo, double hi) { return {lo, hi, false, false, true}; }
   /// (lo, hi]
   static OptionRange above(double lo, double hi) { return {lo, hi, true, false}; }
   /// [lo, hi)
@@ -42,7 +45,9 @@ struct OptionRange {
     return {lo, std::numeric_limits<double>::infinity(), false, true};
   }
 
-  bool admits(double v) const { return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max); }
+  bool admits(double v) const {
+    return (or_zero && v == 0) || ((min_open ? v > min : v >= min) && (max_open ? v < max : v <= max));
+  }
 };
 
 template <class Options>
@@ -164,6 +169,11 @@ inline std::string format_option_value(double v) {
 
 /// ">= 0", "in [0, 1]", "in 1..10000": what a number of `type` (kReal or kInteger) in `r` may be.
 inline std::string describe_range(OptionType type, const OptionRange& r) {
+  if (r.or_zero) {
+    OptionRange rest = r;
+    rest.or_zero = false;
+    return "0 or " + describe_range(type, rest);
+  }
   const bool integer = type == OptionType::kInteger;
   const double lo = integer && r.min_open ? r.min + 1 : r.min;
   if (std::isinf(r.max) && r.max_open) {

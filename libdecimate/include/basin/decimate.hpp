@@ -124,7 +124,8 @@ struct DecimateOptions {
   /// refusing the slow drift that builds tents and folds across smooth parts; 90 or more turns it off.
   double max_drift_angle_deg = 45.0;
   /// No face may end with its centroid or an edge midpoint farther than this fraction of the bounding-box
-  /// diagonal from the input surface, in [0, 1]; 0 turns the check off. The quadrics keep a face's corners
+  /// diagonal from the input surface, in [0.001, 1], or 0 to turn the check off (a limit far below the
+  /// faces' size would only cost passes of refusals before it doubled past them). The quadrics keep a face's corners
   /// near the input, never its interior: without it, faces stretched along a simplified rim or across a slot
   /// end inside or outside the part with every corner on its surface. Once no collapse is legal under the
   /// limit it doubles (again at each such stop, off past the diagonal), so like the drift limit it shapes the
