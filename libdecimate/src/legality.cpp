@@ -142,10 +142,16 @@ bool Legality::far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t m
   const int32_t* t = mesh_.corners(f);
   for (int k = 0; k < 3; ++k) q[k] = t[k] == moved ? p : t[k] == moved2 ? p2 : mesh_.position(t[k]);
   const double limit_sq = max_distance_sq_;
-  Vec3 x[4];
+  Vec3 x[3];
   int n = 0;
-  for (int k = 0; k < 3; ++k) {
-    if (sub(q[k], q[(k + 1) % 3]).sqrnorm() > 4 * limit_sq) x[n++] = 0.5 * (q[k] + q[(k + 1) % 3]);
+  // The edges at the moved corner, each once a collapse (two faces share it): the third edge is as it was,
+  // on the input or looked up when it was made (under a limit no larger).
+  int m = 0;
+  while (t[m] != moved && t[m] != moved2) ++m;
+  for (const int k : {(m + 1) % 3, (m + 2) % 3}) {
+    if (mark_[t[k]] == edge_epoch_) continue;
+    mark_[t[k]] = edge_epoch_;
+    if (sub(q[m], q[k]).sqrnorm() > 4 * limit_sq) x[n++] = 0.5 * (q[m] + q[k]);
   }
   const Vec3 c = (q[0] + q[1] + q[2]) / 3.0;
   if (sub(c, q[0]).sqrnorm() > limit_sq && sub(c, q[1]).sqrnorm() > limit_sq &&
@@ -232,6 +238,7 @@ Verdict Legality::check(int32_t a, int32_t b, Move move, const Vec3& free_point)
     }
   }
   // Last, as the dearest: the distance to the input of the moved faces large enough to need it.
+  if (!far_candidates_.empty()) edge_epoch_ = next_epoch();
   for (int32_t f : far_candidates_) {
     if (far_from_input(f, moved, p, moved2, p)) return Verdict::kDistance;
   }

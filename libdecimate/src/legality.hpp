@@ -72,6 +72,7 @@ class Legality {
   /// Scratch for the link condition: vertices marked with the current epoch are a's neighbours.
   std::vector<uint32_t> mark_;
   uint32_t epoch_ = 0;
+  uint32_t edge_epoch_ = 0;  ///< far_from_input: vertices marked with it end an edge already looked up
 };
 
 }  // namespace basin::detail

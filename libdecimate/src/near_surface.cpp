@@ -1,6 +1,6 @@
-// The grid of near_surface.hpp: cells keyed by their integer coordinates, each listing the triangles whose
-// distance to the cell's centre is at most the cell's half-diagonal (every triangle that meets the cell, and
-// a few that pass just outside it).
+// The grid of near_surface.hpp: cells keyed by their integer coordinates, each listing the triangles whose box
+// holds the cell and whose plane passes within the cell's half-diagonal of its centre (every triangle that
+// meets the cell, and some that pass near it).
 #include "near_surface.hpp"
 
 #include <algorithm>
@@ -39,9 +39,16 @@ uint64_t NearSurface::key(int64_t i, int64_t j, int64_t k) const {
 void NearSurface::build(double cell) {
   double extent = 0;
   for (int a = 0; a < 3; ++a) extent = std::max(extent, hi_[a] - lo_[a]);
-  cell_ = std::max(cell, extent / static_cast<double>(kMaxCells - 8));
-  if (!(cell_ > 0)) cell_ = 1;  // every corner in one point: one cell holds it all
   const size_t faces = tri_.size() / 3;
+  // No narrower than the input's mean edge: a cell then holds a few triangles each way, and a triangle
+  // meets a few cells (coarse inputs under a small limit were listed in dozens of cells a triangle).
+  double edges = 0;
+  for (size_t f = 0; f < faces; ++f) {
+    for (int k = 0; k < 3; ++k) edges += (pos_[tri_[3 * f + k]] - pos_[tri_[3 * f + (k + 1) % 3]]).norm();
+  }
+  const double mean_edge = faces > 0 ? edges / static_cast<double>(3 * faces) : 0;
+  cell_ = std::max({cell, mean_edge, extent / static_cast<double>(kMaxCells - 8)});
+  if (!(cell_ > 0)) cell_ = 1;  // every corner in one point: one cell holds it all
   const auto box = [&](size_t f, int64_t from[3], int64_t to[3]) {
     const Vec3& a = pos_[tri_[3 * f]];
     const Vec3& b = pos_[tri_[3 * f + 1]];
@@ -79,15 +86,20 @@ void NearSurface::build(double cell) {
     const Vec3& c = pos_[tri_[3 * f + 2]];
     int64_t from[3], to[3];
     box(f, from, to);
+    // The cells of the triangle's box its plane passes near (a cell farther from the plane than its
+    // half-diagonal is farther from the triangle too); a degenerate triangle takes its whole box.
+    const Vec3 n = cross(b - a, c - a);
+    const double nn = n.sqrnorm();
     const bool one = from[0] == to[0] && from[1] == to[1] && from[2] == to[2];
     for (int64_t i = from[0]; i <= to[0]; ++i) {
       for (int64_t j = from[1]; j <= to[1]; ++j) {
         for (int64_t k = from[2]; k <= to[2]; ++k) {
-          if (!one) {
+          if (!one && nn > 0) {
             const Vec3 centre(lo_[0] + (static_cast<double>(i) + 0.5) * cell_,
                               lo_[1] + (static_cast<double>(j) + 0.5) * cell_,
                               lo_[2] + (static_cast<double>(k) + 0.5) * cell_);
-            if ((closest_point_on_triangle(centre, a, b, c) - centre).sqrnorm() > reach_sq) continue;
+            const double h = dot(n, centre - a);
+            if (h * h > reach_sq * nn) continue;
           }
           pairs.emplace_back(insert(key(i, j, k)), static_cast<int32_t>(f));
         }

@@ -17,7 +17,8 @@ class NearSurface {
   NearSurface(std::vector<Vec3> positions, std::vector<int32_t> triangles);
 
   /// Whether some point of the input surface is nearer to `p` than `distance` (> 0). Builds the grid on the
-  /// first call, with cells `distance` wide, and again, coarser, when `distance` has grown past twice that.
+  /// first call, with cells `distance` wide (or the input's mean edge, if longer), and again, coarser, when
+  /// `distance` has grown past twice that.
   bool within(const Vec3& p, double distance);
 
  private:
