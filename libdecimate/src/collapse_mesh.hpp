@@ -56,8 +56,6 @@ class CollapseMesh {
   size_t live_faces() const { return live_faces_; }
   bool vertex_alive(int32_t v) const { return vertex_alive_[v] != 0; }
   const Vec3& position(int32_t v) const { return pos_[v]; }
-  const std::vector<Vec3>& positions() const { return pos_; }
-  const std::vector<int32_t>& triangles() const { return tri_; }  ///< 3 corners a face, dead faces included
   /// The three corners of face f (of a dead face, the corners it had when it died).
   const int32_t* corners(int32_t f) const { return &tri_[3 * f]; }
   FaceRange faces(int32_t v) const {

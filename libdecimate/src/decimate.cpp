@@ -284,7 +284,7 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   BoundaryCurves curves(arrays, std::move(constraints));
   detail::InputNormals normals;  // measured with the quadrics, kept by legality
   CollapseCosts costs(arrays, curves, options, options.curve_tolerance * r.diagonal, normals);
-  Legality legality(arrays, curves, std::move(normals), options, r.diagonal);
+  Legality legality(arrays, curves, std::move(normals), options, mesh, r.diagonal);
   CandidateList candidates(arrays, curves, costs, options);
   Stages stages{arrays, curves, costs, legality, candidates};
   r.seconds_setup = seconds_since(t0);

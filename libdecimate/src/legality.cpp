@@ -32,11 +32,12 @@ void count_refusal(Verdict v, Refusals& refused) {
 }
 
 Legality::Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
-                   const DecimateOptions& options, double diagonal)
+                   const DecimateOptions& options, const Mesh& input, double diagonal)
     : mesh_(mesh),
       curves_(curves),
       normals_(std::move(normals)),
       min_quality_(options.min_quality),
+      input_mesh_(input),
       diagonal_(diagonal),
       max_distance_(options.max_surface_distance * diagonal) {
   cos_max_angle_ = std::cos(options.max_normal_angle_deg * kPi / 180.0);
@@ -44,10 +45,7 @@ Legality::Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, Input
   cos_drift_ = std::max(0.0, std::cos(options.max_drift_angle_deg * kPi / 180.0));
   cos_drift_sq_ = cos_drift_ * cos_drift_;
   mark_.assign(mesh.vertex_count(), 0);
-  if (max_distance_ > 0) {
-    max_distance_sq_ = max_distance_ * max_distance_;
-    input_ = std::make_unique<NearSurface>(mesh.positions(), mesh.triangles());
-  }
+  if (max_distance_ > 0) max_distance_sq_ = max_distance_ * max_distance_;
 }
 
 bool Legality::relax_drift() {
@@ -159,6 +157,16 @@ bool Legality::far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t m
     x[n++] = c;
   }
   if (n == 0) return false;
+  if (!input_) {
+    // The input as it came (the collapse arrays have moved on by now): copied on the first lookup, which a
+    // run whose faces stay small never makes.
+    MeshArrays a = to_arrays(input_mesh_);
+    std::vector<Vec3> positions(a.vertex_count());
+    for (size_t v = 0; v < positions.size(); ++v) {
+      positions[v] = Vec3(a.positions[3 * v], a.positions[3 * v + 1], a.positions[3 * v + 2]);
+    }
+    input_ = std::make_unique<NearSurface>(std::move(positions), std::move(a.triangles));
+  }
   for (int i = 0; i < n; ++i) {
     if (!input_->within(x[i], max_distance_)) return true;
   }

@@ -29,10 +29,11 @@ struct InputNormals {
 
 class Legality {
  public:
-  /// `mesh` as given is the input (the surface the distance limit is measured to); `diagonal` its
-  /// bounding-box diagonal.
+  /// `input` is the mesh `mesh` was made from, the surface the distance limit is measured to: it must stay as
+  /// it is while check() is called (decimate() writes its output only after the collapses). `diagonal` is
+  /// its bounding-box diagonal.
   Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
-           const DecimateOptions& options, double diagonal);
+           const DecimateOptions& options, const Mesh& input, double diagonal);
 
   /// Every check of collapsing edge (a, b), a < b, by `move` (with kFree, both ends go to `free_point`).
   Verdict check(int32_t a, int32_t b, Move move, const Vec3& free_point);
@@ -63,12 +64,13 @@ class Legality {
   double cos_drift_ = 0;  ///< no face may end further than acos(this) from its input normal
   double cos_drift_sq_ = 0;
   double min_quality_ = 0;
+  const Mesh& input_mesh_;
   double diagonal_ = 0;
   double max_distance_ = 0;  ///< in mesh units; 0: no distance limit
   static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
   double max_distance_sq_ = kNoLimit;  ///< its square; infinite with no limit
   std::vector<int32_t> far_candidates_;  ///< the moved faces of the collapse being checked that need a lookup
-  std::unique_ptr<NearSurface> input_;  ///< the input surface, when there is a distance limit
+  std::unique_ptr<NearSurface> input_;  ///< the input surface, made on the first lookup
   /// Scratch for the link condition: vertices marked with the current epoch are a's neighbours.
   std::vector<uint32_t> mark_;
   uint32_t epoch_ = 0;
