@@ -124,14 +124,15 @@ struct DecimateOptions {
   /// refusing the slow drift that builds tents and folds across smooth parts; 90 or more turns it off.
   double max_drift_angle_deg = 45.0;
   /// No face may end with its centroid or an edge midpoint farther than this fraction of the bounding-box
-  /// diagonal from the input surface, in [0.001, 1], or 0 to turn the check off (a limit far below the
-  /// faces' size would only cost passes of refusals before it doubled past them). The quadrics keep a face's corners
+  /// diagonal from the input surface, in [0.001, 1], or 0 to turn the check off (a limit far below the faces'
+  /// size would only cost passes of refusals before it doubled past them). The quadrics keep a face's corners
   /// near the input, never its interior: without it, faces stretched along a simplified rim or across a slot
   /// end inside or outside the part with every corner on its surface. Once no collapse is legal under the
   /// limit it doubles (again at each such stop, off past the diagonal), so like the drift limit it shapes the
   /// order of the collapses and never the face count reached. Points within the limit of a corner are not
   /// looked up, so on a mesh whose faces stay small it costs no query. The default, 1%, was chosen on the
-  /// corpus table and the textured assets (bench/README.md, Decimation).
+  /// corpus table and the textured assets (bench/README.md, Quality on the corpus, the run of the surface
+  /// distance limit).
   double max_surface_distance = 0.01;
   /// No collapse may create a face of quality below this, quality = 4 sqrt(3) area / (sum of squared edge
   /// lengths), 1 for an equilateral triangle; in [0, 1). 0 refuses only zero-area faces.
