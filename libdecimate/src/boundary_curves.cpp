@@ -70,13 +70,18 @@ void BoundaryCurves::merge_bits(std::vector<uint8_t>& bits, int32_t gone, int32_
   if (bits.empty()) return;
   // A dying face (gone, keep, c) merges its edges (gone, c) and (keep, c) into one: the faces across them
   // become neighbours, and the merged edge is a feature (seam) if either was (legality allows at most one
-  // curve).
+  // curve). The faces of an edge agree on its bit (classify sets it per edge, and this keeps it so), so an
+  // edge whose bit is already the merged one has nothing to change across it: most dying faces have no bit.
   for (int32_t f : mesh_.faces(gone)) {
-    if (!mesh_.has_vertex(f, keep)) continue;
+    if (bits[f] == 0 || !mesh_.has_vertex(f, keep)) continue;
     const int32_t c = mesh_.third(f, gone, keep);
-    const bool on = (bits[f] & (mesh_.edge_bit(f, gone, c) | mesh_.edge_bit(f, keep, c))) != 0;
-    set_bit_across(bits, gone, c, f, on);
-    set_bit_across(bits, keep, c, f, on);
+    const uint8_t on_gone = bits[f] & mesh_.edge_bit(f, gone, c), on_keep = bits[f] & mesh_.edge_bit(f, keep, c);
+    if ((on_gone != 0) == (on_keep != 0)) continue;
+    if (on_gone) {
+      set_bit_across(bits, keep, c, f, true);
+    } else {
+      set_bit_across(bits, gone, c, f, true);
+    }
   }
 }
 
