@@ -342,30 +342,54 @@ std::vector<uint8_t> flat_faces(const Mesh& mesh, const std::vector<FaceCorners>
 
 namespace {
 
-/// seam_edges_of, with or without the seams of the normals and tangents (hard edges).
-std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, bool hard_edges) {
+/// seam_edges_of, with or without the seams of the normals and tangents (hard edges); `threads` as
+/// DecimateOptions::threads.
+std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, bool hard_edges, int threads = 0) {
   check_fits(mesh, a, "attributes");
   const std::vector<FaceCorners> fc = corners_of(mesh);
   std::vector<uint8_t> seams(mesh.n_faces(), 0);
   const std::vector<uint8_t> flat = flat_faces(mesh, fc, a);
-  // Per channel and vertex: whether its corners hold two values or more (it is split).
-  const size_t nc = a.channels.size(), nv = mesh.n_vertices();
+  // Per channel and vertex: whether its corners hold two values or more (it is split), each against the
+  // vertex's first corner in face order. Channels are independent: one a thread.
+  const size_t nc = a.channels.size(), nv = mesh.n_vertices(), nf = mesh.n_faces();
   std::vector<uint8_t> split(nc * nv, 0);
-  std::vector<int32_t> first(nv, -1);
-  for (size_t c = 0; c < nc; ++c) {
-    std::fill(first.begin(), first.end(), -1);
-    for (size_t f = 0; f < mesh.n_faces(); ++f) {
-      for (int k = 0; k < 3; ++k) {
-        const int32_t v = fc[f].v[k], w = a.corners[3 * f + k];
-        if (first[v] < 0) {
-          first[v] = w;
-        } else if (!same_channel(a, a.channels[c], first[v], w)) {
-          split[c * nv + static_cast<size_t>(v)] = 1;
+  const long ncl = static_cast<long>(nc);
+#ifdef _OPENMP
+  const bool parallel = nf >= static_cast<size_t>(kParallelMinElements);
+  const int team = !parallel ? 1 : threads > 0 ? threads : std::max(1, omp_get_max_threads());
+#pragma omp parallel num_threads(team)
+#else
+  (void)threads;
+#endif
+  {
+    std::vector<int32_t> first;
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1)
+#endif
+    for (long cl = 0; cl < ncl; ++cl) {
+      const size_t c = static_cast<size_t>(cl);
+      first.assign(nv, -1);
+      uint8_t* split_c = split.data() + c * nv;
+      for (size_t f = 0; f < nf; ++f) {
+        for (int k = 0; k < 3; ++k) {
+          const int32_t v = fc[f].v[k], w = a.corners[3 * f + k];
+          if (first[v] < 0) {
+            first[v] = w;
+          } else if (!same_channel(a, a.channels[c], first[v], w)) {
+            split_c[v] = 1;
+          }
         }
       }
     }
   }
-  for (auto e : mesh.edges()) {
+  // Per edge, whether it is a seam (edges are independent); the faces' bits are set after.
+  const long nel = static_cast<long>(mesh.n_edges());
+  std::vector<uint8_t> seam_edge(mesh.n_edges(), 0);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 8192) num_threads(team)
+#endif
+  for (long el = 0; el < nel; ++el) {
+    const Mesh::EdgeHandle e(static_cast<int>(el));
     if (mesh.is_boundary(e)) continue;
     const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
     const int32_t f0 = mesh.face_handle(h0).idx(), f1 = mesh.face_handle(h1).idx();
@@ -377,7 +401,6 @@ std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, bool 
     // a hard edge (a split at one vertex only, a cone's tip, is not a curve).
     const int32_t wu0 = a.corners[3 * f0 + corner_of(fc[f0], u)], wu1 = a.corners[3 * f1 + corner_of(fc[f1], u)];
     const int32_t wv0 = a.corners[3 * f0 + corner_of(fc[f0], v)], wv1 = a.corners[3 * f1 + corner_of(fc[f1], v)];
-    bool seam = false;
     const bool faceted = !flat.empty() && flat[f0] && flat[f1];
     for (size_t ci = 0; ci < nc; ++ci) {
       const AttributeChannel& c = a.channels[ci];
@@ -387,11 +410,17 @@ std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, bool 
       const bool at_u = !same_channel(a, c, wu0, wu1), at_v = !same_channel(a, c, wv0, wv1);
       const bool directional = c.kind == AttributeKind::kNormal || c.kind == AttributeKind::kTangent;
       const bool both_split = split[ci * nv + static_cast<size_t>(u)] && split[ci * nv + static_cast<size_t>(v)];
-      if (directional ? (at_u && at_v) : ((at_u || at_v) && both_split)) seam = true;
+      if (directional ? (at_u && at_v) : ((at_u || at_v) && both_split)) {
+        seam_edge[static_cast<size_t>(el)] = 1;
+        break;
+      }
     }
-    if (!seam) continue;
-    seams[f0] |= bit_of(mesh, fc, h0);
-    seams[f1] |= bit_of(mesh, fc, h1);
+  }
+  for (auto e : mesh.edges()) {
+    if (!seam_edge[static_cast<size_t>(e.idx())]) continue;
+    const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
+    seams[mesh.face_handle(h0).idx()] |= bit_of(mesh, fc, h0);
+    seams[mesh.face_handle(h1).idx()] |= bit_of(mesh, fc, h1);
   }
   return seams;
 }
@@ -404,7 +433,7 @@ std::vector<uint8_t> seams_with_given(const Mesh& mesh, const CornerAttributes& 
     throw OptionError("seam edges: " + std::to_string(options.seam_edges.size()) + " face masks for " +
                       std::to_string(mesh.n_faces()) + " faces");
   }
-  std::vector<uint8_t> seams = seams_of(mesh, attributes, hard_edges);
+  std::vector<uint8_t> seams = seams_of(mesh, attributes, hard_edges, options.threads);
   for (size_t f = 0; f < options.seam_edges.size(); ++f) seams[f] |= options.seam_edges[f];
   return seams;
 }
