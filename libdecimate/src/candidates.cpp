@@ -91,7 +91,7 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
       for (int k = 0; k < 3; ++k) {
         const int32_t u = t[k], w = t[(k + 1) % 3];
         if (u != v && w != v) continue;
-        const EdgeKind ek = curves_.edge_kind(u, w);
+        const EdgeKind ek = curves_.quick_edge_kind(u, w);  // (most edges have an interior end)
         const bool curve = (ek == EdgeKind::kBorder && !o_.keep_borders) ||
                            (ek == EdgeKind::kBoundary && boundaries_move);
         if (!curve) continue;
