@@ -185,37 +185,84 @@ TEST(Attributes, SeamEdgesAloneKeepACurveInPlainMode) {
   EXPECT_THROW(decimate(m, o), OptionError);
 }
 
-TEST(Attributes, NormalsStayUnitAndFollowTheSurface) {
+// A sphere with radial (smooth) normals at every vertex, one wedge each.
+Textured smooth_sphere(int density) {
   ShapeOptions so;
-  so.density = 24;
-  Mesh sphere = make_sphere(so).mesh;
-  CornerAttributes a;
+  so.density = density;
+  Textured t{make_sphere(so).mesh, {}};
+  CornerAttributes& a = t.attributes;
   a.add_channel("NORMAL", AttributeKind::kNormal, 3);
-  for (auto v : sphere.vertices()) {
-    Vec3 n = sphere.point(v);
+  for (auto v : t.mesh.vertices()) {
+    Vec3 n = t.mesh.point(v);
     n.normalize();
     a.values.insert(a.values.end(), {static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
   }
-  for (auto f : sphere.faces()) {
-    for (auto v : sphere.fv_range(f)) a.corners.push_back(v.idx());
+  for (auto f : t.mesh.faces()) {
+    for (auto v : t.mesh.fv_range(f)) a.corners.push_back(v.idx());
   }
-  EXPECT_EQ(seam_edges_of(sphere, a), std::vector<uint8_t>(sphere.n_faces(), 0));
-  DecimateOptions o;
-  o.ratio = 0.1;
-  decimate(sphere, a, o);
-  size_t k = 0;
-  for (auto f : sphere.faces()) {
-    for (auto v : sphere.fv_range(f)) {
-      const float* n = a.wedge(a.corners[k++]);
-      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      EXPECT_NEAR(len, 1.0, 1e-5);
-      Vec3 radial = sphere.point(v);
-      radial.normalize();
-      EXPECT_GT(radial[0] * n[0] + radial[1] * n[1] + radial[2] * n[2], 0.99);
+  return t;
+}
+
+// Smooth shading stays smooth, on a coarse sphere and on one so fine that every corner's normal lies within
+// a couple of degrees of its face's (as a flat-shaded face's do): the corners differ as the surface turns.
+TEST(Attributes, NormalsStayUnitAndFollowTheSurface) {
+  for (int density : {24, 160}) {
+    SCOPED_TRACE("density " + std::to_string(density));
+    Textured t = smooth_sphere(density);
+    Mesh& sphere = t.mesh;
+    CornerAttributes& a = t.attributes;
+    EXPECT_EQ(seam_edges_of(sphere, a), std::vector<uint8_t>(sphere.n_faces(), 0));
+    DecimateOptions o;
+    o.ratio = 0.1;
+    decimate(sphere, a, o);
+    size_t k = 0;
+    for (auto f : sphere.faces()) {
+      for (auto v : sphere.fv_range(f)) {
+        const float* n = a.wedge(a.corners[k++]);
+        const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        EXPECT_NEAR(len, 1.0, 1e-5);
+        Vec3 radial = sphere.point(v);
+        radial.normalize();
+        EXPECT_GT(radial[0] * n[0] + radial[1] * n[1] + radial[2] * n[2], 0.99);
+      }
+    }
+    // Corners around a vertex with no seam share one wedge.
+    EXPECT_EQ(a.wedge_count(), sphere.n_vertices());
+  }
+}
+
+// A flat-shaded sphere (every corner its face's normal) stays flat-shaded: its faceting is no hard edge to
+// keep, so it reaches its target, and each output face's corners carry its own normal.
+TEST(Attributes, AFlatShadedMeshStaysFlatShaded) {
+  for (int density : {24, 160}) {
+    SCOPED_TRACE("density " + std::to_string(density));
+    ShapeOptions so;
+    so.density = density;
+    Mesh sphere = make_sphere(so).mesh;
+    CornerAttributes a;
+    a.add_channel("NORMAL", AttributeKind::kNormal, 3);
+    for (auto f : sphere.faces()) {
+      const Vec3 n = sphere.calc_face_normal(f);
+      for (int k = 0; k < 3; ++k) {
+        a.corners.push_back(static_cast<int32_t>(a.wedge_count()));
+        a.values.insert(a.values.end(),
+                        {static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2])});
+      }
+    }
+    DecimateOptions o;
+    o.ratio = 0.1;
+    const DecimateReport r = decimate(sphere, a, o);
+    EXPECT_LE(sphere.n_faces(), r.target_faces + 2);
+    EXPECT_EQ(r.hard_edges_given_up, 0u);
+    size_t k = 0;
+    for (auto f : sphere.faces()) {
+      const Vec3 face = sphere.calc_face_normal(f);
+      for (int c = 0; c < 3; ++c) {
+        const float* n = a.wedge(a.corners[k++]);
+        EXPECT_GT(face[0] * n[0] + face[1] * n[1] + face[2] * n[2], 0.999);  // (faces within a degree share a wedge)
+      }
     }
   }
-  // Corners around a vertex with no seam share one wedge.
-  EXPECT_EQ(a.wedge_count(), sphere.n_vertices());
 }
 
 // A thin plate's two sides joined round one edge: a sheet over a bumpy height field folded back on itself at

@@ -19,8 +19,20 @@ namespace {
 constexpr double kSameDirection = 0.99985;  // cos 1 degree
 constexpr double kFlatDirection = 0.9994;  // cos 2 degrees
 constexpr double kCloseDirection = 0.9986;  // cos 3 degrees
+/// How far apart a flat-shaded face's corner normals may be (flat_faces): a quarter of the angle to its
+/// neighbours, at least a hundredth of a degree.
+constexpr double kFlatSpread = 0.25;
+constexpr double kFlatSpreadFloor = 0.01 * 3.14159265358979323846 / 180;
 constexpr double kSameTexcoord = 1e-5;
 constexpr double kSameColor = 1.0 / 512;
+
+#ifdef _OPENMP
+/// The threads of a pass over `count` elements: one below kParallelMinElements, else `threads` (0: all).
+int team_size(size_t count, int threads) {
+  if (count < static_cast<size_t>(kParallelMinElements)) return 1;
+  return threads > 0 ? threads : std::max(1, omp_get_max_threads());
+}
+#endif
 
 void check_fits(const Mesh& mesh, const CornerAttributes& a, const char* what) {
   if (a.corners.size() != 3 * mesh.n_faces()) {
@@ -313,27 +325,64 @@ Vec3 face_normal(const Mesh& mesh, const FaceCorners& c) {
   return l > 0 ? n / l : Vec3(0, 0, 0);
 }
 
-/// Per face: whether it is flat-shaded, every corner's normal (the first NORMAL channel) its own face's
-/// normal within a couple of degrees. Between two flat faces a normal difference is the faceting of a
-/// flat-shaded mesh, not a hard edge to keep: the output's flat faces get their own face normals again.
-/// Empty when there is no normal channel.
-std::vector<uint8_t> flat_faces(const Mesh& mesh, const std::vector<FaceCorners>& fc, const CornerAttributes& a) {
+/// Per face: whether it is flat-shaded: every corner's normal (the first NORMAL channel) its own face's
+/// normal within a couple of degrees, and the three one normal, far closer to each other than the face is
+/// to its neighbours. Between two flat faces a normal difference is the faceting of a flat-shaded mesh, not a
+/// hard edge to keep: the output's flat faces get their own face normals again. A smooth-shaded face of a
+/// fine tessellation has its corners within a couple of degrees of its normal too, but they turn with the
+/// surface, about as far apart as the face is from its neighbours; a flat-shaded face's differ by the
+/// exporter's rounding alone (at most kFlatSpread of the angle to its neighbours, or kFlatSpreadFloor where
+/// the surface is flat and so is either shading). Empty when there is no normal channel.
+std::vector<uint8_t> flat_faces(const Mesh& mesh, const std::vector<FaceCorners>& fc, const CornerAttributes& a,
+                                int threads) {
   const AttributeChannel* nc = nullptr;
   for (const AttributeChannel& c : a.channels) {
     if (c.kind == AttributeKind::kNormal && c.width >= 3 && !nc) nc = &c;
   }
   if (!nc) return {};
-  std::vector<uint8_t> flat(mesh.n_faces(), 0);
-  for (auto f : mesh.faces()) {
-    const Vec3 n = face_normal(mesh, fc[f.idx()]);
-    if (n.sqrnorm() == 0) continue;
-    bool all = true;
-    for (int k = 0; k < 3 && all; ++k) {
-      const float* x = a.wedge(a.corners[3 * f.idx() + k]) + nc->offset;
-      const double l = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-      all = l > 0 && (n[0] * x[0] + n[1] * x[1] + n[2] * x[2]) >= kFlatDirection * l;
+  const size_t nf = mesh.n_faces();
+  const long nfl = static_cast<long>(nf);
+  std::vector<Vec3> normal(nf);
+  std::vector<uint8_t> flat(nf, 0);
+#ifdef _OPENMP
+  const int team = team_size(nf, threads);
+#pragma omp parallel num_threads(team)
+#else
+  (void)threads;
+#endif
+  {
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+    for (long fl = 0; fl < nfl; ++fl) normal[static_cast<size_t>(fl)] = face_normal(mesh, fc[static_cast<size_t>(fl)]);
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 8192)
+#endif
+    for (long fl = 0; fl < nfl; ++fl) {
+      const size_t f = static_cast<size_t>(fl);
+      const Vec3& n = normal[f];
+      if (n.sqrnorm() == 0) continue;
+      bool all = true;
+      Vec3 corner[3];
+      for (int k = 0; k < 3 && all; ++k) {
+        const float* x = a.wedge(a.corners[3 * f + static_cast<size_t>(k)]) + nc->offset;
+        const double l = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        all = l > 0 && (n[0] * x[0] + n[1] * x[1] + n[2] * x[2]) >= kFlatDirection * l;
+        if (all) corner[k] = Vec3(x[0], x[1], x[2]) / l;
+      }
+      if (!all) continue;
+      const double spread =
+          std::acos(std::min(1.0, std::min({corner[0] | corner[1], corner[0] | corner[2], corner[1] | corner[2]})));
+      double nearest = 1;  // the cosine of the largest angle to a neighbour
+      for (auto h : mesh.fh_range(Mesh::FaceHandle(static_cast<int>(f)))) {
+        const auto g = mesh.opposite_face_handle(h);
+        if (!g.is_valid()) continue;
+        const Vec3& m = normal[static_cast<size_t>(g.idx())];
+        if (m.sqrnorm() > 0) nearest = std::min(nearest, n | m);
+      }
+      const double turn = std::acos(std::clamp(nearest, -1.0, 1.0));
+      flat[f] = spread <= std::max(kFlatSpreadFloor, kFlatSpread * turn);
     }
-    flat[f.idx()] = all;
   }
   return flat;
 }
@@ -342,21 +391,35 @@ std::vector<uint8_t> flat_faces(const Mesh& mesh, const std::vector<FaceCorners>
 
 namespace {
 
-/// seam_edges_of, with or without the seams of the normals and tangents (hard edges); `threads` as
-/// DecimateOptions::threads.
-std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, bool hard_edges, int threads = 0) {
+/// What the seams and the transfers read of one input's faces: their corners, and which are flat-shaded.
+struct InputFaces {
+  std::vector<FaceCorners> fc;
+  std::vector<uint8_t> flat;
+};
+
+/// Throws OptionError for attributes that do not fit the mesh; `threads` as DecimateOptions::threads.
+InputFaces input_faces(const Mesh& mesh, const CornerAttributes& a, int threads) {
   check_fits(mesh, a, "attributes");
-  const std::vector<FaceCorners> fc = corners_of(mesh);
+  InputFaces faces;
+  faces.fc = corners_of(mesh);
+  faces.flat = flat_faces(mesh, faces.fc, a, threads);
+  return faces;
+}
+
+/// seam_edges_of, with or without the seams of the normals and tangents (hard edges), from the input's
+/// faces; `threads` as DecimateOptions::threads.
+std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, const InputFaces& faces, bool hard_edges,
+                              int threads) {
+  const std::vector<FaceCorners>& fc = faces.fc;
+  const std::vector<uint8_t>& flat = faces.flat;
   std::vector<uint8_t> seams(mesh.n_faces(), 0);
-  const std::vector<uint8_t> flat = flat_faces(mesh, fc, a);
   // Per channel and vertex: whether its corners hold two values or more (it is split), each against the
   // vertex's first corner in face order. Channels are independent: one a thread.
   const size_t nc = a.channels.size(), nv = mesh.n_vertices(), nf = mesh.n_faces();
   std::vector<uint8_t> split(nc * nv, 0);
   const long ncl = static_cast<long>(nc);
 #ifdef _OPENMP
-  const bool parallel = nf >= static_cast<size_t>(kParallelMinElements);
-  const int team = !parallel ? 1 : threads > 0 ? threads : std::max(1, omp_get_max_threads());
+  const int team = team_size(nf, threads);
 #pragma omp parallel num_threads(team)
 #else
   (void)threads;
@@ -427,13 +490,13 @@ std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, bool 
 
 /// The seams of `attributes` (with or without the hard edges) joined with the caller's own seam bits; throws
 /// OptionError for the caller's bits or attributes not fitting the mesh.
-std::vector<uint8_t> seams_with_given(const Mesh& mesh, const CornerAttributes& attributes,
+std::vector<uint8_t> seams_with_given(const Mesh& mesh, const CornerAttributes& attributes, const InputFaces& faces,
                                       const DecimateOptions& options, bool hard_edges) {
   if (!options.seam_edges.empty() && options.seam_edges.size() != mesh.n_faces()) {
     throw OptionError("seam edges: " + std::to_string(options.seam_edges.size()) + " face masks for " +
                       std::to_string(mesh.n_faces()) + " faces");
   }
-  std::vector<uint8_t> seams = seams_of(mesh, attributes, hard_edges, options.threads);
+  std::vector<uint8_t> seams = seams_of(mesh, attributes, faces, hard_edges, options.threads);
   for (size_t f = 0; f < options.seam_edges.size(); ++f) seams[f] |= options.seam_edges[f];
   return seams;
 }
@@ -446,31 +509,32 @@ size_t seam_edge_count(const std::vector<uint8_t>& seams) {
   return n / 2;
 }
 
-std::vector<uint8_t> seam_edges_of(const Mesh& mesh, const CornerAttributes& a) { return seams_of(mesh, a, true); }
+std::vector<uint8_t> seam_edges_of(const Mesh& mesh, const CornerAttributes& a) {
+  return seams_of(mesh, a, input_faces(mesh, a, 0), true, 0);
+}
 
 namespace {
 
-/// What every transfer from one input reads: its corners, its flat-shaded faces and its side graph.
+/// What every transfer from one input reads: its corners, its flat-shaded faces (both in `faces`, which must
+/// outlive it) and its side graph.
 struct InputSide {
-  InputSide(const Mesh& input, const CornerAttributes& in, const std::vector<uint8_t>& seams)
-      : mesh(input),
-        attributes(in),
-        fc(corners_of(input)),
-        flat(flat_faces(input, fc, in)),
-        graph(input, fc, seams, in) {}
+  InputSide(const Mesh& input, const CornerAttributes& in, const InputFaces& input_faces,
+            const std::vector<uint8_t>& seams)
+      : mesh(input), attributes(in), faces(input_faces), graph(input, faces.fc, seams, in) {}
   const Mesh& mesh;
   const CornerAttributes& attributes;
-  std::vector<FaceCorners> fc;
-  std::vector<uint8_t> flat;
+  const InputFaces& faces;
   SideGraph graph;
 };
 
-/// InputSide(input, in, seams) built on a thread of its own, to run beside the collapses (which use one core).
-/// The three must stay as they are until the future's result is taken.
+/// InputSide(input, in, faces, seams) built on a thread of its own, to run beside the collapses (which use one
+/// core). The four must stay as they are until the future's result is taken.
 std::future<std::unique_ptr<InputSide>> build_side_beside(const Mesh& input, const CornerAttributes& in,
+                                                          const InputFaces& faces,
                                                           const std::vector<uint8_t>& seams) {
-  return std::async(std::launch::async,
-                    [&input, &in, &seams]() { return std::make_unique<InputSide>(input, in, seams); });
+  return std::async(std::launch::async, [&input, &in, &faces, &seams]() {
+    return std::make_unique<InputSide>(input, in, faces, seams);
+  });
 }
 
 /// transfer_attributes from a prepared input; `threads` as DecimateOptions::threads.
@@ -491,9 +555,9 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
   const size_t nf = output.n_faces();
   // An output face is flat-shaded where the input face it was is: its normals are its own face normal.
   std::vector<uint8_t> flat;
-  if (!side.flat.empty()) {
+  if (!side.faces.flat.empty()) {
     flat.assign(nf, 0);
-    for (size_t f = 0; f < nf; ++f) flat[f] = side.flat[static_cast<size_t>(report.source_face[f])];
+    for (size_t f = 0; f < nf; ++f) flat[f] = side.faces.flat[static_cast<size_t>(report.source_face[f])];
   }
 
   // Each output corner's values at its point of the input surface, on its own side of the seams. Corners are
@@ -539,9 +603,7 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
   };
   const long nvl = static_cast<long>(nv);
 #ifdef _OPENMP
-  const int team = nf < static_cast<size_t>(kParallelMinElements) ? 1
-                   : threads > 0                                   ? threads
-                                                                   : std::max(1, omp_get_max_threads());
+  const int team = team_size(nf, threads);
 #pragma omp parallel num_threads(team)
 #else
   (void)threads;
@@ -739,8 +801,8 @@ void add_cost_values(const Mesh& mesh, const CornerAttributes& a, DecimateOption
 CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& in,
                                      const std::vector<uint8_t>& input_seams, const Mesh& output,
                                      const DecimateReport& report) {
-  check_fits(input, in, "attributes");
-  const InputSide side(input, in, input_seams);
+  const InputFaces faces = input_faces(input, in, 0);
+  const InputSide side(input, in, faces, input_seams);
   return transfer_from(side, output, report);
 }
 
@@ -748,15 +810,16 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
   if (attributes.empty()) return decimate(mesh, options);
   // The input stays as it is until the end: the transfer reads it, and so does a run again without hard edges.
   DecimateOptions o = options;
-  o.seam_edges = seams_with_given(mesh, attributes, options, true);
+  const InputFaces faces = input_faces(mesh, attributes, options.threads);
+  o.seam_edges = seams_with_given(mesh, attributes, faces, options, true);
   add_cost_values(mesh, attributes, o);
-  std::future<std::unique_ptr<InputSide>> building = build_side_beside(mesh, attributes, o.seam_edges);
+  std::future<std::unique_ptr<InputSide>> building = build_side_beside(mesh, attributes, faces, o.seam_edges);
   Mesh out;
   DecimateReport r = decimate(mesh, out, o);
   std::unique_ptr<InputSide> side = building.get();  // (before o changes: it reads o.seam_edges)
   const bool short_of_target = stopped_short(r);
   if (short_of_target || r.max_error_relative > kHardEdgeErrorFloor) {
-    std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, options, false);
+    std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, faces, options, false);
     const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
     if (given_up > 0) {
       Mesh again;
@@ -768,7 +831,7 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
         o = std::move(t);
         r = std::move(rt);
         r.hard_edges_given_up = given_up;
-        side = std::make_unique<InputSide>(mesh, attributes, o.seam_edges);  // the sides of the seams kept
+        side = std::make_unique<InputSide>(mesh, attributes, faces, o.seam_edges);  // the sides of the seams kept
       }
     }
   }
@@ -794,8 +857,10 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
   }
   const bool attributed = !attributes.empty();
   DecimateOptions o = options;
+  InputFaces faces;
   if (attributed) {
-    o.seam_edges = seams_with_given(mesh, attributes, options, true);
+    faces = input_faces(mesh, attributes, options.threads);
+    o.seam_edges = seams_with_given(mesh, attributes, faces, options, true);
     add_cost_values(mesh, attributes, o);
   }
   std::vector<Lod> out;
@@ -807,7 +872,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     // What the transfers read of the input is built beside the collapses to the first level; the callbacks
     // run one at a time, the first takes it.
     std::future<std::unique_ptr<InputSide>> building;
-    if (attributed) building = build_side_beside(mesh, attributes, o.seam_edges);
+    if (attributed) building = build_side_beside(mesh, attributes, faces, o.seam_edges);
     std::unique_ptr<InputSide> side;
     // Each level's transfer runs on a thread of its own, so that the next level is built, and the collapses
     // go on, beside it; the transfers only read the input side and write their own level.
@@ -831,7 +896,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
   const DecimateReport last = out.back().report;
   const bool short_of_target = stopped_short(last);
   if (attributed && (short_of_target || last.max_error_relative > kHardEdgeErrorFloor)) {
-    std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, options, false);
+    std::vector<uint8_t> texture_seams = seams_with_given(mesh, attributes, faces, options, false);
     const size_t given_up = seam_edge_count(o.seam_edges) - seam_edge_count(texture_seams);
     // Short of the target the chain runs again; at a large error first the deepest level alone (the
     // collapses without the levels' transfers) says whether the hard edges cost the shape.
