@@ -377,6 +377,47 @@ TEST(Attributes, AttributeErrorMeasuresTheTextureMapping) {
   EXPECT_THROW(attribute_error(input.mesh, input.attributes, t.mesh, t.attributes, "NORMAL", so), OptionError);
 }
 
+// At a seam the input has two values for one point; the difference is to the nearer, where the output is as
+// far from the input as the seam moved. A seam moved on the surface, or a face whose corners take both
+// sides' values (a tear), is an error.
+TEST(Attributes, AttributeErrorAtASeamIsToTheNearerSide) {
+  const Textured input = seamed_sheet(16);
+  SampleOptions so;
+  so.samples = 20000;
+  // The seam one column over: those faces hold the other side's coordinates, 10 texture widths away.
+  auto moved = [&](double seam_x, double lift) {
+    Textured t = seamed_sheet(16);
+    for (auto v : t.mesh.vertices()) t.mesh.set_point(v, t.mesh.point(v) + Vec3(0, 0, lift));
+    size_t k = 0;
+    const size_t nv = t.mesh.n_vertices();
+    for (auto f : t.mesh.faces()) {
+      double cx = 0;
+      for (auto v : t.mesh.fv_range(f)) cx += t.mesh.point(v)[0] / 3;
+      for (auto v : t.mesh.fv_range(f)) {
+        t.attributes.corners[k++] = static_cast<int32_t>((cx > seam_x ? nv : 0) + static_cast<size_t>(v.idx()));
+      }
+    }
+    return attribute_error(input.mesh, input.attributes, t.mesh, t.attributes, "TEXCOORD_0", so);
+  };
+  EXPECT_LT(moved(0.5, 0.0).max, 1e-6);
+  EXPECT_GT(moved(0.5 + 1.0 / 16, 0.0).p95, 5.0);  // 1/16 of the area, on the surface
+  // Lifted by more than the column is wide, the output's seam is within its own error of the input's.
+  EXPECT_LT(moved(0.5 + 1.0 / 16, 0.1).p95, 0.2);
+  // A tear: the faces along the seam take their corners' own sides, so their coordinates run from one side
+  // to the other across them.
+  Textured torn = seamed_sheet(16);
+  size_t k = 0;
+  for (auto f : torn.mesh.faces()) {
+    for (auto v : torn.mesh.fv_range(f)) {
+      const bool right = torn.mesh.point(v)[0] > 0.5 + 1e-9;
+      torn.attributes.corners[k++] = static_cast<int32_t>((right ? torn.mesh.n_vertices() : 0) + v.idx());
+    }
+  }
+  const AttributeError e = attribute_error(input.mesh, input.attributes, torn.mesh, torn.attributes, "TEXCOORD_0", so);
+  EXPECT_GT(e.max, 2.0);
+  EXPECT_GT(e.mean, 0.1);
+}
+
 // A flat square whose texture mapping is stretched near x = 1/2 (u = x + 0.1 tanh((x - 1/2) / 0.05)): the
 // surface gives every collapse the same cost, so only the texture coordinates' error (Hoppe's appearance
 // quadric, DecimateOptions::uv_weight) can keep the vertices where the mapping bends.

@@ -62,8 +62,12 @@ SurfaceComparison compare_surfaces(const Mesh& reference, const Mesh& other,
 /// How far the attributes of `other` (a decimated `reference`) are from the reference's: at area-weighted
 /// samples of `other`, the difference between its interpolated attribute and the reference's at the closest
 /// point of the reference surface (Euclidean, in the attribute's units: texture widths for texture
-/// coordinates, unit-vector lengths for normals). A sample whose closest point lies across a seam compares
-/// against the other side, so the upper percentiles near seams are an upper bound.
+/// coordinates, unit-vector lengths for normals). A sample stands for the reference within its own distance
+/// from it: where the reference surface within twice that distance of the sample (walked from the closest
+/// point, at most 256 faces) holds other values, across a seam, the difference is to the nearest of them. So
+/// a seam that the output moved by no more than its geometric error there (which the distances report) is
+/// no error, while one moved on the surface, or a face whose corners take values from both sides of a seam
+/// (a torn texture), is.
 struct AttributeError {
   double mean = 0, p95 = 0, max = 0;
   size_t samples = 0;
