@@ -316,6 +316,8 @@ py::dict report_dict(const basin::DecimateReport& r, size_t skipped) {
   report["diagonal"] = r.diagonal;
   report["stop"] = basin::to_string(r.stop);
   report["refused"] = refusals_dict(r.refused);
+  report["parts_removed"] = r.parts_removed;
+  report["part_faces_removed"] = r.part_faces_removed;
   return report;
 }
 
@@ -623,7 +625,8 @@ Returns (V2, F2, labels2, report). labels: region ids per face or per vertex (to
 labels_per="face"|"vertex"); labels2 carries them to the output (None without labels). Stops at target_faces
 faces, else at ceil(ratio * faces), or earlier before a collapse whose error exceeds max_error. policy defaults
 to "preserve" with labels, "none" without. report: faces/vertices before and after, target_faces, collapses,
-max_error, max_error_relative, stop, refused (by reason), given_up (what preserve gave up to reach the target:
+max_error, max_error_relative, stop, refused (by reason), parts_removed and part_faces_removed (separate parts
+removed to reach the target, remove_parts), given_up (what preserve gave up to reach the target:
 relaxation, regions_merged, corners_removed, boundary_vertices_removed, boundary_deviation as a fraction of the
 diagonal, and regions_beyond_tolerance, the labels of the regions whose boundary ended further than
 curve_tolerance from its course), skipped_faces, seconds, and source_vertex (per output
@@ -641,8 +644,8 @@ attributes: {name: (n, w) float array}, one row per vertex of V; the name tells 
 "texcoord*", "color*", "tangent*", else interpolated as it is. Vertices at identical positions are joined, the
 seams (where corners' attributes part) kept as curves, and the output split again where its attributes part.
 Returns (V2, F2, attributes2, labels2, report); labels per face (None without). report: faces_before,
-faces_after, target_faces, max_error, max_error_relative, stop, refused, seam_edges, hard_edges_given_up,
-skipped_faces, source_vertex (per output vertex, a vertex of V at its position). Options as decimate's.)");
+faces_after, target_faces, max_error, max_error_relative, stop, refused, parts_removed, part_faces_removed,
+seam_edges, hard_edges_given_up, skipped_faces, source_vertex (per output vertex, a vertex of V at its position). Options as decimate's.)");
   m.def("decimate_lods", &decimate_lods, "V"_a, "F"_a, "ratios"_a, "attributes"_a = py::none(),
         "labels"_a = py::none(),
         R"(A LOD chain in one run: one (V2, F2, attributes2, labels2, report) per ratio (decreasing, each in

@@ -233,7 +233,8 @@ static void test_decimate_cube(void) {
         basin_last_error());
 
   basin_decimate_options_default(&options);
-  CHECK(options.ratio == 0.5 && isinf(options.max_error) && options.keep_borders == 1, "defaults");
+  CHECK(options.ratio == 0.5 && isinf(options.max_error) && options.keep_borders == 1 && options.remove_parts == 1,
+        "defaults");
   options.ratio = 0.1;
   options.policy = BASIN_POLICY_PRESERVE;
   memset(&counter, 0, sizeof counter);
@@ -247,6 +248,9 @@ static void test_decimate_cube(void) {
   CHECK(result.report.stop == BASIN_STOP_TARGET_REACHED, "stop %d", (int)result.report.stop);
   CHECK(result.face_count <= result.report.target_faces && result.face_count == result.report.faces_after,
         "%zu faces", result.face_count);
+  /* One piece: nothing to remove. */
+  CHECK(result.report.parts_removed == 0 && result.report.part_faces_removed == 0, "%zu parts removed",
+        result.report.parts_removed);
   CHECK(result.vertex_count == result.report.vertices_after && result.vertex_count < cube.vertex_count, "%zu",
         result.vertex_count);
   CHECK(result.position_type == BASIN_FLOAT64, "type");

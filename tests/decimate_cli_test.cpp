@@ -183,6 +183,33 @@ TEST(DecimateCli, MaxErrorStopsEarlierInTheUnitsAsked) {
       << "--absolute needs --max-error";
 }
 
+// Separate parts go when nothing else can collapse: the JSON counts them and a warning says so;
+// --remove-parts=false stops short instead.
+TEST(DecimateCli, RemovesSeparatePartsOnlyWhereNothingElseCollapses) {
+  test::TempDir dir;
+  const std::string in = dir.file("tiles.ply");
+  save_mesh(test::tiled_sheet(50), in);
+  auto run = [&](const std::string& flags, std::string* err) {
+    EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("out.ply") + " --faces 50 --keep-borders=false --json " +
+                          dir.file("r.json") + " " + flags,
+                      err),
+              0)
+        << flags;
+    return read_json(dir.file("r.json"));
+  };
+  std::string err;
+  const nlohmann::json on = run("", &err);
+  EXPECT_EQ(on["stop"], "target reached");
+  EXPECT_LE(on["faces"]["after"].get<size_t>(), 50u);
+  EXPECT_GT(on["parts_removed"]["parts"].get<size_t>(), 0u);
+  EXPECT_EQ(on["parts_removed"]["faces"].get<size_t>(), 2 * on["parts_removed"]["parts"].get<size_t>());
+  EXPECT_NE(err.find("separate parts"), std::string::npos) << err;
+  const nlohmann::json off = run("--remove-parts=false", &err);
+  EXPECT_EQ(off["stop"], "no legal collapse left");
+  EXPECT_EQ(off["parts_removed"]["parts"], 0);
+  EXPECT_EQ(off["faces"]["after"], 104);
+}
+
 // --binary writes binary PLY (the header says so) and binary STL (80-byte header, a count, 50 bytes per
 // face); without it both are text.
 TEST(DecimateCli, BinaryWritesBinaryPlyAndStl) {

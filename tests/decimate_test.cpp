@@ -337,6 +337,46 @@ TEST(Decimate, SurfaceDistanceLimitGivesWayWhenNothingElseCollapses) {
   EXPECT_GT(r.refused.distance, 0u);
 }
 
+// With no collapse left above the target, the parts lying on the rest go (the tiles on the sheet), smallest
+// first, until the target; the square on its own and the sheet stay.
+TEST(Decimate, SeparatePartsOnTheRestGoWhereNothingElseCanCollapse) {
+  const Mesh input = test::tiled_sheet(50);
+  auto floating_kept = [](const Mesh& m) {
+    for (auto v : m.vertices()) {
+      if (std::fabs(m.point(v)[2] - 0.5) < 1e-9) return true;
+    }
+    return false;
+  };
+  DecimateOptions o;
+  o.keep_borders = false;  // the sheet goes down to its two faces
+  o.target_faces = 50;
+  Mesh m = input;
+  DecimateReport r = decimate(m, o);
+  EXPECT_EQ(r.stop, StopReason::kTargetReached);
+  EXPECT_LE(m.n_faces(), 50u);
+  EXPECT_GT(r.parts_removed, 0u);
+  EXPECT_EQ(r.part_faces_removed, 2 * r.parts_removed);
+  EXPECT_TRUE(floating_kept(m));
+  // Beyond what the tiles hold, it stops short with every tile gone but the square on its own and the sheet.
+  m = input;
+  o.target_faces = 2;
+  r = decimate(m, o);
+  EXPECT_EQ(r.stop, StopReason::kNoLegalCollapse);
+  EXPECT_EQ(r.parts_removed, 50u);
+  EXPECT_TRUE(floating_kept(m));
+  EXPECT_EQ(m.n_faces(), 4u);
+  // Off: it stops short with every part.
+  for (int off = 0; off < 2; ++off) {
+    m = input;
+    o.target_faces = 50;
+    o.remove_parts = off == 1;
+    o.max_surface_distance = off == 1 ? 0 : 0.01;
+    r = decimate(m, o);
+    EXPECT_EQ(r.parts_removed, 0u);
+    EXPECT_EQ(m.n_faces(), 2u + 2u * 51u);
+  }
+}
+
 TEST(Decimate, BadOptionsAreRefused) {
   Mesh m = make_cube(shape_options(4)).mesh;
   DecimateOptions o;

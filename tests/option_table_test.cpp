@@ -78,7 +78,7 @@ TEST(OptionTable, EverySegmentAndDecimateFieldHasARow) {
                                   "curve_tolerance", "corner_angle_deg",
                                   "feature_angle_deg",
                                   "max_normal_angle_deg", "max_drift_angle_deg", "max_surface_distance",
-                                  "min_quality", "threads"}));
+                                  "remove_parts", "min_quality", "threads"}));
 }
 
 template <class Options>

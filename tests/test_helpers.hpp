@@ -98,4 +98,29 @@ inline Graph random_graph(int n, int chords, std::mt19937& rng) {
   return graph_from_edges(n, e);
 }
 
+// A flat sheet with `tiles` separate squares (two faces each, which no collapse can reduce) lying a thousandth
+// above it, and one more square standing a half above it, on its own.
+inline Mesh tiled_sheet(int tiles) {
+  MeshArrays a;
+  const int n = 20;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) a.positions.insert(a.positions.end(), {i / double(n), j / double(n), 0.0});
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int32_t v = j * (n + 1) + i;
+      a.triangles.insert(a.triangles.end(), {v, v + 1, v + n + 2, v, v + n + 2, v + n + 1});
+    }
+  }
+  auto square = [&a](double x, double y, double z) {
+    const int32_t v = static_cast<int32_t>(a.positions.size() / 3);
+    const double s = 0.05;
+    a.positions.insert(a.positions.end(), {x, y, z, x + s, y, z, x + s, y + s, z, x, y + s, z});
+    a.triangles.insert(a.triangles.end(), {v, v + 1, v + 2, v, v + 2, v + 3});
+  };
+  for (int t = 0; t < tiles; ++t) square(0.1 + 0.1 * (t % 8), 0.1 + 0.1 * (t / 8), 0.001);
+  square(0.45, 0.45, 0.5);
+  return from_arrays(a);
+}
+
 }  // namespace basin::test

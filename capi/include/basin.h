@@ -214,6 +214,9 @@ typedef struct basin_decimate_options {
   /* Since 0.2.0: no face ends with its centroid or an edge midpoint farther than this (diagonals) from the
      input surface while others can go (then the limit doubles); 0 = off, else [0.001, 1]. */
   double max_surface_distance; /* 0.01 */
+  /* Since 0.2.0: 1: with no collapse left above the target, remove separate parts that lie within
+     max_surface_distance of the rest, smallest first (the report's parts_removed); 0: stop short. */
+  int remove_parts; /* 1 */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */
@@ -245,6 +248,8 @@ typedef struct basin_decimate_report {
   /* Since 0.2.0: collapses refused because a face would end farther than max_surface_distance from the input
      (counted in refused_total too). */
   size_t refused_distance;
+  /* Since 0.2.0: separate parts removed to reach the target (remove_parts), and their faces. */
+  size_t parts_removed, part_faces_removed;
 } basin_decimate_report;
 
 /* The new mesh. All buffers come from the allocator given to basin_decimate and are released together by

@@ -181,6 +181,7 @@ const CField<basin_decimate_options> kDecimateFields[] = {
     BASIN_C_FIELD(basin_decimate_options, max_normal_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, max_drift_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, max_surface_distance),
+    BASIN_C_FIELD(basin_decimate_options, remove_parts),
     BASIN_C_FIELD(basin_decimate_options, min_quality),
     BASIN_C_FIELD(basin_decimate_options, threads),
 };
@@ -387,6 +388,8 @@ basin_decimate_report c_report(const basin::DecimateReport& r, size_t skipped) {
   c.boundary_deviation = r.boundary_deviation;
   c.regions_beyond_tolerance = r.regions_beyond_tolerance.size();
   c.refused_distance = r.refused.distance;
+  c.parts_removed = r.parts_removed;
+  c.part_faces_removed = r.part_faces_removed;
   return c;
 }
 

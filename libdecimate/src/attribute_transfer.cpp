@@ -810,6 +810,7 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
   if (attributes.empty()) return decimate(mesh, options);
   // The input stays as it is until the end: the transfer reads it, and so does a run again without hard edges.
   DecimateOptions o = options;
+  o.remove_parts = false;  // the last resort: after the hard edges, below
   const InputFaces faces = input_faces(mesh, attributes, options.threads);
   o.seam_edges = seams_with_given(mesh, attributes, faces, options, true);
   add_cost_values(mesh, attributes, o);
@@ -833,6 +834,18 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
         r.hard_edges_given_up = given_up;
         side = std::make_unique<InputSide>(mesh, attributes, faces, o.seam_edges);  // the sides of the seams kept
       }
+    }
+  }
+  // Still short: the same run again, removing separate parts where it stops (its collapses are the same).
+  if (stopped_short(r) && options.remove_parts) {
+    DecimateOptions p = o;
+    p.remove_parts = true;
+    Mesh again;
+    DecimateReport rp = decimate(mesh, again, p);
+    if (rp.parts_removed > 0) {
+      rp.hard_edges_given_up = r.hard_edges_given_up;
+      out = std::move(again);
+      r = std::move(rp);
     }
   }
   attributes = transfer_from(*side, out, r, options.threads);  // (the attributes fit: seams_with_given checked)
@@ -859,6 +872,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
   DecimateOptions o = options;
   InputFaces faces;
   if (attributed) {
+    o.remove_parts = false;  // the last resort: after the hard edges, below
     faces = input_faces(mesh, attributes, options.threads);
     o.seam_edges = seams_with_given(mesh, attributes, faces, options, true);
     add_cost_values(mesh, attributes, o);
@@ -913,6 +927,13 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
       run();
       for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
     }
+  }
+  // Still short: the chain again, removing separate parts at each level it cannot reach otherwise.
+  if (attributed && options.remove_parts && stopped_short(out.back().report)) {
+    const size_t given_up = out.back().report.hard_edges_given_up;
+    o.remove_parts = true;
+    run();
+    for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
   }
   return out;
 }

@@ -101,6 +101,17 @@ void CollapseMesh::collapse(int32_t gone, int32_t keep, const Vec3& p) {
   vertex_alive_[gone] = 0;
 }
 
+void CollapseMesh::remove_face(int32_t f) {
+  if (!face_alive_[f]) return;
+  face_alive_[f] = 0;
+  --live_faces_;
+  for (int k = 0; k < 3; ++k) {
+    const int32_t v = tri_[3 * f + k];
+    remove_from_list(v, f);
+    if (list_size_[v] == 0) vertex_alive_[v] = 0;
+  }
+}
+
 CollapseMesh::Snapshot CollapseMesh::take(const std::vector<int32_t>& face_label,
                                           const std::vector<int32_t>& vertex_label,
                                           const std::vector<uint8_t>& face_seam) const {

@@ -54,6 +54,7 @@ class CollapseMesh {
   size_t vertex_count() const { return pos_.size(); }
   size_t face_count() const { return face_alive_.size(); }  ///< live or not: face indices stay the input's
   size_t live_faces() const { return live_faces_; }
+  bool face_alive(int32_t f) const { return face_alive_[f] != 0; }
   bool vertex_alive(int32_t v) const { return vertex_alive_[v] != 0; }
   const Vec3& position(int32_t v) const { return pos_[v]; }
   /// The three corners of face f (of a dead face, the corners it had when it died).
@@ -100,6 +101,8 @@ class CollapseMesh {
 
   /// `gone` disappears into `keep`, which moves to p: the faces on the edge die, gone's others take keep.
   void collapse(int32_t gone, int32_t keep, const Vec3& p);
+  /// Live face f dies on its own (a whole separate part goes); a corner left with no face dies with it.
+  void remove_face(int32_t f);
 
   /// Writes the live part to `mesh` (survivors in input order), with what travels along into `r`
   /// (source_vertex, source_face, face_labels, vertex_labels, seam_edges: `face_seam` per input face, in this

@@ -22,6 +22,7 @@
 #include "collapse_mesh.hpp"
 #include "given_up.hpp"
 #include "legality.hpp"
+#include "separate_parts.hpp"
 
 namespace basin {
 
@@ -150,6 +151,23 @@ struct PassState {
   bool error_stopped = false;  ///< a candidate was dropped for exceeding the error bound
 };
 
+/// Where the collapses stopped above the target with none held back by max_error, separate parts go (the last
+/// resort, DecimateOptions::remove_parts); then the stop reason.
+void remove_parts_and_stop(Stages& s, const DecimateOptions& o, size_t target, DecimateReport& r,
+                           const PassState& state) {
+  if (s.mesh.live_faces() > target && !state.error_stopped && o.remove_parts && o.max_surface_distance > 0) {
+    const detail::PartsRemoved gone =
+        detail::remove_separate_parts(s.mesh, target, o.max_surface_distance * r.diagonal);
+    r.parts_removed += gone.parts;
+    r.part_faces_removed += gone.faces;
+  }
+  if (s.mesh.live_faces() <= target) {
+    r.stop = StopReason::kTargetReached;
+  } else {
+    r.stop = state.error_stopped ? StopReason::kErrorBound : StopReason::kNoLegalCollapse;
+  }
+}
+
 void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, double max_error,
                         DecimateReport& r, PassState& state) {
   CandidateList& candidates = s.candidates;
@@ -209,11 +227,7 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
   }
   state.pass = pass;
   state.error_stopped = error_stopped;
-  if (s.mesh.live_faces() <= target) {
-    r.stop = StopReason::kTargetReached;
-  } else {
-    r.stop = error_stopped ? StopReason::kErrorBound : StopReason::kNoLegalCollapse;
-  }
+  remove_parts_and_stop(s, o, target, r, state);
   if (o.progress && !o.progress(1.0)) throw Cancelled();
 }
 
@@ -224,7 +238,7 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
 DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptions& options,
                              detail::InputRecord* record = nullptr,
                              const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr,
-                             const LevelMesh* level_mesh = nullptr) {
+                             const LevelMesh* level_mesh = nullptr, bool parts_only = false) {
   const auto t0 = Clock::now();
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
@@ -326,7 +340,11 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
     }
   }
   const auto t1 = Clock::now();
-  collapse_in_passes(stages, options, r.target_faces, max_error, r, state);
+  if (parts_only) {
+    remove_parts_and_stop(stages, options, r.target_faces, r, state);
+  } else {
+    collapse_in_passes(stages, options, r.target_faces, max_error, r, state);
+  }
   r.seconds_collapse += seconds_since(t1);
   finish(output, r);  // (output may be mesh itself: the arrays hold all that is read of it)
   if (handed.valid()) handed.get();  // rethrows what a level's build or callback threw
@@ -426,6 +444,8 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
   r.max_error_relative = r.diagonal > 0 ? r.max_error / r.diagonal : 0;
   r.stop = next.stop;
   r.refused += next.refused;
+  r.parts_removed += next.parts_removed;
+  r.part_faces_removed += next.part_faces_removed;
   r.faces_after = next.faces_after;
   r.vertices_after = next.vertices_after;
   r.face_labels = next.face_labels;
@@ -456,10 +476,12 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
                                  detail::InputRecord* record, detail::Renamed& renamed) {
   const bool values = !options.corner_values.empty();
   std::vector<int32_t> tri = values ? to_arrays(input).triangles : std::vector<int32_t>{};
-  DecimateReport r = decimate_once(input, output, options, record);
+  // Separate parts go only after the steps (a last stage of their own).
+  DecimateOptions o = options;
+  o.remove_parts = false;
+  DecimateReport r = decimate_once(input, output, o, record);
   // Each later stage starts from the one before: output.
   Mesh& mesh = output;
-  DecimateOptions o = options;
   bool values_current = false;  // o.corner_values are the current mesh's
   o.target_faces = r.target_faces;
   o.progress = nullptr;
@@ -467,8 +489,10 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
     o.max_error = options.max_error_absolute ? options.max_error : options.max_error * r.diagonal;
     o.max_error_absolute = true;
   }
-  for (Relaxation step : {Relaxation::kCreases, Relaxation::kSmallRegions}) {
+  // The last step (kNone) keeps every constraint and removes separate parts.
+  for (Relaxation step : {Relaxation::kCreases, Relaxation::kSmallRegions, Relaxation::kNone}) {
     if (r.stop != StopReason::kNoLegalCollapse || r.faces_after <= r.target_faces) break;
+    if (step == Relaxation::kNone && !options.remove_parts) break;
     switch (step) {
       case Relaxation::kCreases: o.feature_angle_deg = 180; break;
       case Relaxation::kSmallRegions: {
@@ -479,7 +503,7 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
         detail::compose_renamed(renamed, merged);
         break;
       }
-      case Relaxation::kNone: break;
+      case Relaxation::kNone: o.remove_parts = true; break;
     }
     o.face_labels = r.face_labels;
     o.vertex_labels = r.vertex_labels;
@@ -493,10 +517,13 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
       values_current = true;
     }
     if (values) tri = to_arrays(mesh).triangles;
-    const DecimateReport next = decimate_once(mesh, mesh, o);
+    // (The last stage removes parts and collapses nothing: its collapses would be a fresh run's, with limits
+    // measured from this stage's mesh.)
+    const DecimateReport next = decimate_once(mesh, mesh, o, nullptr, nullptr, nullptr, nullptr,
+                                              step == Relaxation::kNone);
     if (values) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     append_stage(r, next);
-    r.relaxation = step;
+    if (step != Relaxation::kNone) r.relaxation = step;
   }
   return r;
 }

@@ -84,6 +84,10 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
           "No face may end farther than this fraction of the diagonal from the input surface while other "
           "collapses remain (then it doubles; 0: off)",
           "fraction of the diagonal", R::zero_or(0.001, 1)),
+      bool_row<&D::remove_parts>("remove_parts", "--remove-parts",
+                                 "With no collapse left above the target, remove separate parts lying within "
+                                 "--max-surface-distance of the rest, smallest first (--remove-parts=false: "
+                                 "stop short)"),
       real_row<&D::min_quality>(
           "min_quality", "--min-quality",
           "No collapse may make a face of lower quality (1: equilateral; 0 refuses only "

@@ -123,6 +123,8 @@ class Decimate(unittest.TestCase):
         self.assertGreater(report["seconds"], 0)
         self.assertIn("normal_flip", report["refused"])
         self.assertIn("distance", report["refused"])
+        self.assertEqual(report["parts_removed"], 0)  # one piece
+        self.assertEqual(report["part_faces_removed"], 0)
         for a in (V2, F2, L2, report["source_vertex"]):
             self.assertEqual(type(a.base).__name__, "PyCapsule")
 

@@ -54,6 +54,7 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
   j["max_error"] = r.max_error;
   j["max_error_relative"] = r.max_error_relative;
   j["stop"] = to_string(r.stop);
+  j["parts_removed"] = {{"parts", r.parts_removed}, {"faces", r.part_faces_removed}};
   if (!attributes.empty()) {
     json names = json::array();
     for (const AttributeChannel& c : attributes.channels) names.push_back(c.name);
@@ -91,6 +92,12 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
 /// A run that stopped above its target says so on stderr, with what pinned it when that is the kept mesh
 /// borders (a mesh of many open pieces, foliage cards, loose faces): `level` names a LOD level ("" for none).
 void warn_short(const std::string& input, const DecimateReport& r, const DecimateOptions& o, const std::string& level) {
+  if (r.parts_removed > 0) {
+    std::cerr << "basin: " << input << ": warning: " << level << "removed " << r.parts_removed
+              << " separate parts (" << r.part_faces_removed
+              << " faces) lying within --max-surface-distance of the rest, to reach the target "
+                 "(--remove-parts=false keeps them)\n";
+  }
   if (r.faces_after <= r.target_faces) return;
   std::cerr << "basin: " << input << ": warning: " << level << "stopped at " << r.faces_after
             << " faces for a target of " << r.target_faces << " (" << to_string(r.stop) << ")";
@@ -124,7 +131,8 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
                       {"faces", r.faces_after},
                       {"vertices", r.vertices_after},
                       {"max_error_relative", r.max_error_relative},
-                      {"stop", to_string(r.stop)}});
+                      {"stop", to_string(r.stop)},
+                      {"parts_removed", {{"parts", r.parts_removed}, {"faces", r.part_faces_removed}}}});
     }
     j["lods"] = list;
     j["timings_s"]["lods"] = seconds;

@@ -134,6 +134,14 @@ struct DecimateOptions {
   /// corpus table and the textured assets (bench/README.md, Quality on the corpus, the run of the surface
   /// distance limit).
   double max_surface_distance = 0.01;
+  /// When no collapse is legal above the target, remove whole separate parts (connected pieces of the mesh),
+  /// smallest bounding box first, until the target is reached: only a part of which every corner, edge
+  /// midpoint and centroid lies within max_surface_distance of what remains (a panel on a wall, a window in
+  /// a facade, a bolt on a plate), never a part standing on its own, and never the largest. A scene of many
+  /// small pieces, which edge collapses cannot reduce, then reaches its target while its shape stays within
+  /// the limit. It is the last thing given up: under preserve after the relaxation steps, with attributes
+  /// after the hard edges. Off with max_surface_distance 0. DecimateReport::parts_removed says what went.
+  bool remove_parts = true;
   /// No collapse may create a face of quality below this, quality = 4 sqrt(3) area / (sum of squared edge
   /// lengths), 1 for an equilateral triangle; in [0, 1). 0 refuses only zero-area faces.
   double min_quality = 0.0;
@@ -217,6 +225,8 @@ struct DecimateReport {
   /// With attributes (basin/attribute_transfer.hpp): hard normal edges no longer kept as seams, because the
   /// run could not reach its target with them (0: every seam kept).
   size_t hard_edges_given_up = 0;
+  /// Separate parts removed to reach the target (DecimateOptions::remove_parts), and their faces then.
+  size_t parts_removed = 0, part_faces_removed = 0;
   double seconds_setup = 0, seconds_collapse = 0, seconds_output = 0;
   double seconds() const { return seconds_setup + seconds_collapse + seconds_output; }
 };
