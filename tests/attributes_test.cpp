@@ -265,6 +265,25 @@ TEST(Attributes, AFlatShadedMeshStaysFlatShaded) {
   }
 }
 
+// With attributes, separate parts go too, after the hard edges (there are none here), and the attributes
+// follow the faces that stay.
+TEST(Attributes, SeparatePartsGoWithTheirAttributes) {
+  Mesh m = test::tiled_sheet(50);
+  CornerAttributes a;
+  a.add_channel("NORMAL", AttributeKind::kNormal, 3);
+  a.values = {0.0f, 0.0f, 1.0f};
+  a.corners.assign(3 * m.n_faces(), 0);
+  DecimateOptions o;
+  o.target_faces = 50;
+  o.keep_borders = false;
+  const DecimateReport r = decimate(m, a, o);
+  EXPECT_EQ(r.stop, StopReason::kTargetReached);
+  EXPECT_LE(m.n_faces(), 50u);
+  EXPECT_GT(r.parts_removed, 0u);
+  ASSERT_EQ(a.corners.size(), 3 * m.n_faces());
+  for (int32_t w : a.corners) EXPECT_NEAR(a.wedge(w)[2], 1.0f, 1e-5);
+}
+
 // A thin plate's two sides joined round one edge: a sheet over a bumpy height field folded back on itself at
 // x = 1 (a half round a thousandth thick), open at x = 0. Its normals are smooth, turning round the fold, and
 // its texture is one chart, u = x / 2 above and 1 - x / 2 below, so no seam parts the two sides.

@@ -745,6 +745,34 @@ bool stopped_short(const DecimateReport& r) {
   return r.stop == StopReason::kNoLegalCollapse && r.faces_after > r.target_faces;
 }
 
+/// Whether `mesh` is in two pieces or more (faces joined by no vertex): only then can a run remove parts.
+bool in_pieces(const Mesh& mesh) {
+  std::vector<int32_t> parent(mesh.n_vertices());
+  for (size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int32_t>(v);
+  auto find = [&parent](int32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (auto f : mesh.faces()) {
+    int32_t first = -1;
+    for (auto v : mesh.fv_range(f)) {
+      if (first < 0) {
+        first = find(v.idx());
+        continue;
+      }
+      const int32_t r = find(v.idx());
+      if (r != first) parent[std::max(r, first)] = std::min(r, first), first = std::min(r, first);
+    }
+  }
+  int32_t root = -1;
+  for (auto f : mesh.faces()) {
+    const int32_t r = find(mesh.fv_range(f).begin()->idx());
+    if (root < 0) root = r;
+    if (r != root) return true;
+  }
+  return false;
+}
+
 /// Whether `without` (the same run with the texture seams alone) is worth the hard edges it gives up: it
 /// reaches the target too and its largest error is under half of `with`'s.
 bool hard_edges_cost_the_shape(const DecimateReport& with, const DecimateReport& without) {
@@ -837,7 +865,7 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
     }
   }
   // Still short: the same run again, removing separate parts where it stops (its collapses are the same).
-  if (stopped_short(r) && options.remove_parts) {
+  if (stopped_short(r) && options.remove_parts && in_pieces(out)) {
     DecimateOptions p = o;
     p.remove_parts = true;
     Mesh again;
@@ -929,7 +957,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     }
   }
   // Still short: the chain again, removing separate parts at each level it cannot reach otherwise.
-  if (attributed && options.remove_parts && stopped_short(out.back().report)) {
+  if (attributed && options.remove_parts && stopped_short(out.back().report) && in_pieces(out.back().mesh)) {
     const size_t given_up = out.back().report.hard_edges_given_up;
     o.remove_parts = true;
     run();
