@@ -337,6 +337,52 @@ TEST(Decimate, SurfaceDistanceLimitGivesWayWhenNothingElseCollapses) {
   EXPECT_GT(r.refused.distance, 0u);
 }
 
+// A fang on a gently curved sheet: one triangle of the grid replaced by a thin three-sided spike. Each face of
+// the spike holds two of its three base corners, so the quadrics see collapsing the tip into a base corner as
+// almost free, and the surface distance limit, which holds the new faces near the input, does not see the
+// spike go either: the tip must stay within the limit of the faces that would replace it.
+TEST(Decimate, SurfaceDistanceLimitKeepsASpikesTip) {
+  MeshArrays a;
+  const int n = 16;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const double x = i / double(n), y = j / double(n);
+      a.positions.insert(a.positions.end(), {x, y, 0.05 * std::sin(3 * x) * std::cos(2 * y)});
+    }
+  }
+  const int32_t tip = (n + 1) * (n + 1);
+  Vec3 tip_at;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int32_t v = j * (n + 1) + i;
+      if (i == n / 2 && j == n / 2) {
+        const double cx = (3 * i + 2.0) / (3.0 * n), cy = (3 * j + 1.0) / (3.0 * n);  // the centroid
+        tip_at = Vec3(cx, cy, 0.2);
+        a.positions.insert(a.positions.end(), {cx, cy, 0.2});
+        a.triangles.insert(a.triangles.end(), {v, v + 1, tip, v + 1, v + n + 2, tip, v + n + 2, v, tip});
+      } else {
+        a.triangles.insert(a.triangles.end(), {v, v + 1, v + n + 2});
+      }
+      a.triangles.insert(a.triangles.end(), {v, v + n + 2, v + n + 1});
+    }
+  }
+  const Mesh input = from_arrays(a);
+  for (const double limit : {0.01, 0.0}) {
+    Mesh m = input;
+    DecimateOptions o;
+    o.ratio = 0.1;
+    o.max_surface_distance = limit;
+    decimate(m, o);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (auto v : m.vertices()) nearest = std::min(nearest, (m.point(v) - tip_at).norm());
+    if (limit > 0) {
+      EXPECT_LT(nearest, 0.01 * bbox_diagonal(input)) << "the fang's tip went";
+    } else {
+      EXPECT_GT(nearest, 0.1) << "without the limit the tip goes (or the test no longer shows the rule)";
+    }
+  }
+}
+
 // With no collapse left above the target, the parts lying on the rest go (the tiles on the sheet), smallest
 // first, until the target; the square on its own and the sheet stay.
 TEST(Decimate, SeparatePartsOnTheRestGoWhereNothingElseCanCollapse) {

@@ -81,8 +81,8 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
           "degrees", R::above(0, 180)),
       real_row<&D::max_surface_distance>(
           "max_surface_distance", "--max-surface-distance",
-          "No face may end farther than this fraction of the diagonal from the input surface while other "
-          "collapses remain (then it doubles; 0: off)",
+          "No face may end farther than this fraction of the diagonal from the input surface, nor a vertex "
+          "that goes from the faces that replace it, while other collapses remain (then it doubles; 0: off)",
           "fraction of the diagonal", R::zero_or(0.001, 1)),
       bool_row<&D::remove_parts>("remove_parts", "--remove-parts",
                                  "With no collapse left above the target, remove separate parts lying within "

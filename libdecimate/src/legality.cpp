@@ -1,6 +1,8 @@
 // Legality of a collapse: the link condition, the curve rule, then the geometry of every face that moves.
 #include "legality.hpp"
 
+#include "basin/internal/bvh.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -250,7 +252,34 @@ Verdict Legality::check(int32_t a, int32_t b, Move move, const Vec3& free_point)
   for (int32_t f : far_candidates_) {
     if (far_from_input(f, moved, p, moved2, p)) return Verdict::kDistance;
   }
+  // And the other way round: the surface a vertex that goes stood for must stay within the limit of the new
+  // faces. The quadrics miss a spike's tip, whose planes all pass through its base: collapsed into the base
+  // it costs almost nothing and takes the spike. Where the vertex was farther than the limit from the
+  // survivor's new place, its place is tested against the faces around the survivor.
+  if (max_distance_ > 0) {
+    for (const int32_t v : {moved, moved2}) {
+      if (v < 0) continue;
+      const Vec3& x = mesh_.position(v);
+      if (sub(x, p).sqrnorm() > max_distance_sq_ && !near_new_faces(x, a, b, moved, moved2, p)) {
+        return Verdict::kDistance;
+      }
+    }
+  }
   return Verdict::kOk;
+}
+
+bool Legality::near_new_faces(const Vec3& x, int32_t a, int32_t b, int32_t moved, int32_t moved2,
+                              const Vec3& p) const {
+  for (const int32_t v : {a, b}) {
+    for (int32_t f : mesh_.faces(v)) {
+      if (mesh_.has_vertex(f, a) && mesh_.has_vertex(f, b)) continue;  // on the edge: it dies
+      const int32_t* t = mesh_.corners(f);
+      Vec3 q[3];
+      for (int k = 0; k < 3; ++k) q[k] = t[k] == moved || t[k] == moved2 ? p : mesh_.position(t[k]);
+      if (sub(closest_point_on_triangle(x, q[0], q[1], q[2]), x).sqrnorm() <= max_distance_sq_) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace basin::detail

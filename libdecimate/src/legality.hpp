@@ -54,6 +54,9 @@ class Legality {
   /// Whether face f, moved as for check_face, has its centroid or an edge midpoint farther than the limit
   /// from the input surface.
   bool far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t moved2, const Vec3& p2);
+  /// Whether x lies within the distance limit of a face around edge (a, b) after its collapse (the faces of a
+  /// and b but those on the edge, `moved` and `moved2` at p).
+  bool near_new_faces(const Vec3& x, int32_t a, int32_t b, int32_t moved, int32_t moved2, const Vec3& p) const;
   uint32_t next_epoch();
 
   const CollapseMesh& mesh_;

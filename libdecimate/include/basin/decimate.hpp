@@ -130,7 +130,10 @@ struct DecimateOptions {
   /// end inside or outside the part with every corner on its surface. Once no collapse is legal under the
   /// limit it doubles (again at each such stop, off past the diagonal), so like the drift limit it shapes the
   /// order of the collapses and never the face count reached. Points within the limit of a corner are not
-  /// looked up, so on a mesh whose faces stay small it costs no query. The default, 1%, was chosen on the
+  /// looked up, so on a mesh whose faces stay small it costs no query. The other way round, a vertex that goes
+  /// must lie within the limit of the faces around the survivor after the collapse (the quadrics miss a
+  /// spike's tip, whose planes all pass through its base); tested only where it was farther than the limit
+  /// from the survivor's new place, against those few faces. The default, 1%, was chosen on the
   /// corpus table and the textured assets (bench/README.md, Quality on the corpus, the run of the surface
   /// distance limit).
   double max_surface_distance = 0.01;
