@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "basin/error.hpp"
+#include "basin/internal/disjoint_sets.hpp"
 #include "basin/internal/threads.hpp"
 
 namespace basin {
@@ -747,26 +748,14 @@ bool stopped_short(const DecimateReport& r) {
 
 /// Whether `mesh` is in two pieces or more (faces joined by no vertex): only then can a run remove parts.
 bool in_pieces(const Mesh& mesh) {
-  std::vector<int32_t> parent(mesh.n_vertices());
-  for (size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int32_t>(v);
-  auto find = [&parent](int32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  detail::DisjointSets sets(mesh.n_vertices());
   for (auto f : mesh.faces()) {
-    int32_t first = -1;
-    for (auto v : mesh.fv_range(f)) {
-      if (first < 0) {
-        first = find(v.idx());
-        continue;
-      }
-      const int32_t r = find(v.idx());
-      if (r != first) parent[std::max(r, first)] = std::min(r, first), first = std::min(r, first);
-    }
+    const int32_t first = mesh.fv_range(f).begin()->idx();
+    for (auto v : mesh.fv_range(f)) sets.join(first, v.idx());
   }
   int32_t root = -1;
   for (auto f : mesh.faces()) {
-    const int32_t r = find(mesh.fv_range(f).begin()->idx());
+    const int32_t r = sets.find(mesh.fv_range(f).begin()->idx());
     if (root < 0) root = r;
     if (r != root) return true;
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "basin/error.hpp"
+#include "basin/internal/disjoint_sets.hpp"
 
 namespace basin {
 
@@ -121,26 +122,20 @@ constexpr uint32_t kMinFeatureEdges = 4;
 /// peer 1.040 against 1.024). Returns whether any sharp edge is left.
 bool drop_short_features(const Mesh& mesh, std::vector<uint8_t>& sharp) {
   const size_t nv = mesh.n_vertices();
-  std::vector<int32_t> parent(nv);
-  for (size_t i = 0; i < nv; ++i) parent[i] = static_cast<int32_t>(i);
-  auto find = [&parent](int32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  detail::DisjointSets sets(nv);
   for (auto e : mesh.edges()) {
     if (!sharp[e.idx()]) continue;
     const auto h = mesh.halfedge_handle(e, 0);
-    const int32_t a = find(mesh.from_vertex_handle(h).idx()), b = find(mesh.to_vertex_handle(h).idx());
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    sets.join(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx());
   }
   std::vector<uint32_t> edges(nv, 0);  // per set (its root): sharp edges
   for (auto e : mesh.edges()) {
-    if (sharp[e.idx()]) ++edges[find(mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx())];
+    if (sharp[e.idx()]) ++edges[sets.find(mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx())];
   }
   bool any = false;
   for (auto e : mesh.edges()) {
     if (!sharp[e.idx()]) continue;
-    if (edges[find(mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx())] < kMinFeatureEdges) {
+    if (edges[sets.find(mesh.from_vertex_handle(mesh.halfedge_handle(e, 0)).idx())] < kMinFeatureEdges) {
       sharp[e.idx()] = 0;
     } else {
       any = true;

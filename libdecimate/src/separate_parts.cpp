@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "basin/internal/bvh.hpp"
+#include "basin/internal/disjoint_sets.hpp"
 
 namespace basin::detail {
 
@@ -19,19 +20,12 @@ struct Part {
 /// The live faces of `mesh` grouped into parts: faces that share a vertex are in one part.
 std::vector<Part> parts_of(const CollapseMesh& mesh, std::vector<int32_t>& part_of_face) {
   const size_t nv = mesh.vertex_count(), nf = mesh.face_count();
-  std::vector<int32_t> parent(nv);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&parent](int32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  DisjointSets sets(nv);
   for (size_t f = 0; f < nf; ++f) {
     if (!mesh.face_alive(static_cast<int32_t>(f))) continue;
     const int32_t* t = mesh.corners(static_cast<int32_t>(f));
-    for (int k = 1; k < 3; ++k) {
-      const int32_t a = find(t[0]), b = find(t[k]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    sets.join(t[0], t[1]);
+    sets.join(t[0], t[2]);
   }
   std::vector<int32_t> index(nv, -1);
   std::vector<Part> parts;
@@ -40,7 +34,7 @@ std::vector<Part> parts_of(const CollapseMesh& mesh, std::vector<int32_t>& part_
   for (size_t f = 0; f < nf; ++f) {
     if (!mesh.face_alive(static_cast<int32_t>(f))) continue;
     const int32_t* t = mesh.corners(static_cast<int32_t>(f));
-    const int32_t root = find(t[0]);
+    const int32_t root = sets.find(t[0]);
     if (index[root] < 0) {
       index[root] = static_cast<int32_t>(parts.size());
       parts.emplace_back();

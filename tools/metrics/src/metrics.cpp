@@ -303,48 +303,48 @@ AttributeError attribute_error(const Mesh& reference, const CornerAttributes& ra
 #pragma omp parallel
 #endif
   {
-  std::vector<int32_t> seen, queue;
+    std::vector<int32_t> seen, queue;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1024)
 #endif
-  for (long i = 0; i < n; ++i) {
-    const Vec3& p = samples.points[i];
-    Vec3 t[3];
-    double w[3], a[4], b[4];
-    corners_of(other, samples.faces[i], t);
-    barycentric(p, t[0], t[1], t[2], w);
-    value_at(other, oa, oc, samples.faces[i], w, a);
-    const detail::ClosestPoint c = bvh.closest(p);
-    // The sample stands for the input around its closest point as far as its own distance from it: where
-    // that reaches over a seam (the closest point on the seam itself, or a seam moved by no more than the
-    // output's error there), both sides' values are the input's, and the difference is to the nearest.
-    auto difference_at = [&](int32_t f, const Vec3& q) {
-      corners_of(reference, f, t);
-      barycentric(q, t[0], t[1], t[2], w);
-      value_at(reference, ra, rc, f, w, b);
-      double d2 = 0;
-      for (int k = 0; k < rc.width; ++k) d2 += (a[k] - b[k]) * (a[k] - b[k]);
-      return std::sqrt(d2);
-    };
-    double best = difference_at(c.index, c.point);
-    const double reach = 2 * c.distance * (1 + 1e-9) + 1e-12 * (1 + p.norm());
-    seen.clear();
-    queue.clear();
-    queue.push_back(c.index);
-    seen.push_back(c.index);
-    for (size_t qi = 0; qi < queue.size() && best > 0 && queue.size() < kMaxFaces; ++qi) {
-      for (auto g : reference.ff_range(Mesh::FaceHandle(queue[qi]))) {
-        if (std::find(seen.begin(), seen.end(), g.idx()) != seen.end()) continue;
-        seen.push_back(g.idx());
-        corners_of(reference, g.idx(), t);
-        const Vec3 q = detail::closest_point_on_triangle(p, t[0], t[1], t[2]);
-        if ((q - p).norm() > reach) continue;
-        best = std::min(best, difference_at(g.idx(), q));
-        queue.push_back(g.idx());
+    for (long i = 0; i < n; ++i) {
+      const Vec3& p = samples.points[i];
+      Vec3 t[3];
+      double w[3], a[4], b[4];
+      corners_of(other, samples.faces[i], t);
+      barycentric(p, t[0], t[1], t[2], w);
+      value_at(other, oa, oc, samples.faces[i], w, a);
+      const detail::ClosestPoint c = bvh.closest(p);
+      // The sample stands for the input around its closest point as far as its own distance from it: where
+      // that reaches over a seam (the closest point on the seam itself, or a seam moved by no more than the
+      // output's error there), both sides' values are the input's, and the difference is to the nearest.
+      auto difference_at = [&](int32_t f, const Vec3& q) {
+        corners_of(reference, f, t);
+        barycentric(q, t[0], t[1], t[2], w);
+        value_at(reference, ra, rc, f, w, b);
+        double d2 = 0;
+        for (int k = 0; k < rc.width; ++k) d2 += (a[k] - b[k]) * (a[k] - b[k]);
+        return std::sqrt(d2);
+      };
+      double best = difference_at(c.index, c.point);
+      const double reach = 2 * c.distance * (1 + 1e-9) + 1e-12 * (1 + p.norm());
+      seen.clear();
+      queue.clear();
+      queue.push_back(c.index);
+      seen.push_back(c.index);
+      for (size_t qi = 0; qi < queue.size() && best > 0 && queue.size() < kMaxFaces; ++qi) {
+        for (auto g : reference.ff_range(Mesh::FaceHandle(queue[qi]))) {
+          if (std::find(seen.begin(), seen.end(), g.idx()) != seen.end()) continue;
+          seen.push_back(g.idx());
+          corners_of(reference, g.idx(), t);
+          const Vec3 q = detail::closest_point_on_triangle(p, t[0], t[1], t[2]);
+          if ((q - p).norm() > reach) continue;
+          best = std::min(best, difference_at(g.idx(), q));
+          queue.push_back(g.idx());
+        }
       }
+      diff[i] = best;
     }
-    diff[i] = best;
-  }
   }
   AttributeError e;
   e.samples = diff.size();
