@@ -340,7 +340,10 @@ TEST(Decimate, SurfaceDistanceLimitGivesWayWhenNothingElseCollapses) {
 // A fang on a gently curved sheet: one triangle of the grid replaced by a thin three-sided spike. Each face of
 // the spike holds two of its three base corners, so the quadrics see collapsing the tip into a base corner as
 // almost free, and the surface distance limit, which holds the new faces near the input, does not see the
-// spike go either: the tip must stay within the limit of the faces that would replace it.
+// spike go either: the tip must stay within the limit of the faces that would replace it. The kept border
+// stops the run short of its target (51 faces; a sheet with 64 border vertices kept), so the limit doubles
+// until it is off: the tip stands 0.4 high, 28% of the diagonal, beyond the limit up to 32%. (At 0.2 high it
+// went once the limit passed 16%, or not, by the collapse order.)
 TEST(Decimate, SurfaceDistanceLimitKeepsASpikesTip) {
   MeshArrays a;
   const int n = 16;
@@ -357,8 +360,8 @@ TEST(Decimate, SurfaceDistanceLimitKeepsASpikesTip) {
       const int32_t v = j * (n + 1) + i;
       if (i == n / 2 && j == n / 2) {
         const double cx = (3 * i + 2.0) / (3.0 * n), cy = (3 * j + 1.0) / (3.0 * n);  // the centroid
-        tip_at = Vec3(cx, cy, 0.2);
-        a.positions.insert(a.positions.end(), {cx, cy, 0.2});
+        tip_at = Vec3(cx, cy, 0.4);
+        a.positions.insert(a.positions.end(), {cx, cy, 0.4});
         a.triangles.insert(a.triangles.end(), {v, v + 1, tip, v + 1, v + n + 2, tip, v + n + 2, v, tip});
       } else {
         a.triangles.insert(a.triangles.end(), {v, v + 1, v + n + 2});
@@ -848,6 +851,29 @@ TEST(Decimate, CadPartCreasesSurviveAtTenPercent) {
   const double k = crease_kept(s.mesh, 0.1, &faces);
   std::printf("cad part (%zu faces) preserve at 10%%: %.0f faces, crease kept %.5f\n", s.mesh.n_faces(), faces, k);
   EXPECT_GE(k, 1.0 - 1e-9);
+}
+
+// Collapses inside a flat face cost nothing, so a budget goes to the curved parts first: at 10% of a CAD
+// part (flat faces, a hole, fillets) the output keeps next to no vertex inside a flat face. Before the tie-break
+// of flat collapses (short edges first) was made small beside any real error, it grew with the edges' length
+// and outweighed the curved parts' small errors: half the output's vertices stayed inside flat faces, and the
+// hole and fillets paid with several times the Hausdorff error (bench/README.md, the length bias).
+TEST(Decimate, FlatFacesGiveTheirVerticesToTheCurvedParts) {
+  const Mesh in = make_cad_part(shape_options(48, true, true)).mesh;
+  Mesh m = in;
+  DecimateOptions o;
+  o.ratio = 0.1;
+  decimate(m, o);
+  m.update_face_normals();
+  size_t flat = 0;
+  for (auto v : m.vertices()) {
+    const Vec3 n0 = m.normal(*m.vf_begin(v));
+    bool coplanar = true;
+    for (auto f : m.vf_range(v)) coplanar = coplanar && dot(m.normal(f), n0) > std::cos(0.01 * M_PI / 180);
+    flat += coplanar;
+  }
+  std::printf("cad part at 10%%: %zu of %zu vertices inside a flat face\n", flat, m.n_vertices());
+  EXPECT_LT(flat, m.n_vertices() / 20);
 }
 
 TEST(Decimate, FandiskCreasesSurviveAtThreePercent) {

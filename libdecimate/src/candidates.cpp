@@ -13,7 +13,15 @@ namespace basin::detail {
 
 namespace {
 
-constexpr double kLengthBias = 1e-6;
+/// The tie-break of collapses that cost nothing (inside a flat face), per squared edge length: short edges go
+/// first there. It must stay below any error that moves the surface, since on a face of edge length L it costs
+/// as much as a deviation of sqrt(kLengthBias) L. At 1e-6 (a thousandth of the edge) the flat faces of a finely
+/// tessellated CAD part outranked its hole and fillets at 10%, which kept half the output's vertices inside
+/// flat faces and gave several times OpenMesh's Hausdorff error; at 1e-10 (a hundred-thousandth) the budget
+/// goes to the curved parts. Chosen on the corpus table (bench/README.md, the length bias): 1e-8 was in
+/// between, and fandisk's order at 1e-8 happened to cut a crease (0.68% of the diagonal); from 3e-9 down to
+/// 1e-12 fandisk's output is the same.
+constexpr double kLengthBias = 1e-10;
 /// Below this many vertices to cost, one thread does it (starting threads would cost more than it saves).
 constexpr size_t kParallelMinVertices = 4096;
 /// The same for the setup's loops over faces or vertices (normals, quadric sums), a fraction of a microsecond
