@@ -223,6 +223,64 @@ TEST(Constraints, AZigzagBoundaryTurnsOnlyAtItsOutlinesCorner) {
   EXPECT_LT((corners[0] - Vec3(0.5, 0.5, 0)).norm(), 2.0 / n);
 }
 
+// A strip along a polyline that turns by `turn` degrees at its middle vertex, the polyline a texture seam (or a
+// region boundary): the middle vertex is a seam corner only past seam_corner_angle_deg (80), and a region
+// boundary's corner past corner_angle_deg (60).
+TEST(Constraints, ASeamTurningLessThanARightAngleMovesAlongItself) {
+  auto strip = [](double turn_deg, std::vector<uint8_t>* seam_bits, std::vector<int32_t>* labels) {
+    const int k = 7, mid = 3;  // polyline points c0..c6, the turn at c3
+    const double t = turn_deg * M_PI / 180;
+    MeshArrays a;
+    std::vector<Vec3> c(k);
+    for (int i = 0; i < k; ++i) {
+      const double s = i - mid;
+      c[i] = s <= 0 ? Vec3(s, 0, 0) : Vec3(s * std::cos(t), s * std::sin(t), 0);
+    }
+    for (int i = 0; i < k; ++i) {  // per point: left, centre, right, offset along the bisector's normal
+      const Vec3 d = i == 0 ? c[1] - c[0] : i == k - 1 ? c[k - 1] - c[k - 2] : (c[i + 1] - c[i - 1]);
+      const Vec3 n = Vec3(-d[1], d[0], 0) / d.norm();
+      for (const Vec3& p : {c[i] + 0.5 * n, c[i], c[i] - 0.5 * n}) a.positions.insert(a.positions.end(), {p[0], p[1], p[2]});
+    }
+    for (int i = 0; i + 1 < k; ++i) {
+      for (int side = 0; side < 2; ++side) {
+        const int32_t p = 3 * i + side, q = p + 1, p2 = p + 3, q2 = q + 3;
+        a.triangles.insert(a.triangles.end(), {p, q, q2, p, q2, p2});
+      }
+    }
+    const Mesh m = from_arrays(a);
+    for (auto f : m.faces()) {
+      std::vector<int> v;
+      for (auto x : m.fv_range(f)) v.push_back(x.idx());
+      uint8_t bits = 0;
+      for (int e = 0; e < 3; ++e) {
+        const int x = v[e], y = v[(e + 1) % 3];
+        if (x % 3 == 1 && y % 3 == 1) bits |= uint8_t(1u << e);  // both on the polyline: the seam
+      }
+      if (seam_bits) seam_bits->push_back(bits);
+      Vec3 centre(0, 0, 0);
+      for (int x : v) centre += m.point(Mesh::VertexHandle(x)) / 3.0;
+      int side = 0;
+      for (int x : v) side += x % 3 == 0 ? 1 : x % 3 == 2 ? -1 : 0;
+      if (labels) labels->push_back(side > 0 ? 1 : 0);
+    }
+    return m;
+  };
+  const int32_t mid = 3 * 3 + 1;
+  for (const double turn : {0.0, 70.0, 90.0}) {
+    ConstraintOptions seams;
+    seams.keep_borders = false;
+    const Mesh m = strip(turn, &seams.seam_edges, nullptr);
+    const VertexKind k = classify(m, seams).vertex_kind[mid];
+    EXPECT_EQ(k, turn > 80 ? VertexKind::kCorner : VertexKind::kBoundary) << "a seam turning " << turn;
+    ConstraintOptions regions;
+    regions.policy = BoundaryPolicy::kPreserve;
+    regions.keep_borders = false;
+    const Mesh r = strip(turn, nullptr, &regions.face_labels);
+    EXPECT_EQ(classify(r, regions).vertex_kind[mid], turn > 60 ? VertexKind::kCorner : VertexKind::kBoundary)
+        << "a region boundary turning " << turn;
+  }
+}
+
 TEST(Constraints, KeptBordersAreLockedAndFreedBordersMoveAlongThem) {
   const Mesh m = square_with_centre();
   ConstraintOptions o;

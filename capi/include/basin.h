@@ -217,6 +217,8 @@ typedef struct basin_decimate_options {
   /* Since 0.2.0: 1: with no collapse left above the target, remove separate parts that lie within
      max_surface_distance of the rest, smallest first (the report's parts_removed); 0: stop short. */
   int remove_parts; /* 1 */
+  /* Since 0.2.0: corner_angle_deg for a vertex on seams only (no region boundary or crease), [0, 180]. */
+  double seam_corner_angle_deg; /* 80 */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */

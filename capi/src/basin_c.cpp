@@ -182,6 +182,7 @@ const CField<basin_decimate_options> kDecimateFields[] = {
     BASIN_C_FIELD(basin_decimate_options, max_drift_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, max_surface_distance),
     BASIN_C_FIELD(basin_decimate_options, remove_parts),
+    BASIN_C_FIELD(basin_decimate_options, seam_corner_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, min_quality),
     BASIN_C_FIELD(basin_decimate_options, threads),
 };

@@ -87,8 +87,8 @@ Vec3 along_curve(const Mesh& mesh, const std::vector<std::array<int32_t, 2>>& al
 /// and turns there more than at its two neighbours: a region boundary follows mesh edges, and on an irregular
 /// triangulation it zigzags by 60 degrees and more from vertex to vertex where the curve itself runs straight.
 /// The neighbours' turns are read before any vertex changes kind.
-void mark_turning_corners(const Mesh& mesh, const std::vector<std::array<int32_t, 2>>& along, double cos_corner,
-                          std::vector<VertexKind>& kind) {
+void mark_turning_corners(const Mesh& mesh, const std::vector<std::array<int32_t, 2>>& along,
+                          const std::vector<double>& cos_corner, std::vector<VertexKind>& kind) {
   const size_t nv = along.size();
   std::vector<double> turn(nv, 2.0);  // cosine of the turn; 2: not a boundary vertex
   for (size_t i = 0; i < nv; ++i) {
@@ -101,7 +101,7 @@ void mark_turning_corners(const Mesh& mesh, const std::vector<std::array<int32_t
     turn[i] = la > 0 && lb > 0 ? (a | b) / (la * lb) : 1.0;
   }
   for (size_t i = 0; i < nv; ++i) {
-    if (kind[i] != VertexKind::kBoundary || !(turn[i] < cos_corner)) continue;
+    if (kind[i] != VertexKind::kBoundary || !(turn[i] < cos_corner[i])) continue;
     const double t0 = turn[static_cast<size_t>(along[i][0])], t1 = turn[static_cast<size_t>(along[i][1])];
     // Sharper than both neighbours (ties go to the smaller index, so a symmetric corner keeps one vertex).
     const bool beats0 = turn[i] < t0 || (turn[i] == t0 && static_cast<int32_t>(i) < along[i][0]);
@@ -236,12 +236,13 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
 
   // Seams (any policy): curves like the feature edges, but never dropped as short or relaxed away.
   bool seams = false;
+  std::vector<uint8_t> seam, feature;  // per edge; feature: the sharp edges before the seams joined them
   if (!o.seam_edges.empty()) {
     if (o.seam_edges.size() != nf) {
       throw OptionError("seam edges: " + std::to_string(o.seam_edges.size()) + " face masks for " +
                         std::to_string(nf) + " faces");
     }
-    std::vector<uint8_t> seam(mesh.n_edges(), 0);
+    seam.assign(mesh.n_edges(), 0);
     for (auto f : mesh.faces()) {
       const uint8_t bits = o.seam_edges[f.idx()];
       if (!bits) continue;
@@ -255,8 +256,9 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     if (seams) {
       c.face_seam = face_bits(mesh, seam);
       if (sharp.empty()) {
-        sharp = std::move(seam);
+        sharp = seam;
       } else {
+        feature = sharp;
         for (size_t e = 0; e < sharp.size(); ++e) sharp[e] |= seam[e];
       }
     }
@@ -265,6 +267,11 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   const bool curves = face_policy || seams;
 
   const double cos_corner = std::cos(o.corner_angle_deg * 3.14159265358979323846 / 180.0);
+  // Per vertex, the turn beyond which it is a corner: seam_corner_angle_deg where every curve edge at it is a
+  // seam and nothing else (no region boundary, no crease), corner_angle_deg elsewhere.
+  std::vector<double> cos_turn;
+  if (seams) cos_turn.assign(nv, cos_corner);
+  const double cos_seam_corner = std::cos(o.seam_corner_angle_deg * 3.14159265358979323846 / 180.0);
   c.vertex_kind.assign(nv, VertexKind::kInterior);
   std::vector<int32_t> labels;
   // Per boundary vertex, its two neighbours along the curve (for the turn over a span, below).
@@ -299,16 +306,18 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     }
     int boundary_edges = 0;
     int32_t ends[2] = {-1, -1};
+    bool seam_only = seams;
     for (auto h : mesh.voh_range(v)) {
       const auto e = mesh.edge_handle(h);
-      if (!mesh.is_boundary(e) &&
-          ((face_policy &&
-            c.face_label[mesh.face_handle(h).idx()] != c.face_label[mesh.opposite_face_handle(h).idx()]) ||
-           (!sharp.empty() && sharp[e.idx()]))) {
+      const bool parts = face_policy && c.face_label[mesh.face_handle(h).idx()] !=
+                                            c.face_label[mesh.opposite_face_handle(h).idx()];
+      if (!mesh.is_boundary(e) && (parts || (!sharp.empty() && sharp[e.idx()]))) {
         if (boundary_edges < 2) ends[boundary_edges] = mesh.to_vertex_handle(h).idx();
         ++boundary_edges;
+        seam_only = seam_only && !parts && seam[e.idx()] && (feature.empty() || !feature[e.idx()]);
       }
     }
+    if (seam_only) cos_turn[v.idx()] = cos_seam_corner;
     // One curve passes through: at most two labels, two curve edges (region boundary or feature), off the mesh
     // border. Anything else (three regions, a curve touching itself or ending, a curve meeting the border) is a
     // corner.
@@ -321,7 +330,10 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       }
     }
   }
-  if (!along.empty()) mark_turning_corners(mesh, along, cos_corner, c.vertex_kind);
+  if (!along.empty()) {
+    if (cos_turn.empty()) cos_turn.assign(nv, cos_corner);
+    mark_turning_corners(mesh, along, cos_turn, c.vertex_kind);
+  }
   if (!o.keep_borders) {
     for (auto v : mesh.vertices()) {
       if (c.vertex_kind[v.idx()] != VertexKind::kBorder) continue;

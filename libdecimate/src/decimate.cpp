@@ -274,6 +274,7 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   co.vertex_labels = options.vertex_labels;
   co.keep_borders = options.keep_borders;
   co.corner_angle_deg = options.corner_angle_deg;
+  co.seam_corner_angle_deg = options.seam_corner_angle_deg;
   co.feature_angle_deg = options.feature_angle_deg;
   co.seam_edges = options.seam_edges;
   co.edge_rules = false;

@@ -67,6 +67,10 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
           "corner_angle_deg", "--corner-angle",
           "A curve vertex where its curve turns more than this (degrees) never moves", "degrees",
           R::closed(0, 180)),
+      real_row<&D::seam_corner_angle_deg>(
+          "seam_corner_angle_deg", "--seam-corner-angle",
+          "The same for a vertex on texture or normal seams only (no region boundary or crease there)",
+          "degrees", R::closed(0, 180)),
       real_row<&D::feature_angle_deg>(
           "feature_angle_deg", "--preserve-feature-angle",
           "Under preserve, edges sharper than this (degrees) are kept like region boundaries (180: off)",

@@ -62,6 +62,8 @@ struct ConstraintOptions {
   /// preserve a region boundary's turn is measured over three curve edges each way, and only where it turns
   /// more than at its two neighbours: a boundary that follows mesh edges zigzags on an irregular triangulation.
   double corner_angle_deg = 60.0;
+  /// The same for a vertex whose curve edges are seams and nothing else (no region boundary, no crease).
+  double seam_corner_angle_deg = 80.0;
   /// Under preserve: an edge whose two faces' normals differ by more than this (degrees) is a constraint curve
   /// like a region boundary (a crease the labels may miss, or one that ends inside a region); 180 turns it off.
   double feature_angle_deg = 60.0;

@@ -112,6 +112,12 @@ struct DecimateOptions {
   double curve_tolerance = 0.001;
   /// A curve vertex where its curve turns more than this (degrees) never moves (see ConstraintOptions).
   double corner_angle_deg = 60.0;
+  /// The same for a vertex whose curve edges are seams and nothing else (no region boundary, no crease). A
+  /// seam that follows the edges of a coarse smooth mesh zigzags (turns of 60-80 degrees), and as corners its
+  /// vertices held the surface back: fuze.obj at 10% had 1.59x the positions-only run's Hausdorff error,
+  /// 1.40x at 80. A right angle (a box's chart corner) stays a corner with 10 degrees to spare. Chosen on the
+  /// textured assets (bench/README.md, Textured assets, the seam corners); [0, 180].
+  double seam_corner_angle_deg = 80.0;
   /// With `preserve`: an edge whose faces' normals differ by more than this (degrees) is a constraint curve too,
   /// kept like a region boundary (its vertices move only along it, its ends and junctions never), so creases the
   /// labels miss or that end inside a region survive; in [0, 180], 180 turns it off. Ignored by other policies.
