@@ -890,6 +890,34 @@ double crease_kept(const Mesh& in, double ratio, double* faces_out = nullptr) {
   return kept(creases_of(in), mesh_edge_segments(m), bbox_diagonal(in), 0.001);
 }
 
+// A cylinder's rims are circles, creases between its caps and side: reduced until a rim has few vertices,
+// `preserve` keeps as much of them within 0.1% of the diagonal as the unconstrained run and about its
+// Hausdorff error. Before a crease edge's two ends could go to the quadric's minimiser together, a rim vertex
+// only moved into its neighbour and every chord lay inside the circle: at 1% (146 faces) preserve kept 0.69 of
+// the rims (plain 0.89) with 2.1x plain's Hausdorff error; now 0.97 with 0.61x.
+TEST(Decimate, CurvedCreasesUnderPreserveStraddleTheirCurveAsPlainDoes) {
+  const Mesh in = make_cylinder(shape_options(16, false)).mesh;
+  Mesh plain = in;
+  DecimateOptions o;
+  o.ratio = 0.01;
+  decimate(plain, o);
+  const double k_plain = kept(creases_of(in), mesh_edge_segments(plain), bbox_diagonal(in), 0.001);
+  double faces = 0;
+  const double k_preserve = crease_kept(in, o.ratio, &faces);
+  SampleOptions so;
+  so.samples = 50000;
+  const Segmentation seg = segment(in);
+  Mesh m = in;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.face_labels = merge_smooth_boundaries(in, seg.face_labels);
+  decimate(m, o);
+  const double h_plain = mesh_distance(in, plain, so).hausdorff, h = mesh_distance(in, m, so).hausdorff;
+  std::printf("cylinder at 1%% (%.0f faces): crease kept %.4f (plain %.4f), Hausdorff %.5f (plain %.5f)\n", faces,
+              k_preserve, k_plain, h, h_plain);
+  EXPECT_GE(k_preserve, k_plain - 0.02);
+  EXPECT_LE(h, 1.25 * h_plain);
+}
+
 // Issue 3 asks every sample on edges sharper than 60 degrees to stay within 0.1% of the diagonal of an output edge
 // at 10%, and 96% of them on fandisk at 3%. The decimator's own feature edges (DecimateOptions::feature_angle_deg)
 // keep creases the labels miss; the crease merge keeps region boundaries off smooth surface, where they cost the

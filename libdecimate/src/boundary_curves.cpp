@@ -3,6 +3,8 @@
 #include "boundary_curves.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <utility>
 
 namespace basin::detail {
 
@@ -13,6 +15,17 @@ uint64_t segment_key(int32_t u, int32_t v) {
 }
 
 }  // namespace
+
+BoundaryCurves::BoundaryCurves(const CollapseMesh& mesh, Constraints constraints)
+    : mesh_(mesh), c_(std::move(constraints)) {
+  // Only a crease edge's ends move off their input places (can_merge_along).
+  if (c_.face_feature.empty() ||
+      std::find(c_.vertex_kind.begin(), c_.vertex_kind.end(), VertexKind::kBoundary) == c_.vertex_kind.end()) {
+    return;
+  }
+  input_.resize(mesh.vertex_count());
+  for (size_t v = 0; v < input_.size(); ++v) input_[v] = mesh.position(static_cast<int32_t>(v));
+}
 
 int32_t BoundaryCurves::other_curve_neighbour(int32_t v, int32_t w, EdgeKind ek) const {
   for (int32_t f : mesh_.faces(v)) {
@@ -31,18 +44,51 @@ const std::vector<int32_t>* BoundaryCurves::removed_between(int32_t u, int32_t v
 }
 
 // Exactly the largest distance of the input vertices between x and w to the chord w-x (x: v's other curve
-// neighbour). Curve vertices never move, so the input curve there is the polyline through them, and a point's
-// distance to a segment is convex along a straight piece of that polyline, largest at its vertices.
+// neighbour). The input curve there is the polyline through their input positions, and a point's distance to a
+// segment is convex along a straight piece of that polyline, largest at its vertices.
 double BoundaryCurves::chord_deviation(int32_t v, int32_t w, int32_t x) const {
   if (x < 0) return 0;
   const Vec3 &pw = mesh_.position(w), &px = mesh_.position(x);
-  double dev = segment_distance(mesh_.position(v), pw, px);
+  double dev = segment_distance(input_position(v), pw, px);
   for (const int32_t u : {x, w}) {
     if (const auto* r = removed_between(v, u)) {
-      for (int32_t p : *r) dev = std::max(dev, segment_distance(mesh_.position(p), pw, px));
+      for (int32_t p : *r) dev = std::max(dev, segment_distance(input_position(p), pw, px));
     }
   }
   return dev;
+}
+
+double BoundaryCurves::free_deviation(int32_t a, int32_t b, const Vec3& p, EdgeKind ek) const {
+  const int32_t x = other_curve_neighbour(a, b, ek), y = other_curve_neighbour(b, a, ek);
+  if (x < 0 || y < 0 || x == y) return std::numeric_limits<double>::infinity();
+  const Vec3 &px = mesh_.position(x), &py = mesh_.position(y);
+  auto dist = [&](const Vec3& q) { return std::min(segment_distance(q, px, p), segment_distance(q, p, py)); };
+  double dev = std::max(dist(input_position(a)), dist(input_position(b)));
+  for (const auto& [u, v] : {std::pair{x, a}, std::pair{a, b}, std::pair{b, y}}) {
+    if (const auto* r = removed_between(u, v)) {
+      for (int32_t q : *r) dev = std::max(dev, dist(input_position(q)));
+    }
+  }
+  return dev;
+}
+
+void BoundaryCurves::record_free_curve_collapse(int32_t gone, int32_t keep, int32_t x, int32_t y,
+                                                const Vec3& p) {
+  std::vector<int32_t> all{keep, gone};
+  for (const auto& [u, v] : {std::pair{x, keep}, std::pair{keep, gone}, std::pair{gone, y}}) {
+    const auto it = removed_.find(segment_key(u, v));
+    if (it == removed_.end()) continue;
+    all.insert(all.end(), it->second.begin(), it->second.end());
+    removed_.erase(it);
+  }
+  const Vec3 &px = mesh_.position(x), &py = mesh_.position(y);
+  std::vector<int32_t> first, second;
+  for (const int32_t q : all) {
+    const Vec3& at = input_position(q);
+    (segment_distance(at, px, p) <= segment_distance(at, p, py) ? first : second).push_back(q);
+  }
+  if (!first.empty()) removed_[segment_key(x, keep)] = std::move(first);
+  if (!second.empty()) removed_[segment_key(keep, y)] = std::move(second);
 }
 
 void BoundaryCurves::record_curve_collapse(int32_t v, int32_t w, int32_t x) {

@@ -23,8 +23,7 @@ inline double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 
 class BoundaryCurves {
  public:
-  BoundaryCurves(const CollapseMesh& mesh, Constraints constraints)
-      : mesh_(mesh), c_(std::move(constraints)) {}
+  BoundaryCurves(const CollapseMesh& mesh, Constraints constraints);
 
   const Constraints& constraints() const { return c_; }
   VertexKind kind(int32_t v) const { return c_.vertex_kind[v]; }
@@ -82,6 +81,22 @@ class BoundaryCurves {
   }
   /// v moved into w along the curve x - v - w: the new segment x-w stands for all the input vertices between.
   void record_curve_collapse(int32_t v, int32_t w, int32_t x);
+
+  /// Whether the two ends of a crease edge may both move to a new point on its collapse (free_deviation
+  /// measures it): both kBoundary, the edge a feature edge (sharper than feature_angle_deg) and not a seam. On
+  /// a crease the two sides' planes hold the quadric's minimiser to the crease; a region boundary on smooth
+  /// surface, or a seam, has only its constraint planes and would slide off its course.
+  bool can_merge_along(int32_t a, int32_t b, EdgeKind ek) const {
+    return !input_.empty() && ek == EdgeKind::kBoundary && c_.vertex_kind[a] == VertexKind::kBoundary &&
+           c_.vertex_kind[b] == VertexKind::kBoundary && is_feature_edge(a, b) && !is_seam_edge(a, b);
+  }
+  /// The largest distance of the input curve between a's and b's other curve neighbours (x - a - b - y) to
+  /// the two segments x-p, p-y that replace it when a and b both go to p; infinity where the curve is a loop of
+  /// three or has no such neighbours.
+  double free_deviation(int32_t a, int32_t b, const Vec3& p, EdgeKind ek) const;
+  /// a and b went to p along the curve x - a - b - y, b gone, a kept: the segments x-a and a-y stand for the
+  /// input curve vertices between, each for those nearer to it.
+  void record_free_curve_collapse(int32_t gone, int32_t keep, int32_t x, int32_t y, const Vec3& p);
   /// Before `gone` collapses into `keep`: each dying face's two merging edges pass their feature and seam bits
   /// on.
   void merge_features(int32_t gone, int32_t keep);
@@ -93,8 +108,13 @@ class BoundaryCurves {
   void merge_bits(std::vector<uint8_t>& bits, int32_t gone, int32_t keep);
   void set_bit_across(std::vector<uint8_t>& bits, int32_t u, int32_t v, int32_t not_f, bool on);
 
+  /// A curve vertex's input position: where the input curve passes (the ends of a crease edge that went to
+  /// a new point together have left it).
+  const Vec3& input_position(int32_t v) const { return input_.empty() ? mesh_.position(v) : input_[v]; }
+
   const CollapseMesh& mesh_;
   Constraints c_;
+  std::vector<Vec3> input_;  ///< every vertex's input position; empty without crease vertices (nothing moves)
   /// Per curve segment (segment_key of its ends): the input curve vertices collapsed away between its ends.
   std::unordered_map<uint64_t, std::vector<int32_t>> removed_;
 };

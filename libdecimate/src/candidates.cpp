@@ -243,7 +243,14 @@ void CollapseCosts::build_curvature() {
 // Out of line: placements() runs for every candidate, this only for moves along a curve, and inlined here it
 // made the common path slower (bench/README.md, Textured assets).
 double CollapseCosts::weighted_curve_deviation(int32_t moving, int32_t target, EdgeKind ek) const {
-  const double raw = curves_.curve_deviation(moving, target, ek);
+  return weighed(curves_.curve_deviation(moving, target, ek), moving, target);
+}
+
+double CollapseCosts::weighted_free_deviation(int32_t a, int32_t b, const Vec3& p, EdgeKind ek) const {
+  return weighed(curves_.free_deviation(a, b, p, ek), a, b);
+}
+
+double CollapseCosts::weighed(double raw, int32_t moving, int32_t target) const {
   // A label boundary's deviation within the tolerance counts as it is; beyond, with its weight.
   const double weight = curves_.is_feature_edge(moving, target) ? o_.crease_weight
                         : curves_.is_seam_edge(moving, target)  ? o_.seam_weight
@@ -324,6 +331,23 @@ int CollapseCosts::place(int32_t a, int32_t b, CollapseOption* out, EdgeKind* ki
   }
   if (can_move(ka, kb, ek)) add_curve_move(Move::kAToB, a, b);
   if (can_move(kb, ka, ek)) add_curve_move(Move::kBToA, b, a);
+  // The two ends of a crease edge may both go to the quadric's minimiser (the two sides' planes hold it to the
+  // crease), so that a curved crease's chords straddle it as an unconstrained run's do instead of all lying
+  // inside; the crease's deviation, from every input vertex it replaces, joins the error.
+  if (!kValues && o_.placement == Placement::kOptimal && o_.curve_weight > 0 && curves_.can_merge_along(a, b, ek)) {
+    Vec3 c;
+    if (q.minimiser(c) && (c - mid).sqrnorm() <= (pa - pb).sqrnorm()) {
+      const double dev = weighted_free_deviation(a, b, c, ek);
+      if (std::isfinite(dev)) {
+        add(Move::kFree, c);
+        CollapseOption& opt = out[n - 1];
+        if (dev * dev > opt.error) {
+          opt.error = dev * dev;
+          opt.cost = ((opt.error + opt.attribute_error) * curve_factor + bias) * scale;
+        }
+      }
+    }
+  }
   if (free) {
     if (minimiser) add(Move::kFree, p);
     add(Move::kFree, mid);

@@ -61,6 +61,8 @@ class CollapseCosts {
   __attribute__((noinline))
 #endif
   double weighted_curve_deviation(int32_t moving, int32_t target, EdgeKind ek) const;
+  /// The same for a and b both going to p along their curve (BoundaryCurves::free_deviation).
+  double weighted_free_deviation(int32_t a, int32_t b, const Vec3& p, EdgeKind ek) const;
 
   /// `gone` collapses into `keep`: keep's quadric takes gone's planes, its curvature the larger.
   void merge(int32_t gone, int32_t keep) {
@@ -96,6 +98,8 @@ class CollapseCosts {
   void build_value_quadrics(const std::vector<double>& area2);
   template <bool kValues>
   int place(int32_t a, int32_t b, CollapseOption* out, EdgeKind* kind_out, bool all) const;
+  /// A raw curve deviation weighed by the kind of curve edge (moving, target) and the curve tolerance.
+  double weighed(double raw, int32_t moving, int32_t target) const;
   /// The value quadric of a and b together, its best value eliminated: the 3D quadric `out` in coordinates
   /// from values_origin_. Returns false where neither holds one.
   bool value_quadric(int32_t a, int32_t b, Quadric& out) const;

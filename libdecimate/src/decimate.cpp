@@ -124,6 +124,14 @@ void collapse(Stages& s, const Candidate& cand, const CollapseOption& chosen, Ed
               const DecimateOptions& o) {
   // kFree keeps a (the smaller index) and moves it; the half-edge moves keep the target where it is.
   if (chosen.move == Move::kFree) {
+    if (ek != EdgeKind::kInner) {
+      // Both ends of a curve edge to one point: the curve's neighbours on either side get new segments.
+      const int32_t x = s.curves.other_curve_neighbour(cand.a, cand.b, ek);
+      const int32_t y = s.curves.other_curve_neighbour(cand.b, cand.a, ek);
+      s.curves.record_free_curve_collapse(cand.b, cand.a, x, y, chosen.point);
+      s.candidates.touch(x, pass);
+      s.candidates.touch(y, pass);
+    }
     collapse_into(s, cand.b, cand.a, chosen.point);
     s.candidates.touch(cand.a, pass);
     return;

@@ -121,6 +121,10 @@ struct DecimateOptions {
   /// With `preserve`: an edge whose faces' normals differ by more than this (degrees) is a constraint curve too,
   /// kept like a region boundary (its vertices move only along it, its ends and junctions never), so creases the
   /// labels miss or that end inside a region survive; in [0, 180], 180 turns it off. Ignored by other policies.
+  /// With optimal placement the two ends of such an edge may also go together to the point the quadrics put on
+  /// the crease, its deviation from the input crease part of the error, so a curved crease's chords straddle
+  /// it as an unconstrained run's do (a region boundary on smooth surface, or a seam, moves only into a
+  /// neighbour).
   double feature_angle_deg = 60.0;
   double max_normal_angle_deg = 60.0;  ///< no face normal may turn more than this in one collapse; (0, 180]
   /// No face may end further than this (degrees) from its input orientation, in (0, 180]; once no collapse is
