@@ -309,9 +309,10 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     bool seam_only = seams;
     for (auto h : mesh.voh_range(v)) {
       const auto e = mesh.edge_handle(h);
+      if (mesh.is_boundary(e)) continue;  // a mesh border edge: no face across it
       const bool parts = face_policy && c.face_label[mesh.face_handle(h).idx()] !=
                                             c.face_label[mesh.opposite_face_handle(h).idx()];
-      if (!mesh.is_boundary(e) && (parts || (!sharp.empty() && sharp[e.idx()]))) {
+      if (parts || (!sharp.empty() && sharp[e.idx()])) {
         if (boundary_edges < 2) ends[boundary_edges] = mesh.to_vertex_handle(h).idx();
         ++boundary_edges;
         seam_only = seam_only && !parts && seam[e.idx()] && (feature.empty() || !feature[e.idx()]);
