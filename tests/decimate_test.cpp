@@ -239,7 +239,9 @@ TEST(Constraints, ASeamTurningLessThanARightAngleMovesAlongItself) {
     for (int i = 0; i < k; ++i) {  // per point: left, centre, right, offset along the bisector's normal
       const Vec3 d = i == 0 ? c[1] - c[0] : i == k - 1 ? c[k - 1] - c[k - 2] : (c[i + 1] - c[i - 1]);
       const Vec3 n = Vec3(-d[1], d[0], 0) / d.norm();
-      for (const Vec3& p : {c[i] + 0.5 * n, c[i], c[i] - 0.5 * n}) a.positions.insert(a.positions.end(), {p[0], p[1], p[2]});
+      for (const Vec3& p : {c[i] + 0.5 * n, c[i], c[i] - 0.5 * n}) {
+        a.positions.insert(a.positions.end(), {p[0], p[1], p[2]});
+      }
     }
     for (int i = 0; i + 1 < k; ++i) {
       for (int side = 0; side < 2; ++side) {
@@ -912,8 +914,8 @@ TEST(Decimate, CurvedCreasesUnderPreserveStraddleTheirCurveAsPlainDoes) {
   o.face_labels = merge_smooth_boundaries(in, seg.face_labels);
   decimate(m, o);
   const double h_plain = mesh_distance(in, plain, so).hausdorff, h = mesh_distance(in, m, so).hausdorff;
-  std::printf("cylinder at 1%% (%.0f faces): crease kept %.4f (plain %.4f), Hausdorff %.5f (plain %.5f)\n", faces,
-              k_preserve, k_plain, h, h_plain);
+  std::printf("cylinder at 1%% (%.0f faces): crease kept %.4f (plain %.4f), Hausdorff %.5f (plain %.5f)\n",
+              faces, k_preserve, k_plain, h, h_plain);
   EXPECT_GE(k_preserve, k_plain - 0.02);
   EXPECT_LE(h, 1.25 * h_plain);
 }

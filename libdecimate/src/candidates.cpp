@@ -334,7 +334,8 @@ int CollapseCosts::place(int32_t a, int32_t b, CollapseOption* out, EdgeKind* ki
   // The two ends of a crease edge may both go to the quadric's minimiser (the two sides' planes hold it to the
   // crease), so that a curved crease's chords straddle it as an unconstrained run's do instead of all lying
   // inside; the crease's deviation, from every input vertex it replaces, joins the error.
-  if (!kValues && o_.placement == Placement::kOptimal && o_.curve_weight > 0 && curves_.can_merge_along(a, b, ek)) {
+  if (!kValues && o_.placement == Placement::kOptimal && o_.curve_weight > 0 &&
+      curves_.can_merge_along(a, b, ek)) {
     Vec3 c;
     if (q.minimiser(c) && (c - mid).sqrnorm() <= (pa - pb).sqrnorm()) {
       const double dev = weighted_free_deviation(a, b, c, ek);

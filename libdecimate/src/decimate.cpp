@@ -128,9 +128,11 @@ void collapse(Stages& s, const Candidate& cand, const CollapseOption& chosen, Ed
       // Both ends of a curve edge to one point: the curve's neighbours on either side get new segments.
       const int32_t x = s.curves.other_curve_neighbour(cand.a, cand.b, ek);
       const int32_t y = s.curves.other_curve_neighbour(cand.b, cand.a, ek);
-      s.curves.record_free_curve_collapse(cand.b, cand.a, x, y, chosen.point);
-      s.candidates.touch(x, pass);
-      s.candidates.touch(y, pass);
+      if (x >= 0 && y >= 0) {  // placements() offers the move only then
+        s.curves.record_free_curve_collapse(cand.b, cand.a, x, y, chosen.point);
+        s.candidates.touch(x, pass);
+        s.candidates.touch(y, pass);
+      }
     }
     collapse_into(s, cand.b, cand.a, chosen.point);
     s.candidates.touch(cand.a, pass);
