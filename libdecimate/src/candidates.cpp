@@ -294,15 +294,18 @@ int CollapseCosts::place(int32_t a, int32_t b, CollapseOption* out, EdgeKind* ki
   };
   // Along a curve the surface error alone is a mean over the faces around the vertex; the curve's own
   // deviation (how far the input curve ends from the new chord) is what keeps borders and boundaries true.
-  auto add_curve_move = [&](Move m, int32_t moving, int32_t target) {
-    add(m, mesh_.position(target));
-    if (ek == EdgeKind::kInner || o_.curve_weight <= 0) return;
-    const double dev = weighted_curve_deviation(moving, target, ek);
+  // The curve's own deviation, where larger, is the error of the option added last.
+  auto raise_to = [&](double dev) {
     CollapseOption& opt = out[n - 1];
     if (dev * dev > opt.error) {
       opt.error = dev * dev;
       opt.cost = ((opt.error + opt.attribute_error) * curve_factor + bias) * scale;
     }
+  };
+  auto add_curve_move = [&](Move m, int32_t moving, int32_t target) {
+    add(m, mesh_.position(target));
+    if (ek == EdgeKind::kInner || o_.curve_weight <= 0) return;
+    raise_to(weighted_curve_deviation(moving, target, ek));
   };
   const bool free = o_.placement == Placement::kOptimal && can_merge_freely(ka, kb, ek);
   Vec3 p;
@@ -341,11 +344,7 @@ int CollapseCosts::place(int32_t a, int32_t b, CollapseOption* out, EdgeKind* ki
       const double dev = weighted_free_deviation(a, b, c, ek);
       if (std::isfinite(dev)) {
         add(Move::kFree, c);
-        CollapseOption& opt = out[n - 1];
-        if (dev * dev > opt.error) {
-          opt.error = dev * dev;
-          opt.cost = ((opt.error + opt.attribute_error) * curve_factor + bias) * scale;
-        }
+        raise_to(dev);
       }
     }
   }

@@ -236,7 +236,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
 
   // Seams (any policy): curves like the feature edges, but never dropped as short or relaxed away.
   bool seams = false;
-  std::vector<uint8_t> seam, feature;  // per edge; feature: the sharp edges before the seams joined them
+  std::vector<uint8_t> seam;  // per edge; once joined to the sharp edges, the seams that are not creases
   if (!o.seam_edges.empty()) {
     if (o.seam_edges.size() != nf) {
       throw OptionError("seam edges: " + std::to_string(o.seam_edges.size()) + " face masks for " +
@@ -258,8 +258,10 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       if (sharp.empty()) {
         sharp = seam;
       } else {
-        feature = sharp;
-        for (size_t e = 0; e < sharp.size(); ++e) sharp[e] |= seam[e];
+        for (size_t e = 0; e < sharp.size(); ++e) {
+          if (sharp[e]) seam[e] = 0;
+          sharp[e] |= seam[e];
+        }
       }
     }
   }
@@ -267,16 +269,15 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   const bool curves = face_policy || seams;
 
   const double cos_corner = std::cos(o.corner_angle_deg * 3.14159265358979323846 / 180.0);
-  // Per vertex, the turn beyond which it is a corner: seam_corner_angle_deg where every curve edge at it is a
-  // seam and nothing else (no region boundary, no crease), corner_angle_deg elsewhere.
-  std::vector<double> cos_turn;
-  if (seams) cos_turn.assign(nv, cos_corner);
   const double cos_seam_corner = std::cos(o.seam_corner_angle_deg * 3.14159265358979323846 / 180.0);
   c.vertex_kind.assign(nv, VertexKind::kInterior);
   std::vector<int32_t> labels;
   // Per boundary vertex, its two neighbours along the curve (for the turn over a span, below).
   std::vector<std::array<int32_t, 2>> along;
   if ((face_policy && o.policy == BoundaryPolicy::kPreserve) || seams) along.assign(nv, {-1, -1});
+  // Per vertex, the turn beyond which it is a corner: seam_corner_angle_deg where every curve edge at it is a
+  // seam and nothing else (no region boundary, no crease), corner_angle_deg elsewhere.
+  std::vector<double> cos_turn(along.empty() ? 0 : nv, cos_corner);
   for (auto v : mesh.vertices()) {
     VertexKind& kind = c.vertex_kind[v.idx()];
     const Fan fan = fan_of(mesh, v);
@@ -315,7 +316,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       if (parts || (!sharp.empty() && sharp[e.idx()])) {
         if (boundary_edges < 2) ends[boundary_edges] = mesh.to_vertex_handle(h).idx();
         ++boundary_edges;
-        seam_only = seam_only && !parts && seam[e.idx()] && (feature.empty() || !feature[e.idx()]);
+        seam_only = seam_only && !parts && seam[e.idx()];
       }
     }
     if (seam_only) cos_turn[v.idx()] = cos_seam_corner;
@@ -331,10 +332,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       }
     }
   }
-  if (!along.empty()) {
-    if (cos_turn.empty()) cos_turn.assign(nv, cos_corner);
-    mark_turning_corners(mesh, along, cos_turn, c.vertex_kind);
-  }
+  if (!along.empty()) mark_turning_corners(mesh, along, cos_turn, c.vertex_kind);
   if (!o.keep_borders) {
     for (auto v : mesh.vertices()) {
       if (c.vertex_kind[v.idx()] != VertexKind::kBorder) continue;
