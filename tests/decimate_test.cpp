@@ -920,6 +920,34 @@ TEST(Decimate, CurvedCreasesUnderPreserveStraddleTheirCurveAsPlainDoes) {
   EXPECT_LE(h, 1.25 * h_plain);
 }
 
+// Issue 14: the constraints must not starve the surface. On a CAD part whose creases and small regions cannot
+// all be held at the target, preserve's first stage used to go on until no legal collapse was left, moving
+// crease vertices along their creases however far that took the surface (featuretype's chamfers folded into
+// their corners: 1.84x plain's Hausdorff error at 10%; the box enclosure 1.73x) before the creases gave way.
+// It now stops at the error a plain probe needs for the target, and the relaxed steps go on from there.
+TEST(Decimate, PreserveGivesWayBeforeItCostsTheSurfaceMoreThanAPlainRun) {
+  for (const char* name : {"featuretype.off", "cad/box.STL"}) {
+    BASIN_REQUIRE_SHARED_MESH(path, name);
+    const Mesh in = load_mesh(path).mesh;
+    DecimateOptions o;
+    o.ratio = 0.1;
+    Mesh plain = in;
+    decimate(plain, o);
+    Mesh m = in;
+    o.policy = BoundaryPolicy::kPreserve;
+    o.face_labels = merge_smooth_boundaries(in, segment(in).face_labels);
+    const DecimateReport r = decimate(m, o);
+    SampleOptions so;
+    so.samples = 50000;
+    const double h_plain = mesh_distance(in, plain, so).hausdorff, h = mesh_distance(in, m, so).hausdorff;
+    std::printf("%s at 10%%: preserve %zu faces (target %zu, relaxation: %s), Hausdorff %.5f, plain %.5f\n", name,
+                r.faces_after, r.target_faces, to_string(r.relaxation), h, h_plain);
+    EXPECT_NE(r.relaxation, Relaxation::kNone) << name;  // the case this guards: the first stage stops short
+    EXPECT_LE(r.faces_after, r.target_faces + 2) << name;
+    EXPECT_LE(h, 1.4 * h_plain) << name;
+  }
+}
+
 // Issue 3 asks every sample on edges sharper than 60 degrees to stay within 0.1% of the diagonal of an output edge
 // at 10%, and 96% of them on fandisk at 3%. The decimator's own feature edges (DecimateOptions::feature_angle_deg)
 // keep creases the labels miss; the crease merge keeps region boundaries off smooth surface, where they cost the

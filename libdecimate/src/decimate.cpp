@@ -478,7 +478,8 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
 // longer count as curves; then regions under 1% of the area merge into a neighbour. A
 // region of 1% or more stays one patch with the same neighbours: where only those boundaries are left, the
 // run stops short (the fine cube ends as the 12-triangle cube). Each step starts from the output of the one
-// before (its quadrics from that mesh). lock keeps its strict meaning and its early stop.
+// before (its quadrics from that mesh), the first two only up to the error a plain probe needs for the target
+// (below). lock keeps its strict meaning and its early stop.
 //
 /// decimate() under preserve, its relaxation steps included, without the measures of what it gave up:
 /// `record`, if given, gets the input's corners and boundaries, and `renamed` what the steps merged (composed
@@ -490,28 +491,70 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
   // Separate parts go only after the steps (a last stage of their own).
   DecimateOptions o = options;
   o.remove_parts = false;
+  const bool creases = o.feature_angle_deg < 180;
+  // With creases the first stage may have to run again from the input (below): where output is the input,
+  // its flat arrays are kept (a third of a mesh copy's time), to rebuild it from if need be.
+  const bool aliased = &input == &output;
+  const MeshArrays input_arrays = creases && aliased ? to_arrays(input) : MeshArrays{};
   DecimateReport r = decimate_once(input, output, o, record);
-  // Each later stage starts from the one before: output.
-  Mesh& mesh = output;
-  bool values_current = false;  // o.corner_values are the current mesh's
   o.target_faces = r.target_faces;
   o.progress = nullptr;
   if (!std::isinf(o.max_error)) {
     o.max_error = options.max_error_absolute ? options.max_error : options.max_error * r.diagonal;
     o.max_error_absolute = true;
   }
+  // A first stage that stops short has spent its last collapses on what its curves left: crease vertices
+  // moved along their creases however far that took the surface (a chamfer's edge into its corner), small
+  // regions' boundaries simplified past their shape, where an unconstrained run takes the same faces for a
+  // fraction of that error. A plain probe from the input says what error the target costs; the first stage
+  // runs again up to that error, and so does the creases' step after it, so that the constraints give way
+  // before they cost the surface more than the probe did. The small regions' step has no bound.
+  double bound = std::numeric_limits<double>::infinity();
+  bool probe_bounded = false;  // the last stage ran up to the probe's error, below the options' bound
+  std::unique_ptr<const Mesh> rebuilt;
+  const bool first_short = r.stop == StopReason::kNoLegalCollapse && r.faces_after > r.target_faces;
+  if (creases && first_short && aliased) {
+    BuildReport built;
+    rebuilt = std::make_unique<const Mesh>(from_arrays(input_arrays, &built));
+    if (built.faces_added != built.faces_in) rebuilt.reset();  // (OpenMesh refused an order it took before)
+  }
+  const Mesh* start = aliased ? rebuilt.get() : &input;
+  if (creases && first_short && start) {
+    DecimateOptions po = o;
+    po.policy = BoundaryPolicy::kNone;
+    Mesh probe;
+    const double probe_error = decimate_once(*start, probe, po).max_error;
+    if (probe_error < r.max_error) {
+      bound = std::min(o.max_error, probe_error);
+      DecimateOptions bo = o;
+      bo.max_error = bound;
+      bo.max_error_absolute = true;
+      if (record) *record = detail::InputRecord{};
+      r = decimate_once(*start, output, bo, record);
+      probe_bounded = bound < o.max_error;
+    }
+  }
+  rebuilt.reset();
+  // Each later stage starts from the one before: output.
+  Mesh& mesh = output;
+  bool values_current = false;  // o.corner_values are the current mesh's
   // The last step (kNone) keeps every constraint and removes separate parts.
   for (Relaxation step : {Relaxation::kCreases, Relaxation::kSmallRegions, Relaxation::kNone}) {
-    if (r.stop != StopReason::kNoLegalCollapse || r.faces_after <= r.target_faces) break;
+    // A stage the probe's bound stopped goes on as one that found no legal collapse.
+    const bool stopped_short =
+        r.stop == StopReason::kNoLegalCollapse || (r.stop == StopReason::kErrorBound && probe_bounded);
+    if (!stopped_short || r.faces_after <= r.target_faces) break;
     if (step == Relaxation::kNone && !options.remove_parts) break;
     switch (step) {
       case Relaxation::kCreases: o.feature_angle_deg = 180; break;
       case Relaxation::kSmallRegions: {
-        if (r.face_labels.empty()) continue;
-        detail::Renamed merged;
-        r.face_labels = merge_small_regions(mesh, r.face_labels, 0.01, r.regions_merged, merged);
-        if (r.regions_merged == 0) continue;
-        detail::compose_renamed(renamed, merged);
+        if (!r.face_labels.empty()) {
+          detail::Renamed merged;
+          r.face_labels = merge_small_regions(mesh, r.face_labels, 0.01, r.regions_merged, merged);
+          if (r.regions_merged > 0) detail::compose_renamed(renamed, merged);
+        }
+        // With no region to merge, a creases' step the probe stopped goes on without the bound.
+        if (r.regions_merged == 0 && !probe_bounded) continue;
         break;
       }
       case Relaxation::kNone: o.remove_parts = true; break;
@@ -530,11 +573,19 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
     if (values) tri = to_arrays(mesh).triangles;
     // (The last stage removes parts and collapses nothing: its collapses would be a fresh run's, with limits
     // measured from this stage's mesh.)
-    const DecimateReport next = decimate_once(mesh, mesh, o, nullptr, nullptr, nullptr, nullptr,
+    DecimateOptions so = o;
+    probe_bounded = step == Relaxation::kCreases && bound < o.max_error;
+    if (probe_bounded) {
+      so.max_error = bound;
+      so.max_error_absolute = true;
+    }
+    const DecimateReport next = decimate_once(mesh, mesh, so, nullptr, nullptr, nullptr, nullptr,
                                               step == Relaxation::kNone);
     if (values) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     append_stage(r, next);
-    if (step != Relaxation::kNone) r.relaxation = step;
+    if (step == Relaxation::kCreases || (step == Relaxation::kSmallRegions && r.regions_merged > 0)) {
+      r.relaxation = step;
+    }
   }
   return r;
 }
