@@ -485,7 +485,7 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
 /// `record`, if given, gets the input's corners and boundaries, and `renamed` what the steps merged (composed
 /// with what it held).
 DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const DecimateOptions& options,
-                                 detail::InputRecord* record, detail::Renamed& renamed) {
+                                 detail::InputRecord* record, detail::Renamed& renamed, bool probing = true) {
   const bool values = !options.corner_values.empty();
   std::vector<int32_t> tri = values ? to_arrays(input).triangles : std::vector<int32_t>{};
   // Separate parts go only after the steps (a last stage of their own).
@@ -519,7 +519,9 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
     if (built.faces_added != built.faces_in) rebuilt.reset();  // (OpenMesh refused an order it took before)
   }
   const Mesh* start = aliased ? rebuilt.get() : &input;
-  if (creases && first_short && start) {
+  bool bounded = false;  // the first stage ran again up to the probe's error
+  const detail::Renamed renamed_before = renamed;
+  if (probing && creases && first_short && start) {
     DecimateOptions po = o;
     po.policy = BoundaryPolicy::kNone;
     Mesh probe;
@@ -530,11 +532,11 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
       bo.max_error = bound;
       bo.max_error_absolute = true;
       if (record) *record = detail::InputRecord{};
+      bounded = true;
       r = decimate_once(*start, output, bo, record);
       probe_bounded = bound < o.max_error;
     }
   }
-  rebuilt.reset();
   // Each later stage starts from the one before: output.
   Mesh& mesh = output;
   bool values_current = false;  // o.corner_values are the current mesh's
@@ -585,6 +587,21 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
     append_stage(r, next);
     if (step == Relaxation::kCreases || (step == Relaxation::kSmallRegions && r.regions_merged > 0)) {
       r.relaxation = step;
+    }
+  }
+  if (bounded && r.faces_after > r.target_faces) {
+    // Short of the target after the bounded stages too: the steps without the probe may reach further (the
+    // small regions' step merges on the mesh it starts from, and finds less to merge on a bounded stage's).
+    // The run with fewer faces is kept, the bounded one on a tie.
+    detail::Renamed alt_renamed = renamed_before;
+    detail::InputRecord alt_record;
+    Mesh alt;
+    DecimateReport ar = preserve_in_steps(*start, alt, options, record ? &alt_record : nullptr, alt_renamed, false);
+    if (ar.faces_after < r.faces_after) {
+      output = std::move(alt);
+      renamed = std::move(alt_renamed);
+      if (record) *record = std::move(alt_record);
+      r = std::move(ar);
     }
   }
   return r;
