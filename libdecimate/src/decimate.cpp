@@ -483,7 +483,8 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
 //
 /// decimate() under preserve, its relaxation steps included, without the measures of what it gave up:
 /// `record`, if given, gets the input's corners and boundaries, and `renamed` what the steps merged (composed
-/// with what it held).
+/// with what it held). `probing` false: the steps without the plain probe's bound (the run a bounded one that
+/// ends short is compared with).
 DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const DecimateOptions& options,
                                  detail::InputRecord* record, detail::Renamed& renamed, bool probing = true) {
   const bool values = !options.corner_values.empty();
