@@ -510,7 +510,7 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
   // fraction of that error. A plain probe from the input says what error the target costs; the first stage
   // runs again up to that error, and so does the creases' step after it, so that the constraints give way
   // before they cost the surface more than the probe did. The small regions' step has no bound.
-  double bound = std::numeric_limits<double>::infinity();
+  double bound = std::numeric_limits<double>::infinity();  // finite: the first stage ran again up to it
   bool probe_bounded = false;  // the last stage ran up to the probe's error, below the options' bound
   std::unique_ptr<const Mesh> rebuilt;
   const bool first_short = r.stop == StopReason::kNoLegalCollapse && r.faces_after > r.target_faces;
@@ -520,8 +520,7 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
     if (built.faces_added != built.faces_in) rebuilt.reset();  // (OpenMesh refused an order it took before)
   }
   const Mesh* start = aliased ? rebuilt.get() : &input;
-  bool bounded = false;  // the first stage ran again up to the probe's error
-  const detail::Renamed renamed_before = renamed;
+  detail::Renamed renamed_before;  // with a bound: what renamed held, for the run without it
   if (probing && creases && first_short && start) {
     DecimateOptions po = o;
     po.policy = BoundaryPolicy::kNone;
@@ -533,7 +532,7 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
       bo.max_error = bound;
       bo.max_error_absolute = true;
       if (record) *record = detail::InputRecord{};
-      bounded = true;
+      renamed_before = renamed;
       r = decimate_once(*start, output, bo, record);
       probe_bounded = bound < o.max_error;
     }
@@ -590,7 +589,7 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
       r.relaxation = step;
     }
   }
-  if (bounded && r.faces_after > r.target_faces) {
+  if (std::isfinite(bound) && r.faces_after > r.target_faces) {
     // Short of the target after the bounded stages too: the steps without the probe may reach further (the
     // small regions' step merges on the mesh it starts from, and finds less to merge on a bounded stage's).
     // The run with fewer faces is kept, the bounded one on a tie.
