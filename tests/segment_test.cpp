@@ -89,12 +89,15 @@ Mesh irregular_torus(double ratio, int around, double jitter, uint32_t seed) {
   return from_arrays(a);
 }
 
-// Fig. 11 on any torus (issue 15): two regions at the default options for R/r from 2 to 3.5, at three
+// Fig. 11 on any torus (issue 15): two regions at the default options for R/r from 2 to 4, at three
 // densities, on regular and on irregular (slivers and folds included) rotated tessellations. Before the
 // crease floor left point defects alone (curvature.cpp, kMinCreaseVertices), the irregular ones came out as
-// one region: the few vertices of their sliver "creases" set the normalisation's scale.
+// one region: the few vertices of their sliver "creases" set the normalisation's scale. R/r = 4 came out as
+// one region until the fit had its cubic terms (ring_fit.hpp): its ridge is (sqrt(1 + 1/25) - 1) /
+// sqrt(1 + 1/9) = 0.0188 deep in normalised units, and the quadric's noise on the irregular make_torus at
+// density 12 (0.0197) held the min_depth floor at 0.02.
 TEST(Segment, Fig11AnyTorusHasTwoRegions) {
-  for (double ratio : {2.0, 2.5, 3.0, 3.5}) {
+  for (double ratio : {2.0, 2.5, 3.0, 3.5, 4.0}) {
     for (int around : {24, 36, 48}) {
       for (uint32_t seed = 0; seed <= 2; ++seed) {
         const double jitter = seed == 0 ? 0.0 : 0.3;
@@ -104,17 +107,31 @@ TEST(Segment, Fig11AnyTorusHasTwoRegions) {
       }
     }
   }
-  // R/r = 4 is recorded, not asserted: its ridge is (sqrt(1 + 1/25) - 1) / sqrt(1 + 1/9) = 0.0188 deep in
-  // normalised units, under the min_depth floor of 0.02, which the irregular make_torus at density 12 needs
-  // (its deepest noise basin is 0.0197 deep).
-  std::vector<double> depth;
-  for (uint32_t seed = 0; seed <= 2; ++seed) {
-    Segmentation seg = segment(irregular_torus(4.0, 36, seed == 0 ? 0.0 : 0.3, seed));
-    recut(seg, 0, 2);
-    depth.push_back(std::min(seg.regions[0].depth, seg.regions[1].depth));
+}
+
+// The fit's curvature error on irregular triangles falls as the square of the edge length (ring_fit.hpp:
+// the cubic terms keep the surface's third-order shape out of the quadratic coefficients). From 48 to 96
+// segments around the tube the worst error falls from 0.0213 to 0.0057 (0.27x); with the quadric alone it
+// fell from 0.0373 to 0.0153 (0.41x). The torus is centred at
+// the origin, so a point's distance d from it gives cos(theta) = (d^2 - 1 - r^2) / (2 r) whatever the
+// rotation, and with it the exact total curvature.
+TEST(Heights, TotalCurvatureErrorFallsAtSecondOrderOnIrregularTriangles) {
+  const double r = 1.0 / 3.0;
+  double worst[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const Mesh m = irregular_torus(3.0, k == 0 ? 48 : 96, 0.3, 7);
+    const std::vector<double> h = raw_vertex_height(build_topology(m), HeightKind::kTotal);
+    for (auto v : m.vertices()) {
+      const double c = (m.point(v).sqrnorm() - 1 - r * r) / (2 * r);
+      const double k2 = c / (1 + r * c);
+      const double exact = std::sqrt(1 / (r * r) + k2 * k2);
+      worst[k] = std::max(worst[k], std::abs(h[v.idx()] / exact - 1));
+    }
   }
-  std::printf("[fig11] R/r 4, 36 around the tube: the two halves are %.4f, %.4f, %.4f deep (floor %.3f)\n",
-              depth[0], depth[1], depth[2], SegmentOptions{}.min_depth);
+  // Halving the edges halves a first-order error and quarters a second-order one.
+  EXPECT_LT(worst[1], 0.3 * worst[0]) << "worst relative error " << worst[0] << " -> " << worst[1];
+  EXPECT_LT(worst[1], 0.01);
+  std::printf("[fit] worst relative error of the total curvature, 48 -> 96 around the tube: %.4f -> %.4f\n", worst[0], worst[1]);
 }
 
 // The regions found are the shapes' smooth patches: each region is (almost all of) one patch.
@@ -162,7 +179,9 @@ TEST(Segment, CadPartFindsItsElevenPatches) {
   }
 }
 
-// Fig. 10: without merging the watershed over-segments.
+// Fig. 10: without merging the watershed over-segments curved surfaces, and noise over-segments every
+// surface. A planar face has height 0 exactly (a flat ring, ring_fit.hpp), so each of the cube's faces is
+// one flat minimum before any merge; the curved torus and the part's fillets and hole are not.
 TEST(Segment, WithoutMergingOverSegments) {
   for (const char* name : {"cube", "torus", "cad-part"}) {
     const Shape s = make_shape(name, irregular(16, 2));
@@ -174,7 +193,11 @@ TEST(Segment, WithoutMergingOverSegments) {
     const Segmentation merged = segment(s.mesh);
     const Segmentation raw = segment(s.mesh, none);
     const Segmentation raw_noisy = segment(s.mesh, noisy);
-    EXPECT_GT(raw.region_count(), merged.region_count()) << name;
+    if (std::string(name) == "cube") {
+      EXPECT_EQ(raw.region_count(), merged.region_count()) << name;
+    } else {
+      EXPECT_GT(raw.region_count(), merged.region_count()) << name;
+    }
     EXPECT_GT(raw_noisy.region_count(), 2 * merged.region_count()) << name;
     EXPECT_EQ(raw.region_count(), static_cast<size_t>(raw.basins.count)) << name;
   }

@@ -118,7 +118,7 @@ typedef struct basin_segment_options {
   basin_height height;        /* BASIN_HEIGHT_AUTO */
   basin_graph graph;          /* BASIN_GRAPH_AUTO */
   double threshold;           /* 0.03: merge regions shallower than this fraction of the height range, >= 0 */
-  double min_depth;           /* 0.02: floor of the applied threshold, in normalised height units, >= 0 */
+  double min_depth;           /* 0.014: floor of the applied threshold, in normalised height units, >= 0 */
   int32_t regions;            /* 0; > 0: merge until this many regions remain instead of using threshold */
   double flat;                /* 0: normalised heights below this become 0 (Fig. 8), [0, 1] */
   int32_t smooth;             /* 2: smoothing passes of the height field, 0..10000 */

@@ -1,35 +1,89 @@
 #include "ring_fit.hpp"
 #include "basin/internal/memory.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace basin::detail {
 
 namespace {
 
-// Two lanes of doubles: the monomial sums take points two at a time (one SSE2 register each), half the
-// arithmetic instructions of one point at a time. The lanes are added at the end, in the same order on every
-// compiler, so the result does not depend on which code path built it.
+// Four lanes of doubles: the monomial sums take points four at a time, in two SSE2 registers or, where the
+// processor has AVX2, one AVX register (accumulate_sums has a clone for each; without FMA, so both round
+// alike). The lanes are added at the end in one fixed order, so the result does not depend on which code path
+// built it.
 #if defined(__GNUC__) || defined(__clang__)
-using Lanes = double __attribute__((vector_size(16)));
-inline Lanes load2(const double* p) {
+// The vectors never cross a call boundary that is not inlined, so the ABI note for them does not apply.
+#if !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+using Lanes = double __attribute__((vector_size(32)));
+inline Lanes load4(const double* p) {
   Lanes x;
   __builtin_memcpy(&x, p, sizeof x);
   return x;
 }
 inline void prefetch(const void* p) { __builtin_prefetch(p); }
+// The clones need the loader's ifunc (glibc); the sanitizer builds and -DBASIN_NO_SIMD_CLONES take the
+// default path alone.
+#if defined(__x86_64__) && defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(BASIN_NO_SIMD_CLONES)
+#define BASIN_SUM_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
 #else
 struct Lanes {
-  double v[2] = {0, 0};
+  double v[4] = {0, 0, 0, 0};
   double operator[](int i) const { return v[i]; }
-  friend Lanes operator*(Lanes a, Lanes b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1]}}; }
-  Lanes& operator+=(Lanes b) { v[0] += b.v[0], v[1] += b.v[1]; return *this; }
+  friend Lanes operator*(Lanes a, Lanes b) {
+    return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}};
+  }
+  Lanes& operator+=(Lanes b) {
+    for (int i = 0; i < 4; ++i) v[i] += b.v[i];
+    return *this;
+  }
 };
-inline Lanes load2(const double* p) { return {{p[0], p[1]}}; }
+inline Lanes load4(const double* p) { return {{p[0], p[1], p[2], p[3]}}; }
 inline void prefetch(const void*) {}
 #endif
+#ifndef BASIN_SUM_CLONES
+#define BASIN_SUM_CLONES
+#endif
 
-inline double total(Lanes x) { return x[0] + x[1]; }
+inline double total(Lanes x) { return (x[0] + x[1]) + (x[2] + x[3]); }
+
+// The monomial sums of `padded` points (a multiple of four) into slot `slot` of `sums` (RingQuadricFit::kSums
+// rows).
+template <int B>
+BASIN_SUM_CLONES void accumulate_sums(const double* X, const double* Y, const double* Z, size_t padded,
+                                      double (&sums)[34][B], int slot) {
+  // Every monomial sum the normal equations of the cubic need (degrees 2 to 6), then the right-
+  // hand sides z * row. The quadric's system is the leading 5x5 block of the same sums.
+  // Two passes over the points, 17 sums each: 34 accumulators at once would not stay in the registers.
+  Lanes x2{}, xy{}, y2{}, x3{}, x2y{}, xy2{}, y3{}, x4{}, x3y{}, x2y2{}, xy3{}, y4{};
+  Lanes zx2{}, zxy{}, zy2{}, zx{}, zy{};
+  for (size_t k = 0; k < padded; k += 4) {
+    const Lanes x = load4(X + k), y = load4(Y + k), z = load4(Z + k);
+    const Lanes sxx = x * x, sxy = x * y, syy = y * y;
+    x2 += sxx, xy += sxy, y2 += syy;
+    x3 += sxx * x, x2y += sxx * y, xy2 += sxy * y, y3 += syy * y;
+    x4 += sxx * sxx, x3y += sxx * sxy, x2y2 += sxx * syy, xy3 += sxy * syy, y4 += syy * syy;
+    zx2 += sxx * z, zxy += sxy * z, zy2 += syy * z, zx += x * z, zy += y * z;
+  }
+  Lanes x5{}, x4y{}, x3y2{}, x2y3{}, xy4{}, y5{}, x6{}, x5y{}, x4y2{}, x3y3{}, x2y4{}, xy5{}, y6{};
+  Lanes zx3{}, zx2y{}, zxy2{}, zy3{};
+  for (size_t k = 0; k < padded; k += 4) {
+    const Lanes x = load4(X + k), y = load4(Y + k), z = load4(Z + k);
+    const Lanes sxx = x * x, sxy = x * y, syy = y * y;
+    const Lanes c0 = sxx * x, c1 = sxx * y, c2 = sxy * y, c3 = syy * y;
+    x5 += c0 * sxx, x4y += c0 * sxy, x3y2 += c0 * syy, x2y3 += c1 * syy, xy4 += c2 * syy, y5 += c3 * syy;
+    x6 += c0 * c0, x5y += c0 * c1, x4y2 += c0 * c2, x3y3 += c0 * c3, x2y4 += c1 * c3, xy5 += c2 * c3,
+        y6 += c3 * c3;
+    zx3 += c0 * z, zx2y += c1 * z, zxy2 += c2 * z, zy3 += c3 * z;
+  }
+  const Lanes all[34] = {x2,  xy,   y2,   x3,   x2y,  xy2, y3,  x4,  x3y,  x2y2, xy3,  y4,
+                            x5,  x4y,  x3y2, x2y3, xy4,  y5,  x6,  x5y, x4y2, x3y3, x2y4, xy5,
+                            y6,  zx2,  zxy,  zy2,  zx,   zy,  zx3, zx2y, zxy2, zy3};
+  for (int i = 0; i < 34; ++i) sums[i][slot] = total(all[i]);
+}
 
 }  // namespace
 
@@ -40,11 +94,11 @@ RingQuadricFit::RingQuadricFit(const Topology& t, const std::vector<char>& featu
   local_.resize(3 * 64);
 }
 
-bool RingQuadricFit::gather_sums(int32_t v, const Vec3& n, int slot) {
+RingQuadricFit::Gathered RingQuadricFit::gather_sums(int32_t v, const Vec3& n, int slot) {
   const int32_t* off = t_.vv_offset.data();
   const int32_t* vv = t_.vv.data();
   const int32_t b = off[v], e = off[v + 1];
-  if (b == e) return false;
+  if (b == e) return Gathered::kNoFit;
   // Room for every candidate (the 1-ring and each neighbour's 1-ring): members are written before the stamp
   // says whether they count, so the gather has no branch on membership (half of those would be mispredicted).
   size_t room = static_cast<size_t>(e - b);
@@ -75,98 +129,141 @@ bool RingQuadricFit::gather_sums(int32_t v, const Vec3& n, int slot) {
       stamp[w] = v;
     }
   }
-  if (m < 5) return false;
+  if (m < 5) return Gathered::kNoFit;
 
   // Coordinates in units of the 1-ring's RMS distance, so the normal equations neither overflow nor underflow
   // at any model scale (the pivot test below does not depend on the unit).
   const Vec3& p = t_.position[v];
   double r2 = 0;
   for (size_t k = 0; k < one_ring; ++k) r2 += (t_.position[ring[k]] - p).sqrnorm();
-  if (!(r2 > 0)) return false;
+  if (!(r2 > 0)) return Gathered::kNoFit;
   const double inv = 1.0 / std::sqrt(r2 / static_cast<double>(one_ring));
   Vec3 t1 = std::abs(n[0]) < 0.9 ? OpenMesh::cross(n, Vec3(1, 0, 0)) : OpenMesh::cross(n, Vec3(0, 1, 0));
   t1.normalize();
   const Vec3 ax = t1 * inv, ay = OpenMesh::cross(n, t1) * inv, az = n * inv;
-  // Local coordinates, one array per axis and padded to an even count with a point at the origin (which adds
-  // nothing to any sum).
-  const size_t padded = (m + 1) & ~size_t(1);
+  // Local coordinates, one array per axis and padded to a multiple of four with points at the origin (which
+  // add nothing to any sum).
+  const size_t padded = (m + 3) & ~size_t(3);
   if (local_.size() < 3 * padded) local_.resize(6 * padded);
   double* X = local_.data();
   double* Y = X + padded;
   double* Z = Y + padded;
+  double height = 0;
   for (size_t k = 0; k < m; ++k) {
     const Vec3 d = t_.position[ring[k]] - p;
     X[k] = OpenMesh::dot(d, ax), Y[k] = OpenMesh::dot(d, ay), Z[k] = OpenMesh::dot(d, az);
+    height = std::max(height, std::abs(Z[k]));
   }
-  if (padded != m) X[m] = Y[m] = Z[m] = 0;
-  // Normal equations of the 5 unknowns (a, b, c, d, e): with the row (x^2, xy, y^2, x, y) the matrix holds only
-  // 12 distinct monomial sums and the right-hand side 5.
-  Lanes x4{}, x3y{}, x2y2{}, xy3{}, y4{}, x3{}, x2y{}, xy2{}, y3{}, x2{}, xy{}, y2{};
-  Lanes zx2{}, zxy{}, zy2{}, zx{}, zy{};
-  for (size_t k = 0; k < padded; k += 2) {
-    const Lanes x = load2(X + k), y = load2(Y + k), z = load2(Z + k);
-    const Lanes sxx = x * x, sxy = x * y, syy = y * y;
-    x4 += sxx * sxx, x3y += sxx * sxy, x2y2 += sxx * syy, xy3 += sxy * syy, y4 += syy * syy;
-    x3 += sxx * x, x2y += sxx * y, xy2 += sxy * y, y3 += syy * y;
-    x2 += sxx, xy += sxy, y2 += syy;
-    zx2 += sxx * z, zxy += sxy * z, zy2 += syy * z, zx += x * z, zy += y * z;
-  }
-  const Lanes all[17] = {x4, x3y, x2y2, xy3, y4, x3, x2y, xy2, y3, x2, xy, y2, zx2, zxy, zy2, zx, zy};
-  for (int i = 0; i < 17; ++i) sums_[i][slot] = total(all[i]);
+  if (height < kFlatRing) return Gathered::kFlat;
+  for (size_t k = m; k < padded; ++k) X[k] = Y[k] = Z[k] = 0;
+  accumulate_sums(X, Y, Z, padded, sums_, slot);
   inv_scale_[slot] = inv;
-  return true;
+  points_[slot] = static_cast<int>(m);
+  return Gathered::kQueued;
 }
 
-void RingQuadricFit::solve_batch(int count, RingCurvature* out, bool* ok) {
-  constexpr int B = kBatch;
-  // Unused slots get a system whose numbers are finite (its result is dropped).
-  for (int b = count; b < B; ++b) {
-    for (int i = 0; i < 17; ++i) sums_[i][b] = 0;
-    sums_[0][b] = sums_[2][b] = sums_[4][b] = sums_[9][b] = sums_[11][b] = 1;
-    inv_scale_[b] = 0;
-  }
-  // The normal matrix's entry (i, j) is the sum at index kA[i][j]: with the row (x^2, xy, y^2, x, y) it holds
-  // only 12 distinct monomial sums.
-  static constexpr int kA[5][5] = {{0, 1, 2, 5, 6}, {1, 2, 3, 6, 7}, {2, 3, 4, 7, 8}, {5, 6, 7, 9, 10}, {6, 7, 8, 10, 11}};
-  // A = L D L^T (L unit lower triangular): no square roots, one division per pivot. A pivot that vanishes
-  // against its diagonal entry means the ring spans no quadric.
-  double L[5][5][B], D[5][B], invD[5][B], q[5][B];
-  bool good[B];
+namespace {
+
+// The unknowns' monomials x^a y^b (exponents a, b): the quadric's five (a, b, c, d, e of the fit), then the
+// cubic's four.
+constexpr int kRowExp[9][2] = {{2, 0}, {1, 1}, {0, 2}, {1, 0}, {0, 1}, {3, 0}, {2, 1}, {1, 2}, {0, 3}};
+
+// Index in the sums of monomial x^a y^b, 2 <= a + b <= 6: degree d starts at 0, 3, 7, 12, 18 for d = 2..6,
+// then y's power.
+constexpr int monomial(int a, int b) {
+  const int d = a + b;
+  return (d == 2 ? 0 : d == 3 ? 3 : d == 4 ? 7 : d == 5 ? 12 : 18) + b;
+}
+constexpr int kRhs = 25;  // first right-hand side sum
+
+// The normal matrix's entry (i, j): the sum of monomial row_i * row_j; kDiag[j] the diagonal's.
+struct MatrixIndex {
+  int at[9][9];
+};
+constexpr MatrixIndex matrix_index() {
+  MatrixIndex m{};
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 9; ++j) m.at[i][j] = monomial(kRowExp[i][0] + kRowExp[j][0], kRowExp[i][1] + kRowExp[j][1]);
+  return m;
+}
+constexpr MatrixIndex kIndex = matrix_index();
+
+// Solves the n x n normal equations of the batch (n = 5: the quadric, 9: the cubic) side by side by
+// A = L D L^T (L unit lower triangular): no square roots, one division per pivot. A pivot that vanishes against
+// its diagonal entry means the ring spans no such surface (good[b] false). q[i][b]: the coefficients.
+template <int n, int B>
+BASIN_SUM_CLONES void solve_normal_equations(const double (&sums)[34][B], double (&q)[9][B], bool (&good)[B]) {
+  // W = L D below the diagonal, kept so that each update is one product (the loops over b innermost: one
+  // vector operation per pair of slots).
+  double L[n][n][B], W[n][n][B], invD[n][B];
   for (int b = 0; b < B; ++b) good[b] = true;
-  for (int j = 0; j < 5; ++j) {
+  for (int j = 0; j < n; ++j) {
+    const int jj = kIndex.at[j][j];
+    double d[B];
+    for (int b = 0; b < B; ++b) d[b] = sums[jj][b];
+    for (int k = 0; k < j; ++k)
+      for (int b = 0; b < B; ++b) d[b] -= W[j][k][b] * L[j][k][b];
     for (int b = 0; b < B; ++b) {
-      double d = sums_[kA[j][j]][b];
-      for (int k = 0; k < j; ++k) d -= L[j][k][b] * L[j][k][b] * D[k][b];
-      good[b] = good[b] && d > 1e-12 * sums_[kA[j][j]][b] && d > 0;
-      D[j][b] = d;
-      invD[j][b] = 1.0 / (good[b] ? d : 1.0);
+      good[b] = good[b] && d[b] > 1e-12 * sums[jj][b] && d[b] > 0;
+      invD[j][b] = 1.0 / (good[b] ? d[b] : 1.0);
     }
-    for (int i = j + 1; i < 5; ++i) {
+    for (int i = j + 1; i < n; ++i) {
+      const int ij = kIndex.at[i][j];
+      double x[B];
+      for (int b = 0; b < B; ++b) x[b] = sums[ij][b];
+      for (int k = 0; k < j; ++k)
+        for (int b = 0; b < B; ++b) x[b] -= W[i][k][b] * L[j][k][b];
       for (int b = 0; b < B; ++b) {
-        double x = sums_[kA[j][i]][b];
-        for (int k = 0; k < j; ++k) x -= L[i][k][b] * L[j][k][b] * D[k][b];
-        L[i][j][b] = x * invD[j][b];
+        W[i][j][b] = x[b];
+        L[i][j][b] = x[b] * invD[j][b];
       }
     }
   }
   // Forward substitution (L y = r), scaling (D z = y), back substitution (L^T q = z).
-  for (int i = 0; i < 5; ++i) {
-    for (int b = 0; b < B; ++b) {
-      double x = sums_[12 + i][b];
-      for (int k = 0; k < i; ++k) x -= L[i][k][b] * q[k][b];
-      q[i][b] = x;
-    }
+  for (int i = 0; i < n; ++i) {
+    for (int b = 0; b < B; ++b) q[i][b] = sums[kRhs + i][b];
+    for (int k = 0; k < i; ++k)
+      for (int b = 0; b < B; ++b) q[i][b] -= L[i][k][b] * q[k][b];
   }
-  for (int i = 0; i < 5; ++i)
+  for (int i = 0; i < n; ++i)
     for (int b = 0; b < B; ++b) q[i][b] *= invD[i][b];
-  for (int i = 4; i >= 0; --i) {
-    for (int b = 0; b < B; ++b) {
-      double x = q[i][b];
-      for (int k = i + 1; k < 5; ++k) x -= L[k][i][b] * q[k][b];
-      q[i][b] = x;
+  for (int i = n - 1; i >= 0; --i) {
+    for (int k = i + 1; k < n; ++k)
+      for (int b = 0; b < B; ++b) q[i][b] -= L[k][i][b] * q[k][b];
+  }
+}
+
+}  // namespace
+
+void RingQuadricFit::solve_batch(int count, RingCurvature* out, bool* ok) {
+  constexpr int B = kBatch;
+  // Unused slots get a system whose numbers are finite (its result is dropped): the monomials of the
+  // diagonal set to 1.
+  for (int b = count; b < B; ++b) {
+    for (int i = 0; i < kSums; ++i) sums_[i][b] = 0;
+    for (const auto& e : kRowExp) sums_[monomial(2 * e[0], 2 * e[1])][b] = 1;
+    inv_scale_[b] = 0;
+    points_[b] = kMinCubicPoints;
+  }
+  // The cubic where the ring has the points for it and spans one, the quadric elsewhere.
+  double q[9][B], q5[9][B];
+  bool good[B], good5[B];
+  solve_normal_equations<9, B>(sums_, q, good);
+  bool any_quadric = false;
+  for (int b = 0; b < count; ++b) {
+    good[b] = good[b] && points_[b] >= kMinCubicPoints;
+    any_quadric = any_quadric || !good[b];
+  }
+  if (any_quadric) {
+    solve_normal_equations<5, B>(sums_, q5, good5);
+    for (int b = 0; b < count; ++b) {
+      if (good[b]) continue;
+      good[b] = good5[b];
+      for (int i = 0; i < 5; ++i) q[i][b] = q5[i][b];
     }
   }
-  // Fundamental forms of the graph surface at the origin.
+  // Fundamental forms of the graph surface at the origin: only the first and second derivatives count; the
+  // cubic terms are there so that they do not bias those (see ring_fit.hpp).
   for (int b = 0; b < count; ++b) {
     ok[b] = good[b];
     const double fx = q[3][b], fy = q[4][b], fxx = 2 * q[0][b], fxy = q[1][b], fyy = 2 * q[2][b];

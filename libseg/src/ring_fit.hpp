@@ -38,9 +38,15 @@ struct RingCurvature {
   double H = 0, K = 0, inv_scale = 0;
 };
 
-/// Fits z = a x^2 + b xy + c y^2 + d x + e y to the 2-ring of a vertex in a frame whose z axis is a given
-/// unit normal. The linear terms absorb the error of that normal; H and K follow from the fundamental forms
-/// of the graph surface. One object per thread: it keeps a per-vertex stamp array.
+/// Fits z = a x^2 + b xy + c y^2 + d x + e y + (f x^3 + g x^2 y + h x y^2 + i y^3) to the 2-ring of a vertex in
+/// a frame whose z axis is a given unit normal. The linear terms absorb the error of that normal; H and K
+/// follow from the fundamental forms of the graph surface. The cubic terms are not used for H and K: they
+/// keep the surface's third-order shape out of the quadratic coefficients. With the quadric alone that shape
+/// biases them wherever the ring is not symmetric about the vertex, an error that falls only as fast as the
+/// edge length (Cazals and Pouget 2003: a degree-n fit's curvature error is of order h^(n-1)); on irregular
+/// tessellations it was the estimator's noise (docs/segmentation.md). The quadric alone is fitted where the
+/// ring has fewer than kMinCubicPoints points or spans no cubic. One object per thread: it keeps a per-vertex
+/// stamp array.
 class RingQuadricFit {
  public:
   /// `feature` marks crease vertices (see feature_vertices): from a vertex off a crease the 2-ring does not
@@ -48,44 +54,63 @@ class RingQuadricFit {
   RingQuadricFit(const Topology& t, const std::vector<char>& feature);
 
   /// Fits the quadric of every vertex in [begin, end) and calls use(v, curvature) for each vertex that gets
-  /// one; `normal(v)` gives the frame's normal, any length (a zero normal: no fit). A vertex gets no fit when
-  /// its ring has fewer than 5 points or spans no quadric (a pivot of the normal equations vanishes against
-  /// its diagonal: collinear or coincident points).
+  /// one; `normal(v)` gives the frame's normal, any length (a zero normal: no fit). A flat ring (kFlatRing)
+  /// gets H = K = 0 without a fit. A vertex gets no fit when its ring has fewer than 5 points or spans no
+  /// quadric (a pivot of the normal equations vanishes against its diagonal: collinear or coincident points).
   template <class Normal, class Use>
   void fit_range(int32_t begin, int32_t end, const Normal& normal, const Use& use) {
     int32_t vertex[kBatch];
-    for (int32_t lo = begin; lo < end; lo += kBatch) {
-      const int32_t hi = std::min(end, lo + kBatch);
-      int count = 0;
-      for (int32_t v = lo; v < hi; ++v) {
-        const Vec3 n = normal(v);
-        const double len = n.norm();
-        if (len > 0 && gather_sums(v, n / len, count)) vertex[count++] = v;
-      }
+    int count = 0;
+    auto solve = [&] {
       RingCurvature c[kBatch];
       bool ok[kBatch];
       solve_batch(count, c, ok);
       for (int i = 0; i < count; ++i) {
         if (ok[i]) use(vertex[i], c[i]);
       }
+      count = 0;
+    };
+    for (int32_t v = begin; v < end; ++v) {
+      const Vec3 n = normal(v);
+      const double len = n.norm();
+      if (!(len > 0)) continue;
+      const Gathered g = gather_sums(v, n / len, count);
+      if (g == Gathered::kFlat) use(v, RingCurvature{0, 0, 1});
+      if (g != Gathered::kQueued) continue;
+      vertex[count++] = v;
+      if (count == kBatch) solve();
     }
+    if (count > 0) solve();
   }
 
  private:
   /// The solves of a batch run side by side: each is a chain of dependent divisions, and interleaved the
   /// chains overlap (and take two lanes at a time) instead of waiting on each other.
   static constexpr int kBatch = 8;
-  /// The normal equations' sums of vertex v into slot `slot` of the batch; false when there is no fit.
-  bool gather_sums(int32_t v, const Vec3& normal, int slot);
+  /// Ring points a cubic fit needs (nine unknowns): a third more than the unknowns, so that one point does
+  /// not decide a coefficient.
+  static constexpr int kMinCubicPoints = 12;
+  /// The monomial sums x^a y^b, 2 <= a + b <= 6 (25), then the right-hand sides (9).
+  static constexpr int kSums = 34;
+  /// A ring whose points all lie within this distance of the frame's plane, in units of its 1-ring's RMS
+  /// radius, is flat: H = K = 0 without a fit (a planar face of a CAD part; the fit would give rounding noise,
+  /// a turn of about 1e-16 per ring). At 1e-9 a curved surface would have to turn less than 2e-9 radians
+  /// across the ring to count.
+  static constexpr double kFlatRing = 1e-9;
+  enum class Gathered { kNoFit, kFlat, kQueued };
+  /// The normal equations' sums of vertex v into slot `slot` of the batch (kQueued), or kFlat (see kFlatRing),
+  /// or kNoFit.
+  Gathered gather_sums(int32_t v, const Vec3& normal, int slot);
   void solve_batch(int count, RingCurvature* out, bool* ok);
 
   const Topology& t_;
   const std::vector<char>& feature_;
   std::vector<int32_t> stamp_, ring_;
   std::vector<double> local_;
-  /// Per slot: the 12 distinct monomial sums of the normal matrix, then the 5 of the right-hand side.
-  double sums_[17][kBatch];
+  /// Per slot: the monomial sums of the normal matrix, then those of the right-hand side (see kSums).
+  double sums_[kSums][kBatch];
   double inv_scale_[kBatch];
+  int points_[kBatch];  ///< ring points of the slot's fit
 };
 
 }  // namespace basin::detail

@@ -41,7 +41,7 @@ struct SegmentOptions {
   /// Floor of the applied threshold, in normalised height units (heights are divided by their maximum). On a
   /// near-constant field (a sphere) the range is estimator noise alone, and T * range would keep its noise
   /// basins; the floor merges them. 0 disables it.
-  double min_depth = 0.02;
+  double min_depth = 0.014;
   /// If > 0, merge the least salient regions until this many remain, instead of using `threshold`.
   int regions = 0;
   /// Fig. 8 flat threshold on the normalised height (0 = off).
