@@ -48,7 +48,7 @@ inline void prefetch(const void*) {}
 #define BASIN_SUM_CLONES
 #endif
 
-inline double total(Lanes x) { return (x[0] + x[1]) + (x[2] + x[3]); }
+inline double total(const Lanes& x) { return (x[0] + x[1]) + (x[2] + x[3]); }
 
 // The monomial sums of `padded` points (a multiple of four) into slot `slot` of `sums` (RingQuadricFit::kSums
 // rows).
