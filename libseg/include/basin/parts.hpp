@@ -40,7 +40,7 @@ ConcaveHeights concave_heights_with_scales(const Topology& topo, double feature_
 struct PartCountOptions {
   /// Clusters smaller than this fraction of the total area count as less salient in proportion: their merge
   /// saliency is multiplied by area / min_part_area, so slivers and noise pockets merge before real parts.
-  double min_part_area = 0.01;
+  double min_part_area = 0.03;
   /// The shape is one part unless its deepest (discounted) merge reaches this, in normalised height units:
   /// the torus's deepest merge is 0.014 (estimator noise on a smooth ring), under the bar.
   double min_saliency = 0.02;
