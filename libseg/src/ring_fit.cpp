@@ -9,9 +9,9 @@ namespace basin::detail {
 namespace {
 
 // Four lanes of doubles: the monomial sums take points four at a time, in two SSE2 registers or, where the
-// processor has AVX2, one AVX register (accumulate_sums has a clone for each; without FMA, so both round
-// alike). The lanes are added at the end in one fixed order, so the result does not depend on which code path
-// built it.
+// processor has AVX2, one AVX register (accumulate_sums and solve_normal_equations have a clone for each,
+// without FMA, so both round alike). The lanes are added at the end in one fixed order, so the result does not
+// depend on which code path built it.
 #if defined(__GNUC__) || defined(__clang__)
 // The vectors never cross a call boundary that is not inlined, so the ABI note for them does not apply.
 #if !defined(__clang__)
@@ -27,7 +27,7 @@ inline void prefetch(const void* p) { __builtin_prefetch(p); }
 // The clones need the loader's ifunc (glibc); the sanitizer builds and -DBASIN_NO_SIMD_CLONES take the
 // default path alone.
 #if defined(__x86_64__) && defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(BASIN_NO_SIMD_CLONES)
-#define BASIN_SUM_CLONES __attribute__((target_clones("avx2", "default")))
+#define BASIN_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
 #else
 struct Lanes {
@@ -44,8 +44,8 @@ struct Lanes {
 inline Lanes load4(const double* p) { return {{p[0], p[1], p[2], p[3]}}; }
 inline void prefetch(const void*) {}
 #endif
-#ifndef BASIN_SUM_CLONES
-#define BASIN_SUM_CLONES
+#ifndef BASIN_SIMD_CLONES
+#define BASIN_SIMD_CLONES
 #endif
 
 inline double total(const Lanes& x) { return (x[0] + x[1]) + (x[2] + x[3]); }
@@ -53,7 +53,7 @@ inline double total(const Lanes& x) { return (x[0] + x[1]) + (x[2] + x[3]); }
 // The monomial sums of `padded` points (a multiple of four) into slot `slot` of `sums` (RingQuadricFit::kSums
 // rows).
 template <int B>
-BASIN_SUM_CLONES void accumulate_sums(const double* X, const double* Y, const double* Z, size_t padded,
+BASIN_SIMD_CLONES void accumulate_sums(const double* X, const double* Y, const double* Z, size_t padded,
                                       double (&sums)[34][B], int slot) {
   // Every monomial sum the normal equations of the cubic need (degrees 2 to 6), then the right-
   // hand sides z * row. The quadric's system is the leading 5x5 block of the same sums.
@@ -79,9 +79,9 @@ BASIN_SUM_CLONES void accumulate_sums(const double* X, const double* Y, const do
         y6 += c3 * c3;
     zx3 += c0 * z, zx2y += c1 * z, zxy2 += c2 * z, zy3 += c3 * z;
   }
-  const Lanes all[34] = {x2,  xy,   y2,   x3,   x2y,  xy2, y3,  x4,  x3y,  x2y2, xy3,  y4,
-                            x5,  x4y,  x3y2, x2y3, xy4,  y5,  x6,  x5y, x4y2, x3y3, x2y4, xy5,
-                            y6,  zx2,  zxy,  zy2,  zx,   zy,  zx3, zx2y, zxy2, zy3};
+  const Lanes all[34] = {x2,  xy,   y2,   x3,   x2y, xy2,  y3,   x4,   x3y, x2y2, xy3,  y4,
+                         x5,  x4y,  x3y2, x2y3, xy4, y5,   x6,   x5y,  x4y2, x3y3, x2y4, xy5,
+                         y6,  zx2,  zxy,  zy2,  zx,  zy,   zx3,  zx2y, zxy2, zy3};
   for (int i = 0; i < 34; ++i) sums[i][slot] = total(all[i]);
 }
 
@@ -176,7 +176,7 @@ constexpr int monomial(int a, int b) {
 }
 constexpr int kRhs = 25;  // first right-hand side sum
 
-// The normal matrix's entry (i, j): the sum of monomial row_i * row_j; kDiag[j] the diagonal's.
+// The normal matrix's entry (i, j): the index of the sum of monomial row_i * row_j.
 struct MatrixIndex {
   int at[9][9];
 };
@@ -192,9 +192,9 @@ constexpr MatrixIndex kIndex = matrix_index();
 // A = L D L^T (L unit lower triangular): no square roots, one division per pivot. A pivot that vanishes against
 // its diagonal entry means the ring spans no such surface (good[b] false). q[i][b]: the coefficients.
 template <int n, int B>
-BASIN_SUM_CLONES void solve_normal_equations(const double (&sums)[34][B], double (&q)[9][B], bool (&good)[B]) {
+BASIN_SIMD_CLONES void solve_normal_equations(const double (&sums)[34][B], double (&q)[9][B], bool (&good)[B]) {
   // W = L D below the diagonal, kept so that each update is one product (the loops over b innermost: one
-  // vector operation per pair of slots).
+  // vector operation per two or four slots).
   double L[n][n][B], W[n][n][B], invD[n][B];
   for (int b = 0; b < B; ++b) good[b] = true;
   for (int j = 0; j < n; ++j) {

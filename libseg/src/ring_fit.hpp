@@ -53,7 +53,7 @@ class RingQuadricFit {
   /// reach past a crease vertex, so a band between two creases looks flat from inside.
   RingQuadricFit(const Topology& t, const std::vector<char>& feature);
 
-  /// Fits the quadric of every vertex in [begin, end) and calls use(v, curvature) for each vertex that gets
+  /// Fits every vertex in [begin, end) and calls use(v, curvature) for each vertex that gets
   /// one; `normal(v)` gives the frame's normal, any length (a zero normal: no fit). A flat ring (kFlatRing)
   /// gets H = K = 0 without a fit. A vertex gets no fit when its ring has fewer than 5 points or spans no
   /// quadric (a pivot of the normal equations vanishes against its diagonal: collinear or coincident points).
@@ -94,7 +94,7 @@ class RingQuadricFit {
   static constexpr int kSums = 34;
   /// A ring whose points all lie within this distance of the frame's plane, in units of its 1-ring's RMS
   /// radius, is flat: H = K = 0 without a fit (a planar face of a CAD part; the fit would give rounding noise,
-  /// a turn of about 1e-16 per ring). At 1e-9 a curved surface would have to turn less than 2e-9 radians
+  /// a turn of about 1e-16 per ring). At 1e-9 a curved surface would have to turn less than about 1e-8 radians
   /// across the ring to count.
   static constexpr double kFlatRing = 1e-9;
   enum class Gathered { kNoFit, kFlat, kQueued };
