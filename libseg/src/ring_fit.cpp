@@ -13,20 +13,14 @@ namespace {
 // without FMA, so both round alike). The lanes are added at the end in one fixed order, so the result does not
 // depend on which code path built it.
 #if defined(__GNUC__) || defined(__clang__)
-// The vectors never cross a call boundary that is not inlined, so the ABI note for them does not apply.
-#if !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
+// The vectors are passed by reference only: by value, without AVX, their ABI differs between compilers.
 using Lanes = double __attribute__((vector_size(32)));
-inline Lanes load4(const double* p) {
-  Lanes x;
-  __builtin_memcpy(&x, p, sizeof x);
-  return x;
-}
+inline void load4(Lanes& x, const double* p) { __builtin_memcpy(&x, p, sizeof x); }
 inline void prefetch(const void* p) { __builtin_prefetch(p); }
-// The clones need the loader's ifunc (glibc); the sanitizer builds and -DBASIN_NO_SIMD_CLONES take the
-// default path alone.
-#if defined(__x86_64__) && defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(BASIN_NO_SIMD_CLONES)
+// The clones need GCC (clang's target_clones takes no templates) and the loader's ifunc (glibc); the
+// sanitizer builds and -DBASIN_NO_SIMD_CLONES take the default path alone.
+#if !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(BASIN_NO_SIMD_CLONES)
 #define BASIN_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #endif
 #else
@@ -41,7 +35,7 @@ struct Lanes {
     return *this;
   }
 };
-inline Lanes load4(const double* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline void load4(Lanes& x, const double* p) { x = {{p[0], p[1], p[2], p[3]}}; }
 inline void prefetch(const void*) {}
 #endif
 #ifndef BASIN_SIMD_CLONES
@@ -61,7 +55,8 @@ BASIN_SIMD_CLONES void accumulate_sums(const double* X, const double* Y, const d
   Lanes x2{}, xy{}, y2{}, x3{}, x2y{}, xy2{}, y3{}, x4{}, x3y{}, x2y2{}, xy3{}, y4{};
   Lanes zx2{}, zxy{}, zy2{}, zx{}, zy{};
   for (size_t k = 0; k < padded; k += 4) {
-    const Lanes x = load4(X + k), y = load4(Y + k), z = load4(Z + k);
+    Lanes x, y, z;
+    load4(x, X + k), load4(y, Y + k), load4(z, Z + k);
     const Lanes sxx = x * x, sxy = x * y, syy = y * y;
     x2 += sxx, xy += sxy, y2 += syy;
     x3 += sxx * x, x2y += sxx * y, xy2 += sxy * y, y3 += syy * y;
@@ -71,7 +66,8 @@ BASIN_SIMD_CLONES void accumulate_sums(const double* X, const double* Y, const d
   Lanes x5{}, x4y{}, x3y2{}, x2y3{}, xy4{}, y5{}, x6{}, x5y{}, x4y2{}, x3y3{}, x2y4{}, xy5{}, y6{};
   Lanes zx3{}, zx2y{}, zxy2{}, zy3{};
   for (size_t k = 0; k < padded; k += 4) {
-    const Lanes x = load4(X + k), y = load4(Y + k), z = load4(Z + k);
+    Lanes x, y, z;
+    load4(x, X + k), load4(y, Y + k), load4(z, Z + k);
     const Lanes sxx = x * x, sxy = x * y, syy = y * y;
     const Lanes c0 = sxx * x, c1 = sxx * y, c2 = sxy * y, c3 = syy * y;
     x5 += c0 * sxx, x4y += c0 * sxy, x3y2 += c0 * syy, x2y3 += c1 * syy, xy4 += c2 * syy, y5 += c3 * syy;
