@@ -51,28 +51,21 @@ BASIN_SIMD_CLONES void accumulate_sums(const double* X, const double* Y, const d
                                       double (&sums)[34][B], int slot) {
   // Every monomial sum the normal equations of the cubic need (degrees 2 to 6), then the right-
   // hand sides z * row. The quadric's system is the leading 5x5 block of the same sums.
-  // Two passes over the points, 17 sums each: 34 accumulators at once would not stay in the registers.
   Lanes x2{}, xy{}, y2{}, x3{}, x2y{}, xy2{}, y3{}, x4{}, x3y{}, x2y2{}, xy3{}, y4{};
-  Lanes zx2{}, zxy{}, zy2{}, zx{}, zy{};
-  for (size_t k = 0; k < padded; k += 4) {
-    Lanes x, y, z;
-    load4(x, X + k), load4(y, Y + k), load4(z, Z + k);
-    const Lanes sxx = x * x, sxy = x * y, syy = y * y;
-    x2 += sxx, xy += sxy, y2 += syy;
-    x3 += sxx * x, x2y += sxx * y, xy2 += sxy * y, y3 += syy * y;
-    x4 += sxx * sxx, x3y += sxx * sxy, x2y2 += sxx * syy, xy3 += sxy * syy, y4 += syy * syy;
-    zx2 += sxx * z, zxy += sxy * z, zy2 += syy * z, zx += x * z, zy += y * z;
-  }
   Lanes x5{}, x4y{}, x3y2{}, x2y3{}, xy4{}, y5{}, x6{}, x5y{}, x4y2{}, x3y3{}, x2y4{}, xy5{}, y6{};
-  Lanes zx3{}, zx2y{}, zxy2{}, zy3{};
+  Lanes zx2{}, zxy{}, zy2{}, zx{}, zy{}, zx3{}, zx2y{}, zxy2{}, zy3{};
   for (size_t k = 0; k < padded; k += 4) {
     Lanes x, y, z;
     load4(x, X + k), load4(y, Y + k), load4(z, Z + k);
     const Lanes sxx = x * x, sxy = x * y, syy = y * y;
     const Lanes c0 = sxx * x, c1 = sxx * y, c2 = sxy * y, c3 = syy * y;
+    x2 += sxx, xy += sxy, y2 += syy;
+    x3 += c0, x2y += c1, xy2 += c2, y3 += c3;
+    x4 += sxx * sxx, x3y += sxx * sxy, x2y2 += sxx * syy, xy3 += sxy * syy, y4 += syy * syy;
     x5 += c0 * sxx, x4y += c0 * sxy, x3y2 += c0 * syy, x2y3 += c1 * syy, xy4 += c2 * syy, y5 += c3 * syy;
     x6 += c0 * c0, x5y += c0 * c1, x4y2 += c0 * c2, x3y3 += c0 * c3, x2y4 += c1 * c3, xy5 += c2 * c3,
         y6 += c3 * c3;
+    zx2 += sxx * z, zxy += sxy * z, zy2 += syy * z, zx += x * z, zy += y * z;
     zx3 += c0 * z, zx2y += c1 * z, zxy2 += c2 * z, zy3 += c3 * z;
   }
   const Lanes all[34] = {x2,  xy,   y2,   x3,   x2y, xy2,  y3,   x4,   x3y, x2y2, xy3,  y4,
@@ -239,7 +232,6 @@ void RingQuadricFit::solve_batch(int count, RingCurvature* out, bool* ok) {
     for (int i = 0; i < kSums; ++i) sums_[i][b] = 0;
     for (const auto& e : kRowExp) sums_[monomial(2 * e[0], 2 * e[1])][b] = 1;
     inv_scale_[b] = 0;
-    points_[b] = kMinCubicPoints;
   }
   // The cubic where the ring has the points for it and spans one, the quadric elsewhere.
   double q[9][B], q5[9][B];
