@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -48,17 +49,33 @@ bool manifold(const Mesh& m) {
 }
 
 // Output faces whose normal points against (more than 120 degrees from) the input's vertex normals at all three
-// of their source vertices. (A face cutting a crease may stand at 90 degrees to its corners' normals.)
+// of their source vertices. (A face cutting a crease may stand at 90 degrees to its corners' normals.) An
+// input face kept as it is does not count: a scan's folds have such faces already (nefertiti's base has three,
+// which the crease planes keep).
 size_t flipped_faces(const Mesh& in, const Mesh& out, const std::vector<int32_t>& source) {
   Mesh normals = in;
   normals.request_vertex_normals();
   normals.update_face_normals();
   normals.update_vertex_normals();
+  std::map<std::array<int, 3>, Vec3> input_faces;  // by sorted corners: the face's normal
+  for (auto f : in.faces()) {
+    std::array<int, 3> t;
+    int k = 0;
+    for (auto v : in.fv_range(f)) t[k++] = v.idx();
+    std::sort(t.begin(), t.end());
+    input_faces[t] = normals.normal(f);
+  }
   size_t flipped = 0;
   for (auto f : out.faces()) {
     auto it = out.cfv_iter(f);
     const auto v0 = *it, v1 = *++it, v2 = *++it;
+    bool unmoved = true;
+    for (auto v : {v0, v1, v2}) unmoved = unmoved && out.point(v) == in.point(in.vertex_handle(source[v.idx()]));
+    std::array<int, 3> t{source[v0.idx()], source[v1.idx()], source[v2.idx()]};
+    std::sort(t.begin(), t.end());
     const Vec3 n = (out.point(v1) - out.point(v0)) % (out.point(v2) - out.point(v0));
+    const auto kept = input_faces.find(t);
+    if (unmoved && kept != input_faces.end() && (kept->second | n) > 0) continue;
     int against = 0;
     for (auto v : {v0, v1, v2}) {
       against += (n | normals.normal(normals.vertex_handle(source[v.idx()]))) < -0.5 * n.norm();
@@ -360,15 +377,17 @@ double farthest_face_point(const Mesh& input, const Mesh& output) {
   return worst / bbox_diagonal(input);
 }
 
-// An irregular cube at 1%: with no distance limit a few faces end across a corner, 4% of the diagonal off
-// the surface though every corner of theirs is on it; under the default 1% limit none is farther than 1% at
-// a centroid or an edge midpoint, and the run reaches the same face count.
+// The irregular CAD part at 1% (46 faces): with no distance limit faces end across its hole and its chamfer,
+// 5% of the diagonal off the surface though every corner of theirs is on it; under the default 1% limit (which
+// doubles where 46 faces cannot hold it) the farthest is 2%, and the run reaches the same face count. (An
+// irregular cube did this too, until a pass stopped taking a refused collapse's dearer fallback out of cost
+// order at the end of its window.)
 TEST(Decimate, SurfaceDistanceLimitKeepsFacesOnTheInput) {
   ShapeOptions so;
   so.irregular = true;
   so.jitter = 0.3;
-  so.seed = 3;
-  const Mesh input = make_cube(so).mesh;
+  so.seed = 1;
+  const Mesh input = make_cad_part(so).mesh;
   DecimateOptions o;
   o.ratio = 0.01;
   ASSERT_EQ(o.max_surface_distance, 0.01);
@@ -376,13 +395,63 @@ TEST(Decimate, SurfaceDistanceLimitKeepsFacesOnTheInput) {
   const DecimateReport r = decimate(limited, o);
   EXPECT_EQ(r.stop, StopReason::kTargetReached);
   EXPECT_GT(r.refused.distance, 0u);
-  EXPECT_LE(farthest_face_point(input, limited), 0.01 * (1 + 1e-9));
   o.max_surface_distance = 0;
   Mesh free = input;
   const DecimateReport rf = decimate(free, o);
   EXPECT_EQ(rf.faces_after, r.faces_after);
   EXPECT_EQ(rf.refused.distance, 0u);
-  EXPECT_GT(farthest_face_point(input, free), 0.02);
+  EXPECT_GT(farthest_face_point(input, free), 0.04);
+  EXPECT_LT(farthest_face_point(input, limited), 0.5 * farthest_face_point(input, free));
+}
+
+// A cylinder's rims are creases. Without their planes a rim vertex sits where its faces' planes meet, at no
+// error, wherever chords along the rim cut it; with them the chords cost what they cut, and the farthest
+// point of the output (at the rims) comes several times nearer the input. The corpus cylinder (24, irregular,
+// rotated) at 10%.
+TEST(Decimate, CreasePlanesHoldACylindersRims) {
+  const Mesh input = make_cylinder(shape_options(24, true, true, 1)).mesh;
+  DecimateOptions o;
+  o.ratio = 0.1;
+  ASSERT_EQ(o.crease_plane_weight, 8.0);
+  Mesh held = input;
+  decimate(held, o);
+  o.crease_plane_weight = 0;
+  Mesh free = input;
+  decimate(free, o);
+  EXPECT_EQ(held.n_faces(), free.n_faces());
+  const double h = farthest_face_point(input, held), f = farthest_face_point(input, free);
+  EXPECT_LT(h, 0.6 * f) << h << " with the planes, " << f << " without";
+}
+
+// The planes are only along creases: a sphere has none, and decimates to the same output with any weight.
+TEST(Decimate, CreasePlanesLeaveASmoothMeshAlone) {
+  const Mesh input = make_sphere(shape_options(16, true, true, 2)).mesh;
+  DecimateOptions o;
+  o.ratio = 0.1;
+  Mesh a = input, b = input;
+  decimate(a, o);
+  o.crease_plane_weight = 0;
+  decimate(b, o);
+  ASSERT_EQ(a.n_vertices(), b.n_vertices());
+  for (auto v : a.vertices()) ASSERT_EQ(a.point(v), b.point(v));
+}
+
+// An irregular cube decimates onto its own faces with any crease plane weight, rotated or not. A pass used to
+// take a refused collapse's dearer fallback at the end of its window whatever it cost: at weight 4 a cube edge
+// vertex and its neighbour went to their midpoint, 0.4% of the diagonal off a side, where a cheaper collapse
+// was waiting outside the window.
+TEST(Decimate, IrregularCubeStaysOnItsSidesWithAnyCreasePlaneWeight) {
+  for (const bool rotate : {false, true}) {
+    const Mesh input = make_cube(shape_options(24, true, rotate, 1)).mesh;
+    for (const double w : {0.0, 2.0, 4.0, 8.0, 16.0}) {
+      Mesh m = input;
+      DecimateOptions o;
+      o.ratio = 0.1;
+      o.crease_plane_weight = w;
+      decimate(m, o);
+      EXPECT_LT(farthest_face_point(input, m), 1e-9) << "weight " << w << (rotate ? ", rotated" : "");
+    }
+  }
 }
 
 // Like the drift limit, the distance limit gives way when nothing else can collapse: the sparse cube still
@@ -403,7 +472,9 @@ TEST(Decimate, SurfaceDistanceLimitGivesWayWhenNothingElseCollapses) {
 // spike go either: the tip must stay within the limit of the faces that would replace it. The kept border
 // stops the run short of its target (51 faces; a sheet with 64 border vertices kept), so the limit doubles
 // until it is off: the tip stands 0.4 high, 28% of the diagonal, beyond the limit up to 32%. (At 0.2 high it
-// went once the limit passed 16%, or not, by the collapse order.)
+// went once the limit passed 16%, or not, by the collapse order.) The spike's six edges are a crease, whose
+// planes let the run reach 64 faces instead of 70 and so take the tip once the limit has doubled past its
+// height: the test turns them off, to show the rule on the quadrics that miss the tip.
 TEST(Decimate, SurfaceDistanceLimitKeepsASpikesTip) {
   MeshArrays a;
   const int n = 16;
@@ -435,6 +506,7 @@ TEST(Decimate, SurfaceDistanceLimitKeepsASpikesTip) {
     DecimateOptions o;
     o.ratio = 0.1;
     o.max_surface_distance = limit;
+    o.crease_plane_weight = 0;
     decimate(m, o);
     double nearest = std::numeric_limits<double>::infinity();
     for (auto v : m.vertices()) nearest = std::min(nearest, (m.point(v) - tip_at).norm());

@@ -219,6 +219,11 @@ typedef struct basin_decimate_options {
   int remove_parts; /* 1 */
   /* Since 0.2.0: corner_angle_deg for a vertex on seams only (no region boundary or crease), [0, 180]. */
   double seam_corner_angle_deg; /* 80 */
+  /* Appended after 0.2.0: edges sharper than crease_angle_deg that are not kept as curves (without
+     PRESERVE every crease but a seam) hold their vertices with constraint planes of weight
+     crease_plane_weight. */
+  double crease_angle_deg;    /* 60: degrees, [0, 180]; 180 = off */
+  double crease_plane_weight; /* 8: >= 0; 0 = off */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */

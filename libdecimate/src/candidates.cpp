@@ -69,6 +69,9 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
       o_.policy == BoundaryPolicy::kPreserve || !curves_.constraints().face_seam.empty();
   const bool curves_move = o_.curve_weight > 0 && (!o_.keep_borders || boundaries_move);
   const long nfl = static_cast<long>(nf), nvl = static_cast<long>(nv);
+  // Creases that are not curves: their vertices move freely, held by constraint planes along them.
+  const std::vector<uint8_t>& crease = curves_.constraints().face_crease;
+  const bool crease_planes = !crease.empty() && o_.crease_plane_weight > 0;
   std::vector<Vec3>& face_normal = normals.face;
   std::vector<Vec3>& vertex_normal = normals.vertex;
 #ifdef _OPENMP
@@ -93,6 +96,16 @@ void CollapseCosts::build_quadrics(InputNormals& normals) {
       const int32_t* t = mesh_.corners(f);
       vertex_normal[v] += len * n;  // area-weighted
       q += Quadric::plane(n, mesh_.position(t[0]), 0.5 * len);
+      if (crease_planes && crease[f]) {
+        for (int k = 0; k < 3; ++k) {
+          const int32_t u = t[k], w = t[(k + 1) % 3];
+          if ((u != v && w != v) || !(crease[f] & mesh_.edge_bit(f, u, w))) continue;
+          const Vec3 e = mesh_.position(w) - mesh_.position(u);
+          const Vec3 m = cross(e, n);
+          const double ml = m.norm();
+          if (ml > 0) q += Quadric::plane(m / ml, mesh_.position(u), o_.crease_plane_weight * e.sqrnorm());
+        }
+      }
       if (!curves_move) continue;
       // Constraint planes along the curves that may move (GH 1997, 6.2): through the edge, perpendicular to
       // the face, so that sliding the curve sideways costs as much as lifting a face of the edge's size.

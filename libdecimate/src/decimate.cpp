@@ -206,8 +206,9 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
     for (size_t i = 0; i < window && s.mesh.live_faces() > target; ++i) {
       prefetch_ahead(s, i, window);
       Candidate& cand = candidates[i];
+      // Past the window's end the next cost is the cheapest edge left out of it (sort_window puts it there).
       const double next_cost =
-          i + 1 < window ? candidates[i + 1].cost : std::numeric_limits<double>::infinity();
+          i + 1 < candidates.size() ? candidates[i + 1].cost : std::numeric_limits<double>::infinity();
       if (!candidates.ready(cand, pass)) continue;
       CollapseOption opt[4];
       EdgeKind ek;
@@ -286,6 +287,8 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   co.corner_angle_deg = options.corner_angle_deg;
   co.seam_corner_angle_deg = options.seam_corner_angle_deg;
   co.feature_angle_deg = options.feature_angle_deg;
+  co.crease_angle_deg = options.crease_angle_deg;
+  co.threads = options.threads;
   co.seam_edges = options.seam_edges;
   co.edge_rules = false;
   Constraints constraints = classify(mesh, co);
@@ -524,6 +527,10 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
   if (probing && creases && first_short && start) {
     DecimateOptions po = o;
     po.policy = BoundaryPolicy::kNone;
+    // The probe's error is the surface's alone: with its creases' planes it would count what holding them
+    // costs, and bound the stages after it less (the corpus table: preserve / best peer 0.701 with them,
+    // 0.696 without).
+    po.crease_plane_weight = 0;
     Mesh probe;
     const double probe_error = decimate_once(*start, probe, po).max_error;
     if (probe_error < r.max_error) {

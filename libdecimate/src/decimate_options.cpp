@@ -75,6 +75,13 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
           "feature_angle_deg", "--preserve-feature-angle",
           "Under preserve, edges sharper than this (degrees) are kept like region boundaries (180: off)",
           "degrees", R::closed(0, 180)),
+      real_row<&D::crease_angle_deg>(
+          "crease_angle_deg", "--crease-angle",
+          "Edges sharper than this (degrees) that are not kept as curves hold their vertices with "
+          "constraint planes (180: off)",
+          "degrees", R::closed(0, 180)),
+      real_row<&D::crease_plane_weight>("crease_plane_weight", "--crease-plane-weight",
+                                        "Weight of those planes (0: off)", "", R::at_least(0)),
       real_row<&D::max_normal_angle_deg>("max_normal_angle_deg", "--max-normal-angle",
                                          "No face normal may turn more than this (degrees) in one collapse",
                                          "degrees", R::above(0, 180)),

@@ -67,6 +67,9 @@ struct ConstraintOptions {
   /// Under preserve: an edge whose two faces' normals differ by more than this (degrees) is a constraint curve
   /// like a region boundary (a crease the labels may miss, or one that ends inside a region); 180 turns it off.
   double feature_angle_deg = 60.0;
+  /// Under every policy: an edge sharper than this (degrees), in a chain of such edges long enough to be a
+  /// crease, and not a constraint curve, is marked in Constraints::face_crease; 180 turns it off.
+  double crease_angle_deg = 60.0;
   /// Seam edges, whatever the policy: per face, bit k set when the edge from its k-th to its (k+1)-th corner (in
   /// OpenMesh's face-vertex order) is a seam, an interior edge where per-corner attributes (texture
   /// coordinates, normals) part. A seam is a constraint curve like a region boundary under preserve (its
@@ -74,6 +77,8 @@ struct ConstraintOptions {
   /// together and the attributes never tear. A bit on either face of an edge makes it a seam; bits on border
   /// edges are ignored (borders are curves already). Empty: no seams.
   std::vector<uint8_t> seam_edges;
+  /// Threads for the passes over every face and edge (0: OpenMP's default); the result is the same for any.
+  int threads = 0;
   /// Whether to fill Constraints::edge_rule (a pass over every edge; the collapse loop does not read it, so
   /// decimate() turns it off).
   bool edge_rules = true;
@@ -100,6 +105,10 @@ struct Constraints {
   /// Per face: the same bits for the seams (ConstraintOptions::seam_edges, on both faces of each seam edge).
   /// Empty when there is none.
   std::vector<uint8_t> face_seam;
+  /// Per face: the same bits for the creases that are not constraint curves (ConstraintOptions::
+  /// crease_angle_deg): their vertices move freely, and the decimator holds them with constraint planes.
+  /// Empty when there is none.
+  std::vector<uint8_t> face_crease;
   size_t count(VertexKind k) const;
 };
 

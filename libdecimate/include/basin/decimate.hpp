@@ -126,6 +126,18 @@ struct DecimateOptions {
   /// it as an unconstrained run's do (a region boundary on smooth surface, or a seam, moves only into a
   /// neighbour).
   double feature_angle_deg = 60.0;
+  /// Under every policy: an edge sharper than this (degrees), in a chain of 4 or more such edges, that is not a
+  /// constraint curve (without preserve every crease but a seam; under preserve one below feature_angle_deg)
+  /// puts constraint planes into its ends' quadrics (GH 1997, 6.2: through the edge, perpendicular to each of its
+  /// faces, weighted by crease_plane_weight times its squared length). Its vertices still move freely, but
+  /// what takes them off the crease now costs: without the planes a rim's vertex sits where its faces' planes
+  /// meet, at no error, wherever chords along the rim cut it (a cylinder at 10% had 1.10x OpenMesh's
+  /// Hausdorff error, a CAD part with a drilled hole 1.16x). 180 turns it off.
+  double crease_angle_deg = 60.0;
+  /// The weight of those planes, >= 0 (0: off). The default, 8, is the curves' (curve_weight); on the corpus
+  /// table plain / best peer went 0.689 -> 0.625 with it (4 and 16 within 0.01 of that), and no cell is left
+  /// above OpenMesh's (3 before); bench/README.md, Quality on the corpus, session 17, has the run.
+  double crease_plane_weight = 8.0;
   double max_normal_angle_deg = 60.0;  ///< no face normal may turn more than this in one collapse; (0, 180]
   /// No face may end further than this (degrees) from its input orientation, in (0, 180]; once no collapse is
   /// legal under this limit it becomes 90 degrees for the rest of the run (a face never faces away from its
