@@ -406,8 +406,8 @@ TEST(Decimate, SurfaceDistanceLimitKeepsFacesOnTheInput) {
 
 // A cylinder's rims are creases. Without their planes a rim vertex sits where its faces' planes meet, at no
 // error, wherever chords along the rim cut it; with them the chords cost what they cut, and the farthest
-// point of the output (at the rims) comes several times nearer the input. The corpus cylinder (24, irregular,
-// rotated) at 10%.
+// point of the output comes nearly twice as near the input (0.0094% of the diagonal against 0.0170%). The
+// corpus cylinder (24, irregular, rotated) at 10%.
 TEST(Decimate, CreasePlanesHoldACylindersRims) {
   const Mesh input = make_cylinder(shape_options(24, true, true, 1)).mesh;
   DecimateOptions o;

@@ -227,7 +227,8 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   std::vector<uint8_t> sharp;
   const bool feature_curves = o.policy == BoundaryPolicy::kPreserve && o.feature_angle_deg < 180;
   // Both passes below run on every decimation (creases hold their vertices under every policy), over every
-  // face and edge: on the cores the options give, as the quadrics' sums do (a 1M-face mesh: 45 -> 25 ms on two).
+  // face and edge: on the cores the options give, as the quadrics' sums do (classify() on the 1M-face sphere:
+  // 12 ms without them, 46 ms with them on one core, 18 ms on two).
   const int threads = parallel_threads(o.threads, nf);
   std::vector<Vec3> normals;
   auto face_normals = [&] {
@@ -265,7 +266,10 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
       if (!f0.is_valid() || !f1.is_valid()) continue;  // a mesh border
       const Vec3& n0 = normals[f0.idx()];
       const Vec3& n1 = normals[f1.idx()];
-      if (n0.sqrnorm() > 0 && n1.sqrnorm() > 0 && (n0 | n1) < cos_angle) out[el] = 1, any = 1;
+      if (n0.sqrnorm() > 0 && n1.sqrnorm() > 0 && (n0 | n1) < cos_angle) {
+        out[el] = 1;
+        any = 1;
+      }
     }
     if (any && !drop_short_features(mesh, out)) any = 0;
     if (!any) out.clear();

@@ -68,7 +68,8 @@ struct ConstraintOptions {
   /// like a region boundary (a crease the labels may miss, or one that ends inside a region); 180 turns it off.
   double feature_angle_deg = 60.0;
   /// Under every policy: an edge sharper than this (degrees), in a chain of such edges long enough to be a
-  /// crease, and not a constraint curve, is marked in Constraints::face_crease; 180 turns it off.
+  /// crease, and not a constraint curve (a feature edge under preserve, a seam), is marked in
+  /// Constraints::face_crease; 180 turns it off.
   double crease_angle_deg = 60.0;
   /// Seam edges, whatever the policy: per face, bit k set when the edge from its k-th to its (k+1)-th corner (in
   /// OpenMesh's face-vertex order) is a seam, an interior edge where per-corner attributes (texture
