@@ -27,14 +27,6 @@ constexpr double kFlatSpreadFloor = 0.01 * 3.14159265358979323846 / 180;
 constexpr double kSameTexcoord = 1e-5;
 constexpr double kSameColor = 1.0 / 512;
 
-#ifdef _OPENMP
-/// The threads of a pass over `count` elements: one below kParallelMinElements, else `threads` (0: all).
-int team_size(size_t count, int threads) {
-  if (count < static_cast<size_t>(kParallelMinElements)) return 1;
-  return threads > 0 ? threads : std::max(1, omp_get_max_threads());
-}
-#endif
-
 void check_fits(const Mesh& mesh, const CornerAttributes& a, const char* what) {
   if (a.corners.size() != 3 * mesh.n_faces()) {
     throw OptionError(std::string(what) + ": " + std::to_string(a.corners.size()) + " corner wedges for " +
@@ -346,7 +338,7 @@ std::vector<uint8_t> flat_faces(const Mesh& mesh, const std::vector<FaceCorners>
   std::vector<Vec3> normal(nf);
   std::vector<uint8_t> flat(nf, 0);
 #ifdef _OPENMP
-  const int team = team_size(nf, threads);
+  const int team = detail::team_size(nf, threads);
 #pragma omp parallel num_threads(team)
 #else
   (void)threads;
@@ -420,7 +412,7 @@ std::vector<uint8_t> seams_of(const Mesh& mesh, const CornerAttributes& a, const
   std::vector<uint8_t> split(nc * nv, 0);
   const long ncl = static_cast<long>(nc);
 #ifdef _OPENMP
-  const int team = team_size(nf, threads);
+  const int team = detail::team_size(nf, threads);
 #pragma omp parallel num_threads(team)
 #else
   (void)threads;
@@ -604,7 +596,7 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
   };
   const long nvl = static_cast<long>(nv);
 #ifdef _OPENMP
-  const int team = team_size(nf, threads);
+  const int team = detail::team_size(nf, threads);
 #pragma omp parallel num_threads(team)
 #else
   (void)threads;

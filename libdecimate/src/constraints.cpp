@@ -4,29 +4,13 @@
 #include <array>
 #include <cmath>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "basin/error.hpp"
 #include "basin/internal/disjoint_sets.hpp"
+#include "basin/internal/threads.hpp"
 
 namespace basin {
 
 namespace {
-
-/// Threads for a loop over `count` items: `requested` (0: OpenMP's default), one below 20,000 items (starting
-/// threads would cost more than they save).
-int parallel_threads(int requested, size_t count) {
-#ifdef _OPENMP
-  if (count < 20000) return 1;
-  return requested > 0 ? requested : std::max(1, omp_get_max_threads());
-#else
-  (void)requested;
-  (void)count;
-  return 1;
-#endif
-}
 
 // A face's label when only vertex labels are given: the label two or three corners share, else the smallest.
 int32_t face_label_from_vertices(int32_t a, int32_t b, int32_t c) {
@@ -229,7 +213,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   // Both passes below run on every decimation (creases hold their vertices under every policy), over every
   // face and edge: on the cores the options give, as the quadrics' sums do (classify() on the 1M-face sphere:
   // 12 ms without them, 46 ms with them on one core, 18 ms on two).
-  const int threads = parallel_threads(o.threads, nf);
+  [[maybe_unused]] const int threads = detail::team_size(nf, o.threads);  // (OpenMP pragmas only)
   std::vector<Vec3> normals;
   auto face_normals = [&] {
     if (!normals.empty()) return;

@@ -5,6 +5,8 @@
 #include <omp.h>
 #endif
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 
 namespace basin {
@@ -30,6 +32,19 @@ inline int thread_index() {
   return 0;
 }
 #endif
+
+/// The threads of a pass over `count` elements: one below kParallelMinElements, else `threads` (0: OpenMP's
+/// default, every core unless OMP_NUM_THREADS says otherwise); always one without OpenMP.
+inline int team_size(size_t count, int threads) {
+#ifdef _OPENMP
+  if (count < static_cast<size_t>(kParallelMinElements)) return 1;
+  return threads > 0 ? threads : std::max(1, omp_get_max_threads());
+#else
+  (void)count;
+  (void)threads;
+  return 1;
+#endif
+}
 
 }  // namespace detail
 }  // namespace basin
