@@ -287,7 +287,8 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   co.corner_angle_deg = options.corner_angle_deg;
   co.seam_corner_angle_deg = options.seam_corner_angle_deg;
   co.feature_angle_deg = options.feature_angle_deg;
-  co.crease_angle_deg = options.crease_angle_deg;
+  // With no weight on their planes the creases are not looked for (a pass over every face and edge).
+  co.crease_angle_deg = options.crease_plane_weight > 0 ? options.crease_angle_deg : 180;
   co.threads = options.threads;
   co.seam_edges = options.seam_edges;
   co.edge_rules = false;
