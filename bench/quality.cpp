@@ -249,10 +249,13 @@ bool load_entry(const Entry& e, const Args& a, Mesh& mesh, basin::LoadedMesh& te
 struct Row {
   std::string mesh, kind;
   size_t faces_in = 0, regions = 0;
+  /// The vertices an output needs to keep the region boundaries within the tolerance on their own vertices
+  /// (basin::boundary_vertex_needs; 0 without boundaries), the same on every row of a mesh.
+  size_t boundary_needs = 0;
   double ratio = 0;
   size_t target = 0;
   Method method = Method::kPlain;
-  size_t faces = 0;
+  size_t faces = 0, vertices = 0;  ///< vertices: the output's, those of its faces
   std::string stop;
   basin::SurfaceComparison surface;
   double crease_kept = NAN, boundary_kept = NAN;  ///< NaN: the input has no such curve
@@ -269,7 +272,7 @@ struct Reference {
   const Mesh* mesh = nullptr;
   const basin::LoadedMesh* textured = nullptr;  ///< a textured asset as loaded with its attributes, or null
   std::vector<int32_t> labels;
-  size_t regions = 0;
+  size_t regions = 0, boundary_needs = 0;
   std::vector<basin::Segment3> boundary, creases;
   double tolerance = 0, spacing = 0;  ///< absolute
 };
@@ -289,6 +292,8 @@ Reference make_reference(const Mesh& mesh, const basin::LoadedMesh& textured) {
   const double diagonal = basin::bbox_diagonal(mesh);
   r.tolerance = co.boundary_tolerance * diagonal;
   r.spacing = co.boundary_spacing * diagonal;
+  r.boundary_needs =
+      basin::boundary_vertex_needs(mesh, std::vector<int>(r.labels.begin(), r.labels.end()), r.tolerance).needed;
   return r;
 }
 
@@ -420,6 +425,8 @@ void measure(const Reference& ref, const Mesh& out, const basin::CornerAttribute
   basin::SampleOptions so;
   so.samples = samples;
   row.surface = basin::compare_surfaces(*ref.mesh, out, so);
+  row.vertices = 0;  // those of its faces (a peer's output keeps the input's unused positions)
+  for (Mesh::VertexHandle v : out.vertices()) row.vertices += out.is_isolated(v) ? 0 : 1;
   if (with_attributes(row.method)) {
     const basin::LoadedMesh& t = *ref.textured;
     for (const basin::AttributeChannel& c : t.attributes.channels) {
@@ -470,7 +477,7 @@ const char* const kCsvHeader =
     "mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,"
     "rms,"
     "rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,uv_p95,normal_error_p95,"
-    "seconds,note";
+    "seconds,note,vertices,boundary_needs";
 
 std::string csv(const std::vector<Row>& rows) {
   std::ostringstream s;
@@ -486,7 +493,8 @@ std::string csv(const std::vector<Row>& rows) {
       << (m ? num(r.surface.normals.mean_deg) : "") << "," << (m ? num(r.surface.normals.p95_deg) : "") << ","
       << (m ? num(r.crease_kept) : "") << "," << (m ? num(r.boundary_kept) : "") << ","
       << (m ? num(r.uv_p95) : "") << "," << (m ? num(r.normal_p95) : "") << "," << num(r.seconds)
-      << "," << csv_field(r.note) << "\n";
+      << "," << csv_field(r.note) << "," << (m ? std::to_string(r.vertices) : "") << "," << r.boundary_needs
+      << "\n";
   }
   return s.str();
 }
@@ -565,6 +573,22 @@ std::string geomean_worst(const std::vector<std::pair<double, std::string>>& val
          std::to_string(values.size()) + " cells";
 }
 
+/// The preserve run's output vertices against the vertices its boundaries need (Row::boundary_needs).
+const Row* preserve_row(const Cell& c) {
+  return c.rows.count(Method::kPreserve) ? c.rows.at(Method::kPreserve) : nullptr;
+}
+bool over_budget(const Cell& c) {
+  const Row* r = preserve_row(c);
+  return r && r->boundary_needs > r->vertices;
+}
+/// " (boundary needs N of V vertices)" for a cell with boundaries, else "".
+std::string boundary_share(const Cell& c) {
+  const Row* r = preserve_row(c);
+  if (!r || r->boundary_needs == 0) return "";
+  return " (boundary needs " + std::to_string(r->boundary_needs) + " of " + std::to_string(r->vertices) +
+         " vertices)";
+}
+
 std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::vector<double>& ratios) {
   std::vector<Cell> cells;
   size_t small = 0;
@@ -608,14 +632,19 @@ std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::
     const double bar = ratio >= 0.02 - 1e-12 ? 1.25 : 1.5;
     std::vector<std::pair<double, std::string>> v;
     std::vector<std::string> over;
+    size_t cannot = 0;
     for (const Cell& c : judged) {
       if (c.ratio != ratio || !both(c, Method::kPreserve, Method::kPlain)) continue;
       v.emplace_back(hausdorff(c.rows.at(Method::kPreserve)) / hausdorff(c.rows.at(Method::kPlain)), c.mesh);
-      if (v.back().first > bar) over.push_back(c.mesh);
+      if (v.back().first > bar) {
+        over.push_back(c.mesh + " " + fixed(v.back().first, 2) + boundary_share(c));
+        cannot += over_budget(c) ? 1 : 0;
+      }
     }
     if (v.empty()) continue;
     lines.push_back("preserve / plain Hausdorff at " + num(ratio * 100, 3) + "%: " + geomean_worst(v) +
-                    "; above " + fixed(bar, 2) + " in " + count_of(over, v.size()));
+                    "; above " + fixed(bar, 2) + " in " + count_of(over, v.size()) + "; in " +
+                    std::to_string(cannot) + " of them the boundary needs more vertices than the output has");
   }
 
   // preserve reaches the target: at most 1% of it plus 2 faces above, wherever plain does (issue 14: "preserve
@@ -668,15 +697,19 @@ std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::
   }
   {
     std::vector<std::string> below;
-    size_t n = 0;
+    size_t n = 0, cannot = 0;
     for (const Cell& c : judged) {
       if (std::abs(c.ratio - 0.1) > 1e-12 || !c.rows.count(Method::kPreserve)) continue;
       const double k = c.rows.at(Method::kPreserve)->boundary_kept;
       if (!std::isfinite(k)) continue;
       ++n;
-      if (k < 0.99) below.push_back(cell_name(c) + ": " + fixed(k, 3));
+      if (k < 0.99) below.push_back(cell_name(c) + ": " + fixed(k, 3) + boundary_share(c));
+      if (k < 0.99 && over_budget(c)) ++cannot;
     }
-    if (n > 0) lines.push_back("preserve's boundary kept below 0.99 at 10% in " + count_of(below, n));
+    if (n > 0) {
+      lines.push_back("preserve's boundary kept below 0.99 at 10% in " + count_of(below, n) + "; in " +
+                      std::to_string(cannot) + " of them the boundary needs more vertices than the output has");
+    }
   }
 
   // Textured assets (issue 16): the shape against the positions-only run, the UV error against its bar, and
@@ -826,6 +859,7 @@ int main(int argc, char** argv) {
           row.kind = e.kind;
           row.faces_in = mesh.n_faces();
           row.regions = ref.regions;
+          row.boundary_needs = ref.boundary_needs;
           row.ratio = ratio;
           row.target = target;
           row.method = m;

@@ -9,7 +9,7 @@ rm -rf "$out"
   exit 1
 }
 csv=$out/quality.csv
-want='mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,rms,rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,uv_p95,normal_error_p95,seconds,note'
+want='mesh,kind,faces_in,regions,ratio,target,method,faces,stop,hausdorff,hausdorff_in_out,hausdorff_out_in,rms,rms_in_out,rms_out_in,normal_mean_deg,normal_p95_deg,crease_kept,boundary_kept,uv_p95,normal_error_p95,seconds,note,vertices,boundary_needs'
 got=$(head -n 1 "$csv")
 [[ $got == "$want" ]] || { echo "CSV header: $got"; echo "expected:   $want"; exit 1; }
 rows=$(tail -n +2 "$csv" | wc -l)
@@ -25,5 +25,9 @@ for method in textured meshopt-uv; do
   awk -F, -v m="$method" '$7 == m && $1 == "textured-sphere" && $20 != "" { found = 1 } END { exit !found }' "$csv" ||
     { echo "no UV error for $method"; cat "$csv"; exit 1; }
 done
+# The cube's six sides are its regions: its boundary needs its 8 corners at least, on every row (the last column;
+# the notes before it have no comma on these meshes), and each measured row has an output vertex count.
+awk -F, '$1 == "cube-8" && !($NF >= 8) { bad = 1 } $10 != "" && $(NF - 1) == "" { bad = 1 } END { exit bad }' \
+  <(tail -n +2 "$csv") || { echo "boundary_needs or vertices missing"; cat "$csv"; exit 1; }
 grep -q '^## Summary' "$out/quality.md" || { echo "no summary in quality.md"; exit 1; }
 echo "quality_smoke: ok"

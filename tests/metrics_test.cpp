@@ -282,5 +282,55 @@ TEST(BoundaryKeeping, KnownCases) {
   EXPECT_THROW(boundary_keeping(ref, ref, 0.1, 0), OptionError);
 }
 
+// A flat disc of `n` rim vertices around a centre at radius 2, with a ring of `n` vertices at radius 1;
+// labels: 0 inside the ring, 1 outside, so the region boundary is the ring, a closed loop of n edges.
+Mesh ringed_disc(int n, std::vector<int>& labels) {
+  MeshArrays a;
+  a.positions.insert(a.positions.end(), {0, 0, 0});
+  for (int r = 1; r <= 2; ++r) {
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * M_PI * i / n;
+      a.positions.insert(a.positions.end(), {r * std::cos(t), r * std::sin(t), 0});
+    }
+  }
+  labels.clear();
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    a.triangles.insert(a.triangles.end(), {0, 1 + i, 1 + j});
+    labels.push_back(0);
+    a.triangles.insert(a.triangles.end(), {1 + i, 1 + n + i, 1 + n + j, 1 + i, 1 + n + j, 1 + j});
+    labels.insert(labels.end(), {1, 1});
+  }
+  return from_arrays(a);
+}
+
+TEST(BoundaryVertexNeeds, CubeKeepsItsCorners) {
+  ShapeOptions o;
+  o.density = 5;
+  const Shape cube = make_cube(o);
+  const BoundaryVertexNeeds needs = boundary_vertex_needs(cube.mesh, cube.face_patch, 1e-9);
+  EXPECT_EQ(needs.boundary_vertices, 8u + 12u * 4);
+  EXPECT_EQ(needs.junctions, 8u);
+  EXPECT_EQ(needs.needed, 8u);  // straight edges: their ends hold them (within rounding)
+  EXPECT_THROW(boundary_vertex_needs(cube.mesh, std::vector<int>(3, 0), 0), MeshError);
+  EXPECT_THROW(boundary_vertex_needs(cube.mesh, cube.face_patch, -1), OptionError);
+}
+
+TEST(BoundaryVertexNeeds, CircleAtKnownChords) {
+  std::vector<int> labels;
+  const int n = 64;
+  const Mesh disc = ringed_disc(n, labels);
+  EXPECT_EQ(boundary_vertex_needs(disc, labels, 0).needed, size_t(n));  // every vertex is off every chord
+  // A chord over k of the ring's edges passes 1 - cos(k pi / n) from the vertex at its middle (radius 1):
+  // within that tolerance k = 4 holds and k = 5 does not, so every fourth vertex is kept.
+  const double k4 = 1 - std::cos(4 * M_PI / n);
+  const BoundaryVertexNeeds needs = boundary_vertex_needs(disc, labels, k4 * (1 + 1e-9));
+  EXPECT_EQ(needs.boundary_vertices, size_t(n));
+  EXPECT_EQ(needs.junctions, 0u);
+  EXPECT_EQ(needs.needed, size_t(n / 4));
+  EXPECT_EQ(boundary_vertex_needs(disc, labels, 10).needed, 3u);  // a loop keeps a triangle
+  EXPECT_EQ(boundary_vertex_needs(disc, std::vector<int>(labels.size(), 0), 0).needed, 0u);
+}
+
 }  // namespace
 }  // namespace basin

@@ -387,6 +387,91 @@ std::vector<Segment3> label_boundary_segments(const Mesh& mesh, const std::vecto
   return out;
 }
 
+namespace {
+double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l2 = ab.sqrnorm();
+  const double t = l2 > 0 ? std::clamp(OpenMesh::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + ab * t)).norm();
+}
+
+/// The fewest vertices of `chain` (points in order, both ends kept) whose chords pass within `tolerance` of
+/// every point between their ends; see BoundaryVertexNeeds.
+size_t chain_vertices_needed(const std::vector<Vec3>& chain, double tolerance) {
+  const size_t n = chain.size();
+  constexpr size_t kUnreached = std::numeric_limits<size_t>::max();
+  std::vector<size_t> best(n, kUnreached);
+  best[0] = 1;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (best[i] == kUnreached) continue;  // cannot happen: the edge (i - 1, i) always holds
+    for (size_t j = i + 1; j < n && j - i <= BoundaryVertexNeeds::kMaxChordEdges; ++j) {
+      bool holds = true;
+      for (size_t k = i + 1; k < j && holds; ++k) {
+        holds = point_segment_distance(chain[k], chain[i], chain[j]) <= tolerance;
+      }
+      if (!holds) break;
+      best[j] = std::min(best[j], best[i] + 1);
+    }
+  }
+  return best[n - 1];
+}
+}  // namespace
+
+BoundaryVertexNeeds boundary_vertex_needs(const Mesh& mesh, const std::vector<int>& face_labels,
+                                          double tolerance) {
+  if (face_labels.size() != mesh.n_faces()) {
+    throw MeshError("metrics: " + std::to_string(face_labels.size()) + " face labels for a mesh of " +
+                    std::to_string(mesh.n_faces()) + " faces");
+  }
+  if (!(tolerance >= 0)) throw OptionError("metrics: the boundary tolerance must be >= 0");
+  // The boundary's edges, as halfedge pairs per vertex, and which of them a chain has walked.
+  std::vector<std::vector<Mesh::HalfedgeHandle>> out_of(mesh.n_vertices());
+  std::vector<char> walked(mesh.n_edges(), 0);
+  for (Mesh::EdgeHandle e : mesh.edges()) {
+    if (mesh.is_boundary(e)) continue;
+    const auto h = mesh.halfedge_handle(e, 0);
+    if (face_labels[mesh.face_handle(h).idx()] == face_labels[mesh.opposite_face_handle(h).idx()]) continue;
+    out_of[mesh.from_vertex_handle(h).idx()].push_back(h);
+    out_of[mesh.to_vertex_handle(h).idx()].push_back(mesh.opposite_halfedge_handle(h));
+  }
+  BoundaryVertexNeeds needs;
+  for (const auto& hs : out_of) {
+    needs.boundary_vertices += hs.empty() ? 0 : 1;
+    needs.junctions += !hs.empty() && hs.size() != 2 ? 1 : 0;
+  }
+  needs.needed = needs.junctions;
+  // From `h` on until a junction or back at the start: the chain's points, its edges marked walked.
+  auto walk = [&](Mesh::HalfedgeHandle h) {
+    std::vector<Vec3> chain{mesh.point(mesh.from_vertex_handle(h))};
+    const auto start = mesh.from_vertex_handle(h);
+    while (true) {
+      walked[mesh.edge_handle(h).idx()] = 1;
+      const auto v = mesh.to_vertex_handle(h);
+      chain.push_back(mesh.point(v));
+      const auto& hs = out_of[v.idx()];
+      if (v == start || hs.size() != 2) break;
+      const auto next = mesh.edge_handle(hs[0]) == mesh.edge_handle(h) ? hs[1] : hs[0];
+      if (walked[mesh.edge_handle(next).idx()]) break;
+      h = next;
+    }
+    return chain;
+  };
+  for (int pass = 0; pass < 2; ++pass) {  // chains from junctions first, then the closed loops left
+    for (size_t v = 0; v < out_of.size(); ++v) {
+      const bool junction = out_of[v].size() != 2;
+      if (out_of[v].empty() || junction != (pass == 0)) continue;
+      for (Mesh::HalfedgeHandle h : out_of[v]) {
+        if (walked[mesh.edge_handle(h).idx()]) continue;
+        const std::vector<Vec3> chain = walk(h);
+        const size_t kept = chain_vertices_needed(chain, tolerance);
+        // Between junctions: the ends are counted as junctions. A loop: its start is its end too.
+        needs.needed += pass == 0 ? kept - 2 : std::max<size_t>(kept - 1, 3);
+      }
+    }
+  }
+  return needs;
+}
+
 std::vector<Segment3> sharp_edge_segments(const Mesh& mesh, double angle_deg) {
   if (!(angle_deg >= 0 && angle_deg <= 180))
     throw OptionError("metrics: the sharp-edge angle must be in [0, 180]");

@@ -101,6 +101,26 @@ std::vector<Segment3> sharp_edge_segments(const Mesh& mesh, double angle_deg);
 /// Every (non-deleted) edge of the mesh.
 std::vector<Segment3> mesh_edge_segments(const Mesh& mesh);
 
+/// How many vertices an output needs to keep a mesh's region boundaries within a tolerance on their own
+/// vertices, as `preserve` keeps them (a boundary vertex moves only onto a neighbour along its boundary): every
+/// junction (a vertex where other than two boundary edges meet) and, along each chain of boundary edges between
+/// junctions, the fewest vertices whose chords pass within the tolerance of every input vertex between their
+/// ends (then of every point of the input edges between them too). A chord is tried up to the first vertex it
+/// misses and over at most kMaxChordEdges input edges, so a chain may be counted a vertex or so high where a
+/// longer chord would also hold; a closed loop without junctions starts at one of its vertices and keeps 3 or
+/// more. Compare it with an output's vertex count: an output with fewer vertices cannot keep every boundary.
+struct BoundaryVertexNeeds {
+  static constexpr size_t kMaxChordEdges = 128;
+  size_t boundary_vertices = 0;  ///< input vertices on a region boundary
+  size_t junctions = 0;          ///< of those, where other than two boundary edges meet
+  size_t needed = 0;             ///< junctions and the chains' kept vertices
+};
+
+/// BoundaryVertexNeeds of `mesh` with `face_labels` (one per face, else MeshError) and an absolute
+/// `tolerance` (>= 0, else OptionError).
+BoundaryVertexNeeds boundary_vertex_needs(const Mesh& mesh, const std::vector<int>& face_labels,
+                                          double tolerance);
+
 /// How much of a set of reference curves another set keeps.
 struct BoundaryKeeping {
   double kept_fraction =
