@@ -168,9 +168,10 @@ Args parse_args(int argc, char** argv) {
 
 struct Entry {
   std::string name, source, kind;
+  std::string labels;  ///< a label file relative to the shared folder (one label per face), or empty
 };
 
-/// Lines of `name<TAB>source<TAB>kind`; '#' starts a comment line.
+/// Lines of `name<TAB>source<TAB>kind[<TAB>labels=PATH]`; '#' starts a comment line.
 std::vector<Entry> read_manifest(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read the manifest " + path);
@@ -179,11 +180,12 @@ std::vector<Entry> read_manifest(const std::string& path) {
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> f = split(line, '\t');
-    if (f.size() != 3) {
+    const std::string labels_key = "labels=";
+    if ((f.size() != 3 && f.size() != 4) || (f.size() == 4 && f[3].rfind(labels_key, 0) != 0)) {
       throw std::runtime_error(path + ":" + std::to_string(number) +
-                               ": want name, source and kind, tab-separated");
+                               ": want name, source, kind and optionally labels=PATH, tab-separated");
     }
-    entries.push_back({f[0], f[1], f[2]});
+    entries.push_back({f[0], f[1], f[2], f.size() == 4 ? f[3].substr(labels_key.size()) : std::string()});
   }
   return entries;
 }
@@ -192,8 +194,10 @@ std::vector<Entry> read_manifest(const std::string& path) {
 /// sphere with normals and a UV seam, into `mesh` and `textured`) or a path relative to the shared folder (kind
 /// `asset`: welded on load, as `basin --weld` does, since UV seams split its vertices; and into `textured`
 /// with its attributes, as `basin decimate` loads it). Returns false, with `skip` saying why, for a mesh that
-/// is not there or is over `max_faces`.
-bool load_entry(const Entry& e, const Args& a, Mesh& mesh, basin::LoadedMesh& textured, std::string& skip) {
+/// is not there or is over `max_faces`. With a label file, its labels go to `labels` (absent: false too; a
+/// count other than the mesh's faces: std::runtime_error).
+bool load_entry(const Entry& e, const Args& a, Mesh& mesh, basin::LoadedMesh& textured, std::vector<int32_t>& labels,
+                std::string& skip) {
   const std::vector<std::string> f = split(e.source, ':');
   if (f[0] == "shape" && (f.size() == 3 || f.size() == 4)) {
     basin::ShapeOptions o;
@@ -241,6 +245,19 @@ bool load_entry(const Entry& e, const Args& a, Mesh& mesh, basin::LoadedMesh& te
     skip = "over --max-faces";
     return false;
   }
+  if (!e.labels.empty()) {
+    const fs::path path = fs::path(a.shared) / e.labels;
+    if (!fs::exists(path)) {
+      skip = path.string() + " is absent";
+      return false;
+    }
+    const std::vector<int> read = basin::read_labels(path.string());
+    if (read.size() != mesh.n_faces()) {
+      throw std::runtime_error(path.string() + ": " + std::to_string(read.size()) + " labels for the " +
+                               std::to_string(mesh.n_faces()) + " faces of " + e.source + " as loaded");
+    }
+    labels.assign(read.begin(), read.end());
+  }
   return true;
 }
 
@@ -277,16 +294,23 @@ struct Reference {
   double tolerance = 0, spacing = 0;  ///< absolute
 };
 
-Reference make_reference(const Mesh& mesh, const basin::LoadedMesh& textured) {
+/// The reference of `mesh`: its region labels are `given` (a label file's) if not empty, else the
+/// segmentation's.
+Reference make_reference(const Mesh& mesh, const basin::LoadedMesh& textured, const std::vector<int32_t>& given) {
   const basin::CompareOptions co;
   Reference r;
   r.mesh = &mesh;
   if (!textured.attributes.empty()) r.textured = &textured;
-  basin::CreaseMergeReport merge;
-  r.labels = basin::merge_smooth_boundaries(
-      mesh, basin::segment(mesh, basin::mode_options(basin::SegmentMode::kFeatures)).face_labels,
-      co.crease_merge, &merge);
-  r.regions = merge.regions_after;
+  if (given.empty()) {
+    basin::CreaseMergeReport merge;
+    r.labels = basin::merge_smooth_boundaries(
+        mesh, basin::segment(mesh, basin::mode_options(basin::SegmentMode::kFeatures)).face_labels,
+        co.crease_merge, &merge);
+    r.regions = merge.regions_after;
+  } else {
+    r.labels = given;
+    r.regions = std::set<int32_t>(given.begin(), given.end()).size();
+  }
   r.boundary = basin::label_boundary_segments(mesh, std::vector<int>(r.labels.begin(), r.labels.end()));
   r.creases = basin::sharp_edge_segments(mesh, co.crease_angle_deg);
   const double diagonal = basin::bbox_diagonal(mesh);
@@ -801,7 +825,8 @@ struct Progress {
           "input's samples. *Crease kept*: length fraction of the input's edges sharper than "
        << co.crease_angle_deg << "° within " << co.boundary_tolerance * 100
        << "% of the diagonal of an output edge; *boundary kept* the same for the region boundaries basin "
-          "decimates with (features segmentation + crease merge, as `basin decimate --preserve-boundaries`). "
+          "decimates with (features segmentation + crease merge, as `basin decimate --preserve-boundaries`; "
+          "a mesh with a label file in the manifest: that file's labels, as `--face-labels FILE`). "
           "Time: the decimation call alone, wall seconds.\n";
     if (!skipped.empty()) {
       md << "\nSkipped:";
@@ -839,15 +864,16 @@ int main(int argc, char** argv) {
       if (!std::regex_search(e.name, only)) continue;
       Mesh mesh;
       basin::LoadedMesh textured;
+      std::vector<int32_t> labels;
       std::string skip;
-      if (!load_entry(e, a, mesh, textured, skip)) {
+      if (!load_entry(e, a, mesh, textured, labels, skip)) {
         if (told.insert(skip).second) std::cerr << "quality: skipping " << e.name << ": " << skip << "\n";
         run.skipped.push_back(e.name + " (" + skip + ")");
         continue;
       }
       ++run.meshes;
       const auto t_mesh = std::chrono::steady_clock::now();
-      const Reference ref = make_reference(mesh, textured);
+      const Reference ref = make_reference(mesh, textured, labels);
       std::cerr << e.name << ": " << mesh.n_faces() << " faces, " << ref.regions << " regions\n";
       for (double ratio : a.ratios) {
         const size_t target = std::max<size_t>(

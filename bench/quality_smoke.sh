@@ -30,4 +30,21 @@ done
 awk -F, '$1 == "cube-8" && !($NF >= 8) { bad = 1 } $10 != "" && $(NF - 1) == "" { bad = 1 } END { exit bad }' \
   <(tail -n +2 "$csv") || { echo "boundary_needs or vertices missing"; cat "$csv"; exit 1; }
 grep -q '^## Summary' "$out/quality.md" || { echo "no summary in quality.md"; exit 1; }
+# A label file in the manifest (labels=PATH under --shared): the cube's faces in two halves, so two regions.
+faces=$(awk -F, '$1 == "cube-8" { print $3; exit }' "$csv")
+mkdir -p "$out/shared"
+awk -v n="$faces" 'BEGIN { for (i = 0; i < n; ++i) print (i < n / 2 ? 0 : 1) }' >"$out/shared/cube.labels"
+printf 'cube-8\tshape:cube:8:irregular,rotate\tgenerated\tlabels=cube.labels\n' >"$out/labelled.tsv"
+"$quality" --manifest "$out/labelled.tsv" --shared "$out/shared" --out "$out/labelled" --ratios 0.1 --samples 2000 \
+  --methods plain,preserve >"$out.log" 2>&1 || { cat "$out.log"; exit 1; }
+awk -F, 'NR > 1 && $4 != 2 { bad = 1 } END { exit bad || NR != 3 }' "$out/labelled/quality.csv" ||
+  { echo "the label file's two regions are not in the table"; cat "$out/labelled/quality.csv"; exit 1; }
+# One label too few: the run stops with a message naming the file.
+head -n -1 "$out/shared/cube.labels" >"$out/shared/short.labels"
+sed 's/cube.labels/short.labels/' "$out/labelled.tsv" >"$out/short.tsv"
+if "$quality" --manifest "$out/short.tsv" --shared "$out/shared" --out "$out/short" --ratios 0.1 >"$out.log" 2>&1; then
+  echo "a label file of the wrong length was taken"; exit 1
+fi
+grep -q "short.labels: $((faces - 1)) labels for the $faces faces" "$out.log" ||
+  { echo "no message naming the short label file:"; cat "$out.log"; exit 1; }
 echo "quality_smoke: ok"
