@@ -363,6 +363,10 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       if (method != Method::kPlain) {
         o.policy = method == Method::kLock ? basin::BoundaryPolicy::kLock : basin::BoundaryPolicy::kPreserve;
         o.face_labels = ref.labels;
+        if (method == Method::kPreserve && std::getenv("EXP_INF") &&
+            ref.boundary_needs > std::atof(std::getenv("EXP_INF")) * target / 2) {
+          o.curve_weight = o.crease_weight = 1;
+        }
       }
       out = in;
       const auto t0 = std::chrono::steady_clock::now();

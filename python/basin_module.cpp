@@ -374,6 +374,8 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   given_up["boundary_vertices_removed"] = r.boundary_vertices_removed;
   given_up["boundary_deviation"] = r.boundary_deviation;
   given_up["regions_beyond_tolerance"] = r.regions_beyond_tolerance;
+  given_up["curve_vertices_needed"] = r.curve_vertices_needed;
+  given_up["curve_weights_lowered"] = r.curve_weights_lowered;
   report["given_up"] = given_up;
   report["seconds_decimate"] = r.seconds();
   report["source_vertex"] = labels_out(std::move(r.source_vertex));
@@ -629,7 +631,8 @@ max_error, max_error_relative, stop, refused (by reason), parts_removed and part
 removed to reach the target, remove_parts), given_up (what preserve gave up to reach the target:
 relaxation, regions_merged, corners_removed, boundary_vertices_removed, boundary_deviation as a fraction of the
 diagonal, and regions_beyond_tolerance, the labels of the regions whose boundary ended further than
-curve_tolerance from its course), skipped_faces, seconds, and source_vertex (per output
+curve_tolerance from its course, curve_vertices_needed and curve_weights_lowered: see curve_vertex_share),
+skipped_faces, seconds, and source_vertex (per output
 vertex, its index in V, to carry other attributes over). The older keywords faces, absolute, feature_angle,
 corner_angle and max_normal_angle still name target_faces, max_error_absolute and the *_deg options.
 Options, as `basin decimate`'s flags (keyword=default (range): doc; None: the default):

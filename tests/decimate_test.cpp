@@ -676,6 +676,57 @@ TEST(Decimate, FineCubeWithPreserveEndsAsTheTwelveTriangleCube) {
   std::printf("cube none: %zu faces, %zu of 8 corners in place\n", rn.faces_after, corners);
 }
 
+// ---- preserve's curves against the output's vertices ----
+
+/// An irregular sphere cut into four regions by the planes x = 0 and z = 0 (by face centroid): its region
+/// boundaries zigzag along the edges, two great circles that need many vertices to stay within the tolerance.
+Mesh quartered_sphere(std::vector<int32_t>& labels) {
+  Mesh m = make_sphere(shape_options(24)).mesh;
+  labels.clear();
+  for (auto f : m.faces()) {
+    Vec3 c(0, 0, 0);
+    for (auto v : m.fv_range(f)) c += m.point(v);
+    labels.push_back((c[0] > 0 ? 1 : 0) + (c[2] > 0 ? 2 : 0));
+  }
+  return m;
+}
+
+std::vector<double> positions_of(const Mesh& m) { return to_arrays(m).positions; }
+
+TEST(Decimate, CurvesTheOutputCannotHoldWeighAsTheSurface) {
+  std::vector<int32_t> labels;
+  const Mesh sphere = quartered_sphere(labels);
+  DecimateOptions o;
+  o.policy = BoundaryPolicy::kPreserve;
+  o.face_labels = labels;
+  DecimateOptions full = o;  // the curves at their own weights, whatever they need
+  full.curve_vertex_share = 1e9;
+  DecimateOptions one = full;  // and at the surface's
+  one.curve_weight = one.crease_weight = 1;
+  for (const double ratio : {0.5, 0.02}) {
+    o.ratio = full.ratio = one.ratio = ratio;
+    Mesh out = sphere, out_full = sphere, out_one = sphere;
+    const DecimateReport r = decimate(out, o);
+    decimate(out_full, full);
+    decimate(out_one, one);
+    ASSERT_GT(r.curve_vertices_needed, 40u);
+    const bool over = static_cast<double>(r.curve_vertices_needed) > o.curve_vertex_share * r.target_faces / 2;
+    EXPECT_EQ(r.curve_weights_lowered, over) << ratio;
+    EXPECT_EQ(over, ratio < 0.1) << "half the faces hold the two circles, 2% does not: " << r.curve_vertices_needed
+                                 << " needed for " << r.target_faces << " faces";
+    // Lowered: the run is the one at weight 1; else the one at the curves' own weights, bit for bit.
+    EXPECT_EQ(positions_of(out), positions_of(over ? out_one : out_full)) << ratio;
+    EXPECT_LE(r.faces_after, r.target_faces) << ratio;
+    EXPECT_GE(r.faces_after + 2, r.target_faces) << ratio;
+  }
+  // The needs are the same however far the run goes, and 1e9 turns the rule off.
+  o.curve_vertex_share = 1e9;
+  Mesh off = sphere;
+  const DecimateReport r = decimate(off, o);
+  EXPECT_FALSE(r.curve_weights_lowered);
+  EXPECT_EQ(r.curve_vertices_needed, 0u) << "not counted when the share cannot be exceeded";
+}
+
 // ---- issue 14: what preserve gave up, in the report ----
 
 /// A flat nx-by-ny grid of unit squares, two triangles each, labelled 0 below the row of vertices at y = ny/2

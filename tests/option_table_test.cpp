@@ -75,7 +75,7 @@ TEST(OptionTable, EverySegmentAndDecimateFieldHasARow) {
       dec, (std::set<std::string>{"ratio", "target_faces", "max_error", "max_error_absolute", "policy",
                                   "placement", "cost", "curvature_weight", "keep_borders", "curve_weight",
                                   "crease_weight", "seam_weight", "uv_weight", "normal_weight", "color_weight",
-                                  "curve_tolerance", "corner_angle_deg", "seam_corner_angle_deg",
+                                  "curve_tolerance", "curve_vertex_share", "corner_angle_deg", "seam_corner_angle_deg",
                                   "feature_angle_deg", "crease_angle_deg", "crease_plane_weight",
                                   "max_normal_angle_deg", "max_drift_angle_deg", "max_surface_distance",
                                   "remove_parts", "min_quality", "threads"}));

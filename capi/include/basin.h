@@ -224,6 +224,9 @@ typedef struct basin_decimate_options {
      crease_plane_weight. */
   double crease_angle_deg;    /* 60: degrees, [0, 180]; 180 = off */
   double crease_plane_weight; /* 8: >= 0; 0 = off */
+  /* Appended after 0.2.0: under PRESERVE, where the curves need more than this share of the output's vertices
+     (target faces / 2) to stay within curve_tolerance, curve_weight and crease_weight count as at most 1. */
+  double curve_vertex_share; /* 1 (only where they need more than the output has): >= 0; 1e9 = off */
 } basin_decimate_options;
 
 /* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */

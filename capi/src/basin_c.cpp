@@ -180,6 +180,7 @@ const CField<basin_decimate_options> kDecimateFields[] = {
     BASIN_C_FIELD(basin_decimate_options, feature_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, crease_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, crease_plane_weight),
+    BASIN_C_FIELD(basin_decimate_options, curve_vertex_share),
     BASIN_C_FIELD(basin_decimate_options, max_normal_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, max_drift_angle_deg),
     BASIN_C_FIELD(basin_decimate_options, max_surface_distance),

@@ -63,6 +63,12 @@ const std::vector<OptionField<DecimateOptions>>& decimate_option_table() {
           "while it stays within this fraction of the diagonal of its course (0: always "
           "held back)",
           "fraction of the diagonal", R::closed(0, 1)),
+      real_row<&D::curve_vertex_share>(
+          "curve_vertex_share", "--curve-vertex-share",
+          "Under preserve, where the curves need more than this share of the output's vertices to stay within "
+          "the curve tolerance, their deviation weighs as the surface's (1: only where they need more than "
+          "the output has; 1e9: never)",
+          "", R::at_least(0)),
       real_row<&D::corner_angle_deg>(
           "corner_angle_deg", "--corner-angle",
           "A curve vertex where its curve turns more than this (degrees) never moves", "degrees",

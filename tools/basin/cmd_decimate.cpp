@@ -69,7 +69,9 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
                      {"corners_removed", r.corners_removed},
                      {"boundary_vertices_removed", r.boundary_vertices_removed},
                      {"boundary_deviation", r.boundary_deviation},
-                     {"regions_beyond_tolerance", r.regions_beyond_tolerance}};
+                     {"regions_beyond_tolerance", r.regions_beyond_tolerance},
+                     {"curve_vertices_needed", r.curve_vertices_needed},
+                     {"curve_weights_lowered", r.curve_weights_lowered}};
   }
   j["refused"] = {{"locked", r.refused.locked},         {"boundary", r.refused.boundary},
                   {"border", r.refused.border},         {"topology", r.refused.topology},

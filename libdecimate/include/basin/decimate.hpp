@@ -110,6 +110,18 @@ struct DecimateOptions {
   /// brings preserve's Hausdorff error near the unconstrained run's with every boundary still kept (the
   /// 6-label sphere at 5%, tests/compare_test.cpp; figures in bench/README.md, Decimation).
   double curve_tolerance = 0.001;
+  /// Under preserve: where the curves (region boundaries, creases kept as curves, seams) need more vertices to
+  /// stay within curve_tolerance than this share of the output's (target faces / 2, a closed output's), their
+  /// weights (curve_weight, crease_weight) count as at most 1: a deviation from the curve costs what the same
+  /// distance off the surface does. The output cannot hold those curves and the surface too, and at their
+  /// full weights the curves take the vertices the surface needs (the needs: each curve between its corners
+  /// and junctions, the fewest of its vertices whose chords keep the rest within the tolerance). >= 0; 1
+  /// lowers them only where the curves need more vertices than the output has, a large value (1e9) never.
+  /// The default, 1, is the point where the output cannot hold the curves at all (bench/README.md, session 18:
+  /// preserve's Hausdorff per cell 0.944x on the corpus table, 0.902x on the PSB's human labels). 0.5 gained a
+  /// little more (0.939x, 0.875x) but gave up issue 3's 6-label sphere at 2%, whose boundaries need 104 of its
+  /// 192 vertices (boundary kept 1.0 -> 0.37; tests/decimate_test.cpp).
+  double curve_vertex_share = 1.0;
   /// A curve vertex where its curve turns more than this (degrees) never moves (see ConstraintOptions).
   double corner_angle_deg = 60.0;
   /// The same for a vertex whose curve edges are seams and nothing else (no region boundary, no crease). A
@@ -247,6 +259,11 @@ struct DecimateReport {
   /// curve_tolerance from its input course by that measure, or that lost a stretch of boundary altogether (no
   /// output boundary between the same regions at its ends). Empty when every boundary kept to the tolerance.
   std::vector<int32_t> regions_beyond_tolerance;
+  /// preserve: the vertices its curves need to stay within curve_tolerance (DecimateOptions::
+  /// curve_vertex_share), counted on the input; and whether that was more than the share, so that their
+  /// weights counted as 1.
+  size_t curve_vertices_needed = 0;
+  bool curve_weights_lowered = false;
   /// With attributes (basin/attribute_transfer.hpp): hard normal edges no longer kept as seams, because the
   /// run could not reach its target with them (0: every seam kept).
   size_t hard_edges_given_up = 0;

@@ -3,6 +3,7 @@
 #include "basin/metrics.hpp"
 
 #include "basin/detail/bvh.hpp"
+#include "basin/internal/chords.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -387,35 +388,7 @@ std::vector<Segment3> label_boundary_segments(const Mesh& mesh, const std::vecto
   return out;
 }
 
-namespace {
-double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double l2 = ab.sqrnorm();
-  const double t = l2 > 0 ? std::clamp(OpenMesh::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + ab * t)).norm();
-}
-
-/// The fewest vertices of `chain` (points in order, both ends kept) whose chords pass within `tolerance` of
-/// every point between their ends; see BoundaryVertexNeeds.
-size_t chain_vertices_needed(const std::vector<Vec3>& chain, double tolerance) {
-  const size_t n = chain.size();
-  constexpr size_t kUnreached = std::numeric_limits<size_t>::max();
-  std::vector<size_t> best(n, kUnreached);
-  best[0] = 1;
-  for (size_t i = 0; i + 1 < n; ++i) {
-    if (best[i] == kUnreached) continue;  // cannot happen: the edge (i - 1, i) always holds
-    for (size_t j = i + 1; j < n && j - i <= BoundaryVertexNeeds::kMaxChordEdges; ++j) {
-      bool holds = true;
-      for (size_t k = i + 1; k < j && holds; ++k) {
-        holds = point_segment_distance(chain[k], chain[i], chain[j]) <= tolerance;
-      }
-      if (!holds) break;
-      best[j] = std::min(best[j], best[i] + 1);
-    }
-  }
-  return best[n - 1];
-}
-}  // namespace
+static_assert(BoundaryVertexNeeds::kMaxChordEdges == detail::kMaxChordEdges, "one chord limit for both");
 
 BoundaryVertexNeeds boundary_vertex_needs(const Mesh& mesh, const std::vector<int>& face_labels,
                                           double tolerance) {
@@ -463,7 +436,7 @@ BoundaryVertexNeeds boundary_vertex_needs(const Mesh& mesh, const std::vector<in
       for (Mesh::HalfedgeHandle h : out_of[v]) {
         if (walked[mesh.edge_handle(h).idx()]) continue;
         const std::vector<Vec3> chain = walk(h);
-        const size_t kept = chain_vertices_needed(chain, tolerance);
+        const size_t kept = detail::fewest_chord_vertices(chain, tolerance);
         // Between junctions: the ends are counted as junctions. A loop: its start is its end too.
         needs.needed += pass == 0 ? kept - 2 : std::max<size_t>(kept - 1, 3);
       }

@@ -1,0 +1,49 @@
+#pragma once
+// The fewest vertices of a polyline that keep it within a tolerance on its own vertices: what a curve needs of an
+// output that keeps it the way preserve does (a curve vertex moves only onto a neighbour along its curve).
+// Shared by the decimator (DecimateOptions::curve_vertex_share) and the metrics (boundary_vertex_needs).
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "basin/mesh.hpp"
+
+namespace basin::detail {
+
+/// A chord is tried over at most this many input edges (a straight run longer than that is counted a vertex or
+/// so high).
+constexpr size_t kMaxChordEdges = 128;
+
+inline double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l2 = ab.sqrnorm();
+  const double t = l2 > 0 ? std::clamp(OpenMesh::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + ab * t)).norm();
+}
+
+/// The fewest of `chain`'s points (in order, both ends kept) whose chords pass within `tolerance` of every point
+/// between their ends (then of every point of the edges between them too: the distance to a segment is convex
+/// along an edge). A chord is tried up to the first point it misses and over at most kMaxChordEdges edges.
+/// 0 for an empty chain.
+inline size_t fewest_chord_vertices(const std::vector<Vec3>& chain, double tolerance) {
+  const size_t n = chain.size();
+  if (n == 0) return 0;
+  constexpr size_t kUnreached = std::numeric_limits<size_t>::max();
+  std::vector<size_t> best(n, kUnreached);
+  best[0] = 1;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (best[i] == kUnreached) continue;  // cannot happen: the edge (i - 1, i) always holds
+    for (size_t j = i + 1; j < n && j - i <= kMaxChordEdges; ++j) {
+      bool holds = true;
+      for (size_t k = i + 1; k < j && holds; ++k) {
+        holds = point_segment_distance(chain[k], chain[i], chain[j]) <= tolerance;
+      }
+      if (!holds) break;
+      best[j] = std::min(best[j], best[i] + 1);
+    }
+  }
+  return best[n - 1];
+}
+
+}  // namespace basin::detail
