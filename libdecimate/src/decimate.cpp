@@ -243,54 +243,20 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
   if (o.progress && !o.progress(1.0)) throw Cancelled();
 }
 
-/// The vertices `curves` need to stay within `tolerance` (mesh units) on their own vertices: every vertex on a
-/// curve that never moves (a corner, a junction, a locked or border vertex), and along each curve between them
-/// (or around a closed one) the fewest of its vertices whose chords keep the rest within the tolerance
-/// (basin/internal/chords.hpp). The decimator's curves are the metric's region boundaries plus the creases and
-/// seams it keeps, so this is boundary_vertex_needs (tools/metrics) of what the run holds.
+/// The vertices `curves` need to stay within `tolerance` (mesh units) on their own vertices
+/// (basin/internal/chords.hpp): a curve vertex that never moves (a corner, a junction, a locked or border
+/// vertex) ends the curves through it. The decimator's curves are the metric's region boundaries plus the
+/// creases and seams it keeps, so this is boundary_vertex_needs (tools/metrics) of what the run holds.
 size_t curve_vertices_needed(const Mesh& mesh, const BoundaryCurves& curves, double tolerance) {
   auto on_curve = [&](Mesh::HalfedgeHandle h) {
-    return curves.edge_kind(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx()) ==
+    return curves.quick_edge_kind(mesh.from_vertex_handle(h).idx(), mesh.to_vertex_handle(h).idx()) ==
            EdgeKind::kBoundary;
   };
-  auto movable = [&](Mesh::VertexHandle v) { return curves.kind(v.idx()) == VertexKind::kBoundary; };
-  std::vector<char> walked(mesh.n_edges(), 0);
-  size_t needed = 0;
-  std::vector<Vec3> chain;
-  // From h on, through movable curve vertices, until a fixed one or back at the start.
-  auto walk = [&](Mesh::HalfedgeHandle h) {
-    chain.assign(1, mesh.point(mesh.from_vertex_handle(h)));
-    const auto start = mesh.from_vertex_handle(h);
-    while (true) {
-      walked[mesh.edge_handle(h).idx()] = 1;
-      const auto v = mesh.to_vertex_handle(h);
-      chain.push_back(mesh.point(v));
-      if (v == start || !movable(v)) return;
-      Mesh::HalfedgeHandle next;
-      for (auto g : mesh.voh_range(v)) {
-        if (!walked[mesh.edge_handle(g).idx()] && on_curve(g)) next = g;
-      }
-      if (!next.is_valid()) return;
-      h = next;
-    }
+  auto fixed = [&](Mesh::VertexHandle v) {
+    const VertexKind k = curves.kind(v.idx());
+    return k != VertexKind::kInterior && k != VertexKind::kBoundary;
   };
-  for (int pass = 0; pass < 2; ++pass) {  // the curves from fixed vertices first, then the closed loops left
-    for (auto v : mesh.vertices()) {
-      if (curves.kind(v.idx()) == VertexKind::kInterior || movable(v) != (pass == 1)) continue;
-      bool any = false;
-      for (auto h : mesh.voh_range(v)) {
-        if (!on_curve(h)) continue;
-        any = true;
-        if (walked[mesh.edge_handle(h).idx()]) continue;
-        walk(h);
-        const size_t kept = detail::fewest_chord_vertices(chain, tolerance);
-        // Between fixed vertices: the ends are counted as such. A loop: its start is its end too.
-        needed += pass == 0 ? kept - 2 : std::max<size_t>(kept - 1, 3);
-      }
-      if (pass == 0 && any) ++needed;
-    }
-  }
-  return needed;
+  return detail::curve_vertices_needed(mesh, on_curve, fixed, tolerance);
 }
 
 /// One decimation with the constraints as the options give them; `record`, if given, gets the input's corner

@@ -397,51 +397,25 @@ BoundaryVertexNeeds boundary_vertex_needs(const Mesh& mesh, const std::vector<in
                     std::to_string(mesh.n_faces()) + " faces");
   }
   if (!(tolerance >= 0)) throw OptionError("metrics: the boundary tolerance must be >= 0");
-  // The boundary's edges, as halfedge pairs per vertex, and which of them a chain has walked.
-  std::vector<std::vector<Mesh::HalfedgeHandle>> out_of(mesh.n_vertices());
-  std::vector<char> walked(mesh.n_edges(), 0);
+  std::vector<uint32_t> degree(mesh.n_vertices(), 0);  // boundary edges at each vertex
+  auto on_boundary = [&](Mesh::HalfedgeHandle h) {
+    const auto e = mesh.edge_handle(h);
+    return !mesh.is_boundary(e) &&
+           face_labels[mesh.face_handle(h).idx()] != face_labels[mesh.opposite_face_handle(h).idx()];
+  };
   for (Mesh::EdgeHandle e : mesh.edges()) {
-    if (mesh.is_boundary(e)) continue;
     const auto h = mesh.halfedge_handle(e, 0);
-    if (face_labels[mesh.face_handle(h).idx()] == face_labels[mesh.opposite_face_handle(h).idx()]) continue;
-    out_of[mesh.from_vertex_handle(h).idx()].push_back(h);
-    out_of[mesh.to_vertex_handle(h).idx()].push_back(mesh.opposite_halfedge_handle(h));
+    if (!on_boundary(h)) continue;
+    ++degree[mesh.from_vertex_handle(h).idx()];
+    ++degree[mesh.to_vertex_handle(h).idx()];
   }
   BoundaryVertexNeeds needs;
-  for (const auto& hs : out_of) {
-    needs.boundary_vertices += hs.empty() ? 0 : 1;
-    needs.junctions += !hs.empty() && hs.size() != 2 ? 1 : 0;
+  for (uint32_t d : degree) {
+    needs.boundary_vertices += d > 0 ? 1 : 0;
+    needs.junctions += d > 0 && d != 2 ? 1 : 0;
   }
-  needs.needed = needs.junctions;
-  // From `h` on until a junction or back at the start: the chain's points, its edges marked walked.
-  auto walk = [&](Mesh::HalfedgeHandle h) {
-    std::vector<Vec3> chain{mesh.point(mesh.from_vertex_handle(h))};
-    const auto start = mesh.from_vertex_handle(h);
-    while (true) {
-      walked[mesh.edge_handle(h).idx()] = 1;
-      const auto v = mesh.to_vertex_handle(h);
-      chain.push_back(mesh.point(v));
-      const auto& hs = out_of[v.idx()];
-      if (v == start || hs.size() != 2) break;
-      const auto next = mesh.edge_handle(hs[0]) == mesh.edge_handle(h) ? hs[1] : hs[0];
-      if (walked[mesh.edge_handle(next).idx()]) break;
-      h = next;
-    }
-    return chain;
-  };
-  for (int pass = 0; pass < 2; ++pass) {  // chains from junctions first, then the closed loops left
-    for (size_t v = 0; v < out_of.size(); ++v) {
-      const bool junction = out_of[v].size() != 2;
-      if (out_of[v].empty() || junction != (pass == 0)) continue;
-      for (Mesh::HalfedgeHandle h : out_of[v]) {
-        if (walked[mesh.edge_handle(h).idx()]) continue;
-        const std::vector<Vec3> chain = walk(h);
-        const size_t kept = detail::fewest_chord_vertices(chain, tolerance);
-        // Between junctions: the ends are counted as junctions. A loop: its start is its end too.
-        needs.needed += pass == 0 ? kept - 2 : std::max<size_t>(kept - 1, 3);
-      }
-    }
-  }
+  auto junction = [&](Mesh::VertexHandle v) { return degree[v.idx()] != 2; };
+  needs.needed = detail::curve_vertices_needed(mesh, on_boundary, junction, tolerance);
   return needs;
 }
 

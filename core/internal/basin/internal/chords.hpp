@@ -1,7 +1,8 @@
 #pragma once
 // The fewest vertices of a polyline that keep it within a tolerance on its own vertices: what a curve needs of an
 // output that keeps it the way preserve does (a curve vertex moves only onto a neighbour along its curve).
-// Shared by the decimator (DecimateOptions::curve_vertex_share) and the metrics (boundary_vertex_needs).
+// Shared by the decimator (DecimateOptions::curve_vertex_share) and the metrics (boundary_vertex_needs), which
+// differ only in what a curve is.
 #include <algorithm>
 #include <cstddef>
 #include <limits>
@@ -44,6 +45,52 @@ inline size_t fewest_chord_vertices(const std::vector<Vec3>& chain, double toler
     }
   }
   return best[n - 1];
+}
+
+/// The vertices an output needs to keep a mesh's curves within `tolerance` on their own vertices: every fixed
+/// vertex on a curve, and along each curve between fixed vertices (or around a closed one, which keeps 3 or
+/// more) the fewest of its vertices by fewest_chord_vertices. `on_curve(h)` says whether halfedge h's edge is a
+/// curve edge, `fixed(v)` whether a curve vertex ends the curves through it (a junction, a corner); a vertex
+/// that is not fixed has two curve edges.
+template <class OnCurve, class Fixed>
+size_t curve_vertices_needed(const Mesh& mesh, OnCurve on_curve, Fixed fixed, double tolerance) {
+  std::vector<char> walked(mesh.n_edges(), 0);
+  std::vector<Vec3> chain;
+  // From h on, through vertices that are not fixed, until a fixed one or back at the start.
+  auto walk = [&](Mesh::HalfedgeHandle h) {
+    const auto start = mesh.from_vertex_handle(h);
+    chain.assign(1, mesh.point(start));
+    while (true) {
+      walked[mesh.edge_handle(h).idx()] = 1;
+      const auto v = mesh.to_vertex_handle(h);
+      chain.push_back(mesh.point(v));
+      if (v == start || fixed(v)) return;
+      Mesh::HalfedgeHandle next;
+      for (auto g : mesh.voh_range(v)) {
+        if (!walked[mesh.edge_handle(g).idx()] && on_curve(g)) next = g;
+      }
+      if (!next.is_valid()) return;
+      h = next;
+    }
+  };
+  size_t needed = 0;
+  for (int pass = 0; pass < 2; ++pass) {  // the curves from fixed vertices first, then the closed loops left
+    for (auto v : mesh.vertices()) {
+      if (fixed(v) != (pass == 0)) continue;
+      bool on_one = false;
+      for (auto h : mesh.voh_range(v)) {
+        if (!on_curve(h)) continue;
+        on_one = true;
+        if (walked[mesh.edge_handle(h).idx()]) continue;
+        walk(h);
+        const size_t kept = fewest_chord_vertices(chain, tolerance);
+        // Between fixed vertices: the ends are counted as such. A loop: its start is its end too.
+        needed += pass == 0 ? kept - 2 : std::max<size_t>(kept - 1, 3);
+      }
+      if (pass == 0 && on_one) ++needed;
+    }
+  }
+  return needed;
 }
 
 }  // namespace basin::detail
