@@ -311,13 +311,13 @@ Reference make_reference(const Mesh& mesh, const basin::LoadedMesh& textured, co
     r.labels = given;
     r.regions = std::set<int32_t>(given.begin(), given.end()).size();
   }
-  r.boundary = basin::label_boundary_segments(mesh, std::vector<int>(r.labels.begin(), r.labels.end()));
+  const std::vector<int> labels(r.labels.begin(), r.labels.end());
+  r.boundary = basin::label_boundary_segments(mesh, labels);
   r.creases = basin::sharp_edge_segments(mesh, co.crease_angle_deg);
   const double diagonal = basin::bbox_diagonal(mesh);
   r.tolerance = co.boundary_tolerance * diagonal;
   r.spacing = co.boundary_spacing * diagonal;
-  r.boundary_needs =
-      basin::boundary_vertex_needs(mesh, std::vector<int>(r.labels.begin(), r.labels.end()), r.tolerance).needed;
+  r.boundary_needs = basin::boundary_vertex_needs(mesh, labels, r.tolerance).needed;
   return r;
 }
 
@@ -363,10 +363,6 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       if (method != Method::kPlain) {
         o.policy = method == Method::kLock ? basin::BoundaryPolicy::kLock : basin::BoundaryPolicy::kPreserve;
         o.face_labels = ref.labels;
-        if (method == Method::kPreserve && std::getenv("EXP_INF") &&
-            ref.boundary_needs > std::atof(std::getenv("EXP_INF")) * target / 2) {
-          o.curve_weight = o.crease_weight = 1;
-        }
       }
       out = in;
       const auto t0 = std::chrono::steady_clock::now();
