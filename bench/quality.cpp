@@ -740,8 +740,8 @@ std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::
   // the shape against meshoptimizer on the same split-vertex buffer.
   {
     std::vector<std::pair<double, std::string>> shape, peer;
-    std::vector<std::string> over, uv_over;
-    size_t uv_n = 0;
+    std::vector<std::string> over, uv_over, peer_uv_worse;
+    size_t uv_n = 0, peer_short = 0, peer_uv_n = 0;
     for (const Cell& c : judged) {
       if (!c.rows.count(Method::kTextured)) continue;
       const Row* t = c.rows.at(Method::kTextured);
@@ -750,7 +750,18 @@ std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::
         if (shape.back().first > 1.5) over.push_back(cell_name(c) + ": " + fixed(shape.back().first, 2) + "x");
       }
       if (c.rows.count(Method::kMeshoptUv)) {
-        peer.emplace_back(hausdorff(t) / hausdorff(c.rows.at(Method::kMeshoptUv)), cell_name(c));
+        // Against meshoptimizer only where it reached the target too (within 1% and 2 faces, issue 14's
+        // reach): where its seams held it far above the target, its output is most of the input.
+        const Row* q = c.rows.at(Method::kMeshoptUv);
+        if (static_cast<double>(q->faces) > 1.01 * static_cast<double>(c.target) + 2) {
+          ++peer_short;
+        } else {
+          peer.emplace_back(hausdorff(t) / hausdorff(q), cell_name(c));
+          if (std::isfinite(t->uv_p95) && std::isfinite(q->uv_p95)) {
+            ++peer_uv_n;
+            if (t->uv_p95 > q->uv_p95) peer_uv_worse.push_back(cell_name(c));
+          }
+        }
       }
       if (std::isfinite(t->uv_p95)) {
         ++uv_n;
@@ -762,7 +773,15 @@ std::vector<std::string> summary_lines(const std::vector<Row>& rows, const std::
                       count_of(over, shape.size()));
     }
     if (uv_n > 0) lines.push_back("textured UV error p95 above 0.01 in " + count_of(uv_over, uv_n));
-    if (!peer.empty()) lines.push_back("textured / meshopt-uv Hausdorff: " + geomean_worst(peer));
+    if (!peer.empty() || peer_short > 0) {
+      std::string line = "textured / meshopt-uv Hausdorff";
+      if (!peer.empty()) {
+        line += ": " + geomean_worst(peer) + "; UV error p95 above meshopt-uv's in " +
+                count_of(peer_uv_worse, peer_uv_n) + ";";
+      }
+      lines.push_back(line + " meshopt-uv short of the target in " + std::to_string(peer_short) + " of " +
+                      std::to_string(peer.size() + peer_short) + " cells (not compared)");
+    }
   }
 
   // plain against OpenMesh's Decimater, cell by cell.
