@@ -86,29 +86,39 @@ TEST(Io, TruncatedFilesAreRefused) {
 
 TEST(Io, ProblemsAreCountedNotHidden) {
   test::TempDir d;
-  // Face 3 is a third face on edge 1-2 (non-manifold), face 4 repeats a corner, vertex 6 duplicates vertex 1,
-  // vertices 6 and 7 are used by no face.
+  // Face 3 is a third face on edge 1-2 (non-manifold: kept on copies of its vertices), face 4 repeats a
+  // corner, vertex 6 duplicates vertex 1, vertices 6 and 7 are used by no face.
   test::write_text(d.file("messy.obj"),
                    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 5 5 5\nv 0 0 0\n"
                    "f 1 2 3\nf 2 1 4\nf 1 2 5\nf 1 1 2\n");
   const LoadedMesh m = load_mesh(d.file("messy.obj"));
   EXPECT_EQ(m.report.vertices_read, 7u);
-  EXPECT_EQ(m.report.nonmanifold_faces, 1u);
+  EXPECT_EQ(m.report.nonmanifold_faces, 0u);
+  EXPECT_EQ(m.report.faces_kept_apart, 1u);
   EXPECT_EQ(m.report.degenerate_faces, 1u);
   EXPECT_EQ(m.report.duplicate_vertices, 1u);
-  EXPECT_EQ(m.report.isolated_vertices, 3u);  // vertex 5 lost its only face, 6 and 7 never had one
-  EXPECT_EQ(m.mesh.n_faces(), 2u);
-  EXPECT_EQ(m.mesh.n_vertices(), 7u);  // vertex order kept: labels can be written in the file's order
+  EXPECT_EQ(m.report.isolated_vertices, 2u);  // 6 and 7 never had a face; 5 is the kept face's own
+  EXPECT_EQ(m.mesh.n_faces(), 3u);
+  // The file's vertices keep their order (labels can be written in the file's order); the kept face has
+  // copies of vertices 1 and 2 after them.
+  EXPECT_EQ(m.mesh.n_vertices(), 9u);
+  EXPECT_EQ(test::faces_of(m.mesh).back(), (std::array<int, 3>{7, 8, 4}));
   EXPECT_FALSE(m.report.warnings().empty());
 
   LoadOptions weld;
   weld.weld = true;
   const LoadedMesh w = load_mesh(d.file("messy.obj"), weld);
-  // Welding merges vertex 7 into vertex 1 and drops unused vertex 6; vertex 5 is still used at that point
-  // (by the face refused later as non-manifold), so it stays, isolated.
-  EXPECT_EQ(w.mesh.n_vertices(), 5u);
+  // Welding merges vertex 7 into vertex 1 and drops unused vertex 6; vertex 5 stays, the third face's.
+  EXPECT_EQ(w.mesh.n_vertices(), 7u);
   EXPECT_EQ(w.report.welded_vertices, 2u);
-  EXPECT_EQ(w.report.isolated_vertices, 1u);
+  EXPECT_EQ(w.report.isolated_vertices, 0u);
+  LoadOptions drop;
+  drop.keep_refused_faces = false;
+  const LoadedMesh dropped = load_mesh(d.file("messy.obj"), drop);
+  EXPECT_EQ(dropped.report.nonmanifold_faces, 1u);
+  EXPECT_EQ(dropped.report.faces_kept_apart, 0u);
+  EXPECT_EQ(dropped.mesh.n_faces(), 2u);
+  EXPECT_EQ(dropped.mesh.n_vertices(), 7u);
 }
 
 TEST(Io, PolygonsAreTriangulatedAndCounted) {
@@ -225,6 +235,30 @@ TEST(Io, ArraysRoundTripAndValidation) {
   bad = a;
   bad.positions[4] = std::nan("");
   EXPECT_THROW(from_arrays(bad), MeshError);
+}
+
+TEST(Io, FacesWoundAgainstTheirNeighboursAreKeptApart) {
+  test::TempDir d;
+  // A fan of four triangles around vertex 0 (0-based) whose last two an exporter wound the other way: each
+  // runs an edge in the direction its neighbour does (3->0, 0->1), which OpenMesh refuses. They are kept with
+  // the file's winding, on copies of vertices 0, 1 and 3 (vertex 4 had no other face and is taken as it is),
+  // and as one piece: between themselves they agree.
+  test::write_text(d.file("flipped.obj"),
+                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\n"
+                   "f 1 2 3\nf 1 3 4\nf 1 5 4\nf 1 2 5\n");
+  const LoadedMesh m = load_mesh(d.file("flipped.obj"));
+  EXPECT_EQ(m.mesh.n_faces(), 4u);
+  EXPECT_EQ(m.report.nonmanifold_faces, 0u);
+  EXPECT_EQ(m.report.faces_kept_apart, 2u);
+  EXPECT_EQ(m.mesh.n_vertices(), 8u);
+  EXPECT_EQ(m.report.isolated_vertices, 0u);
+  std::vector<double> nz;
+  for (auto f : m.mesh.faces()) nz.push_back(m.mesh.calc_face_normal(f)[2]);
+  EXPECT_EQ(nz, (std::vector<double>{1, 1, -1, -1}));
+  // The two kept faces share their edge: one piece of two faces, with three border edges each side.
+  size_t shared = 0;
+  for (auto e : m.mesh.edges()) shared += !m.mesh.is_boundary(e);
+  EXPECT_EQ(shared, 2u);  // 0-2 between the first two, copy-of-0 to 4 between the last two
 }
 
 TEST(Io, SkippedFacesAndPerFaceValues) {

@@ -198,8 +198,9 @@ TEST(Obj, NegativeAndForwardIndices) {
   const LoadedMesh m = load_text(d, "rel.obj",
                                  "v 0 0 0\nv 1 0 0\nv 1 1 0\nf -3 -2 -1\nf 1 3 4\nv 0 1 0\nf -4 -2 -1\n");
   ASSERT_EQ(m.report.faces_read, 3u);
-  // The third face repeats the second (same corners): OpenMesh refuses it as non-manifold, and so is it counted.
-  EXPECT_EQ(m.report.nonmanifold_faces, 1u);
+  // The third face repeats the second (the same corners in the same order): dropped as a duplicate, counted.
+  EXPECT_EQ(m.report.duplicate_faces, 1u);
+  EXPECT_EQ(m.report.nonmanifold_faces, 0u);
   EXPECT_EQ(test::faces_of(m.mesh), (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}}));
 }
 
@@ -255,7 +256,7 @@ TEST(Obj, UsemtlGivesFaceMaterials) {
   const LoadedMesh r = load_text(d, "mtl-refused.obj",
                                  std::string(kQuadVertices) + "v 0 0 1\n" + "f 2 1 5\nusemtl red\nf 1 2 3\n" +
                                      "usemtl blue\nf 1 3 4\nf 1 2 3\nf 1 1 4\nusemtl red\nf 3 2 5\nf 4 5 1\n");
-  EXPECT_EQ(r.report.nonmanifold_faces, 1u);
+  EXPECT_EQ(r.report.duplicate_faces, 1u);
   EXPECT_EQ(r.report.degenerate_faces, 1u);
   EXPECT_EQ(r.face_materials, (std::vector<int32_t>{-1, 0, 1, 0, 0}));
   EXPECT_EQ(m.materials[0].name, "red");

@@ -5,12 +5,15 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -259,6 +262,10 @@ std::vector<std::string> LoadReport::warnings() const {
   add(polygons_triangulated, "polygons with more than 3 corners triangulated as fans");
   add(degenerate_faces, "degenerate faces (repeated corner) dropped");
   add(nonmanifold_faces, "non-manifold faces dropped");
+  add(duplicate_faces, "duplicate faces (the corners of an earlier face, in the same order) dropped");
+  add(faces_kept_apart,
+      "faces wound against a neighbour or on an edge that has two faces already, kept on copies of their "
+      "vertices, apart from the rest");
   add(duplicate_vertices, "duplicate vertices (same position as an earlier one)");
   add(isolated_vertices, "isolated vertices (used by no face)");
   add(welded_vertices, "vertices removed by welding");
@@ -409,6 +416,79 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
   return out;
 }
 
+// Faces OpenMesh refuses to join to the rest: one whose edge already has a face on the same side (a neighbour
+// wound the other way, or a third face on an edge), or one whose corner's fan cannot take it. Exporters write
+// them (a slit around a button whose faces were flipped, a fin on an edge): dropped, they were holes in the
+// output, so they are kept on copies of their vertices instead, joined to each other where they can be and
+// apart from the rest. A face with the same corners in the same order as an earlier one adds nothing and is
+// dropped (counted). Reindexes `arrays` and rebuilds `mesh` and `build`; returns the faces kept apart and
+// counts the duplicates in `duplicates`.
+size_t keep_refused_faces(MeshArrays& arrays, Mesh& mesh, BuildReport& build, size_t& duplicates) {
+  duplicates = 0;
+  if (build.nonmanifold_faces == 0) return 0;
+  const size_t nf = arrays.face_count();
+  auto key = [&](size_t f) {
+    const int32_t* t = &arrays.triangles[3 * f];
+    const int r = t[0] <= t[1] && t[0] <= t[2] ? 0 : t[1] <= t[2] ? 1 : 2;
+    return std::array<int32_t, 3>{t[r], t[(r + 1) % 3], t[(r + 2) % 3]};
+  };
+  std::vector<uint8_t> duplicate(nf, 0);
+  {
+    std::set<std::array<int32_t, 3>> seen;
+    for (size_t f = 0; f < nf; ++f) {
+      const int32_t* t = &arrays.triangles[3 * f];
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      if (!seen.insert(key(f)).second) duplicate[f] = 1;
+    }
+  }
+  std::vector<int32_t> origin(arrays.vertex_count());  // the file's vertex each vertex copies
+  for (size_t v = 0; v < origin.size(); ++v) origin[v] = static_cast<int32_t>(v);
+  auto refused = [&]() {
+    std::vector<int32_t> out;
+    for (int32_t f : build.skipped_faces) {
+      const int32_t* t = &arrays.triangles[3 * static_cast<size_t>(f)];
+      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2] && !duplicate[static_cast<size_t>(f)]) out.push_back(f);
+    }
+    return out;
+  };
+  auto copy_of = [&](int32_t v) {
+    const size_t o = static_cast<size_t>(origin[static_cast<size_t>(v)]);
+    arrays.positions.insert(arrays.positions.end(),
+                            {arrays.positions[3 * o], arrays.positions[3 * o + 1], arrays.positions[3 * o + 2]});
+    origin.push_back(static_cast<int32_t>(o));
+    return static_cast<int32_t>(origin.size() - 1);
+  };
+  std::vector<int32_t> left = refused();
+  const size_t kept_apart = left.size();
+  // A few layers of copies, each shared by the faces still refused, so that a strip of them stays one piece;
+  // then a vertex of its own for every corner of whatever is left, which always joins.
+  constexpr int kLayers = 3;
+  for (int layer = 0; layer <= kLayers && !left.empty(); ++layer) {
+    std::map<int32_t, int32_t> copies;
+    for (int32_t f : left) {
+      for (int k = 0; k < 3; ++k) {
+        int32_t& v = arrays.triangles[3 * static_cast<size_t>(f) + static_cast<size_t>(k)];
+        const int32_t o = origin[static_cast<size_t>(v)];
+        if (layer == kLayers) {
+          v = copy_of(v);
+        } else {
+          auto it = copies.find(o);
+          if (it == copies.end()) {
+            // A vertex whose faces were all refused is free: the first layer takes it as it is.
+            const bool unused = layer == 0 && mesh.is_isolated(Mesh::VertexHandle(o));
+            it = copies.emplace(o, unused ? o : copy_of(v)).first;
+          }
+          v = it->second;
+        }
+      }
+    }
+    mesh = from_arrays(arrays, &build);
+    left = refused();
+  }
+  for (int32_t f : build.skipped_faces) duplicates += duplicate[static_cast<size_t>(f)];
+  return kept_apart;
+}
+
 // The labels of the triangles from_arrays kept. The mesh's faces are the kept triangles in input order, and a
 // triangle is refused only when degenerate or when it cannot be added, which stays so as more faces are added
 // (an edge or vertex never becomes free again); so the greedy match of each triangle against the next face,
@@ -516,8 +596,11 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   BuildReport build;
   // Built in place: an OpenMesh mesh has no move assignment, and a copy costs as much as the build.
   LoadedMesh out{from_arrays(arrays, &build), std::move(r), {}, {}, {}, {}, {}};
+  if (options.keep_refused_faces) {
+    out.report.faces_kept_apart = keep_refused_faces(arrays, out.mesh, build, out.report.duplicate_faces);
+  }
   out.report.degenerate_faces += build.degenerate_faces;
-  out.report.nonmanifold_faces = build.nonmanifold_faces;
+  out.report.nonmanifold_faces = build.nonmanifold_faces - out.report.duplicate_faces;
   if (labelled) {
     out.face_materials = labels_of_built_faces(arrays, out.mesh, labels);
     out.materials = std::move(raw.materials);

@@ -25,6 +25,9 @@ struct LoadOptions {
   /// LoadReport::stl_joined_vertices); 0 keeps the corners as OpenMesh's reader merged them (identical
   /// positions only). 1e-7 of the diagonal is at a CAD kernel's own resolution, far below any feature.
   double stl_join_tolerance = 1e-7;
+  /// Faces OpenMesh refuses to join to the rest are kept on copies of their vertices (LoadReport::
+  /// faces_kept_apart) instead of dropped (LoadReport::nonmanifold_faces).
+  bool keep_refused_faces = true;
 };
 
 /// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors
@@ -44,6 +47,11 @@ struct LoadReport {
   size_t polygons_triangulated = 0;  ///< faces with more than 3 corners, split as a fan
   size_t degenerate_faces = 0;       ///< faces with a repeated corner (dropped)
   size_t nonmanifold_faces = 0;      ///< faces OpenMesh refused as non-manifold (dropped)
+  size_t duplicate_faces = 0;        ///< faces with the corners of an earlier face, in the same order (dropped)
+  /// Faces OpenMesh would not join to the rest (an edge wound the same way by a neighbour, a third face on an
+  /// edge, a corner whose fan cannot take it), kept on copies of their vertices (LoadOptions::keep_refused_faces):
+  /// the mesh then has more vertices than the file.
+  size_t faces_kept_apart = 0;
   size_t duplicate_vertices = 0;     ///< vertices at the position of an earlier vertex
   size_t isolated_vertices = 0;      ///< vertices no face uses (kept unless welding)
   size_t welded_vertices = 0;        ///< vertices removed by welding
