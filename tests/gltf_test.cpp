@@ -245,7 +245,10 @@ TEST(Gltf, NodeTransformsInstancesAndSharedPositions) {
   EXPECT_TRUE(near(m.mesh.point(Mesh::VertexHandle(4 + 1)), Vec3(0, 2, 0)));  // (1,0,0) rotated, scaled
   EXPECT_TRUE(near(m.mesh.point(Mesh::VertexHandle(8 + 3)), Vec3(0, 1, 5)));
   EXPECT_EQ(m.face_materials, (std::vector<int32_t>{0, 1, 0, 1, 0, 1}));
-  EXPECT_TRUE(m.report.not_carried.empty());
+  // What is left out is the nodes themselves: the meshes are joined at their places.
+  ASSERT_EQ(m.report.not_carried.size(), 1u);
+  EXPECT_EQ(m.report.not_carried.begin()->first.rfind("glTF nodes", 0), 0u);
+  EXPECT_EQ(m.report.not_carried.begin()->second, 4u);
 }
 
 TEST(Gltf, StripsFansNonIndexedAndMeshesOutsideTheScene) {
@@ -293,9 +296,30 @@ TEST(Gltf, WhatCannotBeCarriedIsReported) {
   EXPECT_EQ(n.at("glTF line primitives (LINES, LINE_LOOP, LINE_STRIP)"), 1u);
   EXPECT_EQ(n.at("glTF POINTS primitives"), 1u);
   EXPECT_EQ(n.at("glTF skins (bind pose loaded, not skinned)"), 1u);
+  // Two nodes: the hierarchy, names and transforms are not carried (the meshes are joined at their places).
+  const auto nodes = std::find_if(n.begin(), n.end(), [](const auto& e) { return e.first.rfind("glTF nodes", 0) == 0; });
+  ASSERT_NE(nodes, n.end());
+  EXPECT_EQ(nodes->second, 2u);
   size_t reported = 0;
   for (const auto& w : m.report.warnings()) reported += w.find("not carried") != std::string::npos;
   EXPECT_EQ(reported, n.size());
+}
+
+TEST(Gltf, MaterialNamesThatAreNotUtf8AreWrittenAsLatin1) {
+  // An OBJ's usemtl names are bytes (Latin-1 in older exporters); glTF's JSON holds UTF-8 only.
+  test::TempDir d;
+  test::write_text(d.file("latin.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl caf\xe9\nf 1 2 3\n"
+                                        "usemtl caf\xc3\xa9 au lait\nf 2 4 3\n");
+  const LoadedMesh m = load_mesh(d.file("latin.obj"));
+  ASSERT_EQ(m.materials.size(), 2u);
+  SaveOptions so;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  save_mesh(m.mesh, d.file("latin.gltf"), so);
+  std::ifstream in(d.file("latin.gltf"));
+  const json j = json::parse(in);
+  EXPECT_EQ(j["materials"][0]["name"], "caf\xc3\xa9");
+  EXPECT_EQ(j["materials"][1]["name"], "caf\xc3\xa9 au lait");  // valid UTF-8 stays as it is
 }
 
 IoError::Kind load_error(const std::string& path, const std::string& expect_in_message = "") {
@@ -616,7 +640,12 @@ TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {
   doc.j["images"] = {{{"bufferView", image_view}, {"mimeType", "image/png"}, {"name", "skin"}}};
   doc.j["samplers"] = {{{"magFilter", 9729}}};
   doc.j["textures"] = {{{"source", 0}, {"sampler", 0}}};
-  doc.j["materials"] = {{{"name", "painted"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  // A material extension goes with its material (no "not carried" line), and the asset's copyright with it.
+  doc.j["materials"] = {{{"name", "painted"},
+                         {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}},
+                         {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 2.0}}}}}}};
+  doc.j["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+  doc.j["asset"]["copyright"] = "(c) the test's author";
   doc.primitive({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}},
                  {"indices", idx},
                  {"material", 0}});
@@ -663,6 +692,8 @@ TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {
         EXPECT_NE(bytes.find("\"images\""), std::string::npos);
         EXPECT_NE(bytes.find("\"baseColorTexture\""), std::string::npos);
       }
+      EXPECT_NE(bytes.find("(c) the test's author"), std::string::npos);
+      EXPECT_NE(bytes.find("\"emissiveStrength\""), std::string::npos);
     }
   }
 }

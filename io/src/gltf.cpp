@@ -131,10 +131,17 @@ class Reader {
 
   RawPolygons run() {
     refuse_required_extensions(path_, model_.extensionsRequired);
-    for (const std::string& e : model_.extensionsUsed) ++out_.not_carried["glTF extension " + e + " (ignored)"];
+    for (const std::string& e : model_.extensionsUsed) {
+      // Materials, textures and images go to a glTF output as the file has them, with their extensions.
+      if (!carried_with_materials(e)) ++out_.not_carried["glTF extension " + e + " (ignored)"];
+    }
     read_materials();
     plan_attributes();
     instance_scene();
+    // Every mesh a node instances is placed by its world transform and joined into the one mesh.
+    count("glTF nodes (their names, hierarchy and transforms: the meshes are joined into one, at their world "
+          "positions)",
+          model_.nodes.size() > 1 ? model_.nodes.size() : 0);
     for (size_t m = 0; m < model_.meshes.size(); ++m) {
       if (!instanced_[m]) {
         ++out_.not_carried["glTF meshes outside the default scene (loaded untransformed, not dropped)"];
@@ -207,6 +214,13 @@ class Reader {
                                           {"TEXCOORD_1", AttributeKind::kTexcoord, 2, "(0, 0)"},
                                           {"COLOR_0", AttributeKind::kColor, 4, "white"},
                                           {"TANGENT", AttributeKind::kTangent, 4, "+x"}};
+  /// Extensions that live in materials, textures or images (KHR_materials_*, KHR_texture_*, EXT_texture_*),
+  /// which a glTF output writes unchanged (GltfAssets); KHR_materials_variants maps primitives, not carried.
+  static bool carried_with_materials(const std::string& e) {
+    auto starts = [&](const char* p) { return e.rfind(p, 0) == 0; };
+    return (starts("KHR_materials_") && e != "KHR_materials_variants") || starts("KHR_texture_") ||
+           starts("EXT_texture_");
+  }
   static bool carried(const std::string& name) {
     for (const Channel& c : kChannels) {
       if (name == c.name) return true;
@@ -568,6 +582,7 @@ struct GltfAssets {
   /// found (the output keeps the image's URI).
   std::vector<std::vector<unsigned char>> image_bytes;
   std::vector<std::string> extensions_used, extensions_required;
+  std::string copyright;  ///< the file's asset.copyright, written again
   /// Per material (-1: faces without one), the attribute channels that the file's triangle primitives of that
   /// material had: the output primitive of a material writes those alone. A material not listed writes every
   /// channel.
@@ -684,6 +699,7 @@ std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model, const std:
   if (model.materials.empty() && model.images.empty() && model.textures.empty()) return nullptr;
   auto a = std::make_shared<GltfAssets>();
   a->channels_of_material = channels;
+  a->copyright = model.asset.copyright;
   a->materials = model.materials;
   a->textures = model.textures;
   a->samplers = model.samplers;
@@ -757,6 +773,32 @@ namespace {
 double srgb_to_linear(uint8_t c) {
   const double s = c / 255.0;
   return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+}
+
+// A name as glTF's JSON must hold it, UTF-8: an OBJ's usemtl names are bytes in whatever encoding its
+// exporter used (Latin-1 in older ones), so where the bytes are not valid UTF-8 each is read as Latin-1.
+std::string utf8_name(const std::string& s) {
+  size_t i = 0;
+  bool valid = true;
+  while (i < s.size() && valid) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > s.size()) valid = false;
+    for (size_t k = 1; valid && k < n; ++k) valid = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    i += n;
+  }
+  if (valid) return s;
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x80) {
+      out += ch;
+    } else {
+      out += static_cast<char>(0xC0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
 }
 
 template <typename T>
@@ -951,6 +993,7 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     model.textures = assets->textures;
     model.samplers = assets->samplers;
     model.extensionsUsed = assets->extensions_used;
+    model.asset.copyright = assets->copyright;
     model.extensionsRequired = assets->extensions_required;
     for (size_t i = 0; i < assets->images.size(); ++i) {
       gltf::Image image = assets->images[i];
@@ -993,7 +1036,7 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
         }
       }
     }
-    g.name = m.name;
+    g.name = utf8_name(m.name);
     g.pbrMetallicRoughness.baseColorFactor.assign(m.base_color.begin(), m.base_color.end());
     g.pbrMetallicRoughness.metallicFactor = m.metallic;
     g.pbrMetallicRoughness.roughnessFactor = m.roughness;
