@@ -148,7 +148,7 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
     for (size_t i = 0; i < levels.size(); ++i) {
       std::cout << (i ? ", " : " ") << levels[i].report.faces_after << " (" << lod_path(a.output, i) << ")";
     }
-    std::cout << "; deepest stop: " << to_string(deepest.report.stop) << ", largest error " << std::setprecision(6)
+    std::cout << "; deepest stop: " << to_string(deepest.report.stop) << ", largest collapse error " << std::setprecision(6)
               << deepest.report.max_error_relative << " of the diagonal; " << std::setprecision(3) << seconds
               << " s\n";
   }
@@ -209,7 +209,7 @@ int run_decimate(const DecimateArgs& a) {
               << to_string(o.policy);
     if (regions > 0) std::cout << " (" << regions << " regions from segmentation)";
     if (materials.active()) std::cout << " (" << materials.material_count() << " materials kept apart)";
-    std::cout << ", largest error " << std::setprecision(6) << r.max_error_relative << " of the diagonal, stop: "
+    std::cout << ", largest collapse error " << std::setprecision(6) << r.max_error_relative << " of the diagonal, stop: "
               << to_string(r.stop) << ", " << r.refused.total() << " collapses refused; load "
               << std::setprecision(3) << load_s << " s, segment " << segment_s << " s, decimate " << r.seconds()
               << " s -> " << a.output << "\n";

@@ -62,7 +62,7 @@ int run_demo(const DemoArgs& a) {
   save.face_colors = &reduced_colours;
   save_mesh(reduced, decimated, save);
   std::cout << "  decimation (preserve boundaries): " << r.faces_before << " -> " << r.faces_after
-            << " faces, largest error " << std::setprecision(6) << r.max_error_relative
+            << " faces, largest collapse error " << std::setprecision(6) << r.max_error_relative
             << " of the diagonal, " << to_string(r.stop) << ", in " << std::setprecision(3) << r.seconds()
             << " s -> " << decimated << "\n";
   return kExitOk;
