@@ -78,6 +78,37 @@ TEST(Obj, AttributesAndMaterialLibrariesGoThroughAnObjOutput) {
   }
 }
 
+TEST(Obj, SideFilesOfTwoInputsWithTheSameNamesDoNotOverwriteEachOther) {
+  // Two inputs in folders of their own, each with a skin.mtl and a wood.png of its own, written into one
+  // folder (as a batch does): the second's library and texture go under its output's stem, its library names
+  // that texture, and the first's files are left as they were. Written again, the same files are reused.
+  test::TempDir a_dir, b_dir, out_dir;
+  for (auto* d : {&a_dir, &b_dir}) {
+    const std::string who = d == &a_dir ? "a" : "b";
+    test::write_text(d->file("skin.mtl"), "newmtl " + who + "-paint\nmap_Kd wood.png\n");
+    test::write_text(d->file("wood.png"), "the wood of " + who);
+  }
+  auto save_as = [&](test::TempDir& d, const std::string& name) {
+    const LoadedMesh m = load_text(d, "m.obj", std::string("mtllib skin.mtl\n") + kQuadVertices +
+                                                   "vt 0 0\nusemtl x\nf 1/1 2/1 3/1\n");
+    SaveOptions so;
+    so.attributes = &m.attributes;
+    so.material_libraries = &m.material_libraries;
+    save_mesh(m.mesh, out_dir.file(name), so);
+  };
+  save_as(a_dir, "m.obj");
+  save_as(b_dir, "m-2.obj");
+  save_as(b_dir, "m-2.obj");
+  EXPECT_EQ(test::read_text(out_dir.file("skin.mtl")), "newmtl a-paint\nmap_Kd wood.png\n");
+  EXPECT_EQ(test::read_text(out_dir.file("wood.png")), "the wood of a");
+  EXPECT_EQ(test::read_text(out_dir.file("m-2_skin.mtl")), "newmtl b-paint\nmap_Kd m-2_wood.png\n");
+  EXPECT_EQ(test::read_text(out_dir.file("m-2_wood.png")), "the wood of b");
+  EXPECT_FALSE(std::filesystem::exists(out_dir.file("m-2_2_skin.mtl")));
+  EXPECT_NE(test::read_text(out_dir.file("m-2.obj")).find("mtllib m-2_skin.mtl\n"), std::string::npos);
+  const LoadedMesh back = load_mesh(out_dir.file("m-2.obj"));
+  EXPECT_TRUE(back.report.missing_files.empty());
+}
+
 // A material library written on Windows (`.\wood.jpg`, a subfolder with a space in the name, `mtllib
 // .\scene.mtl`, CRLF line ends) and a texture that is missing. The textures found are read (the base colour
 // textures) and copied beside an OBJ output, whose library names them with '/'; the missing one is one

@@ -54,6 +54,11 @@ inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 /// The faces of a mesh as vertex-index triples, in face order (each from its face's first halfedge).
 inline std::vector<std::array<int, 3>> faces_of(const Mesh& m) {
   std::vector<std::array<int, 3>> out;

@@ -53,8 +53,9 @@ std::string bytes_of(const fs::path& file) {
 }
 
 // A material library as its copy beside an output has it: the file names of its texture statements with '/'
-// where the input wrote '\' (so that the copy reads anywhere), every other line as it was.
-std::string library_for_output(const fs::path& lib) {
+// where the input wrote '\' (so that the copy reads anywhere), those in `renamed` (as the library writes them,
+// with '/') under their new names, every other line as it was.
+std::string library_for_output(const fs::path& lib, const std::map<std::string, std::string>& renamed) {
   std::string text = bytes_of(lib), out;
   out.reserve(text.size());
   for (size_t at = 0; at < text.size();) {
@@ -63,10 +64,39 @@ std::string library_for_output(const fs::path& lib) {
     std::istringstream words(line);
     std::string key;
     words >> key;
-    out += is_texture_key(key) ? forward_slashes(line) : line;
+    if (is_texture_key(key)) {
+      line = forward_slashes(line);
+      for (const auto& [from, to] : renamed) {
+        const size_t k = line.rfind(from);
+        if (k != std::string::npos && k > 0 && (line[k - 1] == ' ' || line[k - 1] == '\t')) {
+          line.replace(k, from.size(), to);
+          break;
+        }
+      }
+    }
+    out += line;
     at = end;
   }
   return out;
+}
+
+// Where a file written beside an output goes: `dir / name`, unless a different file of that name is there
+// already (another input's library or texture of the same name, when a batch writes several inputs into one
+// folder), which is left alone: then `<stem>_<name>`, or `<stem>_2_<name>`, ... A file with the same bytes,
+// or the source itself (an output beside its input), is the same file.
+std::string name_beside(const fs::path& dir, const std::string& name, const std::string& stem, const fs::path& from,
+                        const std::string& bytes) {
+  const fs::path rel(name);
+  for (int n = 0;; ++n) {
+    const std::string candidate =
+        n == 0 ? name
+               : (rel.parent_path() / (stem + (n > 1 ? "_" + std::to_string(n) : std::string()) + "_" +
+                                      rel.filename().string()))
+                     .generic_string();
+    const fs::path to = dir / candidate;
+    std::error_code ec;
+    if (!fs::exists(to, ec) || fs::equivalent(from, to, ec) || bytes_of(to) == bytes) return candidate;
+  }
 }
 
 }  // namespace
@@ -131,15 +161,26 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
   // The material libraries, copied beside the output with the textures they name (relative paths kept).
   if (options.material_libraries) {
     const fs::path dir = fs::path(path).parent_path();
+    const std::string stem = fs::path(path).stem().string();
     for (const std::string& lib : *options.material_libraries) {
       const fs::path src(lib);
-      std::error_code ec;
-      if (fs::is_regular_file(src, ec)) write_beside(src, dir / src.filename(), library_for_output(src));
+      std::map<std::string, std::string> renamed;  // texture names the library's copy writes otherwise
       for (const MtlTexture& tex : material_library_textures(lib)) {
+        if (!tex.found) continue;
         const fs::path from = src.parent_path() / tex.file;
-        if (tex.found) write_beside(from, dir / tex.file, bytes_of(from));
+        const std::string bytes = bytes_of(from);
+        const std::string name = name_beside(dir, tex.file, stem, from, bytes);
+        if (name != tex.file) renamed[tex.file] = name;
+        write_beside(from, dir / name, bytes);
       }
-      out += "mtllib " + src.filename().string() + "\n";
+      std::string name = src.filename().string();
+      std::error_code ec;
+      if (fs::is_regular_file(src, ec)) {
+        const std::string text = library_for_output(src, renamed);
+        name = name_beside(dir, name, stem, src, text);
+        write_beside(src, dir / name, text);
+      }
+      out += "mtllib " + name + "\n";
     }
   }
   // Deleted elements are skipped and the rest numbered densely, in order.
