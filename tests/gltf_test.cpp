@@ -698,6 +698,46 @@ TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {
   }
 }
 
+TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
+  // glTF to OBJ: a library of the output's own names the material's texture, written beside it; OBJ to glTF:
+  // the library's texture is embedded as the material's baseColorTexture. The bytes go through unchanged.
+  test::TempDir d;
+  Doc doc;
+  const int pos = doc.positions(kQuad);
+  const int uv = doc.accessor(doc.view(std::vector<float>{0, 0, 0.5f, 0, 0.5f, 0.5f, 0, 0.5f}), kFloat, 4, "VEC2");
+  const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+  const std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 9, 8, 7, 6};
+  doc.j["images"] = {{{"bufferView", doc.view(png)}, {"mimeType", "image/png"}}};
+  doc.j["textures"] = {{{"source", 0}}};
+  doc.j["materials"] = {{{"name", "painted"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  doc.primitive({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}});
+  const LoadedMesh in = load_mesh(doc.write(d, "painted", "glb"));
+  auto save_converted = [](const LoadedMesh& m, const std::string& out) {
+    const std::vector<EncodedImage> textures = base_color_textures(m);
+    SaveOptions so;
+    so.attributes = &m.attributes;
+    so.face_labels = &m.face_materials;
+    so.materials = &m.materials;
+    so.base_color_textures = &textures;
+    save_mesh(m.mesh, out, so);
+  };
+  save_converted(in, d.file("painted.obj"));
+  EXPECT_TRUE(std::filesystem::exists(d.file("painted.mtl")));
+  const LoadedMesh obj = load_mesh(d.file("painted.obj"));
+  ASSERT_EQ(obj.materials.size(), 1u);
+  EXPECT_EQ(obj.materials[0].name, "painted");
+  EXPECT_TRUE(obj.report.missing_files.empty());
+  const std::vector<EncodedImage> from_obj = base_color_textures(obj);
+  ASSERT_EQ(from_obj.size(), 1u);
+  EXPECT_EQ(from_obj[0].bytes, std::vector<unsigned char>(png.begin(), png.end()));
+  save_converted(obj, d.file("again.glb"));
+  const LoadedMesh glb = load_mesh(d.file("again.glb"));
+  const std::vector<EncodedImage> from_glb = base_color_textures(glb);
+  ASSERT_EQ(from_glb.size(), 1u);
+  EXPECT_EQ(from_glb[0].bytes, std::vector<unsigned char>(png.begin(), png.end()));
+  EXPECT_EQ(from_glb[0].mime, "image/png");
+}
+
 // An n x n grid of quads over [x0, x0 + 1] x [0, 1] at z = 0, a primitive of `doc` with vertices of its own,
 // NORMAL (+z) and TEXCOORD_0 (u = x / 2, v = y) as asked, and `material` (-1: none).
 json grid_primitive(Doc& doc, int n, float x0, bool normal, bool uv, int material) {

@@ -1041,8 +1041,34 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     g.pbrMetallicRoughness.metallicFactor = m.metallic;
     g.pbrMetallicRoughness.roughnessFactor = m.roughness;
     g.doubleSided = m.double_sided;
+    // A base colour texture the input held otherwise (an OBJ library's map_Kd): embedded as an image.
+    const EncodedImage* texture =
+        options.base_color_textures && l >= 0 && static_cast<size_t>(l) < options.base_color_textures->size()
+            ? &(*options.base_color_textures)[static_cast<size_t>(l)]
+            : nullptr;
+    // glTF's core images are PNG and JPEG: others (TGA, BMP) are left out.
+    if (!assets && texture && !texture->bytes.empty() &&
+        (texture->mime == "image/png" || texture->mime == "image/jpeg")) {
+      while (bin.size() % 4) bin.push_back(0);
+      gltf::BufferView view;
+      view.buffer = 0;
+      view.byteOffset = bin.size();
+      bin.insert(bin.end(), texture->bytes.begin(), texture->bytes.end());
+      view.byteLength = texture->bytes.size();
+      model.bufferViews.push_back(view);
+      gltf::Image image;
+      image.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+      image.mimeType = texture->mime;
+      image.name = utf8_name(std::filesystem::path(texture->source).filename().string());
+      model.images.push_back(std::move(image));
+      gltf::Texture t;
+      t.source = static_cast<int>(model.images.size() - 1);
+      model.textures.push_back(t);
+      g.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size() - 1);
+    }
     model.materials.push_back(g);
   }
+  while (bin.size() % 4) bin.push_back(0);
   model.meshes.push_back(out_mesh);
   gltf::Node node;
   node.mesh = 0;

@@ -182,6 +182,39 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       }
       out += "mtllib " + name + "\n";
     }
+  } else if (options.base_color_textures && options.materials && !options.materials->empty() &&
+             options.face_labels) {
+    // Materials from a format that holds them otherwise (glTF): a library of the output's own, each material's
+    // colour and base colour texture, the images written beside the output as <stem>_material<k>.<ext>.
+    const fs::path dir = fs::path(path).parent_path();
+    const std::string stem = fs::path(path).stem().string();
+    std::string lib = "# materials of " + fs::path(path).filename().string() + "\n";
+    for (size_t m = 0; m < options.materials->size(); ++m) {
+      const MaterialInfo& info = (*options.materials)[m];
+      lib += "newmtl " + info.name + "\nKd";
+      for (int k = 0; k < 3; ++k) put_number(lib, info.base_color[static_cast<size_t>(k)]);
+      lib += '\n';
+      if (info.base_color[3] < 1) {
+        lib += 'd';
+        put_number(lib, info.base_color[3]);
+        lib += '\n';
+      }
+      if (m >= options.base_color_textures->size()) continue;
+      const EncodedImage& image = (*options.base_color_textures)[m];
+      std::string ext = image.mime == "image/png" ? "png" : image.mime == "image/jpeg" ? "jpg" : "";
+      if (ext.empty()) {
+        ext = fs::path(image.source).extension().string();  // ".tga", or ""
+        if (!ext.empty()) ext.erase(0, 1);
+      }
+      if (image.bytes.empty() || ext.empty()) continue;
+      const std::string bytes(image.bytes.begin(), image.bytes.end());
+      const std::string name = name_beside(dir, stem + "_material" + std::to_string(m) + "." + ext, stem, {}, bytes);
+      write_beside({}, dir / name, bytes);
+      lib += "map_Kd " + name + "\n";
+    }
+    const std::string name = name_beside(dir, stem + ".mtl", stem, {}, lib);
+    write_beside({}, dir / name, lib);
+    out += "mtllib " + name + "\n";
   }
   // Deleted elements are skipped and the rest numbered densely, in order.
   std::vector<int64_t> number(mesh.n_vertices(), 0);

@@ -170,6 +170,12 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
       so.materials = &in->materials;
     }
   }
+  // Base colour textures go to an output whose format holds them otherwise (OBJ to glTF, glTF to OBJ).
+  std::vector<EncodedImage> textures;
+  if (in && so.face_labels && !in->materials.empty()) {
+    textures = base_color_textures(*in);
+    so.base_color_textures = &textures;
+  }
   save_mesh(mesh, output, so);
 }
 

@@ -146,6 +146,11 @@ struct SaveOptions {
   /// OBJ: material libraries (LoadedMesh::material_libraries) to copy beside the output, with the textures
   /// they name, and to name in mtllib lines; face_labels then give each face's usemtl from `materials`.
   const std::vector<std::string>* material_libraries = nullptr;
+  /// Per material of `materials`: its base colour texture (base_color_textures() of the input; empty bytes for
+  /// none), for an output whose format holds textures otherwise than the input's did. glTF without
+  /// gltf_assets embeds each (PNG and JPEG, glTF's own) as its material's baseColorTexture; OBJ without
+  /// material_libraries writes a library `<stem>.mtl` (newmtl, map_Kd) and the images beside the output.
+  const std::vector<EncodedImage>* base_color_textures = nullptr;
 };
 
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
