@@ -297,6 +297,14 @@ std::string work_one(const BatchArgs& a, const Job& j) {
     } else {
       r = a.work.run(j.input, j.output);
       message = "stop: " + r.stop;
+      // What a single `basin decimate` warns of, here where a batch's user reads it.
+      if (r.faces_out > r.target) {
+        message += " at " + std::to_string(r.faces_out) + " faces for a target of " + std::to_string(r.target);
+      }
+      if (r.parts_removed > 0) {
+        message += ", " + std::to_string(r.parts_removed) + " separate parts (" +
+                   std::to_string(r.part_faces_removed) + " faces) removed to reach the target";
+      }
       if (!a.work.lods.empty()) message += ", " + std::to_string(a.work.lod_ratios().size()) + " LODs";
       if (r.regions > 0) message += ", " + std::to_string(r.regions) + " regions";
     }
@@ -343,10 +351,10 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-std::string csv_row(const Job& j) {
+std::string csv_row(const BatchArgs& a, const Job& j) {
   std::ostringstream s;
   const bool counted = j.status != Status::kFailed;
-  s << csv_field(j.input) << "," << csv_field(j.output) << ",";
+  s << csv_field(j.input) << "," << csv_field(written_file(a, j)) << ",";
   if (counted) s << j.result.faces_in << "," << j.result.faces_out;
   else s << ",";
   s << ",";
@@ -366,7 +374,7 @@ void progress(const BatchArgs& a, const Job& j, size_t done, size_t total) {
   } else {
     s << ", " << j.result.faces_in << " -> " << j.result.faces_out << " faces";
     if (j.status == Status::kOk) s << ", " << std::fixed << std::setprecision(2) << j.seconds << " s";
-    s << " -> " << j.output;
+    s << " -> " << written_file(a, j);
   }
   std::cerr << s.str() << "\n";
 }
@@ -486,7 +494,7 @@ int run_batch(BatchArgs& a) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_guard(csv, std::fclose);
   size_t finished = 0;
   auto record = [&](const Job& j) {
-    const std::string row = csv_row(j);
+    const std::string row = csv_row(a, j);
     if (std::fputs(row.c_str(), csv) < 0 || std::fflush(csv) != 0) {
       throw IoError(IoError::Kind::kWrite, csv_path, "cannot be written (disk full?)");
     }
@@ -551,7 +559,7 @@ int run_batch(BatchArgs& a) {
   std::string text = kCsvHeader;
   size_t ok = 0, skipped = 0, failed = 0;
   for (const Job& j : jobs) {
-    text += csv_row(j);
+    text += csv_row(a, j);
     ok += j.status == Status::kOk;
     skipped += j.status == Status::kSkipped;
     failed += j.status == Status::kFailed;

@@ -220,6 +220,9 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
   r.faces_out = d.faces_after;
   r.error = d.max_error_relative;
   r.stop = to_string(d.stop);
+  r.target = d.target_faces;
+  r.parts_removed = d.parts_removed;
+  r.part_faces_removed = d.part_faces_removed;
   r.warnings = in.report.warnings();
   return r;
 }

@@ -24,6 +24,8 @@ struct FileResult {
   double error = std::numeric_limits<double>::quiet_NaN();
   size_t regions = 0;                 ///< regions of the segmentation, 0 when there was none
   std::string stop;                   ///< decimate: why it stopped
+  size_t target = 0;                  ///< decimate: the face target (the deepest level's with LODs)
+  size_t parts_removed = 0, part_faces_removed = 0;  ///< decimate: separate parts removed to reach it
   std::vector<std::string> warnings;  ///< load warnings
 };
 
