@@ -171,6 +171,30 @@ TEST(Render, DefaultViewFramesAnOffCentreMesh) {
   }
 }
 
+// glTF's frame (y_up): up +y, front +z. A wall standing in the xy plane (a glTF asset's front face) is seen
+// face-on from the front and edge-on from the top; in the z-up frame the same wall lies flat, the other way.
+TEST(Render, YUpTurnsTheViewsWithTheScene) {
+  MeshArrays a;
+  a.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  a.triangles = {0, 1, 2, 0, 2, 3};
+  const Mesh wall = from_arrays(a);
+  auto drawn = [&](View view, bool y_up) {
+    RenderOptions o;
+    o.width = o.height = 100;
+    o.view = view;
+    o.y_up = y_up;
+    const Image img = render(wall, o);
+    size_t n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) n += img.at(x, y) != o.background;
+    return n;
+  };
+  EXPECT_GT(drawn(View::kFront, true), 5000u);
+  EXPECT_LT(drawn(View::kTop, true), 500u);
+  EXPECT_GT(drawn(View::kTop, false), 5000u);
+  EXPECT_LT(drawn(View::kFront, false), 500u);
+}
+
 // Lines on the visible side show, lines on the hidden side do not; the wireframe draws edges.
 TEST(Render, LinesAreDepthTested) {
   const Mesh cube = make_cube().mesh;
@@ -317,6 +341,8 @@ TEST(RenderCli, RefusesBadFlagsAndInputs) {
   EXPECT_EQ(test::run_cli("render " + in + " " + out + " --size 64by48"), 2);
   EXPECT_EQ(test::run_cli("render " + in + " " + out + " --view sideways"), 2);
   EXPECT_EQ(test::run_cli("render " + in + " " + in), 2);
+  EXPECT_EQ(test::run_cli("render " + in + " " + dir.file("cube.jpg")), 2);  // it writes PNG only
+  EXPECT_FALSE(std::filesystem::exists(dir.file("cube.jpg")));
   write_labels(dir.file("short.txt"), {1, 2, 3});
   EXPECT_EQ(test::run_cli("render " + in + " " + out + " --face-labels " + dir.file("short.txt")), 1);
   EXPECT_EQ(test::run_cli("render " + dir.file("missing.ply") + " " + out), 1);

@@ -53,6 +53,7 @@ int run_compare(const CompareArgs& a) {
     in = load_input(a.input, a.load, a.quiet);
     mesh = in.mesh;
     name = a.input;
+    files.y_up = in.report.format == "gltf" || in.report.format == "glb";  // glTF's up is +y
     // A textured input: attributes carried and measured, pictures textured.
     if (!in.attributes.empty()) {
       co.attributes = &in.attributes;

@@ -1,4 +1,6 @@
 // `basin render IN OUT.png`: a picture of a mesh (software z-buffer, no display needed).
+#include <cctype>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -23,7 +25,13 @@ int run_render(const RenderArgs& a) {
   ro.wireframe = a.wireframe;
   if (a.boundaries && a.face_labels.empty()) throw UsageError("--boundaries needs --face-labels");
   refuse_overwrite(a.input, a.output);
+  {
+    std::string ext = std::filesystem::path(a.output).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".png") throw UsageError(a.output + ": render writes PNG; name the output .png");
+  }
   LoadedMesh in = load_input(a.input, a.load, a.quiet);
+  ro.y_up = in.report.format == "gltf" || in.report.format == "glb";  // glTF's up is +y, its front +z
   std::vector<Rgb> colours;
   if (!a.face_labels.empty()) {
     const std::vector<int> labels = read_labels(a.face_labels);

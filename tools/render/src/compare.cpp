@@ -302,6 +302,7 @@ void write_comparison(const Comparison& c, const Mesh& input, const std::string&
   ro.width = files.width;
   ro.height = files.height;
   ro.view = files.view;
+  ro.y_up = files.y_up;
   for (Mesh::VertexHandle v : input.vertices()) {
     if (!input.is_isolated(v)) ro.frame_points.push_back(input.point(v));
   }

@@ -32,7 +32,7 @@ struct Camera {
 };
 
 // `points` are what the view must hold: the framed box's corners, or the mesh's vertices for a tight fit.
-Camera make_camera(View view, const std::vector<Vec3>& points, int width, int height) {
+Camera make_camera(View view, bool y_up, const std::vector<Vec3>& points, int width, int height) {
   Vec3 d(1, -1, 1), up_hint(0, 0, 1);
   switch (view) {
     case View::kIso:
@@ -55,6 +55,10 @@ Camera make_camera(View view, const std::vector<Vec3>& points, int width, int he
     case View::kBottom:
       d = Vec3(0, 0, -1), up_hint = Vec3(0, 1, 0);
       break;
+  }
+  if (y_up) {  // the z-up frame's directions in a y-up one: up +z -> +y, front -y -> +z
+    d = Vec3(d[0], d[2], -d[1]);
+    up_hint = Vec3(up_hint[0], up_hint[2], -up_hint[1]);
   }
   Camera c;
   c.dir = d.normalized();
@@ -169,7 +173,7 @@ Image render(const Mesh& mesh, const RenderOptions& o) {
       if (!mesh.is_isolated(v)) own.push_back(mesh.point(v));
     }
   }
-  const Camera cam = make_camera(o.view, o.frame_points.empty() ? own : o.frame_points, o.width, o.height);
+  const Camera cam = make_camera(o.view, o.y_up, o.frame_points.empty() ? own : o.frame_points, o.width, o.height);
   Image img(o.width, o.height, o.background);
   std::vector<double> depth(static_cast<size_t>(o.width) * o.height, -INFINITY);
 

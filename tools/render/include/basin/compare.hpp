@@ -89,6 +89,7 @@ using LabelColours = std::function<Rgb(int label)>;
 struct ReportFiles {
   int width = 640, height = 480;  ///< of each picture
   View view = View::kIso;
+  bool y_up = false;     ///< RenderOptions::y_up (a glTF input)
   LabelColours colours;  ///< null: a built-in palette
   /// Textured pictures: the input's textures and each input face's (face_textures); the outputs' faces take
   /// the texture of the input face they were. Null: region colours.

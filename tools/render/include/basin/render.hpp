@@ -28,8 +28,9 @@ struct Image {
   }
 };
 
-/// Where the camera looks from. The scene's up is +z (the generated shapes stand on z = 0); `kIso` looks from
-/// the front-right-top corner (+x, -y, +z), so a cube shows three sides.
+/// Where the camera looks from. The scene's up is +z (the generated shapes stand on z = 0), its front -y;
+/// `kIso` looks from the front-right-top corner (+x, -y, +z), so a cube shows three sides. With
+/// RenderOptions::y_up (glTF's frame: up +y, front +z) the same views turn with the scene.
 enum class View { kIso, kFront, kBack, kLeft, kRight, kTop, kBottom };
 /// How faces are lit: `kFlat` one shade per face; `kSmooth` normals averaged over faces meeting at less than
 /// the crease angle, interpolated across the face; `kUnlit` the face colours as given (for exact colour
@@ -56,6 +57,7 @@ struct LineSet {
 struct RenderOptions {
   int width = 800, height = 600;  ///< pixels, 1..16384 each
   View view = View::kIso;
+  bool y_up = false;  ///< the scene's up is +y and its front +z, as glTF has them (else up +z, front -y)
   Shading shading = Shading::kFlat;
   double crease_angle_deg = 40;  ///< smooth shading: faces meeting at more than this keep their own normals
   /// One colour per face, indexed by face handle index (size n_faces()); all faces `colour` when null.
