@@ -242,9 +242,15 @@ TEST(Cli, SegmentBinaryWritesBinaryPly) {
 TEST(Cli, WriteFailureLeavesNothingBehind) {
   test::TempDir d;
   const std::string in = make_input(d);
+  // An output in a folder that does not exist is refused before the work (bad usage), naming it.
   const CliRun r = basin_cli("segment " + in + " " + d.file("nodir/seg.ply"), d);
-  EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("nodir/seg.ply"), std::string::npos) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("nodir/seg.ply: its folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d.file("nodir")));
+  // So is a side output's, and the main output is not written either.
+  const CliRun j = basin_cli("decimate " + in + " " + d.file("low.ply") + " --json " + d.file("nodir/r.json"), d);
+  EXPECT_EQ(j.code, 2) << j.err;
+  EXPECT_FALSE(std::filesystem::exists(d.file("low.ply")));
   EXPECT_FALSE(std::filesystem::exists(d.file("nodir")));
 }
 

@@ -33,6 +33,16 @@ void refuse_overwrite(const std::string& input, const std::string& output) {
   }
 }
 
+void refuse_output(const std::string& input, const std::string& output) {
+  refuse_overwrite(input, output);
+  std::error_code ec;
+  if (fs::is_directory(output, ec)) throw UsageError(output + ": is a folder; name the file to write");
+  const fs::path dir = fs::path(output).parent_path();
+  if (!dir.empty() && !fs::is_directory(dir, ec)) {
+    throw UsageError(output + ": its folder " + dir.string() + " does not exist");
+  }
+}
+
 void ensure_dir(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))

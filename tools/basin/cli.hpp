@@ -25,6 +25,9 @@ struct UsageError : std::runtime_error {
 
 /// Throws UsageError when `output` names the same file as `input` (never overwrite an input).
 void refuse_overwrite(const std::string& input, const std::string& output);
+/// refuse_overwrite for an output file, which also must not be a folder and must be in one that exists: said
+/// before the work, not after it.
+void refuse_output(const std::string& input, const std::string& output);
 /// Throws UsageError when `dir` exists and is not a directory; creates it otherwise.
 void ensure_dir(const std::string& dir);
 

@@ -158,9 +158,9 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
 int run_decimate(const DecimateArgs& a) {
   DecimateOptions o = a.work.to_options();
   const SegmentOptions seg_options = a.work.seg.to_options();
-  refuse_overwrite(a.input, a.output);
+  a.work.refuse_overwriting_input(a.input, a.output);
   for (const std::string* p : {&a.write_labels, &a.json}) {
-    if (!p->empty()) refuse_overwrite(a.input, *p);
+    if (!p->empty()) refuse_output(a.input, *p);
   }
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -24,7 +24,7 @@ int run_render(const RenderArgs& a) {
   ro.shading = parse_shading(a.shading);
   ro.wireframe = a.wireframe;
   if (a.boundaries && a.face_labels.empty()) throw UsageError("--boundaries needs --face-labels");
-  refuse_overwrite(a.input, a.output);
+  refuse_output(a.input, a.output);
   {
     std::string ext = std::filesystem::path(a.output).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

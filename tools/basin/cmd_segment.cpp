@@ -22,9 +22,9 @@ struct SegmentArgs {
 int run_segment(const SegmentArgs& a) {
   const SegmentFlags& seg_flags = a.work.seg;
   const SegmentOptions options = seg_flags.to_options();
-  refuse_overwrite(a.input, a.output);
+  refuse_output(a.input, a.output);
   for (const std::string* p : {&a.face_labels, &a.vertex_labels, &a.json}) {
-    if (!p->empty()) refuse_overwrite(a.input, *p);
+    if (!p->empty()) refuse_output(a.input, *p);
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> volume_height;

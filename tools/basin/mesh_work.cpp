@@ -42,6 +42,7 @@ FileResult SegmentWork::run(const std::string& input, const std::string& output)
 
 void DecimateWork::add_to(CLI::App& app) {
   CLI::Option* ratio_option = nullptr;
+  CLI::Option* faces_option = nullptr;
   for (const auto& row : decimate_option_table()) {
     const std::string name = row.name;
     if (name == "policy") {
@@ -54,7 +55,10 @@ void DecimateWork::add_to(CLI::App& app) {
     if (name == "ratio") ratio_option = option;
     if (name == "max_error") max_error_option_ = option;
     if (name == "keep_borders") keep_borders_option_ = option;
-    if (name == "target_faces") option->excludes(ratio_option);
+    if (name == "target_faces") {
+      option->excludes(ratio_option);
+      faces_option = option;
+    }
   }
   app.add_flag("--binary", binary, "Binary output where the format has it (ply, stl)");
   app.add_option(
@@ -62,9 +66,13 @@ void DecimateWork::add_to(CLI::App& app) {
          "An input with 2+ materials (glTF, OBJ usemtl): auto keeps their boundaries besides the regions', "
          "materials keeps theirs alone (no segmentation), segmentation ignores them")
       ->capture_default_str();
+  // The chain's ratios are its targets: --ratio and --faces would be ignored, so they are refused beside it.
   app.add_option("--lods", lods,
                  "A LOD chain in one run: ratios, decreasing (0.5,0.25,0.1); writes OUT's <stem>_LOD1.<ext>, "
-                 "_LOD2, ... instead of OUT");
+                 "_LOD2, ... instead of OUT")
+      ->excludes(ratio_option)
+      ->excludes(faces_option)
+      ->check([](const std::string& v) { return v.empty() ? std::string("an empty list (give ratios)") : ""; });
   seg.add_to(app);
   crease.add_to(app);
   load.add_to(app);
@@ -88,6 +96,12 @@ std::vector<double> DecimateWork::lod_ratios() const {
     at = comma + 1;
   }
   return out;
+}
+
+void DecimateWork::refuse_overwriting_input(const std::string& input, const std::string& output) const {
+  const size_t levels = lod_ratios().size();
+  if (levels == 0) refuse_output(input, output);
+  for (size_t i = 0; i < levels; ++i) refuse_output(input, lod_path(output, i));
 }
 
 std::string lod_path(const std::string& output, size_t level) {
@@ -198,7 +212,7 @@ DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options) {
 FileResult DecimateWork::run(const std::string& input, const std::string& output) const {
   DecimateOptions o = to_options();
   const SegmentOptions seg_options = seg.to_options();
-  refuse_overwrite(input, output);
+  refuse_overwriting_input(input, output);
   LoadedMesh in = load_mesh(input, load.to_options());
   FileResult r;
   MaterialLabels materials(in, parse_labels_from(labels_source), input);
