@@ -251,6 +251,33 @@ TEST(Gltf, NodeTransformsInstancesAndSharedPositions) {
   EXPECT_EQ(m.report.not_carried.begin()->second, 4u);
 }
 
+TEST(Gltf, AMirroringNodeTurnsItsTriangles) {
+  // glTF: where a node's world transform has a negative determinant, its triangles wind clockwise. The quad
+  // faces +z; mirrored in x (a left hand made from a right one) it must still face +z, not inside out.
+  test::TempDir d;
+  Doc doc;
+  const int pos = doc.positions(kQuad);
+  const int nrm = doc.accessor(doc.view(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}), kFloat, 4, "VEC3");
+  doc.primitive({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}},
+                 {"indices", doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort)}});
+  doc.j["nodes"] = {{{"mesh", 0}}, {{"mesh", 0}, {"scale", {-1, 1, 1}}}, {{"mesh", 0}, {"scale", {-1, -1, -1}}}};
+  doc.j["scenes"] = {{{"nodes", {0, 1, 2}}}};
+  const LoadedMesh m = load_mesh(doc.write(d, "mirror", "glb"));
+  ASSERT_EQ(m.mesh.n_faces(), 6u);
+  std::vector<double> nz;
+  for (auto f : m.mesh.faces()) nz.push_back(m.mesh.calc_face_normal(f)[2]);
+  // The third node mirrors in all three axes: the quad turns to face -z, as a point reflection does.
+  EXPECT_EQ(nz, (std::vector<double>{1, 1, 1, 1, -1, -1}));
+  // The shading normals agree with the faces (they go by the inverse transpose, not its mirror).
+  const AttributeChannel* n = m.attributes.channel("NORMAL");
+  ASSERT_NE(n, nullptr);
+  for (auto f : m.mesh.faces()) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(m.attributes.wedge(m.attributes.corners[3 * f.idx() + k])[n->offset + 2], nz[f.idx()]);
+    }
+  }
+}
+
 TEST(Gltf, StripsFansNonIndexedAndMeshesOutsideTheScene) {
   test::TempDir d;
   Doc doc;

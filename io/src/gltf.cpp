@@ -247,6 +247,12 @@ class Reader {
         const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (c + 1) % 3, c2 = (c + 2) % 3;
         cof[r][c] = col(c1, r1) * col(c2, r2) - col(c2, r1) * col(c1, r2);
       }
+    // The cofactor matrix is the inverse transpose times the determinant: a mirror's (negative) would turn
+    // the normals inside out, the way its triangles are turned back (load_mesh).
+    if (col(0, 0) * cof[0][0] + col(1, 0) * cof[0][1] + col(2, 0) * cof[0][2] < 0) {
+      for (auto& row : cof)
+        for (double& x : row) x = -x;
+    }
     for (const AttributeChannel& ch : a.channels) {
       const auto it = prim.attributes.find(ch.name);
       float* row0 = a.values.data() + at + static_cast<size_t>(ch.offset);
@@ -428,6 +434,14 @@ class Reader {
 
   void load_mesh(int mesh, const Mat4& m) {
     const int64_t instance = instances_++;
+    // glTF: a node whose world transform mirrors (a negative determinant) winds its triangles clockwise, so
+    // they are turned to face the way they did before the mirror.
+    const double* l = m.data();
+    auto at = [&](int c, int r) { return l[4 * c + r]; };
+    const double det = at(0, 0) * (at(1, 1) * at(2, 2) - at(2, 1) * at(1, 2)) -
+                       at(1, 0) * (at(0, 1) * at(2, 2) - at(2, 1) * at(0, 2)) +
+                       at(2, 0) * (at(0, 1) * at(1, 2) - at(1, 1) * at(0, 2));
+    mirrored_ = det < 0;
     const gltf::Mesh& g = model_.meshes[mesh];
     count("glTF morph target weights (ignored)", g.weights.empty() ? 0 : 1);
     for (size_t p = 0; p < g.primitives.size(); ++p) {
@@ -492,6 +506,7 @@ class Reader {
   }
 
   void add_triangle(int64_t a, int64_t b, int64_t c, int32_t material) {
+    if (mirrored_) std::swap(b, c);
     out_.corners.insert(out_.corners.end(), {static_cast<int32_t>(a), static_cast<int32_t>(b), static_cast<int32_t>(c)});
     if (out_.attributes.stride > 0) {
       out_.attributes.corners.insert(out_.attributes.corners.end(),
@@ -528,6 +543,7 @@ class Reader {
   int64_t instances_ = 0;
   bool any_material_ = false;
   int64_t wedge_shift_ = 0;              // the current primitive's wedge index minus its vertex index
+  bool mirrored_ = false;                // the current mesh's transform mirrors: its triangles are turned
   std::map<std::string, size_t> missing_;  // channel -> primitives without it
   std::map<int32_t, std::set<std::string>> channels_of_material_;
 };
