@@ -750,6 +750,7 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   };
   save_converted(in, d.file("painted.obj"));
   EXPECT_TRUE(std::filesystem::exists(d.file("painted.mtl")));
+  EXPECT_EQ(test::read_text(d.file("painted_material0.png")), std::string(png.begin(), png.end()));
   const LoadedMesh obj = load_mesh(d.file("painted.obj"));
   ASSERT_EQ(obj.materials.size(), 1u);
   EXPECT_EQ(obj.materials[0].name, "painted");
@@ -763,6 +764,29 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   ASSERT_EQ(from_glb.size(), 1u);
   EXPECT_EQ(from_glb[0].bytes, std::vector<unsigned char>(png.begin(), png.end()));
   EXPECT_EQ(from_glb[0].mime, "image/png");
+
+  // Materials sharing an image write it once; a name with '#' (a comment in OBJ) or none is made one.
+  Doc two;
+  const int p2 = two.positions(kQuad);
+  const int uv2 = two.accessor(two.view(std::vector<float>(8, 0.25f)), kFloat, 4, "VEC2");
+  two.j["images"] = {{{"bufferView", two.view(png)}, {"mimeType", "image/png"}}};
+  two.j["textures"] = {{{"source", 0}}};
+  const json textured = {{"baseColorTexture", {{"index", 0}}}};
+  two.j["materials"] = {{{"name", "Material #79"}, {"pbrMetallicRoughness", textured}},
+                        {{"pbrMetallicRoughness", textured}}};
+  two.primitive({{"attributes", {{"POSITION", p2}, {"TEXCOORD_0", uv2}}},
+                 {"indices", two.indices(std::vector<uint16_t>{0, 1, 2}, kShort)}, {"material", 0}});
+  two.primitive({{"attributes", {{"POSITION", p2}, {"TEXCOORD_0", uv2}}},
+                 {"indices", two.indices(std::vector<uint16_t>{0, 2, 3}, kShort)}, {"material", 1}});
+  save_converted(load_mesh(two.write(d, "two", "glb")), d.file("two.obj"));
+  EXPECT_FALSE(std::filesystem::exists(d.file("two_material1.png")));
+  const LoadedMesh back = load_mesh(d.file("two.obj"));
+  ASSERT_EQ(back.materials.size(), 2u);
+  EXPECT_EQ(back.materials[0].name, "Material _79");
+  EXPECT_EQ(back.materials[1].name, "material1");
+  const std::vector<EncodedImage> shared = base_color_textures(back);
+  EXPECT_EQ(shared[0].bytes, shared[1].bytes);
+  EXPECT_FALSE(shared[1].bytes.empty());
 }
 
 // An n x n grid of quads over [x0, x0 + 1] x [0, 1] at z = 0, a primitive of `doc` with vertices of its own,

@@ -109,6 +109,40 @@ TEST(Obj, SideFilesOfTwoInputsWithTheSameNamesDoNotOverwriteEachOther) {
   EXPECT_TRUE(back.report.missing_files.empty());
 }
 
+TEST(Obj, SideFilesStayInTheOutputsFolderAndAreItsOwnWhenWrittenAgain) {
+  // A texture up from its library's folder is written beside the output by its name (nothing outside the
+  // output's folder is written), and an output written again after its input's library changed replaces the
+  // files it named before instead of piling up renamed copies.
+  test::TempDir d;
+  std::filesystem::create_directories(d.file("src/m"));
+  std::filesystem::create_directories(d.file("src/common"));
+  std::filesystem::create_directories(d.file("out"));
+  auto source = [&](const std::string& colour, const std::string& image) {
+    test::write_text(d.file("src/m/mat.mtl"), "newmtl wood\nKd " + colour + "\nmap_Kd ../common/tex.png\n");
+    test::write_text(d.file("src/common/tex.png"), image);
+  };
+  auto save = [&]() {
+    const LoadedMesh m = load_text(d, "src/m/chair.obj", "mtllib mat.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+                                                         "usemtl wood\nf 1/1 2/1 3/1\n");
+    SaveOptions so;
+    so.attributes = &m.attributes;
+    so.material_libraries = &m.material_libraries;
+    save_mesh(m.mesh, d.file("out/chair.obj"), so);
+  };
+  source("1 0 0", "first");
+  save();
+  EXPECT_EQ(test::read_text(d.file("out/mat.mtl")), "newmtl wood\nKd 1 0 0\nmap_Kd tex.png\n");
+  EXPECT_EQ(test::read_text(d.file("out/tex.png")), "first");
+  EXPECT_FALSE(std::filesystem::exists(d.file("common")));
+  source("0 1 0", "second");
+  save();
+  size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(d.file("out"))) files += e.is_regular_file();
+  EXPECT_EQ(files, 3u);  // chair.obj, mat.mtl, tex.png
+  EXPECT_EQ(test::read_text(d.file("out/mat.mtl")), "newmtl wood\nKd 0 1 0\nmap_Kd tex.png\n");
+  EXPECT_EQ(test::read_text(d.file("out/tex.png")), "second");
+}
+
 // A material library written on Windows (`.\wood.jpg`, a subfolder with a space in the name, `mtllib
 // .\scene.mtl`, CRLF line ends) and a texture that is missing. The textures found are read (the base colour
 // textures) and copied beside an OBJ output, whose library names them with '/'; the missing one is one

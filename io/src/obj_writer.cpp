@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "io_internal.hpp"
@@ -85,7 +86,7 @@ std::string library_for_output(const fs::path& lib, const std::map<std::string, 
 // folder), which is left alone: then `<stem>_<name>`, or `<stem>_2_<name>`, ... A file with the same bytes,
 // or the source itself (an output beside its input), is the same file.
 std::string name_beside(const fs::path& dir, const std::string& name, const std::string& stem, const fs::path& from,
-                        const std::string& bytes) {
+                        const std::string& bytes, const std::set<std::string>& earlier) {
   const fs::path rel(name);
   for (int n = 0;; ++n) {
     const std::string candidate =
@@ -95,8 +96,39 @@ std::string name_beside(const fs::path& dir, const std::string& name, const std:
                      .generic_string();
     const fs::path to = dir / candidate;
     std::error_code ec;
-    if (!fs::exists(to, ec) || fs::equivalent(from, to, ec) || bytes_of(to) == bytes) return candidate;
+    if (!fs::exists(to, ec) || fs::equivalent(from, to, ec) || earlier.count(candidate) ||
+        bytes_of(to) == bytes) {
+      return candidate;
+    }
   }
+}
+
+// The files an earlier output at `path` named beside itself (its mtllib libraries and the textures those name):
+// written again, they are its own to replace, not another input's.
+std::set<std::string> files_of_earlier_output(const std::string& path) {
+  std::set<std::string> out;
+  std::ifstream in(path);
+  if (!in) return out;
+  std::string line;
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {  // the header: mtllib lines come first
+    if (line.rfind("mtllib ", 0) != 0) continue;
+    std::string lib = line.substr(7);
+    while (!lib.empty() && (lib.back() == '\r' || lib.back() == ' ')) lib.pop_back();
+    out.insert(lib);
+    for (const MtlTexture& t : material_library_textures((fs::path(path).parent_path() / lib).string())) {
+      out.insert(t.file);
+    }
+  }
+  return out;
+}
+
+// A material's name as a library of the output's own writes it (newmtl and usemtl): '#' starts a comment in
+// OBJ, so it becomes '_'; a material without a name is called material<k>.
+std::string mtl_name(const std::string& name, size_t index) {
+  std::string out = name;
+  std::replace(out.begin(), out.end(), '#', '_');
+  const bool blank = out.find_first_not_of(" \t") == std::string::npos;
+  return blank ? "material" + std::to_string(index) : out;
 }
 
 }  // namespace
@@ -158,10 +190,15 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
   std::string out;
   out.reserve(mesh.n_vertices() * 60 + mesh.n_faces() * 24 + 64);
   out += "# " + std::to_string(mesh.n_vertices()) + " vertices, " + std::to_string(mesh.n_faces()) + " faces\n";
-  // The material libraries, copied beside the output with the textures they name (relative paths kept).
+  // The material libraries, copied beside the output with the textures they name (relative paths kept, but
+  // never out of the output's folder).
+  const fs::path dir = fs::path(path).parent_path();
+  const std::string stem = fs::path(path).stem().string();
+  const std::set<std::string> earlier = files_of_earlier_output(path);
+  const bool own_library = !(options.material_libraries && !options.material_libraries->empty()) &&
+                           options.base_color_textures && options.materials && !options.materials->empty() &&
+                           options.face_labels;
   if (options.material_libraries) {
-    const fs::path dir = fs::path(path).parent_path();
-    const std::string stem = fs::path(path).stem().string();
     for (const std::string& lib : *options.material_libraries) {
       const fs::path src(lib);
       std::map<std::string, std::string> renamed;  // texture names the library's copy writes otherwise
@@ -169,7 +206,12 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         if (!tex.found) continue;
         const fs::path from = src.parent_path() / tex.file;
         const std::string bytes = bytes_of(from);
-        const std::string name = name_beside(dir, tex.file, stem, from, bytes);
+        // A texture up or away from the library's folder (../common/wood.png, an absolute path) goes beside
+        // the output by its file name: the output's folder holds all it needs, and nothing outside is written.
+        const fs::path rel = fs::path(tex.file).lexically_normal();
+        const bool inside = !rel.is_absolute() && !rel.empty() && *rel.begin() != "..";
+        const std::string wanted = inside ? tex.file : rel.filename().string();
+        const std::string name = name_beside(dir, wanted, stem, from, bytes, earlier);
         if (name != tex.file) renamed[tex.file] = name;
         write_beside(from, dir / name, bytes);
       }
@@ -177,21 +219,20 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       std::error_code ec;
       if (fs::is_regular_file(src, ec)) {
         const std::string text = library_for_output(src, renamed);
-        name = name_beside(dir, name, stem, src, text);
+        name = name_beside(dir, name, stem, src, text, earlier);
         write_beside(src, dir / name, text);
       }
       out += "mtllib " + name + "\n";
     }
-  } else if (options.base_color_textures && options.materials && !options.materials->empty() &&
-             options.face_labels) {
+  } else if (own_library) {
     // Materials from a format that holds them otherwise (glTF): a library of the output's own, each material's
-    // colour and base colour texture, the images written beside the output as <stem>_material<k>.<ext>.
-    const fs::path dir = fs::path(path).parent_path();
-    const std::string stem = fs::path(path).stem().string();
+    // colour and base colour texture, each distinct image written once beside the output as
+    // <stem>_material<k>.<ext> (k: the first material that has it). These names are the output's own.
     std::string lib = "# materials of " + fs::path(path).filename().string() + "\n";
+    std::map<std::string, std::string> written;  // image bytes -> file name
     for (size_t m = 0; m < options.materials->size(); ++m) {
       const MaterialInfo& info = (*options.materials)[m];
-      lib += "newmtl " + info.name + "\nKd";
+      lib += "newmtl " + mtl_name(info.name, m) + "\nKd";
       for (int k = 0; k < 3; ++k) put_number(lib, info.base_color[static_cast<size_t>(k)]);
       lib += '\n';
       if (info.base_color[3] < 1) {
@@ -208,13 +249,16 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       }
       if (image.bytes.empty() || ext.empty()) continue;
       const std::string bytes(image.bytes.begin(), image.bytes.end());
-      const std::string name = name_beside(dir, stem + "_material" + std::to_string(m) + "." + ext, stem, {}, bytes);
-      write_beside({}, dir / name, bytes);
-      lib += "map_Kd " + name + "\n";
+      auto it = written.find(bytes);
+      if (it == written.end()) {
+        const std::string name = stem + "_material" + std::to_string(m) + "." + ext;
+        write_beside({}, dir / name, bytes);
+        it = written.emplace(bytes, name).first;
+      }
+      lib += "map_Kd " + it->second + "\n";
     }
-    const std::string name = name_beside(dir, stem + ".mtl", stem, {}, lib);
-    write_beside({}, dir / name, lib);
-    out += "mtllib " + name + "\n";
+    write_beside({}, dir / (stem + ".mtl"), lib);
+    out += "mtllib " + stem + ".mtl\n";
   }
   // Deleted elements are skipped and the rest numbered densely, in order.
   std::vector<int64_t> number(mesh.n_vertices(), 0);
@@ -274,7 +318,8 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
     if (named) {
       const int32_t l = (*labels)[f.idx()];
       if (l != current && l >= 0 && static_cast<size_t>(l) < options.materials->size()) {
-        out += "usemtl " + (*options.materials)[l].name + "\n";
+        const std::string& name = (*options.materials)[l].name;
+        out += "usemtl " + (own_library ? mtl_name(name, static_cast<size_t>(l)) : name) + "\n";
         current = l;
       }
     }

@@ -589,7 +589,8 @@ void add_batch_command(CLI::App& app, std::function<int()>* run) {
       ->check(in_range(OptionType::kInteger, OptionRange::closed(0, 1024)));
   sub->add_option("--command", args->command, "Work per file: decimate or segment, with that command's flags")
       ->capture_default_str();
-  sub->add_option("--format", args->format, "Output format (obj, off, ply, stl); default: the input's extension");
+  sub->add_option("--format", args->format,
+                  "Output format (obj, off, ply, stl, gltf, glb); default: the input's extension");
   sub->add_flag("--force", args->force, "Redo every file, even those up to date");
   sub->add_flag("--quiet,-q", args->quiet, "No progress lines (failures still print)");
   args->work.add_to(*sub);
