@@ -109,6 +109,19 @@ TEST(Obj, SideFilesOfTwoInputsWithTheSameNamesDoNotOverwriteEachOther) {
   EXPECT_TRUE(back.report.missing_files.empty());
 }
 
+TEST(Obj, LibraryColoursGiveTheMaterialsTheirs) {
+  // Kd and d (or Tr) of each material the faces use, for a glTF output's base colour factor; not metals.
+  test::TempDir d;
+  test::write_text(d.file("c.mtl"), "newmtl red paint\r\nKd 0.5 0.25 1\nd 0.5\nnewmtl glass\nKd 2 0 0\nTr 0.75\n");
+  const LoadedMesh m = load_text(d, "c.obj", "mtllib c.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+                                             "usemtl red paint\nf 1 2 3\nusemtl glass\nf 2 4 3\nusemtl none\nf 1 4 2\n");
+  ASSERT_EQ(m.materials.size(), 3u);
+  EXPECT_EQ(m.materials[0].base_color, (std::array<double, 4>{0.5, 0.25, 1, 0.5}));
+  EXPECT_EQ(m.materials[1].base_color, (std::array<double, 4>{1, 0, 0, 0.25}));  // clamped; Tr is 1 - d
+  EXPECT_EQ(m.materials[2].base_color, (std::array<double, 4>{1, 1, 1, 1}));     // not in the library
+  for (const MaterialInfo& mi : m.materials) EXPECT_EQ(mi.metallic, 0.0);
+}
+
 TEST(Obj, SideFilesStayInTheOutputsFolderAndAreItsOwnWhenWrittenAgain) {
   // A texture up from its library's folder is written beside the output by its name (nothing outside the
   // output's folder is written), and an output written again after its input's library changed replaces the

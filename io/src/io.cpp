@@ -489,6 +489,39 @@ size_t keep_refused_faces(MeshArrays& arrays, Mesh& mesh, BuildReport& build, si
   return kept_apart;
 }
 
+// An OBJ material's colour as its library gives it (Kd, and d or Tr for the opacity), for an output that holds
+// colours (glTF's base colour factor). OBJ materials are not metals: metallic 0, whatever the library says.
+void read_library_colours(const std::vector<std::string>& libraries, std::vector<MaterialInfo>& materials) {
+  for (MaterialInfo& m : materials) m.metallic = 0.0;
+  for (const std::string& lib : libraries) {
+    std::ifstream in(lib);
+    std::string line;
+    MaterialInfo* current = nullptr;
+    while (std::getline(in, line)) {
+      while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+      std::istringstream words(line);
+      std::string key;
+      words >> key;
+      if (key == "newmtl") {
+        std::string name;
+        std::getline(words >> std::ws, name);
+        current = nullptr;
+        for (MaterialInfo& m : materials) {
+          if (m.name == name) current = &m;
+        }
+      } else if (current && key == "Kd") {
+        double c[3];
+        if (words >> c[0] >> c[1] >> c[2]) {
+          for (int k = 0; k < 3; ++k) current->base_color[static_cast<size_t>(k)] = std::clamp(c[k], 0.0, 1.0);
+        }
+      } else if (current && (key == "d" || key == "Tr")) {
+        double a;
+        if (words >> a) current->base_color[3] = std::clamp(key == "d" ? a : 1.0 - a, 0.0, 1.0);
+      }
+    }
+  }
+}
+
 // The labels of the triangles from_arrays kept. The mesh's faces are the kept triangles in input order, and a
 // triangle is refused only when degenerate or when it cannot be added, which stays so as more faces are added
 // (an edge or vertex never becomes free again); so the greedy match of each triangle against the next face,
@@ -615,6 +648,7 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     const fs::path library = fs::path(path).parent_path() / detail::forward_slashes(lib);
     out.material_libraries.push_back(library.lexically_normal().string());
   }
+  if (!out.materials.empty()) read_library_colours(out.material_libraries, out.materials);
   const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
   out.report.missing_files.insert(out.report.missing_files.end(), missing.begin(), missing.end());
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
