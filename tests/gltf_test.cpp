@@ -787,6 +787,13 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   const std::vector<EncodedImage> shared = base_color_textures(back);
   EXPECT_EQ(shared[0].bytes, shared[1].bytes);
   EXPECT_FALSE(shared[1].bytes.empty());
+  // Back to glTF, the one image is embedded once for both materials.
+  save_converted(back, d.file("two.gltf"));
+  std::ifstream file(d.file("two.gltf"));
+  const json j = json::parse(file);
+  EXPECT_EQ(j["images"].size(), 1u);
+  EXPECT_EQ(j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
+  EXPECT_EQ(j["materials"][1]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
 }
 
 // An n x n grid of quads over [x0, x0 + 1] x [0, 1] at z = 0, a primitive of `doc` with vertices of its own,

@@ -248,8 +248,8 @@ class Reader {
         cof[r][c] = col(c1, r1) * col(c2, r2) - col(c2, r1) * col(c1, r2);
       }
     // The cofactor matrix is the inverse transpose times the determinant: a mirror's (negative) would turn
-    // the normals inside out, the way its triangles are turned back (load_mesh).
-    if (col(0, 0) * cof[0][0] + col(1, 0) * cof[0][1] + col(2, 0) * cof[0][2] < 0) {
+    // the normals inside out, the way its triangles are turned back (load_mesh sets mirrored_).
+    if (mirrored_) {
       for (auto& row : cof)
         for (double& x : row) x = -x;
     }
@@ -1032,6 +1032,7 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     while (bin.size() % 4) bin.push_back(0);
   }
   // Materials 0..max label: carried over where given, generic otherwise (coloured like the faces).
+  std::map<std::string, int> embedded;  // a base colour texture's source -> its texture index
   const int32_t max_label = label.empty() ? -1 : *std::max_element(label.begin(), label.end());
   for (int32_t l = assets ? static_cast<int32_t>(model.materials.size()) : 0; l <= max_label; ++l) {
     gltf::Material g;
@@ -1063,8 +1064,11 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
             ? &(*options.base_color_textures)[static_cast<size_t>(l)]
             : nullptr;
     // glTF's core images are PNG and JPEG: others (TGA, BMP) are left out.
-    if (!assets && texture && !texture->bytes.empty() &&
-        (texture->mime == "image/png" || texture->mime == "image/jpeg")) {
+    const bool embeddable = !assets && texture && !texture->bytes.empty() &&
+                            (texture->mime == "image/png" || texture->mime == "image/jpeg");
+    if (embeddable && embedded.count(texture->source)) {
+      g.pbrMetallicRoughness.baseColorTexture.index = embedded.at(texture->source);  // one image, several materials
+    } else if (embeddable) {
       while (bin.size() % 4) bin.push_back(0);
       gltf::BufferView view;
       view.buffer = 0;
@@ -1081,6 +1085,7 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
       t.source = static_cast<int>(model.images.size() - 1);
       model.textures.push_back(t);
       g.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size() - 1);
+      embedded[texture->source] = g.pbrMetallicRoughness.baseColorTexture.index;
     }
     model.materials.push_back(g);
   }

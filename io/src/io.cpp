@@ -648,7 +648,7 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     const fs::path library = fs::path(path).parent_path() / detail::forward_slashes(lib);
     out.material_libraries.push_back(library.lexically_normal().string());
   }
-  if (!out.materials.empty()) read_library_colours(out.material_libraries, out.materials);
+  if (ext == "obj" && !out.materials.empty()) read_library_colours(out.material_libraries, out.materials);
   const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
   out.report.missing_files.insert(out.report.missing_files.end(), missing.begin(), missing.end());
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.

@@ -195,10 +195,10 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
   const fs::path dir = fs::path(path).parent_path();
   const std::string stem = fs::path(path).stem().string();
   const std::set<std::string> earlier = files_of_earlier_output(path);
-  const bool own_library = !(options.material_libraries && !options.material_libraries->empty()) &&
-                           options.base_color_textures && options.materials && !options.materials->empty() &&
-                           options.face_labels;
-  if (options.material_libraries) {
+  const bool input_libraries = options.material_libraries && !options.material_libraries->empty();
+  const bool own_library = !input_libraries && options.base_color_textures && options.materials &&
+                           !options.materials->empty() && options.face_labels;
+  if (input_libraries) {
     for (const std::string& lib : *options.material_libraries) {
       const fs::path src(lib);
       std::map<std::string, std::string> renamed;  // texture names the library's copy writes otherwise

@@ -113,7 +113,7 @@ std::string lod_path(const std::string& output, size_t level) {
 std::vector<Lod> DecimateWork::run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
                                         const std::string& output, const MaterialLabels* materials) const {
   const std::vector<double> ratios = lod_ratios();
-  for (size_t i = 0; i < ratios.size(); ++i) refuse_overwrite(input, lod_path(output, i));
+  refuse_overwriting_input(input, output);
   std::vector<Lod> levels = decimate_lods(in.mesh, in.attributes, o, ratios);
   // The levels are written at once, the deepest on this thread (a level's file is its own).
   std::vector<std::future<void>> saving;

@@ -46,7 +46,8 @@ struct LoadReport {
   size_t faces_read = 0;             ///< polygons in the file
   size_t polygons_triangulated = 0;  ///< faces with more than 3 corners, split as a fan
   size_t degenerate_faces = 0;       ///< faces with a repeated corner (dropped)
-  size_t nonmanifold_faces = 0;      ///< faces OpenMesh refused as non-manifold (dropped)
+  /// faces OpenMesh refused as non-manifold and dropped: none unless LoadOptions::keep_refused_faces is off
+  size_t nonmanifold_faces = 0;
   size_t duplicate_faces = 0;        ///< faces with the corners of an earlier face, in the same order (dropped)
   /// Faces OpenMesh would not join to the rest (an edge wound the same way by a neighbour, a third face on an
   /// edge, a corner whose fan cannot take it), kept on copies of their vertices (LoadOptions::keep_refused_faces):
