@@ -27,9 +27,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const Mesh& m = loaded.mesh;
   if (m.n_faces() == 0) fuzz::invariant_failed("load_mesh returned a mesh without faces");
   // Every vertex of the file is in the mesh (isolated ones too) but the STL corners joined on reading and,
-  // in a file with attributes, the copies at one position welded (with the unused vertices).
+  // in a file with attributes, the copies at one position welded (with the unused vertices); and the copies
+  // that faces kept apart from the rest have, after them.
   if (m.n_vertices() + loaded.report.stl_joined_vertices + loaded.report.welded_vertices !=
-      loaded.report.vertices_read) {
+      loaded.report.vertices_read + loaded.report.vertex_copies) {
     fuzz::invariant_failed("vertex count differs from the report");
   }
   // Attributes, where there are any, name a wedge for every corner.

@@ -251,6 +251,7 @@ TEST(Io, FacesWoundAgainstTheirNeighboursAreKeptApart) {
   EXPECT_EQ(m.report.nonmanifold_faces, 0u);
   EXPECT_EQ(m.report.faces_kept_apart, 2u);
   EXPECT_EQ(m.mesh.n_vertices(), 8u);
+  EXPECT_EQ(m.report.vertex_copies, 3u);
   EXPECT_EQ(m.report.isolated_vertices, 0u);
   std::vector<double> nz;
   for (auto f : m.mesh.faces()) nz.push_back(m.mesh.calc_face_normal(f)[2]);

@@ -630,7 +630,9 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   // Built in place: an OpenMesh mesh has no move assignment, and a copy costs as much as the build.
   LoadedMesh out{from_arrays(arrays, &build), std::move(r), {}, {}, {}, {}, {}};
   if (options.keep_refused_faces) {
+    const size_t file_vertices = arrays.vertex_count();
     out.report.faces_kept_apart = keep_refused_faces(arrays, out.mesh, build, out.report.duplicate_faces);
+    out.report.vertex_copies = arrays.vertex_count() - file_vertices;
   }
   out.report.degenerate_faces += build.degenerate_faces;
   out.report.nonmanifold_faces = build.nonmanifold_faces - out.report.duplicate_faces;

@@ -51,8 +51,9 @@ struct LoadReport {
   size_t duplicate_faces = 0;        ///< faces with the corners of an earlier face, in the same order (dropped)
   /// Faces OpenMesh would not join to the rest (an edge wound the same way by a neighbour, a third face on an
   /// edge, a corner whose fan cannot take it), kept on copies of their vertices (LoadOptions::keep_refused_faces):
-  /// the mesh then has more vertices than the file.
+  /// the mesh then has `vertex_copies` more vertices than the file, after the file's.
   size_t faces_kept_apart = 0;
+  size_t vertex_copies = 0;
   size_t duplicate_vertices = 0;     ///< vertices at the position of an earlier vertex
   size_t isolated_vertices = 0;      ///< vertices no face uses (kept unless welding)
   size_t welded_vertices = 0;        ///< vertices removed by welding
