@@ -603,6 +603,71 @@ TEST(Decimate, BadOptionsAreRefused) {
   EXPECT_THROW(parse_placement("best"), OptionError);
 }
 
+// Lock keeps its early stop: a run whose locks leave it short of the target does not also take the collapses
+// far from the surface that the doubled distance limit lets through on the way there. A coarse sphere cut into
+// a region per band of faces (every band boundary locked) stops short at 5%, with every output face within
+// the limit of the input surface, and its output is the run with the limit held.
+TEST(Decimate, LockThatStopsShortStaysWithinTheDistanceLimit) {
+  const Mesh sphere = make_sphere(shape_options(10)).mesh;
+  DecimateOptions o;
+  o.policy = BoundaryPolicy::kLock;
+  o.ratio = 0.05;
+  for (auto f : sphere.faces()) {
+    const Vec3 c = (sphere.point(sphere.to_vertex_handle(sphere.halfedge_handle(f))) +
+                    sphere.point(sphere.from_vertex_handle(sphere.halfedge_handle(f)))) / 2;
+    o.face_labels.push_back(static_cast<int32_t>(std::floor((c[2] + 1.0) * 3)));
+  }
+  Mesh out = sphere;
+  const DecimateReport r = decimate(out, o);
+  ASSERT_EQ(r.stop, StopReason::kNoLegalCollapse);
+  ASSERT_GT(r.faces_after, r.target_faces);
+  const double limit = o.max_surface_distance * r.diagonal;
+  const DistanceReport d = mesh_distance(sphere, out, SampleOptions{20000, 1});
+  EXPECT_LE(d.backward.max * d.diagonal, 1.05 * limit) << "the output's surface is within the limit";
+  // Without the limit held (the lock run that reaches as far as the doubling lets it), more faces go.
+  DecimateOptions plain = o;
+  plain.policy = BoundaryPolicy::kNone;
+  plain.face_labels.clear();
+  Mesh free = sphere;
+  EXPECT_LE(decimate(free, plain).faces_after, r.target_faces);
+}
+
+// Vertex labels come back one per output vertex under preserve when it gives up its creases on the way (its
+// relaxation steps get face and vertex labels from the stage before): they were dropped there.
+TEST(Decimate, VertexLabelsSurvivePreservesRelaxation) {
+  const Mesh cube = make_cube(shape_options(8)).mesh;
+  const Segmentation s = segment(cube);
+  bool relaxed = false;
+  for (double ratio : {0.5, 0.2, 0.05}) {
+    Mesh out = cube;
+    DecimateOptions o;
+    o.ratio = ratio;
+    o.policy = BoundaryPolicy::kPreserve;
+    o.vertex_labels = s.vertex_labels;
+    const DecimateReport r = decimate(out, o);
+    EXPECT_EQ(r.vertex_labels.size(), out.n_vertices()) << ratio << " relaxation " << to_string(r.relaxation);
+    EXPECT_EQ(r.face_labels.size(), out.n_faces()) << ratio;
+    relaxed = relaxed || r.relaxation != Relaxation::kNone;
+  }
+  EXPECT_TRUE(relaxed) << "a ratio where preserve gives something up";
+}
+
+// Without constraint too, a run that cannot reach its target does not take collapses beyond four times the
+// distance limit on the way to stopping short: a 12-face cube asked for one face keeps its 12 faces and its
+// shape instead of folding into a flat tetrahedron.
+TEST(Decimate, PlainThatStopsShortStaysWithinFourTimesTheDistanceLimit) {
+  const Mesh cube = make_shape("sparse-cube", ShapeOptions{}).mesh;
+  ASSERT_EQ(cube.n_faces(), 12u);
+  Mesh out = cube;
+  DecimateOptions o;
+  o.ratio = 0.1;
+  const DecimateReport r = decimate(out, o);
+  EXPECT_EQ(r.stop, StopReason::kNoLegalCollapse);
+  EXPECT_GT(r.faces_after, r.target_faces);
+  const DistanceReport d = mesh_distance(cube, out, SampleOptions{20000, 1});
+  EXPECT_LE(d.hausdorff, 4.05 * o.max_surface_distance);
+}
+
 TEST(Decimate, CancelLeavesTheMeshUntouched) {
   Mesh m = make_sphere(shape_options(40)).mesh;
   const auto before = bytes(m);

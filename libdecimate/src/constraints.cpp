@@ -191,6 +191,9 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   Constraints c;
   if (!o.face_labels.empty()) {
     c.face_label = o.face_labels;
+    // Given too (a relaxation step of preserve gets both from the stage before), vertex labels travel with
+    // the vertices; the face labels decide.
+    c.vertex_label = o.vertex_labels;
   } else if (!o.vertex_labels.empty()) {
     c.vertex_label = o.vertex_labels;
     c.face_label.resize(nf);

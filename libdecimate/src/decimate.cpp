@@ -9,6 +9,7 @@
 #include "basin/decimate_options.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <future>
 #include <memory>
@@ -266,7 +267,8 @@ size_t curve_vertices_needed(const Mesh& mesh, const BoundaryCurves& curves, dou
 DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptions& options,
                              detail::InputRecord* record = nullptr,
                              const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr,
-                             const LevelMesh* level_mesh = nullptr, bool parts_only = false) {
+                             const LevelMesh* level_mesh = nullptr, bool parts_only = false,
+                             int hold_distance_after = -1, bool* redo_held = nullptr) {
   const auto t0 = Clock::now();
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
@@ -343,6 +345,9 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   detail::InputNormals normals;  // measured with the quadrics, kept by legality
   CollapseCosts costs(arrays, curves, weighed, options.curve_tolerance * r.diagonal, normals);
   Legality legality(arrays, curves, std::move(normals), options, mesh, r.diagonal);
+  // `hold_distance_after` doublings of the distance limit at most; with `redo_held`, as many as it takes, and
+  // past that many a run that stops short is left unwritten (below).
+  if (hold_distance_after >= 0 && !redo_held) legality.hold_distance(hold_distance_after);
   CandidateList candidates(arrays, curves, costs, options);
   Stages stages{arrays, curves, costs, legality, candidates};
   r.seconds_setup = seconds_since(t0);
@@ -390,9 +395,36 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
     collapse_in_passes(stages, options, r.target_faces, max_error, r, state);
   }
   r.seconds_collapse += seconds_since(t1);
+  // `redo_held` (decimate_held): a run that stops short after more doublings of its distance limit than it
+  // may take is left unwritten, the input as it was, to be made again with the limit held.
+  if (redo_held && r.stop == StopReason::kNoLegalCollapse && arrays.live_faces() > r.target_faces &&
+      legality.distance_relaxations() > hold_distance_after) {
+    *redo_held = true;
+    return r;
+  }
   finish(output, r);  // (output may be mesh itself: the arrays hold all that is read of it)
   if (handed.valid()) handed.get();  // rethrows what a level's build or callback threw
   return r;
+}
+
+// The surface-distance limit doubles at each stop with no legal collapse so that a run can reach its target. A
+// run that stops short all the same has paid for nothing with the collapses far from the surface that the
+// last doublings let through: the monkey under lock at 25% stopped at 714 faces with 11.2% Hausdorff (2.2%
+// without lock), and pico-4 at 10% without constraint at 479 faces for 453 with 25.9%. Such a run is made again
+// with the limit doubling at most kShortRunDoublings times (4% of the diagonal by default; under lock never:
+// lock's early stop is where its locks stop it), and that one is the result: pico-4 then stops at 509 faces
+// with 4.4% (bench/README.md, "Runs that stop short").
+constexpr int kShortRunDoublings = 2;
+
+DecimateReport decimate_held(const Mesh& input, Mesh& output, const DecimateOptions& options) {
+  const int allowed = options.policy == BoundaryPolicy::kLock ? 0 : kShortRunDoublings;
+  // The first run's limit doubles freely; it writes its output only when it is the result, so the input
+  // (which output may be) is still there for the second.
+  bool redo = false;
+  const DecimateReport r = decimate_once(input, output, options, nullptr, nullptr, nullptr, nullptr, false, allowed,
+                                         &redo);
+  if (!redo) return r;
+  return decimate_once(input, output, options, nullptr, nullptr, nullptr, nullptr, false, allowed);
 }
 
 /// Face labels with every region of less than `min_share` of the area merged into the neighbour it shares the
@@ -652,7 +684,7 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
 
 DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& options) {
   validate(options);
-  if (options.policy != BoundaryPolicy::kPreserve) return decimate_once(input, output, options);
+  if (options.policy != BoundaryPolicy::kPreserve) return decimate_held(input, output, options);
   detail::InputRecord record;  // the input's corners and boundaries, to measure what was given up
   detail::Renamed renamed;
   DecimateReport r = preserve_in_steps(input, output, options, &record, renamed);

@@ -58,6 +58,8 @@ bool Legality::relax_drift() {
 
 bool Legality::relax_distance() {
   if (!(max_distance_ > 0)) return false;
+  if (distance_held_after_ >= 0 && distance_relaxations_ >= distance_held_after_) return false;
+  ++distance_relaxations_;
   max_distance_ *= 2;
   if (max_distance_ > diagonal_) max_distance_ = 0;
   max_distance_sq_ = max_distance_ > 0 ? max_distance_ * max_distance_ : kNoLimit;

@@ -44,6 +44,10 @@ class Legality {
   /// Doubles the distance limit (max_surface_distance), for a run with no legal collapse left under it; past
   /// the diagonal it is off. Returns false if it was off already.
   bool relax_distance();
+  /// The distance limit relaxes at most `doublings` times (relax_distance() then returns false).
+  void hold_distance(int doublings = 0) { distance_held_after_ = doublings; }
+  /// How many times relax_distance() doubled the limit.
+  int distance_relaxations() const { return distance_relaxations_; }
 
   /// What check() reads of face f beyond the mesh arrays.
   void prefetch_face(int32_t f) const { prefetch(&normals_.face[f]); }
@@ -70,6 +74,8 @@ class Legality {
   const Mesh& input_mesh_;
   double diagonal_ = 0;
   double max_distance_ = 0;  ///< in mesh units; 0: no distance limit
+  int distance_held_after_ = -1;  ///< -1: relaxes until off
+  int distance_relaxations_ = 0;
   static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
   double max_distance_sq_ = kNoLimit;  ///< its square; infinite with no limit
   std::vector<int32_t> far_candidates_;  ///< the moved faces of the collapse being checked that need a lookup

@@ -163,7 +163,9 @@ struct DecimateOptions {
   /// near the input, never its interior: without it, faces stretched along a simplified rim or across a slot
   /// end inside or outside the part with every corner on its surface. Once no collapse is legal under the
   /// limit it doubles (again at each such stop, off past the diagonal), so like the drift limit it shapes the
-  /// order of the collapses and never the face count reached. Points within the limit of a corner are not
+  /// order of the collapses and never the face count reached. A run that stops short of its target all the
+  /// same is made again with the limit doubling at most twice (4x the limit), under lock never (lock's early
+  /// stop is where its locks stop it): not after collapses far from the surface that gained nothing. Points within the limit of a corner are not
   /// looked up, so on a mesh whose faces stay small it costs no query. The other way round, a vertex that goes
   /// must lie within the limit of the faces around the survivor after the collapse (the quadrics miss a
   /// spike's tip, whose planes all pass through its base); tested only where it was farther than the limit
