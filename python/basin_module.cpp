@@ -103,10 +103,32 @@ basin::MeshArrays read_mesh(const py::handle& v, const py::handle& f) {
   return a;
 }
 
+/// Labels as a 1-D integer array, each a 32-bit integer: a float or a value beyond that range is refused
+/// (a cast would truncate or wrap it into another region's label).
 std::vector<int32_t> read_labels(const py::handle& labels_in) {
-  auto l = py::array_t<int32_t, py::array::c_style | py::array::forcecast>::ensure(labels_in);
-  if (!l || l.ndim() != 1) throw py::value_error("labels must be a 1-D array of integers");
-  return std::vector<int32_t>(l.data(), l.data() + l.size());
+  py::array a = py::array::ensure(labels_in);
+  if (!a || a.ndim() != 1) throw py::value_error("labels must be a 1-D array of integers");
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u' && !(kind == 'b' || a.size() == 0)) {
+    throw py::type_error("labels must hold integers, not " + std::string(py::str(a.dtype())));
+  }
+  auto wide = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<int32_t> out(static_cast<size_t>(wide.size()));
+  const bool unsigned_big = kind == 'u' && a.dtype().itemsize() == 8;
+  py::array_t<uint64_t, py::array::c_style | py::array::forcecast> raw;
+  if (unsigned_big) raw = py::array_t<uint64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const int64_t v = wide.data()[i];
+    const bool too_big = unsigned_big ? raw.data()[i] > static_cast<uint64_t>(std::numeric_limits<int32_t>::max())
+                                      : v > std::numeric_limits<int32_t>::max();
+    if (too_big || v < std::numeric_limits<int32_t>::min()) {
+      throw basin::OptionError("label " + std::to_string(i) + " is " +
+                               (unsigned_big ? std::to_string(raw.data()[i]) : std::to_string(v)) +
+                               ", beyond a 32-bit integer");
+    }
+    out[i] = static_cast<int32_t>(v);
+  }
+  return out;
 }
 
 /// The mesh of the buffers; per-face data then follows build.skipped_faces (faces from_arrays could not

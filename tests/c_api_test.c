@@ -741,6 +741,16 @@ static void test_textured(void) {
   CHECK(st == BASIN_ERROR_INVALID_MESH, "status %d", (int)st);
   st = basin_decimate_lods(&m, &uv, 1, NULL, &o, NULL, 0, NULL, lods);
   CHECK(st == BASIN_ERROR_INVALID_ARGUMENT, "status %d", (int)st);
+  /* A level count no results array could hold is refused before the results are touched. */
+  st = basin_decimate_lods(&m, &uv, 1, NULL, &o, ratios, (size_t)1 << 40, NULL, lods);
+  CHECK(st == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "lod_count") != NULL, "%s",
+        basin_last_error());
+  /* So is a stride whose span over the vertices is past any buffer. */
+  m.position_stride = (size_t)1 << 62;
+  st = basin_decimate_lods(&m, &uv, 1, NULL, &o, ratios, 2, NULL, lods);
+  CHECK(st == BASIN_ERROR_INVALID_ARGUMENT && strstr(basin_last_error(), "beyond any buffer") != NULL, "%s",
+        basin_last_error());
+  m.position_stride = 0;
   sheet_free(&s);
 }
 

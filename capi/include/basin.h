@@ -54,7 +54,7 @@ typedef enum basin_status {
   BASIN_ERROR_INVALID_ARGUMENT =
       1, /* a null pointer, a bad count, an option out of range, labels of the wrong length */
   BASIN_ERROR_INVALID_MESH =
-      2, /* NaN/Inf coordinate, index out of range, no faces (none left after skipping) */
+      2, /* NaN/Inf coordinate (or one beyond 1e150 in magnitude, whose squares overflow), index out of range, no faces (none left after skipping) */
   BASIN_ERROR_OUT_OF_MEMORY = 3, /* the allocator returned NULL, or an internal allocation failed */
   BASIN_ERROR_CANCELLED = 4,     /* the progress callback returned 0 */
   BASIN_ERROR_INTERNAL = 5       /* a bug: please report the message */

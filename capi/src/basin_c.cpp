@@ -281,6 +281,11 @@ basin::MeshArrays read_mesh(const basin_mesh* m) {
     throw ArgumentError("position_stride " + std::to_string(stride) + " is smaller than one position (" +
                         std::to_string(3 * scalar) + " bytes)");
   }
+  // The buffer spans (vertex_count - 1) strides and a position: a size past the address space is no buffer.
+  if (m->vertex_count > 0 && stride > (std::numeric_limits<size_t>::max() - 3 * scalar) / m->vertex_count) {
+    throw ArgumentError("position_stride " + std::to_string(stride) + " times vertex_count " +
+                        std::to_string(m->vertex_count) + " is beyond any buffer");
+  }
   basin::MeshArrays a;
   if (type == BASIN_FLOAT64) {
     read_positions<double>(*m, stride, a.positions);
@@ -715,11 +720,18 @@ basin_status basin_decimate_lods(const basin_mesh* mesh, const basin_attribute* 
                                  const int32_t* face_labels, const basin_decimate_options* options,
                                  const double* ratios, size_t lod_count, const basin_allocator* allocator,
                                  basin_textured_result* results) {
-  if (results != nullptr) {
+  // The ratios must decrease in (0, 1): more levels than that leaves room for are no chain (and results is not
+  // that long either), refused before the results are touched.
+  constexpr size_t kMaxLods = 1024;
+  if (results != nullptr && lod_count <= kMaxLods) {
     for (size_t i = 0; i < lod_count; ++i) results[i] = basin_textured_result{};
   }
   return guarded("basin_decimate_lods", [&] {
     if (results == nullptr) throw ArgumentError("results is NULL");
+    if (lod_count > kMaxLods) {
+      throw ArgumentError("lod_count " + std::to_string(lod_count) + ": at most " + std::to_string(kMaxLods) +
+                          " levels");
+    }
     if (ratios == nullptr || lod_count == 0) throw ArgumentError("no ratios (ratios NULL or lod_count 0)");
     decimate_textured(mesh, attributes, attribute_count, face_labels, options,
                       std::vector<double>(ratios, ratios + lod_count), allocator, results);

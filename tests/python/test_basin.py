@@ -143,6 +143,10 @@ class Decimate(unittest.TestCase):
         V2, F2, L2, report = basin.decimate(V, F, labels, ratio=0.2, policy="lock")
         self.assertEqual(L2.shape, (len(V2),))
         np.testing.assert_array_equal(L2, labels[report["source_vertex"]])
+        # Under preserve too, where it gives up its creases on the way (they were dropped there).
+        V3, F3, L3, report = basin.decimate(V, F, labels, ratio=0.2)
+        self.assertEqual(L3.shape, (len(V3),))
+        np.testing.assert_array_equal(L3, labels[report["source_vertex"]])
 
     def test_given_up(self):
         # The cube's sides as labels: their boundaries are its straight edges, kept where they were.
@@ -198,6 +202,19 @@ class Errors(unittest.TestCase):
             basin.segment(self.V, np.zeros((0, 3), dtype=np.int32))
         with self.assertRaisesRegex(basin.MeshError, "no face is left"):
             basin.decimate(self.V, np.array([[0, 0, 1], [2, 2, 2]]))
+
+    def test_labels_beyond_int32_or_not_integers(self):
+        labels = basin.segment(self.V, self.F)
+        for bad in (labels.astype(np.int64) + 2**40, np.full(len(self.F), 2**31),
+                    np.full(len(self.F), 2**63, dtype=np.uint64)):
+            with self.assertRaisesRegex(basin.OptionError, "beyond a 32-bit integer"):
+                basin.decimate(self.V, self.F, bad, ratio=0.5)
+        with self.assertRaisesRegex(TypeError, "labels must hold integers"):
+            basin.decimate(self.V, self.F, labels + 0.7, ratio=0.5)
+        # Any integer type within the range is taken as it is.
+        a = basin.decimate(self.V, self.F, labels.astype(np.uint16), ratio=0.5)
+        b = basin.decimate(self.V, self.F, labels, ratio=0.5)
+        np.testing.assert_array_equal(a[2], b[2])
 
     def test_shapes_and_types(self):
         with self.assertRaisesRegex(ValueError, r"V must have shape \(n, 3\), not \(26, 2\)"):
