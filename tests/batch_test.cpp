@@ -207,7 +207,12 @@ TEST(Batch, ChangedOptionsOrInputsAreRedone) {
   };
   EXPECT_EQ(statuses("--ratio 0.3"), "oooooo");
   EXPECT_EQ(statuses("--ratio 0.3"), "ssssss");
+  // A skipped row says what the run that made the output said: its stop and warnings.
+  const std::string said = read_csv(out + "/batch.csv")[0].at("message");
+  EXPECT_EQ(said.rfind("up to date; stop: target reached", 0), 0u) << said;
   EXPECT_EQ(statuses("-r 0.3"), "ssssss") << "the same options spelled otherwise";
+  EXPECT_EQ(statuses("-r 0.30"), "ssssss") << "the same value written otherwise";
+  EXPECT_EQ(statuses("--ratio 3e-1"), "ssssss");
   const std::string first = read_bytes(out + "/" + in.names[0]);
   EXPECT_EQ(statuses("--ratio 0.2"), "oooooo") << "a changed option redoes every file";
   EXPECT_NE(read_bytes(out + "/" + in.names[0]), first);
@@ -220,6 +225,20 @@ TEST(Batch, ChangedOptionsOrInputsAreRedone) {
   test::write_text(out + "/" + in.names[5], "solid x\nendsolid x\n");
   EXPECT_EQ(statuses("--ratio 0.2"), "sososo");
   EXPECT_EQ(statuses("--ratio 0.2 --force"), "oooooo");
+  // An OBJ's material library and texture are what its output is made from too: changed, it is redone.
+  const std::string obj = in.dir.file("in/" + in.names[1]);
+  test::write_text(obj, "mtllib m.mtl\nusemtl skin\n" + read_bytes(obj));
+  test::write_text(in.dir.file("in/m.mtl"), "newmtl skin\nKd 1 0 0\nmap_Kd skin.png\n");
+  test::write_text(in.dir.file("in/skin.png"), "first");
+  EXPECT_EQ(statuses("--ratio 0.2"), "sossss");
+  EXPECT_EQ(statuses("--ratio 0.2"), "ssssss");
+  test::write_text(in.dir.file("in/skin.png"), "second texture");
+  EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a changed texture";
+  EXPECT_EQ(read_bytes(out + "/skin.png"), "second texture");
+  test::write_text(in.dir.file("in/m.mtl"), "newmtl skin\nKd 0 1 0\nmap_Kd skin.png\n");
+  EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a changed material library";
+  fs::remove(in.dir.file("in/skin.png"));
+  EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a texture gone";
 }
 
 TEST(Batch, OutputsAreTheSameForAnyJobCountAndMatchDecimate) {
@@ -361,6 +380,28 @@ TEST(Batch, RefusesBadUsageAndBadManifests) {
   for (const Row& r : read_csv(in.dir.file("in/batch.csv"))) {
     EXPECT_EQ(r.at("status"), "failed");
     EXPECT_NE(r.at("message").find("refusing to overwrite the input"), std::string::npos) << r.at("message");
+  }
+}
+
+// An output that is another entry's input (out-dir = the inputs' folder, --format turning a.obj into the a.glb
+// listed too) is refused before any work, for every job count: the input is never overwritten, and the
+// entry that reads it reads the file the user gave.
+TEST(Batch, AnOutputThatIsAnotherEntrysInputIsRefused) {
+  for (const char* jobs : {"-j 1", "-j 2"}) {
+    test::TempDir d;
+    save_mesh(make_cube(test::irregular(6, 3)).mesh, d.file("part.obj"));
+    save_mesh(make_sphere(test::irregular(8, 4)).mesh, d.file("part.glb"));
+    const std::string original = read_bytes(d.file("part.glb"));
+    test::write_text(d.file("m.txt"), "part.obj\npart.glb\n");
+    EXPECT_EQ(run_cli("batch " + d.file("m.txt") + " -o " + d.path.string() + " --format glb --ratio 0.5 " + jobs), 1);
+    EXPECT_EQ(read_bytes(d.file("part.glb")), original) << jobs;
+    const std::vector<Row> rows = read_csv(d.file("batch.csv"));
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].at("status"), "failed");
+    EXPECT_NE(rows[0].at("message").find("refusing to overwrite the input of manifest line 2"), std::string::npos)
+        << rows[0].at("message");
+    EXPECT_EQ(rows[1].at("status"), "ok");
+    EXPECT_EQ(rows[1].at("faces_in"), std::to_string(load_mesh(d.file("part.glb")).mesh.n_faces()));
   }
 }
 

@@ -117,6 +117,22 @@ json json_of(const std::string& path) {
 // A unit quad (two triangles) in the z = 0 plane.
 const std::vector<float> kQuad = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
 
+// The quad with TEXCOORD_0 and a PNG image as texture 0, for the tests of materials and textures: its
+// accessors (positions, texture coordinates, indices) and the image's bytes; the primitive and the materials
+// are each test's own.
+struct TexturedQuad {
+  Doc doc;
+  int pos = -1, uv = -1, idx = -1;
+  std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 9, 8, 7, 6};
+  TexturedQuad() {
+    pos = doc.positions(kQuad);
+    uv = doc.accessor(doc.view(std::vector<float>{0, 0, 0.5f, 0, 0.5f, 0.5f, 0, 0.5f}), kFloat, 4, "VEC2");
+    idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+    doc.j["images"] = {{{"bufferView", doc.view(png)}, {"mimeType", "image/png"}}};
+    doc.j["textures"] = {{{"source", 0}}};
+  }
+};
+
 // A mesh whose faces are sorted by label, with the labels: written as glTF it reads back face for face.
 struct Labelled {
   Mesh mesh;
@@ -386,6 +402,11 @@ TEST(Gltf, BadFilesGiveTypedErrors) {
   EXPECT_EQ(load_error(d.file("empty-object.gltf")), K::kParse);  // no asset version
   test::write_text(d.file("nomesh.gltf"), R"({"asset": {"version": "2.0"}})");
   EXPECT_EQ(load_error(d.file("nomesh.gltf"), "no faces"), K::kEmpty);
+  // glTF 1.0 is refused as such, whether tinygltf reads its JSON or not (dictionaries instead of arrays).
+  test::write_text(d.file("one.gltf"), R"({"asset": {"version": "1.0"}, "meshes": []})");
+  EXPECT_EQ(load_error(d.file("one.gltf"), "is glTF 1.0: only glTF 2.0 is read"), K::kUnknownFormat);
+  test::write_text(d.file("dict.gltf"), R"({"meshes": {"box": {"primitives": []}}})");
+  EXPECT_EQ(load_error(d.file("dict.gltf"), "is glTF 1.0: only glTF 2.0 is read"), K::kUnknownFormat);
 
   Doc doc = quad();
   doc.j["accessors"][0]["bufferView"] = 7;
@@ -729,13 +750,10 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   // glTF to OBJ: a library of the output's own names the material's texture, written beside it; OBJ to glTF:
   // the library's texture is embedded as the material's baseColorTexture. The bytes go through unchanged.
   test::TempDir d;
-  Doc doc;
-  const int pos = doc.positions(kQuad);
-  const int uv = doc.accessor(doc.view(std::vector<float>{0, 0, 0.5f, 0, 0.5f, 0.5f, 0, 0.5f}), kFloat, 4, "VEC2");
-  const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
-  const std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 9, 8, 7, 6};
-  doc.j["images"] = {{{"bufferView", doc.view(png)}, {"mimeType", "image/png"}}};
-  doc.j["textures"] = {{{"source", 0}}};
+  TexturedQuad quad;
+  Doc& doc = quad.doc;
+  const int pos = quad.pos, uv = quad.uv, idx = quad.idx;
+  const std::vector<uint8_t>& png = quad.png;
   doc.j["materials"] = {{{"name", "painted"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
   doc.primitive({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}});
   const LoadedMesh in = load_mesh(doc.write(d, "painted", "glb"));
@@ -1054,6 +1072,10 @@ TEST(Gltf, ExternalImageFilesAreReadAndEmbedded) {
       << missing;
   const std::vector<std::string> warnings = in.report.warnings();
   EXPECT_EQ(std::count(warnings.begin(), warnings.end(), missing), 1);
+  // The side files read, for `basin batch` to see them change: the buffer, then each image found.
+  std::vector<std::string> read{d.file("scene.bin")};
+  for (const std::string& f : files) read.push_back((d.path / f).string());
+  EXPECT_EQ(in.report.files_read, read);
   auto expect_textures = [&](const LoadedMesh& m, const std::string& what) {
     const std::vector<EncodedImage> t = base_color_textures(m);
     ASSERT_EQ(t.size(), uris.size()) << what;
@@ -1101,6 +1123,93 @@ TEST(Gltf, ExternalImageFilesAreReadAndEmbedded) {
   expect_textures(low, "decimated");
   for (size_t i = 0; i < images.size(); ++i)
     EXPECT_FALSE(json_of(d.file("low.gltf"))["images"][i].contains("uri")) << i;
+}
+
+// What another format cannot hold is named before it is lost: a glTF's normal, occlusion and emissive maps, a
+// base colour texture on its second texture coordinates and texture transforms, for an OBJ output; attributes
+// and materials, for an STL output; nothing for glTF and GLB.
+TEST(Gltf, WhatAnOutputFormatCannotHoldIsNamed) {
+  test::TempDir d;
+  TexturedQuad quad;
+  Doc& doc = quad.doc;
+  const int pos = quad.pos, uv = quad.uv, idx = quad.idx;
+  doc.j["extensionsUsed"] = {"KHR_texture_transform"};
+  const json tex = {{"index", 0}};
+  doc.j["materials"] = {{{"name", "a"},
+                         {"pbrMetallicRoughness", {{"baseColorTexture", tex}}},
+                         {"normalTexture", tex},
+                         {"occlusionTexture", tex}},
+                        {{"name", "b"},
+                         {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}, {"texCoord", 1}}}}},
+                         {"normalTexture", tex},
+                         {"emissiveFactor", {1, 0, 0}}}};
+  doc.primitive({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}, {"TEXCOORD_1", uv}}},
+                 {"indices", idx},
+                 {"material", 0}});
+  const LoadedMesh in = load_mesh(doc.write(d, "maps", "glb"));
+  EXPECT_TRUE(not_written(in, d.file("x.glb")).empty());
+  EXPECT_TRUE(not_written(in, d.file("x.gltf")).empty());
+  const std::vector<std::string> obj = not_written(in, d.file("x.obj"));
+  ASSERT_EQ(obj.size(), 2u);
+  EXPECT_EQ(obj[0], "attributes TEXCOORD_1 not written: OBJ output holds only TEXCOORD_0, NORMAL");
+  EXPECT_EQ(obj[1],
+            "glTF base colour textures on TEXCOORD_1 (OBJ has one set of texture coordinates) (1 material), "
+            "emissive colours (1 material), normal textures (2 materials), occlusion textures (1 material), "
+            "texture transforms (KHR_texture_transform) not written: OBJ output holds a colour, opacity and base "
+            "colour texture per material");
+  const std::vector<std::string> stl = not_written(in, d.file("x.STL"));
+  ASSERT_EQ(stl.size(), 2u);
+  EXPECT_EQ(stl[0], "attributes TEXCOORD_0, TEXCOORD_1 not written: STL output holds positions alone");
+  EXPECT_EQ(stl[1], "materials (2) and their textures not written: STL output holds none (obj, gltf and glb do)");
+
+  // `basin decimate` prints each as a warning naming the output, and its JSON lists them with the load's.
+  std::string err;
+  const std::string out = d.file("low.obj");
+  ASSERT_EQ(test::run_cli("decimate " + d.file("maps.glb") + " " + out + " --ratio 0.5 --json " +
+                              d.file("r.json"),
+                          &err),
+            0)
+      << err;
+  EXPECT_NE(err.find("basin: " + out + ": warning: " + obj[1] + "\n"), std::string::npos) << err;
+  const json report = json::parse(test::read_text(d.file("r.json")));
+  std::vector<std::string> listed = report.at("warnings").get<std::vector<std::string>>();
+  std::vector<std::string> expected = in.report.warnings();
+  expected.insert(expected.end(), obj.begin(), obj.end());
+  EXPECT_EQ(listed, expected);
+  ASSERT_EQ(test::run_cli("decimate " + d.file("maps.glb") + " " + d.file("low.glb") + " --ratio 0.5 -q --json " +
+                              d.file("r.json"),
+                          &err),
+            0);
+  EXPECT_EQ(json::parse(test::read_text(d.file("r.json"))).at("warnings"), json(in.report.warnings()));
+}
+
+// A material's texture, a texture's image or sampler that the file does not have is left out with a warning:
+// written back, the output would be a glTF other readers refuse.
+TEST(Gltf, ReferencesToNothingAreLeftOut) {
+  test::TempDir d;
+  TexturedQuad quad;
+  Doc& doc = quad.doc;
+  doc.j["textures"] = {{{"source", 0}, {"sampler", 3}}, {{"source", 5}}};
+  doc.j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 9}}}}},
+                         {"normalTexture", {{"index", 1}}}}};
+  doc.primitive({{"attributes", {{"POSITION", quad.pos}, {"TEXCOORD_0", quad.uv}}}, {"indices", quad.idx},
+                 {"material", 0}});
+  const LoadedMesh in = load_mesh(doc.write(d, "dangling", "glb"));
+  const std::vector<std::string> w = in.report.warnings();
+  const std::string line =
+      "3 glTF references to a texture, image or sampler that the file does not have: not carried (dropped)";
+  EXPECT_NE(std::find(w.begin(), w.end(), line), w.end());
+  SaveOptions so;
+  so.attributes = &in.attributes;
+  so.gltf_assets = in.gltf_assets.get();
+  so.face_labels = &in.face_materials;
+  so.materials = &in.materials;
+  save_mesh(in.mesh, d.file("out.gltf"), so);
+  const json out = json::parse(test::read_text(d.file("out.gltf")));
+  EXPECT_FALSE(out["materials"][0]["pbrMetallicRoughness"].contains("baseColorTexture")) << out["materials"];
+  EXPECT_EQ(out["materials"][0]["normalTexture"]["index"], 1);
+  EXPECT_FALSE(out["textures"][0].contains("sampler"));
+  EXPECT_FALSE(out["textures"][1].contains("source"));
 }
 
 }  // namespace

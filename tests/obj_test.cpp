@@ -368,7 +368,23 @@ TEST(Obj, BadLinesNameFileAndLine) {
             std::string::npos);
   EXPECT_NE(error_of(d, v3 + "f 1 2 99999999999\n", K::kBadIndex).find("line 4:"), std::string::npos);
   EXPECT_NE(error_of(d, v3 + "f 1 2 99999999999999999999999\n", K::kBadIndex).find("line 4:"), std::string::npos);
-  error_of(d, v3, K::kEmpty);  // no faces
+  // No faces: the error says what the file holds instead.
+  EXPECT_NE(error_of(d, v3, K::kEmpty).find("mesh has no faces, only 3 vertices"), std::string::npos);
+  EXPECT_NE(error_of(d, v3 + "l 1 2 3\nl 1 3\n", K::kEmpty)
+                .find("mesh has no faces; the file has 2 OBJ line elements (l lines), which a mesh of triangles "
+                      "does not carry"),
+            std::string::npos);
+  // UTF-16 text, with and without a byte-order mark (an editor on Windows writes either).
+  std::string utf16 = "\xFF\xFE", bare;
+  for (char c : v3 + "f 1 2 3\n") {
+    utf16 += std::string{c, '\0'};
+    bare += std::string{c, '\0'};
+  }
+  for (const std::string& text : {utf16, bare}) {
+    EXPECT_NE(error_of(d, text, K::kEmpty).find("mesh has no faces: the file is UTF-16 text, and OBJ files are read "
+                                               "as UTF-8 or ASCII"),
+              std::string::npos);
+  }
 }
 
 using test::expect_same_as_openmesh;
@@ -397,6 +413,61 @@ TEST(Obj, SameMeshAsOpenMeshOnSharedMeshes) {
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(first).parent_path())) {
     if (e.path().extension() == ".obj") expect_same_as_openmesh(e.path().string());
   }
+}
+
+// An OBJ's material maps that a glTF output has no place for are named: a base colour texture glTF cannot
+// embed (TGA) and the maps other than map_Kd, by key. Another OBJ holds them all.
+TEST(Obj, WhatAGltfOutputCannotHoldIsNamed) {
+  test::TempDir d;
+  test::write_text(d.file("m.mtl"),
+                   "newmtl wood\nmap_Kd wood.tga\nmap_Bump wood_n.png\nnewmtl skin\nmap_Kd skin.png\n"
+                   "map_Bump skin_n.png\nmap_Ks skin_s.png\nnewmtl gone\nmap_Ks gone.png\n");
+  for (const char* f : {"wood.tga", "wood_n.png", "skin.png", "skin_n.png", "skin_s.png"}) {
+    test::write_text(d.file(f), (std::string(f).find(".png") != std::string::npos ? std::string("\x89PNG\r\n\x1a\n", 8)
+                                                                                   : std::string("TGA")) +
+                                    "bytes");
+  }
+  const LoadedMesh m = load_text(d, "m.obj",
+                                 "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nusemtl wood\n"
+                                 "f 1/1 2/1 3/1\nusemtl skin\nf 2/1 4/1 3/1\n");
+  EXPECT_TRUE(not_written(m, d.file("x.obj")).empty());
+  const std::vector<std::string> w = not_written(m, d.file("x.glb"));
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], d.file("m.mtl") + ": base colour texture wood.tga (material wood) not embedded: it is not a PNG "
+                                    "or JPEG image, and glTF holds those");
+  EXPECT_EQ(w[1], "OBJ material maps other than map_Kd not written: map_Bump (2), map_Ks (1); GLB output takes "
+                  "each material's colour and base colour texture");
+  const std::vector<std::string> ply = not_written(m, d.file("x.ply"));
+  ASSERT_EQ(ply.size(), 1u);
+  EXPECT_EQ(ply[0].rfind("materials (2) and their textures not written: PLY output", 0), 0u) << ply[0];
+}
+
+// What an OBJ holds and a mesh does not is said: vertex colours after x y z, a usemtl that no library
+// defines. A texture named .jpg that is not a JPEG is not embedded in a glTF output, and that is said too.
+TEST(Obj, VertexColoursUndefinedMaterialsAndFalseImagesAreNamed) {
+  test::TempDir d;
+  test::write_text(d.file("m.mtl"), "newmtl skin\nmap_Kd skin.jpg\n");
+  test::write_text(d.file("skin.jpg"), "not a jpeg");
+  const LoadedMesh m = load_text(d, "m.obj",
+                                 "mtllib m.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 1 1 0 1\nvt 0 0\n"
+                                 "usemtl skin\nf 1/1 2/1 3/1\nusemtl bone\nf 2/1 4/1 3/1\n");
+  EXPECT_EQ(m.report.not_carried.at("OBJ vertex colours (r g b after x y z on v lines)"), 3u);
+  const std::vector<std::string> w = m.report.warnings();
+  EXPECT_NE(std::find(w.begin(), w.end(), "usemtl bone: no material library of the file defines it (white, no texture)"),
+            w.end());
+  EXPECT_TRUE(base_color_textures(m)[0].mime.empty());
+  const std::vector<std::string> glb = not_written(m, d.file("x.glb"));
+  ASSERT_EQ(glb.size(), 1u);
+  EXPECT_EQ(glb[0], d.file("m.mtl") + ": base colour texture skin.jpg (material skin) not embedded: it is not a PNG "
+                                      "or JPEG image, and glTF holds those");
+  SaveOptions so;
+  const std::vector<EncodedImage> textures = base_color_textures(m);
+  so.attributes = &m.attributes;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  so.base_color_textures = &textures;
+  save_mesh(m.mesh, d.file("x.glb"), so);
+  EXPECT_EQ(base_color_textures(load_mesh(d.file("x.glb")))[0].bytes.size(), 0u);
 }
 
 }  // namespace

@@ -232,5 +232,20 @@ TEST(Ply, SameMeshAsOpenMeshOnGeneratedAndSharedMeshes) {
   expect_same_as_openmesh(igea);
 }
 
+// A colour's alpha below 1 is not written to PLY (red, green and blue bytes): said, not dropped silently.
+TEST(Ply, AnAlphaAPlyOutputCannotHoldIsNamed) {
+  test::TempDir d;
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const LoadedMesh opaque = load_text(d, head + "0 0 0 9 9 9 255\n1 0 0 9 9 9 255\n0 1 0 9 9 9 255\n3 0 1 2\n");
+  EXPECT_TRUE(not_written(opaque, d.file("x.ply")).empty());
+  const LoadedMesh clear = load_text(d, head + "0 0 0 9 9 9 64\n1 0 0 9 9 9 255\n0 1 0 9 9 9 255\n3 0 1 2\n");
+  EXPECT_EQ(not_written(clear, d.file("x.ply")),
+            std::vector<std::string>{"COLOR_0 alpha not written: PLY output holds red, green and blue"});
+  EXPECT_TRUE(not_written(clear, d.file("x.glb")).empty());
+}
+
 }  // namespace
 }  // namespace basin

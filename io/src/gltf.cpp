@@ -619,6 +619,44 @@ std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& a) {
   return out;
 }
 
+std::vector<std::string> gltf_material_losses_in_obj(const GltfAssets& a) {
+  std::map<std::string, size_t> count;  // what -> materials
+  for (const basin_tinygltf::Material& m : a.materials) {
+    const auto& base = m.pbrMetallicRoughness.baseColorTexture;
+    if (m.normalTexture.index >= 0) ++count["normal textures"];
+    if (m.occlusionTexture.index >= 0) ++count["occlusion textures"];
+    if (m.emissiveTexture.index >= 0) ++count["emissive textures"];
+    if (m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0) ++count["metallic-roughness textures"];
+    if (base.index >= 0 && base.texCoord != 0) {
+      ++count["base colour textures on TEXCOORD_" + std::to_string(base.texCoord) +
+              " (OBJ has one set of texture coordinates)"];
+    }
+    if (base.index >= 0 && base.index < static_cast<int>(a.textures.size())) {
+      const int i = a.textures[static_cast<size_t>(base.index)].source;
+      const bool known = i >= 0 && i < static_cast<int>(a.images.size());
+      const std::string mime = known ? a.images[static_cast<size_t>(i)].mimeType : "";
+      if (!known && !a.textures[static_cast<size_t>(base.index)].extensions.empty()) {
+        ++count["base colour textures in an extension's image format (WebP, KTX2)"];
+      } else if (known && !a.image_bytes[static_cast<size_t>(i)].empty() && mime != "image/png" &&
+                 mime != "image/jpeg") {
+        ++count["base colour textures in " + (mime.empty() ? std::string("an unknown format") : mime)];
+      }
+    }
+    bool emissive = false;
+    for (double e : m.emissiveFactor) emissive = emissive || e != 0;
+    if (emissive) ++count["emissive colours"];
+    for (const auto& [name, value] : m.extensions) ++count["material extensions (" + name + ")"];
+  }
+  std::vector<std::string> out;
+  for (const auto& [what, n] : count) {
+    out.push_back(what + " (" + std::to_string(n) + (n == 1 ? " material)" : " materials)"));
+  }
+  for (const std::string& e : a.extensions_used) {
+    if (e == "KHR_texture_transform") out.push_back("texture transforms (KHR_texture_transform)");
+  }
+  return out;
+}
+
 }  // namespace basin
 
 namespace basin::detail {
@@ -643,6 +681,34 @@ std::vector<std::string> required_extensions_of(const std::vector<unsigned char>
     if (e.is_string()) out.push_back(e.get<std::string>());
   }
   return out;
+}
+
+// The asset.version of a file tinygltf could not parse, as far as it can be read: "1.0" where there is no
+// asset but the meshes are an object keyed by name, as glTF 1.0 has them.
+std::string version_of(const std::vector<unsigned char>& bytes, bool binary) {
+  size_t begin = 0, end = bytes.size();
+  if (binary) {
+    begin = 20;
+    end = 20 + static_cast<size_t>(le32(&bytes[12]));
+  }
+  const nlohmann::json j =
+      nlohmann::json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(begin),
+                            bytes.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
+  if (!j.is_object()) return "";
+  if (j.contains("asset") && j["asset"].is_object() && j["asset"].contains("version") &&
+      j["asset"]["version"].is_string()) {
+    return j["asset"]["version"].get<std::string>();
+  }
+  if (j.contains("meshes") && j["meshes"].is_object()) return "1.0";
+  return "";
+}
+
+// Only glTF 2.x is read: a 1.0 file (shaders and techniques instead of materials, dictionaries instead of
+// arrays) is refused as such, not as a malformed or empty one.
+void refuse_version(const std::string& path, const std::string& version) {
+  if (version.empty() || version.rfind("2.", 0) == 0 || version == "2") return;
+  throw IoError(IoError::Kind::kUnknownFormat, path,
+                "is glTF " + version.substr(0, 16) + ": only glTF 2.0 is read (convert it to 2.0 first)");
 }
 
 // An image's MIME type from its first bytes (the file's own word, when it has one, wins).
@@ -683,7 +749,8 @@ std::string relative_path_of_uri(const std::string& uri) {
 // The bytes of the external image `uri` of image `index`, read from `dir`; empty (and a line in
 // `missing_files` naming the file) where it cannot be.
 std::vector<unsigned char> read_external_image(const std::string& dir, const std::string& uri, size_t index,
-                                               std::vector<std::string>& missing_files) {
+                                               std::vector<std::string>& missing_files,
+                                               std::vector<std::string>& files_read) {
   const std::string what = "glTF image " + std::to_string(index);
   const std::string keeps = " (the output refers to it by its URI, " + uri + ")";
   const std::string relative = relative_path_of_uri(uri);
@@ -705,6 +772,7 @@ std::vector<unsigned char> read_external_image(const std::string& dir, const std
     return {};
   }
   if (bytes.empty()) missing_files.push_back(what + ": file " + file.string() + " is empty" + keeps);
+  files_read.push_back(file.string());
   return bytes;
 }
 
@@ -727,10 +795,35 @@ std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model, const std:
     if (it != loaded.end()) {
       a->image_bytes[i] = std::move(it->second);
     } else if (a->images[i].bufferView < 0 && !a->images[i].uri.empty()) {
-      a->image_bytes[i] = read_external_image(dir, a->images[i].uri, i, raw.missing_files);
+      a->image_bytes[i] = read_external_image(dir, a->images[i].uri, i, raw.missing_files, raw.files_read);
     }
     if (!a->image_bytes[i].empty())
       a->images[i].mimeType = sniff_mime(a->image_bytes[i], a->images[i].mimeType);
+  }
+  // A reference to nothing (a material's texture, a texture's image or sampler beyond the file's) is left out,
+  // so that the output is valid glTF: readers refuse such a file, or read past the array.
+  size_t dangling = 0;
+  auto check = [&dangling](int& index, size_t count) {
+    if (index >= 0 && static_cast<size_t>(index) >= count) {
+      index = -1;
+      ++dangling;
+    }
+  };
+  for (basin_tinygltf::Material& m : a->materials) {
+    const size_t n = a->textures.size();
+    check(m.pbrMetallicRoughness.baseColorTexture.index, n);
+    check(m.pbrMetallicRoughness.metallicRoughnessTexture.index, n);
+    check(m.normalTexture.index, n);
+    check(m.occlusionTexture.index, n);
+    check(m.emissiveTexture.index, n);
+  }
+  for (basin_tinygltf::Texture& t : a->textures) {
+    check(t.source, a->images.size());
+    check(t.sampler, a->samplers.size());
+  }
+  if (dangling) {
+    raw.not_carried["glTF references to a texture, image or sampler that the file does not have"] +=
+        dangling;
   }
   for (const std::string& e : model.extensionsUsed) {
     if (e != "KHR_mesh_quantization") a->extensions_used.push_back(e);
@@ -774,11 +867,17 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
   }
   if (!ok) {
     refuse_required_extensions(path, required_extensions_of(bytes, binary));
+    refuse_version(path, version_of(bytes, binary));
     const std::string first = err.substr(0, err.find('\n'));
     throw IoError(Kind::kParse, path, "cannot be parsed as glTF: " + (first.empty() ? std::string("malformed") : first));
   }
+  refuse_version(path, model.asset.version);
   Reader reader(path, model);
   RawPolygons raw = reader.run();
+  for (const gltf::Buffer& b : model.buffers) {  // tinygltf read the external ones
+    const std::string relative = b.uri.empty() ? "" : relative_path_of_uri(b.uri);
+    if (!relative.empty()) raw.files_read.push_back((std::filesystem::path(dir) / relative).string());
+  }
   raw.gltf_assets = assets_of(model, dir, image_bytes, raw, reader.channels_of_material());
   return raw;
 }

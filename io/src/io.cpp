@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -491,10 +492,16 @@ size_t keep_refused_faces(MeshArrays& arrays, Mesh& mesh, BuildReport& build, si
 
 // An OBJ material's colour as its library gives it (Kd, and d or Tr for the opacity), for an output that holds
 // colours (glTF's base colour factor). OBJ materials are not metals: metallic 0, whatever the library says.
-void read_library_colours(const std::vector<std::string>& libraries, std::vector<MaterialInfo>& materials) {
+/// Also returns a line per material that usemtl names and no readable library defines (none when no library
+/// can be read: that is reported as missing already).
+std::vector<std::string> read_library_colours(const std::vector<std::string>& libraries,
+                                              std::vector<MaterialInfo>& materials) {
   for (MaterialInfo& m : materials) m.metallic = 0.0;
+  std::vector<bool> defined(materials.size(), false);
+  bool any_read = false;
   for (const std::string& lib : libraries) {
     std::ifstream in(lib);
+    any_read = any_read || static_cast<bool>(in);
     std::string line;
     MaterialInfo* current = nullptr;
     while (std::getline(in, line)) {
@@ -506,8 +513,10 @@ void read_library_colours(const std::vector<std::string>& libraries, std::vector
         std::string name;
         std::getline(words >> std::ws, name);
         current = nullptr;
-        for (MaterialInfo& m : materials) {
-          if (m.name == name) current = &m;
+        for (size_t k = 0; k < materials.size(); ++k) {
+          if (materials[k].name != name) continue;
+          current = &materials[k];
+          defined[k] = true;
         }
       } else if (current && key == "Kd") {
         double c[3];
@@ -520,6 +529,14 @@ void read_library_colours(const std::vector<std::string>& libraries, std::vector
       }
     }
   }
+  std::vector<std::string> undefined;
+  for (size_t k = 0; k < materials.size() && any_read; ++k) {
+    if (!defined[k]) {
+      undefined.push_back("usemtl " + materials[k].name.substr(0, 80) +
+                          ": no material library of the file defines it (white, no texture)");
+    }
+  }
+  return undefined;
 }
 
 // The labels of the triangles from_arrays kept. The mesh's faces are the kept triangles in input order, and a
@@ -546,6 +563,50 @@ std::vector<int32_t> labels_of_built_faces(const MeshArrays& arrays, const Mesh&
   return out;
 }
 
+// "mesh has no faces", with what the file holds instead where that says why: text in an encoding the readers do
+// not read (UTF-16 or UTF-32, which an editor on Windows can write), elements the mesh cannot carry (OBJ
+// lines, glTF points), or vertices alone.
+std::string why_no_faces(const std::string& path, const std::string& ext, const LoadReport& r) {
+  std::string head(64, '\0');
+  {
+    std::ifstream f(path, std::ios::binary);
+    f.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(std::max<std::streamsize>(f.gcount(), 0)));
+  }
+  auto starts = [&](const char* bom, size_t n) { return head.size() >= n && std::memcmp(head.data(), bom, n) == 0; };
+  std::string encoding;
+  if (starts("\xFF\xFE\0\0", 4) || starts("\0\0\xFE\xFF", 4)) {
+    encoding = "UTF-32";
+  } else if (starts("\xFF\xFE", 2) || starts("\xFE\xFF", 2)) {
+    encoding = "UTF-16";
+  } else if (ext == "obj" || ext == "off") {
+    // Without a byte-order mark: ASCII characters with a zero byte beside every one.
+    size_t zeros = 0;
+    for (char c : head) zeros += c == '\0';
+    if (head.size() >= 8 && 2 * zeros >= head.size() - 1) encoding = "UTF-16";
+  }
+  std::string upper = ext;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (!encoding.empty()) {
+    return "mesh has no faces: the file is " + encoding + " text, and " + upper +
+           " files are read as UTF-8 or ASCII (save it in one of those)";
+  }
+  // Only the kinds that are elements instead of faces say why (a glTF's nodes or cameras do not).
+  std::string held;
+  for (const auto& [what, n] : r.not_carried) {
+    bool element = false;
+    for (const char* word : {"line", "point", "POINTS", "curves", "primitives", "elements"}) {
+      element = element || what.find(word) != std::string::npos;
+    }
+    if (n && element) held += (held.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  }
+  if (!held.empty()) return "mesh has no faces; the file has " + held + ", which a mesh of triangles does not carry";
+  if (r.vertices_read > 0) {
+    return "mesh has no faces, only " + std::to_string(r.vertices_read) + " vertices (a point cloud?)";
+  }
+  return "mesh has no faces";
+}
+
 // What every format shares once its reader is done: validation, fan triangulation, counting, welding,
 // building.
 LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::RawPolygons raw,
@@ -559,7 +620,8 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   r.not_carried = std::move(raw.not_carried);
   r.defaults_given = std::move(raw.defaults_given);
   r.missing_files = std::move(raw.missing_files);
-  if (r.faces_read == 0) throw IoError(Kind::kEmpty, path, "mesh has no faces");
+  r.files_read = std::move(raw.files_read);
+  if (r.faces_read == 0) throw IoError(Kind::kEmpty, path, why_no_faces(path, ext, r));
   for (size_t i = 0; i < raw.positions.size(); ++i) {
     if (!std::isfinite(raw.positions[i])) {
       throw IoError(Kind::kBadCoordinates, path,
@@ -650,9 +712,21 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     const fs::path library = fs::path(path).parent_path() / detail::forward_slashes(lib);
     out.material_libraries.push_back(library.lexically_normal().string());
   }
-  if (ext == "obj" && !out.materials.empty()) read_library_colours(out.material_libraries, out.materials);
+  if (ext == "obj" && !out.materials.empty()) {
+    for (std::string& w : read_library_colours(out.material_libraries, out.materials)) {
+      out.report.missing_files.push_back(std::move(w));
+    }
+  }
   const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
   out.report.missing_files.insert(out.report.missing_files.end(), missing.begin(), missing.end());
+  for (const std::string& lib : out.material_libraries) {
+    std::error_code ec;
+    if (!fs::is_regular_file(lib, ec)) continue;
+    out.report.files_read.push_back(lib);
+    for (const detail::MtlTexture& t : detail::material_library_textures(lib)) {
+      if (t.found) out.report.files_read.push_back((fs::path(lib).parent_path() / t.file).lexically_normal().string());
+    }
+  }
   // Counted on the built mesh: a vertex whose only faces were refused is isolated too.
   for (auto v : out.mesh.vertices()) out.report.isolated_vertices += out.mesh.is_isolated(v);
   if (out.mesh.n_faces() == 0)
@@ -826,6 +900,16 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
   commit_temp(tmp, path);
 }
 
+/// "image/png" or "image/jpeg" by the file's first bytes; "" for anything else or a file that cannot be read.
+std::string image_kind(const std::string& file) {
+  unsigned char b[8] = {};
+  std::ifstream f(file, std::ios::binary);
+  f.read(reinterpret_cast<char*>(b), 8);
+  if (f.gcount() >= 8 && std::memcmp(b, "\x89PNG\r\n\x1a\n", 8) == 0) return "image/png";
+  if (f.gcount() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+  return "";
+}
+
 std::vector<EncodedImage> base_color_textures(const LoadedMesh& in) {
   if (in.gltf_assets) {
     std::vector<EncodedImage> out = gltf_base_color_textures(*in.gltf_assets);
@@ -842,9 +926,84 @@ std::vector<EncodedImage> base_color_textures(const LoadedMesh& in) {
         out[m].source = file.string();
         std::ifstream f(file, std::ios::binary);
         out[m].bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-        const std::string ext = lower_extension(file.string());
-        out[m].mime = ext == "png" ? "image/png" : ext == "jpg" || ext == "jpeg" ? "image/jpeg" : "";
+        out[m].mime = image_kind(file.string());  // by the bytes, not the name
       }
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> not_written(const LoadedMesh& in, const std::string& path) {
+  const std::string to = lower_extension(path);
+  const std::string from = in.report.format;
+  const bool to_gltf = to == "gltf" || to == "glb";
+  const bool from_gltf = from == "gltf" || from == "glb";
+  const bool same_format = to == from || (to_gltf && from_gltf);
+  std::string format = to;
+  for (char& c : format) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const std::string output = format + " output";
+  std::vector<std::string> out;
+  // Attribute channels the format has no place for.
+  std::vector<std::string> held;
+  if (to == "obj") held = {"TEXCOORD_0", "NORMAL"};
+  if (to == "ply") held = {"NORMAL", "TEXCOORD_0", "COLOR_0"};
+  std::string lost;
+  for (const AttributeChannel& c : in.attributes.channels) {
+    if (!to_gltf && std::find(held.begin(), held.end(), c.name) == held.end()) lost += (lost.empty() ? "" : ", ") + c.name;
+  }
+  if (!lost.empty()) {
+    out.push_back("attributes " + lost + " not written: " + output + " holds " +
+                  (held.empty() ? std::string("positions alone") : "only " + [&] {
+                    std::string h;
+                    for (const std::string& x : held) h += (h.empty() ? "" : ", ") + x;
+                    return h;
+                  }()));
+  }
+  // PLY colours are bytes of red, green and blue.
+  const AttributeChannel* colour = in.attributes.channel("COLOR_0");
+  if (to == "ply" && colour && colour->width == 4) {
+    bool translucent = false;
+    for (size_t w = 0; w < in.attributes.wedge_count() && !translucent; ++w) {
+      translucent = in.attributes.wedge(static_cast<int32_t>(w))[colour->offset + 3] < 1.0f;
+    }
+    if (translucent) out.push_back("COLOR_0 alpha not written: PLY output holds red, green and blue");
+  }
+  if (same_format) return out;
+  if (!in.materials.empty() && to != "obj" && !to_gltf) {
+    out.push_back("materials (" + std::to_string(in.materials.size()) +
+                  ") and their textures not written: " + output + " holds none (obj, gltf and glb do)");
+    return out;
+  }
+  if (to == "obj" && in.gltf_assets) {
+    std::string lost_here;
+    for (const std::string& w : gltf_material_losses_in_obj(*in.gltf_assets)) lost_here += (lost_here.empty() ? "" : ", ") + w;
+    if (!lost_here.empty()) {
+      out.push_back("glTF " + lost_here + " not written: " + output +
+                    " holds a colour, opacity and base colour texture per material");
+    }
+  }
+  if (to_gltf && !in.material_libraries.empty()) {
+    std::map<std::string, size_t> other_maps;  // key -> statements
+    for (const std::string& lib : in.material_libraries) {
+      for (const detail::MtlTexture& t : detail::material_library_textures(lib)) {
+        if (!t.found) continue;  // reported on load
+        if (t.key != "map_Kd") {
+          ++other_maps[t.key];
+          continue;
+        }
+        // By its bytes: a file named .jpg that is not one is not embedded either (base_color_textures).
+        const std::string kind = image_kind((fs::path(lib).parent_path() / t.file).string());
+        if (kind.empty()) {
+          out.push_back(lib + ": base colour texture " + t.written + " (material " + t.material +
+                        ") not embedded: it is not a PNG or JPEG image, and glTF holds those");
+        }
+      }
+    }
+    if (!other_maps.empty()) {
+      std::string keys;
+      for (const auto& [key, n] : other_maps) keys += (keys.empty() ? "" : ", ") + key + " (" + std::to_string(n) + ")";
+      out.push_back("OBJ material maps other than map_Kd not written: " + keys + "; " + output +
+                    " takes each material's colour and base colour texture");
     }
   }
   return out;

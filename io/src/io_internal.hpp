@@ -16,6 +16,9 @@
 namespace basin {
 /// The base colour texture of each material of a glTF's assets (empty where there is none).
 std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& assets);
+/// What an OBJ material library written from a glTF's materials leaves out (it writes Kd, d and map_Kd): one
+/// phrase per kind, with the materials it concerns ("normal textures (2 materials)").
+std::vector<std::string> gltf_material_losses_in_obj(const GltfAssets& assets);
 }  // namespace basin
 
 namespace basin::detail {
@@ -54,6 +57,7 @@ struct RawPolygons {
   std::map<std::string, size_t> not_carried;
   std::map<std::string, size_t> defaults_given;  ///< LoadReport::defaults_given
   std::vector<std::string> missing_files;        ///< LoadReport::missing_files
+  std::vector<std::string> files_read;           ///< LoadReport::files_read
   /// Per-corner attributes: attributes.corners holds one wedge per entry of `corners` (empty: none).
   CornerAttributes attributes;
   std::shared_ptr<const GltfAssets> gltf_assets;

@@ -193,9 +193,16 @@ class ObjParser {
   }
 
   void parse_vertex(const char* s, const char* e) {
-    // Anything after x y z (w, or the r g b of some writers) is ignored, as OpenMesh does.
+    // After x y z: a w (for rational curves; nothing to a polygon), or the r g b (a) that some writers
+    // (MeshLab, ZBrush, scanners) put there, which a mesh does not carry: counted, not read.
     for (int k = 0; k < 3; ++k) out_.positions.push_back(parse_coordinate(s, e, k));
     ++vertices_;
+    int extra = 0;
+    for (const char* t = skip_blanks(s, e); t < e && *t != '#'; t = skip_blanks(t, e)) {
+      ++extra;
+      while (t < e && !is_blank(*t) && *t != '#') ++t;
+    }
+    if (extra >= 3) ++out_.not_carried["OBJ vertex colours (r g b after x y z on v lines)"];
   }
 
   // One index of a corner ("v", "v/t", "v//n", "v/t/n"); false when there is none at `s`.

@@ -96,8 +96,10 @@ std::string name_beside(const fs::path& dir, const std::string& name, const std:
                      .generic_string();
     const fs::path to = dir / candidate;
     std::error_code ec;
-    if (!fs::exists(to, ec) || fs::equivalent(from, to, ec) || earlier.count(candidate) ||
-        bytes_of(to) == bytes) {
+    if (!fs::exists(to, ec) || fs::equivalent(from, to, ec) || earlier.count(candidate)) return candidate;
+    // The same bytes: the size first, so that a large texture of another name is not read.
+    const std::uintmax_t size = fs::file_size(to, ec);
+    if (!ec && size == bytes.size() && bytes_of(to) == bytes) {
       return candidate;
     }
   }

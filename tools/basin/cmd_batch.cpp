@@ -189,11 +189,13 @@ std::string options_key(const BatchArgs& a) {
     fields("segment", segment_option_table(), a.work.seg.to_options());
     k << "automatic " << (a.command == "segment" && a.work.seg.automatic_count()) << "\n";
   }
-  // The flags given, minus those of the batch itself and the thread count (they do not change an output).
+  // The flags given, minus those of the batch itself, the thread count (they do not change an output) and the
+  // option tables' (keyed above as resolved: `-r 0.050` is `--ratio 0.05`, a bare --preserve-boundaries is
+  // `preserve`; where a table is not keyed above, its options do not shape the output).
   std::set<std::string> batch_only = {"MANIFEST", "out-dir", "jobs", "quiet", "force"};
-  for (const auto& row : decimate_option_table()) {
-    if (row.same_output_for_any) batch_only.insert(row.flag + 2);  // config_to_str names them without "--"
-  }
+  for (const auto& row : decimate_option_table()) batch_only.insert(row.flag + 2);  // names without "--"
+  for (const auto& row : segment_option_table()) batch_only.insert(row.flag + 2);
+  for (const auto& row : crease_merge_option_table()) batch_only.insert(row.flag + 2);
   std::istringstream given(a.app->config_to_str(false, false));
   for (std::string line; std::getline(given, line);) {
     const std::string name = trim(line.substr(0, line.find('=')));
@@ -217,12 +219,25 @@ std::string done_path(const BatchArgs& a, const Job& j) {
   return (fs::path(a.out_dir) / kStateDir / (j.name + ".done")).string();
 }
 
-/// The record written after the output's rename: the key, then the output's stamp and the summary.
-std::string done_record(const Job& j, const FileResult& r, const Stamp& out) {
+std::string one_line(std::string s) {
+  std::replace_if(s.begin(), s.end(), [](char c) { return c == '\n' || c == '\r' || c == '\t'; }, ' ');
+  return s;
+}
+
+/// The record written after the output's rename: the key, then the output's stamp and the summary, then a
+/// line per side file the input's load read (an OBJ's material library and textures, a glTF's buffers and
+/// images): its stamp and path, so that a changed texture makes the output out of date too.
+std::string done_record(const Job& j, const FileResult& r, const Stamp& out, const std::string& message) {
   std::ostringstream s;
   s << j.key << "--\n"
     << out.size << " " << out.mtime_ns << "\n"
-    << r.faces_in << " " << r.faces_out << " " << r.regions << " " << exact(r.error) << "\n";
+    << r.faces_in << " " << r.faces_out << " " << r.regions << " " << exact(r.error) << "\n"
+    << "message " << (message.empty() ? std::string("-") : one_line(message)) << "\n";
+  std::error_code ec;
+  for (const std::string& f : r.files_read) {
+    const Stamp side = stamp(f);
+    s << "read " << side.size << " " << side.mtime_ns << " " << fs::weakly_canonical(f, ec).string() << "\n";
+  }
   return s.str();
 }
 
@@ -246,10 +261,21 @@ bool up_to_date(const BatchArgs& a, Job& j) {
   std::string error;
   FileResult r;
   if (!(rest >> recorded.size >> recorded.mtime_ns >> r.faces_in >> r.faces_out >> r.regions >> error)) return false;
+  std::string word, message;
+  if (!(rest >> word) || word != "message") return false;
+  std::getline(rest >> std::ws, message);
   const Stamp out = stamp(written_file(a, j));
   if (!out.exists || out.size != recorded.size || out.mtime_ns != recorded.mtime_ns) return false;
+  while (rest >> word) {
+    Stamp side;
+    std::string path;
+    if (word != "read" || !(rest >> side.size >> side.mtime_ns) || !std::getline(rest >> std::ws, path)) return false;
+    const Stamp now = stamp(path);
+    if (!now.exists || now.size != side.size || now.mtime_ns != side.mtime_ns) return false;
+  }
   r.error = std::strtod(error.c_str(), nullptr);
   j.result = r;
+  j.message = "up to date; " + message;  // the run's own message: its stop and warnings
   return true;
 }
 
@@ -273,11 +299,6 @@ void remove_stale_temporaries(const BatchArgs& a, const std::vector<Job>& jobs) 
     const std::string f = e.path().filename().string();
     if (f[0] == '.' && f.find(".tmp") != std::string::npos) fs::remove(e.path(), ec);
   }
-}
-
-std::string one_line(std::string s) {
-  std::replace_if(s.begin(), s.end(), [](char c) { return c == '\n' || c == '\r' || c == '\t'; }, ' ');
-  return s;
 }
 
 /// Runs one file (in a worker process) and returns its result as one tab-separated line.
@@ -309,7 +330,7 @@ std::string work_one(const BatchArgs& a, const Job& j) {
       if (r.regions > 0) message += ", " + std::to_string(r.regions) + " regions";
     }
     for (const std::string& w : r.warnings) message += "; warning: " + w;
-    write_file_atomic(done_path(a, j), done_record(j, r, stamp(written_file(a, j))));
+    write_file_atomic(done_path(a, j), done_record(j, r, stamp(written_file(a, j)), message));
     status = "ok";
   } catch (const std::bad_alloc&) {
     message = j.input + ": out of memory";
@@ -441,6 +462,25 @@ Worker start_worker(const BatchArgs& a, std::vector<Job>& jobs, size_t job, int 
   return w;
 }
 
+/// The error of a job whose output (with --lods, any level's) is the input of a manifest entry (`inputs`:
+/// canonical path -> manifest line); empty when it is none.
+std::string input_written_by(const BatchArgs& a, const Job& j, const std::map<std::string, int>& inputs) {
+  std::vector<std::string> written;
+  const size_t levels = a.command == "segment" ? 0 : a.work.lod_ratios().size();
+  if (levels == 0) written.push_back(j.output);
+  for (size_t i = 0; i < levels; ++i) written.push_back(lod_path(j.output, i));
+  for (const std::string& w : written) {
+    std::error_code ec;
+    const std::string canonical = fs::weakly_canonical(w, ec).string();
+    const auto it = inputs.find(ec ? w : canonical);
+    if (it != inputs.end()) {
+      return w + ": refusing to overwrite the input of manifest line " + std::to_string(it->second) +
+             "; choose another --out-dir";
+    }
+  }
+  return "";
+}
+
 int run_batch(BatchArgs& a) {
   const auto t0 = Clock::now();
   if (a.command != "decimate" && a.command != "segment") throw OptionError("--command must be decimate or segment");
@@ -509,10 +549,17 @@ int run_batch(BatchArgs& a) {
       continue;
     }
     j.output = (fs::path(a.out_dir) / j.name).string();
+    // An output that is another entry's input would destroy it (and change what that entry reads with the
+    // job count): that entry's file is refused before any work, as `basin decimate` refuses its own input.
+    if (const std::string clash = input_written_by(a, j, first_line); !clash.empty()) {
+      j.status = Status::kFailed;
+      j.message = clash;
+      record(j);
+      continue;
+    }
     j.key = done_key(j, options);
     if (!a.force && up_to_date(a, j)) {
       j.status = Status::kSkipped;
-      j.message = "up to date";
       record(j);
     } else {
       todo.push_back(i);

@@ -36,11 +36,26 @@ std::vector<int32_t> read_label_file(const std::string& path, size_t expected, c
   return std::vector<int32_t>(raw.begin(), raw.end());
 }
 
+/// The load's warnings and what the output's format leaves out (`lost`, not_written()): the JSON's
+/// "warnings", each a line the CLI prints (without --quiet) as "basin: FILE: warning: ...".
+std::vector<std::string> all_warnings(const LoadedMesh& in, const std::vector<std::string>& lost) {
+  std::vector<std::string> w = in.report.warnings();
+  w.insert(w.end(), lost.begin(), lost.end());
+  return w;
+}
+
+/// Prints what the output's format leaves out (the load's warnings are printed as it reads).
+void warn_not_written(const std::vector<std::string>& lost, const std::string& output) {
+  for (const std::string& w : lost) std::cerr << "basin: " << output << ": warning: " << w << "\n";
+}
+
 std::string report_json(const DecimateReport& r, const DecimateOptions& o, const std::string& input,
-                        double load_s, double segment_s, const CornerAttributes& attributes, size_t wedges_in) {
+                        double load_s, double segment_s, const CornerAttributes& attributes, size_t wedges_in,
+                        const std::vector<std::string>& warnings) {
   using nlohmann::json;
   json j;
   j["input"] = input;
+  j["warnings"] = warnings;
   j["options"] = {{"ratio", o.ratio},
                   {"target_faces", r.target_faces},
                   {"max_error", std::isfinite(o.max_error) ? json(o.max_error) : json(nullptr)},
@@ -122,9 +137,11 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
     write_labels(lod_path(a.write_labels, i), std::vector<int>(l.begin(), l.end()));
   }
   const Lod& deepest = levels.back();
+  const std::vector<std::string> lost = not_written(in, a.output);
   if (!a.json.empty()) {
     nlohmann::json j = nlohmann::json::parse(
-        report_json(deepest.report, o, a.input, load_s, segment_s, deepest.attributes, wedges_in));
+        report_json(deepest.report, o, a.input, load_s, segment_s, deepest.attributes, wedges_in,
+                    all_warnings(in, lost)));
     nlohmann::json list = nlohmann::json::array();
     for (size_t i = 0; i < levels.size(); ++i) {
       const DecimateReport& r = levels[i].report;
@@ -141,6 +158,7 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
     write_file_atomic(a.json, j.dump(2) + "\n");
   }
   if (!a.quiet) {
+    warn_not_written(lost, a.output);
     for (size_t i = 0; i < levels.size(); ++i) {
       warn_short(a.input, levels[i].report, o, "LOD" + std::to_string(i + 1) + " ");
     }
@@ -196,13 +214,16 @@ int run_decimate(const DecimateArgs& a) {
   if (!a.work.lods.empty()) return run_lod_chain(a, in, o, materials, load_s, segment_s, wedges_in);
   const DecimateReport r = decimate_loaded(in, o);
   a.work.save(in.mesh, r, a.output, &materials, &in);
+  const std::vector<std::string> lost = not_written(in, a.output);
   if (!a.write_labels.empty()) {
     write_labels(a.write_labels, std::vector<int>(r.face_labels.begin(), r.face_labels.end()));
   }
   if (!a.json.empty()) {
-    write_file_atomic(a.json, report_json(r, o, a.input, load_s, segment_s, in.attributes, wedges_in));
+    write_file_atomic(a.json,
+                      report_json(r, o, a.input, load_s, segment_s, in.attributes, wedges_in, all_warnings(in, lost)));
   }
   if (!a.quiet) {
+    warn_not_written(lost, a.output);
     warn_short(a.input, r, o, "");
     std::cout << std::fixed << std::setprecision(3) << a.input << ": " << r.faces_before << " -> " << r.faces_after
               << " faces (" << r.vertices_before << " -> " << r.vertices_after << " vertices), boundaries "

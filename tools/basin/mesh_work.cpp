@@ -37,6 +37,7 @@ FileResult SegmentWork::run(const std::string& input, const std::string& output)
   r.faces_in = r.faces_out = in.mesh.n_faces();
   r.regions = s.regions.size();
   r.warnings = in.report.warnings();
+  r.files_read = in.report.files_read;
   return r;
 }
 
@@ -113,17 +114,19 @@ std::string lod_path(const std::string& output, size_t level) {
 std::vector<Lod> DecimateWork::run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
                                         const std::string& output, const MaterialLabels* materials) const {
   const std::vector<double> ratios = lod_ratios();
-  refuse_overwriting_input(input, output);
+  (void)input;
   std::vector<Lod> levels = decimate_lods(in.mesh, in.attributes, o, ratios);
+  const std::vector<EncodedImage> textures = base_color_textures_for(in, output);  // the same for every level
   // The levels are written at once, the deepest on this thread (a level's file is its own).
   std::vector<std::future<void>> saving;
   for (size_t i = 0; i + 1 < levels.size(); ++i) {
     saving.push_back(std::async(std::launch::async, [&, i]() {
-      save(levels[i].mesh, levels[i].report, lod_path(output, i), materials, &in, &levels[i].attributes);
+      save(levels[i].mesh, levels[i].report, lod_path(output, i), materials, &in, &levels[i].attributes, &textures);
     }));
   }
   const size_t last = levels.size() - 1;
-  save(levels[last].mesh, levels[last].report, lod_path(output, last), materials, &in, &levels[last].attributes);
+  save(levels[last].mesh, levels[last].report, lod_path(output, last), materials, &in, &levels[last].attributes,
+       &textures);
   for (std::future<void>& s : saving) s.get();  // rethrows what a save threw
   return levels;
 }
@@ -156,8 +159,21 @@ DecimateOptions DecimateWork::to_options() const {
   return o;
 }
 
+std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const std::string& output) {
+  const std::filesystem::path ext = std::filesystem::path(output).extension();
+  std::string e = ext.string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool to_gltf = e == ".gltf" || e == ".glb";
+  // Only a change between the formats that hold textures needs them: a glTF output writes a glTF input's
+  // assets unchanged, an OBJ output an OBJ input's libraries, and PLY, OFF and STL hold none.
+  const bool needed = (in.gltf_assets && e == ".obj") || (!in.material_libraries.empty() && to_gltf);
+  if (in.materials.empty() || !needed) return {};
+  return base_color_textures(in);
+}
+
 void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-                        const MaterialLabels* materials, const LoadedMesh* in, const CornerAttributes* attributes) const {
+                        const MaterialLabels* materials, const LoadedMesh* in, const CornerAttributes* attributes,
+                        const std::vector<EncodedImage>* textures) const {
   SaveOptions so;
   so.binary = binary;
   std::vector<Rgb> colours;
@@ -185,10 +201,13 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
     }
   }
   // Base colour textures go to an output whose format holds them otherwise (OBJ to glTF, glTF to OBJ).
-  std::vector<EncodedImage> textures;
+  std::vector<EncodedImage> own;
   if (in && so.face_labels && !in->materials.empty()) {
-    textures = base_color_textures(*in);
-    so.base_color_textures = &textures;
+    if (!textures) {
+      own = base_color_textures_for(*in, output);
+      textures = &own;
+    }
+    if (!textures->empty()) so.base_color_textures = textures;
   }
   save_mesh(mesh, output, so);
 }
@@ -238,6 +257,8 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
   r.parts_removed = d.parts_removed;
   r.part_faces_removed = d.part_faces_removed;
   r.warnings = in.report.warnings();
+  for (const std::string& w : not_written(in, output)) r.warnings.push_back(w);
+  r.files_read = in.report.files_read;
   return r;
 }
 

@@ -27,6 +27,7 @@ struct FileResult {
   size_t target = 0;                  ///< decimate: the face target (the deepest level's with LODs)
   size_t parts_removed = 0, part_faces_removed = 0;  ///< decimate: separate parts removed to reach it
   std::vector<std::string> warnings;  ///< load warnings
+  std::vector<std::string> files_read;  ///< the input's side files (LoadReport::files_read)
 };
 
 /// The flags of `basin segment` that shape its output (not the paths of side outputs).
@@ -71,11 +72,14 @@ struct DecimateWork {
   /// material when `materials` is active. With `in` (the loaded input, its attributes now the output's):
   /// the attributes, and for glTF the input's materials, textures and images, each face with the material
   /// of the input face it was.
+  /// `textures`: base_color_textures_for(*in, output), for a run that saves several outputs (LOD levels)
+  /// from one input; null: worked out here.
   void save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
             const MaterialLabels* materials = nullptr, const LoadedMesh* in = nullptr,
-            const CornerAttributes* attributes = nullptr) const;
+            const CornerAttributes* attributes = nullptr,
+            const std::vector<EncodedImage>* textures = nullptr) const;
   /// With --lods: decimates `in` to every level in one run and writes each to lod_path(output, i). Returns
-  /// the levels (the last is the deepest).
+  /// the levels (the last is the deepest). The caller has called refuse_overwriting_input.
   std::vector<Lod> run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
                             const std::string& output, const MaterialLabels* materials) const;
   /// Loads `input`, segments it when segments(), decimates and writes `output`. Throws like the command.
@@ -100,6 +104,10 @@ struct DecimateWork {
 /// decimate() on a loaded mesh: with its attributes when it has them (seams kept, attributes carried into
 /// in.attributes), else positions only.
 DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options);
+
+/// The base colour textures (base_color_textures) an output at `output` needs from `in`: where its format
+/// holds them otherwise than the input's (glTF to OBJ, OBJ to glTF); empty otherwise.
+std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const std::string& output);
 
 /// Where LOD `level` (0 for the first) of a chain written as `output` goes: <stem>_LOD<level + 1>.<ext> beside
 /// it, the naming Unity and Unreal import as LOD groups.

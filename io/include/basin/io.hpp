@@ -68,9 +68,12 @@ struct LoadReport {
   /// what an output does.
   std::map<std::string, size_t> defaults_given;
   /// Files that the mesh file names and that were not found or could not be read (glTF image files, OBJ
-  /// material libraries and the textures they name), one line each naming the file and what follows without
-  /// it. The mesh loads all the same.
+  /// material libraries and the textures they name, and an OBJ's usemtl materials that no library defines),
+  /// one line each naming the file and what follows without it. The mesh loads all the same.
   std::vector<std::string> missing_files;
+  /// The other files the load read (OBJ material libraries and the textures they name, glTF buffers and
+  /// images), as paths from the working directory: what an output made from the file is made from too.
+  std::vector<std::string> files_read;
   /// Human-readable notes, one per kind of problem found and one per missing file (empty for a clean file).
   std::vector<std::string> warnings() const;
 };
@@ -109,6 +112,13 @@ struct EncodedImage {
 /// baseColorTexture or an OBJ library's map_Kd names (the file read beside the library). Materials without
 /// one, and textures whose file is missing, get empty bytes.
 std::vector<EncodedImage> base_color_textures(const LoadedMesh& in);
+
+/// What an output at `path` (its format, by the extension) would not hold of what `in` carries: one line per
+/// kind, for a warning. OBJ writes texture coordinates (TEXCOORD_0), normals and, in its material library,
+/// each material's colour, opacity and base colour texture; glTF embeds PNG and JPEG images; PLY writes normals,
+/// texture coordinates and colours per vertex and no materials; OFF and STL positions alone. Empty where the
+/// output holds everything (the input's own format holds what it gave).
+std::vector<std::string> not_written(const LoadedMesh& in, const std::string& path);
 
 /// Extensions load_mesh accepts (lower case, without dot).
 std::vector<std::string> readable_formats();
