@@ -34,6 +34,7 @@
 #include "basin/compare.hpp"
 #include "basin/crease_merge.hpp"
 #include "basin/decimate.hpp"
+#include "basin/decimate_options.hpp"
 #include "basin/io.hpp"
 #include "basin/metrics.hpp"
 #include "basin/parts.hpp"
@@ -86,13 +87,18 @@ struct Args {
   size_t samples = basin::SampleOptions{}.samples;
   int threads = 0;
   size_t max_faces = 0;  ///< 0: no limit
+  /// --set NAME=VALUE: decimate options of basin's methods other than their defaults (a default measured
+  /// on the corpus before it is changed)
+  std::vector<std::pair<const basin::OptionField<basin::DecimateOptions>*, double>> sets;
 };
 
 const char* const kUsage =
     "usage: quality --manifest FILE [--shared DIR] [--out DIR] [--ratios 0.1,0.02,0.01] [--only REGEX]\n"
     "               [--methods plain,lock,preserve,meshopt,meshopt-regions,openmesh,textured,meshopt-uv]\n"
     "               [--samples N]\n"
-    "               [--threads N] [--max-faces N]\n";
+    "               [--threads N] [--max-faces N] [--set NAME=VALUE ...]\n"
+    "  --set: a basin decimate option by its batch/C API name (seam_weight=0.3, placement=endpoint), for\n"
+    "         plain, lock, preserve and textured\n";
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -106,6 +112,40 @@ std::vector<std::string> split(const std::string& s, char sep) {
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "quality: " << what << "\n" << kUsage;
   std::exit(2);
+}
+
+/// NAME=VALUE of --set: a row of decimate_option_table() and its value (a choice by its name).
+std::pair<const basin::OptionField<basin::DecimateOptions>*, double> parse_set(const std::string& arg) {
+  const size_t eq = arg.find('=');
+  if (eq == std::string::npos) usage_error("--set takes NAME=VALUE, not '" + arg + "'");
+  const std::string name = arg.substr(0, eq), value = arg.substr(eq + 1);
+  for (const auto& row : basin::decimate_option_table()) {
+    if (name != row.name) continue;
+    if (name == "ratio" || name == "target_faces") usage_error("--set " + name + ": use --ratios");
+    if (row.type == basin::OptionType::kChoice) {
+      for (size_t k = 0; k < row.choices.size(); ++k) {
+        if (value == row.choices[k]) return {&row, static_cast<double>(k)};
+      }
+      usage_error("--set " + name + ": unknown choice '" + value + "'");
+    }
+    if (row.type == basin::OptionType::kBool) {
+      if (value == "true" || value == "1") return {&row, 1.0};
+      if (value == "false" || value == "0") return {&row, 0.0};
+      usage_error("--set " + name + ": true or false, not '" + value + "'");
+    }
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::logic_error&) {
+      used = 0;
+    }
+    if (used == 0 || used != value.size() || !basin::option_admits(row, v)) {
+      usage_error("--set " + name + ": bad value '" + value + "'");
+    }
+    return {&row, v};
+  }
+  usage_error("--set: no decimate option named '" + name + "'");
 }
 
 Args parse_args(int argc, char** argv) {
@@ -147,6 +187,8 @@ Args parse_args(int argc, char** argv) {
         a.threads = std::stoi(value);
       } else if (flag == "--max-faces") {
         a.max_faces = std::stoul(value);
+      } else if (flag == "--set") {
+        a.sets.push_back(parse_set(value));
       } else {
         usage_error("unknown option " + flag);
       }
@@ -348,8 +390,9 @@ void note_left_out(const basin::BuildReport& built, Row& row) {
 
 /// Runs `method` to `target` faces; fills faces, stop, seconds and note, and returns the output to measure
 /// (with its attributes in `attributes`, for the methods with_attributes()).
-Mesh run_method(const Reference& ref, Method method, size_t target, double ratio, int threads, Row& row,
+Mesh run_method(const Reference& ref, Method method, size_t target, double ratio, const Args& args, Row& row,
                 basin::CornerAttributes& attributes) {
+  const int threads = args.threads;
   const Mesh& in = *ref.mesh;
   Mesh out;
   switch (method) {
@@ -360,6 +403,7 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       o.ratio = ratio;
       o.target_faces = target;
       o.threads = threads;
+      for (const auto& [row_of, v] : args.sets) row_of->set(o, v);
       if (method != Method::kPlain) {
         o.policy = method == Method::kLock ? basin::BoundaryPolicy::kLock : basin::BoundaryPolicy::kPreserve;
         o.face_labels = ref.labels;
@@ -400,6 +444,7 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       o.target_faces = target;
       o.threads = threads;
       o.keep_borders = false;
+      for (const auto& [row_of, v] : args.sets) row_of->set(o, v);
       out = ref.textured->mesh;
       attributes = ref.textured->attributes;
       const auto t0 = std::chrono::steady_clock::now();
@@ -911,7 +956,7 @@ int main(int argc, char** argv) {
           Mesh out;
           basin::CornerAttributes attributes;
           try {
-            out = run_method(ref, m, target, ratio, a.threads, row, attributes);
+            out = run_method(ref, m, target, ratio, a, row, attributes);
           } catch (const std::exception& ex) {
             row.stop = std::string("failed: ") + ex.what();
           }
