@@ -99,6 +99,18 @@ std::string batch(const Inputs& in, const std::string& out_dir, const std::strin
   return "batch " + in.manifest + " --out-dir " + in.dir.file(out_dir) + " " + flags;
 }
 
+// A manifest a Windows editor saved starts with a UTF-8 byte-order mark: its first entry is the file named,
+// not one whose name begins with three invisible bytes ("no such file").
+TEST(Batch, AManifestsByteOrderMarkIsNoPartOfTheFirstName) {
+  Inputs in;
+  test::write_text(in.manifest, "\xEF\xBB\xBFin/" + in.names[0] + "\nin/" + in.names[1] + "\n");
+  EXPECT_EQ(run_cli(batch(in, "out", "--ratio 0.5 -q")), 0);
+  const std::vector<Row> rows = read_csv(in.out("out", "batch.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("status"), "ok") << rows[0].at("message");
+  EXPECT_EQ(rows[0].at("input"), in.dir.file("in/" + in.names[0]));
+}
+
 TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
   Inputs in;
   // A truncated binary PLY (half its bytes) and a file that does not exist, in the middle of the list.

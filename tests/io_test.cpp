@@ -129,6 +129,33 @@ TEST(Io, PolygonsAreTriangulatedAndCounted) {
   EXPECT_EQ(m.report.polygons_triangulated, 1u);
 }
 
+// A Windows editor writes a UTF-8 byte-order mark at the start of a text file. Glued to the first keyword it
+// made the OBJ reader drop that line (`v 9 9 9` gone: every face then joined the wrong vertices, with no error),
+// a material library lose its first material, and the OFF and PLY headers, label files and batch manifests
+// fail: each reads as if the mark were not there.
+TEST(Io, AUtf8ByteOrderMarkIsNoPartOfTheFirstLine) {
+  test::TempDir d;
+  const std::string bom = "\xEF\xBB\xBF";
+  test::write_text(d.file("m.obj"), bom + "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 2 4 3\nf 2 3 5\nf 2 5 4\nf 3 4 5\n"
+                                   "mtllib m.mtl\nusemtl red\n");
+  test::write_text(d.file("m.mtl"), bom + "newmtl red\nKd 1 0 0\n");
+  const LoadedMesh obj = load_mesh(d.file("m.obj"));
+  EXPECT_EQ(obj.mesh.n_vertices(), 5u);
+  EXPECT_EQ(obj.mesh.point(Mesh::VertexHandle(0)), Vec3(9, 9, 9));
+  EXPECT_EQ(obj.report.isolated_vertices, 1u);
+  ASSERT_EQ(obj.materials.size(), 1u);
+  EXPECT_EQ(obj.materials[0].base_color[1], 0.0) << "the library's first material, red, was read";
+  EXPECT_TRUE(obj.report.missing_files.empty());
+  test::write_text(d.file("m.off"), bom + "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  EXPECT_EQ(load_mesh(d.file("m.off")).mesh.n_faces(), 4u);
+  test::write_text(d.file("m.ply"), bom + "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+                                   "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  EXPECT_EQ(load_mesh(d.file("m.ply")).mesh.n_faces(), 4u);
+  test::write_text(d.file("labels.txt"), bom + "3\n1\n");
+  EXPECT_EQ(read_labels(d.file("labels.txt")), (std::vector<int>{3, 1}));
+}
+
 TEST(Io, RoundTripEveryFormat) {
   test::TempDir d;
   ShapeOptions o;

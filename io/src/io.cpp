@@ -189,7 +189,7 @@ DeclaredCounts scan_obj(const std::string& path) {
   std::string line;
   int64_t line_no = 0;
   while (std::getline(in, line)) {
-    ++line_no;
+    if (++line_no == 1) detail::drop_utf8_bom(line);
     size_t i = line.find_first_not_of(" \t");
     if (i == std::string::npos || i + 1 >= line.size()) continue;
     const char c0 = line[i], c1 = line[i + 1];
@@ -504,7 +504,8 @@ std::vector<std::string> read_library_colours(const std::vector<std::string>& li
     any_read = any_read || static_cast<bool>(in);
     std::string line;
     MaterialInfo* current = nullptr;
-    while (std::getline(in, line)) {
+    for (bool first = true; std::getline(in, line); first = false) {
+      if (first) detail::drop_utf8_bom(line);
       while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
       std::istringstream words(line);
       std::string key;
@@ -1018,7 +1019,7 @@ std::vector<int> read_labels(const std::string& path) {
   std::string line;
   size_t line_no = 0;
   while (std::getline(in, line)) {
-    ++line_no;
+    if (++line_no == 1) detail::drop_utf8_bom(line);
     size_t a = line.find_first_not_of(" \t\r");
     if (a == std::string::npos || line[a] == '#') continue;
     size_t b = line.find_last_not_of(" \t\r");

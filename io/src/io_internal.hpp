@@ -23,6 +23,12 @@ std::vector<std::string> gltf_material_losses_in_obj(const GltfAssets& assets);
 
 namespace basin::detail {
 
+/// Drops a UTF-8 byte-order mark from the start of `line` (the first line of a text file: Windows editors
+/// write one, and it would glue itself to the first keyword, `\xEF\xBB\xBFv`, and lose that line).
+inline void drop_utf8_bom(std::string& line) {
+  if (line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+}
+
 /// A file name as an asset writes it, with each backslash made a '/': Windows exporters separate folders
 /// with '\' (`.\wood.jpg`, `textures\a.png`), which is no separator elsewhere.
 inline std::string forward_slashes(std::string name) {

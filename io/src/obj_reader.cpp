@@ -40,6 +40,8 @@ class ObjParser {
     out_.polygon_start.push_back(0);
     const char* p = file.data();
     const char* const end = p + file.size();
+    // A UTF-8 byte-order mark (a Windows editor's) is no part of the first line.
+    if (end - p >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
     std::string joined;
     auto line_end = [end](const char* from) {
       const char* eol = static_cast<const char*>(std::memchr(from, '\n', static_cast<size_t>(end - from)));

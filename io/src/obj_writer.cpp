@@ -142,7 +142,8 @@ std::vector<MtlTexture> material_library_textures(const std::string& library) {
   const fs::path lib(library);
   std::ifstream in(lib);
   std::string line, material;
-  while (std::getline(in, line)) {
+  for (bool first = true; std::getline(in, line); first = false) {
+    if (first) drop_utf8_bom(line);
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
     std::istringstream words(line);
     std::string key;

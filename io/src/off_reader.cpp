@@ -39,6 +39,8 @@ class OffParser {
   RawPolygons run() {
     p_ = file_.data();
     end_ = p_ + file_.size();
+    // A UTF-8 byte-order mark (a Windows editor's) is no part of the OFF keyword.
+    if (end_ - p_ >= 3 && std::memcmp(p_, "\xEF\xBB\xBF", 3) == 0) p_ += 3;
     out_.polygon_start.push_back(0);
     if (!next_line()) fail(Kind::kParse, "no OFF header (the file holds only blanks and comments)");
     parse_header();

@@ -127,6 +127,8 @@ class PlyParser {
     const char* const data = file_.data();
     const size_t size = file_.size();
     bool have_format = false;
+    // A UTF-8 byte-order mark (a Windows editor's) is no part of the 'ply' line.
+    if (pos_ == 0 && size >= 3 && std::memcmp(data, "\xEF\xBB\xBF", 3) == 0) pos_ = 3;
     while (true) {
       if (pos_ >= size) fail(Kind::kParse, "PLY header has no end_header line");
       const char* eol = static_cast<const char*>(std::memchr(data + pos_, '\n', size - pos_));

@@ -108,6 +108,8 @@ std::vector<std::pair<int, std::string>> read_manifest(const std::string& manife
   std::vector<std::pair<int, std::string>> entries;
   std::string line;
   for (int n = 1; std::getline(*in, line); ++n) {
+    // A UTF-8 byte-order mark (a Windows editor's) is no part of the first name.
+    if (n == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     const std::string t = trim(line);
     if (!t.empty() && t[0] != '#') entries.emplace_back(n, t);
   }
