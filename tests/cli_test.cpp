@@ -105,6 +105,29 @@ TEST(Cli, NeverOverwritesTheInput) {
   }
 }
 
+// A side output named as the mesh output, or as another side output, would replace it: `--write-labels
+// o.off` beside OUT o.off left a label file where the mesh was, with exit 0. Refused before any work.
+TEST(Cli, NoOutputReplacesAnother) {
+  test::TempDir d;
+  const std::string in = make_input(d);
+  const std::string o = d.file("o.off");
+  for (const std::string& args : std::initializer_list<std::string>{
+           "decimate " + in + " " + o + " --write-labels " + o, "decimate " + in + " " + o + " --json " + o,
+           "decimate " + in + " " + o + " --lods 0.5,0.2 --write-labels " + o,
+           "decimate " + in + " " + o + " --write-labels " + d.file("l.txt") + " --json " + d.file("l.txt"),
+           "segment " + in + " " + o + " --face-labels " + d.file("f.txt") + " --vertex-labels " + d.file("f.txt"),
+           "segment " + in + " " + o + " --json " + o}) {
+    const CliRun r = basin_cli(args, d);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find("named as both"), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(o)) << args;
+    EXPECT_FALSE(std::filesystem::exists(d.file("o_LOD1.off"))) << args;
+  }
+  EXPECT_EQ(basin_cli("decimate " + in + " " + o + " --write-labels " + d.file("l.txt") + " --json " +
+                          d.file("j.json") + " -q", d).code, 0);
+}
+
 TEST(Cli, SegmentWritesEverythingAsked) {
   test::TempDir d;
   const std::string in = make_input(d);

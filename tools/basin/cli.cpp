@@ -43,6 +43,23 @@ void refuse_output(const std::string& input, const std::string& output) {
   }
 }
 
+void refuse_same_outputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  std::vector<std::pair<std::string, std::string>> seen;  // (canonical path, what)
+  for (const auto& [what, path] : outputs) {
+    if (path.empty()) continue;
+    std::error_code ec;
+    const std::string canonical = fs::weakly_canonical(path, ec).string();
+    const std::string key = ec ? path : canonical;
+    for (const auto& [other, other_what] : seen) {
+      if (other == key) {
+        throw UsageError(path + ": named as both " + other_what + " and " + what +
+                         " (one would replace the other); give each its own file");
+      }
+    }
+    seen.emplace_back(key, what);
+  }
+}
+
 void ensure_dir(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))

@@ -28,6 +28,10 @@ void refuse_overwrite(const std::string& input, const std::string& output);
 /// refuse_overwrite for an output file, which also must not be a folder and must be in one that exists: said
 /// before the work, not after it.
 void refuse_output(const std::string& input, const std::string& output);
+/// Refuses (UsageError) two outputs of one run that are the same file: a side output (--json, a label file)
+/// named as the mesh output or as another side output would replace it. `outputs`: (what it is, as the
+/// message names it, path); empty paths are skipped.
+void refuse_same_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 /// Throws UsageError when `dir` exists and is not a directory; creates it otherwise.
 void ensure_dir(const std::string& dir);
 

@@ -180,6 +180,20 @@ int run_decimate(const DecimateArgs& a) {
   for (const std::string* p : {&a.write_labels, &a.json}) {
     if (!p->empty()) refuse_output(a.input, *p);
   }
+  {
+    // Each file the run writes (with --lods, every level's mesh and labels) is its own.
+    std::vector<std::pair<std::string, std::string>> outputs;
+    const size_t levels = a.work.lod_ratios().size();
+    for (size_t i = 0; i < std::max<size_t>(levels, 1); ++i) {
+      const std::string level = levels ? " (LOD" + std::to_string(i + 1) + ")" : "";
+      outputs.emplace_back("OUT" + level, levels ? lod_path(a.output, i) : a.output);
+      if (!a.write_labels.empty()) {
+        outputs.emplace_back("--write-labels" + level, levels ? lod_path(a.write_labels, i) : a.write_labels);
+      }
+    }
+    outputs.emplace_back("--json", a.json);
+    refuse_same_outputs(outputs);
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> volume_height;

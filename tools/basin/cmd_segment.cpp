@@ -26,6 +26,10 @@ int run_segment(const SegmentArgs& a) {
   for (const std::string* p : {&a.face_labels, &a.vertex_labels, &a.json}) {
     if (!p->empty()) refuse_output(a.input, *p);
   }
+  refuse_same_outputs({{"OUT", a.output},
+                       {"--face-labels", a.face_labels},
+                       {"--vertex-labels", a.vertex_labels},
+                       {"--json", a.json}});
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<double> volume_height;
   LoadedMesh in = load_mesh_or_volume(a.input, a.work.load, a.volume, a.quiet, volume_height);
