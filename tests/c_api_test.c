@@ -729,6 +729,35 @@ static void test_textured(void) {
     basin_textured_result_free(&lods[0]);
     basin_textured_result_free(&lods[1]);
   }
+  /* An allocator that fails part way through the levels: out of memory, nothing leaks, and no level points at
+     a buffer (each was freed; freeing the results again was a double free). */
+  {
+    counting_allocator counter;
+    basin_allocator allocator;
+    size_t k;
+    allocator.alloc = counting_alloc;
+    allocator.free = counting_free;
+    allocator.user_data = &counter;
+    for (k = 1; k <= 12; ++k) {
+      memset(&counter, 0, sizeof counter);
+      counter.fail_from = k;
+      st = basin_decimate_lods(&m, &uv, 1, NULL, &o, ratios, 2, &allocator, lods);
+      if (st == BASIN_OK) {
+        basin_textured_result_free(&lods[0]);
+        basin_textured_result_free(&lods[1]);
+        break;
+      }
+      CHECK(st == BASIN_ERROR_OUT_OF_MEMORY, "status %d at %zu", (int)st, k);
+      CHECK(lods[0].mesh.positions == NULL && lods[0].attributes == NULL && lods[1].mesh.positions == NULL &&
+                lods[1].mesh.source_vertex == NULL,
+            "a level holds a freed buffer (allocation %zu failed)", k);
+      CHECK(counter.live_bytes == 0, "%zu bytes leaked (allocation %zu failed)", counter.live_bytes, k);
+      basin_textured_result_free(&lods[0]);
+      basin_textured_result_free(&lods[1]);
+    }
+    CHECK(k > 6, "the levels took %zu allocations", k);
+  }
+
   /* Bad attributes fail with a message, and the result holds nothing. */
   uv.width = 3;
   st = basin_decimate_textured(&m, &uv, 1, NULL, &o, NULL, &r);

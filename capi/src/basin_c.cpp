@@ -687,19 +687,24 @@ void decimate_textured(const basin_mesh* mesh, const basin_attribute* attributes
   }
   Buffers buffers(alloc);
   const size_t skipped = in.build.skipped_faces.size();
+  // Filled aside and handed over only once every buffer is made: an allocation that fails part way frees
+  // what was made (~Buffers), and the caller's results must not point at it (freed again, they were a
+  // double free).
+  const size_t n = ratios.empty() ? 1 : ratios.size();
+  std::vector<basin_textured_result> filled(n, basin_textured_result{});
   if (ratios.empty()) {
     const basin::DecimateReport r = basin::decimate(in.mesh, in.attributes, d);
     fill_textured(in.mesh, in.attributes, r, in.first_split_vertex, mesh->position_type, skipped, buffers, alloc,
-                  results[0]);
+                  filled[0]);
   } else {
     const std::vector<basin::Lod> lods = basin::decimate_lods(in.mesh, in.attributes, d, ratios);
     for (size_t i = 0; i < lods.size(); ++i) {
       fill_textured(lods[i].mesh, lods[i].attributes, lods[i].report, in.first_split_vertex, mesh->position_type,
-                    skipped, buffers, alloc, results[i]);
+                    skipped, buffers, alloc, filled[i]);
     }
   }
   buffers.release();
-  const size_t n = ratios.empty() ? 1 : ratios.size();
+  std::copy(filled.begin(), filled.end(), results);
   for (size_t i = 0; i < n; ++i) results[i].mesh.report.seconds = seconds_since(t0);
 }
 
