@@ -204,11 +204,15 @@ std::set<std::string> apply_keywords(const char* function,
       x = py::cast<bool>(value) ? 1 : 0;
     } else {
       const bool integer = row->type == basin::OptionType::kInteger;
-      if (py::isinstance<py::bool_>(value) || (integer && !py::isinstance<py::int_>(value)) ||
-          (!integer && !py::isinstance<py::int_>(value) && !py::isinstance<py::float_>(value))) {
+      // numpy's integer scalars (np.int64(100), what len() of an array slice or arr.sum() gives) are ints too:
+      // they have __index__. Booleans are not numbers here, numpy's neither.
+      const std::string type_name = py::str(py::type::of(value).attr("__name__"));
+      const bool is_bool = py::isinstance<py::bool_>(value) || type_name.rfind("bool", 0) == 0;
+      const bool is_int = !is_bool && (py::isinstance<py::int_>(value) || PyIndex_Check(value.ptr()));
+      if (is_bool || (integer && !is_int) || (!integer && !is_int && !py::isinstance<py::float_>(value))) {
         throw py::type_error(key + (integer ? " must be an int" : " must be a number"));
       }
-      x = py::cast<double>(value);
+      x = is_int ? py::cast<double>(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()))) : py::cast<double>(value);
     }
     if (!basin::option_admits(accepted, x)) {
       throw basin::OptionError(key + " must be " + basin::describe_range(accepted) + " (got " +
@@ -436,7 +440,21 @@ basin::SplitMesh read_textured(const py::handle& v, const py::handle& f, const p
     if (!arr || arr.ndim() != 2 || static_cast<size_t>(arr.shape(0)) != nv || arr.shape(1) < 1 || arr.shape(1) > 4) {
       throw basin::OptionError("attribute '" + name + "' must be an (n, 1..4) array, one row per vertex of V");
     }
-    a.add_channel(name, kind_of(name), static_cast<int>(arr.shape(1)));
+    // The widths the C API takes for each kind: a normal of 1 value would be renormalised into (1, 0, 0)s.
+    const basin::AttributeKind kind = kind_of(name);
+    const long width = static_cast<long>(arr.shape(1));
+    const bool fits = kind == basin::AttributeKind::kNormal     ? width == 3
+                      : kind == basin::AttributeKind::kTexcoord ? width == 2
+                      : kind == basin::AttributeKind::kTangent  ? width == 4
+                                                                : true;
+    if (!fits) {
+      const char* want = kind == basin::AttributeKind::kNormal     ? "3 columns (a normal)"
+                         : kind == basin::AttributeKind::kTexcoord ? "2 columns (u, v)"
+                                                                   : "4 columns (xyz and the handedness)";
+      throw basin::OptionError("attribute '" + name + "' has " + std::to_string(width) + " columns; its name says " +
+                               want);
+    }
+    a.add_channel(name, kind, static_cast<int>(width));
     arrays.push_back(std::move(arr));
   }
   std::vector<float> values(nv * static_cast<size_t>(a.stride));
@@ -491,6 +509,9 @@ py::tuple textured_out(const basin::Mesh& mesh, const basin::CornerAttributes& a
     source[i] = in.first_split_vertex.empty() ? w : in.first_split_vertex[static_cast<size_t>(w)];
   }
   py::dict report = report_dict(r, in.build.skipped_faces.size());
+  // The vertices as the buffers count them, split at the seams (the report's are the joined mesh's).
+  report["vertices_before"] = in.split_vertex_count;
+  report["vertices_after"] = nv;
   report["seam_edges"] = basin::seam_edge_count(r.seam_edges);
   report["hard_edges_given_up"] = r.hard_edges_given_up;
   report["source_vertex"] = labels_out(std::move(source));
@@ -665,8 +686,8 @@ Options, as `basin decimate`'s flags (keyword=default (range): doc; None: the de
   m.def("decimate_textured", &decimate_textured, "V"_a, "F"_a, "attributes"_a, "labels"_a = py::none(),
         R"(Decimates a mesh whose vertices carry attributes, as GPU buffers hold them (a seam's vertices twice).
 
-attributes: {name: (n, w) float array}, one row per vertex of V; the name tells the kind: "normal", "uv*" or
-"texcoord*", "color*", "tangent*", else interpolated as it is. Vertices at identical positions are joined, the
+attributes: {name: (n, w) float array}, one row per vertex of V; the name tells the kind: "normal" (3 columns),
+"uv*" or "texcoord*" (2), "color*", "tangent*" (4), else interpolated as it is. Vertices at identical positions are joined, the
 seams (where corners' attributes part) kept as curves, and the output split again where its attributes part.
 Returns (V2, F2, attributes2, labels2, report); labels per face (None without). report: faces_before,
 faces_after, target_faces, max_error, max_error_relative, stop, refused, parts_removed, part_faces_removed,

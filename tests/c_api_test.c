@@ -715,6 +715,10 @@ static void test_textured(void) {
     CHECK(r.mesh.report.stop == BASIN_STOP_TARGET_REACHED, "stop %d", (int)r.mesh.report.stop);
     CHECK(r.mesh.face_count <= (s.face_count + 9) / 10, "%zu faces", r.mesh.face_count);
     CHECK(r.attribute_width == 2, "%zu", r.attribute_width);
+    /* The report counts the vertices as the buffers do, split at the seams. */
+    CHECK(r.mesh.report.vertices_after == r.mesh.vertex_count && r.mesh.report.vertices_before == s.vertex_count,
+          "report %zu -> %zu vertices, buffers %zu -> %zu", r.mesh.report.vertices_before,
+          r.mesh.report.vertices_after, s.vertex_count, r.mesh.vertex_count);
     CHECK(r.seam_edges >= 1, "%zu seam edges", r.seam_edges);
     CHECK(torn(&r) == 0, "%zu torn corners", torn(&r));
     basin_textured_result_free(&r);

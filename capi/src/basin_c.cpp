@@ -626,8 +626,9 @@ basin::CornerAttributes read_attributes(const basin_mesh* mesh, const basin_attr
 
 /// One level's buffers, split at its seams, into `result` (owned by `buffers` until released).
 void fill_textured(const basin::Mesh& m, const basin::CornerAttributes& attributes, const basin::DecimateReport& r,
-                   const std::vector<int32_t>& split_of_welded, basin_scalar type, size_t skipped, Buffers& buffers,
+                   const basin::SplitMesh& in, basin_scalar type, size_t skipped, Buffers& buffers,
                    const basin_allocator& alloc, basin_textured_result& result) {
+  const std::vector<int32_t>& split_of_welded = in.first_split_vertex;
   std::vector<float> values;
   std::vector<int32_t> vertex_of;
   const basin::MeshArrays out = basin::split_vertices(m, attributes, values, &vertex_of);
@@ -655,6 +656,9 @@ void fill_textured(const basin::Mesh& m, const basin::CornerAttributes& attribut
   result.mesh.source_vertex = source;
   result.mesh.allocator = alloc;
   result.mesh.report = c_report(r, skipped);
+  // The vertices as the buffers count them, split at the seams (the report's are the joined mesh's).
+  result.mesh.report.vertices_before = in.split_vertex_count;
+  result.mesh.report.vertices_after = nv;
   result.mesh.regions_beyond_tolerance = regions_buffer(r, buffers);
   result.attributes = attr;
   result.attribute_width = static_cast<size_t>(attributes.stride);
@@ -694,12 +698,12 @@ void decimate_textured(const basin_mesh* mesh, const basin_attribute* attributes
   std::vector<basin_textured_result> filled(n, basin_textured_result{});
   if (ratios.empty()) {
     const basin::DecimateReport r = basin::decimate(in.mesh, in.attributes, d);
-    fill_textured(in.mesh, in.attributes, r, in.first_split_vertex, mesh->position_type, skipped, buffers, alloc,
+    fill_textured(in.mesh, in.attributes, r, in, mesh->position_type, skipped, buffers, alloc,
                   filled[0]);
   } else {
     const std::vector<basin::Lod> lods = basin::decimate_lods(in.mesh, in.attributes, d, ratios);
     for (size_t i = 0; i < lods.size(); ++i) {
-      fill_textured(lods[i].mesh, lods[i].attributes, lods[i].report, in.first_split_vertex, mesh->position_type,
+      fill_textured(lods[i].mesh, lods[i].attributes, lods[i].report, in, mesh->position_type,
                     skipped, buffers, alloc, filled[i]);
     }
   }

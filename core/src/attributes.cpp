@@ -49,6 +49,7 @@ struct PositionHash {
 SplitMesh from_split_arrays(const MeshArrays& split, const std::vector<float>& vertex_values,
                             const CornerAttributes& channels) {
   SplitMesh out;
+  out.split_vertex_count = split.vertex_count();
   if (channels.stride <= 0) {
     out.mesh = from_arrays_with_faces(split, out.build);
     return out;

@@ -325,6 +325,11 @@ class OptionTable(unittest.TestCase):
             basin.segment(V, F, smooth=2.5)
         with self.assertRaisesRegex(basin.OptionError, r"target_faces must be in 1\.\.2147483647"):
             basin.decimate(V, F, target_faces=0)
+        # numpy's integer scalars are ints (what len() arithmetic on arrays and arr.sum() give); its bools are not.
+        self.assertEqual(basin.decimate(V, F, faces=np.int64(50))[3]["target_faces"], 50)
+        self.assertEqual(len(np.unique(basin.segment(V, F, regions=np.int32(3)))), 3)
+        with self.assertRaisesRegex(TypeError, "smooth must be an int"):
+            basin.segment(V, F, smooth=np.True_)
         # The keywords before the table still name their rows.
         self.assertEqual(basin.decimate(V, F, faces=50)[3]["target_faces"], 50)
         self.assertEqual(basin.decimate(V, F, target_faces=50)[3]["target_faces"], 50)
@@ -376,8 +381,16 @@ class Textured(unittest.TestCase):
         self.assertGreater(report["seam_edges"], 0)
         self.check_islands(V2, F2, attrs["uv"])
         self.assertEqual(report["source_vertex"].shape, (len(V2),))
+        # The report counts the vertices as the buffers do, split at the seams.
+        self.assertEqual(report["vertices_after"], len(V2))
+        self.assertEqual(report["vertices_before"], len(V))
         with self.assertRaisesRegex(basin.OptionError, "uv"):
             basin.decimate_textured(V, F, {"uv": UV[:-1]})
+        # A width its name's kind does not have (the C API refuses it too): a 1-column normal was made (1, 0, 0).
+        with self.assertRaisesRegex(basin.OptionError, "'normal' has 1 columns; its name says 3"):
+            basin.decimate_textured(V, F, {"normal": UV[:, :1]})
+        with self.assertRaisesRegex(basin.OptionError, "'uv' has 3 columns"):
+            basin.decimate_textured(V, F, {"uv": np.hstack([UV, UV[:, :1]])})
         bad = UV.copy()
         bad[3, 0] = np.nan
         with self.assertRaises(basin.MeshError):

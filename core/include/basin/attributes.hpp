@@ -66,6 +66,7 @@ struct SplitMesh {
   BuildReport build;  ///< from_arrays_with_faces's, over the input's faces in their order
   /// Per mesh vertex, the first input vertex at its position (empty without channels: the same vertices).
   std::vector<int32_t> first_split_vertex;
+  size_t split_vertex_count = 0;  ///< the input's vertices, as given (before they were joined)
 };
 
 /// Builds the mesh of `split`, whose vertices come once per position and attribute row (a seam's twice), with
