@@ -1,5 +1,6 @@
 // Per-corner attributes through decimation: seams found where corners differ, kept as curves under every
 // policy, and the output's attributes taken from the input surface on each corner's own side of every seam.
+#include <array>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -435,6 +436,59 @@ TEST(Attributes, AttributeErrorAtASeamIsToTheNearerSide) {
   const AttributeError e = attribute_error(input.mesh, input.attributes, torn.mesh, torn.attributes, "TEXCOORD_0", so);
   EXPECT_GT(e.max, 2.0);
   EXPECT_GT(e.mean, 0.1);
+}
+
+// The closest point of the input is not always on the surface a sample came from: an output moved off its
+// input by its error can be nearer another part (a button beside the casing, a wall standing on a plate).
+// A plate (u = x / 2) with a separate wall standing on it at x = 1/2 (u = 1/2 + z), the plate lifted by 0.06
+// and nothing else changed: its samples within 0.06 of the wall are nearer the wall than the plate, and were
+// measured against the wall's coordinates (a 95th percentile of 0.3 texture widths for a mapping that did
+// not change). The input facing the sample's way is searched too.
+TEST(Attributes, AttributeErrorFollowsTheSurfaceTheSampleFaces) {
+  const int n = 32;
+  MeshArrays a;
+  std::vector<float> uv;
+  auto grid = [&](auto point, auto coords) {
+    const int32_t first = static_cast<int32_t>(a.vertex_count());
+    for (int j = 0; j <= n; ++j) {
+      for (int i = 0; i <= n; ++i) {
+        const Vec3 q = point(static_cast<double>(i) / n, static_cast<double>(j) / n);
+        a.positions.insert(a.positions.end(), {q[0], q[1], q[2]});
+        const std::array<double, 2> t = coords(q);
+        uv.insert(uv.end(), {static_cast<float>(t[0]), static_cast<float>(t[1])});
+      }
+    }
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const int32_t v = first + j * (n + 1) + i;
+        a.triangles.insert(a.triangles.end(), {v, v + 1, v + n + 2, v, v + n + 2, v + n + 1});
+      }
+    }
+  };
+  grid([](double s, double t) { return Vec3(s, t, 0); },
+       [](const Vec3& q) { return std::array<double, 2>{q[0] / 2, q[1]}; });
+  grid([](double s, double t) { return Vec3(0.5, s, 0.3 * t); },
+       [](const Vec3& q) { return std::array<double, 2>{0.5 + q[2], q[1]}; });
+  const Mesh input = from_arrays(a);
+  ASSERT_EQ(input.n_faces(), 4u * n * n);
+  CornerAttributes attributes;
+  attributes.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+  attributes.values = uv;
+  for (auto f : input.faces()) {
+    for (auto v : input.fv_range(f)) attributes.corners.push_back(v.idx());
+  }
+  Mesh lifted = input;
+  for (auto v : lifted.vertices()) {
+    if (v.idx() < (n + 1) * (n + 1)) lifted.set_point(v, lifted.point(v) + Vec3(0, 0, 0.06));
+  }
+  SampleOptions so;
+  so.samples = 20000;
+  const AttributeError e = attribute_error(input, attributes, lifted, attributes, "TEXCOORD_0", so);
+  EXPECT_LT(e.p95, 1e-6);
+  // A shifted mapping is an error all the same.
+  CornerAttributes shifted = attributes;
+  for (size_t i = 0; i < shifted.values.size(); i += 2) shifted.values[i] += 0.1f;
+  EXPECT_NEAR(attribute_error(input, attributes, lifted, shifted, "TEXCOORD_0", so).p95, 0.1, 0.02);
 }
 
 // A flat square whose texture mapping is stretched near x = 1/2 (u = x + 0.1 tanh((x - 1/2) / 0.05)): the

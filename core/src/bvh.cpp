@@ -172,4 +172,15 @@ ClosestPoint TriangleBvh::closest(const Vec3& p) const {
   return closest_within(p, kInf);
 }
 
+ClosestPoint TriangleBvh::closest_facing(const Vec3& p, const Vec3& normal, double min_cos) const {
+  return traverse(nodes_, ids_, p, kInf, [&](int32_t i, const Vec3& q) {
+    const double* c = &corners_[9 * i];
+    const Vec3 a = load3(c), b = load3(c + 3), d = load3(c + 6);
+    const Vec3 n = OpenMesh::cross(b - a, d - a);
+    // A triangle turned away is never the closest: its point is put at infinity.
+    if (!(OpenMesh::dot(n, normal) >= min_cos * n.norm())) return Vec3(kInf, kInf, kInf);
+    return closest_point_on_triangle(q, a, b, d);
+  });
+}
+
 }  // namespace basin::detail

@@ -46,6 +46,9 @@ class TriangleBvh {
   /// As closest(), but only looks for hits nearer than `bound`; index -1 and distance `bound` when there is
   /// none. A known upper bound (for example from a nearby query) prunes most of the tree.
   ClosestPoint closest_within(const Vec3& p, double bound) const;
+  /// As closest(), among the triangles whose normal is within the angle of cosine `min_cos` of `normal` (unit
+  /// length): the surface facing the way a point's own surface faces. Index -1 where no triangle does.
+  ClosestPoint closest_facing(const Vec3& p, const Vec3& normal, double min_cos) const;
   size_t size() const { return ids_.size(); }
 
  private:

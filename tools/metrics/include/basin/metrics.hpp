@@ -67,7 +67,10 @@ SurfaceComparison compare_surfaces(const Mesh& reference, const Mesh& other,
 /// point, at most 256 faces) holds other values, across a seam, the difference is to the nearest of them. So
 /// a seam that the output moved by no more than its geometric error there (which the distances report) is
 /// no error, while one moved on the surface, or a face whose corners take values from both sides of a seam
-/// (a torn texture), is.
+/// (a torn texture), is. The same search starts too from the closest point of the reference surface that
+/// faces the sample's way (its normal within 60 degrees of the sample face's), and the nearer values count:
+/// an output moved off its input by its error can be nearer another part than the surface it stands for (a
+/// button beside a casing, a wall standing on a plate).
 struct AttributeError {
   double mean = 0, p95 = 0, max = 0;
   size_t samples = 0;
