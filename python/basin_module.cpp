@@ -303,9 +303,11 @@ py::array_t<int32_t> segment(const py::handle& v, const py::handle& f, const std
   {
     py::gil_scoped_release unlocked;
     basin::BuildReport build;
-    const basin::Mesh mesh = basin::from_arrays_with_faces(arrays, build);
+    const size_t given_vertices = arrays.vertex_count();
+    const basin::Mesh mesh = basin::from_arrays_keeping_faces(arrays, build);
     basin::Segmentation seg = automatic ? basin::segment_parts(mesh, o) : basin::segment(mesh, o);
-    // Skipped faces (a repeated index, non-manifold) get -1.
+    seg.vertex_labels.resize(given_vertices);  // (the copies of the faces kept apart are not V's)
+    // Skipped faces (a repeated index, a duplicate) get -1.
     labels = kind == Per::kVertex ? std::move(seg.vertex_labels)
                                   : basin::values_of_input_faces(seg.face_labels, build);
   }
@@ -381,15 +383,21 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   {
     py::gil_scoped_release unlocked;
     basin::BuildReport build;
-    basin::Mesh mesh = basin::from_arrays_with_faces(arrays, build);
+    const size_t given_vertices = arrays.vertex_count();
+    std::vector<int32_t> copies;  // the vertex each copy made for a face kept apart copies
+    basin::Mesh mesh = basin::from_arrays_keeping_faces(arrays, build, &copies);
     skipped = build.skipped_faces.size();
     if (kind == Per::kFace) {
       o.face_labels = basin::values_of_added_faces(labels, build);
     } else if (kind == Per::kVertex) {
       o.vertex_labels = std::move(labels);
+      for (int32_t c : copies) o.vertex_labels.push_back(o.vertex_labels[static_cast<size_t>(c)]);
     }
     r = basin::decimate(mesh, o);
     out = basin::to_arrays(mesh);
+    for (int32_t& s : r.source_vertex) {
+      if (static_cast<size_t>(s) >= given_vertices) s = copies[static_cast<size_t>(s) - given_vertices];
+    }
   }
 
   py::dict report = report_dict(r, skipped);

@@ -8,9 +8,11 @@
  * optionally interleaved with a byte stride), three uint32 vertex indices per triangle. The library copies
  * them in; it never keeps a pointer past the call and never writes to them.
  *
- * Faces with a repeated index, and faces that would make the mesh non-manifold (a third face on an edge, a
- * second fan at a vertex), cannot be represented and are skipped; the reports count them (they are never
- * dropped silently) and per-face outputs give them the label -1.
+ * Faces with a repeated index, and faces with the corners of an earlier face in the same order, add nothing and
+ * are skipped; the reports count them (they are never dropped silently) and per-face outputs give them the
+ * label -1. Faces that would make the mesh non-manifold where they are (a third face on an edge, a face wound
+ * against its neighbour, two parts touching along an edge) are kept on copies of their vertices, as the CLI
+ * loads them: the output's source_vertex still names the caller's vertices.
  *
  * Thread safety: calls on different data may run concurrently; basin_last_error is per thread.
  * ABI: option structs begin with struct_size (set by the *_default functions), so a program built against an
@@ -134,7 +136,7 @@ typedef struct basin_segment_options {
 /* What a segmentation found. */
 typedef struct basin_segment_report {
   size_t region_count;
-  size_t skipped_faces;   /* input faces skipped (repeated index or non-manifold); labelled -1 */
+  size_t skipped_faces;   /* input faces skipped (repeated index or duplicate face); labelled -1 */
   size_t unused_vertices; /* vertices no face uses; labelled -1 with per-vertex labels */
   basin_graph graph;      /* the graph actually used (never BASIN_GRAPH_AUTO) */
   double seconds;         /* wall time of the whole call */
@@ -234,7 +236,7 @@ typedef struct basin_decimate_report {
   size_t faces_before, faces_after, vertices_before, vertices_after;
   size_t target_faces; /* the face target applied */
   size_t collapses;
-  size_t skipped_faces;      /* input faces skipped (repeated index or non-manifold) */
+  size_t skipped_faces;      /* input faces skipped (repeated index or duplicate face) */
   double max_error;          /* largest error of a collapse made, in mesh units */
   double max_error_relative; /* the same over the bounding-box diagonal */
   basin_stop_reason stop;

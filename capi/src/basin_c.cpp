@@ -461,11 +461,13 @@ basin_status basin_segment(const basin_mesh* mesh, const basin_segment_options* 
         read_options(options, basin_segment_options_default, "basin_segment_options");
     const basin::SegmentOptions so = segment_options(o);
     checked_enum<basin_label_kind>(label_kind, 2, "label_kind");
-    const basin::MeshArrays arrays = read_mesh(mesh);
+    basin::MeshArrays arrays = read_mesh(mesh);
+    const size_t given_vertices = arrays.vertex_count();
     if (labels == nullptr) throw ArgumentError("labels is NULL");
     basin::BuildReport build;
-    const basin::Mesh m = basin::from_arrays_with_faces(arrays, build);
-    const basin::Segmentation seg = basin::segment(m, so);
+    const basin::Mesh m = basin::from_arrays_keeping_faces(arrays, build);
+    basin::Segmentation seg = basin::segment(m, so);
+    seg.vertex_labels.resize(given_vertices);  // (the copies of the faces kept apart are not the caller's)
 
     size_t unused = 0;
     for (int32_t l : seg.vertex_labels) unused += l < 0 ? 1 : 0;
@@ -510,14 +512,17 @@ basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin
         read_options(options, basin_decimate_options_default, "basin_decimate_options");
     basin::DecimateOptions d = decimate_options(o);
     checked_enum<basin_label_kind>(label_kind, 2, "label_kind");
-    const basin::MeshArrays arrays = read_mesh(mesh);
+    basin::MeshArrays arrays = read_mesh(mesh);
+    const size_t given_vertices = arrays.vertex_count();
     basin::BuildReport build;
-    basin::Mesh m = basin::from_arrays_with_faces(arrays, build);
+    std::vector<int32_t> copies;  // the vertex each copy made for a face kept apart copies
+    basin::Mesh m = basin::from_arrays_keeping_faces(arrays, build, &copies);
     if (labels != nullptr && label_kind == BASIN_LABELS_PER_FACE) {
       d.face_labels =
           basin::values_of_added_faces(std::vector<int32_t>(labels, labels + arrays.face_count()), build);
     } else if (labels != nullptr) {
-      d.vertex_labels.assign(labels, labels + arrays.vertex_count());
+      d.vertex_labels.assign(labels, labels + given_vertices);
+      for (int32_t c : copies) d.vertex_labels.push_back(labels[c]);
     }
 
     const basin::DecimateReport r = basin::decimate(m, d);
@@ -535,7 +540,10 @@ basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin
       std::copy(l.begin(), l.end(), out_labels);
     }
     uint32_t* source = buffers.make<uint32_t>(r.source_vertex.size(), "source_vertex");
-    for (size_t i = 0; i < r.source_vertex.size(); ++i) source[i] = static_cast<uint32_t>(r.source_vertex[i]);
+    for (size_t i = 0; i < r.source_vertex.size(); ++i) {
+      const size_t v = static_cast<size_t>(r.source_vertex[i]);
+      source[i] = static_cast<uint32_t>(v < given_vertices ? v : static_cast<size_t>(copies[v - given_vertices]));
+    }
     int32_t* regions = regions_buffer(r, buffers);
 
     buffers.release();

@@ -51,7 +51,14 @@ SplitMesh from_split_arrays(const MeshArrays& split, const std::vector<float>& v
   SplitMesh out;
   out.split_vertex_count = split.vertex_count();
   if (channels.stride <= 0) {
-    out.mesh = from_arrays_with_faces(split, out.build);
+    MeshArrays arrays = split;
+    std::vector<int32_t> copies;
+    out.mesh = from_arrays_keeping_faces(arrays, out.build, &copies);
+    if (!copies.empty()) {
+      // The vertices are the buffers' but for the copies of the faces kept apart: each maps to its original.
+      for (size_t v = 0; v < split.vertex_count(); ++v) out.first_split_vertex.push_back(static_cast<int32_t>(v));
+      out.first_split_vertex.insert(out.first_split_vertex.end(), copies.begin(), copies.end());
+    }
     return out;
   }
   const size_t nv = split.vertex_count();
@@ -85,7 +92,12 @@ SplitMesh from_split_arrays(const MeshArrays& split, const std::vector<float>& v
     welded.triangles[c] = remap[static_cast<size_t>(v)];
     corner_wedges[c] = v;
   }
-  out.mesh = from_arrays_with_faces(welded, out.build);
+  // Joined at identical positions, two parts that touch along an edge give it four faces, and a face wound
+  // against its neighbour is refused: both are kept on copies of their vertices (from_arrays_keeping_faces),
+  // each copy standing for the first split vertex at its position as its original does.
+  std::vector<int32_t> copies;
+  out.mesh = from_arrays_keeping_faces(welded, out.build, &copies);
+  for (int32_t c : copies) out.first_split_vertex.push_back(out.first_split_vertex[static_cast<size_t>(c)]);
   out.attributes.channels = channels.channels;
   out.attributes.stride = channels.stride;
   out.attributes.values = vertex_values;

@@ -2,7 +2,10 @@
 
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include <array>
 #include <cmath>
+#include <map>
+#include <set>
 #include <string>
 
 #include "basin/error.hpp"
@@ -142,6 +145,92 @@ double face_area(const Mesh& mesh, Mesh::FaceHandle f) {
   const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
   const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
   return 0.5 * OpenMesh::cross(b - a, c - a).norm();
+}
+
+// The faces OpenMesh refused, kept on copies of their vertices (mesh.hpp): a few layers of copies shared by the
+// faces still refused, so that a strip of them stays one piece, then a vertex of its own for every corner left.
+size_t keep_refused_faces(MeshArrays& arrays, Mesh& mesh, BuildReport& build, size_t& duplicates,
+                          std::vector<int32_t>* copy_list) {
+  const size_t given = arrays.vertex_count();
+  if (copy_list) copy_list->clear();
+  duplicates = 0;
+  if (build.nonmanifold_faces == 0) return 0;
+  const size_t nf = arrays.face_count();
+  auto key = [&](size_t f) {
+    const int32_t* t = &arrays.triangles[3 * f];
+    const int r = t[0] <= t[1] && t[0] <= t[2] ? 0 : t[1] <= t[2] ? 1 : 2;
+    return std::array<int32_t, 3>{t[r], t[(r + 1) % 3], t[(r + 2) % 3]};
+  };
+  std::vector<uint8_t> duplicate(nf, 0);
+  {
+    std::set<std::array<int32_t, 3>> seen;
+    for (size_t f = 0; f < nf; ++f) {
+      const int32_t* t = &arrays.triangles[3 * f];
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      if (!seen.insert(key(f)).second) duplicate[f] = 1;
+    }
+  }
+  std::vector<int32_t> origin(arrays.vertex_count());  // the file's vertex each vertex copies
+  for (size_t v = 0; v < origin.size(); ++v) origin[v] = static_cast<int32_t>(v);
+  auto refused = [&]() {
+    std::vector<int32_t> out;
+    for (int32_t f : build.skipped_faces) {
+      const int32_t* t = &arrays.triangles[3 * static_cast<size_t>(f)];
+      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2] && !duplicate[static_cast<size_t>(f)]) out.push_back(f);
+    }
+    return out;
+  };
+  auto copy_of = [&](int32_t v) {
+    const size_t o = static_cast<size_t>(origin[static_cast<size_t>(v)]);
+    arrays.positions.insert(arrays.positions.end(),
+                            {arrays.positions[3 * o], arrays.positions[3 * o + 1], arrays.positions[3 * o + 2]});
+    origin.push_back(static_cast<int32_t>(o));
+    return static_cast<int32_t>(origin.size() - 1);
+  };
+  std::vector<int32_t> left = refused();
+  const size_t kept_apart = left.size();
+  // A few layers of copies, each shared by the faces still refused, so that a strip of them stays one piece;
+  // then a vertex of its own for every corner of whatever is left, which always joins.
+  constexpr int kLayers = 3;
+  for (int layer = 0; layer <= kLayers && !left.empty(); ++layer) {
+    std::map<int32_t, int32_t> copies;
+    for (int32_t f : left) {
+      for (int k = 0; k < 3; ++k) {
+        int32_t& v = arrays.triangles[3 * static_cast<size_t>(f) + static_cast<size_t>(k)];
+        const int32_t o = origin[static_cast<size_t>(v)];
+        if (layer == kLayers) {
+          v = copy_of(v);
+        } else {
+          auto it = copies.find(o);
+          if (it == copies.end()) {
+            // A vertex whose faces were all refused is free: the first layer takes it as it is.
+            const bool unused = layer == 0 && mesh.is_isolated(Mesh::VertexHandle(o));
+            it = copies.emplace(o, unused ? o : copy_of(v)).first;
+          }
+          v = it->second;
+        }
+      }
+    }
+    mesh = from_arrays(arrays, &build);
+    left = refused();
+  }
+  for (int32_t f : build.skipped_faces) duplicates += duplicate[static_cast<size_t>(f)];
+  if (copy_list) copy_list->assign(origin.begin() + static_cast<long>(given), origin.end());
+  return kept_apart;
+}
+
+
+Mesh from_arrays_keeping_faces(MeshArrays& arrays, BuildReport& report, std::vector<int32_t>* copy_of) {
+  Mesh mesh = from_arrays(arrays, &report);
+  size_t duplicates = 0;
+  report.faces_kept_apart = keep_refused_faces(arrays, mesh, report, duplicates, copy_of);
+  report.duplicate_faces = duplicates;
+  if (mesh.n_faces() == 0) {
+    // As from_arrays_with_faces says it.
+    BuildReport again;
+    from_arrays_with_faces(arrays, again);
+  }
+  return mesh;
 }
 
 }  // namespace basin

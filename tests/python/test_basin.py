@@ -203,6 +203,34 @@ class Errors(unittest.TestCase):
         with self.assertRaisesRegex(basin.MeshError, "no face is left"):
             basin.decimate(self.V, np.array([[0, 0, 1], [2, 2, 2]]))
 
+    def test_faces_wound_against_their_neighbours_are_kept(self):
+        # A face wound the other way made OpenMesh refuse its three neighbours: holes, where the CLI keeps them
+        # on copies of their vertices. The copies are not V's: source_vertex and vertex labels name V's vertices.
+        V, F, _ = basin.shape("sphere", density=12)
+        F = F.copy()
+        F[::7] = F[::7, ::-1]
+        V2, F2, _, report = basin.decimate(V, F, ratio=1.0)
+        self.assertEqual((len(F2), report["skipped_faces"]), (len(F), 0))
+        self.assertLess(report["source_vertex"].max(), len(V))
+        self.assertFalse((basin.segment(V, F) == -1).any())
+        self.assertEqual(len(basin.segment(V, F, per="vertex")), len(V))
+        labels = np.arange(len(V)) % 3
+        V3, F3, L3, report = basin.decimate(V, F, labels, ratio=0.5, policy="lock")
+        np.testing.assert_array_equal(L3, labels[report["source_vertex"]])
+        # Two boxes touching along an edge, joined at identical positions: an edge of four faces, kept too.
+        def box(offset):
+            W, G = basin.shape("cube", density=1)[:2]
+            return W + offset, G
+        A, FA = box(np.zeros(3))
+        B, FB = box(np.array([1.0, 1.0, 0.0]) * (A.max(0) - A.min(0)))
+        V = np.vstack([A, B])
+        F = np.vstack([FA, FB + len(A)])
+        N = np.zeros((len(V), 3), dtype=np.float32)
+        N[:, 2] = 1
+        V2, F2, attrs, _, report = basin.decimate_textured(V, F, {"normal": N}, ratio=1.0)
+        self.assertEqual((len(F2), report["skipped_faces"]), (len(F), 0))
+        self.assertLess(report["source_vertex"].max(), len(V))
+
     def test_labels_beyond_int32_or_not_integers(self):
         labels = basin.segment(self.V, self.F)
         for bad in (labels.astype(np.int64) + 2**40, np.full(len(self.F), 2**31),

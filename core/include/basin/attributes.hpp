@@ -64,7 +64,8 @@ struct SplitMesh {
   /// A wedge per input vertex (its row of the values), a wedge per corner of `mesh`; empty without channels.
   CornerAttributes attributes;
   BuildReport build;  ///< from_arrays_with_faces's, over the input's faces in their order
-  /// Per mesh vertex, the first input vertex at its position (empty without channels: the same vertices).
+  /// Per mesh vertex, the first input vertex at its position (empty without channels and faces kept apart: the
+  /// same vertices). The faces OpenMesh refuses are kept on copies of their vertices (from_arrays_keeping_faces).
   std::vector<int32_t> first_split_vertex;
   size_t split_vertex_count = 0;  ///< the input's vertices, as given (before they were joined)
 };

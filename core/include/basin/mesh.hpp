@@ -37,6 +37,10 @@ struct BuildReport {
   /// Input indices of the skipped faces (degenerate or non-manifold), ascending: the mesh's face k is the k-th
   /// input face not listed here, so per-face data of the buffers can follow the faces that were added.
   std::vector<int32_t> skipped_faces;
+  /// With from_arrays_keeping_faces: the faces kept on copies of their vertices, and the faces dropped as
+  /// duplicates of an earlier one (same corners, same order; among the skipped faces).
+  size_t faces_kept_apart = 0;
+  size_t duplicate_faces = 0;
 };
 
 /// Builds a mesh from flat buffers. Throws MeshError for a length not a multiple of 3, an index out of range,
@@ -47,6 +51,22 @@ Mesh from_arrays(const MeshArrays& arrays, BuildReport* report = nullptr);
 /// from_arrays for a caller that needs faces to work on (the C API, the Python module): also throws MeshError,
 /// saying why, when no face is left (every one had a repeated index or was non-manifold).
 Mesh from_arrays_with_faces(const MeshArrays& arrays, BuildReport& report);
+
+/// from_arrays_with_faces keeping the faces OpenMesh refuses to join to the rest (one whose edge already has a
+/// face on the same side: a neighbour wound the other way, a third face on an edge; one whose corner's fan
+/// cannot take it, as where two parts touch at an edge), as load_mesh does: each on copies of its vertices,
+/// joined to the others refused where it can be and apart from the rest, instead of dropped (they were holes
+/// in the output). A face with the corners of an earlier one in the same order adds nothing and is dropped
+/// (report.duplicate_faces). The copies are appended to `arrays` (its triangles renumbered to the mesh's);
+/// `copy_of`, if given, gets the buffers' vertex each copy copies, in order (mesh vertex arrays.vertex_count()
+/// as given + i copies (*copy_of)[i]).
+Mesh from_arrays_keeping_faces(MeshArrays& arrays, BuildReport& report, std::vector<int32_t>* copy_of = nullptr);
+
+/// The step of from_arrays_keeping_faces on a mesh from_arrays built from `arrays` with `build` its report:
+/// reindexes `arrays`, rebuilds `mesh` and `build`; returns the faces kept apart and counts the duplicates in
+/// `duplicates`.
+size_t keep_refused_faces(MeshArrays& arrays, Mesh& mesh, BuildReport& build, size_t& duplicates,
+                          std::vector<int32_t>* copy_of = nullptr);
 
 /// Per-face values of the buffers (one per input face) for the faces from_arrays added, in the mesh's order.
 std::vector<int32_t> values_of_added_faces(const std::vector<int32_t>& input_face_values, const BuildReport& report);
