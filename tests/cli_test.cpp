@@ -74,6 +74,10 @@ TEST(Cli, BadUsageExitsTwoWithOneLine) {
     EXPECT_EQ(lines(r.err), 1u) << args << "\n" << r.err;
     EXPECT_FALSE(std::filesystem::exists(d.file("o.ply"))) << args;
   }
+  // A misspelt command is named as such, with the commands there are (it was "A subcommand is required").
+  const CliRun typo = basin_cli("decimat " + in + " " + d.file("o.ply"), d);
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_NE(typo.err.find("'decimat' is not a command (segment, decimate,"), std::string::npos) << typo.err;
 }
 
 TEST(Cli, BadInputExitsOneNamingTheFile) {

@@ -28,6 +28,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // A first word that is no command (a typo: `basin decimat`) is what CLI11 calls a missing subcommand.
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      std::cerr << "basin: '" << argv[1] << "' is not a command (" << names << "; see basin --help)\n";
+      return kExitUsage;
+    }
     std::cerr << "basin: " << e.what() << " (see basin --help)\n";
     return kExitUsage;
   }
