@@ -1,9 +1,9 @@
 // Per-corner attributes through decimation: seams found where corners differ, kept as curves under every
 // policy, and the output's attributes taken from the input surface on each corner's own side of every seam.
-#include <array>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -489,6 +489,26 @@ TEST(Attributes, AttributeErrorFollowsTheSurfaceTheSampleFaces) {
   CornerAttributes shifted = attributes;
   for (size_t i = 0; i < shifted.values.size(); i += 2) shifted.values[i] += 0.1f;
   EXPECT_NEAR(attribute_error(input, attributes, lifted, shifted, "TEXCOORD_0", so).p95, 0.1, 0.02);
+}
+
+// An input whose normals are zero (a glTF exporter's, BoxBadNormals) had them written out as they came: a glTF
+// NORMAL must be unit length, and a viewer shades a zero one black. The output's take the faces' direction.
+TEST(Attributes, ZeroNormalsComeOutUnitLengthAlongTheFaces) {
+  Textured t = smooth_sphere(8);
+  std::fill(t.attributes.values.begin(), t.attributes.values.end(), 0.0f);
+  DecimateOptions o;
+  o.ratio = 0.5;
+  decimate(t.mesh, t.attributes, o);
+  ASSERT_FALSE(t.attributes.empty());
+  for (auto f : t.mesh.faces()) {
+    int k = 0;
+    for (auto v : t.mesh.fv_range(f)) {
+      const float* n = t.attributes.wedge(t.attributes.corners[3 * f.idx() + k++]);
+      const Vec3 normal(n[0], n[1], n[2]);
+      EXPECT_NEAR(normal.norm(), 1.0, 1e-5);
+      EXPECT_GT(dot(normal, t.mesh.point(v)), 0.0) << "outward, as the sphere's faces";
+    }
+  }
 }
 
 // A flat square whose texture mapping is stretched near x = 1/2 (u = x + 0.1 tanh((x - 1/2) / 0.05)): the

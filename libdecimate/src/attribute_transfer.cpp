@@ -709,7 +709,21 @@ CornerAttributes transfer_from(const InputSide& side, const Mesh& output, const 
       for (int c = 0; c < stride; ++c) out.values.push_back(static_cast<float>(sum[c] / members));
       float* row = out.values.data() + static_cast<size_t>(wedge) * static_cast<size_t>(stride);
       for (const AttributeChannel& ch : out.channels) {
-        if (ch.kind == AttributeKind::kNormal) normalise(row + ch.offset, std::min(ch.width, 3));
+        if (ch.kind == AttributeKind::kNormal) {
+          normalise(row + ch.offset, std::min(ch.width, 3));
+          if (ch.width >= 3 && row[ch.offset] == 0 && row[ch.offset + 1] == 0 && row[ch.offset + 2] == 0) {
+            // No direction to make unit (an input of zero normals, or opposite ones averaged): the faces'
+            // own, as a viewer that computes normals would have it; a glTF NORMAL must be unit length.
+            Vec3 d(0, 0, 0);
+            for (size_t j = 0; j < n; ++j) {
+              if (find(static_cast<int32_t>(j)) == static_cast<int32_t>(i)) d += facing[static_cast<size_t>(fan_corner[j] / 3)];
+            }
+            if (!(d.sqrnorm() > 0)) d = Vec3(0, 0, 1);
+            d.normalize();
+            row[ch.offset] = static_cast<float>(d[0]), row[ch.offset + 1] = static_cast<float>(d[1]);
+            row[ch.offset + 2] = static_cast<float>(d[2]);
+          }
+        }
         if (ch.kind == AttributeKind::kTangent) {
           normalise(row + ch.offset, std::min(ch.width, 3));
           if (ch.width == 4) row[ch.offset + 3] = row[ch.offset + 3] < 0 ? -1.0f : 1.0f;
