@@ -444,6 +444,17 @@ TEST(Obj, WhatAGltfOutputCannotHoldIsNamed) {
 
 // What an OBJ holds and a mesh does not is said: vertex colours after x y z, a usemtl that no library
 // defines. A texture named .jpg that is not a JPEG is not embedded in a glTF output, and that is said too.
+/// Saves `m` as `basin decimate` would: its attributes, materials and base colour textures.
+void save_with_textures(const LoadedMesh& m, const std::string& path) {
+  SaveOptions so;
+  const std::vector<EncodedImage> textures = base_color_textures(m);
+  so.attributes = &m.attributes;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  so.base_color_textures = &textures;
+  save_mesh(m.mesh, path, so);
+}
+
 TEST(Obj, VertexColoursUndefinedMaterialsAndFalseImagesAreNamed) {
   test::TempDir d;
   test::write_text(d.file("m.mtl"), "newmtl skin\nmap_Kd skin.jpg\n");
@@ -460,14 +471,26 @@ TEST(Obj, VertexColoursUndefinedMaterialsAndFalseImagesAreNamed) {
   ASSERT_EQ(glb.size(), 1u);
   EXPECT_EQ(glb[0], d.file("m.mtl") + ": base colour texture skin.jpg (material skin) not embedded: it is not a PNG "
                                       "or JPEG image, and glTF holds those");
-  SaveOptions so;
-  const std::vector<EncodedImage> textures = base_color_textures(m);
-  so.attributes = &m.attributes;
-  so.face_labels = &m.face_materials;
-  so.materials = &m.materials;
-  so.base_color_textures = &textures;
-  save_mesh(m.mesh, d.file("x.glb"), so);
+  save_with_textures(m, d.file("x.glb"));
   EXPECT_EQ(base_color_textures(load_mesh(d.file("x.glb")))[0].bytes.size(), 0u);
+}
+
+// A library's map_Kd on faces without vt: a glTF material with a texture its primitive has no TEXCOORD_0 for
+// is one the glTF validator refuses. It is left out, and said.
+TEST(Obj, ATextureWithoutTextureCoordinatesIsNotEmbedded) {
+  test::TempDir d;
+  test::write_text(d.file("m.mtl"), "newmtl skin\nKd 1 0 0\nmap_Kd skin.png\n");
+  test::write_text(d.file("skin.png"), std::string("\x89PNG\r\n\x1a\n", 8) + "rest of an image");
+  const LoadedMesh m = load_text(d, "m.obj", "mtllib m.mtl\nusemtl skin\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  ASSERT_FALSE(base_color_textures(m)[0].bytes.empty());
+  const std::vector<std::string> glb = not_written(m, d.file("x.glb"));
+  ASSERT_EQ(glb.size(), 1u);
+  EXPECT_EQ(glb[0], d.file("m.mtl") + ": base colour texture skin.png (material skin) not embedded: the faces have "
+                                      "no texture coordinates (vt) to map it with");
+  save_with_textures(m, d.file("x.glb"));
+  const LoadedMesh back = load_mesh(d.file("x.glb"));
+  EXPECT_EQ(base_color_textures(back)[0].bytes.size(), 0u);
+  EXPECT_EQ(back.materials.at(0).base_color[1], 0.0) << "the colour is kept";
 }
 
 }  // namespace

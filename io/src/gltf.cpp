@@ -1162,8 +1162,11 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
         options.base_color_textures && l >= 0 && static_cast<size_t>(l) < options.base_color_textures->size()
             ? &(*options.base_color_textures)[static_cast<size_t>(l)]
             : nullptr;
-    // glTF's core images are PNG and JPEG: others (TGA, BMP) are left out.
-    const bool embeddable = !assets && texture && !texture->bytes.empty() &&
+    // glTF's core images are PNG and JPEG: others (TGA, BMP) are left out; so is a texture the faces have no
+    // texture coordinates to sample (an OBJ whose library names a map_Kd and whose faces have no vt): the
+    // glTF validator refuses a material whose texture its primitive cannot read.
+    const bool sampled = attr && attr->channel("TEXCOORD_0");
+    const bool embeddable = !assets && texture && !texture->bytes.empty() && sampled &&
                             (texture->mime == "image/png" || texture->mime == "image/jpeg");
     if (embeddable && embedded.count(texture->source)) {
       g.pbrMetallicRoughness.baseColorTexture.index = embedded.at(texture->source);  // one image, several materials

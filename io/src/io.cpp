@@ -921,7 +921,10 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
         }
         // By its bytes: a file named .jpg that is not one is not embedded either (base_color_textures).
         const std::string kind = image_kind((fs::path(lib).parent_path() / t.file).string());
-        if (kind.empty()) {
+        if (!in.attributes.channel("TEXCOORD_0")) {
+          out.push_back(lib + ": base colour texture " + t.written + " (material " + t.material +
+                        ") not embedded: the faces have no texture coordinates (vt) to map it with");
+        } else if (kind.empty()) {
           out.push_back(lib + ": base colour texture " + t.written + " (material " + t.material +
                         ") not embedded: it is not a PNG or JPEG image, and glTF holds those");
         }
