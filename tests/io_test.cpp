@@ -156,6 +156,29 @@ TEST(Io, AUtf8ByteOrderMarkIsNoPartOfTheFirstLine) {
   EXPECT_EQ(read_labels(d.file("labels.txt")), (std::vector<int>{3, 1}));
 }
 
+// A coordinate beyond float range (1e39 reads as a double) was written as inf by every format that stores
+// 32-bit floats, a file basin then refused: it is refused before writing, naming the vertex; OBJ keeps it.
+TEST(Io, CoordinatesBeyondFloatRangeAreNotWrittenAsInfinity) {
+  test::TempDir d;
+  test::write_text(d.file("big.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1e39\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const LoadedMesh m = load_mesh(d.file("big.obj"));
+  for (const char* ext : {"glb", "gltf", "ply", "off", "stl"}) {
+    const std::string out = d.file(std::string("out.") + ext);
+    try {
+      save_mesh(m.mesh, out);
+      ADD_FAILURE() << ext << " written";
+    } catch (const IoError& e) {
+      EXPECT_EQ(e.kind(), IoError::Kind::kBadCoordinates) << ext;
+      EXPECT_NE(std::string(e.what()).find("vertex 3 has a coordinate (1e+39) beyond the 32-bit floats"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(out)) << ext;
+  }
+  save_mesh(m.mesh, d.file("out.obj"));
+  EXPECT_EQ(load_mesh(d.file("out.obj")).mesh.point(Mesh::VertexHandle(3))[2], 1e39);
+}
+
 TEST(Io, RoundTripEveryFormat) {
   test::TempDir d;
   ShapeOptions o;

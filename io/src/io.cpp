@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -760,6 +761,21 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
   if (ext == "obj") {
     write_file_atomic(path, detail::obj_text(mesh, options, path));
     return;
+  }
+  // OFF, PLY, STL (OpenMesh's writers) and glTF store 32-bit floats: a coordinate beyond their range would be
+  // written as inf, a file basin and every other reader then refuse.
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    for (int k = 0; k < 3; ++k) {
+      if (std::fabs(p[k]) > static_cast<double>(std::numeric_limits<float>::max())) {
+        std::ostringstream x;
+        x << p[k];
+        throw IoError(IoError::Kind::kBadCoordinates, path,
+                      "vertex " + std::to_string(v.idx()) + " has a coordinate (" + x.str() +
+                          ") beyond the 32-bit floats " + ext +
+                          " stores (3.4e38 at most): nothing written; an OBJ output keeps it");
+      }
+    }
   }
   if (ext == "gltf" || ext == "glb") {
     write_file_atomic(path, detail::gltf_bytes(mesh, path, ext == "glb", options));
