@@ -162,6 +162,25 @@ Labelled two_material_cube(int density, bool irregular) {
   return out;
 }
 
+// A buffer URI naming a folder was "cannot be parsed as glTF: std::bad_alloc" (tinygltf sized the folder as a
+// file), and one naming no file "File not found" without the file: each names the buffer and the file now.
+TEST(Gltf, ABufferThatIsAFolderOrMissingIsNamed) {
+  test::TempDir d;
+  std::filesystem::create_directories(d.path / "sub");
+  for (const auto& [uri, says] : std::vector<std::pair<std::string, std::string>>{
+           {"sub", "buffer 0: sub is a folder, not a file"},
+           {"nothere.bin", "buffer 0: " + (d.path / "nothere.bin").string() + " not found"}}) {
+    test::write_text(d.file("m.gltf"), R"({"asset": {"version": "2.0"}, "buffers": [{"uri": ")" + uri +
+                                            R"(", "byteLength": 36}]})");
+    try {
+      load_mesh(d.file("m.gltf"));
+      ADD_FAILURE() << uri << " loaded";
+    } catch (const IoError& e) {
+      EXPECT_EQ(std::string(e.what()), d.file("m.gltf") + ": " + says);
+    }
+  }
+}
+
 TEST(Gltf, RoundTripGltfAndGlb) {
   test::TempDir d;
   const Labelled cube = two_material_cube(6, true);

@@ -663,18 +663,23 @@ namespace basin::detail {
 
 namespace {
 
+// The JSON of a .gltf, or a .glb's JSON chunk (check_glb has checked its bounds), parsed without throwing: a
+// discarded value where it is not JSON.
+nlohmann::json json_of(const std::vector<unsigned char>& bytes, bool binary) {
+  size_t begin = 0, end = bytes.size();
+  if (binary) {
+    begin = 20;
+    end = 20 + static_cast<size_t>(le32(&bytes[12]));
+  }
+  return nlohmann::json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(begin),
+                               bytes.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
+}
+
 // The extensions that the JSON of a file tinygltf could not parse requires, as far as they can be read. A
 // compressed primitive's accessors have no buffer view, which tinygltf refuses ("accessor[0] invalid
 // bufferView") before a reader could look at extensionsRequired.
 std::vector<std::string> required_extensions_of(const std::vector<unsigned char>& bytes, bool binary) {
-  size_t begin = 0, end = bytes.size();
-  if (binary) {  // check_glb has checked the JSON chunk's bounds
-    begin = 20;
-    end = 20 + static_cast<size_t>(le32(&bytes[12]));
-  }
-  const nlohmann::json j =
-      nlohmann::json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(begin),
-                            bytes.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
+  const nlohmann::json j = json_of(bytes, binary);
   std::vector<std::string> out;
   if (!j.is_object() || !j.contains("extensionsRequired") || !j["extensionsRequired"].is_array()) return out;
   for (const nlohmann::json& e : j["extensionsRequired"]) {
@@ -686,14 +691,7 @@ std::vector<std::string> required_extensions_of(const std::vector<unsigned char>
 // The asset.version of a file tinygltf could not parse, as far as it can be read: "1.0" where there is no
 // asset but the meshes are an object keyed by name, as glTF 1.0 has them.
 std::string version_of(const std::vector<unsigned char>& bytes, bool binary) {
-  size_t begin = 0, end = bytes.size();
-  if (binary) {
-    begin = 20;
-    end = 20 + static_cast<size_t>(le32(&bytes[12]));
-  }
-  const nlohmann::json j =
-      nlohmann::json::parse(bytes.begin() + static_cast<std::ptrdiff_t>(begin),
-                            bytes.begin() + static_cast<std::ptrdiff_t>(end), nullptr, false);
+  const nlohmann::json j = json_of(bytes, binary);
   if (!j.is_object()) return "";
   if (j.contains("asset") && j["asset"].is_object() && j["asset"].contains("version") &&
       j["asset"]["version"].is_string()) {
@@ -744,6 +742,31 @@ std::string relative_path_of_uri(const std::string& uri) {
   const size_t colon = uri.find(':');
   if (path.empty() || path[0] == '/' || (colon != std::string::npos && colon < uri.find('/'))) return "";
   return path;
+}
+
+// A buffer whose URI names a folder, or a file that is not there: tinygltf's own words for them were
+// "std::bad_alloc" (it sized a folder as a file) and "File not found" (naming no file). Said here first,
+// naming the buffer and the file.
+void check_buffer_files(const std::string& path, const std::vector<unsigned char>& bytes, bool binary,
+                        const std::string& dir) {
+  const nlohmann::json j = json_of(bytes, binary);
+  if (!j.is_object() || !j.contains("buffers") || !j["buffers"].is_array()) return;
+  size_t index = 0;
+  for (const nlohmann::json& b : j["buffers"]) {
+    const size_t i = index++;
+    if (!b.is_object() || !b.contains("uri") || !b["uri"].is_string()) continue;
+    const std::string uri = b["uri"].get<std::string>();
+    const std::string relative = relative_path_of_uri(uri);
+    if (relative.empty()) continue;  // data: URIs, and what tinygltf refuses itself
+    const std::filesystem::path file = std::filesystem::path(dir) / relative;
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec)) {
+      throw IoError(IoError::Kind::kParse, path, "buffer " + std::to_string(i) + ": " + uri + " is a folder, not a file");
+    }
+    if (!std::filesystem::exists(file, ec)) {
+      throw IoError(IoError::Kind::kParse, path, "buffer " + std::to_string(i) + ": " + file.string() + " not found");
+    }
+  }
 }
 
 // The bytes of the external image `uri` of image `index`, read from `dir`; empty (and a line in
@@ -857,6 +880,7 @@ RawPolygons read_gltf(const std::string& path, bool binary) {
   std::string err, warn;
   std::string dir = std::filesystem::path(path).parent_path().string();
   if (dir.empty()) dir = ".";
+  check_buffer_files(path, bytes, binary, dir);
   bool ok = false;
   try {
     ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), dir)
