@@ -219,7 +219,6 @@ size_t keep_refused_faces(MeshArrays& arrays, Mesh& mesh, BuildReport& build, si
   return kept_apart;
 }
 
-
 Mesh from_arrays_keeping_faces(MeshArrays& arrays, BuildReport& report, std::vector<int32_t>* copy_of) {
   Mesh mesh = from_arrays(arrays, &report);
   size_t duplicates = 0;

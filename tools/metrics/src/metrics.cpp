@@ -355,7 +355,7 @@ AttributeError attribute_error(const Mesh& reference, const CornerAttributes& ra
       // the casing stands for, the other side of a thin shell). The input surface facing the sample's
       // way (within 60 degrees) is searched too, and the nearer values count: an output that is its
       // input moved along its normals by 0.5% of the diagonal, with the input's values, had a 95th
-      // percentile of 0.92 texture widths on a controller of 29 parts, and has none now.
+      // percentile of 0.92 texture widths on a controller of 29 parts, and has 0.002 now.
       const double fn = facing.norm();
       if (best > 0 && fn > 0) {
         const detail::ClosestPoint cf = bvh.closest_facing(p, facing / fn, 0.5);
