@@ -111,6 +111,22 @@ TEST(Batch, AManifestsByteOrderMarkIsNoPartOfTheFirstName) {
   EXPECT_EQ(rows[0].at("input"), in.dir.file("in/" + in.names[0]));
 }
 
+// A file listed twice is done once; the second listing fails, and its row names the file the first writes
+// (it had none, and with --lods the bogus "_LOD2").
+TEST(Batch, AFileListedTwiceIsDoneOnceAndItsSecondRowNamesTheOutput) {
+  Inputs in;
+  test::write_text(in.manifest, "in/" + in.names[0] + "\nin/" + in.names[1] + "\nin/" + in.names[0] + "\n");
+  for (const std::string& flags : {std::string("--ratio 0.5"), std::string("--lods 0.5,0.2")}) {
+    EXPECT_EQ(run_cli(batch(in, "out", flags + " -q --force")), 1) << flags;
+    const std::vector<Row> rows = read_csv(in.out("out", "batch.csv"));
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0].at("status"), "ok");
+    EXPECT_EQ(rows[2].at("status"), "failed");
+    EXPECT_NE(rows[2].at("message").find("listed twice in the manifest (first on line 1)"), std::string::npos);
+    EXPECT_EQ(rows[2].at("output"), rows[0].at("output")) << flags;
+  }
+}
+
 TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
   Inputs in;
   // A truncated binary PLY (half its bytes) and a file that does not exist, in the middle of the list.

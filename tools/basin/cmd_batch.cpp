@@ -83,6 +83,7 @@ struct Job {
   FileResult result;
   double seconds = 0;
   std::string message;
+  size_t duplicate_of = SIZE_MAX;  ///< a second listing of a file: the job of its first
 };
 
 std::string trim(const std::string& s) {
@@ -520,10 +521,18 @@ int run_batch(BatchArgs& a) {
     if (!seen.second) {
       j.status = Status::kFailed;
       j.message = j.input + ": listed twice in the manifest (first on line " + std::to_string(seen.first->second) + ")";
+      for (size_t k = 0; k < jobs.size(); ++k) {
+        if (jobs[k].line == seen.first->second) j.duplicate_of = k;
+      }
     }
     jobs.push_back(std::move(j));
   }
   assign_names(jobs, a.format);
+  // A second listing's row names the file its first listing writes (batch.csv's output column: for a
+  // failed file, the one it was to write).
+  for (Job& j : jobs) {
+    if (j.duplicate_of < jobs.size()) j.output = (fs::path(a.out_dir) / jobs[j.duplicate_of].name).string();
+  }
   ensure_dir(a.out_dir);
   ensure_dir((fs::path(a.out_dir) / kStateDir).string());
   lock_out_dir(a);
