@@ -270,7 +270,14 @@ void add_decimate_command(CLI::App& app, std::function<int()>* run) {
     args->work.finish_parse();
     *run = [args] {
       args->volume.resolve_positionals(args->input, args->output);
-      return run_decimate(*args);
+      try {
+        return run_decimate(*args);
+      } catch (const MeshError& e) {
+        // The library's mesh errors (a coordinate its arithmetic cannot take) name no file: the input's.
+        const std::string what = e.what();
+        if (args->input.empty() || what.rfind(args->input + ":", 0) == 0) throw;
+        throw MeshError(args->input + ": " + what);
+      }
     };
   });
 }
