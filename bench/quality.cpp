@@ -453,6 +453,9 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       row.faces = r.faces_after;
       row.stop = basin::to_string(r.stop);
       if (r.hard_edges_given_up > 0) row.note = std::to_string(r.hard_edges_given_up) + " hard edges given up";
+      if (r.texture_seams_given_up > 0) {
+        row.note += (row.note.empty() ? "" : ", ") + std::to_string(r.texture_seams_given_up) + " texture seam edges given up";
+      }
       break;
     }
     case Method::kMeshoptUv: {

@@ -522,6 +522,7 @@ py::tuple textured_out(const basin::Mesh& mesh, const basin::CornerAttributes& a
   report["vertices_after"] = nv;
   report["seam_edges"] = basin::seam_edge_count(r.seam_edges);
   report["hard_edges_given_up"] = r.hard_edges_given_up;
+  report["texture_seams_given_up"] = r.texture_seams_given_up;
   report["source_vertex"] = labels_out(std::move(source));
   py::object labels_result = py::none();
   if (labelled) labels_result = labels_out(std::move(r.face_labels));
@@ -699,7 +700,7 @@ attributes: {name: (n, w) float array}, one row per vertex of V; the name tells 
 seams (where corners' attributes part) kept as curves, and the output split again where its attributes part.
 Returns (V2, F2, attributes2, labels2, report); labels per face (None without). report: faces_before,
 faces_after, target_faces, max_error, max_error_relative, stop, refused, parts_removed, part_faces_removed,
-seam_edges, hard_edges_given_up, skipped_faces, source_vertex (per output vertex, a vertex of V at its position). Options as decimate's.)");
+seam_edges, hard_edges_given_up, texture_seams_given_up, skipped_faces, source_vertex (per output vertex, a vertex of V at its position). Options as decimate's.)");
   m.def("decimate_lods", &decimate_lods, "V"_a, "F"_a, "ratios"_a, "attributes"_a = py::none(),
         "labels"_a = py::none(),
         R"(A LOD chain in one run: one (V2, F2, attributes2, labels2, report) per ratio (decreasing, each in

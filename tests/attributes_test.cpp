@@ -658,6 +658,87 @@ TEST(Attributes, CompareMeasuresTheAttributesOfEveryMethod) {
 
 // ---- Real assets (../shared/assets) ----
 
+// Open tubes (an asset of separate parts, as a VR controller's): nu x nv cells round the z axis, radius r,
+// height h, from z0; their texture in charts of `chart` x `chart` cells, each chart its own square of the
+// texture (chart 0: one chart, no seam). A part's grid points are its vertices; its wedges one per chart
+// and grid point.
+void add_tube(Mesh& m, CornerAttributes& a, int nu, int nv, int chart, double r, double h, double z0) {
+  const float first_chart = static_cast<float>(a.wedge_count());  // keeps each part's charts apart in u
+  std::vector<Mesh::VertexHandle> v;
+  for (int j = 0; j <= nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const double phi = 2 * 3.14159265358979 * i / nu;
+      v.push_back(m.add_vertex(Vec3(r * std::cos(phi), r * std::sin(phi), z0 + h * j / nv)));
+    }
+  }
+  std::map<std::array<int, 4>, int32_t> wedge_of;  // (chart u, chart v, i, j) -> wedge
+  auto wedge = [&](int ci, int cj, int i, int j) {
+    auto [it, added] = wedge_of.try_emplace({ci, cj, i, j}, static_cast<int32_t>(a.wedge_count()));
+    if (added) {
+      const double size = chart > 0 ? chart : std::max(nu, nv);
+      a.values.push_back(first_chart + static_cast<float>(ci + (i - ci * size) / size * 0.9));
+      a.values.push_back(static_cast<float>(cj + (j - cj * size) / size * 0.9));
+    }
+    return it->second;
+  };
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const int ci = chart > 0 ? i / chart : 0, cj = chart > 0 ? j / chart : 0;
+      const std::array<std::array<int, 2>, 4> q = {{{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}}};
+      for (const std::array<int, 3>& t : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+        std::vector<Mesh::VertexHandle> f;
+        for (int k : t) {
+          f.push_back(v[static_cast<size_t>(q[k][1] * nu + q[k][0] % nu)]);
+          a.corners.push_back(wedge(ci, cj, q[k][0], q[k][1]));
+        }
+        m.add_face(f);
+      }
+    }
+  }
+}
+
+// Where the run reaches its target only by folding a part in (a collapse error above half the diagonal),
+// even with the texture seams alone, it gives the seams up: two tubes in charts of 2 x 2 cells and a
+// seamless one between them, to a fifth of their faces. The run with the seams takes a collapse of more
+// than half the diagonal to get there; the one without them none that large, and its shape is the nearer.
+TEST(Attributes, SeamsThatWouldFoldAPartInAreGivenUp) {
+  Mesh m;
+  CornerAttributes a;
+  a.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+  add_tube(m, a, 40, 10, 2, 1.0, 1.0, 0.0);
+  add_tube(m, a, 16, 8, 0, 0.5, 1.0, 1.0);
+  add_tube(m, a, 12, 4, 2, 0.1, 0.2, 1.0);
+  ASSERT_EQ(a.corners.size(), 3 * m.n_faces());
+  DecimateOptions o;
+  o.ratio = 0.2;
+  o.keep_borders = false;
+  // The run with the texture seams, as decimate() with attributes makes it first.
+  Mesh seamed = m;
+  DecimateOptions with = o;
+  with.seam_edges = seam_edges_of(m, a);
+  const DecimateReport rs = decimate(m, seamed, with);
+  ASSERT_EQ(rs.stop, StopReason::kTargetReached);
+  ASSERT_GT(rs.max_error_relative, 0.5);
+
+  Mesh out = m;
+  CornerAttributes oa = a;
+  const DecimateReport r = decimate(out, oa, o);
+  EXPECT_EQ(r.stop, StopReason::kTargetReached);
+  EXPECT_LE(out.n_faces(), r.target_faces);
+  EXPECT_EQ(r.texture_seams_given_up, seam_edge_count(with.seam_edges));
+  EXPECT_LT(r.max_error_relative, 0.5 * rs.max_error_relative);
+  ASSERT_EQ(oa.corners.size(), 3 * out.n_faces());
+  SampleOptions so;
+  so.samples = 20000;
+  EXPECT_LT(mesh_distance(m, out, so).hausdorff, mesh_distance(m, seamed, so).hausdorff);
+  // A run that reaches its target without folding keeps its seams.
+  Mesh kept = m;
+  CornerAttributes ka = a;
+  DecimateOptions half = o;
+  half.ratio = 0.5;
+  EXPECT_EQ(decimate(kept, ka, half).texture_seams_given_up, 0u);
+}
+
 std::string shared_asset(const std::string& name) {
   const std::filesystem::path p = std::filesystem::path(BASIN_SHARED_MESHES).parent_path() / "assets" / name;
   return std::filesystem::exists(p) ? p.string() : "";

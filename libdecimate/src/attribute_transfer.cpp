@@ -768,11 +768,23 @@ bool in_pieces(const Mesh& mesh) {
   return false;
 }
 
-/// Whether `without` (the same run with the texture seams alone) is worth the hard edges it gives up: it
-/// reaches the target too and its largest error is under half of `with`'s.
-bool hard_edges_cost_the_shape(const DecimateReport& with, const DecimateReport& without) {
+/// Whether `without` (the same run with fewer seams) is worth the seams it gives up: it reaches the target
+/// too and its largest error is under half of `with`'s.
+bool seams_cost_the_shape(const DecimateReport& with, const DecimateReport& without) {
   return !stopped_short(without) && without.max_error_relative < 0.5 * with.max_error_relative;
 }
+
+// A run that, with the texture seams alone, still needs a collapse of an error above half the diagonal
+// (kSeamErrorFloor) has folded a part in to reach its target: a controller of 17 separate parts, its charts
+// a few faces each, lost its trigger at 10% (5.4% of the diagonal against 1.5% positions-only). Its texture
+// was lost with it: at the output's samples over the sunken surface the input nearest is another part, and
+// the UV error's 95th percentile was 0.74 texture widths. The run is tried again with no seam of the
+// attributes kept (the caller's own seam edges still are), their values in the cost alone, and kept when the
+// seams cost the shape; the transfer still knows the seams' sides, so a face on one side takes that side's
+// values (that controller: 1.5% and 0.028; bench/README.md, Textured assets).
+
+/// The largest collapse error (of the diagonal) above which a run with the texture seams is tried without.
+constexpr double kSeamErrorFloor = 0.5;
 }  // namespace
 
 namespace {
@@ -850,12 +862,30 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
       DecimateOptions t = o;
       t.seam_edges = std::move(texture_seams);
       DecimateReport rt = decimate(mesh, again, t);
-      if (short_of_target || hard_edges_cost_the_shape(r, rt)) {
+      if (short_of_target || seams_cost_the_shape(r, rt)) {
         out = std::move(again);
         o = std::move(t);
         r = std::move(rt);
         r.hard_edges_given_up = given_up;
         side = std::make_unique<InputSide>(mesh, attributes, faces, o.seam_edges);  // the sides of the seams kept
+      }
+    }
+  }
+  if (r.max_error_relative > kSeamErrorFloor) {
+    const size_t given = seam_edge_count(options.seam_edges);
+    if (seam_edge_count(o.seam_edges) > given) {
+      Mesh again;
+      DecimateOptions t = o;
+      t.seam_edges = options.seam_edges;
+      DecimateReport rt = decimate(mesh, again, t);
+      if (seams_cost_the_shape(r, rt)) {
+        out = std::move(again);
+        o = std::move(t);
+        const size_t all = seam_edge_count(seams_with_given(mesh, attributes, faces, options, true));
+        const size_t texture = seam_edge_count(seams_with_given(mesh, attributes, faces, options, false));
+        r = std::move(rt);
+        r.hard_edges_given_up = all - texture;
+        r.texture_seams_given_up = texture - given;  // (`side` keeps the seams' sides for the transfer)
       }
     }
   }
@@ -867,6 +897,7 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
     DecimateReport rp = decimate(mesh, again, p);
     if (rp.parts_removed > 0) {
       rp.hard_edges_given_up = r.hard_edges_given_up;
+      rp.texture_seams_given_up = r.texture_seams_given_up;
       out = std::move(again);
       r = std::move(rp);
     }
@@ -901,6 +932,8 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     add_cost_values(mesh, attributes, o);
   }
   std::vector<Lod> out;
+  // The seams whose sides the transfers know: the run's own, but for a run that gave every seam up.
+  const std::vector<uint8_t>* side_seams = &o.seam_edges;
   // Each level is built into its place in `out`, and its attributes are carried in its callback, which runs
   // beside the collapses of the next level.
   auto run = [&]() {
@@ -909,7 +942,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     // What the transfers read of the input is built beside the collapses to the first level; the callbacks
     // run one at a time, the first takes it.
     std::future<std::unique_ptr<InputSide>> building;
-    if (attributed) building = build_side_beside(mesh, attributes, faces, o.seam_edges);
+    if (attributed) building = build_side_beside(mesh, attributes, faces, *side_seams);
     std::unique_ptr<InputSide> side;
     // Each level's transfer runs on a thread of its own, so that the next level is built, and the collapses
     // go on, beside it; the transfers only read the input side and write their own level.
@@ -943,7 +976,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
       t.seam_edges = texture_seams;
       t.target_faces = targets.back();
       Mesh probe;
-      again = hard_edges_cost_the_shape(last, decimate(mesh, probe, t));
+      again = seams_cost_the_shape(last, decimate(mesh, probe, t));
     }
     if (again && given_up > 0) {
       o.seam_edges = std::move(texture_seams);
@@ -951,12 +984,38 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
       for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
     }
   }
+  // As decimate() with attributes: there at a collapse error above half the diagonal with the texture seams,
+  // the deepest level alone without them says whether the chain runs again so.
+  std::vector<uint8_t> kept_sides;
+  const size_t given = seam_edge_count(options.seam_edges);
+  if (attributed && out.back().report.max_error_relative > kSeamErrorFloor && seam_edge_count(o.seam_edges) > given) {
+    DecimateOptions t = o;
+    t.seam_edges = options.seam_edges;
+    t.target_faces = targets.back();
+    Mesh probe;
+    if (seams_cost_the_shape(out.back().report, decimate(mesh, probe, t))) {
+      const size_t all = seam_edge_count(seams_with_given(mesh, attributes, faces, options, true));
+      const size_t texture = seam_edge_count(seams_with_given(mesh, attributes, faces, options, false));
+      kept_sides = std::move(o.seam_edges);
+      side_seams = &kept_sides;
+      o.seam_edges = options.seam_edges;
+      run();
+      for (Lod& lod : out) {
+        lod.report.hard_edges_given_up = all - texture;
+        lod.report.texture_seams_given_up = texture - given;
+      }
+    }
+  }
   // Still short: the chain again, removing separate parts at each level it cannot reach otherwise.
   if (attributed && options.remove_parts && stopped_short(out.back().report) && in_pieces(out.back().mesh)) {
     const size_t given_up = out.back().report.hard_edges_given_up;
+    const size_t seams_given_up = out.back().report.texture_seams_given_up;
     o.remove_parts = true;
     run();
-    for (Lod& lod : out) lod.report.hard_edges_given_up = given_up;
+    for (Lod& lod : out) {
+      lod.report.hard_edges_given_up = given_up;
+      lod.report.texture_seams_given_up = seams_given_up;
+    }
   }
   return out;
 }

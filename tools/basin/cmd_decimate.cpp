@@ -76,7 +76,8 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
     j["attributes"] = {{"channels", names},
                        {"wedges", {{"before", wedges_in}, {"after", attributes.wedge_count()}}},
                        {"seam_edges_after", seam_edge_count(r.seam_edges)},
-                       {"hard_edges_given_up", r.hard_edges_given_up}};
+                       {"hard_edges_given_up", r.hard_edges_given_up},
+                       {"texture_seams_given_up", r.texture_seams_given_up}};
   }
   if (o.policy == BoundaryPolicy::kPreserve) {
     j["given_up"] = {{"relaxation", to_string(r.relaxation)},
@@ -108,12 +109,18 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
 // level's report with a "lods" list of every level.
 /// A run that stopped above its target says so on stderr, with what pinned it when that is the kept mesh
 /// borders (a mesh of many open pieces, foliage cards, loose faces): `level` names a LOD level ("" for none).
+/// A run that gave its texture seams up says so too.
 void warn_short(const std::string& input, const DecimateReport& r, const DecimateOptions& o, const std::string& level) {
   if (r.parts_removed > 0) {
     std::cerr << "basin: " << input << ": warning: " << level << "removed " << r.parts_removed
               << " separate parts (" << r.part_faces_removed
               << " faces) lying within --max-surface-distance of the rest, to reach the target "
                  "(--remove-parts=false keeps them)\n";
+  }
+  if (r.texture_seams_given_up > 0 && (level.empty() || level == "LOD1 ")) {
+    std::cerr << "basin: " << input << ": warning: " << r.texture_seams_given_up
+              << " texture seam edges not kept as seams (with them the run reached its target only by folding "
+                 "a part in): the texture may part along them\n";
   }
   if (r.faces_after <= r.target_faces) return;
   std::cerr << "basin: " << input << ": warning: " << level << "stopped at " << r.faces_after

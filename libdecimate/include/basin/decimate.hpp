@@ -269,6 +269,10 @@ struct DecimateReport {
   /// With attributes (basin/attribute_transfer.hpp): hard normal edges no longer kept as seams, because the
   /// run could not reach its target with them (0: every seam kept).
   size_t hard_edges_given_up = 0;
+  /// With attributes: texture and colour seam edges no longer kept, because with them the run reached its
+  /// target only by folding a part in (a collapse error above half the diagonal); their values still count
+  /// in the cost, and the output's faces take them from their own side of each input seam.
+  size_t texture_seams_given_up = 0;
   /// Separate parts removed to reach the target (DecimateOptions::remove_parts), and their faces then.
   size_t parts_removed = 0, part_faces_removed = 0;
   double seconds_setup = 0, seconds_collapse = 0, seconds_output = 0;

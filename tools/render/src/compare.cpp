@@ -195,14 +195,15 @@ std::string comparison_markdown(const Comparison& c, const std::string& input_na
     if (!run.methods.empty() && (run.methods[0].has_uv_error || run.methods[0].has_normal_error)) {
       s << "\nAttributes, at samples of each output against the input's closest point (95th percentile / "
            "mean / max): texture coordinates in texture widths, normals in unit-vector lengths.\n\n"
-        << "| method | UV error | normal error | seam edges | hard edges given up |\n|---|---|---|---|---|\n";
+        << "| method | UV error | normal error | seam edges | hard edges given up | texture seams given up |\n"
+           "|---|---|---|---|---|---|\n";
       for (const MethodResult& m : run.methods) {
         auto err = [](bool has, const AttributeError& e) {
           return has ? fixed(e.p95, 4) + " / " + fixed(e.mean, 4) + " / " + fixed(e.max, 3) : std::string("n/a");
         };
         s << "| " << to_string(m.policy) << " | " << err(m.has_uv_error, m.uv_error) << " | "
           << err(m.has_normal_error, m.normal_error) << " | " << seam_edge_count(m.report.seam_edges) << " | " << m.report.hard_edges_given_up
-          << " |\n";
+          << " | " << m.report.texture_seams_given_up << " |\n";
       }
     }
     for (const MethodResult& m : run.methods) {
