@@ -1,6 +1,6 @@
 # What `cmake --install` puts in place (GNUInstallDirs layout):
 #   include/basin.h, include/basin/*.hpp                 the C API and the C++ headers
-#   lib/libbasin_{core,io,volume,seg,decimate,c}.{a,so.0.2.0}  static and shared variants (SONAME libbasin_*.so.0.2)
+#   lib/libbasin_{core,io,volume,seg,decimate,c}.{a,so.0.3.0}  static and shared variants (SONAME libbasin_*.so.0.3)
 #   lib/cmake/basin/basin{Config,ConfigVersion,Targets}*.cmake
 #   lib/pkgconfig/basin.pc
 #   bin/basin                                            the CLI

@@ -5,7 +5,7 @@
 # (basin_NAME_objects) and linked twice:
 #   basin_NAME         static archive libbasin_NAME.a: what the tools, tests and benchmarks link (aliases basin::NAME
 #                      and basin::NAME_static), exported as basin::NAME_static;
-#   basin_NAME_shared  shared library libbasin_NAME.so.0.2.0 with SONAME libbasin_NAME.so.0.2 (alias
+#   basin_NAME_shared  shared library libbasin_NAME.so.0.3.0 with SONAME libbasin_NAME.so.0.3 (alias
 #                      basin::NAME_shared), exported as basin::NAME_shared. While the major version is 0 a
 #                      minor version may change the ABI (as 0.2.0 did basin.h's reports), so the SONAME
 #                      carries the minor version too.

@@ -18,9 +18,9 @@
  * ABI: option structs begin with struct_size (set by the *_default functions), so a program built against an
  * older header keeps working with a newer library; fields are only ever appended. The structs the library
  * fills (reports, results) have no struct_size: a field appended to one changes the ABI, and the library's
- * minor version and soname with it while the major version is 0 (libbasin_c.so.0.2 since 0.2.0, whose
- * basin_decimate_report and basin_decimate_result grew); a program is built against the header of the
- * library it loads. */
+ * minor version and soname with it while the major version is 0 (0.2.0 grew basin_decimate_report and
+ * basin_decimate_result, 0.3.0 basin_textured_result: libbasin_c.so.0.3); a program is built against the
+ * header of the library it loads. */
 #ifndef BASIN_H
 #define BASIN_H
 
@@ -40,9 +40,9 @@ extern "C" {
 
 /* The version of this header. basin_version() tells the version of the library actually loaded. */
 #define BASIN_VERSION_MAJOR 0
-#define BASIN_VERSION_MINOR 2
+#define BASIN_VERSION_MINOR 3
 #define BASIN_VERSION_PATCH 0
-#define BASIN_VERSION_STRING "0.2.0"
+#define BASIN_VERSION_STRING "0.3.0"
 /* major * 10000 + minor * 100 + patch */
 #define BASIN_VERSION_NUMBER (BASIN_VERSION_MAJOR * 10000 + BASIN_VERSION_MINOR * 100 + BASIN_VERSION_PATCH)
 
@@ -321,6 +321,8 @@ typedef struct basin_textured_result {
   size_t attribute_width;
   size_t seam_edges;          /* seam edges of the output */
   size_t hard_edges_given_up; /* hard normal edges not kept, to reach the target */
+  /* texture and colour seam edges not kept: with them the run reached its target only by folding a part in */
+  size_t texture_seams_given_up;
 } basin_textured_result;
 
 /* Decimates a mesh with per-vertex attributes (attribute_count 0: positions only). `face_labels` NULL or one

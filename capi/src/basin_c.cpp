@@ -672,6 +672,7 @@ void fill_textured(const basin::Mesh& m, const basin::CornerAttributes& attribut
   result.attribute_width = static_cast<size_t>(attributes.stride);
   result.seam_edges = basin::seam_edge_count(r.seam_edges);
   result.hard_edges_given_up = r.hard_edges_given_up;
+  result.texture_seams_given_up = r.texture_seams_given_up;
 }
 
 /// basin_decimate_textured and basin_decimate_lods: `ratios` empty for one result at the options' target.

@@ -9,7 +9,7 @@ find_package(basin 0.1 CONFIG QUIET)
 if(basin_FOUND)
   message(FATAL_ERROR "find_package(basin 0.1) accepted basin ${basin_VERSION}")
 endif()
-find_package(basin 0.2 CONFIG REQUIRED)
+find_package(basin 0.3 CONFIG REQUIRED)
 message(STATUS "basin ${basin_VERSION} from ${basin_DIR}")
 
 # The C++ program, compiled once, linked against the shared libraries (basin::seg, which brings io and volume as

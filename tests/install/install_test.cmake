@@ -1,7 +1,7 @@
 # The installed package, tested as a user sees it (ctest runs this with cmake -P):
 #   1. `cmake --install` the build into a fresh prefix outside the source tree;
 #   2. check the layout: headers, static and shared libraries with their SONAME, CMake package, basin.pc;
-#   3. copy tests/consumer/ out of the tree, configure it with find_package(basin 0.2 CONFIG), build it, run its
+#   3. copy tests/consumer/ out of the tree, configure it with find_package(basin 0.3 CONFIG), build it, run its
 #      C++ program (shared and static) and its C program, and check what they print;
 #   4. compile and run the C program and the C++ program again with `pkg-config --cflags --libs basin` only;
 #   5. move the installed tree elsewhere and run a program inside it without LD_LIBRARY_PATH: the shared
@@ -74,19 +74,19 @@ foreach(f "${INCLUDEDIR}/basin.h" "${INCLUDEDIR}/basin/segment.hpp" "${INCLUDEDI
   endif()
 endforeach()
 foreach(name core io volume seg decimate c)
-  foreach(f libbasin_${name}.a libbasin_${name}.so.0.2.0 libbasin_${name}.so.0.2 libbasin_${name}.so)
+  foreach(f libbasin_${name}.a libbasin_${name}.so.0.3.0 libbasin_${name}.so.0.3 libbasin_${name}.so)
     if(NOT EXISTS "${lib}/${f}")
       fail("${LIBDIR}/${f} was not installed")
     endif()
   endforeach()
-  run(readelf readelf -d "${lib}/libbasin_${name}.so.0.2.0")
-  expect("SONAME of libbasin_${name}" "${readelf_OUT}" "Library soname: \\[libbasin_${name}\\.so\\.0\\.2\\]")
+  run(readelf readelf -d "${lib}/libbasin_${name}.so.0.3.0")
+  expect("SONAME of libbasin_${name}" "${readelf_OUT}" "Library soname: \\[libbasin_${name}\\.so\\.0\\.3\\]")
 endforeach()
 # The graph of the libraries: the decimator needs the core alone, the segmentation no io or volume library.
 function(expect_needed name needed forbidden)
-  run(readelf readelf -d "${lib}/libbasin_${name}.so.0.2.0")
+  run(readelf readelf -d "${lib}/libbasin_${name}.so.0.3.0")
   foreach(n ${needed})
-    expect("libbasin_${name} needs libbasin_${n}" "${readelf_OUT}" "Shared library: \\[libbasin_${n}\\.so\\.0\\.2\\]")
+    expect("libbasin_${name} needs libbasin_${n}" "${readelf_OUT}" "Shared library: \\[libbasin_${n}\\.so\\.0\\.3\\]")
   endforeach()
   foreach(n ${forbidden})
     if(readelf_OUT MATCHES "Shared library: \\[libbasin_${n}\\.so")
@@ -125,7 +125,7 @@ endif()
 run(configure ${CMAKE_COMMAND} -S "${work}/consumer" -B "${work}/consumer/build" -DCMAKE_BUILD_TYPE=Release
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_C_COMPILER=${C_COMPILER}
     -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${flags})
-expect(configure "${configure_OUT}" "basin 0\\.2\\.0 from ${prefix}/")
+expect(configure "${configure_OUT}" "basin 0\\.3\\.0 from ${prefix}/")
 run(build ${CMAKE_COMMAND} --build "${work}/consumer/build" -j2)
 foreach(program consumer consumer_static consumer_decimate consumer_c)
   run(${program} "${work}/consumer/build/${program}")
@@ -134,13 +134,13 @@ foreach(program consumer consumer_static consumer_decimate consumer_c)
 endforeach()
 expect(consumer "${consumer_OUT}" "regions kept 6\n")
 expect(consumer_decimate "${consumer_decimate_OUT}" "regions kept 6\n")
-expect(consumer_c "${consumer_c_OUT}" "^basin 0\\.2\\.0\n")
+expect(consumer_c "${consumer_c_OUT}" "^basin 0\\.3\\.0\n")
 # The shared build really uses the installed shared libraries, and the static one none of them.
 run(ldd ldd "${work}/consumer/build/consumer")
-expect("ldd consumer" "${ldd_OUT}" "libbasin_seg\\.so\\.0\\.2 => ${lib}/libbasin_seg\\.so\\.0\\.2")
+expect("ldd consumer" "${ldd_OUT}" "libbasin_seg\\.so\\.0\\.3 => ${lib}/libbasin_seg\\.so\\.0\\.3")
 # The decimator alone: basin::decimate brings the core and nothing of the segmentation.
 run(ldd_decimate ldd "${work}/consumer/build/consumer_decimate")
-expect("ldd consumer_decimate" "${ldd_decimate_OUT}" "libbasin_core\\.so\\.0\\.2 => ${lib}/libbasin_core\\.so\\.0\\.2")
+expect("ldd consumer_decimate" "${ldd_decimate_OUT}" "libbasin_core\\.so\\.0\\.3 => ${lib}/libbasin_core\\.so\\.0\\.3")
 if(ldd_decimate_OUT MATCHES "libbasin_(seg|io|volume)")
   fail("consumer_decimate loads more than the decimator and the core:\n${ldd_decimate_OUT}")
 endif()
@@ -156,7 +156,7 @@ if(NOT PKG_CONFIG)
 endif()
 set(ENV{PKG_CONFIG_PATH} "${lib}/pkgconfig")
 run(modversion ${PKG_CONFIG} --modversion basin)
-expect("pkg-config --modversion" "${modversion_OUT}" "^0\\.2\\.0")
+expect("pkg-config --modversion" "${modversion_OUT}" "^0\\.3\\.0")
 run(pcflags ${PKG_CONFIG} --cflags --libs basin)
 string(STRIP "${pcflags_OUT}" pcflags)
 expect("pkg-config --cflags --libs" "${pcflags}" "-I${prefix}/${INCLUDEDIR}")
@@ -191,7 +191,7 @@ if(PYTHON AND PYTHON_DIR)
   set(ENV{PYTHONPATH} "${prefix}/${PYTHON_DIR}")
   # (no semicolon in the code: CMake would split the argument there)
   run(python "${PYTHON}" -c "import basin\nprint(basin.__version__, basin.__file__)")
-  expect("import basin" "${python_OUT}" "^0\\.2\\.0 ${prefix}/")
+  expect("import basin" "${python_OUT}" "^0\\.3\\.0 ${prefix}/")
 endif()
 
 file(REMOVE_RECURSE "${work}")
