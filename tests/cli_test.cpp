@@ -260,6 +260,81 @@ TEST(Cli, WeldJoinsDuplicateVertices) {
   EXPECT_EQ(welded["region_count"], 6u);
 }
 
+// A flag that would change nothing in the run (it needs another flag, or applies to another kind of input or
+// work) was accepted and ignored: a user who gave it believed it did something. Each is refused before any
+// work, exit 2, one line naming it and saying why, also at its default value (it was given); beside what it
+// needs, it runs.
+TEST(Cli, FlagsThatWouldHaveNoEffectAreRefused) {
+  test::TempDir d;
+  const std::string in = make_input(d);
+  test::write_text(d.file("manifest.txt"), in + "\n");
+  const std::string out = " " + d.file("o.ply");
+  const std::string batch = "batch " + d.file("manifest.txt") + " --out-dir " + d.file("batch");
+  const char* const kNoEffect = "has no effect";
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {batch + " --command segment --lods 0.5,0.2", "--lods applies to --command decimate only"},
+      {batch + " --command segment --labels-from auto", "--labels-from applies to --command decimate only"},
+      {"segment " + in + out + " --weld-tolerance 0", "--weld-tolerance needs --weld"},
+      {"decimate " + in + out + " --weld=false --weld-tolerance 0.01", "--weld-tolerance needs --weld"},
+      {batch + " --weld-tolerance 0.01", "--weld-tolerance needs --weld"},
+      {"segment " + in + out + " --iso 0", "--iso applies to volume input"},
+      {"decimate " + in + out + " --resolution 64", "--resolution applies to volume input"},
+      {"segment " + in + out + " --inside above", "--inside applies to volume input"},
+      {"segment " + in + out + " --volume-seed 1", "--volume-seed applies to volume input"},
+      {"segment --volume " + d.file("v.nrrd") + out + " --resolution 64", "--resolution applies to --shape only"},
+      {"segment --volume " + d.file("v.raw") + out + " --raw-type float", "--raw-type needs --raw-dims"},
+      {"segment --shape sphere" + out + " --raw-endian big", "--raw-endian applies to a raw --volume file"},
+      {"segment --shape sphere" + out + " --volume-seed 2", "--volume-seed needs a --volume-noise above 0"},
+      {"segment --shape sphere" + out + " --weld", std::string("--weld ") + kNoEffect},
+      {"decimate " + in + out + " --curvature-weight 4", "--curvature-weight needs --cost curvature"},
+      {"decimate " + in + out + " --cost quadric --curvature-weight 2", "--curvature-weight needs --cost curvature"},
+      {batch + " --curvature-weight 2", "--curvature-weight needs --cost curvature"},
+      {"decimate " + in + out + " --preserve-boundaries lock --preserve-feature-angle 30",
+       "--preserve-feature-angle applies to --preserve-boundaries preserve only"},
+      {"decimate " + in + out + " --curve-vertex-share 1", "--curve-vertex-share applies to --preserve-boundaries"},
+      {"decimate " + in + out + " --threshold 0.1", "--threshold has no effect: nothing is segmented"},
+      {"decimate " + in + out + " --mode features --face-labels " + d.file("f.txt"), "--mode has no effect"},
+      {"decimate " + in + out + " --crease-fraction 0.5", "--crease-fraction has no effect: nothing is segmented"},
+      {batch + " --regions 3", "--regions has no effect: nothing is segmented without --preserve-boundaries"},
+      {"decimate " + in + out + " --preserve-boundaries --mode parts --crease-fraction 0.5",
+       "--crease-fraction applies to --mode features only"},
+      {"decimate " + in + out + " --preserve-boundaries --keep-smooth-boundaries --crease-merge-angle 30",
+       "--crease-merge-angle has no effect with --keep-smooth-boundaries"},
+      {"decimate " + in + out + " --preserve-boundaries --labels-from materials --threshold 0.1",
+       "--threshold has no effect: --labels-from materials"},
+      {"extract " + in + " --out-dir " + d.file("parts") + " --face-labels " + d.file("f.txt") + " --regions 3",
+       "--regions has no effect: the regions are given"},
+      {"compare " + in + " --out-dir " + d.file("cmp") + " --density 8", "--density applies to a generated shape"},
+      {"compare --out-dir " + d.file("cmp") + " --weld", std::string("--weld ") + kNoEffect},
+      {"compare " + in + " --out-dir " + d.file("cmp") + " --face-labels " + d.file("f.txt") + " --height auto",
+       "--height has no effect: the regions are given"},
+      {"score " + d.file("f.txt") + " " + d.file("f.txt") + " --weld", "--weld has no effect: no mesh is read"},
+      {"render " + in + " " + d.file("o.png") + " --face-labels " + d.file("f.txt") + " --untextured",
+       "--untextured has no effect with --face-labels"},
+  };
+  ASSERT_EQ(basin_cli("segment " + in + " " + d.file("s.ply") + " -q --face-labels " + d.file("f.txt"), d).code, 0);
+  for (const auto& [args, message] : refused) {
+    const CliRun r = basin_cli(args, d);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("basin: " + message), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << args << "\n" << r.err;
+    for (const char* written : {"o.ply", "o.png", "batch", "parts", "cmp"}) {
+      EXPECT_FALSE(std::filesystem::exists(d.file(written))) << args << ": " << written;
+    }
+  }
+  // Beside what they need, they run.
+  for (const std::string& args : std::initializer_list<std::string>{
+           "segment " + in + out + " --weld --weld-tolerance 0.001",
+           "decimate " + in + out + " --cost curvature --curvature-weight 2",
+           "decimate " + in + out + " --preserve-boundaries --preserve-feature-angle 30 --curve-vertex-share 1",
+           "decimate " + in + out + " --write-labels " + d.file("w.txt") + " --threshold 0.1 --crease-fraction 0.5",
+           "decimate " + in + out + " --preserve-boundaries --mode parts --regions 3",
+           "segment --shape sphere --resolution 16 --volume-noise 0.01 --volume-seed 2" + out}) {
+    const CliRun r = basin_cli(args + " -q", d);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+  }
+}
+
 // --binary: the coloured PLY is binary (and reads back with the same faces); without it, text.
 TEST(Cli, SegmentBinaryWritesBinaryPly) {
   test::TempDir d;

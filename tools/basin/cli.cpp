@@ -60,6 +60,12 @@ void refuse_same_outputs(const std::vector<std::pair<std::string, std::string>>&
   }
 }
 
+void refuse_given(const CLI::App& app, const std::vector<std::string>& flags, const std::string& why) {
+  for (const std::string& flag : flags) {
+    if (app.count(flag) > 0) throw UsageError(flag + " " + why);
+  }
+}
+
 void ensure_dir(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
@@ -146,6 +152,13 @@ bool SegmentFlags::automatic_count() const {
   return segment_mode() == SegmentMode::kParts && !given("--regions") && !given("--threshold");
 }
 
+void SegmentFlags::refuse_unused(const std::string& why) const {
+  if (app_ == nullptr) return;
+  std::vector<std::string> flags = {"--mode"};
+  for (const auto& row : segment_option_table()) flags.push_back(row.flag);
+  refuse_given(*app_, flags, "has no effect: " + why);
+}
+
 Segmentation SegmentFlags::run(const Mesh& mesh, std::vector<double> volume_height) const {
   const SegmentOptions o = to_options();
   if (automatic_count()) return segment_parts(mesh, o);
@@ -156,6 +169,7 @@ Segmentation SegmentFlags::run(const Mesh& mesh, std::vector<double> volume_heig
 }
 
 void CreaseMergeFlags::add_to(CLI::App& app) {
+  app_ = &app;
   app.add_flag("--keep-smooth-boundaries", off,
                "Decimate with the segmentation's regions as they are (default: boundaries are snapped onto "
                "creases and regions whose shared boundary is mostly smooth are merged first)");
@@ -167,7 +181,30 @@ CreaseMergeOptions CreaseMergeFlags::to_options() const {
   return values;
 }
 
+std::vector<std::string> CreaseMergeFlags::flags() const {
+  std::vector<std::string> out = {"--keep-smooth-boundaries"};
+  for (const auto& row : crease_merge_option_table()) out.push_back(row.flag);
+  return out;
+}
+
+void CreaseMergeFlags::refuse_unused(SegmentMode mode) const {
+  if (app_ == nullptr) return;
+  if (mode != SegmentMode::kFeatures) {
+    refuse_given(*app_, flags(), "applies to --mode features only (parts mode merges no smooth boundaries)");
+  }
+  if (off) {
+    std::vector<std::string> rows = flags();
+    rows.erase(rows.begin());
+    refuse_given(*app_, rows, "has no effect with --keep-smooth-boundaries (no boundaries are merged)");
+  }
+}
+
+void CreaseMergeFlags::refuse_unused(const std::string& why) const {
+  if (app_ != nullptr) refuse_given(*app_, flags(), "has no effect: " + why);
+}
+
 void LoadFlags::add_to(CLI::App& app) {
+  app_ = &app;
   app.add_flag("--weld", weld, "Merge duplicate vertices and drop unused ones on load");
   app.add_option("--weld-tolerance", weld_tolerance,
                  "With --weld: merge vertices closer than this fraction of the bounding-box diagonal")
@@ -177,10 +214,17 @@ void LoadFlags::add_to(CLI::App& app) {
 
 LoadOptions LoadFlags::to_options() const {
   if (!(weld_tolerance >= 0 && weld_tolerance < 1)) throw OptionError("--weld-tolerance must be in [0, 1)");
+  if (!weld && app_ != nullptr && app_->count("--weld-tolerance") > 0) {
+    throw UsageError("--weld-tolerance needs --weld (without it nothing is welded)");
+  }
   LoadOptions o;
   o.weld = weld;
   o.weld_tolerance = weld_tolerance;
   return o;
+}
+
+void LoadFlags::refuse_unused(const std::string& why) const {
+  if (app_ != nullptr) refuse_given(*app_, {"--weld", "--weld-tolerance"}, "has no effect: " + why);
 }
 
 Rgb region_colour(int region) {

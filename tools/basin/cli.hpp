@@ -32,6 +32,10 @@ void refuse_output(const std::string& input, const std::string& output);
 /// named as the mesh output or as another side output would replace it. `outputs`: (what it is, as the
 /// message names it, path); empty paths are skipped.
 void refuse_same_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
+/// Refuses (UsageError, "FLAG WHY") the first of `flags` given on `app`'s command line, even at its default
+/// value: for flags that would have no effect in this run, said before any work instead of ignored.
+void refuse_given(const CLI::App& app, const std::vector<std::string>& flags, const std::string& why);
+
 /// Throws UsageError when `dir` exists and is not a directory; creates it otherwise.
 void ensure_dir(const std::string& dir);
 
@@ -100,6 +104,8 @@ struct SegmentFlags {
   SegmentMode segment_mode() const { return parse_segment_mode(mode); }
   /// --mode parts with neither --regions nor --threshold: the part count is chosen automatically.
   bool automatic_count() const;
+  /// For a run that does not segment: refuses --mode or any table flag given, "FLAG has no effect: WHY".
+  void refuse_unused(const std::string& why) const;
   /// Segments as the flags say: segment_parts when automatic_count() (volume heights, if any, are not used:
   /// parts need the concavity height) or in parts mode with --regions and no volume heights, else
   /// segment_with_heights when `volume_height` is given, else segment().
@@ -122,6 +128,15 @@ struct CreaseMergeFlags {
   bool enabled(SegmentMode mode) const { return !off && mode == SegmentMode::kFeatures; }
   /// The options; throws OptionError for values out of range.
   CreaseMergeOptions to_options() const;
+  /// Refuses (UsageError) the flags that have no effect on a segmentation made in `mode`: all of them in parts
+  /// mode (only features mode merges), the merge's own with --keep-smooth-boundaries.
+  void refuse_unused(SegmentMode mode) const;
+  /// For a run that does not segment: refuses any of the flags given, "FLAG has no effect: WHY".
+  void refuse_unused(const std::string& why) const;
+
+ private:
+  std::vector<std::string> flags() const;  ///< --keep-smooth-boundaries, then one per table row
+  const CLI::App* app_ = nullptr;
 };
 
 /// Load flags shared by commands that read a mesh.
@@ -129,7 +144,13 @@ struct LoadFlags {
   bool weld = false;
   double weld_tolerance = 0.0;
   void add_to(CLI::App& app);
+  /// Throws OptionError for a tolerance out of range, UsageError for --weld-tolerance without --weld.
   LoadOptions to_options() const;
+  /// For a run that reads no mesh file: refuses --weld or --weld-tolerance given, "FLAG has no effect: WHY".
+  void refuse_unused(const std::string& why) const;
+
+ private:
+  const CLI::App* app_ = nullptr;
 };
 
 /// A distinct, deterministic colour per region id (golden-ratio hue steps).

@@ -488,7 +488,7 @@ int run_batch(BatchArgs& a) {
   const auto t0 = Clock::now();
   if (a.command != "decimate" && a.command != "segment") throw OptionError("--command must be decimate or segment");
   if (a.command == "segment") {
-    std::vector<std::string> decimate_only = {"--keep-smooth-boundaries"};
+    std::vector<std::string> decimate_only = {"--keep-smooth-boundaries", "--lods", "--labels-from"};
     for (const auto& row : decimate_option_table()) decimate_only.push_back(row.flag);
     for (const auto& row : crease_merge_option_table()) decimate_only.push_back(row.flag);
     for (const std::string& f : decimate_only) {
@@ -505,6 +505,7 @@ int run_batch(BatchArgs& a) {
       throw OptionError("--format: unknown mesh format '" + a.format + "'");
     }
   }
+  if (a.command == "decimate") a.work.refuse_unused_segmentation(a.work.why_unsegmented());
   const std::string options = options_key(a);  // checks every flag before any file is touched
 
   fs::path base;

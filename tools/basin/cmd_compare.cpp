@@ -26,10 +26,19 @@ struct CompareArgs {
   SegmentFlags seg;
   CreaseMergeFlags crease;
   LoadFlags load;
+  const CLI::App* app = nullptr;
 };
 
 int run_compare(const CompareArgs& a) {
   if (!a.input.empty() && !a.shape.empty()) throw UsageError("give an input mesh or --shape, not both");
+  if (!a.input.empty()) refuse_given(*a.app, {"--density", "--seed"}, "applies to a generated shape (no IN) only");
+  if (a.input.empty()) a.load.refuse_unused("no mesh file is read (the shape is generated)");
+  if (!a.face_labels.empty()) {
+    a.seg.refuse_unused("the regions are given (--face-labels)");
+    a.crease.refuse_unused("the regions are given (--face-labels)");
+  } else {
+    a.crease.refuse_unused(a.seg.segment_mode());
+  }
   CompareOptions co;
   co.ratios = a.ratios;
   co.segment = a.seg.to_options();
@@ -112,6 +121,7 @@ void add_compare_command(CLI::App& app, std::function<int()>* run) {
   CLI::App* sub = app.add_subcommand(
       "compare",
       "Decimate three ways (none, lock, preserve) to the same face count; measure and picture them");
+  args->app = sub;
   sub->add_option("IN", args->input, "Input mesh; without it a generated shape (--shape, default cad-part)");
   sub->add_option("--out-dir", args->out_dir, "Where report.md, report.json and the PNGs go")->required();
   sub->add_option("--ratio", args->ratios, "Face ratio in (0, 1]; repeat for several")

@@ -183,6 +183,9 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
 int run_decimate(const DecimateArgs& a) {
   DecimateOptions o = a.work.to_options();
   const SegmentOptions seg_options = a.work.seg.to_options();
+  a.work.refuse_unused_segmentation(!a.face_labels.empty()     ? "the regions are given (--face-labels)"
+                                    : !a.vertex_labels.empty() ? "the regions are given (--vertex-labels)"
+                                                               : a.work.why_unsegmented(!a.write_labels.empty(), "--write-labels"));
   a.work.refuse_overwriting_input(a.input, a.output);
   for (const std::string* p : {&a.write_labels, &a.json}) {
     if (!p->empty()) refuse_output(a.input, *p);

@@ -22,6 +22,7 @@ int run_extract(const ExtractArgs& a) {
   if (a.format != "ply" && a.format != "obj" && a.format != "off" && a.format != "stl") {
     throw UsageError("--format must be ply, obj, off or stl");
   }
+  if (!a.face_labels.empty()) a.seg.refuse_unused("the regions are given (--face-labels)");
   LoadedMesh in = load_input(a.input, a.load, a.quiet);
   std::vector<int> labels;
   if (!a.face_labels.empty()) {

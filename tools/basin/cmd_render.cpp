@@ -24,6 +24,9 @@ int run_render(const RenderArgs& a) {
   ro.shading = parse_shading(a.shading);
   ro.wireframe = a.wireframe;
   if (a.boundaries && a.face_labels.empty()) throw UsageError("--boundaries needs --face-labels");
+  if (a.untextured && !a.face_labels.empty()) {
+    throw UsageError("--untextured has no effect with --face-labels (region colours are drawn untextured)");
+  }
   refuse_output(a.input, a.output);
   {
     std::string ext = std::filesystem::path(a.output).extension().string();

@@ -37,6 +37,7 @@ nlohmann::json score_json(const SegmentationScore& s) {
 
 int run_score(const ScoreArgs& a) {
   if (a.refs.empty()) throw UsageError("score needs at least one reference labelling");
+  if (a.mesh.empty()) a.load.refuse_unused("no mesh is read without --mesh");
   if (!a.json.empty()) {
     refuse_overwrite(a.pred, a.json);
     for (const std::string& r : a.refs) refuse_overwrite(r, a.json);

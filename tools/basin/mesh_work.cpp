@@ -42,6 +42,7 @@ FileResult SegmentWork::run(const std::string& input, const std::string& output)
 }
 
 void DecimateWork::add_to(CLI::App& app) {
+  app_ = &app;
   CLI::Option* ratio_option = nullptr;
   CLI::Option* faces_option = nullptr;
   for (const auto& row : decimate_option_table()) {
@@ -156,7 +157,33 @@ DecimateOptions DecimateWork::to_options() const {
   if (o.max_error_absolute && (max_error_option_ == nullptr || max_error_option_->count() == 0)) {
     throw UsageError("--absolute needs --max-error");
   }
+  if (app_ != nullptr) {
+    if (o.cost != CostKind::kCurvatureWeighted) {
+      refuse_given(*app_, {"--curvature-weight"}, "needs --cost curvature (the quadric cost has no curvature term)");
+    }
+    if (o.policy != BoundaryPolicy::kPreserve) {
+      refuse_given(*app_, {"--preserve-feature-angle", "--curve-vertex-share"},
+                   "applies to --preserve-boundaries preserve only");
+    }
+  }
   return o;
+}
+
+std::string DecimateWork::why_unsegmented(bool writes_labels, const std::string& labels_flag) const {
+  if (parse_labels_from(labels_source) == LabelsFrom::kMaterials) {
+    return "--labels-from materials makes the materials the regions (nothing is segmented)";
+  }
+  if (segments() || writes_labels) return "";
+  return "nothing is segmented without --preserve-boundaries" + (labels_flag.empty() ? "" : " or " + labels_flag);
+}
+
+void DecimateWork::refuse_unused_segmentation(const std::string& why) const {
+  if (why.empty()) {
+    crease.refuse_unused(seg.segment_mode());
+    return;
+  }
+  seg.refuse_unused(why);
+  crease.refuse_unused(why);
 }
 
 std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const std::string& output) {

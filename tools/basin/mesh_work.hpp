@@ -68,6 +68,14 @@ struct DecimateWork {
   DecimateOptions to_options() const;
   /// Whether the mesh is segmented first: a boundary policy and no labels given.
   bool segments() const { return !preserve.empty(); }
+  /// Refuses (UsageError) the segmentation and crease-merge flags given that the run leaves unused: all of
+  /// them when `why_unsegmented` is not empty (it says why nothing is segmented), else those the mode leaves
+  /// unused (CreaseMergeFlags::refuse_unused). The caller knows whether it segments.
+  void refuse_unused_segmentation(const std::string& why_unsegmented) const;
+  /// Why a run given no label file does not segment, or "" when it does: --labels-from materials, or no
+  /// boundary policy and no labels to write (`writes_labels`; `labels_flag` names the flag that asks for them,
+  /// "" where the command has none).
+  std::string why_unsegmented(bool writes_labels = false, const std::string& labels_flag = "") const;
   /// Writes the decimated mesh, with one colour per region when `report` carries labels, and each face's
   /// material when `materials` is active. With `in` (the loaded input, its attributes now the output's):
   /// the attributes, and for glTF the input's materials, textures and images, each face with the material
@@ -91,6 +99,7 @@ struct DecimateWork {
     o.ratio = 0.1;
     return o;
   }
+  const CLI::App* app_ = nullptr;
   CLI::Option* max_error_option_ = nullptr;
   CLI::Option* preserve_option_ = nullptr;
   CLI::Option* keep_borders_option_ = nullptr;

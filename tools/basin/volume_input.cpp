@@ -15,6 +15,7 @@ void VolumeFlags::add_to(CLI::App& app) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const OptionRange kAnyFinite{-kInf, kInf, true, true}, kPositive{0, kInf, true, true};
   const char* group = "Volume input (instead of IN)";
+  app_ = &app;
   app.add_option("--volume", volume, "Volume to take the isosurface of: .nrrd, .nhdr, or raw with --raw-dims")
       ->group(group);
   app.add_option("--shape", shape, "Built-in implicit volume: sphere, torus, cube, cylinder, union")
@@ -123,6 +124,28 @@ void VolumeFlags::resolve_positionals(std::string& input, std::string& output) c
   input = name();
 }
 
+void VolumeFlags::refuse_unused(const LoadFlags& load) const {
+  if (app_ == nullptr) return;
+  const std::vector<std::string> raw = {"--raw-spacing", "--raw-type", "--raw-endian", "--raw-header-bytes"};
+  if (!active()) {
+    std::vector<std::string> flags = {"--iso", "--inside", "--resolution", "--volume-noise", "--volume-seed", "--raw-dims"};
+    flags.insert(flags.end(), raw.begin(), raw.end());
+    refuse_given(*app_, flags, "applies to volume input (--volume or --shape), not to a mesh IN");
+    return;
+  }
+  load.refuse_unused("the isosurface of a volume has its vertices shared already");
+  if (!volume.empty() && !shape.empty()) throw OptionError("give --volume or --shape, not both");
+  if (!shape.empty()) {
+    std::vector<std::string> flags = {"--raw-dims"};
+    flags.insert(flags.end(), raw.begin(), raw.end());
+    refuse_given(*app_, flags, "applies to a raw --volume file, not to --shape");
+  } else {
+    refuse_given(*app_, {"--resolution"}, "applies to --shape only (a --volume file has its own grid)");
+    if (raw_dims.empty()) refuse_given(*app_, raw, "needs --raw-dims (without it the volume is read as NRRD)");
+  }
+  if (!(noise > 0)) refuse_given(*app_, {"--volume-seed"}, "needs a --volume-noise above 0 (it seeds the noise)");
+}
+
 std::string VolumeFlags::name() const {
   return shape.empty() ? volume : "shape:" + shape + "@" + std::to_string(resolution);
 }
@@ -130,6 +153,7 @@ std::string VolumeFlags::name() const {
 LoadedMesh load_mesh_or_volume(const std::string& input, const LoadFlags& load, const VolumeFlags& volume,
                                bool quiet, std::vector<double>& volume_height) {
   volume_height.clear();
+  volume.refuse_unused(load);
   if (!volume.active()) return load_input(input, load, quiet);
   VolumeInput v = volume.load();
   if (!quiet) std::cout << v.summary << "\n";

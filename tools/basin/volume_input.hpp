@@ -52,11 +52,18 @@ struct VolumeFlags {
   /// sets `input` to the volume's name (so outputs are still checked against it). Throws UsageError when both
   /// positionals are given with a volume, or OUT is missing without one.
   void resolve_positionals(std::string& input, std::string& output) const;
+  /// Refuses (UsageError) the flags given that this input leaves unused: a volume flag with a mesh IN,
+  /// --resolution without --shape, a raw flag without --raw-dims, --volume-seed without --volume-noise, and
+  /// `load`'s --weld flags with a volume (the isosurface's vertices are shared already).
+  void refuse_unused(const LoadFlags& load) const;
+
+ private:
+  const CLI::App* app_ = nullptr;
 };
 
 /// The mesh a command works on: the isosurface of `volume` when its flags are active (`volume_height` then
 /// receives its raw heights, and the summary goes to stdout unless quiet), else the mesh file `input`
-/// (load_input; `volume_height` is cleared).
+/// (load_input; `volume_height` is cleared). First refuses the flags the input leaves unused (refuse_unused).
 LoadedMesh load_mesh_or_volume(const std::string& input, const LoadFlags& load, const VolumeFlags& volume,
                                bool quiet, std::vector<double>& volume_height);
 
