@@ -167,9 +167,29 @@ TEST(Off, WrittenFilesReadBackExactly) {
       ASSERT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices()) << p;
       double worst = 0;
       for (auto v : m.mesh.vertices()) worst = std::max(worst, (m.mesh.point(v) - s.mesh.point(v)).norm());
-      EXPECT_LT(worst, 1e-6) << p;  // float32 in binary, and about as many digits in ASCII
+      // Binary OFF is float32 by definition; ASCII keeps every digit (OpenMesh's writer rounded to float).
+      if (binary) {
+        EXPECT_LT(worst, 1e-6) << p;
+      } else {
+        EXPECT_EQ(worst, 0.0) << p;
+      }
     }
   }
+}
+
+// With face colours (a segmentation's), OpenMesh wrote "COFF BINARY", little-endian colours with no count,
+// which no reader takes (basin refused its own output); it is Geomview's layout now, and reads back.
+TEST(Off, BinaryWithFaceColoursReadsBack) {
+  test::TempDir d;
+  const Shape s = make_shape("cube", test::irregular(8, 3));
+  std::vector<Rgb> colours(s.mesh.n_faces(), Rgb{10, 20, 30});
+  SaveOptions o;
+  o.binary = true;
+  o.face_colors = &colours;
+  save_mesh(s.mesh, d.file("c.off"), o);
+  const LoadedMesh m = load_mesh(d.file("c.off"));
+  EXPECT_EQ(test::faces_of(m.mesh), test::faces_of(s.mesh));
+  EXPECT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices());
 }
 
 using test::expect_same_as_openmesh;

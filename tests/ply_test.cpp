@@ -211,10 +211,28 @@ TEST(Ply, WrittenFilesReadBack) {
       ASSERT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices()) << p;
       double worst = 0;
       for (auto v : m.mesh.vertices()) worst = std::max(worst, (m.mesh.point(v) - s.mesh.point(v)).norm());
-      EXPECT_LT(worst, 1e-6) << p;
+      // Coordinates no float holds are written as doubles (OpenMesh's writer rounded them to float).
+      EXPECT_EQ(worst, 0.0) << p;
       EXPECT_EQ(m.report.not_carried.size(), 1u) << p;  // the face colours
     }
   }
+}
+
+// A mesh whose coordinates are all floats is written as OpenMesh wrote it: float properties, each value in 17
+// digits.
+TEST(Ply, FloatCoordinatesStayFloat) {
+  test::TempDir d;
+  MeshArrays a;
+  a.positions = {0, 0, 0, 0.5, 0, 0, 0, 0.25, 0, 0, 0, 1};
+  a.triangles = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  save_mesh(from_arrays(a), d.file("f.ply"));
+  const std::string text = test::read_text(d.file("f.ply"));
+  EXPECT_NE(text.find("property float x\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n0.5 0 0\n"), std::string::npos) << text;
+  a.positions[3] = 0.1;
+  save_mesh(from_arrays(a), d.file("d.ply"));
+  EXPECT_NE(test::read_text(d.file("d.ply")).find("property double x\n"), std::string::npos);
+  EXPECT_EQ(load_mesh(d.file("d.ply")).mesh.point(Mesh::VertexHandle(1))[0], 0.1);
 }
 
 using test::expect_same_as_openmesh;

@@ -762,8 +762,9 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     write_file_atomic(path, detail::obj_text(mesh, options, path));
     return;
   }
-  // OFF, PLY, STL (OpenMesh's writers) and glTF store 32-bit floats: a coordinate beyond their range would be
-  // written as inf, a file basin and every other reader then refuse.
+  // STL, glTF and binary OFF store 32-bit floats, and so do PLY and OFF wherever the coordinates are floats (a
+  // coordinate beyond their range would be written as inf, a file basin and every other reader then refuse);
+  // PLY and OFF of other coordinates store them as doubles, but one beyond a float is refused for them all.
   for (auto v : mesh.vertices()) {
     const Vec3& p = mesh.point(v);
     for (int k = 0; k < 3; ++k) {
@@ -829,6 +830,17 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     }
     opt += OpenMesh::IO::Options::FaceColor;
     to_write = &copy;
+  }
+  // PLY and OFF are written here, with exact positions; STL, float32 by definition, by OpenMesh.
+  if (ext == "ply" || ext == "off") {
+    detail::WrittenProperties w;
+    w.binary = options.binary;
+    w.vertex_normals = opt.check(OpenMesh::IO::Options::VertexNormal);
+    w.vertex_texcoords = opt.check(OpenMesh::IO::Options::VertexTexCoord);
+    w.vertex_colours = opt.check(OpenMesh::IO::Options::VertexColor);
+    w.face_colours = opt.check(OpenMesh::IO::Options::FaceColor);
+    write_file_atomic(path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w));
+    return;
   }
   const std::string tmp = temp_name_for(path);
   bool ok = false;

@@ -138,6 +138,22 @@ RawPolygons read_gltf(const std::string& path, bool binary);
 /// The glTF (or, with `binary`, GLB) bytes of `mesh`: one primitive per face label. Throws IoError(kWrite).
 std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, const SaveOptions& options);
 
+/// What a PLY or OFF output writes besides positions and faces, from the mesh's properties of those names.
+struct WrittenProperties {
+  bool binary = false;
+  bool vertex_normals = false, vertex_texcoords = false, vertex_colours = false, face_colours = false;
+};
+
+/// PLY bytes of `mesh` (ascii, or binary little-endian) with the properties `w` names: OpenMesh's layout,
+/// positions as float where every one is a float (OpenMesh's bytes then), else as double, so they read back
+/// exact.
+std::string ply_bytes(const Mesh& mesh, const WrittenProperties& w);
+
+/// OFF bytes of `mesh`, with face colours if `w` names them (its vertex properties are not written): ascii
+/// positions in full (17 digits), binary float32 (the format's), little-endian without colours, Geomview's
+/// big-endian layout with them.
+std::string off_bytes(const Mesh& mesh, const WrittenProperties& w);
+
 /// OBJ text of `mesh`: "v" lines (shortest round-trip doubles), "vt" and "vn" lines for its attributes, then
 /// "f" lines (usemtl groups where faces have named materials), deleted elements skipped. The material libraries
 /// of `options` are copied beside `path`, with the textures they name.

@@ -120,6 +120,10 @@ std::vector<EncodedImage> base_color_textures(const LoadedMesh& in);
 /// output holds everything (the input's own format holds what it gave).
 std::vector<std::string> not_written(const LoadedMesh& in, const std::string& path);
 
+/// Whether every coordinate of `mesh` is a 32-bit float: formats that store floats (STL, glTF, binary OFF) then
+/// hold its positions exactly. (PLY and ASCII OFF hold any; a PLY declares them double where this is false.)
+bool float_exact(const Mesh& mesh);
+
 /// Extensions load_mesh accepts (lower case, without dot).
 std::vector<std::string> readable_formats();
 
