@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "basin/io.hpp"
@@ -389,6 +390,56 @@ TEST(Cli, ExtractWritesOneMeshPerRegion) {
       basin_cli("extract " + in + " --face-labels " + d.file("short.txt") + " --out-dir " + d.file("p2"), d);
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("short.txt"), std::string::npos);
+}
+
+// extract wrote each region from positions alone: a textured OBJ's regions lost their texture coordinates,
+// normals and materials without a word, and its PLY and OFF regions had coordinates rounded to float. Each region
+// now carries what its format holds of the input, exactly, and what the format cannot hold is said once.
+TEST(Cli, ExtractCarriesAttributesMaterialsAndExactCoordinates) {
+  test::TempDir d;
+  test::write_text(d.file("skin.mtl"), "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n");
+  // Two quads, one per material, sharing an edge; coordinates no float holds.
+  test::write_text(d.file("two.obj"),
+                   "mtllib skin.mtl\n"
+                   "v 0.1 0.2 0.3\nv 1.0000000001 0.2 0.3\nv 1.0000000001 1.1 0.3\nv 0.1 1.1 0.3\n"
+                   "v 2.3333333333 0.2 0.3\nv 2.3333333333 1.1 0.3\n"
+                   "vt 0 0\nvt 0.5 0\nvt 0.5 1\nvt 0 1\nvt 1 0\nvt 1 1\nvn 0 0 1\n"
+                   "usemtl red\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n"
+                   "usemtl blue\nf 2/2/1 5/5/1 6/6/1\nf 2/2/1 6/6/1 3/3/1\n");
+  test::write_text(d.file("l.txt"), "0\n0\n1\n1\n");
+  const LoadedMesh in = load_mesh(d.file("two.obj"));
+  ASSERT_FALSE(in.attributes.empty());
+  std::set<std::array<double, 3>> input_points;
+  for (auto v : in.mesh.vertices()) input_points.insert({in.mesh.point(v)[0], in.mesh.point(v)[1], in.mesh.point(v)[2]});
+  for (const char* format : {"obj", "ply", "off", "stl"}) {
+    const std::string dir = d.file(std::string("parts-") + format);
+    const CliRun r = basin_cli("extract " + d.file("two.obj") + " --face-labels " + d.file("l.txt") + " --out-dir " +
+                                   dir + " --format " + format, d);
+    ASSERT_EQ(r.code, 0) << format << "\n" << r.err;
+    const std::string pattern = dir + "/two-region-*." + format;
+    const bool holds_attributes = std::string(format) == "obj" || std::string(format) == "ply";
+    EXPECT_EQ(r.err.find("basin: " + pattern + ": warning: attributes") == std::string::npos, holds_attributes)
+        << format << "\n" << r.err;
+    EXPECT_EQ(r.err.find("basin: " + pattern + ": warning: materials") == std::string::npos,
+              std::string(format) == "obj") << format << "\n" << r.err;
+    EXPECT_EQ(r.err.find("coordinates rounded to 32-bit floats") == std::string::npos, std::string(format) != "stl")
+        << format << "\n" << r.err;
+    for (int region = 0; region < 2; ++region) {
+      const LoadedMesh part = load_mesh(dir + "/two-region-" + std::to_string(region) + "." + format);
+      EXPECT_EQ(part.mesh.n_faces(), 2u) << format;
+      if (std::string(format) == "stl") continue;
+      for (auto v : part.mesh.vertices()) {
+        const Vec3 p = part.mesh.point(v);
+        EXPECT_EQ(input_points.count({p[0], p[1], p[2]}), 1u) << format << ": " << p << " is no input vertex";
+      }
+      if (!holds_attributes) continue;
+      EXPECT_NE(part.attributes.channel("TEXCOORD_0"), nullptr) << format;
+      EXPECT_NE(part.attributes.channel("NORMAL"), nullptr) << format;
+      if (std::string(format) != "obj") continue;
+      ASSERT_EQ(part.face_materials.size(), 2u);
+      EXPECT_EQ(part.materials.at(static_cast<size_t>(part.face_materials[0])).name, region == 0 ? "red" : "blue");
+    }
+  }
 }
 
 TEST(Cli, DemoRunsWithoutInput) {

@@ -198,6 +198,33 @@ std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const st
   return base_color_textures(in);
 }
 
+void InputCarried::apply(SaveOptions& so, const LoadedMesh& in, const std::vector<int32_t>& source_face,
+                         const CornerAttributes* attributes, const std::string& output,
+                         const std::vector<EncodedImage>* textures) {
+  // A textured asset's faces keep the materials they had, each the material of the input face it was.
+  if (!in.attributes.empty()) so.attributes = attributes ? attributes : &in.attributes;
+  if (in.gltf_assets) so.gltf_assets = in.gltf_assets.get();
+  if (!in.material_libraries.empty()) so.material_libraries = &in.material_libraries;
+  if (in.gltf_assets || !in.material_libraries.empty()) {
+    face_material.assign(source_face.size(), -1);
+    if (!in.face_materials.empty()) {
+      for (size_t f = 0; f < face_material.size(); ++f) {
+        face_material[f] = in.face_materials[static_cast<size_t>(source_face[f])];
+      }
+    }
+    so.face_labels = &face_material;
+    so.materials = &in.materials;
+  }
+  // Base colour textures go to an output whose format holds them otherwise (OBJ to glTF, glTF to OBJ).
+  if (so.face_labels && !in.materials.empty()) {
+    if (!textures) {
+      own_textures = base_color_textures_for(in, output);
+      textures = &own_textures;
+    }
+    if (!textures->empty()) so.base_color_textures = textures;
+  }
+}
+
 void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
                         const MaterialLabels* materials, const LoadedMesh* in, const CornerAttributes* attributes,
                         const std::vector<EncodedImage>* textures) const {
@@ -210,32 +237,8 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
   }
   std::vector<int32_t> output_materials;
   if (materials) materials->apply(report.face_labels, so, output_materials);
-  std::vector<int32_t> face_material;
-  if (in) {
-    // A textured asset's faces keep the materials they had, each the material of the input face it was.
-    if (!in->attributes.empty()) so.attributes = attributes ? attributes : &in->attributes;
-    if (in->gltf_assets) so.gltf_assets = in->gltf_assets.get();
-    if (!in->material_libraries.empty()) so.material_libraries = &in->material_libraries;
-    if (in->gltf_assets || !in->material_libraries.empty()) {
-      face_material.assign(mesh.n_faces(), -1);
-      if (!in->face_materials.empty()) {
-        for (size_t f = 0; f < face_material.size(); ++f) {
-          face_material[f] = in->face_materials[static_cast<size_t>(report.source_face[f])];
-        }
-      }
-      so.face_labels = &face_material;
-      so.materials = &in->materials;
-    }
-  }
-  // Base colour textures go to an output whose format holds them otherwise (OBJ to glTF, glTF to OBJ).
-  std::vector<EncodedImage> own;
-  if (in && so.face_labels && !in->materials.empty()) {
-    if (!textures) {
-      own = base_color_textures_for(*in, output);
-      textures = &own;
-    }
-    if (!textures->empty()) so.base_color_textures = textures;
-  }
+  InputCarried carried;
+  if (in) carried.apply(so, *in, report.source_face, attributes, output, textures);
   save_mesh(mesh, output, so);
 }
 

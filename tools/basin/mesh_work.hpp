@@ -110,6 +110,20 @@ struct DecimateWork {
   DecimateOptions for_input(DecimateOptions o, const LoadedMesh& in) const;
 };
 
+/// What an output made of faces of a loaded input carries of it (`basin decimate`'s outputs, `basin extract`'s
+/// regions): its attributes, and for a glTF's assets or an OBJ's material libraries each face's material (that of
+/// the input face it was) with the base colour textures the output's format needs. Holds what `so` points at.
+struct InputCarried {
+  std::vector<int32_t> face_material;
+  std::vector<EncodedImage> own_textures;
+  /// Points `so` at them. `source_face[f]`: the input face output face f was; `attributes`: the output's (one
+  /// wedge per corner), null for the input's own; `textures`: base_color_textures_for(in, output), null to
+  /// work them out here. Base colour textures also go with materials `so` already has (MaterialLabels).
+  void apply(SaveOptions& so, const LoadedMesh& in, const std::vector<int32_t>& source_face,
+             const CornerAttributes* attributes, const std::string& output,
+             const std::vector<EncodedImage>* textures = nullptr);
+};
+
 /// decimate() on a loaded mesh: with its attributes when it has them (seams kept, attributes carried into
 /// in.attributes), else positions only.
 DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options);
