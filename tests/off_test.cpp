@@ -161,6 +161,7 @@ TEST(Off, WrittenFilesReadBackExactly) {
       const std::string p = d.file(std::string(name) + (binary ? "-bin.off" : ".off"));
       SaveOptions o;
       o.binary = binary;
+      o.exact_coordinates = true;
       save_mesh(s.mesh, p, o);
       const LoadedMesh m = load_mesh(p);
       EXPECT_EQ(test::faces_of(m.mesh), test::faces_of(s.mesh)) << p;

@@ -205,13 +205,14 @@ TEST(Ply, WrittenFilesReadBack) {
       SaveOptions o;
       o.binary = binary;
       o.face_colors = &colours;
+      o.exact_coordinates = true;
       save_mesh(s.mesh, p, o);
       const LoadedMesh m = load_mesh(p);
       EXPECT_EQ(test::faces_of(m.mesh), test::faces_of(s.mesh)) << p;
       ASSERT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices()) << p;
       double worst = 0;
       for (auto v : m.mesh.vertices()) worst = std::max(worst, (m.mesh.point(v) - s.mesh.point(v)).norm());
-      // Coordinates no float holds are written as doubles (OpenMesh's writer rounded them to float).
+      // Asked for, coordinates no float holds are written as doubles (OpenMesh's writer rounded them to float).
       EXPECT_EQ(worst, 0.0) << p;
       EXPECT_EQ(m.report.not_carried.size(), 1u) << p;  // the face colours
     }
@@ -230,9 +231,37 @@ TEST(Ply, FloatCoordinatesStayFloat) {
   EXPECT_NE(text.find("property float x\n"), std::string::npos) << text;
   EXPECT_NE(text.find("\n0.5 0 0\n"), std::string::npos) << text;
   a.positions[3] = 0.1;
-  save_mesh(from_arrays(a), d.file("d.ply"));
+  // By default rounded to floats, as OpenMesh wrote them (a decimated mesh's positions are finer than its
+  // error); with exact_coordinates (the CLI's, for an input with such coordinates) doubles.
+  save_mesh(from_arrays(a), d.file("r.ply"));
+  EXPECT_NE(test::read_text(d.file("r.ply")).find("property float x\n"), std::string::npos);
+  EXPECT_EQ(load_mesh(d.file("r.ply")).mesh.point(Mesh::VertexHandle(1))[0], static_cast<double>(0.1f));
+  SaveOptions exact;
+  exact.exact_coordinates = true;
+  save_mesh(from_arrays(a), d.file("d.ply"), exact);
   EXPECT_NE(test::read_text(d.file("d.ply")).find("property double x\n"), std::string::npos);
   EXPECT_EQ(load_mesh(d.file("d.ply")).mesh.point(Mesh::VertexHandle(1))[0], 0.1);
+}
+
+// The CLI keeps an input's precision where a float would round it visibly (LoadReport::beyond_float): a
+// part in a plant's frame, half a kilometre from the origin, with millimetre detail. Decimal coordinates near
+// the origin are seldom floats exactly, but a float holds them to far below a millionth of the size.
+TEST(Ply, AnInputFarFromTheOriginKeepsItsPrecision) {
+  test::TempDir d;
+  const std::string tet = "f 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n";
+  test::write_text(d.file("near.obj"), "v 0.1 0.2 0.3\nv 1.1 0.2 0.3\nv 0.1 1.2 0.3\nv 0.1 0.2 1.3\n" + tet);
+  test::write_text(d.file("far.obj"),
+                   "v 500000.001 0.2 0.3\nv 500001.1 0.2 0.3\nv 500000.001 1.2 0.3\nv 500000.001 0.2 1.3\n" + tet);
+  EXPECT_FALSE(load_mesh(d.file("near.obj")).report.beyond_float);
+  EXPECT_TRUE(load_mesh(d.file("far.obj")).report.beyond_float);
+  for (const char* name : {"near", "far"}) {
+    const std::string in = d.file(std::string(name) + ".obj"), out = d.file(std::string(name) + ".ply");
+    const std::string cmd = std::string(BASIN_CLI) + " segment '" + in + "' '" + out + "' -q";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const bool far = std::string(name) == "far";
+    EXPECT_NE(test::read_text(out).find(far ? "property double x\n" : "property float x\n"), std::string::npos);
+    EXPECT_EQ(load_mesh(out).mesh.point(Mesh::VertexHandle(0))[0], far ? 500000.001 : static_cast<double>(0.1f));
+  }
 }
 
 using test::expect_same_as_openmesh;

@@ -660,6 +660,15 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   for (auto v : out.mesh.vertices()) out.report.isolated_vertices += out.mesh.is_isolated(v);
   if (out.mesh.n_faces() == 0)
     throw IoError(Kind::kEmpty, path, "no usable faces (all degenerate or non-manifold)");
+  {
+    const double allowed = 1e-6 * bbox_diagonal(out.mesh);
+    for (auto v : out.mesh.vertices()) {
+      const Vec3& p = out.mesh.point(v);
+      for (int k = 0; k < 3 && !out.report.beyond_float; ++k) {
+        out.report.beyond_float = std::abs(static_cast<double>(static_cast<float>(p[k])) - p[k]) > allowed;
+      }
+    }
+  }
   return out;
 }
 
@@ -839,6 +848,7 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     w.vertex_texcoords = opt.check(OpenMesh::IO::Options::VertexTexCoord);
     w.vertex_colours = opt.check(OpenMesh::IO::Options::VertexColor);
     w.face_colours = opt.check(OpenMesh::IO::Options::FaceColor);
+    w.exact_coordinates = options.exact_coordinates;
     write_file_atomic(path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w));
     return;
   }

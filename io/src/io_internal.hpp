@@ -142,15 +142,17 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
 struct WrittenProperties {
   bool binary = false;
   bool vertex_normals = false, vertex_texcoords = false, vertex_colours = false, face_colours = false;
+  bool exact_coordinates = false;  ///< SaveOptions::exact_coordinates
 };
 
 /// PLY bytes of `mesh` (ascii, or binary little-endian) with the properties `w` names: OpenMesh's layout,
-/// positions as float where every one is a float (OpenMesh's bytes then), else as double, so they read back
-/// exact.
+/// positions as float (OpenMesh's bytes), but as double where `w.exact_coordinates` asks for them and a
+/// float does not hold them all, so they read back exact.
 std::string ply_bytes(const Mesh& mesh, const WrittenProperties& w);
 
 /// OFF bytes of `mesh`, with face colours if `w` names them (its vertex properties are not written): ascii
-/// positions in full (17 digits), binary float32 (the format's), little-endian without colours, Geomview's
+/// positions as floats (17 digits; the doubles in full with `w.exact_coordinates`), binary float32 (the
+/// format's), little-endian without colours, Geomview's
 /// big-endian layout with them.
 std::string off_bytes(const Mesh& mesh, const WrittenProperties& w);
 

@@ -62,7 +62,7 @@ bool little_endian() {
 std::string ply_bytes(const Mesh& mesh, const WrittenProperties& w) {
   const bool binary = w.binary, normals = w.vertex_normals, texcoords = w.vertex_texcoords;
   const bool vertex_colours = w.vertex_colours, face_colours = w.face_colours;
-  const bool as_float = float_exact(mesh);
+  const bool as_float = !w.exact_coordinates || float_exact(mesh);
   const bool swap = binary && !little_endian();  // binary PLY is written little-endian
   std::string out = "ply\nformat ";
   out += binary ? "binary_little_endian 1.0\n" : "ascii 1.0\n";
@@ -165,7 +165,7 @@ std::string off_bytes(const Mesh& mesh, const WrittenProperties& w) {
     const Vec3& p = mesh.point(v);
     for (int k = 0; k < 3; ++k) {
       if (k > 0) out += ' ';
-      put_text(out, p[k]);
+      put_text(out, w.exact_coordinates ? p[k] : static_cast<double>(static_cast<float>(p[k])));
     }
     out += '\n';
   }

@@ -104,6 +104,7 @@ int run_extract(const ExtractArgs& a) {
     if (!attributes.empty()) part_attributes.corners = corners_of_built_faces(part, pm, build, corner_wedges);
     const std::string name = region_path(std::to_string(label));
     SaveOptions so;
+    so.exact_coordinates = true;  // the input's own positions
     InputCarried carried;
     carried.apply(so, in, source_face, &part_attributes, name);
     // Materials without a library or glTF assets (OBJ usemtl alone): each face's name still goes out.

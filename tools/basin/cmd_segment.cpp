@@ -38,6 +38,7 @@ int run_segment(const SegmentArgs& a) {
   const std::vector<Rgb> colours = region_colours(seg.face_labels);
   SaveOptions so;
   so.binary = a.work.binary;
+  so.exact_coordinates = in.report.beyond_float;  // the input's own positions, as precise as they matter
   so.face_colors = &colours;
   save_mesh(in.mesh, a.output, so);
   if (!a.face_labels.empty()) write_labels(a.face_labels, seg.face_labels);

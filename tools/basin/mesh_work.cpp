@@ -31,6 +31,7 @@ FileResult SegmentWork::run(const std::string& input, const std::string& output)
   const std::vector<Rgb> colours = region_colours(s.face_labels);
   SaveOptions so;
   so.binary = binary;
+  so.exact_coordinates = in.report.beyond_float;  // the input's own positions, as precise as they matter
   so.face_colors = &colours;
   save_mesh(in.mesh, output, so);
   FileResult r;
@@ -230,6 +231,8 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
                         const std::vector<EncodedImage>* textures) const {
   SaveOptions so;
   so.binary = binary;
+  // Positions as precise as the input's, where a float would round them (LoadReport::beyond_float).
+  so.exact_coordinates = in != nullptr && in->report.beyond_float;
   std::vector<Rgb> colours;
   if (!report.face_labels.empty()) {
     colours = region_colours(report.face_labels);

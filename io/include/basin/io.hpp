@@ -58,6 +58,12 @@ struct LoadReport {
   size_t isolated_vertices = 0;      ///< vertices no face uses (kept unless welding)
   size_t welded_vertices = 0;        ///< vertices removed by welding
   size_t stl_joined_vertices = 0;    ///< STL corners joined to a copy within stl_join_tolerance
+  /// Rounding some coordinate to a 32-bit float would move it by more than a millionth of the bounding-box
+  /// diagonal (coordinates far from the origin for the mesh's size: a part in a plant's frame, survey data),
+  /// so the file's precision is more than a float's where it matters; the CLI then sets
+  /// SaveOptions::exact_coordinates. (Decimal text is seldom a float exactly, and rounding it further
+  /// below a millionth of the size is nothing a mesh shows.)
+  bool beyond_float = false;
   /// What the file holds that a basin::Mesh cannot carry (normals, texture coordinates, colours, skins, morph
   /// targets, line and point primitives, ...), each with how many (primitives, lines or objects): dropped,
   /// but counted, never silently.
@@ -143,6 +149,11 @@ using Rgb = std::array<uint8_t, 3>;
 
 struct SaveOptions {
   bool binary = false;                            ///< binary encoding where the format has one (PLY, STL)
+  /// PLY and ASCII OFF: coordinates that no 32-bit float holds written in full (a PLY declares them double),
+  /// so they read back exact; without it they are rounded to floats, as every format but OBJ stores them (a
+  /// decimated mesh's new positions are far finer than its error; the CLI asks for them where its input's
+  /// precision matters, LoadReport::beyond_float, and for `extract`'s regions, the input's own positions).
+  bool exact_coordinates = false;
   const std::vector<Rgb>* face_colors = nullptr;  ///< one colour per face, written where the format allows
   /// glTF: one label per face; the faces of each label become one primitive whose material index is the label
   /// (-1: no material). Without labels, faces of one colour (face_colors) make a primitive, else there is
