@@ -765,6 +765,17 @@ TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {
   }
 }
 
+/// Saves `m` as `basin decimate` converts it: its attributes, materials and base colour textures.
+void save_converted(const LoadedMesh& m, const std::string& out) {
+  const std::vector<EncodedImage> textures = base_color_textures(m);
+  SaveOptions so;
+  so.attributes = &m.attributes;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  so.base_color_textures = &textures;
+  save_mesh(m.mesh, out, so);
+}
+
 TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   // glTF to OBJ: a library of the output's own names the material's texture, written beside it; OBJ to glTF:
   // the library's texture is embedded as the material's baseColorTexture. The bytes go through unchanged.
@@ -776,15 +787,6 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   doc.j["materials"] = {{{"name", "painted"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
   doc.primitive({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}});
   const LoadedMesh in = load_mesh(doc.write(d, "painted", "glb"));
-  auto save_converted = [](const LoadedMesh& m, const std::string& out) {
-    const std::vector<EncodedImage> textures = base_color_textures(m);
-    SaveOptions so;
-    so.attributes = &m.attributes;
-    so.face_labels = &m.face_materials;
-    so.materials = &m.materials;
-    so.base_color_textures = &textures;
-    save_mesh(m.mesh, out, so);
-  };
   save_converted(in, d.file("painted.obj"));
   EXPECT_TRUE(std::filesystem::exists(d.file("painted.mtl")));
   EXPECT_EQ(test::read_text(d.file("painted_material0.png")), std::string(png.begin(), png.end()));
@@ -831,6 +833,74 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   EXPECT_EQ(j["images"].size(), 1u);
   EXPECT_EQ(j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
   EXPECT_EQ(j["materials"][1]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
+}
+
+// glTF's alpha modes into an MTL library: BLEND writes d (and, textured, map_d: the texture's alpha), so
+// that glTF to OBJ to glTF keeps the alpha and the blending; OPAQUE writes no d, since glTF draws its alpha
+// as 1; MASK and doubleSided have no MTL statement, and the materials that lose them are named.
+TEST(Gltf, AlphaModesAndDoubleSidednessInAnObjOutput) {
+  test::TempDir d;
+  TexturedQuad quad;
+  Doc& doc = quad.doc;
+  const json textured = {{"baseColorTexture", {{"index", 0}}}, {"baseColorFactor", {1, 1, 1, 0.5}}};
+  doc.j["materials"] = {{{"name", "blend"}, {"alphaMode", "BLEND"}, {"pbrMetallicRoughness", textured}},
+                        {{"name", "mask"},
+                         {"alphaMode", "MASK"},
+                         {"alphaCutoff", 0.25},
+                         {"doubleSided", true},
+                         {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}},
+                        {{"name", "opaque"}, {"pbrMetallicRoughness", textured}},
+                        {{"name", "plain-mask"}, {"alphaMode", "MASK"}}};
+  for (int m = 0; m < 4; ++m) {
+    std::vector<float> xyz = kQuad;
+    for (size_t k = 0; k < xyz.size(); k += 3) xyz[k] += 2.0f * static_cast<float>(m);
+    doc.primitive({{"attributes", {{"POSITION", doc.positions(xyz)}, {"TEXCOORD_0", quad.uv}}},
+                   {"indices", quad.idx},
+                   {"material", m}});
+  }
+  const LoadedMesh in = load_mesh(doc.write(d, "alpha", "glb"));
+  ASSERT_EQ(in.materials.size(), 4u);
+  EXPECT_EQ(in.materials[1].alpha_mode, AlphaMode::kMask);
+  EXPECT_EQ(in.materials[1].alpha_cutoff, 0.25);
+  const std::vector<std::string> lost = not_written(in, d.file("x.obj"));
+  ASSERT_EQ(lost.size(), 2u);
+  EXPECT_EQ(lost[0],
+            "glTF alphaMode MASK of materials mask (alphaCutoff 0.25), plain-mask (alphaCutoff 0.5) not written: OBJ "
+            "output has no alpha cut-out (a base colour texture's alpha goes to map_d, which OBJ readers blend; "
+            "without one the faces are opaque)");
+  EXPECT_EQ(lost[1], "glTF doubleSided of material mask not written: OBJ output has no double-sided materials (a "
+                     "reader may cull their back faces)");
+  EXPECT_TRUE(not_written(in, d.file("x.gltf")).empty());
+
+  save_converted(in, d.file("x.obj"));
+  EXPECT_EQ(test::read_text(d.file("x.mtl")),
+            "# materials of x.obj\n"
+            "newmtl blend\nKd 1 1 1\nd 0.5\nmap_Kd x_material0.png\nmap_d x_material0.png\n"
+            "newmtl mask\nKd 1 1 1\nmap_Kd x_material0.png\nmap_d x_material0.png\n"
+            "newmtl opaque\nKd 1 1 1\nmap_Kd x_material0.png\n"
+            "newmtl plain-mask\nKd 1 1 1\n");
+  const LoadedMesh obj = load_mesh(d.file("x.obj"));
+  ASSERT_EQ(obj.materials.size(), 4u);
+  const AlphaMode modes[] = {AlphaMode::kBlend, AlphaMode::kBlend, AlphaMode::kOpaque, AlphaMode::kOpaque};
+  const double alphas[] = {0.5, 1, 1, 1};
+  for (size_t m = 0; m < 4; ++m) {
+    EXPECT_EQ(obj.materials[m].alpha_mode, modes[m]) << obj.materials[m].name;
+    EXPECT_EQ(obj.materials[m].base_color[3], alphas[m]) << obj.materials[m].name;
+  }
+  // Back to glTF: the blended material is blended, with its alpha.
+  save_converted(obj, d.file("back.glb"));
+  const json j = json_of(d.file("back.glb"));
+  EXPECT_EQ(j["materials"][0]["alphaMode"], "BLEND");
+  EXPECT_EQ(j["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"], json({1, 1, 1, 0.5}));
+  EXPECT_FALSE(j["materials"][2].contains("alphaMode"));
+
+  // `basin decimate` says each as a warning naming the output.
+  std::string err;
+  const std::string out = d.file("low.obj");
+  ASSERT_EQ(test::run_cli("decimate " + d.file("alpha.glb") + " " + out + " --ratio 1", &err), 0) << err;
+  for (const std::string& w : lost) {
+    EXPECT_NE(err.find("basin: " + out + ": warning: " + w + "\n"), std::string::npos) << err;
+  }
 }
 
 // An n x n grid of quads over [x0, x0 + 1] x [0, 1] at z = 0, a primitive of `doc` with vertices of its own,

@@ -493,5 +493,55 @@ TEST(Obj, ATextureWithoutTextureCoordinatesIsNotEmbedded) {
   EXPECT_EQ(back.materials.at(0).base_color[1], 0.0) << "the colour is kept";
 }
 
+// A translucent OBJ material (d below 1, or an opacity map) is blended in a glTF output: a glTF reader draws
+// the alpha of an OPAQUE material as 1. d wins over Tr wherever a material has both; a lone Tr is 1 - d; a lone
+// Tr 1, which MeshLab writes for opaque materials, is read as opaque and counted (d 0 is still invisible).
+TEST(Obj, TranslucentMaterialsAreBlendedInAGltfOutput) {
+  test::TempDir d;
+  test::write_text(d.file("m.mtl"),
+                   "newmtl half\nKd 1 0 0\nd 0.5\n"
+                   "newmtl cut\nmap_Kd leaf.png\nmap_d leaf.png\n"
+                   "newmtl glass\nTr 0.25\n"
+                   "newmtl meshlab\nKd 1 1 1\nTr 1.000000\nmap_Kd leaf.png\n"
+                   "newmtl both\nTr 1\nd 1\n"
+                   "newmtl tr-last\nd 0.4\nTr 0\n"
+                   "newmtl gone\nd 0\n"
+                   "newmtl solid\nKd 0 1 0\n");
+  test::write_text(d.file("leaf.png"), std::string("\x89PNG\r\n\x1a\n", 8) + "an image");
+  const char* names[] = {"half", "cut", "glass", "meshlab", "both", "tr-last", "gone", "solid"};
+  std::string obj = "mtllib m.mtl\nvt 0 0\n";
+  for (int m = 0; m < 8; ++m) {
+    const std::string x = std::to_string(2 * m);
+    obj += "v " + x + " 0 0\nv " + x + ".5 0 0\nv " + x + " 1 0\nusemtl " + names[m] + "\n";
+    obj += "f -3/1 -2/1 -1/1\n";
+  }
+  const LoadedMesh m = load_text(d, "m.obj", obj);
+  ASSERT_EQ(m.materials.size(), 8u);
+  const double alpha[] = {0.5, 1, 0.75, 1, 1, 0.4, 0, 1};
+  const AlphaMode mode[] = {AlphaMode::kBlend,  AlphaMode::kBlend,  AlphaMode::kBlend, AlphaMode::kOpaque,
+                            AlphaMode::kOpaque, AlphaMode::kBlend, AlphaMode::kBlend, AlphaMode::kOpaque};
+  for (size_t k = 0; k < 8; ++k) {
+    EXPECT_EQ(m.materials[k].base_color[3], alpha[k]) << names[k];
+    EXPECT_EQ(m.materials[k].alpha_mode, mode[k]) << names[k];
+  }
+  EXPECT_EQ(m.report.not_carried.at("OBJ materials whose opacity is a lone Tr 1 (read as opaque, as MeshLab and "
+                                    "other exporters mean it, not as invisible)"),
+            1u);
+  // An opacity map of the base colour texture's own image is that texture's alpha, which glTF holds.
+  EXPECT_TRUE(not_written(m, d.file("x.gltf")).empty());
+  // Written as glTF and read back: BLEND where translucent, OPAQUE (glTF's default) elsewhere.
+  save_with_textures(m, d.file("x.gltf"));
+  const std::string text = test::read_text(d.file("x.gltf"));
+  size_t blended = 0;
+  for (size_t at = text.find("\"BLEND\""); at != std::string::npos; at = text.find("\"BLEND\"", at + 1)) ++blended;
+  EXPECT_EQ(blended, 5u);
+  const LoadedMesh back = load_mesh(d.file("x.gltf"));
+  ASSERT_EQ(back.materials.size(), 8u);
+  for (size_t k = 0; k < 8; ++k) {
+    EXPECT_EQ(back.materials[k].alpha_mode, mode[k]) << names[k];
+    EXPECT_EQ(back.materials[k].base_color[3], alpha[k]) << names[k];
+  }
+}
+
 }  // namespace
 }  // namespace basin

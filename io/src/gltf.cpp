@@ -184,6 +184,9 @@ class Reader {
       m.metallic = pbr.metallicFactor;
       m.roughness = pbr.roughnessFactor;
       m.double_sided = g.doubleSided;
+      m.alpha_mode = g.alphaMode == "BLEND" ? AlphaMode::kBlend : g.alphaMode == "MASK" ? AlphaMode::kMask
+                                                                                        : AlphaMode::kOpaque;
+      m.alpha_cutoff = g.alphaCutoff;
       out_.materials.push_back(m);
     }
   }
@@ -1181,6 +1184,11 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     g.pbrMetallicRoughness.metallicFactor = m.metallic;
     g.pbrMetallicRoughness.roughnessFactor = m.roughness;
     g.doubleSided = m.double_sided;
+    if (m.alpha_mode == AlphaMode::kBlend) g.alphaMode = "BLEND";
+    if (m.alpha_mode == AlphaMode::kMask) {
+      g.alphaMode = "MASK";
+      g.alphaCutoff = m.alpha_cutoff;
+    }
     // A base colour texture the input held otherwise (an OBJ library's map_Kd): embedded as an image.
     const EncodedImage* texture =
         options.base_color_textures && l >= 0 && static_cast<size_t>(l) < options.base_color_textures->size()

@@ -419,11 +419,24 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
 }
 
 // An OBJ material's colour as its library gives it (Kd, and d or Tr for the opacity), for an output that holds
-// colours (glTF's base colour factor). OBJ materials are not metals: metallic 0, whatever the library says.
-/// Also returns a line per material that usemtl names and no readable library defines (none when no library
-/// can be read: that is reported as missing already).
-std::vector<std::string> read_library_colours(const std::vector<std::string>& libraries,
-                                              std::vector<MaterialInfo>& materials) {
+// colours (glTF's base colour factor), with its alpha mode. OBJ materials are not metals: metallic 0, whatever
+// the library says. Adds a line to report.missing_files per material that usemtl names and no readable library
+// defines (none when no library can be read: that is reported as missing already).
+//
+// Opacity: `d` is the opacity and `Tr` its complement (1 - d), but exporters disagree on Tr. Blender's
+// importer reads d alone; assimp's takes whichever of d and Tr comes last; MeshLab (and OpenMVS, mvs-texturing)
+// wrote `Tr 1` for opaque materials for years, which by the complement would make them invisible. So: d, where
+// a material has one, wins whatever Tr says; a lone Tr gives 1 - Tr, except a lone `Tr 1`, read as opaque (an
+// invisible material is never what such a file means; `d 0` still says it) and counted in not_carried. A
+// material below opacity 1, or with an opacity texture (map_d), is blended (glTF's alphaMode BLEND: a glTF
+// reader draws the alpha of an OPAQUE material as 1).
+void read_library_materials(const std::vector<std::string>& libraries, std::vector<MaterialInfo>& materials,
+                            LoadReport& report) {
+  struct Opacity {
+    double d = -1, tr = -1;  // -1: not given
+    bool map_d = false;
+  };
+  std::vector<Opacity> opacity(materials.size());
   for (MaterialInfo& m : materials) m.metallic = 0.0;
   std::vector<bool> defined(materials.size(), false);
   bool any_read = false;
@@ -431,7 +444,7 @@ std::vector<std::string> read_library_colours(const std::vector<std::string>& li
     std::ifstream in(lib);
     any_read = any_read || static_cast<bool>(in);
     std::string line;
-    MaterialInfo* current = nullptr;
+    std::vector<size_t> current;  // the materials of the newmtl being read
     for (bool first = true; std::getline(in, line); first = false) {
       if (first) detail::drop_utf8_bom(line);
       while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
@@ -441,31 +454,50 @@ std::vector<std::string> read_library_colours(const std::vector<std::string>& li
       if (key == "newmtl") {
         std::string name;
         std::getline(words >> std::ws, name);
-        current = nullptr;
+        current.clear();
         for (size_t k = 0; k < materials.size(); ++k) {
           if (materials[k].name != name) continue;
-          current = &materials[k];
+          current.push_back(k);
           defined[k] = true;
         }
-      } else if (current && key == "Kd") {
-        double c[3];
-        if (words >> c[0] >> c[1] >> c[2]) {
-          for (int k = 0; k < 3; ++k) current->base_color[static_cast<size_t>(k)] = std::clamp(c[k], 0.0, 1.0);
+        continue;
+      }
+      double c[3];
+      const bool colour = key == "Kd" && words >> c[0] >> c[1] >> c[2];
+      const bool alpha = (key == "d" || key == "Tr") && words >> c[0];
+      for (size_t k : current) {
+        if (colour) {
+          for (size_t i = 0; i < 3; ++i) materials[k].base_color[i] = std::clamp(c[i], 0.0, 1.0);
+        } else if (alpha) {
+          (key == "d" ? opacity[k].d : opacity[k].tr) = std::clamp(c[0], 0.0, 1.0);
+        } else if (key == "map_d") {
+          opacity[k].map_d = true;
         }
-      } else if (current && (key == "d" || key == "Tr")) {
-        double a;
-        if (words >> a) current->base_color[3] = std::clamp(key == "d" ? a : 1.0 - a, 0.0, 1.0);
       }
     }
   }
-  std::vector<std::string> undefined;
+  size_t lone_opaque_tr = 0;
+  for (size_t k = 0; k < materials.size(); ++k) {
+    const Opacity& o = opacity[k];
+    double& alpha = materials[k].base_color[3];
+    if (o.d >= 0) {
+      alpha = o.d;
+    } else if (o.tr >= 0) {
+      alpha = o.tr < 1 ? 1 - o.tr : 1;
+      lone_opaque_tr += o.tr == 1;
+    }
+    if (alpha < 1 || o.map_d) materials[k].alpha_mode = AlphaMode::kBlend;
+  }
+  if (lone_opaque_tr) {
+    report.not_carried["OBJ materials whose opacity is a lone Tr 1 (read as opaque, as MeshLab and other "
+                       "exporters mean it, not as invisible)"] += lone_opaque_tr;
+  }
   for (size_t k = 0; k < materials.size() && any_read; ++k) {
     if (!defined[k]) {
-      undefined.push_back("usemtl " + materials[k].name.substr(0, 80) +
-                          ": no material library of the file defines it (white, no texture)");
+      report.missing_files.push_back("usemtl " + materials[k].name.substr(0, 80) +
+                                     ": no material library of the file defines it (white, no texture)");
     }
   }
-  return undefined;
 }
 
 // The labels of the triangles from_arrays kept. The mesh's faces are the kept triangles in input order, and a
@@ -642,9 +674,7 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     out.material_libraries.push_back(library.lexically_normal().string());
   }
   if (ext == "obj" && !out.materials.empty()) {
-    for (std::string& w : read_library_colours(out.material_libraries, out.materials)) {
-      out.report.missing_files.push_back(std::move(w));
-    }
+    read_library_materials(out.material_libraries, out.materials, out.report);
   }
   const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
   out.report.missing_files.insert(out.report.missing_files.end(), missing.begin(), missing.end());
@@ -940,6 +970,36 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
                   ") and their textures not written: " + output + " holds none (obj, gltf and glb do)");
     return out;
   }
+  if (to == "obj" && from_gltf) {
+    // Per material, glTF's alpha cut-out and double-sidedness, which an MTL library has no statement for.
+    std::vector<std::string> masked, two_sided;
+    for (size_t m = 0; m < in.materials.size(); ++m) {
+      const MaterialInfo& info = in.materials[m];
+      const std::string name = info.name.empty() ? "material " + std::to_string(m) : info.name.substr(0, 80);
+      if (info.alpha_mode == AlphaMode::kMask) {
+        std::ostringstream cutoff;
+        cutoff << info.alpha_cutoff;
+        masked.push_back(name + " (alphaCutoff " + cutoff.str() + ")");
+      }
+      if (info.double_sided) two_sided.push_back(name);
+    }
+    auto listed = [](const std::vector<std::string>& names) {
+      constexpr size_t kShown = 8;
+      std::string s = names.size() == 1 ? "material " : "materials ";
+      for (size_t k = 0; k < names.size() && k < kShown; ++k) s += (k ? ", " : "") + names[k];
+      if (names.size() > kShown) s += " and " + std::to_string(names.size() - kShown) + " more";
+      return s;
+    };
+    if (!masked.empty()) {
+      out.push_back("glTF alphaMode MASK of " + listed(masked) + " not written: " + output +
+                    " has no alpha cut-out (a base colour texture's alpha goes to map_d, which OBJ readers blend; "
+                    "without one the faces are opaque)");
+    }
+    if (!two_sided.empty()) {
+      out.push_back("glTF doubleSided of " + listed(two_sided) + " not written: " + output +
+                    " has no double-sided materials (a reader may cull their back faces)");
+    }
+  }
   if (to == "obj" && in.gltf_assets) {
     std::string lost_here;
     for (const std::string& w : gltf_material_losses_in_obj(*in.gltf_assets)) lost_here += (lost_here.empty() ? "" : ", ") + w;
@@ -951,8 +1011,16 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
   if (to_gltf && !in.material_libraries.empty()) {
     std::map<std::string, size_t> other_maps;  // key -> statements
     for (const std::string& lib : in.material_libraries) {
-      for (const detail::MtlTexture& t : detail::material_library_textures(lib)) {
+      const std::vector<detail::MtlTexture> textures = detail::material_library_textures(lib);
+      for (const detail::MtlTexture& t : textures) {
         if (!t.found) continue;  // reported on load
+        if (t.key == "map_d") {
+          // The alpha of the material's own base colour texture (Blender writes it so) is glTF's too: BLEND.
+          const auto same = [&t](const detail::MtlTexture& k) {
+            return k.key == "map_Kd" && k.material == t.material && k.file == t.file;
+          };
+          if (std::any_of(textures.begin(), textures.end(), same)) continue;
+        }
         if (t.key != "map_Kd") {
           ++other_maps[t.key];
           continue;

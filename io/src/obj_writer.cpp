@@ -238,7 +238,9 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       lib += "newmtl " + mtl_name(info.name, m) + "\nKd";
       for (int k = 0; k < 3; ++k) put_number(lib, info.base_color[static_cast<size_t>(k)]);
       lib += '\n';
-      if (info.base_color[3] < 1) {
+      // glTF draws the alpha of an OPAQUE material as 1, and a MASK's as all or nothing: d (which every OBJ
+      // reader blends) only for BLEND.
+      if (info.alpha_mode == AlphaMode::kBlend && info.base_color[3] < 1) {
         lib += 'd';
         put_number(lib, info.base_color[3]);
         lib += '\n';
@@ -259,6 +261,9 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         it = written.emplace(bytes, name).first;
       }
       lib += "map_Kd " + it->second + "\n";
+      // The texture's alpha, where the material uses it, as an opacity map of the same image (Blender's
+      // exporter writes it so, and OBJ readers, ours too, blend it); a MASK's cut-out becomes a blend.
+      if (info.alpha_mode != AlphaMode::kOpaque) lib += "map_d " + it->second + "\n";
     }
     write_beside({}, dir / (stem + ".mtl"), lib);
     out += "mtllib " + stem + ".mtl\n";

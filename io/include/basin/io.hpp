@@ -30,13 +30,20 @@ struct LoadOptions {
   bool keep_refused_faces = true;
 };
 
-/// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors
-/// and double-sidedness (textures need texture coordinates, which are not carried); OBJ's usemtl name.
+/// How a material's alpha (base_color[3] times its base colour texture's) is drawn, as glTF's alphaMode says:
+/// ignored (opaque), a cut-out at alpha_cutoff, or blended.
+enum class AlphaMode { kOpaque, kMask, kBlend };
+
+/// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors,
+/// alpha mode and double-sidedness; OBJ's usemtl name with its library's Kd and d (or Tr). Its textures are read
+/// with base_color_textures().
 struct MaterialInfo {
   std::string name;
   std::array<double, 4> base_color{1, 1, 1, 1};  ///< linear RGBA
   double metallic = 1.0, roughness = 1.0;
   bool double_sided = false;
+  AlphaMode alpha_mode = AlphaMode::kOpaque;  ///< OBJ: kBlend where the library makes it translucent
+  double alpha_cutoff = 0.5;                  ///< kMask: alpha below it is not drawn
 };
 
 /// What loading found and did. Nothing is dropped without being counted here.
