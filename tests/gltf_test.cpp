@@ -16,6 +16,7 @@
 #include "basin/error.hpp"
 #include "basin/io.hpp"
 #include "basin/shapes.hpp"
+#include "io_test_helpers.hpp"
 #include "process_helpers.hpp"
 #include "test_helpers.hpp"
 
@@ -765,17 +766,6 @@ TEST(Gltf, AttributesMaterialsAndImagesGoThrough) {
   }
 }
 
-/// Saves `m` as `basin decimate` converts it: its attributes, materials and base colour textures.
-void save_converted(const LoadedMesh& m, const std::string& out) {
-  const std::vector<EncodedImage> textures = base_color_textures(m);
-  SaveOptions so;
-  so.attributes = &m.attributes;
-  so.face_labels = &m.face_materials;
-  so.materials = &m.materials;
-  so.base_color_textures = &textures;
-  save_mesh(m.mesh, out, so);
-}
-
 TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   // glTF to OBJ: a library of the output's own names the material's texture, written beside it; OBJ to glTF:
   // the library's texture is embedded as the material's baseColorTexture. The bytes go through unchanged.
@@ -787,7 +777,7 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   doc.j["materials"] = {{{"name", "painted"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
   doc.primitive({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"indices", idx}, {"material", 0}});
   const LoadedMesh in = load_mesh(doc.write(d, "painted", "glb"));
-  save_converted(in, d.file("painted.obj"));
+  test::save_converted(in, d.file("painted.obj"));
   EXPECT_TRUE(std::filesystem::exists(d.file("painted.mtl")));
   EXPECT_EQ(test::read_text(d.file("painted_material0.png")), std::string(png.begin(), png.end()));
   const LoadedMesh obj = load_mesh(d.file("painted.obj"));
@@ -797,7 +787,7 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   const std::vector<EncodedImage> from_obj = base_color_textures(obj);
   ASSERT_EQ(from_obj.size(), 1u);
   EXPECT_EQ(from_obj[0].bytes, std::vector<unsigned char>(png.begin(), png.end()));
-  save_converted(obj, d.file("again.glb"));
+  test::save_converted(obj, d.file("again.glb"));
   const LoadedMesh glb = load_mesh(d.file("again.glb"));
   const std::vector<EncodedImage> from_glb = base_color_textures(glb);
   ASSERT_EQ(from_glb.size(), 1u);
@@ -817,7 +807,7 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
                  {"indices", two.indices(std::vector<uint16_t>{0, 1, 2}, kShort)}, {"material", 0}});
   two.primitive({{"attributes", {{"POSITION", p2}, {"TEXCOORD_0", uv2}}},
                  {"indices", two.indices(std::vector<uint16_t>{0, 2, 3}, kShort)}, {"material", 1}});
-  save_converted(load_mesh(two.write(d, "two", "glb")), d.file("two.obj"));
+  test::save_converted(load_mesh(two.write(d, "two", "glb")), d.file("two.obj"));
   EXPECT_FALSE(std::filesystem::exists(d.file("two_material1.png")));
   const LoadedMesh back = load_mesh(d.file("two.obj"));
   ASSERT_EQ(back.materials.size(), 2u);
@@ -827,7 +817,7 @@ TEST(Gltf, BaseColourTexturesGoToObjAndBack) {
   EXPECT_EQ(shared[0].bytes, shared[1].bytes);
   EXPECT_FALSE(shared[1].bytes.empty());
   // Back to glTF, the one image is embedded once for both materials.
-  save_converted(back, d.file("two.gltf"));
+  test::save_converted(back, d.file("two.gltf"));
   std::ifstream file(d.file("two.gltf"));
   const json j = json::parse(file);
   EXPECT_EQ(j["images"].size(), 1u);
@@ -872,7 +862,7 @@ TEST(Gltf, AlphaModesAndDoubleSidednessInAnObjOutput) {
                      "reader may cull their back faces)");
   EXPECT_TRUE(not_written(in, d.file("x.gltf")).empty());
 
-  save_converted(in, d.file("x.obj"));
+  test::save_converted(in, d.file("x.obj"));
   EXPECT_EQ(test::read_text(d.file("x.mtl")),
             "# materials of x.obj\n"
             "newmtl blend\nKd 1 1 1\nd 0.5\nmap_Kd x_material0.png\nmap_d x_material0.png\n"
@@ -888,7 +878,7 @@ TEST(Gltf, AlphaModesAndDoubleSidednessInAnObjOutput) {
     EXPECT_EQ(obj.materials[m].base_color[3], alphas[m]) << obj.materials[m].name;
   }
   // Back to glTF: the blended material is blended, with its alpha.
-  save_converted(obj, d.file("back.glb"));
+  test::save_converted(obj, d.file("back.glb"));
   const json j = json_of(d.file("back.glb"));
   EXPECT_EQ(j["materials"][0]["alphaMode"], "BLEND");
   EXPECT_EQ(j["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"], json({1, 1, 1, 0.5}));

@@ -64,6 +64,19 @@ inline void expect_same_as_openmesh(const std::string& path) {
   EXPECT_LE(b.report.duplicate_vertices, a.report.duplicate_vertices) << path;
 }
 
+/// Saves `m` as `basin decimate` converts it to another format: its attributes, materials and base colour
+/// textures (binary where the format has it).
+inline void save_converted(const LoadedMesh& m, const std::string& path, bool binary = false) {
+  const std::vector<EncodedImage> textures = base_color_textures(m);
+  SaveOptions so;
+  so.binary = binary;
+  so.attributes = &m.attributes;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  so.base_color_textures = &textures;
+  save_mesh(m.mesh, path, so);
+}
+
 /// The bytes of `values` in the host's order, or reversed per value with `reverse` (big-endian on this host).
 template <typename T>
 std::string bytes_of(std::initializer_list<T> values, bool reverse = false) {

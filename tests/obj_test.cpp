@@ -444,17 +444,6 @@ TEST(Obj, WhatAGltfOutputCannotHoldIsNamed) {
 
 // What an OBJ holds and a mesh does not is said: vertex colours after x y z, a usemtl that no library
 // defines. A texture named .jpg that is not a JPEG is not embedded in a glTF output, and that is said too.
-/// Saves `m` as `basin decimate` would: its attributes, materials and base colour textures.
-void save_with_textures(const LoadedMesh& m, const std::string& path) {
-  SaveOptions so;
-  const std::vector<EncodedImage> textures = base_color_textures(m);
-  so.attributes = &m.attributes;
-  so.face_labels = &m.face_materials;
-  so.materials = &m.materials;
-  so.base_color_textures = &textures;
-  save_mesh(m.mesh, path, so);
-}
-
 TEST(Obj, VertexColoursUndefinedMaterialsAndFalseImagesAreNamed) {
   test::TempDir d;
   test::write_text(d.file("m.mtl"), "newmtl skin\nmap_Kd skin.jpg\n");
@@ -471,7 +460,7 @@ TEST(Obj, VertexColoursUndefinedMaterialsAndFalseImagesAreNamed) {
   ASSERT_EQ(glb.size(), 1u);
   EXPECT_EQ(glb[0], d.file("m.mtl") + ": base colour texture skin.jpg (material skin) not embedded: it is not a PNG "
                                       "or JPEG image, and glTF holds those");
-  save_with_textures(m, d.file("x.glb"));
+  test::save_converted(m, d.file("x.glb"));
   EXPECT_EQ(base_color_textures(load_mesh(d.file("x.glb")))[0].bytes.size(), 0u);
 }
 
@@ -487,7 +476,7 @@ TEST(Obj, ATextureWithoutTextureCoordinatesIsNotEmbedded) {
   ASSERT_EQ(glb.size(), 1u);
   EXPECT_EQ(glb[0], d.file("m.mtl") + ": base colour texture skin.png (material skin) not embedded: the faces have "
                                       "no texture coordinates (vt) to map it with");
-  save_with_textures(m, d.file("x.glb"));
+  test::save_converted(m, d.file("x.glb"));
   const LoadedMesh back = load_mesh(d.file("x.glb"));
   EXPECT_EQ(base_color_textures(back)[0].bytes.size(), 0u);
   EXPECT_EQ(back.materials.at(0).base_color[1], 0.0) << "the colour is kept";
@@ -530,7 +519,7 @@ TEST(Obj, TranslucentMaterialsAreBlendedInAGltfOutput) {
   // An opacity map of the base colour texture's own image is that texture's alpha, which glTF holds.
   EXPECT_TRUE(not_written(m, d.file("x.gltf")).empty());
   // Written as glTF and read back: BLEND where translucent, OPAQUE (glTF's default) elsewhere.
-  save_with_textures(m, d.file("x.gltf"));
+  test::save_converted(m, d.file("x.gltf"));
   const std::string text = test::read_text(d.file("x.gltf"));
   size_t blended = 0;
   for (size_t at = text.find("\"BLEND\""); at != std::string::npos; at = text.find("\"BLEND\"", at + 1)) ++blended;

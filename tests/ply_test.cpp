@@ -10,6 +10,7 @@
 #include "basin/io.hpp"
 #include "basin/shapes.hpp"
 #include "io_test_helpers.hpp"
+#include "process_helpers.hpp"
 
 namespace basin {
 namespace {
@@ -292,6 +293,99 @@ TEST(Ply, AnAlphaAPlyOutputCannotHoldIsNamed) {
   EXPECT_EQ(not_written(clear, d.file("x.ply")),
             std::vector<std::string>{"COLOR_0 alpha not written: PLY output holds red, green and blue"});
   EXPECT_TRUE(not_written(clear, d.file("x.glb")).empty());
+}
+
+// `comment TextureFile NAME` (MeshLab's convention, and others') names the texture of a PLY's texture
+// coordinates, beside the file: the mesh gets a material with that base colour texture, as an OBJ's map_Kd gives
+// one, and keeps it in a glTF, OBJ or PLY output; a PLY output names its texture so, written beside it. A file
+// that is not there is said as a missing map_Kd is, and the mesh loads untextured.
+TEST(Ply, ATextureFileCommentGivesTheMeshItsTexture) {
+  test::TempDir d;
+  std::filesystem::create_directories(d.file("scan"));
+  std::filesystem::create_directories(d.file("out"));
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "the pixels";
+  test::write_text(d.file("scan/tex map.png"), png);
+  auto header = [](const std::string& comments, const std::string& face_properties) {
+    return "ply\nformat ascii 1.0\n" + comments +
+           "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty float u\n"
+           "property float v\nelement face 2\nproperty list uchar int vertex_indices\n" +
+           face_properties + "end_header\n0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n";
+  };
+  const std::string path = d.file("scan/mesh.ply");
+  const LoadedMesh m = test::load_text(d, "scan/mesh.ply", header("comment TextureFile tex map.png\n", "") +
+                                                               "3 0 1 2\n3 0 2 3\n");
+  ASSERT_EQ(m.materials.size(), 1u);
+  EXPECT_EQ(m.materials[0].name, "tex map");
+  EXPECT_EQ(m.materials[0].texture_file, d.file("scan/tex map.png"));
+  EXPECT_EQ(m.face_materials, (std::vector<int32_t>{0, 0}));
+  EXPECT_TRUE(m.report.warnings().empty());
+  EXPECT_EQ(m.report.files_read, std::vector<std::string>{d.file("scan/tex map.png")});
+  const std::vector<EncodedImage> t = base_color_textures(m);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(std::string(t[0].bytes.begin(), t[0].bytes.end()), png);
+  EXPECT_EQ(t[0].mime, "image/png");
+  EXPECT_TRUE(not_written(m, d.file("x.glb")).empty());
+  EXPECT_TRUE(not_written(m, d.file("x.obj")).empty());
+  EXPECT_TRUE(not_written(m, d.file("x.ply")).empty());
+
+  // glTF: embedded as the material's base colour texture.
+  test::save_converted(m, d.file("out/x.glb"));
+  const LoadedMesh glb = load_mesh(d.file("out/x.glb"));
+  ASSERT_EQ(base_color_textures(glb).size(), 1u);
+  EXPECT_EQ(base_color_textures(glb)[0].bytes, t[0].bytes);
+  // OBJ: a library of the output's own names it, written beside the output.
+  test::save_converted(m, d.file("out/x.obj"));
+  EXPECT_EQ(test::read_text(d.file("out/x.mtl")), "# materials of x.obj\nnewmtl tex map\nKd 1 1 1\nmap_Kd x_material0.png\n");
+  EXPECT_EQ(test::read_bytes(d.file("out/x_material0.png")), png);
+  // PLY, ASCII and binary: the comment after the format line, the texture beside the output.
+  for (const char* name : {"y", "y-bin"}) {
+    const bool binary = std::string(name) == "y-bin";
+    test::save_converted(m, d.file(std::string("out/") + name + ".ply"), binary);
+    const std::string written = test::read_bytes(d.file(std::string("out/") + name + ".ply"));
+    EXPECT_EQ(written.rfind(std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
+                                " 1.0\ncomment TextureFile " + name + "_material0.png\n",
+                            0),
+              0u)
+        << written.substr(0, 80);
+    const LoadedMesh back = load_mesh(d.file(std::string("out/") + name + ".ply"));
+    EXPECT_TRUE(back.report.missing_files.empty()) << name;
+    EXPECT_EQ(test::faces_of(back.mesh), test::faces_of(m.mesh)) << name;
+    ASSERT_EQ(base_color_textures(back).size(), 1u) << name;
+    EXPECT_EQ(base_color_textures(back)[0].bytes, t[0].bytes) << name;
+  }
+  EXPECT_EQ(not_written(m, d.file("x.stl")),
+            (std::vector<std::string>{"attributes TEXCOORD_0 not written: STL output holds positions alone",
+                                      "materials (1) and their textures not written: STL output holds none (obj, "
+                                      "gltf and glb do)"}));
+
+  // Through `basin decimate`, PLY to glTF: the texture is embedded.
+  std::string err;
+  ASSERT_EQ(test::run_cli("decimate " + path + " " + d.file("out/low.glb") + " --ratio 1", &err), 0) << err;
+  EXPECT_EQ(base_color_textures(load_mesh(d.file("out/low.glb")))[0].bytes, t[0].bytes);
+
+  // Several textures, each face's by its texnumber (MeshLab's); a PLY output names one texture for all faces.
+  const LoadedMesh two = test::load_text(
+      d, "scan/two.ply",
+      header("comment TextureFile tex map.png\ncomment TextureFile tex map.png\n", "property int texnumber\n") +
+          "3 0 1 2 1\n3 0 2 3 0\n");
+  ASSERT_EQ(two.materials.size(), 2u);
+  EXPECT_EQ(two.face_materials, (std::vector<int32_t>{1, 0}));
+  EXPECT_TRUE(two.report.not_carried.empty());
+  EXPECT_EQ(not_written(two, d.file("x.ply")),
+            std::vector<std::string>{"materials (2) and their textures not written: PLY output holds one texture "
+                                     "for all faces (comment TextureFile) and no material, and the faces have 2 "
+                                     "textured materials"});
+
+  // A texture that is not there: said, naming the PLY and where it was looked for; the mesh loads.
+  const LoadedMesh gone = test::load_text(d, "scan/gone.ply", header("comment TextureFile maps\\gone.png\n", "") +
+                                                                  "3 0 1 2\n3 0 2 3\n");
+  ASSERT_EQ(gone.materials.size(), 1u);
+  EXPECT_EQ(gone.report.missing_files,
+            std::vector<std::string>{d.file("scan/gone.ply") + ": TextureFile maps\\gone.png not found at " +
+                                     d.file("scan/maps/gone.png") + " (the mesh loads untextured)"});
+  EXPECT_TRUE(base_color_textures(gone)[0].bytes.empty());
+  test::save_converted(gone, d.file("out/gone.ply"));
+  EXPECT_EQ(test::read_bytes(d.file("out/gone.ply")).find("comment"), std::string::npos);
 }
 
 }  // namespace

@@ -419,9 +419,10 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
 }
 
 // An OBJ material's colour as its library gives it (Kd, and d or Tr for the opacity), for an output that holds
-// colours (glTF's base colour factor), with its alpha mode. OBJ materials are not metals: metallic 0, whatever
-// the library says. Adds a line to report.missing_files per material that usemtl names and no readable library
-// defines (none when no library can be read: that is reported as missing already).
+// colours (glTF's base colour factor), with its alpha mode and its base colour texture (map_Kd). OBJ materials
+// are not metals: metallic 0, whatever the library says. Adds a line to report.missing_files per material that
+// usemtl names and no readable library defines (none when no library can be read: that is reported as missing
+// already).
 //
 // Opacity: `d` is the opacity and `Tr` its complement (1 - d), but exporters disagree on Tr. Blender's
 // importer reads d alone; assimp's takes whichever of d and Tr comes last; MeshLab (and OpenMVS, mvs-texturing)
@@ -438,7 +439,7 @@ void read_library_materials(const std::vector<std::string>& libraries, std::vect
   };
   std::vector<Opacity> opacity(materials.size());
   for (MaterialInfo& m : materials) m.metallic = 0.0;
-  std::vector<bool> defined(materials.size(), false);
+  std::vector<bool> defined(materials.size(), false), texture_found(materials.size(), false);
   bool any_read = false;
   for (const std::string& lib : libraries) {
     std::ifstream in(lib);
@@ -473,6 +474,17 @@ void read_library_materials(const std::vector<std::string>& libraries, std::vect
         } else if (key == "map_d") {
           opacity[k].map_d = true;
         }
+      }
+    }
+    for (const detail::MtlTexture& t : detail::material_library_textures(lib)) {
+      if (t.key != "map_Kd") continue;
+      // The first map_Kd of the material, or a later one where the first's file is not there.
+      for (size_t k = 0; k < materials.size(); ++k) {
+        if (materials[k].name != t.material || texture_found[k]) continue;
+        if (materials[k].texture_file.empty() || t.found) {
+          materials[k].texture_file = (fs::path(lib).parent_path() / t.file).string();
+        }
+        texture_found[k] = t.found;
       }
     }
   }
@@ -757,6 +769,32 @@ std::string temp_name_for(const std::string& path) {
   return tmp.string();
 }
 
+// The one material with a base colour texture (bytes) that the faces use, or -1 where they use none or several:
+// a PLY names one texture for all its faces.
+int32_t sole_textured_material(const std::vector<int32_t>& face_materials, const std::vector<EncodedImage>& textures) {
+  int32_t sole = -1;
+  for (const int32_t m : face_materials) {
+    if (m < 0 || static_cast<size_t>(m) >= textures.size() || textures[static_cast<size_t>(m)].bytes.empty() || m == sole) {
+      continue;
+    }
+    if (sole >= 0) return -1;
+    sole = m;
+  }
+  return sole;
+}
+
+// The texture a PLY output at `path` names (comment TextureFile, the convention of MeshLab and others), written
+// beside it as an OBJ output's are: the faces' one textured material's, where they have texture coordinates
+// to map it with; "" for none.
+std::string ply_texture_beside(const Mesh& mesh, const std::string& path, const SaveOptions& o) {
+  const bool mapped = o.attributes && o.attributes->channel("TEXCOORD_0");
+  if (!mapped || !o.base_color_textures || !o.face_labels || o.face_labels->size() != mesh.n_faces()) return "";
+  const int32_t m = sole_textured_material(*o.face_labels, *o.base_color_textures);
+  if (m < 0) return "";
+  std::map<std::string, std::string> written;
+  return detail::texture_beside(path, (*o.base_color_textures)[static_cast<size_t>(m)], static_cast<size_t>(m), written);
+}
+
 void commit_temp(const std::string& tmp, const std::string& path) {
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -870,7 +908,7 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     opt += OpenMesh::IO::Options::FaceColor;
     to_write = &copy;
   }
-  // PLY and OFF are written here, with exact positions; STL, float32 by definition, by OpenMesh.
+  // PLY and OFF are written here; STL, float32 by definition, by OpenMesh.
   if (ext == "ply" || ext == "off") {
     detail::WrittenProperties w;
     w.binary = options.binary;
@@ -879,6 +917,7 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     w.vertex_colours = opt.check(OpenMesh::IO::Options::VertexColor);
     w.face_colours = opt.check(OpenMesh::IO::Options::FaceColor);
     w.exact_coordinates = options.exact_coordinates;
+    if (ext == "ply") w.texture_file = ply_texture_beside(mesh, path, options);
     write_file_atomic(path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w));
     return;
   }
@@ -913,18 +952,13 @@ std::vector<EncodedImage> base_color_textures(const LoadedMesh& in) {
     return out;
   }
   std::vector<EncodedImage> out(in.materials.size());
-  for (const std::string& lib : in.material_libraries) {
-    for (const detail::MtlTexture& t : detail::material_library_textures(lib)) {
-      if (t.key != "map_Kd") continue;
-      for (size_t m = 0; m < in.materials.size(); ++m) {
-        if (in.materials[m].name != t.material || !out[m].bytes.empty()) continue;
-        const fs::path file = fs::path(lib).parent_path() / t.file;
-        out[m].source = file.string();
-        std::ifstream f(file, std::ios::binary);
-        out[m].bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-        out[m].mime = image_kind(file.string());  // by the bytes, not the name
-      }
-    }
+  for (size_t m = 0; m < in.materials.size(); ++m) {
+    const std::string& file = in.materials[m].texture_file;
+    if (file.empty()) continue;
+    out[m].source = file;
+    std::ifstream f(file, std::ios::binary);
+    out[m].bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    out[m].mime = image_kind(file);  // by the bytes, not the name
   }
   return out;
 }
@@ -964,10 +998,41 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
     }
     if (translucent) out.push_back("COLOR_0 alpha not written: PLY output holds red, green and blue");
   }
+  const std::string materials = "materials (" + std::to_string(in.materials.size()) + ")";
+  if (!in.materials.empty() && to == "ply") {
+    // One texture for all faces (comment TextureFile), the faces' one textured material's, and no material.
+    const std::vector<EncodedImage> textures = base_color_textures(in);
+    std::set<int32_t> textured;
+    for (const int32_t m : in.face_materials) {
+      if (m >= 0 && static_cast<size_t>(m) < textures.size() && !textures[static_cast<size_t>(m)].bytes.empty()) {
+        textured.insert(m);
+      }
+    }
+    const bool mapped = in.attributes.channel("TEXCOORD_0") != nullptr;
+    const std::string holds = output + " holds one texture for all faces (comment TextureFile) and no material";
+    if (textured.size() == 1 && mapped) {
+      // Nothing lost where the texture is all the material is (a PLY's own, an OBJ's white map_Kd material).
+      const MaterialInfo& sole = in.materials[static_cast<size_t>(*textured.begin())];
+      const bool plain = sole.base_color == std::array<double, 4>{1, 1, 1, 1} &&
+                         sole.alpha_mode == AlphaMode::kOpaque && !sole.double_sided;
+      const bool others = std::any_of(in.face_materials.begin(), in.face_materials.end(),
+                                      [&](int32_t m) { return m >= 0 && m != *textured.begin(); });
+      if (!plain || others) {
+        out.push_back(materials + " not written but the base colour texture of " + sole.name.substr(0, 80) + ": " +
+                      holds);
+      }
+    } else if (textured.empty()) {
+      if (!same_format) out.push_back(materials + " not written: " + holds);
+    } else {
+      out.push_back(materials + " and their textures not written: " + holds + ", and the faces have " +
+                    (mapped ? std::to_string(textured.size()) + " textured materials"
+                            : std::string("no texture coordinates to map one with")));
+    }
+    return out;
+  }
   if (same_format) return out;
   if (!in.materials.empty() && to != "obj" && !to_gltf) {
-    out.push_back("materials (" + std::to_string(in.materials.size()) +
-                  ") and their textures not written: " + output + " holds none (obj, gltf and glb do)");
+    out.push_back(materials + " and their textures not written: " + output + " holds none (obj, gltf and glb do)");
     return out;
   }
   if (to == "obj" && from_gltf) {
@@ -1008,6 +1073,24 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
                     " holds a colour, opacity and base colour texture per material");
     }
   }
+  // A base colour texture glTF cannot embed: `where` names it, as the input does.
+  auto not_embedded = [&](const std::string& where, const std::string& file, const std::string& material,
+                          const char* coordinates) {
+    // By its bytes: a file named .jpg that is not one is not embedded either (base_color_textures).
+    if (!in.attributes.channel("TEXCOORD_0")) {
+      out.push_back(where + " (material " + material + ") not embedded: the faces have no texture coordinates (" +
+                    coordinates + ") to map it with");
+    } else if (image_kind(file).empty()) {
+      out.push_back(where + " (material " + material + ") not embedded: it is not a PNG or JPEG image, and glTF holds those");
+    }
+  };
+  if (to_gltf && from == "ply") {
+    for (const MaterialInfo& m : in.materials) {
+      std::error_code ec;
+      if (m.texture_file.empty() || !fs::is_regular_file(m.texture_file, ec)) continue;  // reported on load
+      not_embedded("base colour texture " + m.texture_file, m.texture_file, m.name, "u, v");
+    }
+  }
   if (to_gltf && !in.material_libraries.empty()) {
     std::map<std::string, size_t> other_maps;  // key -> statements
     for (const std::string& lib : in.material_libraries) {
@@ -1025,15 +1108,8 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
           ++other_maps[t.key];
           continue;
         }
-        // By its bytes: a file named .jpg that is not one is not embedded either (base_color_textures).
-        const std::string kind = image_kind((fs::path(lib).parent_path() / t.file).string());
-        if (!in.attributes.channel("TEXCOORD_0")) {
-          out.push_back(lib + ": base colour texture " + t.written + " (material " + t.material +
-                        ") not embedded: the faces have no texture coordinates (vt) to map it with");
-        } else if (kind.empty()) {
-          out.push_back(lib + ": base colour texture " + t.written + " (material " + t.material +
-                        ") not embedded: it is not a PNG or JPEG image, and glTF holds those");
-        }
+        not_embedded(lib + ": base colour texture " + t.written, (fs::path(lib).parent_path() / t.file).string(),
+                     t.material, "vt");
       }
     }
     if (!other_maps.empty()) {

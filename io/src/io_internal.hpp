@@ -50,6 +50,13 @@ std::vector<MtlTexture> material_library_textures(const std::string& library);
 /// library names whose file is not beside it.
 std::vector<std::string> missing_material_files(const std::vector<std::string>& libraries);
 
+/// Writes the base colour texture `image` of material `material` beside an output at `path`, as
+/// `<stem>_material<material>.<ext>` (the extension by its bytes, PNG or JPEG, else its source's), and returns
+/// that name; "" (nothing written) for an image without bytes or of no known kind. `written` maps the bytes
+/// written so far to their names, so that an image that several materials share is written once.
+std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
+                           std::map<std::string, std::string>& written);
+
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.
 struct RawPolygons {
@@ -126,7 +133,8 @@ RawPolygons read_obj(const std::string& path);
 RawPolygons read_off(const std::string& path);
 
 /// Reads a PLY file (ASCII, binary little- or big-endian): the vertex element's x, y, z and the face
-/// element's vertex_indices; other properties and elements are read past and reported. Throws IoError naming
+/// element's vertex_indices; a material per `comment TextureFile` (the face's texnumber picks one); other
+/// properties and elements are read past and reported. Throws IoError naming
 /// the file and header line, body line or byte offset for a malformed header, a count larger than the file, a
 /// token that is not a number, a NaN/Inf coordinate or an index out of range.
 RawPolygons read_ply(const std::string& path);
@@ -143,6 +151,7 @@ struct WrittenProperties {
   bool binary = false;
   bool vertex_normals = false, vertex_texcoords = false, vertex_colours = false, face_colours = false;
   bool exact_coordinates = false;  ///< SaveOptions::exact_coordinates
+  std::string texture_file;        ///< PLY: the texture its header names (comment TextureFile), "" for none
 };
 
 /// PLY bytes of `mesh` (ascii, or binary little-endian) with the properties `w` names: OpenMesh's layout,

@@ -170,6 +170,24 @@ std::vector<MtlTexture> material_library_textures(const std::string& library) {
   return out;
 }
 
+std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
+                           std::map<std::string, std::string>& written) {
+  std::string ext = image.mime == "image/png" ? "png" : image.mime == "image/jpeg" ? "jpg" : "";
+  if (ext.empty()) {
+    ext = fs::path(image.source).extension().string();  // ".tga", or ""
+    if (!ext.empty()) ext.erase(0, 1);
+  }
+  if (image.bytes.empty() || ext.empty()) return "";
+  const std::string bytes(image.bytes.begin(), image.bytes.end());
+  auto it = written.find(bytes);
+  if (it == written.end()) {
+    const std::string name = fs::path(path).stem().string() + "_material" + std::to_string(material) + "." + ext;
+    write_beside({}, fs::path(path).parent_path() / name, bytes);
+    it = written.emplace(bytes, name).first;
+  }
+  return it->second;
+}
+
 std::vector<std::string> missing_material_files(const std::vector<std::string>& libraries) {
   std::vector<std::string> out;
   for (const std::string& lib : libraries) {
@@ -246,24 +264,12 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         lib += '\n';
       }
       if (m >= options.base_color_textures->size()) continue;
-      const EncodedImage& image = (*options.base_color_textures)[m];
-      std::string ext = image.mime == "image/png" ? "png" : image.mime == "image/jpeg" ? "jpg" : "";
-      if (ext.empty()) {
-        ext = fs::path(image.source).extension().string();  // ".tga", or ""
-        if (!ext.empty()) ext.erase(0, 1);
-      }
-      if (image.bytes.empty() || ext.empty()) continue;
-      const std::string bytes(image.bytes.begin(), image.bytes.end());
-      auto it = written.find(bytes);
-      if (it == written.end()) {
-        const std::string name = stem + "_material" + std::to_string(m) + "." + ext;
-        write_beside({}, dir / name, bytes);
-        it = written.emplace(bytes, name).first;
-      }
-      lib += "map_Kd " + it->second + "\n";
+      const std::string name = texture_beside(path, (*options.base_color_textures)[m], m, written);
+      if (name.empty()) continue;
+      lib += "map_Kd " + name + "\n";
       // The texture's alpha, where the material uses it, as an opacity map of the same image (Blender's
       // exporter writes it so, and OBJ readers, ours too, blend it); a MASK's cut-out becomes a blend.
-      if (info.alpha_mode != AlphaMode::kOpaque) lib += "map_d " + it->second + "\n";
+      if (info.alpha_mode != AlphaMode::kOpaque) lib += "map_d " + name + "\n";
     }
     write_beside({}, dir / (stem + ".mtl"), lib);
     out += "mtllib " + stem + ".mtl\n";

@@ -66,6 +66,7 @@ std::string ply_bytes(const Mesh& mesh, const WrittenProperties& w) {
   const bool swap = binary && !little_endian();  // binary PLY is written little-endian
   std::string out = "ply\nformat ";
   out += binary ? "binary_little_endian 1.0\n" : "ascii 1.0\n";
+  if (!w.texture_file.empty()) out += "comment TextureFile " + w.texture_file + "\n";
   out += "element vertex " + std::to_string(mesh.n_vertices()) + "\n";
   for (const char* axis : {"x", "y", "z"}) out += std::string("property ") + (as_float ? "float " : "double ") + axis + "\n";
   if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";

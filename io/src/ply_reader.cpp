@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <cctype>
+#include <filesystem>
 #include <limits>
 #include <string_view>
 
@@ -68,6 +70,12 @@ struct Element {
 
 enum class Format { kAscii, kLittle, kBig };
 
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
 
 
@@ -89,6 +97,7 @@ class PlyParser {
       if (e.name == "vertex") vertex_count_ = e.count;
     }
     for (const Element& e : elements_) read_element(e);
+    if (!texture_files_.empty()) read_texture_files();
     CornerAttributes& a = out_.attributes;
     if (a.stride > 0) {
       // One wedge per vertex; texture v flipped to glTF's convention (PLY's, like OBJ's, runs up the image);
@@ -153,6 +162,15 @@ class PlyParser {
       }
       if (w.empty()) continue;
       const std::string_view key = w[0];
+      if (key == "comment" && w.size() >= 3 && lower(w[1]) == "texturefile") {
+        // MeshLab's convention (and others'): the texture the u, v or texcoord properties map, by its name
+        // beside the file; the rest of the line, so that a name may hold spaces.
+        const size_t at = static_cast<size_t>(w[2].data() - line.data());
+        std::string_view name = line.substr(at);
+        while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.remove_suffix(1);
+        texture_files_.emplace_back(name);
+        continue;
+      }
       if (key == "comment" || key == "obj_info") continue;
       if (key == "format") {
         if (have_format || w.size() != 3) fail_header("expected one 'format TYPE VERSION' line");
@@ -283,7 +301,7 @@ class PlyParser {
   void read_element(const Element& e) {
     const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
     int xyz[3] = {-1, -1, -1};
-    int indices = -1;
+    int indices = -1, texnumber = -1;
     std::string others;
     // Per-vertex attributes: property -> (row offset); channels NORMAL, TEXCOORD_0, COLOR_0 as present.
     std::vector<int> slot(e.properties.size(), -1);
@@ -300,6 +318,10 @@ class PlyParser {
       if (is_face && p.is_list() && (p.name == "vertex_indices" || p.name == "vertex_index") && indices < 0) {
         if (is_float(p.type)) fail(Kind::kParse, "PLY face list '" + p.name + "' has float items, vertex indices needed");
         indices = static_cast<int>(k);
+        used = true;
+      }
+      if (is_face && !p.is_list() && p.name == "texnumber" && !texture_files_.empty()) {
+        texnumber = static_cast<int>(k);
         used = true;
       }
       if (!used) others += (others.empty() ? "" : ", ") + p.name.substr(0, 40);
@@ -337,6 +359,8 @@ class PlyParser {
 
     for (int64_t row = 0; row < e.count; ++row) {
       double x[3] = {0, 0, 0};
+      double texture = 0;
+      bool kept = false;
       for (size_t k = 0; k < e.properties.size(); ++k) {
         const Property& p = e.properties[k];
         if (!p.is_list()) {
@@ -350,6 +374,7 @@ class PlyParser {
           for (int c = 0; c < 3; ++c) {
             if (xyz[c] == static_cast<int>(k)) x[c] = v;
           }
+          if (texnumber == static_cast<int>(k)) texture = v;
           if (slot[k] >= 0) {
             // Attributes are floats: a value beyond a float's range is as unusable as a NaN.
             const float f = static_cast<float>(v * scale[k]);
@@ -397,7 +422,10 @@ class PlyParser {
           }
           add_corner(static_cast<int32_t>(index));
         }
-        if (corners) end_face();
+        if (corners) kept = end_face();
+      }
+      if (kept && texnumber >= 0) {
+        face_texture_.push_back(std::isfinite(texture) && std::fabs(texture) < 1e9 ? static_cast<int64_t>(texture) : -2);
       }
       if (is_vertex) {
         for (int c = 0; c < 3; ++c) {
@@ -448,8 +476,41 @@ class PlyParser {
     }
   }
 
+  // A material per TextureFile comment, named by its file, its texture the file beside the PLY; a file that is
+  // not there is said as the OBJ reader says a map_Kd it cannot find, and the mesh loads untextured. Each face
+  // has the texture its texnumber property picks (MeshLab's, for several), else the first.
+  void read_texture_files() {
+    namespace fs = std::filesystem;
+    for (const std::string& written : texture_files_) {
+      MaterialInfo m;
+      m.name = fs::path(forward_slashes(written)).stem().string();
+      m.metallic = 0.0;  // a texture's colours, as an OBJ's: not a metal
+      const fs::path file = fs::path(path_).parent_path() / forward_slashes(written);
+      m.texture_file = file.string();
+      std::error_code ec;
+      if (fs::is_regular_file(file, ec)) {
+        out_.files_read.push_back(file.lexically_normal().string());
+      } else {
+        out_.missing_files.push_back(path_ + ": TextureFile " + written + " not found at " +
+                                     file.lexically_normal().string() + " (the mesh loads untextured)");
+      }
+      out_.materials.push_back(std::move(m));
+    }
+    const auto n = static_cast<int64_t>(out_.materials.size());
+    if (face_texture_.empty()) face_texture_.assign(out_.polygon_count(), 0);
+    out_.polygon_material.reserve(face_texture_.size());
+    size_t beyond = 0;
+    for (const int64_t t : face_texture_) {
+      out_.polygon_material.push_back(t >= 0 && t < n ? static_cast<int32_t>(t) : -1);
+      beyond += t < -1 || t >= n;  // -1 is MeshLab's own "no texture"
+    }
+    if (beyond) {
+      out_.defaults_given["PLY faces whose texnumber names no TextureFile of the header: given no material"] += beyond;
+    }
+  }
+
   void add_corner(int32_t c) { add_polygon_corner(out_, face_start_, c); }
-  void end_face() { end_polygon(out_, face_start_, path_); }
+  bool end_face() { return end_polygon(out_, face_start_, path_); }
 
   const std::string& path_;
   const FileBytes file_;
@@ -458,6 +519,8 @@ class PlyParser {
   Format format_ = Format::kAscii;
   bool swap_ = false;
   std::vector<Element> elements_;
+  std::vector<std::string> texture_files_;  ///< the header's TextureFile comments, as written
+  std::vector<int64_t> face_texture_;        ///< per face kept: its texnumber (empty: the face has none)
   int64_t vertex_count_ = 0;
   size_t face_start_ = 0;
   RawPolygons out_;

@@ -5,6 +5,7 @@
 #include "basin/error.hpp"
 #include "volume_input.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <future>
@@ -192,10 +193,11 @@ std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const st
   std::string e = ext.string();
   for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool to_gltf = e == ".gltf" || e == ".glb";
-  // Only a change between the formats that hold textures needs them: a glTF output writes a glTF input's
-  // assets unchanged, an OBJ output an OBJ input's libraries, and PLY, OFF and STL hold none.
-  const bool needed = (in.gltf_assets && e == ".obj") || (!in.material_libraries.empty() && to_gltf);
-  if (in.materials.empty() || !needed) return {};
+  // Every output that holds textures needs them but those that copy the input's own: a glTF output writes a
+  // glTF input's assets unchanged, an OBJ output an OBJ input's libraries; OFF and STL hold none.
+  const bool holds = to_gltf || e == ".obj" || e == ".ply";
+  const bool copies = (in.gltf_assets && to_gltf) || (!in.material_libraries.empty() && e == ".obj");
+  if (in.materials.empty() || !holds || copies) return {};
   return base_color_textures(in);
 }
 
@@ -206,7 +208,10 @@ void InputCarried::apply(SaveOptions& so, const LoadedMesh& in, const std::vecto
   if (!in.attributes.empty()) so.attributes = attributes ? attributes : &in.attributes;
   if (in.gltf_assets) so.gltf_assets = in.gltf_assets.get();
   if (!in.material_libraries.empty()) so.material_libraries = &in.material_libraries;
-  if (in.gltf_assets || !in.material_libraries.empty()) {
+  // A PLY's TextureFile is a material too.
+  const bool texture_files = std::any_of(in.materials.begin(), in.materials.end(),
+                                         [](const MaterialInfo& m) { return !m.texture_file.empty(); });
+  if (in.gltf_assets || !in.material_libraries.empty() || texture_files) {
     face_material.assign(source_face.size(), -1);
     if (!in.face_materials.empty()) {
       for (size_t f = 0; f < face_material.size(); ++f) {

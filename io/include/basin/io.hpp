@@ -35,8 +35,8 @@ struct LoadOptions {
 enum class AlphaMode { kOpaque, kMask, kBlend };
 
 /// A material as far as a basin::Mesh can carry it: glTF's name, base colour, metallic and roughness factors,
-/// alpha mode and double-sidedness; OBJ's usemtl name with its library's Kd and d (or Tr). Its textures are read
-/// with base_color_textures().
+/// alpha mode and double-sidedness; OBJ's usemtl name with its library's Kd, d (or Tr) and map_Kd; a PLY's
+/// TextureFile. Its textures are read with base_color_textures().
 struct MaterialInfo {
   std::string name;
   std::array<double, 4> base_color{1, 1, 1, 1};  ///< linear RGBA
@@ -44,6 +44,10 @@ struct MaterialInfo {
   bool double_sided = false;
   AlphaMode alpha_mode = AlphaMode::kOpaque;  ///< OBJ: kBlend where the library makes it translucent
   double alpha_cutoff = 0.5;                  ///< kMask: alpha below it is not drawn
+  /// The file of its base colour texture, as a path from the working directory (an OBJ library's map_Kd, a
+  /// PLY's TextureFile); it may be missing (then LoadReport::missing_files says so). Empty for none, and for
+  /// glTF, whose images are in LoadedMesh::gltf_assets.
+  std::string texture_file{};
 };
 
 /// What loading found and did. Nothing is dropped without being counted here.
@@ -122,15 +126,16 @@ struct EncodedImage {
 };
 
 /// Per material of `in` (LoadedMesh::materials, in order): its base colour texture, the image glTF's
-/// baseColorTexture or an OBJ library's map_Kd names (the file read beside the library). Materials without
-/// one, and textures whose file is missing, get empty bytes.
+/// baseColorTexture names, else the file of MaterialInfo::texture_file (an OBJ library's map_Kd, a PLY's
+/// TextureFile). Materials without one, and textures whose file is missing, get empty bytes.
 std::vector<EncodedImage> base_color_textures(const LoadedMesh& in);
 
 /// What an output at `path` (its format, by the extension) would not hold of what `in` carries: one line per
 /// kind, for a warning. OBJ writes texture coordinates (TEXCOORD_0), normals and, in its material library,
 /// each material's colour, opacity and base colour texture; glTF embeds PNG and JPEG images; PLY writes normals,
-/// texture coordinates and colours per vertex and no materials; OFF and STL positions alone. Empty where the
-/// output holds everything (the input's own format holds what it gave).
+/// texture coordinates and colours per vertex, and no materials but one texture for all faces (comment
+/// TextureFile, written beside it); OFF and STL positions alone. Empty where the output holds everything (the
+/// input's own format holds what it gave).
 std::vector<std::string> not_written(const LoadedMesh& in, const std::string& path);
 
 /// Whether every coordinate of `mesh` is a 32-bit float: formats that store floats (STL, glTF, binary OFF) then
