@@ -4,7 +4,9 @@
 // on valid files.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "basin/error.hpp"
 #include "basin/io.hpp"
@@ -124,12 +126,17 @@ TEST(Ply, BinaryInBothByteOrdersAndEveryType) {
     for (int v = 0; v < 4; ++v) {
       body += bin<double>({xs[v]}, big) + bin<float>({ys[v]}, big) + bin<int16_t>({0}, big) + bin<uint8_t>({255}, big);
     }
-    body += bin<uint8_t>({3}, big) + bin<int32_t>({0, 1, 2}, big) + bin<int16_t>({2}, big) + bin<float>({0, 1}, big);
+    body += bin<uint8_t>({3}, big) + bin<int32_t>({0, 1, 2}, big) + bin<int16_t>({6}, big) +
+            bin<float>({0, 1, 0, 0, 1, 0}, big);
     body += bin<uint8_t>({3}, big) + bin<int32_t>({0, 2, 3}, big) + bin<int16_t>({0}, big);
     const LoadedMesh m = load_text(d, head + body);
     EXPECT_EQ(test::faces_of(m.mesh), kQuadFaces) << big;
     EXPECT_EQ(m.mesh.point(Mesh::VertexHandle(2)), Vec3(1, 1, 0)) << big;
-    EXPECT_EQ(m.report.not_carried.at("PLY face properties (texcoord)"), 2u);
+    EXPECT_EQ(m.report.not_carried.at("PLY vertex properties (alpha)"), 4u);
+    // The first face's texture coordinates are its corners'; the second's empty list gives (0, 0), said.
+    EXPECT_EQ(m.report.not_carried.size(), 1u);
+    EXPECT_EQ(m.report.defaults_given.begin()->second, 3u);
+    ASSERT_NE(m.attributes.channel("TEXCOORD_0"), nullptr);
     // Cut anywhere in the body: an error, never a partial mesh.
     for (size_t cut : {size_t{1}, size_t{20}, body.size() - 5, body.size() - 1}) {
       EXPECT_TRUE(has(error_of(d, head + body.substr(0, body.size() - cut), IoError::Kind::kParse), "truncated"))
@@ -386,6 +393,239 @@ TEST(Ply, ATextureFileCommentGivesTheMeshItsTexture) {
   EXPECT_TRUE(base_color_textures(gone)[0].bytes.empty());
   test::save_converted(gone, d.file("out/gone.ply"));
   EXPECT_EQ(test::read_bytes(d.file("out/gone.ply")).find("comment"), std::string::npos);
+}
+
+// A textured mesh as MeshLab (and scanning and photogrammetry tools) write it: texture coordinates per face
+// corner, the face's texcoord list holding u v for each of its vertex_indices, v up the image.
+std::string printed(const char* format, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, x);
+  return b;
+}
+
+struct TexturedFace {
+  std::vector<int32_t> corners;
+  std::vector<float> uv;  // 2 per corner (or as many as a malformed file has)
+};
+
+std::string meshlab_ply(bool binary, const std::vector<std::array<float, 3>>& points,
+                        const std::vector<TexturedFace>& faces, const std::string& texture = "tex.png") {
+  std::string s = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
+                  " 1.0\ncomment VCGLIB generated\ncomment TextureFile " + texture + "\nelement vertex " +
+                  std::to_string(points.size()) + "\nproperty float x\nproperty float y\nproperty float z\n" +
+                  "element face " + std::to_string(faces.size()) +
+                  "\nproperty list uchar int vertex_indices\nproperty list uchar float texcoord\n"
+                  "property int texnumber\nend_header\n";
+  for (const auto& p : points) {
+    if (binary) {
+      s += bin<float>({p[0], p[1], p[2]}, false);
+    } else {
+      s += printed("%g ", p[0]) + printed("%g ", p[1]) + printed("%g\n", p[2]);
+    }
+  }
+  for (const TexturedFace& f : faces) {
+    if (binary) {
+      s += bin<uint8_t>({static_cast<uint8_t>(f.corners.size())}, false);
+      for (int32_t c : f.corners) s += bin<int32_t>({c}, false);
+      s += bin<uint8_t>({static_cast<uint8_t>(f.uv.size())}, false);
+      for (float x : f.uv) s += bin<float>({x}, false);
+      s += bin<int32_t>({0}, false);
+      continue;
+    }
+    s += std::to_string(f.corners.size());
+    for (int32_t c : f.corners) s += " " + std::to_string(c);
+    s += " " + std::to_string(f.uv.size());
+    for (float x : f.uv) s += printed(" %.9g", x);
+    s += " 0\n";
+  }
+  return s;
+}
+
+// The wedge of face `face`'s corner at vertex `vertex`, and its TEXCOORD_0.
+int32_t corner_wedge(const LoadedMesh& m, int face, int vertex) {
+  int k = 0;
+  for (auto v : m.mesh.fv_range(Mesh::FaceHandle(face))) {
+    if (v.idx() == vertex)
+      return m.attributes.corners[3 * static_cast<size_t>(face) + static_cast<size_t>(k)];
+    ++k;
+  }
+  ADD_FAILURE() << "face " << face << " has no corner at vertex " << vertex;
+  return 0;
+}
+std::array<float, 2> corner_uv(const LoadedMesh& m, int face, int vertex) {
+  const float* x =
+      m.attributes.wedge(corner_wedge(m, face, vertex)) + m.attributes.channel("TEXCOORD_0")->offset;
+  return {x[0], x[1]};
+}
+using Uv = std::array<float, 2>;
+
+const std::vector<std::array<float, 3>> kQuadPoints = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+// Vertex 2 is mapped to two places (a seam along the diagonal 0-2), vertex 0 to one.
+const std::vector<TexturedFace> kSeamFaces = {{{0, 1, 2}, {0, 0, 0.5f, 0, 0.5f, 1}},
+                                              {{0, 2, 3}, {0, 0, 0.75f, 1, 0, 1}}};
+
+TEST(Ply, FaceTexcoordListsAreTextureCoordinatesPerCorner) {
+  test::TempDir d;
+  test::write_text(d.file("tex.png"), std::string("\x89PNG\r\n\x1a\n", 8) + "pixels");
+  for (bool binary : {false, true}) {
+    const LoadedMesh m = load_text(d, meshlab_ply(binary, kQuadPoints, kSeamFaces));
+    ASSERT_EQ(test::faces_of(m.mesh), kQuadFaces) << binary;
+    ASSERT_NE(m.attributes.channel("TEXCOORD_0"), nullptr) << binary;
+    EXPECT_TRUE(m.report.not_carried.empty()) << binary;
+    EXPECT_TRUE(m.report.warnings().empty()) << binary;
+    EXPECT_EQ(m.face_materials, (std::vector<int32_t>{0, 0}));
+    // v flipped to glTF's convention, as an OBJ's vt is.
+    EXPECT_EQ(corner_uv(m, 0, 1), (Uv{0.5f, 1.0f})) << binary;
+    EXPECT_EQ(corner_uv(m, 0, 2), (Uv{0.5f, 0.0f})) << binary;
+    EXPECT_EQ(corner_uv(m, 1, 2), (Uv{0.75f, 0.0f})) << binary;
+    EXPECT_EQ(corner_uv(m, 1, 3), (Uv{0.0f, 0.0f})) << binary;
+    // A seam at vertex 2, none at vertex 0: one vertex each (the edge 0-2 inside the surface), 4 wedges.
+    EXPECT_NE(corner_wedge(m, 0, 2), corner_wedge(m, 1, 2)) << binary;
+    EXPECT_EQ(corner_wedge(m, 0, 0), corner_wedge(m, 1, 0)) << binary;
+    EXPECT_EQ(m.mesh.n_vertices(), 4u) << binary;
+    EXPECT_EQ(m.attributes.wedge_count(), 5u) << binary;
+    EXPECT_TRUE(not_written(m, d.file("x.glb")).empty());
+  }
+}
+
+// A polygon's list holds u v for each of its corners, and the fan that triangulates it takes each corner's
+// own; a repeated corner goes with its pair.
+TEST(Ply, APolygonsTexcoordsFollowItsCornersThroughTheFan) {
+  test::TempDir d;
+  const std::vector<TexturedFace> quad = {
+      {{0, 1, 1, 2, 3}, {0.1f, 0.2f, 0.3f, 0.4f, 9, 9, 0.5f, 0.6f, 0.7f, 0.8f}}};
+  for (bool binary : {false, true}) {
+    const LoadedMesh m = load_text(d, meshlab_ply(binary, kQuadPoints, quad));
+    ASSERT_EQ(test::faces_of(m.mesh), kQuadFaces) << binary;
+    EXPECT_EQ(m.report.polygons_triangulated, 1u);
+    const Uv want[4] = {{0.1f, 1 - 0.2f}, {0.3f, 1 - 0.4f}, {0.5f, 1 - 0.6f}, {0.7f, 1 - 0.8f}};
+    for (int f = 0; f < 2; ++f) {
+      for (const auto v : m.mesh.fv_range(Mesh::FaceHandle(f))) {
+        EXPECT_EQ(corner_uv(m, f, v.idx()), want[v.idx()])
+            << binary << " face " << f << " vertex " << v.idx();
+      }
+    }
+    EXPECT_EQ(corner_wedge(m, 0, 0), corner_wedge(m, 1, 0)) << binary;
+  }
+}
+
+// With u v on the vertices too, a corner's own texcoord wins (only it can hold a seam); a face with an empty
+// list takes its vertices' u v, and a vertex no corner takes its u v from is reported. Without vertex u v,
+// an empty list gives (0, 0), said as an OBJ corner without vt is.
+TEST(Ply, ACornersTexcoordWinsOverItsVertexs) {
+  test::TempDir d;
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float texture_u\nproperty float texture_v\nelement face 2\n"
+      "property list uchar float texcoord\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n";
+  const LoadedMesh m = load_text(d, head + "6 0.5 0.5 0.25 0.5 0.5 0.75 3 0 1 2\n0 3 0 2 3\n");
+  ASSERT_EQ(test::faces_of(m.mesh), kQuadFaces);
+  EXPECT_EQ(corner_uv(m, 0, 0), (Uv{0.5f, 0.5f}));
+  EXPECT_EQ(corner_uv(m, 0, 1), (Uv{0.25f, 0.5f}));
+  EXPECT_EQ(corner_uv(m, 0, 2), (Uv{0.5f, 0.25f}));
+  EXPECT_EQ(corner_uv(m, 1, 0), (Uv{0.0f, 1.0f}));
+  EXPECT_EQ(corner_uv(m, 1, 2), (Uv{1.0f, 0.0f}));
+  EXPECT_EQ(corner_uv(m, 1, 3), (Uv{0.0f, 0.0f}));
+  EXPECT_EQ(
+      m.report.not_carried,
+      (std::map<std::string, size_t>{
+          {"PLY vertex texture coordinates (u v) replaced by their corners' (the face texcoord lists)", 1}}));
+  EXPECT_TRUE(m.report.defaults_given.empty());
+
+  const LoadedMesh bare =
+      load_text(d, meshlab_ply(false, kQuadPoints,
+                               {{{0, 1, 2}, {0.5f, 0.5f, 0.25f, 0.5f, 0.5f, 0.75f}}, {{0, 2, 3}, {}}}));
+  EXPECT_EQ(corner_uv(bare, 0, 1), (Uv{0.25f, 0.5f}));
+  EXPECT_EQ(corner_uv(bare, 1, 3), (Uv{0.0f, 0.0f}));
+  EXPECT_EQ(bare.report.defaults_given,
+            (std::map<std::string, size_t>{
+                {"PLY face corners without texture coordinates (an empty texcoord list), "
+                 "which others have: given (0, 0)",
+                 3}}));
+}
+
+// A texcoord list that is not u v per corner, and a NaN in one, are errors naming the face, as a vertex index
+// out of range or a NaN vertex attribute are.
+TEST(Ply, AMalformedTexcoordListIsAnErrorNamingTheFace) {
+  test::TempDir d;
+  using K = IoError::Kind;
+  const std::vector<TexturedFace> short_list = {{{0, 1, 2}, {0, 0, 1, 0, 1, 1}}, {{0, 2, 3}, {0, 0, 1, 1}}};
+  EXPECT_TRUE(has(error_of(d, meshlab_ply(false, kQuadPoints, short_list), K::kParse),
+                  "line 19: face 1: texcoord list has 4 values, but its 3 corners need 6 (u v per corner)"));
+  EXPECT_TRUE(has(error_of(d, meshlab_ply(true, kQuadPoints, short_list), K::kParse),
+                  "face 1: texcoord list has 4 values, but its 3 corners need 6 (u v per corner)"));
+  // The list before the corners: found at the corners' count.
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar float texcoord\nproperty list uchar int "
+      "vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_TRUE(has(error_of(d, head + "8 0 0 1 0 0 1 1 1 3 0 1 2\n", K::kParse),
+                  "line 14: face 0: texcoord list has 8 values, but its 3 corners need 6"));
+  EXPECT_TRUE(has(error_of(d, head + "6 0 0 1 nan 0 1 3 0 1 2\n", K::kBadCoordinates),
+                  "line 14: face 0: texcoord is NaN, infinite or beyond a float's range"));
+  EXPECT_TRUE(
+      has(error_of(d, head + "6 0 0 1 1e39 0 1 3 0 1 2\n", K::kBadCoordinates), "face 0: texcoord is NaN"));
+}
+
+// A MeshLab-textured scan through `basin decimate` to glTF: its texture coordinates and its texture go with
+// it.
+TEST(Ply, AMeshLabTexturedScanDecimatesToAGlbWithItsTexture) {
+  test::TempDir d;
+  const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + "the scan's pixels";
+  test::write_text(d.file("scan.png"), png);
+  // A 6 x 6 grid of vertices, gently curved; the texture maps its squares left of x = 3 to u in 0..0.375, the
+  // others to 0.75..1, so that the column x = 3 is a seam.
+  constexpr int kN = 6;
+  std::vector<std::array<float, 3>> points;
+  for (int y = 0; y < kN; ++y) {
+    for (int x = 0; x < kN; ++x)
+      points.push_back({float(x), float(y), 0.05f * float((x - 2) * (x - 2) + y * y)});
+  }
+  std::vector<TexturedFace> faces;
+  auto u_of = [](double x, bool right) {
+    return static_cast<float>(right ? 0.75 + 0.125 * (x - 3) : 0.125 * x);
+  };
+  for (int y = 0; y + 1 < kN; ++y) {
+    for (int x = 0; x + 1 < kN; ++x) {
+      const bool right = x >= 3;
+      const int c[4][2] = {{x, y}, {x + 1, y}, {x + 1, y + 1}, {x, y + 1}};
+      for (const auto& tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+        TexturedFace f;
+        for (int k : tri) {
+          f.corners.push_back(c[k][1] * kN + c[k][0]);
+          f.uv.insert(f.uv.end(), {u_of(c[k][0], right), float(c[k][1]) / 5});
+        }
+        faces.push_back(f);
+      }
+    }
+  }
+  test::write_text(d.file("scan.ply"), meshlab_ply(true, points, faces, "scan.png"));
+  std::string err;
+  ASSERT_EQ(test::run_cli("decimate " + d.file("scan.ply") + " " + d.file("low.glb") + " --ratio 0.5", &err),
+            0)
+      << err;
+  const LoadedMesh glb = load_mesh(d.file("low.glb"));
+  EXPECT_LE(glb.mesh.n_faces(), faces.size() / 2 + 2);
+  ASSERT_NE(glb.attributes.channel("TEXCOORD_0"), nullptr);
+  ASSERT_EQ(base_color_textures(glb).size(), 1u);
+  EXPECT_EQ(base_color_textures(glb)[0].bytes, std::vector<unsigned char>(png.begin(), png.end()));
+  // Every corner keeps its side's mapping (v down the image, glTF's; to the decimator's placement, which
+  // trades a little texture stretch for shape), and the seam is still there.
+  size_t left = 0, right = 0;
+  for (auto f : glb.mesh.faces()) {
+    for (auto v : glb.mesh.fv_range(f)) {
+      const Vec3& p = glb.mesh.point(v);
+      const Uv t = corner_uv(glb, f.idx(), v.idx());
+      const bool is_right = t[0] >= 0.5f;
+      EXPECT_NEAR(t[0], u_of(p[0], is_right), 0.02) << p[0] << " " << p[1];
+      EXPECT_NEAR(t[1], 1 - p[1] / 5, 0.02) << p[0] << " " << p[1];
+      (is_right ? right : left) += 1;
+    }
+  }
+  EXPECT_GT(left, 0u);
+  EXPECT_GT(right, 0u);
 }
 
 }  // namespace

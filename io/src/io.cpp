@@ -1088,7 +1088,7 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
     for (const MaterialInfo& m : in.materials) {
       std::error_code ec;
       if (m.texture_file.empty() || !fs::is_regular_file(m.texture_file, ec)) continue;  // reported on load
-      not_embedded("base colour texture " + m.texture_file, m.texture_file, m.name, "u, v");
+      not_embedded("base colour texture " + m.texture_file, m.texture_file, m.name, "u, v or texcoord");
     }
   }
   if (to_gltf && !in.material_libraries.empty()) {

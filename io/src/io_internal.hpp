@@ -133,10 +133,11 @@ RawPolygons read_obj(const std::string& path);
 RawPolygons read_off(const std::string& path);
 
 /// Reads a PLY file (ASCII, binary little- or big-endian): the vertex element's x, y, z and the face
-/// element's vertex_indices; a material per `comment TextureFile` (the face's texnumber picks one); other
-/// properties and elements are read past and reported. Throws IoError naming
-/// the file and header line, body line or byte offset for a malformed header, a count larger than the file, a
-/// token that is not a number, a NaN/Inf coordinate or an index out of range.
+/// element's vertex_indices; normals, texture coordinates and colours per vertex, and texture coordinates per
+/// corner (the face's texcoord list, MeshLab's), as attributes; a material per `comment TextureFile` (the
+/// face's texnumber picks one); other properties and elements are read past and reported. Throws IoError
+/// naming the file and header line, body line or byte offset for a malformed header, a count larger than the
+/// file, a token that is not a number, a NaN/Inf coordinate or an index out of range.
 RawPolygons read_ply(const std::string& path);
 
 /// Reads glTF 2.0 (.gltf with embedded, data: or external buffers; .glb; the bytes decide which). Throws

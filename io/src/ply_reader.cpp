@@ -1,22 +1,28 @@
-// PLY reader (Turk's polygon file format): the whole file mapped, the header parsed line by line, then the body
-// read element by element in ASCII, binary little-endian or binary big-endian.
+// PLY reader (Turk's polygon file format): the whole file mapped, the header parsed line by line, then the
+// body read element by element in ASCII, binary little-endian or binary big-endian.
 //
 // Positions are the vertex element's x, y and z (any numeric type, read into doubles); faces are the face
-// element's vertex_indices (or vertex_index) list. Every other property and element is read past and reported
-// in LoadReport::not_carried. Every count is checked against the bytes left before anything is reserved or
-// read, so a header declaring billions of elements, or a list of millions of items in a short file, is a
-// one-line error; errors name the header line, the body line (ASCII) or byte offset (binary), and the element.
-// A corner repeating an earlier one of the same face is removed, and a face left with fewer than 3 corners is
-// dropped and counted, as the OBJ and OFF readers do.
+// element's vertex_indices (or vertex_index) list. Texture coordinates come per vertex (u v and its other
+// names) or per face corner, as MeshLab and photogrammetry tools write a textured mesh: the face's texcoord
+// list, u v for each corner in the order of its vertex_indices; a corner's own wins over its vertex's, since
+// only it can hold a seam (a vertex whose faces map it to different places in the texture). Every other
+// property and element is read past and reported in LoadReport::not_carried.
+//
+// Every count is checked against the bytes left before anything is reserved or read, so a header declaring
+// billions of elements, or a list of millions of items in a short file, is a one-line error; errors name the
+// header line, the body line (ASCII) or byte offset (binary), and the element. A corner repeating an earlier
+// one of the same face is removed, and a face left with fewer than 3 corners is dropped and counted, as the
+// OBJ and OFF readers do.
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <cctype>
 #include <filesystem>
 #include <limits>
 #include <string_view>
+#include <unordered_map>
 
 #include "basin/error.hpp"
 #include "file_bytes.hpp"
@@ -78,6 +84,23 @@ std::string lower(std::string_view s) {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
 
+// A corner's wedge: its vertex and its texture coordinates' bits (or the vertex's own, `own`).
+struct WedgeKey {
+  int32_t vertex;
+  bool own;
+  uint32_t u, v;
+  bool operator==(const WedgeKey& o) const {
+    return vertex == o.vertex && own == o.own && u == o.u && v == o.v;
+  }
+};
+struct WedgeKeyHash {
+  size_t operator()(const WedgeKey& k) const {
+    uint64_t h =
+        (static_cast<uint64_t>(static_cast<uint32_t>(k.vertex)) << 1 | k.own) * 0x9E3779B97F4A7C15ull;
+    h ^= (static_cast<uint64_t>(k.u) << 32 | k.v) + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2);
+    return static_cast<size_t>(h);
+  }
+};
 
 class PlyParser {
  public:
@@ -117,6 +140,7 @@ class PlyParser {
       }
       a.corners = out_.corners;
     }
+    if (corners_mapped_ > 0) build_corner_wedges();
     return std::move(out_);
   }
 
@@ -301,7 +325,7 @@ class PlyParser {
   void read_element(const Element& e) {
     const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
     int xyz[3] = {-1, -1, -1};
-    int indices = -1, texnumber = -1;
+    int indices = -1, texnumber = -1, texcoords = -1;
     std::string others;
     // Per-vertex attributes: property -> (row offset); channels NORMAL, TEXCOORD_0, COLOR_0 as present.
     std::vector<int> slot(e.properties.size(), -1);
@@ -318,6 +342,10 @@ class PlyParser {
       if (is_face && p.is_list() && (p.name == "vertex_indices" || p.name == "vertex_index") && indices < 0) {
         if (is_float(p.type)) fail(Kind::kParse, "PLY face list '" + p.name + "' has float items, vertex indices needed");
         indices = static_cast<int>(k);
+        used = true;
+      }
+      if (is_face && p.is_list() && p.name == "texcoord" && texcoords < 0) {
+        texcoords = static_cast<int>(k);
         used = true;
       }
       if (is_face && !p.is_list() && p.name == "texnumber" && !texture_files_.empty()) {
@@ -355,12 +383,16 @@ class PlyParser {
     if (is_face) {
       out_.polygon_start.reserve(static_cast<size_t>(e.count) + 1);
       out_.corners.reserve(3 * static_cast<size_t>(e.count));
+      face_texcoords_ = texcoords >= 0;
+      if (face_texcoords_) corner_uv_.reserve(6 * static_cast<size_t>(e.count));
     }
 
     for (int64_t row = 0; row < e.count; ++row) {
       double x[3] = {0, 0, 0};
       double texture = 0;
-      bool kept = false;
+      row_indices_.clear();
+      row_uv_.clear();
+      int64_t index_count = -1, uv_count = -1;  // this row's lists, once read
       for (size_t k = 0; k < e.properties.size(); ++k) {
         const Property& p = e.properties[k];
         if (!p.is_list()) {
@@ -385,7 +417,7 @@ class PlyParser {
           }
           continue;
         }
-        const bool corners = static_cast<int>(k) == indices;
+        const bool corners = static_cast<int>(k) == indices, uv = static_cast<int>(k) == texcoords;
         int64_t n;
         if (format_ == Format::kAscii) {
           n = ascii_integer(e, row, "a list count");
@@ -401,29 +433,43 @@ class PlyParser {
             fail_body(Kind::kParse, e, row, "list count " + std::to_string(n) + " is more than the data left in the file (truncated?)");
           }
         }
-        if (corners) {
-          face_start_ = out_.corners.size();
-          ++out_.faces_read;
+        if (corners) index_count = n;
+        if (uv) uv_count = n;
+        // Checked at the second of the two lists, whichever comes first: an empty list is a face without.
+        if (index_count >= 0 && uv_count > 0 && uv_count != 2 * index_count) {
+          fail_body(Kind::kParse, e, row,
+                    "texcoord list has " + std::to_string(uv_count) + " values, but its " +
+                        std::to_string(index_count) + " corners need " + std::to_string(2 * index_count) +
+                        " (u v per corner)");
         }
         for (int64_t i = 0; i < n; ++i) {
-          if (!corners) {
+          if (uv) {
+            const double v = format_ == Format::kAscii ? ascii_number(e, row) : binary_value(p.type);
+            // Attributes are floats: a value beyond a float's range is as unusable as a NaN.
+            const float f = static_cast<float>(v);
+            if (!std::isfinite(f)) {
+              fail_body(Kind::kBadCoordinates, e, row, "texcoord is NaN, infinite or beyond a float's range");
+            }
+            row_uv_.push_back(f);
+          } else if (!corners) {
             if (format_ == Format::kAscii) {
               (void)ascii_number(e, row);
             } else {
               pos_ += static_cast<size_t>(size_of(p.type));
             }
-            continue;
+          } else {
+            const int64_t index = format_ == Format::kAscii ? ascii_integer(e, row, "a vertex index")
+                                                            : static_cast<int64_t>(binary_value(p.type));
+            if (index < 0 || index >= vertex_count_) {
+              fail_body(Kind::kBadIndex, e, row,
+                        "uses vertex index " + std::to_string(index) + " but the file has " +
+                            std::to_string(vertex_count_) + " vertices");
+            }
+            row_indices_.push_back(static_cast<int32_t>(index));
           }
-          const int64_t index = format_ == Format::kAscii ? ascii_integer(e, row, "a vertex index")
-                                                          : static_cast<int64_t>(binary_value(p.type));
-          if (index < 0 || index >= vertex_count_) {
-            fail_body(Kind::kBadIndex, e, row, "uses vertex index " + std::to_string(index) + " but the file has " +
-                                                   std::to_string(vertex_count_) + " vertices");
-          }
-          add_corner(static_cast<int32_t>(index));
         }
-        if (corners) kept = end_face();
       }
+      const bool kept = is_face && add_face();
       if (kept && texnumber >= 0) {
         face_texture_.push_back(std::isfinite(texture) && std::fabs(texture) < 1e9 ? static_cast<int64_t>(texture) : -2);
       }
@@ -509,8 +555,83 @@ class PlyParser {
     }
   }
 
-  void add_corner(int32_t c) { add_polygon_corner(out_, face_start_, c); }
-  bool end_face() { return end_polygon(out_, face_start_, path_); }
+  // The face of this row's lists: its corners, a repeat of an earlier one removed, each with its texcoord
+  // pair (NaN for none); false when it is dropped (fewer than 3 distinct corners).
+  bool add_face() {
+    const size_t start = out_.corners.size();
+    ++out_.faces_read;
+    const bool mapped = !row_uv_.empty();
+    for (size_t i = 0; i < row_indices_.size(); ++i) {
+      add_polygon_corner(out_, start, row_indices_[i]);
+      if (!face_texcoords_ || out_.corners.size() * 2 == corner_uv_.size()) continue;  // none, or a repeat
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      corner_uv_.push_back(mapped ? row_uv_[2 * i] : nan);
+      corner_uv_.push_back(mapped ? row_uv_[2 * i + 1] : nan);
+    }
+    const bool kept = end_polygon(out_, start, path_);
+    if (face_texcoords_) corner_uv_.resize(2 * out_.corners.size());
+    if (kept && mapped) corners_mapped_ += out_.corners.size() - start;
+    return kept;
+  }
+
+  // With a face's texcoord lists, a wedge per distinct (vertex, texcoord pair) of the corners: the vertex's
+  // row of attributes (its normal, colour) with the corner's texture coordinates, v flipped as a vertex's is.
+  // A corner whose face has an empty list takes its vertex's u v where the vertex element has them, else 0 0.
+  void build_corner_wedges() {
+    const CornerAttributes& per_vertex = out_.attributes;  // one row per vertex, TEXCOORD_0 flipped already
+    CornerAttributes a;
+    a.channels = per_vertex.channels;
+    a.stride = per_vertex.stride;
+    const AttributeChannel* own = per_vertex.channel("TEXCOORD_0");
+    if (!own) a.add_channel("TEXCOORD_0", AttributeKind::kTexcoord, 2);
+    const size_t stride = static_cast<size_t>(a.stride), from = static_cast<size_t>(per_vertex.stride);
+    const size_t uv = static_cast<size_t>(a.channel("TEXCOORD_0")->offset);
+    std::unordered_map<WedgeKey, int32_t, WedgeKeyHash> wedge;
+    std::vector<uint8_t> own_used(own ? static_cast<size_t>(vertex_count_) : 0, 0);
+    size_t defaulted = 0;
+    a.corners.reserve(out_.corners.size());
+    for (size_t c = 0; c < out_.corners.size(); ++c) {
+      const int32_t vertex = out_.corners[c];
+      const bool mapped = !std::isnan(corner_uv_[2 * c]);
+      // + 0.0f: -0 and 0 are one wedge, not a seam.
+      const float u = mapped ? corner_uv_[2 * c] + 0.0f : 0.0f,
+                  v = mapped ? 1.0f - corner_uv_[2 * c + 1] : 0.0f;
+      const bool from_vertex = !mapped && own;
+      defaulted += !mapped && !own;
+      if (from_vertex) own_used[static_cast<size_t>(vertex)] = 1;
+      WedgeKey key{vertex, from_vertex, 0, 0};
+      if (!from_vertex) std::memcpy(&key.u, &u, 4), std::memcpy(&key.v, &v, 4);
+      const auto it = wedge.emplace(key, static_cast<int32_t>(a.wedge_count()));
+      if (it.second) {
+        const float* row = per_vertex.values.data() + static_cast<size_t>(vertex) * from;
+        a.values.insert(a.values.end(), row, row + from);
+        a.values.resize(a.values.size() - from + stride);
+        if (!from_vertex) {
+          float* t = a.values.data() + a.values.size() - stride + uv;
+          t[0] = u, t[1] = v;
+        }
+      }
+      a.corners.push_back(it.first->second);
+    }
+    if (own) {
+      std::vector<uint8_t> used(own_used.size(), 0);
+      for (const int32_t vertex : out_.corners) used[static_cast<size_t>(vertex)] = 1;
+      size_t replaced = 0;
+      for (size_t k = 0; k < used.size(); ++k) replaced += used[k] && !own_used[k];
+      if (replaced) {
+        const char* what =
+            "PLY vertex texture coordinates (u v) replaced by their corners' (the face texcoord lists)";
+        out_.not_carried[what] += replaced;
+      }
+    }
+    if (defaulted) {
+      const char* what =
+          "PLY face corners without texture coordinates (an empty texcoord list), which others have: given "
+          "(0, 0)";
+      out_.defaults_given[what] += defaulted;
+    }
+    out_.attributes = std::move(a);
+  }
 
   const std::string& path_;
   const FileBytes file_;
@@ -522,7 +643,11 @@ class PlyParser {
   std::vector<std::string> texture_files_;  ///< the header's TextureFile comments, as written
   std::vector<int64_t> face_texture_;        ///< per face kept: its texnumber (empty: the face has none)
   int64_t vertex_count_ = 0;
-  size_t face_start_ = 0;
+  std::vector<int32_t> row_indices_;  ///< this face's vertex_indices, as written
+  std::vector<float> row_uv_;         ///< this face's texcoord list, as written
+  bool face_texcoords_ = false;       ///< whether the face element has a texcoord list
+  std::vector<float> corner_uv_;      ///< with it, per corner kept: its face's u v as written (NaN: none)
+  size_t corners_mapped_ = 0;         ///< corners kept whose face has a texcoord list
   RawPolygons out_;
 };
 

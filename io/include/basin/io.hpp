@@ -108,7 +108,8 @@ struct LoadedMesh {
   std::vector<int32_t> face_materials;
   std::vector<MaterialInfo> materials;
   /// Per-corner attributes (glTF NORMAL, TEXCOORD_0, TEXCOORD_1, COLOR_0, TANGENT; OBJ vn and vt, as NORMAL
-  /// and TEXCOORD_0 with v running down the image as in glTF), one wedge index per corner of `mesh`; empty
+  /// and TEXCOORD_0 with v running down the image as in glTF; PLY's per vertex, and a face's texcoord list
+  /// per corner, as TEXCOORD_0 so), one wedge index per corner of `mesh`; empty
   /// when the file has none. A file with attributes has its vertices at identical
   /// positions welded (counted in LoadReport::welded_vertices), so a seam is an interior edge of the mesh.
   CornerAttributes attributes;
