@@ -569,6 +569,31 @@ TEST(Ply, AMalformedTexcoordListIsAnErrorNamingTheFace) {
       has(error_of(d, head + "6 0 0 1 1e39 0 1 3 0 1 2\n", K::kBadCoordinates), "face 0: texcoord is NaN"));
 }
 
+// A PLY output holds texture coordinates per vertex: a seam's vertex is written once per side, with its u v
+// (v up again), and reads back with the same texture coordinates at every corner.
+TEST(Ply, ASeamIsWrittenAsAVertexPerSide) {
+  test::TempDir d;
+  const LoadedMesh m = load_text(d, meshlab_ply(false, kQuadPoints, kSeamFaces));
+  SaveOptions so;
+  so.attributes = &m.attributes;
+  save_mesh(m.mesh, d.file("out.ply"), so);
+  const std::string text = test::read_text(d.file("out.ply"));
+  EXPECT_TRUE(has(text,
+                  "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+                  "property float u\nproperty float v\n"))
+      << text;
+  EXPECT_TRUE(has(text, "\n1 1 0 0.5 1\n")) << text;
+  EXPECT_TRUE(has(text, "\n1 1 0 0.75 1\n")) << text;
+  const LoadedMesh back = load_mesh(d.file("out.ply"));
+  ASSERT_EQ(test::faces_of(back.mesh), kQuadFaces);
+  for (int f = 0; f < 2; ++f) {
+    for (const auto v : m.mesh.fv_range(Mesh::FaceHandle(f))) {
+      EXPECT_EQ(corner_uv(back, f, v.idx()), corner_uv(m, f, v.idx()))
+          << "face " << f << " vertex " << v.idx();
+    }
+  }
+}
+
 // A MeshLab-textured scan through `basin decimate` to glTF: its texture coordinates and its texture go with
 // it.
 TEST(Ply, AMeshLabTexturedScanDecimatesToAGlbWithItsTexture) {
