@@ -552,9 +552,9 @@ TEST(Ply, AMalformedTexcoordListIsAnErrorNamingTheFace) {
   using K = IoError::Kind;
   const std::vector<TexturedFace> short_list = {{{0, 1, 2}, {0, 0, 1, 0, 1, 1}}, {{0, 2, 3}, {0, 0, 1, 1}}};
   EXPECT_TRUE(has(error_of(d, meshlab_ply(false, kQuadPoints, short_list), K::kParse),
-                  "line 19: face 1: texcoord list has 4 values, but its 3 corners need 6 (u v per corner)"));
+                  "line 19: face 1: texcoord list has 4 values for its 3 corners (u v per corner)"));
   EXPECT_TRUE(has(error_of(d, meshlab_ply(true, kQuadPoints, short_list), K::kParse),
-                  "face 1: texcoord list has 4 values, but its 3 corners need 6 (u v per corner)"));
+                  "face 1: texcoord list has 4 values for its 3 corners (u v per corner)"));
   // The list before the corners: found at the corners' count.
   const std::string head =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
@@ -562,7 +562,7 @@ TEST(Ply, AMalformedTexcoordListIsAnErrorNamingTheFace) {
       "vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n";
   EXPECT_TRUE(has(error_of(d, head + "8 0 0 1 0 0 1 1 1 3 0 1 2\n", K::kParse),
-                  "line 14: face 0: texcoord list has 8 values, but its 3 corners need 6"));
+                  "line 14: face 0: texcoord list has 8 values for its 3 corners"));
   EXPECT_TRUE(has(error_of(d, head + "6 0 0 1 nan 0 1 3 0 1 2\n", K::kBadCoordinates),
                   "line 14: face 0: texcoord is NaN, infinite or beyond a float's range"));
   EXPECT_TRUE(

@@ -438,9 +438,8 @@ class PlyParser {
         // Checked at the second of the two lists, whichever comes first: an empty list is a face without.
         if (index_count >= 0 && uv_count > 0 && uv_count != 2 * index_count) {
           fail_body(Kind::kParse, e, row,
-                    "texcoord list has " + std::to_string(uv_count) + " values, but its " +
-                        std::to_string(index_count) + " corners need " + std::to_string(2 * index_count) +
-                        " (u v per corner)");
+                    "texcoord list has " + std::to_string(uv_count) + " values for its " +
+                        std::to_string(index_count) + " corners (u v per corner)");
         }
         for (int64_t i = 0; i < n; ++i) {
           if (uv) {
