@@ -69,7 +69,11 @@ TEST(Cli, BadUsageExitsTwoWithOneLine) {
                                   "segment " + in + " " + d.file("o.ply") + " --graph tree",
                                   "segment " + in + " " + d.file("o.ply") + " --flat 3",
                                   "segment " + in + " " + d.file("o.ply") + " --regions -2",
-                                  "segment " + in + " " + d.file("o.ply") + " --smooth -1"}) {
+                                  "segment " + in + " " + d.file("o.ply") + " --smooth -1",
+                                  // A boolean flag's value that is no truth value (it aborted: CLI11's
+                                  // conversion threw past its own handling).
+                                  "decimate " + in + " " + d.file("o.ply") + " --keep-borders=maybe",
+                                  "decimate " + in + " " + d.file("o.ply") + " --absolute=x --max-error 0.1"}) {
     const CliRun r = basin_cli(args, d);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_EQ(lines(r.err), 1u) << args << "\n" << r.err;

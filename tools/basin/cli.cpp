@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -119,6 +121,24 @@ CLI::Validator image_size_check() {
         } catch (const OptionError& e) {
           return std::string(e.what());
         }
+      },
+      "");
+}
+
+CLI::Validator truth_value_check() {
+  return CLI::Validator(
+      [](std::string& text) {
+        std::string t = text;
+        std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+        static const char* const kAccepted[] = {"true", "false", "yes", "no", "on", "off", "1", "0"};
+        for (const char* a : kAccepted) {
+          if (t == a) return std::string();
+        }
+        // A flag given n times arrives as its count.
+        const bool count = !t.empty() && t.size() < 10 &&
+                           std::all_of(t.begin(), t.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+        if (count) return std::string();
+        return "'" + text + "' is not true or false (true/false, yes/no, on/off, 1/0)";
       },
       "");
 }

@@ -55,6 +55,10 @@ void add_shape_flags(CLI::App& sub, int& density, uint32_t& seed, const std::str
 /// A check that a flag's value is an image size parse_image_size takes ("WxH").
 CLI::Validator image_size_check();
 
+/// A check that a boolean flag's value, where one is given (--keep-borders=false), is a truth value CLI11
+/// reads: true/false, yes/no, on/off, 1/0 (or a flag count).
+CLI::Validator truth_value_check();
+
 /// A CLI option for one row of an option table (segment_options.hpp, decimate_options.hpp): its flag, doc and
 /// the default `values` holds now, parsed into `values`. A value the row's range refuses is a usage error
 /// naming the flag ("--faces: must be >= 1, not 0"); a row whose minimum means "not set" refuses that minimum
@@ -68,8 +72,12 @@ CLI::Option* add_table_option(CLI::App& app, const OptionField<Options>& row, Op
   const double current = row.get(values);
   CLI::Option* option = nullptr;
   if (row.type == OptionType::kBool) {
-    return app.add_flag_function(
-        names, [&values, set = row.set](std::int64_t count) { set(values, count > 0 ? 1 : 0); }, row.doc);
+    // A value that is no truth value is a usage error here: CLI11's conversion of it would throw past its
+    // own handling (--keep-borders=maybe aborted).
+    return app
+        .add_flag_function(
+            names, [&values, set = row.set](std::int64_t count) { set(values, count > 0 ? 1 : 0); }, row.doc)
+        ->check(truth_value_check());
   }
   if (row.type == OptionType::kChoice) {
     option = app.add_option_function<std::string>(
