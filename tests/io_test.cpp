@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "basin/error.hpp"
 #include "basin/io.hpp"
@@ -196,6 +197,38 @@ TEST(Io, RoundTripEveryFormat) {
     EXPECT_EQ(m.mesh.n_faces(), s.mesh.n_faces()) << ext;
     EXPECT_EQ(m.mesh.n_vertices(), s.mesh.n_vertices()) << ext;
     EXPECT_EQ(m.report.nonmanifold_faces, 0u) << ext;
+  }
+}
+
+// A NaN corner in a binary STL came out at (0, 0, 0), exit 0, with a warning about faces wound against
+// their neighbours; in an ASCII STL the mesh was "a point cloud". Both are refused, naming where.
+TEST(Io, StlWithANanCornerIsRefusedNamingIt) {
+  test::TempDir d;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::string bytes(80, ' ');
+  const uint32_t n = 2;
+  bytes.append(reinterpret_cast<const char*>(&n), 4);
+  const float tris[2][12] = {{0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 1, 0}, {0, 0, 1, 0, 0, 0, 1, 1, 0, nan, 1, 0}};
+  for (const auto& t : tris) {
+    bytes.append(reinterpret_cast<const char*>(t), sizeof t);
+    bytes.append(2, '\0');
+  }
+  const std::string bin = d.file("nan-bin.stl");
+  test::write_text(bin, bytes);
+  const std::string ascii = d.file("nan.stl");
+  test::write_text(ascii,
+                   "solid nan\n facet normal 0 0 1\n  outer loop\n"
+                   "   vertex 0 0 0\n   vertex 1 0 0\n   vertex nan 1 0\n"
+                   "  endloop\n endfacet\nendsolid nan\n");
+  for (const auto& [path, where] : {std::pair<std::string, std::string>{bin, "triangle 1: corner 2"},
+                                    std::pair<std::string, std::string>{ascii, "line 6"}}) {
+    try {
+      load_mesh(path);
+      ADD_FAILURE() << path << " loaded";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(": " + where), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("NaN or infinite"), std::string::npos) << e.what();
+    }
   }
 }
 

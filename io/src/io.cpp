@@ -244,6 +244,27 @@ void check_stl(const std::string& path) {
     std::string tail((std::istreambuf_iterator<char>(t)), std::istreambuf_iterator<char>());
     if (tail.find("endsolid") == std::string::npos)
       fail(IoError::Kind::kParse, path, "truncated ASCII STL (no endsolid)");
+    // OpenMesh's reader joins corners by position, and a NaN joins wherever its comparisons lead (a face
+    // lost, or a "point cloud"): refused here, as every other reader refuses one.
+    std::ifstream text(path, std::ios::binary);
+    std::string line;
+    size_t line_no = 0;
+    while (std::getline(text, line)) {
+      ++line_no;
+      const size_t at = line.find_first_not_of(" \t");
+      if (at == std::string::npos || line.compare(at, 6, "vertex") != 0) continue;
+      const char* p = line.c_str() + at + 6;
+      for (int k = 0; k < 3; ++k) {
+        char* end = nullptr;
+        const double v = std::strtod(p, &end);
+        if (end == p) break;  // not a number: OpenMesh's reader says what it makes of it
+        if (!std::isfinite(v)) {
+          fail(IoError::Kind::kParse, path,
+               "line " + std::to_string(line_no) + ": vertex has a NaN or infinite coordinate");
+        }
+        p = end;
+      }
+    }
     return;
   }
   if (got < 84) fail(IoError::Kind::kParse, path, "truncated binary STL (shorter than its 84-byte header)");
@@ -251,6 +272,20 @@ void check_stl(const std::string& path) {
     fail(IoError::Kind::kParse, path,
          "truncated binary STL: header declares " + std::to_string(n) + " triangles (" +
              std::to_string(84 + 50ull * n) + " bytes), file has " + std::to_string(size) + " bytes");
+  }
+  // A NaN corner came out at (0, 0, 0) of OpenMesh's reader (its corners are joined by position), with
+  // no word: refused, naming the triangle. (A NaN normal is harmless: the normals are not read.)
+  char triangle[50];
+  for (uint32_t t = 0; t < n && in.read(triangle, 50); ++t) {
+    for (int k = 3; k < 12; ++k) {
+      float v = 0;
+      std::memcpy(&v, triangle + 4 * k, 4);
+      if (!std::isfinite(v)) {
+        fail(IoError::Kind::kParse, path,
+             "triangle " + std::to_string(t) + ": corner " + std::to_string(k / 3 - 1) +
+                 " has a NaN or infinite coordinate");
+      }
+    }
   }
 }
 
