@@ -265,8 +265,23 @@ TEST(Batch, ChangedOptionsOrInputsAreRedone) {
   EXPECT_EQ(read_bytes(out + "/skin.png"), "second texture");
   test::write_text(in.dir.file("in/m.mtl"), "newmtl skin\nKd 0 1 0\nmap_Kd skin.png\n");
   EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a changed material library";
+  // What a run wrote beside its output is part of it: the texture an OBJ output's library names, deleted
+  // or changed, redoes the file (it was "up to date" with the asset broken).
+  fs::remove(out + "/skin.png");
+  EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "the output's texture gone";
+  EXPECT_EQ(read_bytes(out + "/skin.png"), "second texture");
+  test::write_text(out + "/m.mtl", "junk\n");
+  EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "the output's library changed";
   fs::remove(in.dir.file("in/skin.png"));
   EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a texture gone";
+  // And every LOD level, not the deepest alone.
+  EXPECT_EQ(statuses("--lods 0.5,0.2"), "oooooo");
+  const fs::path first_lod = fs::path(out) / (fs::path(in.names[0]).stem().string() + "_LOD1" +
+                                              fs::path(in.names[0]).extension().string());
+  ASSERT_TRUE(fs::exists(first_lod)) << first_lod;
+  fs::remove(first_lod);
+  EXPECT_EQ(statuses("--lods 0.5,0.2"), "osssss") << "a first LOD gone";
+  EXPECT_TRUE(fs::exists(first_lod));
 }
 
 TEST(Batch, OutputsAreTheSameForAnyJobCountAndMatchDecimate) {

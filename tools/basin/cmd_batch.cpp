@@ -37,6 +37,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "basin/error.hpp"
 #include "cli.hpp"
 #include "mesh_work.hpp"
@@ -229,8 +231,11 @@ std::string one_line(std::string s) {
 
 /// The record written after the output's rename: the key, then the output's stamp and the summary, then a
 /// line per side file the input's load read (an OBJ's material library and textures, a glTF's buffers and
-/// images): its stamp and path, so that a changed texture makes the output out of date too.
-std::string done_record(const Job& j, const FileResult& r, const Stamp& out, const std::string& message) {
+/// images): its stamp and path, so that a changed texture makes the output out of date too; then a line per
+/// file the run wrote (every LOD level, the textures and library beside an OBJ output, ...), so that one
+/// deleted or changed makes it out of date as well.
+std::string done_record(const Job& j, const FileResult& r, const Stamp& out, const std::string& message,
+                        const std::vector<std::string>& written) {
   std::ostringstream s;
   s << j.key << "--\n"
     << out.size << " " << out.mtime_ns << "\n"
@@ -241,7 +246,79 @@ std::string done_record(const Job& j, const FileResult& r, const Stamp& out, con
     const Stamp side = stamp(f);
     s << "read " << side.size << " " << side.mtime_ns << " " << fs::weakly_canonical(f, ec).string() << "\n";
   }
+  for (const std::string& f : written) {
+    const Stamp w = stamp(f);
+    s << "wrote " << w.size << " " << w.mtime_ns << " " << fs::weakly_canonical(f, ec).string() << "\n";
+  }
   return s.str();
+}
+
+/// The files a material library names beside it (its texture statements' last word, or the rest of the line
+/// for a name with spaces and no options).
+std::vector<fs::path> library_textures(const fs::path& library) {
+  std::vector<fs::path> out;
+  std::ifstream in(library, std::ios::binary);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string key;
+    if (!(words >> key) || (key.rfind("map_", 0) != 0 && key != "bump" && key != "disp" && key != "norm")) continue;
+    std::string rest;
+    std::getline(words >> std::ws, rest);
+    rest = trim(rest);
+    if (!rest.empty() && rest[0] == '-') rest = rest.substr(rest.find_last_of(" \t") + 1);
+    if (!rest.empty()) out.push_back(library.parent_path() / rest);
+  }
+  return out;
+}
+
+/// The files an output at `path` names beside itself, that a run wrote with it: an OBJ's material
+/// libraries and their textures, a PLY's TextureFile, a .gltf's buffers and images (not data: URIs).
+std::vector<std::string> side_files_of(const std::string& path) {
+  std::vector<fs::path> out;
+  const fs::path dir = fs::path(path).parent_path();
+  const std::string ext = fs::path(path).extension().string();
+  std::ifstream in(path, std::ios::binary);
+  if (ext == ".obj") {
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("mtllib ", 0) != 0) continue;
+      const fs::path library = dir / trim(line.substr(7));
+      out.push_back(library);
+      for (const fs::path& t : library_textures(library)) out.push_back(t);
+    }
+  } else if (ext == ".ply") {
+    for (std::string line; std::getline(in, line) && line.rfind("end_header", 0) != 0;) {
+      if (line.rfind("comment TextureFile ", 0) == 0) out.push_back(dir / trim(line.substr(20)));
+    }
+  } else if (ext == ".gltf") {
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    for (const char* list : {"buffers", "images"}) {
+      if (!j.is_object() || !j.contains(list) || !j[list].is_array()) continue;
+      for (const auto& e : j[list]) {
+        if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
+        const std::string uri = e["uri"].get<std::string>();
+        if (uri.rfind("data:", 0) != 0) out.push_back(dir / uri);
+      }
+    }
+  }
+  std::vector<std::string> files;
+  for (const fs::path& f : out) files.push_back(f.lexically_normal().string());
+  return files;
+}
+
+/// Every file `j`'s run wrote: its output (with --lods every level's) and the side files each names.
+std::vector<std::string> files_written(const BatchArgs& a, const Job& j) {
+  std::vector<std::string> outputs;
+  if (a.command != "segment" && !a.work.lods.empty()) {
+    for (size_t i = 0; i < a.work.lod_ratios().size(); ++i) outputs.push_back(lod_path(j.output, i));
+  } else {
+    outputs.push_back(j.output);
+  }
+  std::vector<std::string> all;
+  for (const std::string& o : outputs) {
+    all.push_back(o);
+    for (std::string& f : side_files_of(o)) all.push_back(std::move(f));
+  }
+  return all;
 }
 
 /// The file that stands for `j`'s output: the output itself, or with --lods its deepest level (written last).
@@ -272,7 +349,8 @@ bool up_to_date(const BatchArgs& a, Job& j) {
   while (rest >> word) {
     Stamp side;
     std::string path;
-    if (word != "read" || !(rest >> side.size >> side.mtime_ns) || !std::getline(rest >> std::ws, path)) return false;
+    if (word != "read" && word != "wrote") return false;
+    if (!(rest >> side.size >> side.mtime_ns) || !std::getline(rest >> std::ws, path)) return false;
     const Stamp now = stamp(path);
     if (!now.exists || now.size != side.size || now.mtime_ns != side.mtime_ns) return false;
   }
@@ -333,7 +411,7 @@ std::string work_one(const BatchArgs& a, const Job& j) {
       if (r.regions > 0) message += ", " + std::to_string(r.regions) + " regions";
     }
     for (const std::string& w : r.warnings) message += "; warning: " + w;
-    write_file_atomic(done_path(a, j), done_record(j, r, stamp(written_file(a, j)), message));
+    write_file_atomic(done_path(a, j), done_record(j, r, stamp(written_file(a, j)), message, files_written(a, j)));
     status = "ok";
   } catch (const std::bad_alloc&) {
     message = j.input + ": out of memory";
