@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <set>
+#include <string>
 
 #include "basin/decimate.hpp"
 #include "basin/io.hpp"
@@ -275,6 +277,74 @@ TEST(DecimateCli, ThreadsSetsTheThreadCount) {
     int status = 0;
     EXPECT_EQ(test::peak_threads(pid, &status), threads) << "--threads " << threads;
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+}
+
+// An n x n grid over the unit square in z = 0 as OBJ text, its faces left of x = 1/2 under `usemtl left`
+// and the rest under `usemtl right` (both `left` when `one_material`), with `header` first (an mtllib line).
+std::string two_material_grid(int n, const std::string& header, bool one_material = false) {
+  std::string s = header;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) s += "v " + std::to_string(double(i) / n) + " " + std::to_string(double(j) / n) + " 0\n";
+  }
+  std::string current;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const std::string m = one_material || 2 * i < n ? "left" : "right";
+      if (m != current) s += "usemtl " + m + "\n", current = m;
+      const int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
+      s += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
+      s += "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
+    }
+  }
+  return s;
+}
+
+// --vertex-labels on a 2-material input left the materials out of the labels: the run merged across the
+// material boundary, and with no library the output's faces had no material at all (MaterialLabels mapped
+// labels it never made). Every kind of labels now keeps the materials apart, with or without a library.
+TEST(DecimateCli, MaterialsStayApartWithEveryKindOfLabels) {
+  test::TempDir dir;
+  const int n = 16;
+  test::write_text(dir.file("two.mtl"), "newmtl left\nKd 1 0 0\nnewmtl right\nKd 0 0 1\n");
+  test::write_text(dir.file("lib.obj"), two_material_grid(n, "mtllib two.mtl\n"));
+  test::write_text(dir.file("nolib.obj"), two_material_grid(n, ""));
+  // Labels that part elsewhere than the materials do: by vertex at x = 0.3, all one region by face.
+  std::string vertex_labels, face_labels;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) vertex_labels += 10 * i < 3 * n ? "0\n" : "1\n";
+  }
+  for (int f = 0; f < 2 * n * n; ++f) face_labels += "0\n";
+  test::write_text(dir.file("v.txt"), vertex_labels);
+  test::write_text(dir.file("f.txt"), face_labels);
+  const std::string label_flags[] = {"", " --face-labels " + dir.file("f.txt"), " --vertex-labels " + dir.file("v.txt")};
+  for (const char* input : {"lib", "nolib"}) {
+    for (const std::string& labels : label_flags) {
+      for (const std::string policy : {"", " --preserve-boundaries", " --preserve-boundaries=lock"}) {
+        const std::string what = std::string(input) + labels + policy;
+        const std::string out = dir.file("out.obj");
+        ASSERT_EQ(run_cli("decimate " + dir.file(std::string(input) + ".obj") + " " + out + " -q --ratio 0.1" +
+                          labels + policy),
+                  0)
+            << what;
+        const LoadedMesh m = load_mesh(out);
+        ASSERT_EQ(m.face_materials.size(), m.mesh.n_faces()) << what << ": the output's faces have no material";
+        size_t per[2] = {0, 0}, across = 0;
+        for (auto f : m.mesh.faces()) {
+          const int32_t k = m.face_materials[f.idx()];
+          ASSERT_GE(k, 0) << what << ": face " << f.idx() << " has no material";
+          const bool left = m.materials.at(static_cast<size_t>(k)).name == "left";
+          ++per[left ? 0 : 1];
+          for (auto v : m.mesh.fv_range(f)) across += left ? m.mesh.point(v)[0] > 0.5 + 1e-9 : m.mesh.point(v)[0] < 0.5 - 1e-9;
+        }
+        EXPECT_GT(per[0], 0u) << what;
+        EXPECT_GT(per[1], 0u) << what;
+        // A policy keeps the material boundary where it was; without one the labels constrain nothing.
+        if (!policy.empty()) {
+          EXPECT_EQ(across, 0u) << what << ": a face reaches across its material's boundary";
+        }
+      }
+    }
   }
 }
 

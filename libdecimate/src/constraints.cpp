@@ -174,6 +174,20 @@ size_t Constraints::count(VertexKind k) const {
   return static_cast<size_t>(std::count(vertex_kind.begin(), vertex_kind.end(), k));
 }
 
+std::vector<int32_t> face_labels_from_vertices(const Mesh& mesh, const std::vector<int32_t>& vertex_labels) {
+  if (vertex_labels.size() != mesh.n_vertices()) {
+    throw OptionError("vertex labels: " + std::to_string(vertex_labels.size()) + " labels for " +
+                      std::to_string(mesh.n_vertices()) + " vertices");
+  }
+  std::vector<int32_t> out(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    auto fv = mesh.cfv_iter(f);
+    const int32_t a = vertex_labels[fv->idx()], b = vertex_labels[(++fv)->idx()], d = vertex_labels[(++fv)->idx()];
+    out[f.idx()] = face_label_from_vertices(a, b, d);
+  }
+  return out;
+}
+
 Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
   const size_t nv = mesh.n_vertices(), nf = mesh.n_faces();
   if (!o.face_labels.empty() && o.face_labels.size() != nf) {
@@ -196,13 +210,7 @@ Constraints classify(const Mesh& mesh, const ConstraintOptions& o) {
     c.vertex_label = o.vertex_labels;
   } else if (!o.vertex_labels.empty()) {
     c.vertex_label = o.vertex_labels;
-    c.face_label.resize(nf);
-    for (auto f : mesh.faces()) {
-      auto fv = mesh.cfv_iter(f);
-      const int32_t a = c.vertex_label[fv->idx()], b = c.vertex_label[(++fv)->idx()],
-                    d = c.vertex_label[(++fv)->idx()];
-      c.face_label[f.idx()] = face_label_from_vertices(a, b, d);
-    }
+    c.face_label = face_labels_from_vertices(mesh, o.vertex_labels);
     // The paper's rule works on the vertex labels themselves; preserve works on the faces they induce.
     c.lock_vertex_labels = o.policy == BoundaryPolicy::kLock;
   }

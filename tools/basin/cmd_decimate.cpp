@@ -134,10 +134,10 @@ void warn_short(const std::string& input, const DecimateReport& r, const Decimat
   std::cerr << "\n";
 }
 
-int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& o, MaterialLabels& materials,
+int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& o,
                   double load_s, double segment_s, size_t wedges_in) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Lod> levels = a.work.run_lods(in, o, a.input, a.output, &materials);
+  const std::vector<Lod> levels = a.work.run_lods(in, o, a.input, a.output);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (size_t i = 0; i < levels.size() && !a.write_labels.empty(); ++i) {
     const std::vector<int32_t>& l = levels[i].report.face_labels;
@@ -222,7 +222,14 @@ int run_decimate(const DecimateArgs& a) {
     o.face_labels = a.work.labels_from(in.mesh, seg, &regions);
     segment_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
   }
-  if (a.vertex_labels.empty()) o.face_labels = materials.combine(o.face_labels);
+  if (!o.vertex_labels.empty() && materials.active()) {
+    // The materials are face labels: the vertex labels become the faces' (as the decimator reads them), each
+    // split by material, so that the material boundaries are kept too.
+    o.face_labels = materials.combine_vertex_labels(in.mesh, o.vertex_labels);
+    o.vertex_labels.clear();
+  } else if (o.vertex_labels.empty()) {
+    o.face_labels = materials.combine(o.face_labels);
+  }
   // A progress bar only where a person watches: stderr a terminal, not --quiet.
   if (!a.quiet && isatty(STDERR_FILENO)) {
     o.progress = [](double f) {
@@ -235,9 +242,9 @@ int run_decimate(const DecimateArgs& a) {
   }
   o = a.work.for_input(std::move(o), in);
   const size_t wedges_in = in.attributes.wedge_count();
-  if (!a.work.lods.empty()) return run_lod_chain(a, in, o, materials, load_s, segment_s, wedges_in);
+  if (!a.work.lods.empty()) return run_lod_chain(a, in, o, load_s, segment_s, wedges_in);
   const DecimateReport r = decimate_loaded(in, o);
-  a.work.save(in.mesh, r, a.output, &materials, &in);
+  a.work.save(in.mesh, r, a.output, &in);
   const std::vector<std::string> lost = not_written(in, a.output);
   if (!a.write_labels.empty()) {
     write_labels(a.write_labels, std::vector<int>(r.face_labels.begin(), r.face_labels.end()));

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <map>
 
+#include "basin/constraints.hpp"
 #include "basin/error.hpp"
 
 namespace basin::cli {
@@ -25,35 +26,24 @@ MaterialLabels::MaterialLabels(const LoadedMesh& in, LabelsFrom mode, const std:
                       (count_ == 1 ? " material" : " materials") + " (2 or more needed)");
   }
   active_ = mode != LabelsFrom::kSegmentation && count_ >= 2;
-  if (active_) {
-    face_materials_ = in.face_materials;
-    materials_ = in.materials;
-  }
+  if (active_) face_materials_ = in.face_materials;
 }
 
-std::vector<int32_t> MaterialLabels::combine(const std::vector<int32_t>& labels) {
+std::vector<int32_t> MaterialLabels::combine(const std::vector<int32_t>& labels) const {
   if (!active_) return labels;
   std::map<std::pair<int32_t, int32_t>, int32_t> id;
   std::vector<int32_t> out(face_materials_.size());
   for (size_t f = 0; f < out.size(); ++f) {
     const std::pair<int32_t, int32_t> key{labels.empty() ? 0 : labels[f], face_materials_[f]};
-    const auto it = id.emplace(key, static_cast<int32_t>(id.size())).first;
-    if (static_cast<size_t>(it->second) == material_of_label_.size()) material_of_label_.push_back(key.second);
-    out[f] = it->second;
+    out[f] = id.emplace(key, static_cast<int32_t>(id.size())).first->second;
   }
   return out;
 }
 
-void MaterialLabels::apply(const std::vector<int32_t>& output_labels, SaveOptions& so,
-                           std::vector<int32_t>& storage) const {
-  if (!active_) return;
-  storage.resize(output_labels.size());
-  for (size_t f = 0; f < output_labels.size(); ++f) {
-    const int32_t l = output_labels[f];
-    storage[f] = l >= 0 && static_cast<size_t>(l) < material_of_label_.size() ? material_of_label_[l] : -1;
-  }
-  so.face_labels = &storage;
-  so.materials = &materials_;
+std::vector<int32_t> MaterialLabels::combine_vertex_labels(const Mesh& mesh,
+                                                           const std::vector<int32_t>& vertex_labels) const {
+  if (!active_) return {};
+  return combine(face_labels_from_vertices(mesh, vertex_labels));
 }
 
 }  // namespace basin::cli

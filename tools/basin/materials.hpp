@@ -1,7 +1,7 @@
 #pragma once
-// Keeping an input's materials through decimation (`basin decimate`, `basin batch`): the material of each face
-// (glTF primitives, OBJ usemtl) joins the labels the decimator keeps apart, so two materials never merge, and
-// goes back onto the output's faces.
+// Keeping an input's materials apart through decimation (`basin decimate`, `basin batch`): the material of
+// each face (glTF primitives, OBJ usemtl) joins the labels the decimator keeps apart, so two materials never
+// merge. Each output face gets back the material of the input face it was (InputCarried, mesh_work.hpp).
 #include <string>
 #include <vector>
 
@@ -26,19 +26,17 @@ class MaterialLabels {
   size_t material_count() const { return count_; }
   /// The labels to decimate with: one id per distinct (label, material) pair of a face, numbered in face order;
   /// `labels` is one per face, or empty (every face label 0). Inactive: `labels` unchanged.
-  std::vector<int32_t> combine(const std::vector<int32_t>& labels);
-  /// Points `so` at each output face's material (from its decimated label) and at the input's materials, so a
-  /// glTF output keeps them. Inactive: leaves `so` alone. `so` then refers to `storage` and to this object,
-  /// so that several outputs can be saved at once.
-  void apply(const std::vector<int32_t>& output_labels, SaveOptions& so, std::vector<int32_t>& storage) const;
+  std::vector<int32_t> combine(const std::vector<int32_t>& labels) const;
+  /// The same from labels per vertex (`vertex_labels`, one per vertex of `mesh`): each face takes the label
+  /// the decimator would give it (face_labels_from_vertices), split by material, so that the run keeps the
+  /// material boundaries too. Inactive: empty (the vertex labels are used as they are).
+  std::vector<int32_t> combine_vertex_labels(const Mesh& mesh, const std::vector<int32_t>& vertex_labels) const;
 
  private:
   LabelsFrom mode_;
   bool active_ = false;
   size_t count_ = 0;
   std::vector<int32_t> face_materials_;
-  std::vector<MaterialInfo> materials_;
-  std::vector<int32_t> material_of_label_;  ///< per combined label: its material
 };
 
 }  // namespace basin::cli

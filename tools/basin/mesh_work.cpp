@@ -115,7 +115,7 @@ std::string lod_path(const std::string& output, size_t level) {
 }
 
 std::vector<Lod> DecimateWork::run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
-                                        const std::string& output, const MaterialLabels* materials) const {
+                                        const std::string& output) const {
   const std::vector<double> ratios = lod_ratios();
   (void)input;
   std::vector<Lod> levels = decimate_lods(in.mesh, in.attributes, o, ratios);
@@ -124,12 +124,11 @@ std::vector<Lod> DecimateWork::run_lods(LoadedMesh& in, const DecimateOptions& o
   std::vector<std::future<void>> saving;
   for (size_t i = 0; i + 1 < levels.size(); ++i) {
     saving.push_back(std::async(std::launch::async, [&, i]() {
-      save(levels[i].mesh, levels[i].report, lod_path(output, i), materials, &in, &levels[i].attributes, &textures);
+      save(levels[i].mesh, levels[i].report, lod_path(output, i), &in, &levels[i].attributes, &textures);
     }));
   }
   const size_t last = levels.size() - 1;
-  save(levels[last].mesh, levels[last].report, lod_path(output, last), materials, &in, &levels[last].attributes,
-       &textures);
+  save(levels[last].mesh, levels[last].report, lod_path(output, last), &in, &levels[last].attributes, &textures);
   for (std::future<void>& s : saving) s.get();  // rethrows what a save threw
   return levels;
 }
@@ -188,6 +187,14 @@ void DecimateWork::refuse_unused_segmentation(const std::string& why) const {
   crease.refuse_unused(why);
 }
 
+namespace {
+/// Whether a material of `in` names a texture file (an OBJ library's map_Kd, a PLY's TextureFile).
+bool names_texture_files(const LoadedMesh& in) {
+  return std::any_of(in.materials.begin(), in.materials.end(),
+                     [](const MaterialInfo& m) { return !m.texture_file.empty(); });
+}
+}  // namespace
+
 std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const std::string& output) {
   const std::filesystem::path ext = std::filesystem::path(output).extension();
   std::string e = ext.string();
@@ -208,10 +215,8 @@ void InputCarried::apply(SaveOptions& so, const LoadedMesh& in, const std::vecto
   if (!in.attributes.empty()) so.attributes = attributes ? attributes : &in.attributes;
   if (in.gltf_assets) so.gltf_assets = in.gltf_assets.get();
   if (!in.material_libraries.empty()) so.material_libraries = &in.material_libraries;
-  // A PLY's TextureFile is a material too.
-  const bool texture_files = std::any_of(in.materials.begin(), in.materials.end(),
-                                         [](const MaterialInfo& m) { return !m.texture_file.empty(); });
-  if (in.gltf_assets || !in.material_libraries.empty() || texture_files) {
+  // A PLY's TextureFile is a material too, and so is an OBJ's usemtl that no library defines (its name).
+  if (in.gltf_assets || !in.material_libraries.empty() || names_texture_files(in) || !in.face_materials.empty()) {
     face_material.assign(source_face.size(), -1);
     if (!in.face_materials.empty()) {
       for (size_t f = 0; f < face_material.size(); ++f) {
@@ -232,7 +237,7 @@ void InputCarried::apply(SaveOptions& so, const LoadedMesh& in, const std::vecto
 }
 
 void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-                        const MaterialLabels* materials, const LoadedMesh* in, const CornerAttributes* attributes,
+                        const LoadedMesh* in, const CornerAttributes* attributes,
                         const std::vector<EncodedImage>* textures) const {
   SaveOptions so;
   so.binary = binary;
@@ -243,8 +248,6 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
     colours = region_colours(report.face_labels);
     so.face_colors = &colours;
   }
-  std::vector<int32_t> output_materials;
-  if (materials) materials->apply(report.face_labels, so, output_materials);
   InputCarried carried;
   if (in) carried.apply(so, *in, report.source_face, attributes, output, textures);
   save_mesh(mesh, output, so);
@@ -282,10 +285,10 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
   o = for_input(std::move(o), in);
   DecimateReport d;
   if (!lods.empty()) {
-    d = run_lods(in, o, input, output, &materials).back().report;
+    d = run_lods(in, o, input, output).back().report;
   } else {
     d = decimate_loaded(in, o);
-    save(in.mesh, d, output, &materials, &in);
+    save(in.mesh, d, output, &in);
   }
   r.faces_in = d.faces_before;
   r.faces_out = d.faces_after;

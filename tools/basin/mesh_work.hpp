@@ -76,20 +76,18 @@ struct DecimateWork {
   /// boundary policy and no labels to write (`writes_labels`; `labels_flag` names the flag that asks for them,
   /// "" where the command has none).
   std::string why_unsegmented(bool writes_labels = false, const std::string& labels_flag = "") const;
-  /// Writes the decimated mesh, with one colour per region when `report` carries labels, and each face's
-  /// material when `materials` is active. With `in` (the loaded input, its attributes now the output's):
-  /// the attributes, and for glTF the input's materials, textures and images, each face with the material
-  /// of the input face it was.
+  /// Writes the decimated mesh, with one colour per region when `report` carries labels. With `in` (the
+  /// loaded input, its attributes now the output's): the attributes, and the input's materials (for glTF
+  /// with its textures and images), each face with the material of the input face it was (InputCarried).
   /// `textures`: base_color_textures_for(*in, output), for a run that saves several outputs (LOD levels)
   /// from one input; null: worked out here.
   void save(const Mesh& mesh, const DecimateReport& report, const std::string& output,
-            const MaterialLabels* materials = nullptr, const LoadedMesh* in = nullptr,
-            const CornerAttributes* attributes = nullptr,
+            const LoadedMesh* in = nullptr, const CornerAttributes* attributes = nullptr,
             const std::vector<EncodedImage>* textures = nullptr) const;
   /// With --lods: decimates `in` to every level in one run and writes each to lod_path(output, i). Returns
   /// the levels (the last is the deepest). The caller has called refuse_overwriting_input.
   std::vector<Lod> run_lods(LoadedMesh& in, const DecimateOptions& o, const std::string& input,
-                            const std::string& output, const MaterialLabels* materials) const;
+                            const std::string& output) const;
   /// Loads `input`, segments it when segments(), decimates and writes `output`. Throws like the command.
   FileResult run(const std::string& input, const std::string& output) const;
 
@@ -111,14 +109,15 @@ struct DecimateWork {
 };
 
 /// What an output made of faces of a loaded input carries of it (`basin decimate`'s outputs, `basin extract`'s
-/// regions): its attributes, and for a glTF's assets or an OBJ's material libraries each face's material (that of
-/// the input face it was) with the base colour textures the output's format needs. Holds what `so` points at.
+/// regions): its attributes, and each face's material (that of the input face it was: glTF primitives, OBJ
+/// usemtl with or without a library, a PLY's TextureFile) with the base colour textures the output's format
+/// needs. Holds what `so` points at.
 struct InputCarried {
   std::vector<int32_t> face_material;
   std::vector<EncodedImage> own_textures;
   /// Points `so` at them. `source_face[f]`: the input face output face f was; `attributes`: the output's (one
   /// wedge per corner), null for the input's own; `textures`: base_color_textures_for(in, output), null to
-  /// work them out here. Base colour textures also go with materials `so` already has (MaterialLabels).
+  /// work them out here.
   void apply(SaveOptions& so, const LoadedMesh& in, const std::vector<int32_t>& source_face,
              const CornerAttributes* attributes, const std::string& output,
              const std::vector<EncodedImage>* textures = nullptr);

@@ -119,6 +119,11 @@ enum : uint8_t { kMoveFromTo = 1, kMoveToFrom = 2, kMoveBoth = 4 };
 /// length or a lock/preserve policy without labels.
 Constraints classify(const Mesh& mesh, const ConstraintOptions& options);
 
+/// The labels per face that vertex labels (one per vertex) give, as classify() gives them
+/// (Constraints::face_label): the label two or three of a face's corners share, else its smallest corner
+/// label. Throws OptionError for labels of the wrong length.
+std::vector<int32_t> face_labels_from_vertices(const Mesh& mesh, const std::vector<int32_t>& vertex_labels);
+
 const char* to_string(BoundaryPolicy p);
 const char* to_string(VertexKind k);
 /// "none", "lock", "preserve"; throws OptionError otherwise.
