@@ -348,5 +348,31 @@ TEST(DecimateCli, MaterialsStayApartWithEveryKindOfLabels) {
   }
 }
 
+// An OBJ whose usemtl names no library defines (no mtllib) lost its one material through decimate, while two
+// such materials came out under a library of the output's own that made them white. Both now keep their names
+// as usemtl lines and nothing more, and the load says that no library defines them.
+TEST(DecimateCli, UsemtlWithoutALibraryKeepsItsNames) {
+  test::TempDir dir;
+  for (const bool one : {true, false}) {
+    const std::string in = dir.file(one ? "one.obj" : "two.obj"), out = dir.file(one ? "one-out.obj" : "two-out.obj");
+    test::write_text(in, two_material_grid(8, "", one));
+    ASSERT_EQ(run_cli("decimate " + in + " " + out + " -q --ratio 0.2 --json " + dir.file("r.json")), 0) << in;
+    const LoadedMesh m = load_mesh(out);
+    ASSERT_EQ(m.face_materials.size(), m.mesh.n_faces()) << out << ": the faces lost their usemtl";
+    std::set<std::string> names;
+    for (int32_t k : m.face_materials) {
+      ASSERT_GE(k, 0) << out;
+      names.insert(m.materials.at(static_cast<size_t>(k)).name);
+    }
+    EXPECT_EQ(names, (one ? std::set<std::string>{"left"} : std::set<std::string>{"left", "right"})) << out;
+    EXPECT_EQ(test::read_text(out).find("mtllib"), std::string::npos) << out << ": a library the input never had";
+    EXPECT_TRUE(m.material_libraries.empty()) << out;
+    const nlohmann::json j = read_json(dir.file("r.json"));
+    size_t undefined = 0;
+    for (const auto& w : j["warnings"]) undefined += w.get<std::string>().find("no material library") != std::string::npos;
+    EXPECT_EQ(undefined, one ? 1u : 2u) << j["warnings"].dump();
+  }
+}
+
 }  // namespace
 }  // namespace basin

@@ -456,8 +456,8 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
 // An OBJ material's colour as its library gives it (Kd, and d or Tr for the opacity), for an output that holds
 // colours (glTF's base colour factor), with its alpha mode and its base colour texture (map_Kd). OBJ materials
 // are not metals: metallic 0, whatever the library says. Adds a line to report.missing_files per material that
-// usemtl names and no readable library defines (none when no library can be read: that is reported as missing
-// already).
+// usemtl names and no readable library defines, or the file names no library at all (none when no library can
+// be read: that is reported as missing already).
 //
 // Opacity: `d` is the opacity and `Tr` its complement (1 - d), but exporters disagree on Tr. Blender's
 // importer reads d alone; assimp's takes whichever of d and Tr comes last; MeshLab (and OpenMVS, mvs-texturing)
@@ -539,10 +539,12 @@ void read_library_materials(const std::vector<std::string>& libraries, std::vect
     report.not_carried["OBJ materials whose opacity is a lone Tr 1 (read as opaque, as MeshLab and other "
                        "exporters mean it, not as invisible)"] += lone_opaque_tr;
   }
-  for (size_t k = 0; k < materials.size() && any_read; ++k) {
+  // A file that names no library at all says so too: its usemtl names are all there is of its materials.
+  for (size_t k = 0; k < materials.size() && (any_read || libraries.empty()); ++k) {
     if (!defined[k]) {
-      report.missing_files.push_back("usemtl " + materials[k].name.substr(0, 80) +
-                                     ": no material library of the file defines it (white, no texture)");
+      report.missing_files.push_back("usemtl " + materials[k].name.substr(0, 80) + ": no material library " +
+                                     (libraries.empty() ? "(the file has no mtllib)" : "of the file") +
+                                     " defines it (white, no texture)");
     }
   }
 }

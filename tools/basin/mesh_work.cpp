@@ -201,10 +201,13 @@ std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const st
   for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool to_gltf = e == ".gltf" || e == ".glb";
   // Every output that holds textures needs them but those that copy the input's own: a glTF output writes a
-  // glTF input's assets unchanged, an OBJ output an OBJ input's libraries; OFF and STL hold none.
+  // glTF input's assets unchanged, an OBJ output an OBJ input's libraries; OFF and STL hold none. Materials
+  // that are names alone (an OBJ's usemtl with no library) have none: an OBJ output names them in usemtl
+  // lines, as the input did, with no library of its own to make them up.
   const bool holds = to_gltf || e == ".obj" || e == ".ply";
   const bool copies = (in.gltf_assets && to_gltf) || (!in.material_libraries.empty() && e == ".obj");
-  if (in.materials.empty() || !holds || copies) return {};
+  const bool names_only = !in.gltf_assets && in.material_libraries.empty() && !names_texture_files(in);
+  if (in.materials.empty() || !holds || copies || names_only) return {};
   return base_color_textures(in);
 }
 
