@@ -380,10 +380,10 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   basin::DecimateReport r;
   basin::MeshArrays out;
   size_t skipped = 0;
+  const size_t given_vertices = arrays.vertex_count();
   {
     py::gil_scoped_release unlocked;
     basin::BuildReport build;
-    const size_t given_vertices = arrays.vertex_count();
     std::vector<int32_t> copies;  // the vertex each copy made for a face kept apart copies
     basin::Mesh mesh = basin::from_arrays_keeping_faces(arrays, build, &copies);
     skipped = build.skipped_faces.size();
@@ -401,6 +401,7 @@ py::tuple decimate(const py::handle& v, const py::handle& f, const py::object& l
   }
 
   py::dict report = report_dict(r, skipped);
+  report["vertices_before"] = given_vertices;  // V's, not the copies the faces kept apart were given
   py::dict given_up;
   given_up["relaxation"] = basin::to_string(r.relaxation);
   given_up["regions_merged"] = r.regions_merged;

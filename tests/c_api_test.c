@@ -616,6 +616,33 @@ static void test_option_table_fields(void) {
   cube_mesh_free(&cube);
 }
 
+/* A face wound against its neighbours is kept on copies of its vertices (see basin.h): the report's
+ * vertices_before counted those copies, not the caller's vertices, as the textured path does. */
+static void test_report_counts_the_callers_vertices(void) {
+  cube_mesh cube;
+  basin_mesh mesh;
+  basin_decimate_options options;
+  basin_decimate_result result;
+  basin_status s;
+  uint32_t t;
+  CHECK(cube_mesh_make(4, &cube) == 0, "cube");
+  t = cube.indices[1], cube.indices[1] = cube.indices[2], cube.indices[2] = t; /* face 0 turned over */
+  mesh = view_of(&cube);
+  basin_decimate_options_default(&options);
+  s = basin_decimate(&mesh, NULL, BASIN_LABELS_PER_FACE, &options, NULL, &result);
+  CHECK(s == BASIN_OK, "%s", basin_last_error());
+  if (s == BASIN_OK) {
+    CHECK(result.report.vertices_before == cube.vertex_count, "vertices_before %zu for the caller's %zu",
+          result.report.vertices_before, cube.vertex_count);
+    CHECK(result.report.faces_before == cube.face_count, "faces_before %zu for %zu", result.report.faces_before,
+          cube.face_count);
+    CHECK(result.report.vertices_after == result.vertex_count, "vertices_after %zu, buffers %zu",
+          result.report.vertices_after, result.vertex_count);
+    basin_decimate_result_free(&result);
+  }
+  cube_mesh_free(&cube);
+}
+
 /* A sheet of n x n cells in z = 0 split by the line x = 1/2 into two UV islands, as a GPU buffer holds it: the
  * seam's vertices come twice, with u = x on the left and u = x + 10 on the right, v = y. */
 typedef struct sheet {
@@ -792,6 +819,7 @@ int main(void) {
   test_segment_cube();
   test_decimate_cube();
   test_decimate_gives_up();
+  test_report_counts_the_callers_vertices();
   test_invalid_input();
   test_option_table_fields();
   test_textured();

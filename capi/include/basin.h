@@ -231,7 +231,8 @@ typedef struct basin_decimate_options {
   double curve_vertex_share; /* 1 (only where they need more than the output has): >= 0; 1e9 = off */
 } basin_decimate_options;
 
-/* What a decimation did. Counts of faces and vertices are those of the mesh after skipping (see above). */
+/* What a decimation did. Counts of faces are those of the mesh after skipping (see above); vertices_before is
+ * the caller's vertex_count (not the copies made for faces kept apart), vertices_after the result's. */
 typedef struct basin_decimate_report {
   size_t faces_before, faces_after, vertices_before, vertices_after;
   size_t target_faces; /* the face target applied */

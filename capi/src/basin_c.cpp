@@ -556,6 +556,8 @@ basin_status basin_decimate(const basin_mesh* mesh, const int32_t* labels, basin
     result->source_vertex = source;
     result->allocator = alloc;
     result->report = c_report(r, build.skipped_faces.size());
+    // The caller's vertices, not the copies the faces kept apart were given (the output's are its own).
+    result->report.vertices_before = given_vertices;
     result->report.seconds = seconds_since(t0);
     result->regions_beyond_tolerance = regions;
   });

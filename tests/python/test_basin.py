@@ -212,6 +212,9 @@ class Errors(unittest.TestCase):
         V2, F2, _, report = basin.decimate(V, F, ratio=1.0)
         self.assertEqual((len(F2), report["skipped_faces"]), (len(F), 0))
         self.assertLess(report["source_vertex"].max(), len(V))
+        # The report counts V's vertices, not the copies (it counted them, unlike decimate_textured's).
+        self.assertEqual(report["vertices_before"], len(V))
+        self.assertEqual(report["vertices_after"], len(V2))
         self.assertFalse((basin.segment(V, F) == -1).any())
         self.assertEqual(len(basin.segment(V, F, per="vertex")), len(V))
         labels = np.arange(len(V)) % 3
