@@ -21,15 +21,21 @@ static int failures = 0;
     }                                                                          \
   } while (0)
 
-static basin_mesh view_of(const cube_mesh* c) {
+/* Tightly packed buffers as a basin_mesh. */
+static basin_mesh mesh_of(const void* positions, basin_scalar type, size_t vertex_count, const uint32_t* indices,
+                          size_t face_count) {
   basin_mesh m;
   memset(&m, 0, sizeof m);
-  m.positions = c->positions;
-  m.position_type = BASIN_FLOAT64;
-  m.vertex_count = c->vertex_count;
-  m.indices = c->indices;
-  m.face_count = c->face_count;
+  m.positions = positions;
+  m.position_type = type;
+  m.vertex_count = vertex_count;
+  m.indices = indices;
+  m.face_count = face_count;
   return m;
+}
+
+static basin_mesh view_of(const cube_mesh* c) {
+  return mesh_of(c->positions, BASIN_FLOAT64, c->vertex_count, c->indices, c->face_count);
 }
 
 /* Distinct values among n labels (values in -1..max_label). */
@@ -696,6 +702,15 @@ static void sheet_free(sheet* s) {
   free(s->indices);
 }
 
+/* The sheet as the API takes it, and its texture coordinates as an attribute in `uv`. */
+static basin_mesh sheet_view(const sheet* s, basin_attribute* uv) {
+  uv->data = s->uv;
+  uv->stride = 0;
+  uv->width = 2;
+  uv->kind = BASIN_ATTRIBUTE_TEXCOORD;
+  return mesh_of(s->positions, BASIN_FLOAT32, s->vertex_count, s->indices, s->face_count);
+}
+
 /* Every output vertex's u is its x on its island (x < 1/2 with u < 5, else u - 10); no face spans both. */
 static size_t torn(const basin_textured_result* r) {
   size_t bad = 0, f, k;
@@ -723,16 +738,7 @@ static void test_textured(void) {
   const double ratios[2] = {0.5, 0.1};
   basin_status st;
   CHECK(sheet_make(24, &s) == 0, "sheet");
-  m.positions = s.positions;
-  m.position_type = BASIN_FLOAT32;
-  m.position_stride = 0;
-  m.vertex_count = s.vertex_count;
-  m.indices = s.indices;
-  m.face_count = s.face_count;
-  uv.data = s.uv;
-  uv.stride = 0;
-  uv.width = 2;
-  uv.kind = BASIN_ATTRIBUTE_TEXCOORD;
+  m = sheet_view(&s, &uv);
   basin_decimate_options_default(&o);
   o.ratio = 0.1;
   o.keep_borders = 0;
@@ -814,6 +820,37 @@ static void test_textured(void) {
   sheet_free(&s);
 }
 
+/* The attributes that join the cost hold at most 16 floats a vertex: 8 texture coordinate sets fit, a 9th is
+ * an invalid argument whose message names the limit and the weights (it said "corner values: 18 values a
+ * corner", options this API has none of), and with uv_weight 0 they join no cost and fit again. */
+static void test_cost_values_limit(void) {
+  sheet s;
+  basin_mesh m;
+  basin_attribute uv[9];
+  basin_decimate_options o;
+  basin_textured_result r;
+  basin_status st;
+  size_t i;
+  CHECK(sheet_make(8, &s) == 0, "sheet");
+  m = sheet_view(&s, &uv[0]);
+  for (i = 1; i < 9; ++i) uv[i] = uv[0];
+  basin_decimate_options_default(&o);
+  o.ratio = 0.5;
+  st = basin_decimate_textured(&m, uv, 8, NULL, &o, NULL, &r);
+  CHECK(st == BASIN_OK, "8 UV sets: %s", basin_last_error());
+  if (st == BASIN_OK) basin_textured_result_free(&r);
+  st = basin_decimate_textured(&m, uv, 9, NULL, &o, NULL, &r);
+  CHECK(st == BASIN_ERROR_INVALID_ARGUMENT, "9 UV sets: status %d", (int)st);
+  CHECK(strstr(basin_last_error(), "at most 16") != NULL && strstr(basin_last_error(), "uv_weight") != NULL, "%s",
+        basin_last_error());
+  CHECK(r.mesh.positions == NULL && r.attributes == NULL, "buffers after a failure");
+  o.uv_weight = 0;
+  st = basin_decimate_textured(&m, uv, 9, NULL, &o, NULL, &r);
+  CHECK(st == BASIN_OK, "9 UV sets out of the cost: %s", basin_last_error());
+  if (st == BASIN_OK) basin_textured_result_free(&r);
+  sheet_free(&s);
+}
+
 int main(void) {
   test_version();
   test_segment_cube();
@@ -823,6 +860,7 @@ int main(void) {
   test_invalid_input();
   test_option_table_fields();
   test_textured();
+  test_cost_values_limit();
   if (failures)
     fprintf(stderr, "%d check(s) failed\n", failures);
   else

@@ -209,7 +209,10 @@ typedef struct basin_decimate_options {
   double max_drift_angle_deg; /* 45: no face ends further from its input normal while others can go, (0, 180] */
   double seam_weight;      /* 1: weight of the deviation along a texture or normal seam, >= 0 */
   /* With attributes (basin_decimate_textured, basin_decimate_lods): how much a change of each kind of value
-     counts in a collapse's cost, a difference of 1 as this times the diagonal; 0 leaves it out, >= 0. */
+     counts in a collapse's cost, a difference of 1 as this times the diagonal; 0 leaves it out, >= 0. The
+     attributes of the kinds weighted above 0 join the cost with all their floats, at most 16 a vertex in all
+     (8 texture coordinate sets, or 2 of them, a normal and 2 RGBA colours); more fails with
+     BASIN_ERROR_INVALID_ARGUMENT and a message naming the limit (a weight of 0 leaves a kind out). */
   double uv_weight;        /* 0.1: texture coordinates (1 = a texture's width) */
   double normal_weight;    /* 0: unit normals (a difference of 1 is 60 degrees) */
   double color_weight;     /* 0.1: colours (channels in [0, 1]) */

@@ -811,6 +811,13 @@ void add_cost_values(const Mesh& mesh, const CornerAttributes& a, DecimateOption
   }
   if (width == 0 || !(diagonal > 0)) return;
   const size_t given = o.corner_values.empty() ? 0 : o.corner_value_width;
+  if (given + width > kMaxCornerValues) {
+    throw OptionError("the attributes that join the cost (texture coordinates with uv_weight, normals with "
+                      "normal_weight, colours with color_weight above 0" +
+                      std::string(given ? ", after the corner values given" : "") + ") make " +
+                      std::to_string(given + width) + " values a corner, at most " +
+                      std::to_string(kMaxCornerValues) + ": set the weight of a kind to 0 to leave it out");
+  }
   const size_t corners = 3 * mesh.n_faces(), stride = given + width;
   std::vector<float> values(corners * stride);
   const long n = static_cast<long>(corners);

@@ -41,7 +41,7 @@ inline bool cheaper(const Candidate& x, const Candidate& y) {
 }
 
 /// Corner values a vertex's value quadric may hold (DecimateOptions::corner_value_width at most this).
-constexpr size_t kMaxValues = 16;
+constexpr size_t kMaxValues = kMaxCornerValues;
 constexpr size_t kMaxValueStride = 11 + 4 * kMaxValues;
 
 class CollapseCosts {

@@ -283,9 +283,9 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
     }
   }
   if (!options.corner_values.empty()) {
-    if (options.corner_value_width == 0 || options.corner_value_width > 16) {
+    if (options.corner_value_width == 0 || options.corner_value_width > kMaxCornerValues) {
       throw OptionError("corner values: " + std::to_string(options.corner_value_width) +
-                        " values a corner (1 to 16)");
+                        " values a corner; 1 to " + std::to_string(kMaxCornerValues) + " (kMaxCornerValues)");
     }
     const size_t expect = 3 * mesh.n_faces() * options.corner_value_width;
     if (options.corner_values.size() != expect) {

@@ -39,6 +39,11 @@ enum class CostKind {
 /// cancel (decimate then throws basin::Cancelled and leaves the mesh untouched).
 using DecimateProgress = std::function<bool(double fraction)>;
 
+/// The most values a corner may hold in DecimateOptions::corner_values (corner_value_width), those that
+/// decimate() with attributes appends included: each vertex's appearance quadric holds 4 numbers per value in
+/// a fixed-size sum.
+constexpr size_t kMaxCornerValues = 16;
+
 struct DecimateOptions {
   /// Stop when the face count reaches the target: `target_faces` if it is > 0, else ceil(ratio * faces); or
   /// earlier at max_error, whichever comes first.
@@ -86,9 +91,13 @@ struct DecimateOptions {
   /// corner order, each already weighted and in mesh units (a value that differs by 1 counts as a distance
   /// of 1). A vertex on a seam (seam_edges), or whose corners do not all hold the same values, has no such
   /// term: the seam is its constraint. Empty: the cost is the distance alone. decimate() with attributes
-  /// (basin/attribute_transfer.hpp) fills them from the UVs, normals and colours with the weights below.
+  /// (basin/attribute_transfer.hpp) fills them from the UVs, normals and colours with the weights below,
+  /// appended to any given here. At most kMaxCornerValues (16) values a corner in all, counting those
+  /// appended: 2 per texture coordinate channel, 3 per normal channel and 3 or 4 per colour channel of a kind
+  /// whose weight is above 0 (so at most 8 UV sets, or 2 UV sets, a normal and 2 RGBA colours); more throws
+  /// OptionError naming the limit.
   std::vector<float> corner_values;
-  size_t corner_value_width = 0;
+  size_t corner_value_width = 0;  ///< values a corner, 1..kMaxCornerValues (with corner_values)
   /// With attributes: how much a change of the texture coordinates counts, a difference of 1 (a texture's
   /// width) as a distance of this times the bounding-box diagonal; >= 0, 0 leaves them out of the cost. The
   /// default, 0.1, lowered the UV error on 12 textured assets at three ratios (geometric mean: -6% mean,
