@@ -851,6 +851,60 @@ static void test_cost_values_limit(void) {
   sheet_free(&s);
 }
 
+/* What a progress callback was told: how many calls, how many went back, how many said 1, the last. */
+typedef struct progress_log {
+  int calls, backwards, ones;
+  double last;
+} progress_log;
+
+static int log_progress(double fraction, void* user) {
+  progress_log* p = (progress_log*)user;
+  if (p->calls > 0 && fraction < p->last) ++p->backwards;
+  p->ones += fraction >= 1.0;
+  p->last = fraction;
+  ++p->calls;
+  return 1;
+}
+
+/* A LOD chain's progress runs from 0 to 1 once over the whole chain: it restarted at 0 for each level, and said
+ * 1 at the end of each, so a caller's bar went back. Without a policy (one run, stopping at each level) and
+ * under PRESERVE (a run per level), with levels of more collapses than a report's interval. */
+static void test_lod_progress_runs_once(void) {
+  sheet s;
+  basin_mesh m;
+  basin_attribute uv;
+  basin_decimate_options o;
+  basin_textured_result lods[3];
+  const double ratios[3] = {0.5, 0.25, 0.05};
+  int32_t* labels;
+  size_t f, k;
+  int policy;
+  CHECK(sheet_make(128, &s) == 0, "sheet");
+  m = sheet_view(&s, &uv);
+  labels = (int32_t*)malloc(s.face_count * sizeof *labels);
+  for (f = 0; f < s.face_count; ++f) labels[f] = s.positions[3 * s.indices[3 * f]] < 0.25f;
+  for (policy = 0; policy < 2; ++policy) {
+    progress_log log;
+    basin_status st;
+    memset(&log, 0, sizeof log);
+    basin_decimate_options_default(&o);
+    o.keep_borders = 0;
+    o.policy = policy ? BASIN_POLICY_PRESERVE : BASIN_POLICY_NONE;
+    o.progress = log_progress;
+    o.progress_user_data = &log;
+    st = basin_decimate_lods(&m, &uv, 1, policy ? labels : NULL, &o, ratios, 3, NULL, lods);
+    CHECK(st == BASIN_OK, "policy %d: %s", policy, basin_last_error());
+    CHECK(log.calls >= 4 && log.backwards == 0 && log.ones == 1 && log.last == 1.0,
+          "policy %d: %d calls, %d went back, %d said 1, the last %g", policy, log.calls, log.backwards, log.ones,
+          log.last);
+    if (st == BASIN_OK) {
+      for (k = 0; k < 3; ++k) basin_textured_result_free(&lods[k]);
+    }
+  }
+  free(labels);
+  sheet_free(&s);
+}
+
 int main(void) {
   test_version();
   test_segment_cube();
@@ -861,6 +915,7 @@ int main(void) {
   test_option_table_fields();
   test_textured();
   test_cost_values_limit();
+  test_lod_progress_runs_once();
   if (failures)
     fprintf(stderr, "%d check(s) failed\n", failures);
   else

@@ -90,7 +90,8 @@ typedef struct basin_mesh {
 typedef enum basin_label_kind { BASIN_LABELS_PER_FACE = 0, BASIN_LABELS_PER_VERTEX = 1 } basin_label_kind;
 
 /* Called between stages with the fraction done (0..1); return 0 to cancel (the call then fails with
- * BASIN_ERROR_CANCELLED and writes nothing). */
+ * BASIN_ERROR_CANCELLED and writes nothing). basin_decimate_textured and basin_decimate_lods report one 0 -> 1
+ * over the whole call (for the lods, over the whole chain, not one per level), never going back. */
 typedef int (*basin_progress_fn)(double fraction, void* user_data);
 
 /* ---- Segmentation (basin::segment: heights, watershed, merging) ---- */

@@ -12,6 +12,7 @@
 #include "basin/error.hpp"
 #include "basin/internal/disjoint_sets.hpp"
 #include "basin/internal/threads.hpp"
+#include "progress.hpp"
 
 namespace basin {
 
@@ -851,7 +852,10 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options) {
   if (attributes.empty()) return decimate(mesh, options);
   // The input stays as it is until the end: the transfer reads it, and so does a run again without hard edges.
+  // The runs made again hold the caller's progress where the first left it, short of 1, said at the end.
+  const detail::CallProgress progress(options.progress, true);
   DecimateOptions o = options;
+  o.progress = progress.span(0, 1);
   o.remove_parts = false;  // the last resort: after the hard edges, below
   const InputFaces faces = input_faces(mesh, attributes, options.threads);
   o.seam_edges = seams_with_given(mesh, attributes, faces, options, true);
@@ -909,8 +913,10 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
       r = std::move(rp);
     }
   }
-  attributes = transfer_from(*side, out, r, options.threads);  // (the attributes fit: seams_with_given checked)
+  CornerAttributes carried = transfer_from(*side, out, r, options.threads);  // (they fit: seams_with_given checked)
   side.reset();
+  progress.finish();  // (a cancel leaves the caller's mesh and attributes as they were)
+  attributes = std::move(carried);
   mesh = std::move(out);
   return r;
 }
@@ -930,7 +936,11 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
     if (targets[i] >= targets[i - 1]) throw OptionError("LODs: two ratios give the same face count");
   }
   const bool attributed = !attributes.empty();
+  // One 0 -> 1 over the whole call: with attributes the chain may run again, or probe, after its first run
+  // (below), and those hold the caller's progress short of 1, said at the end.
+  const detail::CallProgress progress(options.progress, attributed);
   DecimateOptions o = options;
+  o.progress = progress.span(0, 1);
   InputFaces faces;
   if (attributed) {
     o.remove_parts = false;  // the last resort: after the hard edges, below
@@ -1024,6 +1034,7 @@ std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attribu
       lod.report.texture_seams_given_up = seams_given_up;
     }
   }
+  progress.finish();
   return out;
 }
 

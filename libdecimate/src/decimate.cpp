@@ -24,6 +24,7 @@
 #include "collapse_mesh.hpp"
 #include "given_up.hpp"
 #include "legality.hpp"
+#include "progress.hpp"
 #include "separate_parts.hpp"
 
 namespace basin {
@@ -184,14 +185,18 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
                         DecimateReport& r, PassState& state) {
   CandidateList& candidates = s.candidates;
   const double max_error_sq = max_error * max_error;
-  const size_t faces0 = s.mesh.live_faces();
-  const size_t planned = faces0 > target ? faces0 - target : 1;
+  // The fraction done is of the whole run's reduction (its input to its final target, r.target_faces), so
+  // that the levels of a chain, each a call of this, report one 0 -> 1 between them.
+  const size_t planned = r.faces_before > r.target_faces ? r.faces_before - r.target_faces : 1;
+  auto done = [&] {
+    return std::min(1.0, static_cast<double>(r.faces_before - s.mesh.live_faces()) / static_cast<double>(planned));
+  };
   // Locals in the loop (a reference would be reloaded after every store it might alias), back in `state` at
   // the end.
   bool error_stopped = state.error_stopped;
   size_t window_scale = 1;  // grows while whole windows are refused
   uint32_t pass = state.pass;
-  size_t next_progress = 4096;
+  size_t next_progress = r.collapses + 4096;  // (r.collapses counts the levels before too)
   if (pass == 0) candidates.collect(max_error_sq, r.refused, error_stopped);
   while (s.mesh.live_faces() > target) {
     if (pass > 0) candidates.update(pass, max_error_sq, r.refused, error_stopped);
@@ -223,8 +228,7 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
       r.max_error = std::max(r.max_error, std::sqrt(chosen->error));
       if (o.progress && r.collapses >= next_progress) {
         next_progress += 4096;
-        const double done = static_cast<double>(faces0 - s.mesh.live_faces()) / static_cast<double>(planned);
-        if (!o.progress(std::min(1.0, done))) throw Cancelled();
+        if (!o.progress(done())) throw Cancelled();
       }
     }
     if (made > 0) {
@@ -241,7 +245,7 @@ void collapse_in_passes(Stages& s, const DecimateOptions& o, size_t target, doub
   state.pass = pass;
   state.error_stopped = error_stopped;
   remove_parts_and_stop(s, o, target, r, state);
-  if (o.progress && !o.progress(1.0)) throw Cancelled();
+  if (o.progress && !o.progress(target == r.target_faces ? 1.0 : done())) throw Cancelled();
 }
 
 /// The vertices `curves` need to stay within `tolerance` (mesh units) on their own vertices
@@ -711,9 +715,13 @@ DecimateReport decimate_chain(const Mesh& input, Mesh& output, const DecimateOpt
       throw OptionError("decimate_chain: level face counts must be positive and decreasing");
     }
   }
+  // One 0 -> 1 over the chain: without preserve its one run's (collapse_in_passes reports the whole run's
+  // fraction at every level); under preserve each level's run in its share of the chain's reduction.
+  const detail::CallProgress progress(options.progress, false);
   if (options.policy != BoundaryPolicy::kPreserve) {
     DecimateOptions o = options;
     o.target_faces = targets.back();
+    o.progress = progress.span(0, 1);
     const std::vector<size_t> levels(targets.begin(), targets.end() - 1);
     DecimateReport r =
         decimate_once(input, output, o, nullptr, &levels, &on_level, level_mesh ? &level_mesh : nullptr);
@@ -722,12 +730,18 @@ DecimateReport decimate_chain(const Mesh& input, Mesh& output, const DecimateOpt
   }
   DecimateReport r;
   DecimateOptions o = options;
+  const double faces = static_cast<double>(input.n_faces());
+  const double planned = std::max(1.0, faces - static_cast<double>(targets.back()));
+  auto share = [&](size_t i) {  // of the chain's reduction, at level i's target
+    return i + 1 == targets.size() ? 1.0 : std::clamp((faces - static_cast<double>(targets[i])) / planned, 0.0, 1.0);
+  };
   if (&output != &input) output = input;
   Mesh& mesh = output;
   detail::InputRecord record;  // the first level's input: every level says what it gave up of it
   detail::Renamed renamed;
   for (size_t i = 0; i < targets.size(); ++i) {
     o.target_faces = targets[i];
+    o.progress = progress.span(i == 0 ? 0.0 : share(i - 1), share(i));
     const std::vector<int32_t> tri = o.corner_values.empty() ? std::vector<int32_t>{} : to_arrays(mesh).triangles;
     const DecimateReport next = preserve_in_steps(mesh, mesh, o, i == 0 ? &record : nullptr, renamed);
     if (!tri.empty()) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);

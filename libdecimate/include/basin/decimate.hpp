@@ -36,7 +36,10 @@ enum class CostKind {
 };
 
 /// Called every few thousand collapses with the fraction of the planned reduction done (0..1); return false to
-/// cancel (decimate then throws basin::Cancelled and leaves the mesh untouched).
+/// cancel (decimate then throws basin::Cancelled and leaves the mesh untouched). A LOD chain's levels
+/// (decimate_chain, decimate_lods) share one 0 -> 1, never going back and reaching 1 once; so does decimate()
+/// with attributes, whose runs made again (fewer seams kept) hold it where the first left it, below 1 until the
+/// end.
 using DecimateProgress = std::function<bool(double fraction)>;
 
 /// The most values a corner may hold in DecimateOptions::corner_values (corner_value_width), those that
