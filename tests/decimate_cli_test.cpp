@@ -374,5 +374,20 @@ TEST(DecimateCli, UsemtlWithoutALibraryKeepsItsNames) {
   }
 }
 
+// The summary said "2 materials kept apart" without a boundary policy, under which labels constrain nothing
+// and faces merge across the material boundary; it now says so only where a policy keeps them.
+TEST(DecimateCli, SummarySaysMaterialsAreKeptApartOnlyUnderAPolicy) {
+  test::TempDir dir;
+  test::write_text(dir.file("two.obj"), two_material_grid(8, ""));
+  for (const std::string policy : {"", " --preserve-boundaries", " --preserve-boundaries=lock"}) {
+    const std::string summary = dir.file("summary.txt");
+    const int status = std::system((std::string(BASIN_CLI) + " decimate " + dir.file("two.obj") + " " +
+                                    dir.file("out.obj") + policy + " >" + summary + " 2>/dev/null").c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << policy;
+    const std::string out = read_bytes(summary);
+    EXPECT_EQ(out.find("2 materials kept apart") != std::string::npos, !policy.empty()) << policy << ": " << out;
+  }
+}
+
 }  // namespace
 }  // namespace basin

@@ -260,7 +260,12 @@ int run_decimate(const DecimateArgs& a) {
               << " faces (" << r.vertices_before << " -> " << r.vertices_after << " vertices), boundaries "
               << to_string(o.policy);
     if (regions > 0) std::cout << " (" << regions << " regions from segmentation)";
-    if (materials.active()) std::cout << " (" << materials.material_count() << " materials kept apart)";
+    if (materials.active()) {
+      // Without a policy the labels constrain nothing: the materials go with the faces, merged where they meet.
+      std::cout << " (" << materials.material_count()
+                << (o.policy == BoundaryPolicy::kNone ? " materials carried, kept apart only with --preserve-boundaries)"
+                                                      : " materials kept apart)");
+    }
     std::cout << ", largest collapse error " << std::setprecision(6) << r.max_error_relative << " of the diagonal, stop: "
               << to_string(r.stop) << ", " << r.refused.total() << " collapses refused; load "
               << std::setprecision(3) << load_s << " s, segment " << segment_s << " s, decimate " << r.seconds()
