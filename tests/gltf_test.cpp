@@ -1204,6 +1204,53 @@ TEST(Gltf, ExternalImageFilesAreReadAndEmbedded) {
     EXPECT_FALSE(json_of(d.file("low.gltf"))["images"][i].contains("uri")) << i;
 }
 
+// An OBJ output names its textures <stem>_material<k>.png beside itself: where the input's own images have
+// those names (material 0's is low_material1.png, material 1's low_material0.png), they are left as they were
+// and the output's textures take other names, which its library names, each texture its own. So too where
+// an earlier output's library named the input's files (its own to replace, but for the load having read them).
+TEST(Gltf, AnObjOutputsTexturesNeverReplaceTheInputsImages) {
+  test::TempDir d;
+  const std::vector<std::string> names = {"low_material1.png", "low_material0.png"};
+  std::vector<std::vector<unsigned char>> images;
+  Doc doc;
+  for (int m = 0; m < 2; ++m) {
+    doc.primitive(grid_primitive(doc, 2, static_cast<float>(m), false, true, m));
+    doc.j["images"].push_back({{"uri", names[static_cast<size_t>(m)]}});
+    doc.j["textures"].push_back({{"source", m}});
+    doc.j["materials"].push_back({{"name", "m" + std::to_string(m)},
+                                  {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", m}}}}}});
+    images.push_back({0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, static_cast<unsigned char>(m), 5, 5, 5});
+    std::ofstream(d.file(names[static_cast<size_t>(m)]), std::ios::binary)
+        .write(reinterpret_cast<const char*>(images.back().data()), static_cast<std::streamsize>(images.back().size()));
+  }
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const std::string input = doc.write(d, "two", "external");
+  auto expect_intact = [&](const std::string& what) {
+    for (size_t m = 0; m < 2; ++m) {
+      EXPECT_EQ(test::read_bytes(d.file(names[m])), std::string(images[m].begin(), images[m].end())) << what << m;
+    }
+  };
+  auto expect_output = [&](const std::string& what) {
+    const LoadedMesh back = load_mesh(d.file("low.obj"));
+    const std::vector<EncodedImage> t = base_color_textures(back);
+    ASSERT_EQ(t.size(), 2u) << what;
+    for (size_t m = 0; m < 2; ++m) EXPECT_EQ(t[m].bytes, images[m]) << what << m;
+    EXPECT_NE(back.materials[0].texture_file, back.materials[1].texture_file) << what;
+  };
+  // The library alone: the files there of other bytes are left alone.
+  test::save_converted(load_mesh(input), d.file("low.obj"));
+  expect_intact("save_mesh");
+  expect_output("save_mesh");
+  // An earlier output whose library named the input's images: the CLI passes the files read, never replaced.
+  test::write_text(d.file("low.obj"), "mtllib low.mtl\n");
+  test::write_text(d.file("low.mtl"), "newmtl m0\nmap_Kd low_material0.png\nnewmtl m1\nmap_Kd low_material1.png\n");
+  std::string err;
+  ASSERT_EQ(test::run_cli("decimate " + input + " " + d.file("low.obj") + " --ratio 0.9", &err), 0) << err;
+  expect_intact("cli");
+  expect_output("cli");
+}
+
 // What another format cannot hold is named before it is lost: a glTF's normal, occlusion and emissive maps, a
 // base colour texture on its second texture coordinates and texture transforms, for an OBJ output; attributes
 // and materials, for an STL output; nothing for glTF and GLB.

@@ -829,7 +829,8 @@ std::string ply_texture_beside(const Mesh& mesh, const std::string& path, const 
   const int32_t m = sole_textured_material(*o.face_labels, *o.base_color_textures);
   if (m < 0) return "";
   std::map<std::string, std::string> written;
-  return detail::texture_beside(path, (*o.base_color_textures)[static_cast<size_t>(m)], static_cast<size_t>(m), written);
+  return detail::texture_beside(path, (*o.base_color_textures)[static_cast<size_t>(m)], static_cast<size_t>(m), written,
+                               o.inputs, {});
 }
 
 void commit_temp(const std::string& tmp, const std::string& path) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,9 +54,13 @@ std::vector<std::string> missing_material_files(const std::vector<std::string>& 
 /// Writes the base colour texture `image` of material `material` beside an output at `path`, as
 /// `<stem>_material<material>.<ext>` (the extension by its bytes, PNG or JPEG, else its source's), and returns
 /// that name; "" (nothing written) for an image without bytes or of no known kind. `written` maps the bytes
-/// written so far to their names, so that an image that several materials share is written once.
+/// written so far to their names, so that an image that several materials share is written once and two
+/// images never share a name. A file of that name that `inputs` lists (SaveOptions::inputs), or another
+/// file not among the names an earlier output at `path` wrote (`earlier`), is left alone: the texture takes
+/// another free name (`<stem>_<name>`, as a copied material library does).
 std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
-                           std::map<std::string, std::string>& written);
+                           std::map<std::string, std::string>& written, const std::vector<std::string>* inputs,
+                           const std::set<std::string>& earlier);
 
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.

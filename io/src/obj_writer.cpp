@@ -81,12 +81,21 @@ std::string library_for_output(const fs::path& lib, const std::map<std::string, 
   return out;
 }
 
+// Whether `to` is one of `inputs` (SaveOptions::inputs), the files the load read: never replaced.
+bool is_input(const fs::path& to, const std::vector<std::string>* inputs) {
+  if (!inputs) return false;
+  std::error_code ec;
+  return std::any_of(inputs->begin(), inputs->end(), [&](const std::string& f) { return fs::equivalent(f, to, ec); });
+}
+
 // Where a file written beside an output goes: `dir / name`, unless a different file of that name is there
 // already (another input's library or texture of the same name, when a batch writes several inputs into one
 // folder), which is left alone: then `<stem>_<name>`, or `<stem>_2_<name>`, ... A file with the same bytes,
-// or the source itself (an output beside its input), is the same file.
+// or the source itself (an output beside its input), is the same file. A file the load read (`inputs`) is
+// never taken, even where an earlier output named it, nor a name this output gave another file (`used`).
 std::string name_beside(const fs::path& dir, const std::string& name, const std::string& stem, const fs::path& from,
-                        const std::string& bytes, const std::set<std::string>& earlier) {
+                        const std::string& bytes, const std::set<std::string>& earlier,
+                        const std::vector<std::string>* inputs, const std::set<std::string>& used = {}) {
   const fs::path rel(name);
   for (int n = 0;; ++n) {
     const std::string candidate =
@@ -94,9 +103,12 @@ std::string name_beside(const fs::path& dir, const std::string& name, const std:
                : (rel.parent_path() / (stem + (n > 1 ? "_" + std::to_string(n) : std::string()) + "_" +
                                       rel.filename().string()))
                      .generic_string();
+    if (used.count(candidate)) continue;
     const fs::path to = dir / candidate;
     std::error_code ec;
-    if (!fs::exists(to, ec) || fs::equivalent(from, to, ec) || earlier.count(candidate)) return candidate;
+    if (!fs::exists(to, ec) || (!from.empty() && fs::equivalent(from, to, ec))) return candidate;
+    if (is_input(to, inputs)) continue;
+    if (earlier.count(candidate)) return candidate;
     // The same bytes: the size first, so that a large texture of another name is not read.
     const std::uintmax_t size = fs::file_size(to, ec);
     if (!ec && size == bytes.size() && bytes_of(to) == bytes) {
@@ -171,7 +183,8 @@ std::vector<MtlTexture> material_library_textures(const std::string& library) {
 }
 
 std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
-                           std::map<std::string, std::string>& written) {
+                           std::map<std::string, std::string>& written, const std::vector<std::string>* inputs,
+                           const std::set<std::string>& earlier) {
   std::string ext = image.mime == "image/png" ? "png" : image.mime == "image/jpeg" ? "jpg" : "";
   if (ext.empty()) {
     ext = fs::path(image.source).extension().string();  // ".tga", or ""
@@ -181,7 +194,11 @@ std::string texture_beside(const std::string& path, const EncodedImage& image, s
   const std::string bytes(image.bytes.begin(), image.bytes.end());
   auto it = written.find(bytes);
   if (it == written.end()) {
-    const std::string name = fs::path(path).stem().string() + "_material" + std::to_string(material) + "." + ext;
+    std::set<std::string> used;
+    for (const auto& [b, n] : written) used.insert(n);
+    const std::string stem = fs::path(path).stem().string();
+    const std::string name = name_beside(fs::path(path).parent_path(), stem + "_material" + std::to_string(material) +
+                                         "." + ext, stem, {}, bytes, earlier, inputs, used);
     write_beside({}, fs::path(path).parent_path() / name, bytes);
     it = written.emplace(bytes, name).first;
   }
@@ -232,7 +249,7 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         const fs::path rel = fs::path(tex.file).lexically_normal();
         const bool inside = !rel.is_absolute() && !rel.empty() && *rel.begin() != "..";
         const std::string wanted = inside ? tex.file : rel.filename().string();
-        const std::string name = name_beside(dir, wanted, stem, from, bytes, earlier);
+        const std::string name = name_beside(dir, wanted, stem, from, bytes, earlier, options.inputs);
         if (name != tex.file) renamed[tex.file] = name;
         write_beside(from, dir / name, bytes);
       }
@@ -240,7 +257,7 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       std::error_code ec;
       if (fs::is_regular_file(src, ec)) {
         const std::string text = library_for_output(src, renamed);
-        name = name_beside(dir, name, stem, src, text, earlier);
+        name = name_beside(dir, name, stem, src, text, earlier, options.inputs);
         write_beside(src, dir / name, text);
       }
       out += "mtllib " + name + "\n";
@@ -264,15 +281,17 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         lib += '\n';
       }
       if (m >= options.base_color_textures->size()) continue;
-      const std::string name = texture_beside(path, (*options.base_color_textures)[m], m, written);
+      const std::string name =
+          texture_beside(path, (*options.base_color_textures)[m], m, written, options.inputs, earlier);
       if (name.empty()) continue;
       lib += "map_Kd " + name + "\n";
       // The texture's alpha, where the material uses it, as an opacity map of the same image (Blender's
       // exporter writes it so, and OBJ readers, ours too, blend it); a MASK's cut-out becomes a blend.
       if (info.alpha_mode != AlphaMode::kOpaque) lib += "map_d " + name + "\n";
     }
-    write_beside({}, dir / (stem + ".mtl"), lib);
-    out += "mtllib " + stem + ".mtl\n";
+    const std::string lib_name = name_beside(dir, stem + ".mtl", stem, {}, lib, earlier, options.inputs);
+    write_beside({}, dir / lib_name, lib);
+    out += "mtllib " + lib_name + "\n";
   }
   // Deleted elements are skipped and the rest numbered densely, in order.
   std::vector<int64_t> number(mesh.n_vertices(), 0);

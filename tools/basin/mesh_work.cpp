@@ -218,6 +218,7 @@ void InputCarried::apply(SaveOptions& so, const LoadedMesh& in, const std::vecto
   if (!in.attributes.empty()) so.attributes = attributes ? attributes : &in.attributes;
   if (in.gltf_assets) so.gltf_assets = in.gltf_assets.get();
   if (!in.material_libraries.empty()) so.material_libraries = &in.material_libraries;
+  so.inputs = &in.report.files_read;  // never replaced by a texture or library written beside the output
   // A PLY's TextureFile is a material too, and so is an OBJ's usemtl that no library defines (its name).
   if (in.gltf_assets || !in.material_libraries.empty() || names_texture_files(in) || !in.face_materials.empty()) {
     face_material.assign(source_face.size(), -1);

@@ -191,6 +191,10 @@ struct SaveOptions {
   /// gltf_assets embeds each (PNG and JPEG, glTF's own) as its material's baseColorTexture; OBJ without
   /// material_libraries writes a library `<stem>.mtl` (newmtl, map_Kd) and the images beside the output.
   const std::vector<EncodedImage>* base_color_textures = nullptr;
+  /// The files the input's load read (LoadReport::files_read): a library or texture an output writes beside
+  /// itself never replaces one of them, even where an earlier output named it; it takes another free name.
+  /// (Without them, a file of another's bytes is left alone all the same, unless an earlier output wrote it.)
+  const std::vector<std::string>* inputs = nullptr;
 };
 
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
