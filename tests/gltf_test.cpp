@@ -1251,6 +1251,65 @@ TEST(Gltf, AnObjOutputsTexturesNeverReplaceTheInputsImages) {
   expect_output("cli");
 }
 
+// An image URI may name any file (../secret.txt) and an image may be of a kind glTF does not hold (BMP):
+// judged by their bytes, neither is written into a glTF output nor beside an OBJ output, the texture
+// references to them are left out, and a warning names each, and the URI that leaves the asset's folder.
+TEST(Gltf, ImagesThatAreNotPngOrJpegAreNotWritten) {
+  test::TempDir d, elsewhere;
+  test::write_text(elsewhere.file("secret.txt"), "hostname-of-the-server\n");
+  const std::string secret = "../" + elsewhere.path.filename().string() + "/secret.txt";
+  test::write_text(d.file("wood.bmp"), std::string("BM\x3a\0\0\0\0\0\0\0\x36\0\0\0", 14) + "bitmap");
+  const std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 1, 2, 3, 4};
+  std::ofstream(d.file("ok.png"), std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  const std::vector<std::string> uris = {secret, "wood.bmp", "ok.png"};
+  Doc doc;
+  for (int m = 0; m < 3; ++m) {
+    doc.primitive(grid_primitive(doc, 2, static_cast<float>(m), false, true, m));
+    doc.j["images"].push_back({{"uri", uris[static_cast<size_t>(m)]}, {"mimeType", "image/png"}});
+    doc.j["textures"].push_back({{"source", m}});
+    doc.j["materials"].push_back({{"name", "m" + std::to_string(m)},
+                                  {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", m}}}}}});
+  }
+  doc.j["nodes"] = {{{"mesh", 0}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const LoadedMesh in = load_mesh(doc.write(d, "scene", "external"));
+  const std::vector<std::string> w = not_written(in, d.file("out.glb"));
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_EQ(w[0], "glTF image 0 (" + secret + ") is outside the asset's folder, at " +
+                      elsewhere.file("secret.txt") + ": read all the same");
+  EXPECT_EQ(w[1], "glTF image 0 (" + secret + ") not written, nor the texture references to it: its bytes are not a "
+                  "PNG or JPEG image, which glTF holds");
+  EXPECT_EQ(w[2], "glTF image 1 (wood.bmp) not written, nor the texture references to it: its bytes are not a PNG "
+                  "or JPEG image, which glTF holds");
+  EXPECT_EQ(not_written(in, d.file("out.obj")).size(), 3u);
+  SaveOptions so;
+  so.attributes = &in.attributes;
+  so.gltf_assets = in.gltf_assets.get();
+  so.face_labels = &in.face_materials;
+  save_mesh(in.mesh, d.file("out.glb"), so);
+  save_mesh(in.mesh, d.file("out.gltf"), so);
+  const std::string glb = test::read_bytes(d.file("out.glb"));
+  EXPECT_EQ(glb.find("hostname-of-the-server"), std::string::npos);
+  EXPECT_EQ(glb.find("bitmap"), std::string::npos);
+  EXPECT_NE(glb.find(std::string(png.begin(), png.end())), std::string::npos);
+  const json j = json_of(d.file("out.gltf"));
+  ASSERT_EQ(j["images"].size(), 1u);
+  EXPECT_EQ(j["images"][0].value("mimeType", ""), "image/png");
+  EXPECT_FALSE(j["textures"][0].contains("source"));
+  EXPECT_FALSE(j["textures"][1].contains("source"));
+  EXPECT_EQ(j["textures"][2]["source"], 0);
+  for (int m = 0; m < 2; ++m) EXPECT_FALSE(j["materials"][m]["pbrMetallicRoughness"].contains("baseColorTexture")) << m;
+  EXPECT_EQ(j["materials"][2]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 2);
+  const std::vector<EncodedImage> back = base_color_textures(load_mesh(d.file("out.glb")));
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[2].bytes, png);
+  // An OBJ output writes only the PNG beside itself.
+  std::filesystem::create_directories(d.path / "obj");
+  test::save_converted(in, d.file("obj/out.obj"));
+  EXPECT_EQ(test::list_dir(d.file("obj")), (std::vector<std::string>{"out.mtl", "out.obj", "out_material2.png"}));
+}
+
 // What another format cannot hold is named before it is lost: a glTF's normal, occlusion and emissive maps, a
 // base colour texture on its second texture coordinates and texture transforms, for an OBJ output; attributes
 // and materials, for an STL output; nothing for glTF and GLB.

@@ -600,6 +600,11 @@ struct GltfAssets {
   /// Per image: its encoded bytes (PNG, JPEG, ...), embedded in the output; empty where the file was not
   /// found (the output keeps the image's URI).
   std::vector<std::vector<unsigned char>> image_bytes;
+  /// Per image: why its bytes are not embedded ("" where they are): an output leaves out the image and the
+  /// texture references to it.
+  std::vector<std::string> refused;
+  /// Per image: the file its URI names where that is outside the asset's folder ("" otherwise).
+  std::vector<std::string> outside;
   std::vector<std::string> extensions_used, extensions_required;
   std::string copyright;  ///< the file's asset.copyright, written again
   /// Per material (-1: faces without one), the attribute channels that the file's triangle primitives of that
@@ -615,9 +620,22 @@ std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& a) {
     if (t < 0 || t >= static_cast<int>(a.textures.size())) continue;
     const int i = a.textures[static_cast<size_t>(t)].source;
     if (i < 0 || i >= static_cast<int>(a.images.size())) continue;
+    if (!a.refused[static_cast<size_t>(i)].empty()) continue;  // not a PNG or JPEG: named by not_written
     out[m].source = "glTF image " + std::to_string(i);
     out[m].mime = a.images[static_cast<size_t>(i)].mimeType;
     out[m].bytes = a.image_bytes[static_cast<size_t>(i)];
+  }
+  return out;
+}
+
+std::vector<std::string> gltf_image_warnings(const GltfAssets& a) {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < a.images.size(); ++i) {
+    const std::string what = "glTF image " + std::to_string(i) + " (" + a.images[i].uri.substr(0, 200) + ")";
+    if (!a.outside[i].empty()) {
+      out.push_back(what + " is outside the asset's folder, at " + a.outside[i] + ": read all the same");
+    }
+    if (!a.refused[i].empty()) out.push_back(what + " not written, nor the texture references to it: " + a.refused[i]);
   }
   return out;
 }
@@ -815,7 +833,18 @@ std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model, const std:
   a->samplers = model.samplers;
   a->images = model.images;
   a->image_bytes.resize(model.images.size());
+  a->refused.resize(model.images.size());
+  a->outside.resize(model.images.size());
+  const auto used = [&model](const char* e) {
+    return std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), e) != model.extensionsUsed.end();
+  };
   for (size_t i = 0; i < a->images.size(); ++i) {
+    // A URI up and out of the asset's folder ("../textures/x.png" is common in the wild) is read, but said.
+    const std::string relative = a->images[i].bufferView < 0 ? relative_path_of_uri(a->images[i].uri) : "";
+    const std::filesystem::path rel = std::filesystem::path(relative).lexically_normal();
+    if (!relative.empty() && !rel.empty() && *rel.begin() == "..") {
+      a->outside[i] = (std::filesystem::path(dir) / relative).lexically_normal().string();
+    }
     // A buffer view's or a data: URI's bytes came through the image loader; a file is read here.
     auto it = loaded.find(static_cast<int>(i));
     if (it != loaded.end()) {
@@ -823,8 +852,19 @@ std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model, const std:
     } else if (a->images[i].bufferView < 0 && !a->images[i].uri.empty()) {
       a->image_bytes[i] = read_external_image(dir, a->images[i].uri, i, raw.missing_files, raw.files_read);
     }
-    if (!a->image_bytes[i].empty())
-      a->images[i].mimeType = sniff_mime(a->image_bytes[i], a->images[i].mimeType);
+    if (a->image_bytes[i].empty()) continue;
+    // By the bytes, not the name or the file's word: glTF holds PNG and JPEG (WebP and KTX2 by extension).
+    const std::string kind = sniff_mime(a->image_bytes[i], "");
+    const std::vector<unsigned char>& b = a->image_bytes[i];
+    const bool ktx2 = b.size() >= 12 && std::memcmp(b.data(), "\xABKTX 20\xBB\r\n\x1A\n", 12) == 0;
+    if (kind == "image/png" || kind == "image/jpeg" || (kind == "image/webp" && used("EXT_texture_webp"))) {
+      a->images[i].mimeType = kind;
+    } else if (ktx2 && used("KHR_texture_basisu")) {
+      a->images[i].mimeType = "image/ktx2";
+    } else {
+      a->refused[i] = "its bytes are not a PNG or JPEG image, which glTF holds";
+      a->image_bytes[i].clear();
+    }
   }
   // A reference to nothing (a material's texture, a texture's image or sampler beyond the file's) is left out,
   // so that the output is valid glTF: readers refuse such a file, or read past the array.
@@ -1137,7 +1177,9 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     model.extensionsUsed = assets->extensions_used;
     model.asset.copyright = assets->copyright;
     model.extensionsRequired = assets->extensions_required;
+    std::vector<int> image_index(assets->images.size(), -1);  // in the output; -1: left out
     for (size_t i = 0; i < assets->images.size(); ++i) {
+      if (!assets->refused[i].empty()) continue;
       gltf::Image image = assets->images[i];
       const std::vector<unsigned char>& bytes = assets->image_bytes[i];
       if (!bytes.empty()) {
@@ -1154,6 +1196,28 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
         image.bufferView = -1;
       }
       model.images.push_back(std::move(image));
+      image_index[i] = static_cast<int>(model.images.size() - 1);
+    }
+    // A texture of an image left out has no source (glTF allows it), and no material refers to it.
+    std::vector<bool> sourceless(model.textures.size(), false);
+    for (size_t t = 0; t < model.textures.size(); ++t) {
+      int& source = model.textures[t].source;
+      if (source < 0) continue;
+      sourceless[t] = image_index[static_cast<size_t>(source)] < 0;
+      source = image_index[static_cast<size_t>(source)];
+      // Kept so that later indices hold; named, since tinygltf writes an empty texture as null.
+      if (sourceless[t] && model.textures[t].name.empty()) model.textures[t].name = "image left out (not PNG or JPEG)";
+    }
+    auto unref = [&sourceless](int& index) {
+      if (index >= 0 && static_cast<size_t>(index) < sourceless.size() && sourceless[static_cast<size_t>(index)])
+        index = -1;
+    };
+    for (gltf::Material& m : model.materials) {
+      unref(m.pbrMetallicRoughness.baseColorTexture.index);
+      unref(m.pbrMetallicRoughness.metallicRoughnessTexture.index);
+      unref(m.normalTexture.index);
+      unref(m.occlusionTexture.index);
+      unref(m.emissiveTexture.index);
     }
     while (bin.size() % 4) bin.push_back(0);
   }

@@ -1036,6 +1036,10 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
     }
     if (translucent) out.push_back("COLOR_0 alpha not written: PLY output holds red, green and blue");
   }
+  // Images that hold no texture (an image URI may name any file) or lie outside the asset's folder.
+  if (in.gltf_assets && (to_gltf || to == "obj" || to == "ply")) {
+    for (const std::string& w : gltf_image_warnings(*in.gltf_assets)) out.push_back(w);
+  }
   const std::string materials = "materials (" + std::to_string(in.materials.size()) + ")";
   if (!in.materials.empty() && to == "ply") {
     // One texture for all faces (comment TextureFile), the faces' one textured material's, and no material.

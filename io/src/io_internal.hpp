@@ -17,6 +17,9 @@
 namespace basin {
 /// The base colour texture of each material of a glTF's assets (empty where there is none).
 std::vector<EncodedImage> gltf_base_color_textures(const GltfAssets& assets);
+/// One warning per image of a glTF's assets that an output leaves out (its bytes are not PNG or JPEG), and per
+/// image whose URI names a file outside the asset's folder.
+std::vector<std::string> gltf_image_warnings(const GltfAssets& assets);
 /// What an OBJ material library written from a glTF's materials leaves out (it writes Kd, d and map_Kd): one
 /// phrase per kind, with the materials it concerns ("normal textures (2 materials)").
 std::vector<std::string> gltf_material_losses_in_obj(const GltfAssets& assets);
