@@ -902,6 +902,23 @@ std::shared_ptr<const GltfAssets> assets_of(const gltf::Model& model, const std:
 
 }  // namespace
 
+std::vector<std::string> gltf_files_beside(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) return out;  // a .glb holds its own
+  const nlohmann::json j = json_of(bytes, false);
+  for (const char* list : {"buffers", "images"}) {
+    if (!j.is_object() || !j.contains(list) || !j[list].is_array()) continue;
+    for (const nlohmann::json& e : j[list]) {
+      if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
+      const std::string uri = e["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) != 0) out.push_back(uri);
+    }
+  }
+  return out;
+}
+
 RawPolygons read_gltf(const std::string& path, bool binary) {
   const std::vector<unsigned char> bytes = read_bytes(path);
   // The content decides, not the extension: a .gltf holding GLB bytes (or the reverse) still reads.

@@ -1001,6 +1001,25 @@ std::vector<EncodedImage> base_color_textures(const LoadedMesh& in) {
   return out;
 }
 
+std::vector<std::string> files_beside(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  std::vector<std::string> named;
+  if (ext == "obj") named = detail::obj_files_beside(path);
+  if (ext == "gltf") named = detail::gltf_files_beside(path);
+  if (ext == "ply") {
+    std::ifstream in(path, std::ios::binary);
+    for (std::string line; std::getline(in, line) && line.rfind("end_header", 0) != 0;) {
+      while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+      if (line.rfind("comment TextureFile ", 0) == 0) named.push_back(line.substr(20));
+    }
+  }
+  std::vector<std::string> out;
+  for (const std::string& n : named) {
+    out.push_back((fs::path(path).parent_path() / detail::forward_slashes(n)).lexically_normal().string());
+  }
+  return out;
+}
+
 std::vector<std::string> not_written(const LoadedMesh& in, const std::string& path) {
   const std::string to = lower_extension(path);
   const std::string from = in.report.format;

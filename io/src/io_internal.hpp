@@ -48,6 +48,11 @@ struct MtlTexture {
   std::string material, key, written, file;
   bool found = false;  ///< whether `file` is beside the library
 };
+/// The files an OBJ at `path` names beside itself, as it names them (from its folder): its material libraries
+/// (mtllib, in the header's first 64 lines, where basin's writer puts them) and the textures those name.
+std::vector<std::string> obj_files_beside(const std::string& path);
+/// The buffers and images a .gltf at `path` names by URI (not data: URIs), as written; none for a .glb.
+std::vector<std::string> gltf_files_beside(const std::string& path);
 /// The texture statements of a material library (none when it cannot be read).
 std::vector<MtlTexture> material_library_textures(const std::string& library);
 /// One line per material library (paths from the working directory) that cannot be read, and per texture a

@@ -117,23 +117,11 @@ std::string name_beside(const fs::path& dir, const std::string& name, const std:
   }
 }
 
-// The files an earlier output at `path` named beside itself (its mtllib libraries and the textures those name):
-// written again, they are its own to replace, not another input's.
+// The files an earlier output at `path` named beside itself: written again, they are its own to replace, not
+// another input's.
 std::set<std::string> files_of_earlier_output(const std::string& path) {
-  std::set<std::string> out;
-  std::ifstream in(path);
-  if (!in) return out;
-  std::string line;
-  for (int n = 0; n < 64 && std::getline(in, line); ++n) {  // the header: mtllib lines come first
-    if (line.rfind("mtllib ", 0) != 0) continue;
-    std::string lib = line.substr(7);
-    while (!lib.empty() && (lib.back() == '\r' || lib.back() == ' ')) lib.pop_back();
-    out.insert(lib);
-    for (const MtlTexture& t : material_library_textures((fs::path(path).parent_path() / lib).string())) {
-      out.insert(t.file);
-    }
-  }
-  return out;
+  const std::vector<std::string> names = obj_files_beside(path);
+  return std::set<std::string>(names.begin(), names.end());
 }
 
 // A material's name as a library of the output's own writes it (newmtl and usemtl): '#' starts a comment in
@@ -146,6 +134,22 @@ std::string mtl_name(const std::string& name, size_t index) {
 }
 
 }  // namespace
+
+std::vector<std::string> obj_files_beside(const std::string& path) {
+  std::vector<std::string> out;
+  std::ifstream in(path);
+  std::string line;
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {  // the header: mtllib lines come first
+    if (line.rfind("mtllib ", 0) != 0) continue;
+    std::string lib = line.substr(7);
+    while (!lib.empty() && (lib.back() == '\r' || lib.back() == ' ')) lib.pop_back();
+    out.push_back(lib);
+    for (const MtlTexture& t : material_library_textures((fs::path(path).parent_path() / lib).string())) {
+      out.push_back(t.file);
+    }
+  }
+  return out;
+}
 
 // A texture statement's file is the last token of the line, or the rest of it after the options when the name
 // has spaces (the longest tail of tokens that names a file beside the library).

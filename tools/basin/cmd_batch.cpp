@@ -37,8 +37,6 @@
 #include <sstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
 #include "basin/error.hpp"
 #include "cli.hpp"
 #include "mesh_work.hpp"
@@ -253,58 +251,6 @@ std::string done_record(const Job& j, const FileResult& r, const Stamp& out, con
   return s.str();
 }
 
-/// The files a material library names beside it (its texture statements' last word, or the rest of the line
-/// for a name with spaces and no options).
-std::vector<fs::path> library_textures(const fs::path& library) {
-  std::vector<fs::path> out;
-  std::ifstream in(library, std::ios::binary);
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream words(line);
-    std::string key;
-    if (!(words >> key) || (key.rfind("map_", 0) != 0 && key != "bump" && key != "disp" && key != "norm")) continue;
-    std::string rest;
-    std::getline(words >> std::ws, rest);
-    rest = trim(rest);
-    if (!rest.empty() && rest[0] == '-') rest = rest.substr(rest.find_last_of(" \t") + 1);
-    if (!rest.empty()) out.push_back(library.parent_path() / rest);
-  }
-  return out;
-}
-
-/// The files an output at `path` names beside itself, that a run wrote with it: an OBJ's material
-/// libraries and their textures, a PLY's TextureFile, a .gltf's buffers and images (not data: URIs).
-std::vector<std::string> side_files_of(const std::string& path) {
-  std::vector<fs::path> out;
-  const fs::path dir = fs::path(path).parent_path();
-  const std::string ext = fs::path(path).extension().string();
-  std::ifstream in(path, std::ios::binary);
-  if (ext == ".obj") {
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("mtllib ", 0) != 0) continue;
-      const fs::path library = dir / trim(line.substr(7));
-      out.push_back(library);
-      for (const fs::path& t : library_textures(library)) out.push_back(t);
-    }
-  } else if (ext == ".ply") {
-    for (std::string line; std::getline(in, line) && line.rfind("end_header", 0) != 0;) {
-      if (line.rfind("comment TextureFile ", 0) == 0) out.push_back(dir / trim(line.substr(20)));
-    }
-  } else if (ext == ".gltf") {
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    for (const char* list : {"buffers", "images"}) {
-      if (!j.is_object() || !j.contains(list) || !j[list].is_array()) continue;
-      for (const auto& e : j[list]) {
-        if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
-        const std::string uri = e["uri"].get<std::string>();
-        if (uri.rfind("data:", 0) != 0) out.push_back(dir / uri);
-      }
-    }
-  }
-  std::vector<std::string> files;
-  for (const fs::path& f : out) files.push_back(f.lexically_normal().string());
-  return files;
-}
-
 /// Every file `j`'s run wrote: its output (with --lods every level's) and the side files each names.
 std::vector<std::string> files_written(const BatchArgs& a, const Job& j) {
   std::vector<std::string> outputs;
@@ -316,7 +262,7 @@ std::vector<std::string> files_written(const BatchArgs& a, const Job& j) {
   std::vector<std::string> all;
   for (const std::string& o : outputs) {
     all.push_back(o);
-    for (std::string& f : side_files_of(o)) all.push_back(std::move(f));
+    for (std::string& f : files_beside(o)) all.push_back(std::move(f));
   }
   return all;
 }

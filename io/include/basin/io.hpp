@@ -143,6 +143,11 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
 /// hold its positions exactly. (PLY and ASCII OFF hold any; a PLY declares them double where this is false.)
 bool float_exact(const Mesh& mesh);
 
+/// The files an output at `path` (as save_mesh writes it) names beside itself, as paths from the working
+/// directory: an OBJ's material libraries and their textures, a PLY's TextureFile, a .gltf's buffers and
+/// images (not data: URIs). None for other formats or a file that cannot be read.
+std::vector<std::string> files_beside(const std::string& path);
+
 /// Extensions load_mesh accepts (lower case, without dot).
 std::vector<std::string> readable_formats();
 
