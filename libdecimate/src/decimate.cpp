@@ -550,6 +550,12 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
 // before (its quadrics from that mesh), the first two only up to the error a plain probe needs for the target
 // (below). lock keeps its strict meaning and its early stop.
 //
+// Every stage holds its surface-distance limit as a plain run that stops short does (decimate_held,
+// kShortRunDoublings): a first stage that stops short after more doublings runs again with the limit held,
+// and the stages after it hold it from the start. With the limit doubling freely, a stage reached its
+// target by collapses far from the surface: htc-vive-focus-3's ring at 10% came out a triangle, its region
+// boundaries simplified to a few chords (13.3% Hausdorff, 2.1% for the plain run; 5.1% held).
+//
 /// decimate() under preserve, its relaxation steps included, without the measures of what it gave up:
 /// `record`, if given, gets the input's corners and boundaries, and `renamed` what the steps merged (composed
 /// with what it held). `probing` false: the steps without the plain probe's bound (the run a bounded one that
@@ -566,7 +572,13 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
   // its flat arrays are kept (a third of a mesh copy's time), to rebuild it from if need be.
   const bool aliased = &input == &output;
   const MeshArrays input_arrays = creases && aliased ? to_arrays(input) : MeshArrays{};
-  DecimateReport r = decimate_once(input, output, o, record);
+  bool redo = false;
+  DecimateReport r =
+      decimate_once(input, output, o, record, nullptr, nullptr, nullptr, false, kShortRunDoublings, &redo);
+  if (redo) {
+    if (record) *record = detail::InputRecord{};
+    r = decimate_once(input, output, o, record, nullptr, nullptr, nullptr, false, kShortRunDoublings);
+  }
   o.target_faces = r.target_faces;
   o.progress = nullptr;
   if (!std::isinf(o.max_error)) {
@@ -606,7 +618,7 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
       bo.max_error_absolute = true;
       if (record) *record = detail::InputRecord{};
       renamed_before = renamed;
-      r = decimate_once(*start, output, bo, record);
+      r = decimate_once(*start, output, bo, record, nullptr, nullptr, nullptr, false, kShortRunDoublings);
       probe_bounded = bound < o.max_error;
     }
   }
@@ -655,7 +667,7 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
       so.max_error_absolute = true;
     }
     const DecimateReport next = decimate_once(mesh, mesh, so, nullptr, nullptr, nullptr, nullptr,
-                                              step == Relaxation::kNone);
+                                              step == Relaxation::kNone, kShortRunDoublings);
     if (values) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     append_stage(r, next);
     if (step == Relaxation::kCreases || (step == Relaxation::kSmallRegions && r.regions_merged > 0)) {
