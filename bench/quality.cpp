@@ -403,6 +403,8 @@ Mesh run_method(const Reference& ref, Method method, size_t target, double ratio
       o.ratio = ratio;
       o.target_faces = target;
       o.threads = threads;
+      // As basin decimate --preserve-boundaries (DecimateWork::for_input): its mesh borders move.
+      if (method == Method::kPreserve) o.keep_borders = false;
       for (const auto& [row_of, v] : args.sets) row_of->set(o, v);
       if (method != Method::kPlain) {
         o.policy = method == Method::kLock ? basin::BoundaryPolicy::kLock : basin::BoundaryPolicy::kPreserve;

@@ -185,6 +185,51 @@ TEST(DecimateCli, MaxErrorStopsEarlierInTheUnitsAsked) {
       << "--absolute needs --max-error";
 }
 
+// Under preserve a mesh's borders move along themselves, as its region boundaries do (held still beside them
+// they starved the surface of open multi-part assets: bench/README.md, "Borders under preserve"); plain runs
+// hold them, and --keep-borders holds them under preserve too.
+TEST(DecimateCli, PreserveMovesMeshBordersAlongThemselvesUnlessKeepBordersIsGiven) {
+  test::TempDir dir;
+  // An open sheet folded at a right angle along y = 0: two flat regions, a crease between them, and a border
+  // all round.
+  Mesh sheet;
+  const int n = 16;
+  std::vector<Mesh::VertexHandle> v;
+  for (int i = 0; i <= 2 * n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double t = static_cast<double>(i - n) / n, x = static_cast<double>(j) / n;
+      v.push_back(sheet.add_vertex(t < 0 ? Vec3(x, t, 0) : Vec3(x, 0, t)));
+    }
+  }
+  auto at = [&](int i, int j) { return v[static_cast<size_t>(i * (n + 1) + j)]; };
+  for (int i = 0; i < 2 * n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      sheet.add_face(at(i, j), at(i, j + 1), at(i + 1, j + 1));
+      sheet.add_face(at(i, j), at(i + 1, j + 1), at(i + 1, j));
+    }
+  }
+  const std::string in = dir.file("sheet.ply");
+  save_mesh(sheet, in);
+  auto kinds = [&](const std::string& flags) {
+    EXPECT_EQ(run_cli("decimate " + in + " " + dir.file("out.ply") + " --ratio 0.1 --json " + dir.file("r.json") +
+                      " " + flags),
+              0)
+        << flags;
+    return read_json(dir.file("r.json"))["vertex_kinds"];
+  };
+  const nlohmann::json preserve = kinds("--preserve-boundaries");
+  EXPECT_GT(preserve["boundary"].get<size_t>(), 0u) << "the fold is a region boundary";
+  EXPECT_EQ(preserve["locked"], 0u);
+  // The border's 6n vertices, but for the sheet's four corners and the fold's two ends (corners: never move).
+  EXPECT_EQ(preserve["border"].get<size_t>(), 6u * n - 6) << "every other border vertex moves along the border";
+  const nlohmann::json kept = kinds("--preserve-boundaries --keep-borders");
+  EXPECT_EQ(kept["border"], 0u);
+  EXPECT_GT(kept["locked"].get<size_t>(), 0u);
+  const nlohmann::json plain = kinds("");
+  EXPECT_EQ(plain["border"], 0u);
+  EXPECT_GT(plain["locked"].get<size_t>(), 0u);
+}
+
 // Separate parts go when nothing else can collapse: the JSON counts them and a warning says so;
 // --remove-parts=false stops short instead.
 TEST(DecimateCli, RemovesSeparatePartsOnlyWhereNothingElseCollapses) {

@@ -261,8 +261,13 @@ void DecimateWork::save(const Mesh& mesh, const DecimateReport& report, const st
 // seams to a neighbour tile: held in place they pinned most of what a small multi-part asset keeps at 10%
 // (a VR controller of 8 primitives: 4.9% Hausdorff held, 1.8% moving along themselves; on 12 assets at 25, 10
 // and 5%, geometric means 0.815x Hausdorff and 0.687x UV error p95; bench/README.md, Textured assets).
+// Under preserve every mesh's borders move along themselves, as its region boundaries do: held in place
+// besides the boundaries' curves they starved the surface (43 held-out assets, positions only, at 10%:
+// preserve / plain Hausdorff 1.511 held, 0.916 moving; the corpus at 1% 1.151 -> 1.099; bench/README.md,
+// "Borders under preserve").
 DecimateOptions DecimateWork::for_input(DecimateOptions o, const LoadedMesh& in) const {
-  if (!in.attributes.empty() && (keep_borders_option_ == nullptr || keep_borders_option_->count() == 0)) {
+  const bool moving = !in.attributes.empty() || o.policy == BoundaryPolicy::kPreserve;
+  if (moving && (keep_borders_option_ == nullptr || keep_borders_option_->count() == 0)) {
     o.keep_borders = false;
   }
   return o;

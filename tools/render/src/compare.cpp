@@ -124,7 +124,8 @@ Comparison compare_decimations(const Mesh& input, const CompareOptions& o) {
       d.policy = policy;
       d.face_labels = c.face_labels;  // carried along by `none` too, so its output can be coloured
       d.placement = o.placement;
-      d.keep_borders = o.keep_borders;
+      // As basin decimate --preserve-boundaries: under preserve the mesh borders move along themselves.
+      d.keep_borders = o.keep_borders && policy != BoundaryPolicy::kPreserve;
       const auto t0 = std::chrono::steady_clock::now();
       if (attributed) {
         m.attributes = *o.attributes;

@@ -31,7 +31,7 @@ struct CompareOptions {
   double boundary_spacing = 0.0005;   ///< spacing of the samples along boundaries, fraction of the diagonal
   double crease_angle_deg = 60;       ///< input edges sharper than this are the creases measured
   Placement placement = Placement::kOptimal;
-  bool keep_borders = true;  ///< DecimateOptions::keep_borders of every method
+  bool keep_borders = true;  ///< DecimateOptions::keep_borders of none and lock (preserve's borders move)
   /// The input's per-corner attributes (null or empty: none). With them every method decimates with the
   /// seams kept and the attributes carried (basin/attribute_transfer.hpp), and the outputs' texture
   /// coordinate and normal errors are measured (attribute_error).
