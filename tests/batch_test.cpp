@@ -448,5 +448,50 @@ TEST(Batch, AnOutputThatIsAnotherEntrysInputIsRefused) {
   }
 }
 
+// A row said a file stopped short or lost parts in words of its own, and nothing of texture seams given up
+// or of borders pinning the mesh: it now carries each warning `basin decimate` prints for the file, the same
+// text, and a skipped row repeats them.
+TEST(Batch, ARowCarriesTheWarningsDecimatePrints) {
+  test::TempDir dir;
+  save_mesh(test::tiled_sheet(50), dir.file("tiles.ply"));
+  save_mesh(make_shape("sphere", test::irregular(8, 3)).mesh, dir.file("sphere.ply"));
+  test::write_text(dir.file("manifest.txt"), "tiles.ply\nsphere.ply\n");
+  for (const std::string flags : {"--faces 50 --keep-borders=false --remove-parts=false", "--faces 50",
+                                  "--lods 0.5,0.05 --keep-borders=false --remove-parts=false"}) {
+    std::vector<std::string> rows_said;
+    for (const char* pass : {"ok", "skipped"}) {
+      ASSERT_EQ(run_cli("batch " + dir.file("manifest.txt") + " --out-dir " + dir.file("out") + " " + flags),
+                0)
+          << flags;
+      const std::vector<Row> rows = read_csv(dir.file("out/batch.csv"));
+      ASSERT_EQ(rows.size(), 2u);
+      for (size_t i = 0; i < rows.size(); ++i) {
+        EXPECT_EQ(rows[i].at("status"), pass) << flags << ": " << rows[i].at("message");
+        std::string said = rows[i].at("message");
+        if (std::string(pass) == "skipped") {
+          ASSERT_EQ(said.rfind("up to date; ", 0), 0u) << said;
+          said.erase(0, 12);
+          EXPECT_EQ(said, rows_said[i]) << "a skipped row says what the run said";
+        } else {
+          rows_said.push_back(said);
+        }
+      }
+    }
+    for (size_t i = 0; i < 2; ++i) {
+      const std::string name = i == 0 ? "tiles.ply" : "sphere.ply";
+      std::string err;
+      ASSERT_EQ(run_cli("decimate " + dir.file(name) + " " + dir.file("single.ply") + " " + flags, &err), 0);
+      std::string expected;
+      for (const std::string& w : test::warnings_printed(err)) expected += "; warning: " + w;
+      const std::string& said = rows_said[i];
+      const size_t first = said.find("; warning: ");
+      EXPECT_EQ(first == std::string::npos ? "" : said.substr(first), expected) << flags << ": " << name;
+      if (i == 0) {
+        EXPECT_NE(expected, "") << flags << ": the tiles stop short";
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace basin

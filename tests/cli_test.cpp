@@ -180,6 +180,28 @@ TEST(Cli, SegmentWritesEverythingAsked) {
   EXPECT_EQ(*std::max_element(three.begin(), three.end()), 2);
 }
 
+// A warning of the load (usemtl that no library defines) was printed but not in the segment JSON, which had
+// no "warnings": it lists each warning printed, the same text.
+TEST(Cli, SegmentJsonListsTheWarningsPrinted) {
+  test::TempDir d;
+  test::write_text(d.file("t.obj"),
+                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nusemtl red\nf 1 3 2\nf 1 2 4\nusemtl blue\nf 1 4 3\n"
+                   "f 2 3 4\n");
+  const CliRun r =
+      basin_cli("segment " + d.file("t.obj") + " " + d.file("o.ply") + " --json " + d.file("r.json"), d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> printed = test::warnings_printed(r.err);
+  ASSERT_FALSE(printed.empty()) << r.err;
+  std::ifstream js(d.file("r.json"));
+  EXPECT_EQ(nlohmann::json::parse(js).at("warnings").get<std::vector<std::string>>(), printed);
+  // A clean input: an empty list.
+  const CliRun clean =
+      basin_cli("segment " + make_input(d) + " " + d.file("p.ply") + " -q --json " + d.file("p.json"), d);
+  ASSERT_EQ(clean.code, 0) << clean.err;
+  std::ifstream pj(d.file("p.json"));
+  EXPECT_EQ(nlohmann::json::parse(pj).at("warnings"), nlohmann::json::array());
+}
+
 /// `basin segment IN OUT -q FLAGS --json`: the JSON report (null when the run fails).
 nlohmann::json segment_report(const std::string& in, const std::string& flags, const test::TempDir& d) {
   const CliRun r =

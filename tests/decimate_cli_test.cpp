@@ -434,5 +434,60 @@ TEST(DecimateCli, SummarySaysMaterialsAreKeptApartOnlyUnderAPolicy) {
   }
 }
 
+// The JSON listed the load's warnings and the format's losses but not the run's own (parts removed, stopped
+// short of the target, per LOD level): every warning on stderr is now in its "warnings", the same text, in
+// the same order.
+TEST(DecimateCli, EveryWarningPrintedIsInTheJson) {
+  test::TempDir dir;
+  const std::string tiles = dir.file("tiles.ply");
+  save_mesh(test::tiled_sheet(50), tiles);
+  test::write_text(dir.file("grid.obj"), two_material_grid(8, ""));
+  struct Case {
+    std::string input, output, flags;
+    std::vector<std::string> expected;  ///< a piece of each warning expected, in order
+  };
+  const std::vector<Case> cases = {
+      {tiles, "a.ply", "--faces 50 --keep-borders=false", {"separate parts ("}},
+      {tiles,
+       "b.ply",
+       "--faces 50 --keep-borders=false --remove-parts=false",
+       {"stopped at 104 faces for a target of 50 (no legal collapse left)"}},
+      {tiles,
+       "c.ply",
+       "--lods 0.5,0.05 --keep-borders=false --remove-parts=false",
+       {"LOD2 stopped at 104 faces"}},
+      // The load's (usemtl with no library), the STL's losses, then the run's: borders pin the grid.
+      {dir.file("grid.obj"),
+       "d.stl",
+       "--faces 2",
+       {"no material library", "not written: STL output", "stopped at", "vertices are on mesh borders"}},
+  };
+  for (const Case& c : cases) {
+    std::string err;
+    ASSERT_EQ(run_cli("decimate " + c.input + " " + dir.file(c.output) + " " + c.flags + " --json " +
+                          dir.file("r.json"),
+                      &err),
+              0)
+        << c.flags << ": " << err;
+    const std::vector<std::string> printed = test::warnings_printed(err);
+    EXPECT_EQ(read_json(dir.file("r.json"))["warnings"].get<std::vector<std::string>>(), printed) << c.flags;
+    size_t at = 0;
+    std::string all;
+    for (const std::string& w : printed) all += w + "\n";
+    for (const std::string& piece : c.expected) {
+      const size_t found = all.find(piece, at);
+      EXPECT_NE(found, std::string::npos) << c.flags << ": no '" << piece << "' (in order) in\n" << all;
+      if (found != std::string::npos) at = found;
+    }
+    // --quiet prints none of them, and the JSON still lists them all.
+    ASSERT_EQ(run_cli("decimate " + c.input + " " + dir.file(c.output) + " " + c.flags + " -q --json " +
+                          dir.file("q.json"),
+                      &err),
+              0);
+    EXPECT_EQ(err, "") << c.flags;
+    EXPECT_EQ(read_json(dir.file("q.json"))["warnings"].get<std::vector<std::string>>(), printed) << c.flags;
+  }
+}
+
 }  // namespace
 }  // namespace basin

@@ -1356,16 +1356,28 @@ TEST(Gltf, WhatAnOutputFormatCannotHoldIsNamed) {
             0)
       << err;
   EXPECT_NE(err.find("basin: " + out + ": warning: " + obj[1] + "\n"), std::string::npos) << err;
+  // Then the run's own (this small asset stops short of its target), as printed.
   const json report = json::parse(test::read_text(d.file("r.json")));
   std::vector<std::string> listed = report.at("warnings").get<std::vector<std::string>>();
   std::vector<std::string> expected = in.report.warnings();
   expected.insert(expected.end(), obj.begin(), obj.end());
-  EXPECT_EQ(listed, expected);
-  ASSERT_EQ(test::run_cli("decimate " + d.file("maps.glb") + " " + d.file("low.glb") + " --ratio 0.5 -q --json " +
-                              d.file("r.json"),
+  ASSERT_GE(listed.size(), expected.size());
+  EXPECT_EQ(
+      std::vector<std::string>(listed.begin(), listed.begin() + static_cast<std::ptrdiff_t>(expected.size())),
+      expected);
+  EXPECT_EQ(listed, test::warnings_printed(err));
+  ASSERT_EQ(test::run_cli("decimate " + d.file("maps.glb") + " " + d.file("low.glb") +
+                              " --ratio 0.5 --json " + d.file("r.json"),
                           &err),
             0);
-  EXPECT_EQ(json::parse(test::read_text(d.file("r.json"))).at("warnings"), json(in.report.warnings()));
+  listed = json::parse(test::read_text(d.file("r.json"))).at("warnings").get<std::vector<std::string>>();
+  EXPECT_EQ(listed, test::warnings_printed(err));
+  expected = in.report.warnings();
+  ASSERT_GE(listed.size(), expected.size());
+  EXPECT_EQ(
+      std::vector<std::string>(listed.begin(), listed.begin() + static_cast<std::ptrdiff_t>(expected.size())),
+      expected)
+      << "a glTF output holds what the input had: only the load's warnings and the run's";
 }
 
 // A material's texture, a texture's image or sampler that the file does not have is left out with a warning:

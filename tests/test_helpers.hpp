@@ -54,6 +54,20 @@ inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
+/// The text of each warning `basin` printed in `err` (each line "basin: FILE: warning: TEXT"), in order.
+inline std::vector<std::string> warnings_printed(const std::string& err) {
+  std::vector<std::string> w;
+  const std::string mark = ": warning: ";
+  size_t line = 0;
+  while (line < err.size()) {
+    const size_t end = std::min(err.find('\n', line), err.size());
+    const size_t at = err.find(mark, line);
+    if (at < end) w.push_back(err.substr(at + mark.size(), end - at - mark.size()));
+    line = end + 1;
+  }
+  return w;
+}
+
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -271,11 +271,13 @@ LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quie
 }
 
 std::string segmentation_json(const Segmentation& seg, const SegmentOptions& o, const std::string& input,
-                              SegmentMode mode, bool automatic_regions) {
+                              SegmentMode mode, bool automatic_regions,
+                              const std::vector<std::string>& warnings) {
   using nlohmann::json;
   auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json j;
   j["input"] = input;
+  j["warnings"] = warnings;
   j["faces"] = seg.face_labels.size();
   j["vertices"] = seg.vertex_labels.size();
   j["mode"] = to_string(mode);

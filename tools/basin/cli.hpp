@@ -168,10 +168,10 @@ Rgb region_colour(int region);
 LoadedMesh load_input(const std::string& path, const LoadFlags& flags, bool quiet);
 
 /// JSON text of a segmentation (mode, options, regions, timings). `automatic_regions`: the count was chosen
-/// by the parts rule.
+/// by the parts rule. `warnings`: every warning the run printed (the load's), its "warnings".
 std::string segmentation_json(const Segmentation& seg, const SegmentOptions& options,
                               const std::string& input, SegmentMode mode = SegmentMode::kFeatures,
-                              bool automatic_regions = false);
+                              bool automatic_regions = false, const std::vector<std::string>& warnings = {});
 
 /// A subcommand adds itself to the app and, when chosen, sets `*run` to its body.
 using CommandFactory = void (*)(CLI::App& app, std::function<int()>* run);

@@ -345,17 +345,10 @@ std::string work_one(const BatchArgs& a, const Job& j) {
     } else {
       r = a.work.run(j.input, j.output);
       message = "stop: " + r.stop;
-      // What a single `basin decimate` warns of, here where a batch's user reads it.
-      if (r.faces_out > r.target) {
-        message += " at " + std::to_string(r.faces_out) + " faces for a target of " + std::to_string(r.target);
-      }
-      if (r.parts_removed > 0) {
-        message += ", " + std::to_string(r.parts_removed) + " separate parts (" +
-                   std::to_string(r.part_faces_removed) + " faces) removed to reach the target";
-      }
       if (!a.work.lods.empty()) message += ", " + std::to_string(a.work.lod_ratios().size()) + " LODs";
       if (r.regions > 0) message += ", " + std::to_string(r.regions) + " regions";
     }
+    // What a single `basin decimate` warns of (run_warnings among them), here where a batch's user reads it.
     for (const std::string& w : r.warnings) message += "; warning: " + w;
     write_file_atomic(done_path(a, j), done_record(j, r, stamp(written_file(a, j)), message, files_written(a, j)));
     status = "ok";

@@ -36,17 +36,21 @@ std::vector<int32_t> read_label_file(const std::string& path, size_t expected, c
   return std::vector<int32_t>(raw.begin(), raw.end());
 }
 
-/// The load's warnings and what the output's format leaves out (`lost`, not_written()): the JSON's
-/// "warnings", each a line the CLI prints (without --quiet) as "basin: FILE: warning: ...".
-std::vector<std::string> all_warnings(const LoadedMesh& in, const std::vector<std::string>& lost) {
+/// The load's warnings, what the output's format leaves out (`lost`, not_written()) and the run's own
+/// (`run`, run_warnings): the JSON's "warnings", each a line the CLI prints (without --quiet) as
+/// "basin: FILE: warning: ...", in the order it prints them.
+std::vector<std::string> all_warnings(const LoadedMesh& in, const std::vector<std::string>& lost,
+                                      const std::vector<std::string>& run) {
   std::vector<std::string> w = in.report.warnings();
   w.insert(w.end(), lost.begin(), lost.end());
+  w.insert(w.end(), run.begin(), run.end());
   return w;
 }
 
-/// Prints what the output's format leaves out (the load's warnings are printed as it reads).
-void warn_not_written(const std::vector<std::string>& lost, const std::string& output) {
-  for (const std::string& w : lost) std::cerr << "basin: " << output << ": warning: " << w << "\n";
+/// Prints `warnings` about `file` as the load's are printed: what the output's format leaves out (about OUT)
+/// and the run's own (run_warnings, about IN).
+void warn(const std::string& file, const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::cerr << "basin: " << file << ": warning: " << w << "\n";
 }
 
 std::string report_json(const DecimateReport& r, const DecimateOptions& o, const std::string& input,
@@ -107,32 +111,6 @@ std::string report_json(const DecimateReport& r, const DecimateOptions& o, const
 
 // --lods: every level written beside OUT (lod_path), with its labels where asked; the JSON is the deepest
 // level's report with a "lods" list of every level.
-/// A run that stopped above its target says so on stderr, with what pinned it when that is the kept mesh
-/// borders (a mesh of many open pieces, foliage cards, loose faces): `level` names a LOD level ("" for none).
-/// A run that gave its texture seams up says so too.
-void warn_short(const std::string& input, const DecimateReport& r, const DecimateOptions& o, const std::string& level) {
-  if (r.parts_removed > 0) {
-    std::cerr << "basin: " << input << ": warning: " << level << "removed " << r.parts_removed
-              << " separate parts (" << r.part_faces_removed
-              << " faces) lying within --max-surface-distance of the rest, to reach the target "
-                 "(--remove-parts=false keeps them)\n";
-  }
-  if (r.texture_seams_given_up > 0 && (level.empty() || level == "LOD1 ")) {
-    std::cerr << "basin: " << input << ": warning: " << r.texture_seams_given_up
-              << " texture seam edges not kept as seams (with them the run reached its target only by folding "
-                 "a part in): the texture may part along them\n";
-  }
-  if (r.faces_after <= r.target_faces) return;
-  std::cerr << "basin: " << input << ": warning: " << level << "stopped at " << r.faces_after
-            << " faces for a target of " << r.target_faces << " (" << to_string(r.stop) << ")";
-  const size_t locked = r.vertex_kinds[static_cast<int>(VertexKind::kLocked)];
-  if (o.keep_borders && 4 * locked > r.vertices_before) {
-    std::cerr << ": " << locked << " of its " << r.vertices_before
-              << " vertices are on mesh borders, which never move (--keep-borders=false lets them move along "
-                 "the border)";
-  }
-  std::cerr << "\n";
-}
 
 int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& o,
                   double load_s, double segment_s, size_t wedges_in) {
@@ -145,10 +123,11 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
   }
   const Lod& deepest = levels.back();
   const std::vector<std::string> lost = not_written(in, a.output);
+  const std::vector<std::string> ran = run_warnings(levels, o);
   if (!a.json.empty()) {
-    nlohmann::json j = nlohmann::json::parse(
-        report_json(deepest.report, o, a.input, load_s, segment_s, deepest.attributes, wedges_in,
-                    all_warnings(in, lost)));
+    nlohmann::json j =
+        nlohmann::json::parse(report_json(deepest.report, o, a.input, load_s, segment_s, deepest.attributes,
+                                          wedges_in, all_warnings(in, lost, ran)));
     nlohmann::json list = nlohmann::json::array();
     for (size_t i = 0; i < levels.size(); ++i) {
       const DecimateReport& r = levels[i].report;
@@ -165,10 +144,8 @@ int run_lod_chain(const DecimateArgs& a, LoadedMesh& in, const DecimateOptions& 
     write_file_atomic(a.json, j.dump(2) + "\n");
   }
   if (!a.quiet) {
-    warn_not_written(lost, a.output);
-    for (size_t i = 0; i < levels.size(); ++i) {
-      warn_short(a.input, levels[i].report, o, "LOD" + std::to_string(i + 1) + " ");
-    }
+    warn(a.output, lost);
+    warn(a.input, ran);
     std::cout << std::fixed << a.input << ": " << deepest.report.faces_before << " faces ->";
     for (size_t i = 0; i < levels.size(); ++i) {
       std::cout << (i ? ", " : " ") << levels[i].report.faces_after << " (" << lod_path(a.output, i) << ")";
@@ -246,16 +223,17 @@ int run_decimate(const DecimateArgs& a) {
   const DecimateReport r = decimate_loaded(in, o);
   a.work.save(in.mesh, r, a.output, &in);
   const std::vector<std::string> lost = not_written(in, a.output);
+  const std::vector<std::string> ran = run_warnings(r, o);
   if (!a.write_labels.empty()) {
     write_labels(a.write_labels, std::vector<int>(r.face_labels.begin(), r.face_labels.end()));
   }
   if (!a.json.empty()) {
-    write_file_atomic(a.json,
-                      report_json(r, o, a.input, load_s, segment_s, in.attributes, wedges_in, all_warnings(in, lost)));
+    write_file_atomic(a.json, report_json(r, o, a.input, load_s, segment_s, in.attributes, wedges_in,
+                                          all_warnings(in, lost, ran)));
   }
   if (!a.quiet) {
-    warn_not_written(lost, a.output);
-    warn_short(a.input, r, o, "");
+    warn(a.output, lost);
+    warn(a.input, ran);
     std::cout << std::fixed << std::setprecision(3) << a.input << ": " << r.faces_before << " -> " << r.faces_after
               << " faces (" << r.vertices_before << " -> " << r.vertices_after << " vertices), boundaries "
               << to_string(o.policy);

@@ -43,8 +43,10 @@ int run_segment(const SegmentArgs& a) {
   save_mesh(in.mesh, a.output, so);
   if (!a.face_labels.empty()) write_labels(a.face_labels, seg.face_labels);
   if (!a.vertex_labels.empty()) write_labels(a.vertex_labels, seg.vertex_labels);
-  if (!a.json.empty()) write_file_atomic(a.json, segmentation_json(seg, options, a.input, seg_flags.segment_mode(),
-                                                                     seg_flags.automatic_count()));
+  if (!a.json.empty()) {
+    write_file_atomic(a.json, segmentation_json(seg, options, a.input, seg_flags.segment_mode(),
+                                                seg_flags.automatic_count(), in.report.warnings()));
+  }
   if (!a.quiet) {
     std::cout << a.input << ": " << in.mesh.n_faces() << " faces, " << seg.basins.count << " basins, "
               << seg.regions.size() << " regions (mode " << seg_flags.mode << ", height " << to_string(options.height)

@@ -273,6 +273,47 @@ DecimateOptions DecimateWork::for_input(DecimateOptions o, const LoadedMesh& in)
   return o;
 }
 
+std::vector<std::string> run_warnings(const DecimateReport& r, const DecimateOptions& o, size_t level,
+                                      size_t levels) {
+  const std::string lod = levels > 0 ? "LOD" + std::to_string(level + 1) + " " : "";
+  std::vector<std::string> w;
+  if (r.parts_removed > 0) {
+    w.push_back(lod + "removed " + std::to_string(r.parts_removed) + " separate parts (" +
+                std::to_string(r.part_faces_removed) +
+                " faces) lying within --max-surface-distance of the rest, to reach the target "
+                "(--remove-parts=false keeps them)");
+  }
+  if (r.texture_seams_given_up > 0 && level == 0) {
+    w.push_back(
+        std::to_string(r.texture_seams_given_up) +
+        " texture seam edges not kept as seams (with them the run reached its target only by folding a "
+        "part in): the texture may part along them");
+  }
+  if (r.faces_after > r.target_faces) {
+    std::string stop = lod + "stopped at " + std::to_string(r.faces_after) + " faces for a target of " +
+                       std::to_string(r.target_faces) + " (" + to_string(r.stop) + ")";
+    // A mesh of many open pieces (foliage cards, loose faces) is pinned by its borders when they are kept.
+    const size_t locked = r.vertex_kinds[static_cast<int>(VertexKind::kLocked)];
+    if (o.keep_borders && 4 * locked > r.vertices_before) {
+      stop +=
+          ": " + std::to_string(locked) + " of its " + std::to_string(r.vertices_before) +
+          " vertices are on mesh borders, which never move (--keep-borders=false lets them move along the "
+          "border)";
+    }
+    w.push_back(std::move(stop));
+  }
+  return w;
+}
+
+std::vector<std::string> run_warnings(const std::vector<Lod>& levels, const DecimateOptions& o) {
+  std::vector<std::string> w;
+  for (size_t i = 0; i < levels.size(); ++i) {
+    for (std::string& line : run_warnings(levels[i].report, o, i, levels.size()))
+      w.push_back(std::move(line));
+  }
+  return w;
+}
+
 DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options) {
   if (in.attributes.empty()) return decimate(in.mesh, options);
   return decimate(in.mesh, in.attributes, options);
@@ -293,21 +334,23 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
   o.face_labels = materials.combine(o.face_labels);
   o = for_input(std::move(o), in);
   DecimateReport d;
+  std::vector<std::string> ran;
   if (!lods.empty()) {
-    d = run_lods(in, o, input, output).back().report;
+    const std::vector<Lod> levels = run_lods(in, o, input, output);
+    ran = run_warnings(levels, o);
+    d = levels.back().report;
   } else {
     d = decimate_loaded(in, o);
     save(in.mesh, d, output, &in);
+    ran = run_warnings(d, o);
   }
   r.faces_in = d.faces_before;
   r.faces_out = d.faces_after;
   r.error = d.max_error_relative;
   r.stop = to_string(d.stop);
-  r.target = d.target_faces;
-  r.parts_removed = d.parts_removed;
-  r.part_faces_removed = d.part_faces_removed;
   r.warnings = in.report.warnings();
   for (const std::string& w : not_written(in, output)) r.warnings.push_back(w);
+  r.warnings.insert(r.warnings.end(), ran.begin(), ran.end());
   r.files_read = in.report.files_read;
   return r;
 }

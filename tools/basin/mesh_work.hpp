@@ -24,9 +24,7 @@ struct FileResult {
   double error = std::numeric_limits<double>::quiet_NaN();
   size_t regions = 0;                 ///< regions of the segmentation, 0 when there was none
   std::string stop;                   ///< decimate: why it stopped
-  size_t target = 0;                  ///< decimate: the face target (the deepest level's with LODs)
-  size_t parts_removed = 0, part_faces_removed = 0;  ///< decimate: separate parts removed to reach it
-  std::vector<std::string> warnings;  ///< load warnings
+  std::vector<std::string> warnings;  ///< load warnings, then the output format's losses and the run's own
   std::vector<std::string> files_read;  ///< the input's side files (LoadReport::files_read)
 };
 
@@ -134,6 +132,16 @@ std::vector<EncodedImage> base_color_textures_for(const LoadedMesh& in, const st
 /// Where LOD `level` (0 for the first) of a chain written as `output` goes: <stem>_LOD<level + 1>.<ext> beside
 /// it, the naming Unity and Unreal import as LOD groups.
 std::string lod_path(const std::string& output, size_t level);
+
+/// The warnings of a decimation run `r` with options `o`, as `basin decimate` prints them after
+/// "basin: IN: warning: " and lists them in its JSON (and `basin batch` in its rows): separate parts removed,
+/// texture seams given up, a stop above the target (with what pinned it when that is the kept mesh borders).
+/// For level `level` of a LOD chain of `levels` (0: one output), each starts "LOD<level + 1> "; a chain gives
+/// its texture seams up for every level at once (each reports the same count), so only the first says so.
+std::vector<std::string> run_warnings(const DecimateReport& r, const DecimateOptions& o, size_t level = 0,
+                                      size_t levels = 0);
+/// run_warnings of every level of a LOD chain, in order.
+std::vector<std::string> run_warnings(const std::vector<Lod>& levels, const DecimateOptions& o);
 
 /// Colours one per face from region ids (region_colour).
 std::vector<Rgb> region_colours(const std::vector<int32_t>& labels);
