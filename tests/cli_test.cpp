@@ -109,6 +109,48 @@ TEST(Cli, BadInputExitsOneNamingTheFile) {
   }
 }
 
+// `basin decimate in.obj out.xyz` read and decimated the input, then failed to write (exit 1): an output
+// whose name says no format it writes is bad usage, refused before the input is even read (a missing input
+// would be exit 1), in one line naming the output and the formats there are.
+TEST(Cli, AnOutputOfNoWritableFormatIsRefusedBeforeAnyWork) {
+  test::TempDir d;
+  const std::string in = make_input(d);
+  const std::string missing = d.file("missing.obj");
+  const std::string formats = "(writable: obj, off, ply, stl, gltf, glb)";
+  for (const std::string& source : {in, missing}) {
+    for (const std::string& out : {d.file("out.xyz"), d.file("out"), d.file("out.obj.bak")}) {
+      for (const std::string& args :
+           {"decimate " + source + " " + out, "decimate " + source + " " + out + " --lods 0.5,0.2",
+            "segment " + source + " " + out}) {
+        const CliRun r = basin_cli(args, d);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+        EXPECT_EQ(lines(r.err), 1u) << r.err;
+        EXPECT_EQ(r.err.rfind("basin: " + out + ": unknown output format '", 0), 0u) << r.err;
+        EXPECT_NE(r.err.find(formats), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(out)) << args;
+        EXPECT_FALSE(std::filesystem::exists(d.file("out_LOD1.xyz"))) << args;
+      }
+    }
+  }
+  for (const std::string& args :
+       {"extract " + missing + " --out-dir " + d.file("regions") + " --format xyz",
+        "extract " + missing + " --out-dir " + d.file("regions") + " --format ../x.ply",
+        "batch " + d.file("no-manifest.txt") + " --out-dir " + d.file("regions") + " --format xyz"}) {
+    const CliRun r = basin_cli(args, d);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("basin: --format: unknown output format '", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(args.substr(args.rfind(' ') + 1) + "'"), std::string::npos)
+        << "names the value given";
+    EXPECT_NE(r.err.find(formats), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(d.file("regions"))) << args;
+  }
+  // An extension of another case is the format all the same.
+  EXPECT_EQ(basin_cli("decimate " + in + " " + d.file("o.PLY") + " -q --ratio 0.5", d).code, 0);
+  EXPECT_EQ(load_mesh(d.file("o.PLY")).report.format, "ply");
+  EXPECT_EQ(basin_cli("extract " + in + " --out-dir " + d.file("r") + " --format .OBJ -q", d).code, 0);
+  EXPECT_FALSE(std::filesystem::is_empty(d.file("r")));
+}
+
 TEST(Cli, NeverOverwritesTheInput) {
   test::TempDir d;
   const std::string in = make_input(d, "part.ply");

@@ -321,6 +321,20 @@ std::vector<std::string> readable_formats() {
   return {"obj", "off", "ply", "stl", "gltf", "glb"};
 }
 
+std::vector<std::string> writable_formats() {
+  return {"obj", "off", "ply", "stl", "gltf", "glb"};
+}
+
+std::string unwritable_format(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  const std::vector<std::string> formats = writable_formats();
+  if (std::find(formats.begin(), formats.end(), ext) != formats.end()) return "";
+  std::string list;
+  for (const std::string& f : formats) list += (list.empty() ? "" : ", ") + f;
+  return "unknown output format '" + (ext.empty() ? std::string("(no extension)") : ext) +
+         "' (writable: " + list + ")";
+}
+
 namespace {
 size_t weld(MeshArrays& arrays, double tolerance, std::vector<int32_t>* face_labels,
             std::vector<int32_t>* corner_values);
@@ -864,10 +878,8 @@ void write_file_atomic(const std::string& path, const std::string& text) {
 
 void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options) {
   const std::string ext = lower_extension(path);
-  static const char* kWritable[] = {"obj", "off", "ply", "stl", "gltf", "glb"};
-  if (std::find(std::begin(kWritable), std::end(kWritable), ext) == std::end(kWritable)) {
-    throw IoError(IoError::Kind::kUnknownFormat, path,
-                  "unknown output format '" + ext + "' (writable: obj, off, ply, stl, gltf, glb)");
+  if (const std::string why = unwritable_format(path); !why.empty()) {
+    throw IoError(IoError::Kind::kUnknownFormat, path, why);
   }
   if (options.face_colors && options.face_colors->size() != mesh.n_faces()) {
     throw OptionError("face colour count " + std::to_string(options.face_colors->size()) +

@@ -45,6 +45,24 @@ void refuse_output(const std::string& input, const std::string& output) {
   }
 }
 
+void refuse_unwritable_format(const std::string& output) {
+  if (const std::string why = unwritable_format(output); !why.empty()) throw UsageError(output + ": " + why);
+}
+
+void refuse_mesh_output(const std::string& input, const std::string& output) {
+  refuse_unwritable_format(output);
+  refuse_output(input, output);
+}
+
+void refuse_unwritable_format_name(const std::string& flag, const std::string& format) {
+  // Outputs are named "<stem>.FORMAT": a name with a folder in it ("../x.ply") would put them elsewhere.
+  const bool name = format.find_first_of("/\\") == std::string::npos;
+  const std::string why = unwritable_format("out." + (name ? format : std::string()));
+  if (why.empty()) return;
+  throw UsageError(flag + ": " +
+                   (name ? why : "unknown output format '" + format + "'" + why.substr(why.find(" ("))));
+}
+
 void refuse_same_outputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
   std::vector<std::pair<std::string, std::string>> seen;  // (canonical path, what)
   for (const auto& [what, path] : outputs) {

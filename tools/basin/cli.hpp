@@ -28,6 +28,14 @@ void refuse_overwrite(const std::string& input, const std::string& output);
 /// refuse_overwrite for an output file, which also must not be a folder and must be in one that exists: said
 /// before the work, not after it.
 void refuse_output(const std::string& input, const std::string& output);
+/// Throws UsageError when `output`'s extension names no format save_mesh writes ("OUT: unknown output format
+/// 'xyz' (writable: obj, ...)"): said before the input is read, not after the work.
+void refuse_unwritable_format(const std::string& output);
+/// refuse_output and refuse_unwritable_format for a mesh output.
+void refuse_mesh_output(const std::string& input, const std::string& output);
+/// Throws UsageError unless `format` (a flag's value, without its dot) is a format name save_mesh writes, not
+/// a path: "FLAG: unknown output format 'xyz' (writable: obj, ...)".
+void refuse_unwritable_format_name(const std::string& flag, const std::string& format);
 /// Refuses (UsageError) two outputs of one run that are the same file: a side output (--json, a label file)
 /// named as the mesh output or as another side output would replace it. `outputs`: (what it is, as the
 /// message names it, path); empty paths are skipped.

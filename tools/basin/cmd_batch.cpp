@@ -515,12 +515,7 @@ int run_batch(BatchArgs& a) {
   if (a.jobs == 0) a.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!a.format.empty() && a.format[0] == '.') a.format.erase(0, 1);
   if (!a.format.empty()) {
-    std::string f = a.format;
-    std::transform(f.begin(), f.end(), f.begin(), [](unsigned char c) { return std::tolower(c); });
-    const auto formats = readable_formats();
-    if (std::find(formats.begin(), formats.end(), f) == formats.end() || f.find('/') != std::string::npos) {
-      throw OptionError("--format: unknown mesh format '" + a.format + "'");
-    }
+    refuse_unwritable_format_name("--format", a.format);
   }
   if (a.command == "decimate") a.work.refuse_unused_segmentation(a.work.why_unsegmented());
   const std::string options = options_key(a);  // checks every flag before any file is touched

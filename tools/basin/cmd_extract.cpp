@@ -24,10 +24,8 @@ struct ExtractArgs {
 };
 
 int run_extract(const ExtractArgs& a) {
-  if (a.format != "ply" && a.format != "obj" && a.format != "off" && a.format != "stl" && a.format != "gltf" &&
-      a.format != "glb") {
-    throw UsageError("--format must be ply, obj, off, stl, gltf or glb");
-  }
+  // Each region's name ends ".FORMAT": a format save_mesh writes, said before the input is read.
+  refuse_unwritable_format_name("--format", a.format);
   if (!a.face_labels.empty()) a.seg.refuse_unused("the regions are given (--face-labels)");
   LoadedMesh in = load_input(a.input, a.load, a.quiet);
   std::vector<int> labels;
@@ -135,7 +133,15 @@ void add_extract_command(CLI::App& app, std::function<int()>* run) {
   sub->add_flag("--quiet,-q", args->quiet, "No summary or warnings");
   args->seg.add_to(*sub);
   args->load.add_to(*sub);
-  sub->callback([run, args] { *run = [args] { return run_extract(*args); }; });
+  sub->callback([run, args] {
+    // Named as an extension is: ".PLY" is ply (a path is left as it is, for run_extract to refuse).
+    std::string& f = args->format;
+    if (f.find_first_of("/\\") == std::string::npos) {
+      if (!f.empty() && f[0] == '.') f.erase(0, 1);
+      for (char& c : f) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    *run = [args] { return run_extract(*args); };
+  });
 }
 
 const CommandRegistrar kRegisterExtract(20, add_extract_command);

@@ -22,7 +22,7 @@ struct SegmentArgs {
 int run_segment(const SegmentArgs& a) {
   const SegmentFlags& seg_flags = a.work.seg;
   const SegmentOptions options = seg_flags.to_options();
-  refuse_output(a.input, a.output);
+  refuse_mesh_output(a.input, a.output);
   for (const std::string* p : {&a.face_labels, &a.vertex_labels, &a.json}) {
     if (!p->empty()) refuse_output(a.input, *p);
   }

@@ -104,6 +104,7 @@ std::vector<double> DecimateWork::lod_ratios() const {
 
 void DecimateWork::refuse_overwriting_input(const std::string& input, const std::string& output) const {
   const size_t levels = lod_ratios().size();
+  refuse_unwritable_format(output);  // OUT names the format of every level
   if (levels == 0) refuse_output(input, output);
   for (size_t i = 0; i < levels; ++i) refuse_output(input, lod_path(output, i));
 }

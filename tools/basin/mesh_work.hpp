@@ -55,7 +55,8 @@ struct DecimateWork {
   /// The --lods ratios (empty without the flag). Throws UsageError for a list that is not decreasing ratios
   /// in (0, 1).
   std::vector<double> lod_ratios() const;
-  /// refuse_overwrite for the files a run writes: OUT, or with --lods each level's (OUT itself is not written).
+  /// refuse_output for the files a run writes: OUT, or with --lods each level's (OUT itself is not written),
+  /// and refuse_unwritable_format for OUT, whose extension names every level's format.
   void refuse_overwriting_input(const std::string& input, const std::string& output) const;
   /// The labels to decimate with from a segmentation this command made: crease-merged unless turned off
   /// (CreaseMergeFlags). `regions` gets their count.

@@ -150,6 +150,11 @@ std::vector<std::string> files_beside(const std::string& path);
 
 /// Extensions load_mesh accepts (lower case, without dot).
 std::vector<std::string> readable_formats();
+/// Extensions save_mesh writes (lower case, without dot).
+std::vector<std::string> writable_formats();
+/// Why save_mesh would not write `path` for its extension ("unknown output format 'xyz' (writable: obj, off,
+/// ...)"), or "" when it names a format save_mesh writes: for a caller to refuse an output before any work.
+std::string unwritable_format(const std::string& path);
 
 /// Loads a triangle or polygon mesh. Throws IoError for a missing or unreadable file, an unknown extension, a
 /// file that cannot be parsed (naming the line for OBJ, the accessor or primitive for glTF), an empty mesh
