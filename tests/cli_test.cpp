@@ -151,6 +151,27 @@ TEST(Cli, AnOutputOfNoWritableFormatIsRefusedBeforeAnyWork) {
   EXPECT_FALSE(std::filesystem::is_empty(d.file("r")));
 }
 
+// A GLB renamed .obj was refused with the OBJ reader's error: the CLI reads it as the GLB it is, says so in a
+// warning naming the file, and writes the format the output's name says.
+TEST(Cli, AMisnamedInputIsReadAsItsContentWithAWarning) {
+  test::TempDir d;
+  const std::string glb = make_input(d, "part.glb");
+  const std::string misnamed = d.file("part.obj");
+  std::filesystem::copy_file(glb, misnamed);
+  const CliRun r = basin_cli("decimate " + misnamed + " " + d.file("low.off") + " --ratio 0.5", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(
+      r.err.find("basin: " + misnamed + ": warning: content is GLB, not OBJ as its name says: read as GLB\n"),
+      std::string::npos)
+      << r.err;
+  const LoadedMesh out = load_mesh(d.file("low.off"));
+  EXPECT_EQ(out.report.format, "off");
+  EXPECT_EQ(out.report.named_format, "");
+  const size_t target = (load_mesh(glb).mesh.n_faces() + 1) / 2;  // the input's faces, decimated to half
+  EXPECT_LE(out.mesh.n_faces(), target);
+  EXPECT_GE(out.mesh.n_faces() + 2, target);
+}
+
 TEST(Cli, NeverOverwritesTheInput) {
   test::TempDir d;
   const std::string in = make_input(d, "part.ply");

@@ -200,6 +200,75 @@ TEST(Io, RoundTripEveryFormat) {
   }
 }
 
+// A file named as another format than its bytes are (a GLB renamed .obj, a binary STL saved as .off) gave the
+// named reader's error, which said nothing of what the file is. Whatever the bytes clearly are is read, with
+// a warning that says so; the report's format is the content's.
+TEST(Io, AFileNamedAsAnotherFormatIsReadAsItsContent) {
+  test::TempDir d;
+  const Mesh cube = make_cube(test::irregular(3, 7)).mesh;
+  struct Written {
+    std::string format, file;
+  };
+  std::vector<Written> written;
+  for (const char* format : {"obj", "off", "ply", "stl", "gltf", "glb"}) {
+    for (const bool binary : {false, true}) {
+      const std::string f = format;
+      if (binary && f != "ply" && f != "stl") continue;
+      SaveOptions so;
+      so.binary = binary;
+      const std::string file = d.file(std::string(binary ? "bin-" : "text-") + format + "/cube." + format);
+      std::filesystem::create_directories(std::filesystem::path(file).parent_path());
+      save_mesh(cube, file, so);
+      written.push_back({f, file});
+    }
+  }
+  auto upper = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return s;
+  };
+  LoadOptions weld;
+  weld.weld = true;  // STL stores triangles, not shared vertices: every file welded to compare them
+  for (const Written& w : written) {
+    const LoadedMesh right = load_mesh(w.file, weld);
+    EXPECT_EQ(right.report.format, w.format);
+    EXPECT_EQ(right.report.named_format, "") << w.file;
+    for (const char* name : {"obj", "off", "ply", "stl", "gltf", "glb"}) {
+      if (w.format == name) continue;
+      const std::string renamed = std::filesystem::path(w.file).replace_extension(name).string();
+      std::filesystem::copy_file(w.file, renamed, std::filesystem::copy_options::overwrite_existing);
+      const LoadedMesh m = load_mesh(renamed, weld);
+      if (w.format.rfind("gl", 0) == 0 && std::string(name).rfind("gl", 0) == 0) {
+        // glTF's reader tells JSON from binary by the bytes, whichever the name: nothing to warn of.
+        EXPECT_EQ(m.report.format, name) << renamed;
+        EXPECT_EQ(m.report.named_format, "") << renamed;
+        EXPECT_EQ(m.mesh.n_faces(), right.mesh.n_faces()) << renamed;
+        continue;
+      }
+      EXPECT_EQ(m.report.format, w.format) << renamed;
+      EXPECT_EQ(m.report.named_format, name) << renamed;
+      EXPECT_EQ(m.mesh.n_faces(), right.mesh.n_faces()) << renamed;
+      EXPECT_EQ(m.mesh.n_vertices(), right.mesh.n_vertices()) << renamed;
+      const std::vector<std::string> warnings = m.report.warnings();
+      ASSERT_FALSE(warnings.empty()) << renamed;
+      EXPECT_EQ(warnings[0], "content is " + upper(w.format) + ", not " + upper(name) +
+                                 " as its name says: read as " + upper(w.format));
+    }
+  }
+  // A name of no format: refused as before, with what the content is.
+  std::filesystem::copy_file(written[2].file, d.file("cube.xyz"));
+  try {
+    load_mesh(d.file("cube.xyz"));
+    ADD_FAILURE() << "cube.xyz loaded";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.kind(), IoError::Kind::kUnknownFormat);
+    EXPECT_NE(std::string(e.what()).find("; its content is PLY: name it .ply"), std::string::npos)
+        << e.what();
+  }
+  // Bytes that are no format clearly get the named reader's own error.
+  test::write_text(d.file("words.ply"), "neither ply nor anything\n");
+  EXPECT_EQ(load_error(d.file("words.ply")), IoError::Kind::kParse);
+}
+
 // A NaN corner in a binary STL came out at (0, 0, 0), exit 0, with a warning about faces wound against
 // their neighbours; in an ASCII STL the mesh was "a point cloud". Both are refused, naming where.
 TEST(Io, StlWithANanCornerIsRefusedNamingIt) {

@@ -45,6 +45,12 @@ struct MuteOpenMeshStreams {
   }
 };
 
+/// A format's name as messages write it: "GLB", "OBJ".
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
@@ -226,7 +232,8 @@ DeclaredCounts scan_obj(const std::string& path) {
 
 // Next line that is not blank and not a comment.
 // Binary STL: 80-byte header, a triangle count, 50 bytes per triangle. ASCII STL must end in "endsolid".
-void check_stl(const std::string& path) {
+// Returns whether the file is binary.
+bool check_stl(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char head[84] = {};
   in.read(head, 84);
@@ -265,7 +272,7 @@ void check_stl(const std::string& path) {
         p = end;
       }
     }
-    return;
+    return false;
   }
   if (got < 84) fail(IoError::Kind::kParse, path, "truncated binary STL (shorter than its 84-byte header)");
   if (size < 84 + 50ull * n) {
@@ -287,6 +294,7 @@ void check_stl(const std::string& path) {
       }
     }
   }
+  return true;
 }
 
 }  // namespace
@@ -314,6 +322,10 @@ std::vector<std::string> LoadReport::warnings() const {
     if (n) w.push_back(std::to_string(n) + " " + what);
   }
   w.insert(w.end(), missing_files.begin(), missing_files.end());
+  if (!named_format.empty()) {
+    w.insert(w.begin(), "content is " + upper(format) + ", not " + upper(named_format) +
+                            " as its name says: read as " + upper(format));
+  }
   return w;
 }
 
@@ -431,7 +443,7 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
   using Kind = IoError::Kind;
   DeclaredCounts declared;
   if (ext == "obj") declared = scan_obj(path);
-  if (ext == "stl") check_stl(path);
+  const bool binary_stl = ext == "stl" && check_stl(path);
 
   RawImporter raw;
   bool ok = false;
@@ -439,7 +451,15 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
     MuteOpenMeshStreams mute;
     OpenMesh::IO::Options opt;
     try {
-      ok = OpenMesh::IO::IOManager().read(path, raw, opt);
+      if (lower_extension(path) == ext) {
+        ok = OpenMesh::IO::IOManager().read(path, raw, opt);
+      } else {
+        // Named as another format (content_format): OpenMesh picks its reader by the name, so it reads a
+        // stream.
+        std::ifstream in(path, std::ios::binary);
+        if (binary_stl) opt += OpenMesh::IO::Options::Binary;
+        ok = OpenMesh::IO::IOManager().read(in, ext, raw, opt);
+      }
     } catch (const std::exception& e) {
       throw IoError(Kind::kParse, path, std::string("cannot be parsed as ") + ext + ": " + e.what());
     }
@@ -609,10 +629,8 @@ std::string why_no_faces(const std::string& path, const std::string& ext, const 
     for (char c : head) zeros += c == '\0';
     if (head.size() >= 8 && 2 * zeros >= head.size() - 1) encoding = "UTF-16";
   }
-  std::string upper = ext;
-  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   if (!encoding.empty()) {
-    return "mesh has no faces: the file is " + encoding + " text, and " + upper +
+    return "mesh has no faces: the file is " + encoding + " text, and " + upper(ext) +
            " files are read as UTF-8 or ASCII (save it in one of those)";
   }
   // Only the kinds that are elements instead of faces say why (a glTF's nodes or cameras do not).
@@ -765,6 +783,47 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   return out;
 }
 
+// The format a file's bytes clearly are, by what each format starts with, or "" where they say nothing that
+// clear: for a file named as another format (a GLB renamed .obj, a binary STL saved as .off), read as what it
+// is. Each test is one that a file of another format does not pass by chance of its text.
+std::string content_format(const std::string& path, uintmax_t size) {
+  std::string head(4096, '\0');
+  {
+    std::ifstream f(path, std::ios::binary);
+    f.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(std::max<std::streamsize>(f.gcount(), 0)));
+  }
+  auto u32 = [&head](size_t at) {
+    uint32_t v = 0;
+    for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(head[at + static_cast<size_t>(k)]);
+    return v;
+  };
+  // GLB: the magic "glTF", then its version, 2 (or 1), little-endian.
+  if (head.size() >= 12 && head.compare(0, 4, "glTF") == 0 && (u32(4) == 1 || u32(4) == 2)) return "glb";
+  if (head.compare(0, 4, "ply\n") == 0 || head.compare(0, 5, "ply\r\n") == 0) return "ply";
+  // Binary STL: an 80-byte header, a triangle count and 50 bytes per triangle, exactly the file's size.
+  if (head.size() >= 84 && size == 84 + 50ull * u32(80)) return "stl";
+  size_t at = head.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // a UTF-8 byte-order mark
+  at = std::min(head.find_first_not_of(" \t\r\n", at), head.size());
+  // glTF JSON: an object naming its "asset" (required in every glTF).
+  if (head.compare(at, 1, "{") == 0 && head.find("\"asset\"") != std::string::npos) return "gltf";
+  if (head.compare(at, 6, "solid ") == 0 && head.find("facet") != std::string::npos) return "stl";
+  // OFF: a first word of [ST][C][N][4][n]OFF, after comment lines.
+  while (head.compare(at, 1, "#") == 0) {
+    at = std::min(head.find('\n', at), head.size());
+    at = std::min(head.find_first_not_of(" \t\r\n", at), head.size());
+  }
+  const std::string word = head.substr(at, head.find_first_of(" \t\r\n", at) - at);
+  if (word.size() >= 3 && word.compare(word.size() - 3, 3, "OFF") == 0 &&
+      word.find_first_not_of("STCN4n") == word.size() - 3) {
+    return "off";
+  }
+  // OBJ: a first statement that is one of its element or grouping keywords.
+  static const std::set<std::string> kObjWords = {"v", "vt", "vn", "f", "o", "g", "s", "mtllib", "usemtl"};
+  if (kObjWords.count(word) && head.find_first_of(" \t", at) == at + word.size()) return "obj";
+  return "";
+}
+
 // load_mesh, with OBJ, OFF and PLY read by OpenMesh's readers when `openmesh` is set.
 LoadedMesh load(const std::string& path, const LoadOptions& options, bool openmesh) {
   using Kind = IoError::Kind;
@@ -775,14 +834,22 @@ LoadedMesh load(const std::string& path, const LoadOptions& options, bool openme
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw IoError(Kind::kUnreadable, path, "cannot be opened for reading");
   }
-  const std::string ext = lower_extension(path);
+  const std::string named = lower_extension(path);
   const auto formats = readable_formats();
-  if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
-    throw IoError(Kind::kUnknownFormat, path,
-                  "unknown mesh format '" + (ext.empty() ? std::string("(no extension)") : ext) +
-                      "' (readable: obj, off, ply, stl, gltf, glb)");
+  const uintmax_t size = fs::file_size(path, ec);
+  const std::string content = content_format(path, size);
+  if (std::find(formats.begin(), formats.end(), named) == formats.end()) {
+    throw IoError(
+        Kind::kUnknownFormat, path,
+        "unknown mesh format '" + (named.empty() ? std::string("(no extension)") : named) +
+            "' (readable: obj, off, ply, stl, gltf, glb)" +
+            (content.empty() ? "" : "; its content is " + upper(content) + ": name it ." + content));
   }
-  if (fs::file_size(path, ec) == 0) throw IoError(Kind::kEmpty, path, "file is empty");
+  if (size == 0) throw IoError(Kind::kEmpty, path, "file is empty");
+  // A file whose bytes clearly are another format than its name says is read as what it is (said in a
+  // warning). glTF's two are one: its reader tells JSON from binary by the bytes, whichever the name.
+  const bool gltf = (named == "gltf" || named == "glb") && (content == "gltf" || content == "glb");
+  const std::string ext = content.empty() || gltf ? named : content;
   detail::RawPolygons raw;
   if (ext == "obj" && !openmesh) {
     raw = detail::read_obj(path);
@@ -795,7 +862,9 @@ LoadedMesh load(const std::string& path, const LoadOptions& options, bool openme
   } else {
     raw = read_with_openmesh(path, ext);
   }
-  return finish_load(path, ext, std::move(raw), options);
+  LoadedMesh m = finish_load(path, ext, std::move(raw), options);
+  if (ext != named) m.report.named_format = named;
+  return m;
 }
 
 }  // namespace
@@ -1038,8 +1107,7 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
   const bool to_gltf = to == "gltf" || to == "glb";
   const bool from_gltf = from == "gltf" || from == "glb";
   const bool same_format = to == from || (to_gltf && from_gltf);
-  std::string format = to;
-  for (char& c : format) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const std::string format = upper(to);
   const std::string output = format + " output";
   std::vector<std::string> out;
   // Attribute channels the format has no place for.

@@ -52,7 +52,10 @@ struct MaterialInfo {
 
 /// What loading found and did. Nothing is dropped without being counted here.
 struct LoadReport {
-  std::string format;                ///< file extension in lower case, e.g. "obj"
+  /// the format read, "obj", ...: the file's extension in lower case, unless its content clearly is another
+  /// format (a GLB renamed .obj), which it is read as
+  std::string format;
+  std::string named_format;  ///< the format the extension names where `format` is another; empty otherwise
   size_t vertices_read = 0;          ///< vertices in the file
   size_t faces_read = 0;             ///< polygons in the file
   size_t polygons_triangulated = 0;  ///< faces with more than 3 corners, split as a fan
