@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The work of `basin batch` as a Slurm array job: task i decimates the i-th input of the manifest (counting
 # entries as basin batch does: blank lines and '#' comments skipped, relative paths relative to the manifest's
-# folder) into OUT_DIR/<input's file name>, with a JSON report beside it. Submit one task per entry, at most
-# 50 running at once:
+# folder) into OUT_DIR/<input's path relative to the manifest's folder> as basin batch names it (an input
+# outside that folder: OUT_DIR/<its absolute path>), with a JSON report beside it. Submit one task per entry,
+# at most 50 running at once:
 #
 #   n=$(grep -cv -e '^[[:space:]]*$' -e '^[[:space:]]*#' manifest.txt)
 #   sbatch --array=1-"$n"%50 examples/slurm-batch.sh manifest.txt out --ratio 0.1 --preserve-boundaries
@@ -34,8 +35,14 @@ case $input in
   /*) ;;
   *) input=$(dirname "$manifest")/$input ;;
 esac
-mkdir -p "$out_dir"
-output=$out_dir/$(basename "$input")
+# The input's folders mirrored under OUT_DIR, by path alone (GNU realpath: -s keeps symlinks, -m needs no file).
+absolute=$(realpath -ms -- "$input")
+root=$(realpath -ms -- "$(dirname -- "$manifest")")
+case $absolute in
+  "$root"/*) output=$out_dir/${absolute#"$root"/} ;;
+  *) output=$out_dir/${absolute#/} ;;
+esac
+mkdir -p -- "$(dirname -- "$output")"
 if [ -s "$output" ] && [ "$output" -nt "$input" ]; then
   echo "slurm-batch: $output is up to date" >&2
   exit 0

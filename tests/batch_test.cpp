@@ -93,6 +93,10 @@ struct Inputs {
   std::string out(const std::string& sub, const std::string& name) const {
     return dir.file(sub + "/" + name);
   }
+  /// The output of input `name` in batch folder `sub`: the manifest's folder mirrored, so sub/in/name.
+  std::string output(const std::string& sub, const std::string& name) const {
+    return dir.file(sub + "/in/" + name);
+  }
 };
 
 std::string batch(const Inputs& in, const std::string& out_dir, const std::string& flags) {
@@ -149,7 +153,7 @@ TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
   EXPECT_EQ(rows[3].at("status"), "failed");
   EXPECT_NE(rows[3].at("message").find("missing.obj: no such file"), std::string::npos)
       << rows[3].at("message");
-  EXPECT_FALSE(fs::exists(in.out("out", "truncated.ply")));
+  EXPECT_FALSE(fs::exists(in.output("out", "truncated.ply")));
   size_t k = 0;
   for (const Row& r : rows) {
     if (r.at("status") == "failed") continue;
@@ -168,12 +172,17 @@ TEST(Batch, BadFilesFailAloneAndTheRestIsDone) {
   EXPECT_EQ(k, in.names.size());
 }
 
-/// Output names of the finished files (those with a completion record).
+/// Output names (relative to the batch folder) of the finished files: those with a completion record.
 std::vector<std::string> done_names(const std::string& out_dir) {
   std::vector<std::string> names;
-  for (const std::string& f : test::list_dir(out_dir + "/.basin-batch")) {
-    if (f.size() > 5 && f.compare(f.size() - 5, 5, ".done") == 0 && f[0] != '.')
-      names.push_back(f.substr(0, f.size() - 5));
+  const fs::path state = out_dir + "/.basin-batch";
+  std::error_code ec;
+  for (const auto& e : fs::recursive_directory_iterator(state, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.size() > 5 && f.compare(f.size() - 5, 5, ".done") == 0 && f[0] != '.') {
+      const std::string name = e.path().lexically_relative(state).generic_string();
+      names.push_back(name.substr(0, name.size() - 5));
+    }
   }
   return names;
 }
@@ -218,15 +227,18 @@ TEST(Batch, KilledRunResumesWithoutRedoingFinishedFiles) {
   for (const auto& [name, t] : mtimes)
     EXPECT_EQ(fs::last_write_time(out + "/" + name), t) << name << " was redone";
   for (const std::string& name : in.names) {
-    EXPECT_EQ(read_bytes(out + "/" + name), read_bytes(in.out("clean", name))) << name;
+    EXPECT_EQ(read_bytes(in.output("out", name)), read_bytes(in.output("clean", name))) << name;
   }
-  for (const std::string& f : test::list_dir(out))
-    EXPECT_EQ(f.find(".tmp"), std::string::npos) << f << " left behind";
+  for (const std::string& folder : {out, out + "/in"}) {
+    for (const std::string& f : test::list_dir(folder))
+      EXPECT_EQ(f.find(".tmp"), std::string::npos) << folder << "/" << f << " left behind";
+  }
 }
 
 TEST(Batch, ChangedOptionsOrInputsAreRedone) {
   Inputs in;
   const std::string out = in.dir.file("out");
+  const std::string mirrored = out + "/in";  // the outputs: the manifest's folder in/ mirrored
   auto statuses = [&](const std::string& flags) {
     EXPECT_EQ(run_cli(batch(in, "out", flags)), 0) << flags;
     std::string s;
@@ -241,16 +253,16 @@ TEST(Batch, ChangedOptionsOrInputsAreRedone) {
   EXPECT_EQ(statuses("-r 0.3"), "ssssss") << "the same options spelled otherwise";
   EXPECT_EQ(statuses("-r 0.30"), "ssssss") << "the same value written otherwise";
   EXPECT_EQ(statuses("--ratio 3e-1"), "ssssss");
-  const std::string first = read_bytes(out + "/" + in.names[0]);
+  const std::string first = read_bytes(mirrored + "/" + in.names[0]);
   EXPECT_EQ(statuses("--ratio 0.2"), "oooooo") << "a changed option redoes every file";
-  EXPECT_NE(read_bytes(out + "/" + in.names[0]), first);
+  EXPECT_NE(read_bytes(mirrored + "/" + in.names[0]), first);
   EXPECT_EQ(statuses("--ratio 0.2 --placement endpoint"), "oooooo");
   EXPECT_EQ(statuses("--ratio 0.2"), "oooooo");
   // A changed input (new content, so new size and mtime), a deleted output and an output changed by hand.
   ShapeOptions o = test::irregular(5, 99);
   save_mesh(make_cube(o).mesh, in.dir.file("in/" + in.names[1]));
-  fs::remove(out + "/" + in.names[3]);
-  test::write_text(out + "/" + in.names[5], "solid x\nendsolid x\n");
+  fs::remove(mirrored + "/" + in.names[3]);
+  test::write_text(mirrored + "/" + in.names[5], "solid x\nendsolid x\n");
   EXPECT_EQ(statuses("--ratio 0.2"), "sososo");
   EXPECT_EQ(statuses("--ratio 0.2 --force"), "oooooo");
   // An OBJ's material library and texture are what its output is made from too: changed, it is redone.
@@ -262,22 +274,22 @@ TEST(Batch, ChangedOptionsOrInputsAreRedone) {
   EXPECT_EQ(statuses("--ratio 0.2"), "ssssss");
   test::write_text(in.dir.file("in/skin.png"), "second texture");
   EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a changed texture";
-  EXPECT_EQ(read_bytes(out + "/skin.png"), "second texture");
+  EXPECT_EQ(read_bytes(mirrored + "/skin.png"), "second texture");
   test::write_text(in.dir.file("in/m.mtl"), "newmtl skin\nKd 0 1 0\nmap_Kd skin.png\n");
   EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a changed material library";
   // What a run wrote beside its output is part of it: the texture an OBJ output's library names, deleted
   // or changed, redoes the file (it was "up to date" with the asset broken).
-  fs::remove(out + "/skin.png");
+  fs::remove(mirrored + "/skin.png");
   EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "the output's texture gone";
-  EXPECT_EQ(read_bytes(out + "/skin.png"), "second texture");
-  test::write_text(out + "/m.mtl", "junk\n");
+  EXPECT_EQ(read_bytes(mirrored + "/skin.png"), "second texture");
+  test::write_text(mirrored + "/m.mtl", "junk\n");
   EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "the output's library changed";
   fs::remove(in.dir.file("in/skin.png"));
   EXPECT_EQ(statuses("--ratio 0.2"), "sossss") << "a texture gone";
   // And every LOD level, not the deepest alone.
   EXPECT_EQ(statuses("--lods 0.5,0.2"), "oooooo");
-  const fs::path first_lod = fs::path(out) / (fs::path(in.names[0]).stem().string() + "_LOD1" +
-                                              fs::path(in.names[0]).extension().string());
+  const fs::path first_lod = fs::path(mirrored) / (fs::path(in.names[0]).stem().string() + "_LOD1" +
+                                                   fs::path(in.names[0]).extension().string());
   ASSERT_TRUE(fs::exists(first_lod)) << first_lod;
   fs::remove(first_lod);
   EXPECT_EQ(statuses("--lods 0.5,0.2"), "osssss") << "a first LOD gone";
@@ -295,15 +307,15 @@ TEST(Batch, OutputsAreTheSameForAnyJobCountAndMatchDecimate) {
   ASSERT_EQ(run_cli(batch(in, "j1", flags + " -j 1")), 0);
   ASSERT_EQ(run_cli(batch(in, "j2", flags + " -j 2")), 0);
   for (const std::string& name : in.names) {
-    const std::string a = read_bytes(in.out("j1", name));
+    const std::string a = read_bytes(in.output("j1", name));
     EXPECT_FALSE(a.empty()) << name;
-    EXPECT_EQ(a, read_bytes(in.out("j2", name))) << name << ": -j 1 and -j 2 (two runs) differ";
+    EXPECT_EQ(a, read_bytes(in.output("j2", name))) << name << ": -j 1 and -j 2 (two runs) differ";
   }
   // The batch does what `basin decimate` does to each file.
   ASSERT_EQ(
       run_cli("decimate " + in.dir.file("in/" + in.names[0]) + " " + in.dir.file("single.ply") + " " + flags),
       0);
-  EXPECT_EQ(read_bytes(in.dir.file("single.ply")), read_bytes(in.out("j1", in.names[0])));
+  EXPECT_EQ(read_bytes(in.dir.file("single.ply")), read_bytes(in.output("j1", in.names[0])));
 }
 
 TEST(Batch, SegmentsNamesCollisionsAndReadsStdin) {
@@ -321,11 +333,11 @@ TEST(Batch, SegmentsNamesCollisionsAndReadsStdin) {
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::vector<Row> rows = read_csv(dir.file("out/batch.csv"));
   ASSERT_EQ(rows.size(), 4u);
-  // First come keeps the name; later ones take the next free suffix (part-2 is an input's own name).
-  EXPECT_EQ(rows[0].at("output"), "out/part.ply");
-  EXPECT_EQ(rows[1].at("output"), "out/part-3.ply");
-  EXPECT_EQ(rows[2].at("output"), "out/part-4.ply");
-  EXPECT_EQ(rows[3].at("output"), "out/part-2.ply");
+  // Each output mirrors its input's folder (relative to the working directory, as the entries are).
+  EXPECT_EQ(rows[0].at("output"), "out/a/part.ply");
+  EXPECT_EQ(rows[1].at("output"), "out/b/part.ply");
+  EXPECT_EQ(rows[2].at("output"), "out/c/part.ply");
+  EXPECT_EQ(rows[3].at("output"), "out/c/part-2.ply");
   for (const Row& r : rows) {
     EXPECT_EQ(r.at("status"), "ok") << r.at("message");
     EXPECT_EQ(r.at("faces_in"), r.at("faces_out"));
@@ -333,6 +345,71 @@ TEST(Batch, SegmentsNamesCollisionsAndReadsStdin) {
     EXPECT_EQ(load_mesh(dir.file(r.at("output"))).mesh.n_faces(), std::stoul(r.at("faces_in")));
   }
   EXPECT_EQ(rows[0].at("message"), "6 regions") << "the cube's six sides";
+}
+
+// Inputs of one file name in two folders (a/left.glb, b/left.glb) get the two folders under DIR, so which
+// output is which is plain from the names, and an entry added to the manifest (first, another left.glb)
+// renames none: the outputs already made are up to date under the names they had.
+TEST(Batch, OutputsMirrorTheInputsFolders) {
+  test::TempDir d;
+  for (const char* sub : {"a", "b", "c", "lists"}) fs::create_directories(d.path / sub);
+  save_mesh(make_cube(test::irregular(6, 1)).mesh, d.file("a/left.glb"));
+  save_mesh(make_sphere(test::irregular(8, 2)).mesh, d.file("b/left.glb"));
+  save_mesh(make_torus(test::irregular(8, 3)).mesh, d.file("c/left.glb"));
+  test::write_text(d.file("m.txt"), "a/left.glb\nb/left.glb\n");
+  const std::string out = d.file("out");
+  const std::string flags = " -o " + out + " --ratio 0.5 -q";
+  ASSERT_EQ(run_cli("batch " + d.file("m.txt") + flags), 0);
+  std::vector<Row> rows = read_csv(out + "/batch.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("output"), out + "/a/left.glb");
+  EXPECT_EQ(rows[1].at("output"), out + "/b/left.glb");
+  for (const char* sub : {"a", "b"}) {
+    const std::string single = d.file(std::string(sub) + "-single.glb");
+    ASSERT_EQ(
+        run_cli("decimate " + d.file(std::string(sub) + "/left.glb") + " " + single + " --ratio 0.5 -q"), 0);
+    EXPECT_EQ(read_bytes(out + "/" + sub + "/left.glb"), read_bytes(single))
+        << sub << ": the work of its input";
+  }
+  EXPECT_FALSE(fs::exists(out + "/left.glb"));
+  EXPECT_FALSE(fs::exists(out + "/left-2.glb"));
+
+  test::write_text(d.file("m.txt"), "c/left.glb\na/left.glb\nb/left.glb\n");
+  ASSERT_EQ(run_cli("batch " + d.file("m.txt") + flags), 0);
+  rows = read_csv(out + "/batch.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].at("output"), out + "/c/left.glb");
+  EXPECT_EQ(rows[0].at("status"), "ok");
+  EXPECT_EQ(rows[1].at("output"), out + "/a/left.glb");
+  EXPECT_EQ(rows[1].at("status"), "skipped") << "an added entry renames no output";
+  EXPECT_EQ(rows[2].at("status"), "skipped");
+
+  // Relative to the manifest's folder; an input outside it keeps its whole absolute path under DIR.
+  test::write_text(d.file("lists/m.txt"), "../a/left.glb\n" + d.file("b/left.glb") + "\n");
+  const std::string elsewhere = d.file("out2");
+  ASSERT_EQ(run_cli("batch " + d.file("lists/m.txt") + " -o " + elsewhere + " --ratio 0.5 -q"), 0);
+  rows = read_csv(elsewhere + "/batch.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const fs::path input = fs::absolute(d.file(i == 0 ? "a/left.glb" : "b/left.glb")).lexically_normal();
+    EXPECT_EQ(rows[i].at("output"), (fs::path(elsewhere) / input.relative_path()).string());
+    EXPECT_EQ(read_bytes(rows[i].at("output")), read_bytes(out + (i == 0 ? "/a/left.glb" : "/b/left.glb")));
+  }
+
+  // Two inputs that would write one file (--format glb turns a/left.obj into a/left.glb too): the first
+  // listed writes it, the later fails and says why; neither takes another name.
+  save_mesh(make_cube(test::irregular(5, 4)).mesh, d.file("a/left.obj"));
+  test::write_text(d.file("m.txt"), "a/left.obj\na/left.glb\n");
+  EXPECT_EQ(run_cli("batch " + d.file("m.txt") + " -o " + d.file("out3") + " --format glb --ratio 0.5 -q"),
+            1);
+  rows = read_csv(d.file("out3/batch.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("status"), "ok");
+  EXPECT_EQ(rows[1].at("status"), "failed");
+  EXPECT_EQ(rows[1].at("output"), rows[0].at("output"));
+  EXPECT_NE(rows[1].at("message").find("is that of manifest line 1"), std::string::npos)
+      << rows[1].at("message");
+  EXPECT_EQ(test::list_dir(d.file("out3/a")), std::vector<std::string>{"left.glb"});
 }
 
 TEST(Batch, TheSlurmExampleDoesTheSameWork) {
@@ -343,9 +420,9 @@ TEST(Batch, TheSlurmExampleDoesTheSameWork) {
                           "/examples/slurm-batch.sh " + in.manifest + " " + in.dir.file("slurm") +
                           " --ratio 0.3 >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  EXPECT_EQ(test::list_dir(in.dir.file("slurm")),
+  EXPECT_EQ(test::list_dir(in.dir.file("slurm/in")),
             (std::vector<std::string>{in.names[2], in.names[2] + ".json"}));
-  EXPECT_EQ(read_bytes(in.out("slurm", in.names[2])), read_bytes(in.out("batch", in.names[2])));
+  EXPECT_EQ(read_bytes(in.output("slurm", in.names[2])), read_bytes(in.output("batch", in.names[2])));
 }
 
 // One batch per output folder: while another process holds DIR/.basin-batch/lock, a batch refuses (exit 1,
@@ -397,7 +474,7 @@ TEST(Batch, AKilledWorkerFailsItsFileAndTheRestIsDone) {
   EXPECT_NE(rows[0].at("message").find("large.ply: worker killed by signal 9"), std::string::npos)
       << rows[0].at("message");
   EXPECT_EQ(count_status(rows, "ok"), in.names.size()) << "every other file is done";
-  EXPECT_FALSE(fs::exists(out + "/.basin-batch/large.ply.done"));
+  EXPECT_FALSE(fs::exists(out + "/.basin-batch/in/large.ply.done"));
 
   ASSERT_EQ(run_cli(batch(in, "out", "-q")), 0);
   const std::vector<Row> again = read_csv(out + "/batch.csv");
@@ -418,33 +495,38 @@ TEST(Batch, RefusesBadUsageAndBadManifests) {
   test::write_text(in.dir.file("file"), "x");
   EXPECT_EQ(run_cli("batch " + in.manifest + " --out-dir " + in.dir.file("file")), 2);
   EXPECT_FALSE(fs::exists(in.dir.file("out"))) << "nothing written on bad usage";
-  // The output folder is the inputs' folder: each output would overwrite its input, and fails alone.
-  EXPECT_EQ(run_cli("batch " + in.manifest + " --out-dir " + in.dir.file("in") + " -q"), 1);
-  for (const Row& r : read_csv(in.dir.file("in/batch.csv"))) {
+  // The output folder is the manifest's: each output would overwrite its input, and fails alone.
+  EXPECT_EQ(run_cli("batch " + in.manifest + " --out-dir " + in.dir.path.string() + " -q"), 1);
+  for (const Row& r : read_csv(in.dir.file("batch.csv"))) {
     EXPECT_EQ(r.at("status"), "failed");
     EXPECT_NE(r.at("message").find("refusing to overwrite the input"), std::string::npos) << r.at("message");
   }
 }
 
-// An output that is another entry's input (out-dir = the inputs' folder, --format turning a.obj into the a.glb
+// An output that is another entry's input (x/part.obj mirrored to out/x/part.glb by --format, and that file
 // listed too) is refused before any work, for every job count: the input is never overwritten, and the
 // entry that reads it reads the file the user gave.
 TEST(Batch, AnOutputThatIsAnotherEntrysInputIsRefused) {
   for (const char* jobs : {"-j 1", "-j 2"}) {
     test::TempDir d;
-    save_mesh(make_cube(test::irregular(6, 3)).mesh, d.file("part.obj"));
-    save_mesh(make_sphere(test::irregular(8, 4)).mesh, d.file("part.glb"));
-    const std::string original = read_bytes(d.file("part.glb"));
-    test::write_text(d.file("m.txt"), "part.obj\npart.glb\n");
-    EXPECT_EQ(run_cli("batch " + d.file("m.txt") + " -o " + d.path.string() + " --format glb --ratio 0.5 " + jobs), 1);
-    EXPECT_EQ(read_bytes(d.file("part.glb")), original) << jobs;
-    const std::vector<Row> rows = read_csv(d.file("batch.csv"));
+    fs::create_directories(d.path / "x");
+    fs::create_directories(d.path / "out/x");
+    save_mesh(make_cube(test::irregular(6, 3)).mesh, d.file("x/part.obj"));
+    save_mesh(make_sphere(test::irregular(8, 4)).mesh, d.file("out/x/part.glb"));
+    const std::string original = read_bytes(d.file("out/x/part.glb"));
+    test::write_text(d.file("m.txt"), "x/part.obj\nout/x/part.glb\n");
+    EXPECT_EQ(
+        run_cli("batch " + d.file("m.txt") + " -o " + d.file("out") + " --format glb --ratio 0.5 " + jobs),
+        1);
+    EXPECT_EQ(read_bytes(d.file("out/x/part.glb")), original) << jobs;
+    const std::vector<Row> rows = read_csv(d.file("out/batch.csv"));
     ASSERT_EQ(rows.size(), 2u);
     EXPECT_EQ(rows[0].at("status"), "failed");
     EXPECT_NE(rows[0].at("message").find("refusing to overwrite the input of manifest line 2"), std::string::npos)
         << rows[0].at("message");
     EXPECT_EQ(rows[1].at("status"), "ok");
-    EXPECT_EQ(rows[1].at("faces_in"), std::to_string(load_mesh(d.file("part.glb")).mesh.n_faces()));
+    EXPECT_EQ(rows[1].at("output"), d.file("out/out/x/part.glb"));
+    EXPECT_EQ(rows[1].at("faces_in"), std::to_string(load_mesh(d.file("out/x/part.glb")).mesh.n_faces()));
   }
 }
 

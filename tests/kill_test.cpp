@@ -160,15 +160,20 @@ TEST(Kill, DecimateKilledAnywhereLeavesTheOldOrTheNewFile) {
 TEST(Kill, BatchRemovesTheTemporariesOfItsOutputs) {
   test::TempDir dir;
   fs::create_directories(dir.path / "in");
-  fs::create_directories(dir.path / "out");
+  fs::create_directories(dir.path / "out/in");
+  fs::create_directories(dir.path / "out/.basin-batch/in");
   save_mesh(make_cube().mesh, dir.file("in/part.ply"));
   test::write_text(dir.file("list.txt"), "in/part.ply\n");
-  // What a killed writer leaves (and a temporary of a file the batch does not write, which stays).
-  test::write_text(dir.file("out/.part.tmp0badf00d.ply"), "ply\nformat ascii 1.0\n");
-  test::write_text(dir.file("out/.other.tmp0badf00d.ply"), "ply\n");
+  // What a killed writer leaves beside the output (the input's folder mirrored) and beside its record (and a
+  // temporary of a file the batch does not write, which stays).
+  test::write_text(dir.file("out/in/.part.tmp0badf00d.ply"), "ply\nformat ascii 1.0\n");
+  test::write_text(dir.file("out/in/.other.tmp0badf00d.ply"), "ply\n");
+  test::write_text(dir.file("out/.basin-batch/in/.part.ply.tmp0badf00d.done"), "basin");
   ASSERT_EQ(test::run_cli("batch " + dir.file("list.txt") + " --out-dir " + dir.file("out") + " -q"), 0);
-  EXPECT_EQ(test::list_dir(dir.file("out")),
-            (std::vector<std::string>{".basin-batch", ".other.tmp0badf00d.ply", "batch.csv", "part.ply"}));
+  EXPECT_EQ(test::list_dir(dir.file("out")), (std::vector<std::string>{".basin-batch", "batch.csv", "in"}));
+  EXPECT_EQ(test::list_dir(dir.file("out/in")),
+            (std::vector<std::string>{".other.tmp0badf00d.ply", "part.ply"}));
+  EXPECT_EQ(test::list_dir(dir.file("out/.basin-batch/in")), std::vector<std::string>{"part.ply.done"});
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
-// `basin batch MANIFEST --out-dir DIR`: the work of `basin decimate` (or `basin segment`) over a list of files,
-// N at a time, resumable, with a summary DIR/batch.csv.
+// `basin batch MANIFEST --out-dir DIR`: the work of `basin decimate` (or `basin segment`) over a list of
+// files, N at a time, resumable, with a summary DIR/batch.csv.
 //
 // Each file runs in its own forked worker process: a file that crashes or exhausts memory fails alone, and
-// the worker's OpenMP passes get their share of the cores (no oversubscription with -j > 1). A file's output
+// the worker's OpenMP passes get their share of the cores (no oversubscription with -j > 1). Outputs mirror
+// the inputs' folders under DIR (NAME: the input's path relative to the manifest's folder). A file's output
 // is complete once DIR/.basin-batch/NAME.done exists and matches: it is written after the output's rename and
 // records what the output was made from (basin version, options, input path, size and mtime) and the output's
 // own size and mtime, so a killed run resumes where it stopped and a changed input or option is redone.
@@ -76,7 +77,7 @@ const char* to_string(Status s) {
 struct Job {
   int line = 0;         ///< line in the manifest
   std::string input;    ///< as opened: relative entries joined to the manifest's folder
-  std::string name;     ///< output file name in DIR
+  std::string name;     ///< output path relative to DIR, '/'-separated (mirrored_name)
   std::string output;   ///< DIR/name
   std::string key;      ///< what the output is made from (done_key)
   Status status = Status::kPending;
@@ -118,29 +119,48 @@ std::vector<std::pair<int, std::string>> read_manifest(const std::string& manife
   return entries;
 }
 
-/// Output names: DIR/<stem>.<ext> (the input's extension unless --format). The first input in manifest order
-/// to want a name gets it; a later one of the same name gets <stem>-2.<ext>, -3, ... (the first not taken
-/// by any input), so the names depend only on the manifest.
-void assign_names(std::vector<Job>& jobs, const std::string& format) {
-  std::set<std::string> taken;
-  std::vector<Job*> later;
-  auto natural = [&](const Job& j) {
-    const fs::path p(j.input);
-    return p.stem().string() + (format.empty() ? p.extension().string() : "." + format);
-  };
+/// The folder relative entries are relative to: the manifest's, or for stdin the working directory; absolute
+/// and lexically normal, without a trailing separator.
+fs::path manifest_root(const fs::path& base) {
+  fs::path root = (base.empty() ? fs::current_path() : fs::absolute(base)).lexically_normal();
+  if (!root.has_filename() && root != root.root_path()) root = root.parent_path();
+  return root;
+}
+
+/// `input`'s output path relative to DIR: its path relative to `root`, with the --format extension when one
+/// is given. An input outside `root` (an absolute path elsewhere, or one through ..) keeps its whole absolute
+/// path under DIR, as `rsync --relative` does. The name depends on the input's path alone, never on the other
+/// entries: inputs of one file name in two folders get the two folders.
+fs::path mirrored_name(const std::string& input, const fs::path& root, const std::string& format) {
+  const fs::path path = fs::absolute(input).lexically_normal();
+  fs::path name = path.lexically_relative(root);
+  if (name.empty() || *name.begin() == "..") name = path.relative_path();
+  if (!format.empty() && name.has_filename()) name.replace_extension("." + format);
+  return name;
+}
+
+/// Names every job's output (DIR/Job::name). Two inputs that would write one file (with --format, `a.obj`
+/// and `a.ply` of one folder) cannot both: the first in manifest order writes it, the later fails, so no
+/// output is renamed by a line added to the manifest.
+void assign_names(std::vector<Job>& jobs, const fs::path& base, const std::string& out_dir,
+                  const std::string& format) {
+  const fs::path root = manifest_root(base);
+  std::map<std::string, const Job*> taken;
   for (Job& j : jobs) {
     if (j.status == Status::kFailed) continue;
-    j.name = natural(j);
-    if (!taken.insert(j.name).second) later.push_back(&j);
-  }
-  for (Job* j : later) {
-    const fs::path p(j->name);
-    for (int k = 2;; ++k) {
-      const std::string candidate = p.stem().string() + "-" + std::to_string(k) + p.extension().string();
-      if (taken.insert(candidate).second) {
-        j->name = candidate;
-        break;
-      }
+    const fs::path name = mirrored_name(j.input, root, format);
+    j.name = name.generic_string();
+    if (!name.has_filename()) {
+      j.status = Status::kFailed;
+      j.message = j.input + ": names a folder, not a mesh file";
+      continue;
+    }
+    const auto first = taken.emplace(j.name, &j);
+    if (!first.second) {
+      j.status = Status::kFailed;
+      j.message = j.input + ": its output " + (fs::path(out_dir) / name).string() +
+                  " is that of manifest line " + std::to_string(first.first->second->line) + " (" +
+                  first.first->second->input + ") too; rename one of the two";
     }
   }
 }
@@ -309,22 +329,28 @@ bool up_to_date(const BatchArgs& a, Job& j) {
 /// Removes temporaries a killed writer left for this batch's outputs: save_mesh writes
 /// ".<stem>.tmp<8 hex digits><ext>" beside the target. Also the state folder's own temporaries.
 void remove_stale_temporaries(const BatchArgs& a, const std::vector<Job>& jobs) {
-  std::set<std::string> names;
-  for (const Job& j : jobs) names.insert(j.name);
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(a.out_dir, ec)) {
-    const std::string f = e.path().filename().string();
-    const std::string ext = e.path().extension().string();
-    if (f.size() < 1 + 12 + ext.size() || f[0] != '.') continue;
-    const std::string rest = f.substr(0, f.size() - ext.size());
-    const std::string tag = rest.substr(rest.size() - 12);
-    const bool hex = std::all_of(tag.begin() + 4, tag.end(), [](char c) { return std::isxdigit(c) != 0; });
-    if (tag.compare(0, 4, ".tmp") != 0 || !hex) continue;
-    if (names.count(rest.substr(1, rest.size() - 13) + ext)) fs::remove(e.path(), ec);
+  std::map<fs::path, std::set<std::string>> names;  // output folder -> the file names the batch writes in it
+  for (const Job& j : jobs) {
+    if (j.name.empty()) continue;
+    const fs::path output = fs::path(a.out_dir) / j.name;
+    names[output.parent_path()].insert(output.filename().string());
   }
-  for (const auto& e : fs::directory_iterator(fs::path(a.out_dir) / kStateDir, ec)) {
+  std::error_code ec;
+  for (const auto& [folder, files] : names) {
+    for (const auto& e : fs::directory_iterator(folder, ec)) {
+      const std::string f = e.path().filename().string();
+      const std::string ext = e.path().extension().string();
+      if (f.size() < 1 + 12 + ext.size() || f[0] != '.') continue;
+      const std::string rest = f.substr(0, f.size() - ext.size());
+      const std::string tag = rest.substr(rest.size() - 12);
+      const bool hex = std::all_of(tag.begin() + 4, tag.end(), [](char c) { return std::isxdigit(c) != 0; });
+      if (tag.compare(0, 4, ".tmp") != 0 || !hex) continue;
+      if (files.count(rest.substr(1, rest.size() - 13) + ext)) fs::remove(e.path(), ec);
+    }
+  }
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(a.out_dir) / kStateDir, ec)) {
     const std::string f = e.path().filename().string();
-    if (f[0] == '.' && f.find(".tmp") != std::string::npos) fs::remove(e.path(), ec);
+    if (f[0] == '.' && f.find(".tmp") != std::string::npos && e.is_regular_file(ec)) fs::remove(e.path(), ec);
   }
 }
 
@@ -335,6 +361,9 @@ std::string work_one(const BatchArgs& a, const Job& j) {
   try {
     std::error_code ec;
     fs::remove(done_path(a, j), ec);  // from here until the new record, the output is not up to date
+    // The input's folders, mirrored under DIR and under its state folder.
+    ensure_dir(fs::path(j.output).parent_path().string());
+    ensure_dir(fs::path(done_path(a, j)).parent_path().string());
     if (a.command == "segment") {
       SegmentWork w;
       w.seg = a.work.seg;
@@ -540,11 +569,12 @@ int run_batch(BatchArgs& a) {
     }
     jobs.push_back(std::move(j));
   }
-  assign_names(jobs, a.format);
-  // A second listing's row names the file its first listing writes (batch.csv's output column: for a
-  // failed file, the one it was to write).
+  assign_names(jobs, base, a.out_dir, a.format);
+  // Every row names the file its entry writes (batch.csv's output column: for a failed file, the one it was
+  // to write); a second listing's, the file its first listing writes.
   for (Job& j : jobs) {
-    if (j.duplicate_of < jobs.size()) j.output = (fs::path(a.out_dir) / jobs[j.duplicate_of].name).string();
+    const std::string& name = j.duplicate_of < jobs.size() ? jobs[j.duplicate_of].name : j.name;
+    if (!name.empty()) j.output = (fs::path(a.out_dir) / name).string();
   }
   ensure_dir(a.out_dir);
   ensure_dir((fs::path(a.out_dir) / kStateDir).string());
@@ -572,7 +602,6 @@ int run_batch(BatchArgs& a) {
       record(j);
       continue;
     }
-    j.output = (fs::path(a.out_dir) / j.name).string();
     // An output that is another entry's input would destroy it (and change what that entry reads with the
     // job count): that entry's file is refused before any work, as `basin decimate` refuses its own input.
     if (const std::string clash = input_written_by(a, j, first_line); !clash.empty()) {
