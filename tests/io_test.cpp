@@ -158,26 +158,78 @@ TEST(Io, AUtf8ByteOrderMarkIsNoPartOfTheFirstLine) {
 }
 
 // A coordinate beyond float range (1e39 reads as a double) was written as inf by every format that stores
-// 32-bit floats, a file basin then refused: it is refused before writing, naming the vertex; OBJ keeps it.
+// 32-bit floats, a file basin then refused: those refuse it before writing, naming the vertex; PLY and text
+// OFF store the coordinates as doubles then, and OBJ keeps them as it keeps every double.
 TEST(Io, CoordinatesBeyondFloatRangeAreNotWrittenAsInfinity) {
   test::TempDir d;
   test::write_text(d.file("big.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1e39\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   const LoadedMesh m = load_mesh(d.file("big.obj"));
-  for (const char* ext : {"glb", "gltf", "ply", "off", "stl"}) {
+  SaveOptions binary;
+  binary.binary = true;
+  for (const char* ext : {"glb", "gltf", "off", "stl"}) {
     const std::string out = d.file(std::string("out.") + ext);
     try {
-      save_mesh(m.mesh, out);
+      save_mesh(m.mesh, out, std::string(ext) == "off" ? binary : SaveOptions{});
       ADD_FAILURE() << ext << " written";
     } catch (const IoError& e) {
       EXPECT_EQ(e.kind(), IoError::Kind::kBadCoordinates) << ext;
       EXPECT_NE(std::string(e.what()).find("vertex 3 has a coordinate (1e+39) beyond the 32-bit floats"),
                 std::string::npos)
           << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
     }
     EXPECT_FALSE(std::filesystem::exists(out)) << ext;
   }
-  save_mesh(m.mesh, d.file("out.obj"));
-  EXPECT_EQ(load_mesh(d.file("out.obj")).mesh.point(Mesh::VertexHandle(3))[2], 1e39);
+  for (const auto& [ext, o] :
+       {std::pair<const char*, SaveOptions>{"obj", {}}, {"ply", {}}, {"ply", binary}, {"off", {}}}) {
+    const std::string out = d.file(std::string("out.") + ext);
+    save_mesh(m.mesh, out, o);
+    EXPECT_EQ(load_mesh(out).mesh.point(Mesh::VertexHandle(3))[2], 1e39) << ext << " binary " << o.binary;
+  }
+}
+
+// A mesh far below a float's range (a cube of side 1e-200) was written as zeros, every vertex at the origin,
+// by every format but OBJ: PLY and text OFF store it as doubles, the float-only formats refuse it, naming the
+// vertex and the formats that keep it. A coordinate below the range in a mesh many times its size (1e-40
+// beside 1) is no loss as a float, and stays one.
+TEST(Io, CoordinatesBelowFloatRangeAreNotWrittenAsZeros) {
+  test::TempDir d;
+  Mesh tiny = make_cube().mesh;
+  for (auto v : tiny.vertices()) tiny.set_point(v, tiny.point(v) * 1e-200);
+  SaveOptions binary;
+  binary.binary = true;
+  for (const char* ext : {"glb", "gltf", "off", "stl"}) {
+    const std::string out = d.file(std::string("tiny.") + ext);
+    try {
+      save_mesh(tiny, out, std::string(ext) == "off" ? binary : SaveOptions{});
+      ADD_FAILURE() << ext << " written";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.kind(), IoError::Kind::kBadCoordinates) << ext;
+      EXPECT_NE(what.find(out), std::string::npos) << "names the file: " << what;
+      EXPECT_NE(what.find("below the range of the 32-bit floats"), std::string::npos) << what;
+      EXPECT_NE(what.find("a .ply, .obj or text .off output keeps it"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << "one line: " << what;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out)) << ext;
+  }
+  for (const auto& [ext, o] :
+       {std::pair<const char*, SaveOptions>{"obj", {}}, {"ply", {}}, {"ply", binary}, {"off", {}}}) {
+    const std::string out = d.file(std::string("tiny.") + ext);
+    save_mesh(tiny, out, o);
+    const Mesh back = load_mesh(out).mesh;
+    ASSERT_EQ(back.n_vertices(), tiny.n_vertices()) << ext;
+    for (auto v : tiny.vertices()) {
+      EXPECT_EQ(back.point(v), tiny.point(v)) << ext << " binary " << o.binary << ": vertex " << v.idx();
+    }
+  }
+  Mesh unit = make_cube().mesh;
+  const Vec3 p = unit.point(Mesh::VertexHandle(0));
+  unit.set_point(Mesh::VertexHandle(0), Vec3(1e-40, p[1], p[2]));
+  save_mesh(unit, d.file("unit.ply"));
+  EXPECT_NE(test::read_text(d.file("unit.ply")).find("property float x"), std::string::npos);
+  save_mesh(unit, d.file("unit.stl"));
+  EXPECT_EQ(load_mesh(d.file("unit.stl")).mesh.n_faces(), unit.n_faces());
 }
 
 TEST(Io, RoundTripEveryFormat) {

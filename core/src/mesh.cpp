@@ -129,14 +129,25 @@ MeshArrays to_arrays(const Mesh& mesh) {
   return a;
 }
 
-double bbox_diagonal(const Mesh& mesh) {
-  if (mesh.n_vertices() == 0) return 0.0;
+namespace {
+/// The bounding box's extent per axis (0 for an empty mesh).
+Vec3 bbox_sides(const Mesh& mesh) {
+  if (mesh.n_vertices() == 0) return Vec3(0.0);
   Vec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
   for (auto v : mesh.vertices()) {
     lo.minimize(mesh.point(v));
     hi.maximize(mesh.point(v));
   }
-  return (hi - lo).norm();
+  return hi - lo;
+}
+}  // namespace
+
+double bbox_diagonal(const Mesh& mesh) {
+  return bbox_sides(mesh).norm();
+}
+
+double bbox_largest_side(const Mesh& mesh) {
+  return bbox_sides(mesh).max();
 }
 
 double face_area(const Mesh& mesh, Mesh::FaceHandle f) {

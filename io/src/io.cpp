@@ -916,6 +916,35 @@ std::string ply_texture_beside(const Mesh& mesh, const std::string& path, const 
                                o.inputs, {});
 }
 
+/// A coordinate a 32-bit float does not hold: beyond its range (it would be inf), or below it where rounding
+/// to a float (a subnormal, or 0) moves the point by more than a millionth of the mesh's size (a cube of side
+/// 1e-200 would be a point at 0). A coordinate below the range in a mesh many times larger (1e-40 beside 1)
+/// rounds by less than that, as any float coordinate does, and is no loss.
+struct BeyondFloat {
+  int vertex = -1;  ///< -1: every coordinate is held
+  double value = 0;
+  bool below = false;
+};
+
+BeyondFloat beyond_float_range(const Mesh& mesh) {
+  const double kMax = static_cast<double>(std::numeric_limits<float>::max());
+  const double kMin = static_cast<double>(std::numeric_limits<float>::min());  // the least normal float
+  const double side = bbox_largest_side(mesh);  // (the diagonal squares: it would be 0 at such sizes)
+  BeyondFloat first;
+  for (auto v : mesh.vertices()) {
+    const Vec3& p = mesh.point(v);
+    for (int k = 0; k < 3; ++k) {
+      const double x = p[k];
+      if (std::fabs(x) > kMax) return {v.idx(), x, false};
+      if (first.vertex < 0 && x != 0 && std::fabs(x) < kMin &&
+          std::fabs(static_cast<double>(static_cast<float>(x)) - x) > 1e-6 * side) {
+        first = {v.idx(), x, true};
+      }
+    }
+  }
+  return first;
+}
+
 void commit_temp(const std::string& tmp, const std::string& path) {
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -958,21 +987,22 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     write_file_atomic(path, detail::obj_text(mesh, options, path));
     return;
   }
-  // STL, glTF and binary OFF store 32-bit floats, and so do PLY and OFF wherever the coordinates are floats (a
-  // coordinate beyond their range would be written as inf, a file basin and every other reader then refuse);
-  // PLY and OFF of other coordinates store them as doubles, but one beyond a float is refused for them all.
-  for (auto v : mesh.vertices()) {
-    const Vec3& p = mesh.point(v);
-    for (int k = 0; k < 3; ++k) {
-      if (std::fabs(p[k]) > static_cast<double>(std::numeric_limits<float>::max())) {
-        std::ostringstream x;
-        x << p[k];
-        throw IoError(IoError::Kind::kBadCoordinates, path,
-                      "vertex " + std::to_string(v.idx()) + " has a coordinate (" + x.str() +
-                          ") beyond the 32-bit floats " + ext +
-                          " stores (3.4e38 at most): nothing written; an OBJ output keeps it");
-      }
-    }
+  // STL, glTF and binary OFF store 32-bit floats, and so do PLY and OFF wherever the coordinates are floats.
+  // A coordinate beyond a float's range would be written as inf (a file basin and every other reader refuse),
+  // one far below it as 0 (a tiny mesh collapsed to a point): PLY and text OFF then store every coordinate as
+  // a double, the other formats write nothing and say so.
+  const BeyondFloat beyond = beyond_float_range(mesh);
+  const bool holds_doubles = ext == "ply" || (ext == "off" && !options.binary);
+  if (beyond.vertex >= 0 && !holds_doubles) {
+    std::ostringstream x;
+    x << beyond.value;
+    const std::string what = ext == "off" ? "binary off" : ext;
+    throw IoError(IoError::Kind::kBadCoordinates, path,
+                  "vertex " + std::to_string(beyond.vertex) + " has a coordinate (" + x.str() +
+                      (beyond.below ? ") below the range of the 32-bit floats " + what +
+                                          " stores (it would be written as 0)"
+                                    : ") beyond the 32-bit floats " + what + " stores (3.4e38 at most)") +
+                      ": nothing written; a .ply, .obj or text .off output keeps it");
   }
   if (ext == "gltf" || ext == "glb") {
     write_file_atomic(path, detail::gltf_bytes(mesh, path, ext == "glb", options));
@@ -1035,7 +1065,7 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     w.vertex_texcoords = opt.check(OpenMesh::IO::Options::VertexTexCoord);
     w.vertex_colours = opt.check(OpenMesh::IO::Options::VertexColor);
     w.face_colours = opt.check(OpenMesh::IO::Options::FaceColor);
-    w.exact_coordinates = options.exact_coordinates;
+    w.exact_coordinates = options.exact_coordinates || beyond.vertex >= 0;
     if (ext == "ply") w.texture_file = ply_texture_beside(mesh, path, options);
     write_file_atomic(path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w));
     return;

@@ -82,6 +82,10 @@ MeshArrays to_arrays(const Mesh& mesh);
 /// Axis-aligned bounding-box diagonal length (0 for an empty mesh).
 double bbox_diagonal(const Mesh& mesh);
 
+/// The longest side of the axis-aligned bounding box (0 for an empty mesh). Unlike the diagonal it squares
+/// nothing, so it is the mesh's size at any scale (a diagonal of 1e-200 squared is 0 in a double).
+double bbox_largest_side(const Mesh& mesh);
+
 /// Area of one triangle face.
 double face_area(const Mesh& mesh, Mesh::FaceHandle f);
 

@@ -179,6 +179,9 @@ struct SaveOptions {
   /// so they read back exact; without it they are rounded to floats, as every format but OBJ stores them (a
   /// decimated mesh's new positions are far finer than its error; the CLI asks for them where its input's
   /// precision matters, LoadReport::beyond_float, and for `extract`'s regions, the input's own positions).
+  /// A mesh a float cannot hold at all (a coordinate beyond 3.4e38, or one far below a float's range for the
+  /// mesh's size, which a float would make 0) is written in full by PLY and text OFF without it, and refused
+  /// by STL, glTF and binary OFF (save_mesh).
   bool exact_coordinates = false;
   const std::vector<Rgb>* face_colors = nullptr;  ///< one colour per face, written where the format allows
   /// glTF: one label per face; the faces of each label become one primitive whose material index is the label
@@ -211,7 +214,8 @@ struct SaveOptions {
 };
 
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
-/// file. Throws IoError (kUnknownFormat, kWrite) naming `path`. Formats: obj, off, ply, stl, gltf (buffers
+/// file. Throws IoError (kUnknownFormat, kWrite, and kBadCoordinates where a float-only format cannot hold
+/// the mesh: SaveOptions::exact_coordinates) naming `path`. Formats: obj, off, ply, stl, gltf (buffers
 /// embedded as a data: URI, so one file) and glb. glTF positions are 32-bit floats (the format's type); all
 /// primitives share one POSITION accessor, so the mesh reads back with the same vertices and faces (faces
 /// grouped by label, in their order within each label).
