@@ -144,6 +144,42 @@ TEST(Attributes, DecimationKeepsSeamsWholeUnderEveryPolicy) {
   }
 }
 
+// A textured sheet of side 2^-700 (its squared distances would be 0 in a double) decimates, its attributes
+// carried, as the sheet of side 1 does: the same faces and wedges, its points the same scaled. So does a LOD
+// chain of it.
+TEST(Attributes, ATinySheetDecimatesAsAtSizeOne) {
+  const Textured unit = seamed_sheet(16);
+  Textured tiny = unit;
+  for (auto v : tiny.mesh.vertices()) {
+    const Vec3 p = tiny.mesh.point(v);
+    tiny.mesh.set_point(v, Vec3(std::ldexp(p[0], -700), std::ldexp(p[1], -700), std::ldexp(p[2], -700)));
+  }
+  DecimateOptions o;
+  o.ratio = 0.2;
+  Textured want = unit;
+  const DecimateReport w = decimate(want.mesh, want.attributes, o);
+  Textured got = tiny;
+  const DecimateReport g = decimate(got.mesh, got.attributes, o);
+  EXPECT_EQ(g.faces_after, w.faces_after);
+  EXPECT_EQ(test::faces_of(got.mesh), test::faces_of(want.mesh));
+  EXPECT_EQ(got.attributes.values, want.attributes.values);
+  EXPECT_EQ(got.attributes.corners, want.attributes.corners);
+  for (auto v : got.mesh.vertices()) {
+    const Vec3 p = want.mesh.point(v);
+    EXPECT_EQ(got.mesh.point(v),
+              Vec3(std::ldexp(p[0], -700), std::ldexp(p[1], -700), std::ldexp(p[2], -700)));
+  }
+  EXPECT_EQ(g.max_error, std::ldexp(w.max_error, -700));
+  const std::vector<Lod> a = decimate_lods(unit.mesh, unit.attributes, o, {0.5, 0.2});
+  const std::vector<Lod> b = decimate_lods(tiny.mesh, tiny.attributes, o, {0.5, 0.2});
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(test::faces_of(b[i].mesh), test::faces_of(a[i].mesh)) << "level " << i;
+    EXPECT_EQ(b[i].attributes.values, a[i].attributes.values) << "level " << i;
+    EXPECT_EQ(b[i].report.diagonal, std::ldexp(a[i].report.diagonal, -700)) << "level " << i;
+  }
+}
+
 TEST(Attributes, WithoutAttributesDecimationIsUnchanged) {
   const Textured t = seamed_sheet(16);
   Mesh plain = t.mesh, with_empty = t.mesh;

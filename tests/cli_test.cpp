@@ -98,10 +98,11 @@ TEST(Cli, BadInputExitsOneNamingTheFile) {
     EXPECT_NE(r.err.find(d.file(name)), std::string::npos) << "message names the file: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(d.file("o.ply")));
   }
-  // A coordinate the loader takes and the decimator's arithmetic cannot (beyond 1e150): the library's error
-  // named no file.
+  // A coordinate the loader takes and the segmentation's arithmetic cannot (beyond 1e150): the library's
+  // error named no file. (The decimation alone works at a scale where it can: DecimateCli,
+  // TinyAndHugeMeshes...)
   test::write_text(d.file("huge.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1e300\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
-  for (const char* flags : {"", " --preserve-boundaries"}) {
+  for (const char* flags : {" --preserve-boundaries"}) {
     const CliRun r = basin_cli("decimate " + d.file("huge.obj") + " " + d.file("o.ply") + flags + " -q", d);
     EXPECT_EQ(r.code, 1) << flags << "\n" << r.err;
     EXPECT_EQ(r.err.rfind("basin: " + d.file("huge.obj") + ": ", 0), 0u) << r.err;

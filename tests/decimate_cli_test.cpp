@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -103,6 +105,42 @@ Shape sphere_with_patches(const test::TempDir& dir, int density) {
 // Issue 14: the JSON's given_up says which regions' boundaries preserve simplified beyond the curve
 // tolerance, as the library's report does: far down, each great-circle arc of the sphere's six patches is a
 // few chords.
+// A sphere of radius 1e-200 (or 1e200; OBJ keeps such doubles) decimates as the sphere of radius 1 does and
+// is written as it is: to PLY, text OFF and OBJ in full, never as zeros (or infinities); an STL or glTF
+// output, which holds only 32-bit floats, is refused in one line naming it, and nothing is written.
+TEST(DecimateCli, TinyAndHugeMeshesAreWrittenFaithfullyOrRefused) {
+  test::TempDir dir;
+  const Mesh unit = make_sphere(test::irregular(8, 3)).mesh;
+  for (double by : {1e-200, 1e200}) {
+    SCOPED_TRACE(by);
+    Mesh m = unit;
+    for (auto v : m.vertices()) m.set_point(v, m.point(v) * by);
+    const std::string in = dir.file("in.obj");
+    save_mesh(m, in);
+    for (const char* ext : {"ply", "off", "obj"}) {
+      const std::string out = dir.file(std::string("out.") + ext);
+      ASSERT_EQ(run_cli("decimate " + in + " " + out + " --ratio 0.5 -q"), 0) << ext;
+      const Mesh back = load_mesh(out).mesh;
+      EXPECT_LE(back.n_faces(), unit.n_faces() / 2 + 1) << ext;
+      double largest = 0;
+      for (auto v : back.vertices()) largest = std::max(largest, (back.point(v) / by).norm());
+      EXPECT_GT(largest, 0.9) << ext << ": the sphere's size, not a point at 0";
+      EXPECT_LT(largest, 1.1) << ext;
+    }
+    for (const char* ext : {"stl", "glb"}) {
+      const std::string out = dir.file(std::string("out.") + ext);
+      std::string err;
+      EXPECT_EQ(run_cli("decimate " + in + " " + out + " --ratio 0.5 -q", &err), 1) << ext;
+      EXPECT_NE(err.find(out), std::string::npos) << "names the output: " << err;
+      EXPECT_NE(err.find(by < 1 ? "below the range of the 32-bit floats" : "beyond the 32-bit floats"),
+                std::string::npos)
+          << err;
+      EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "one line: " << err;
+      EXPECT_FALSE(std::filesystem::exists(out)) << ext;
+    }
+  }
+}
+
 TEST(DecimateCli, JsonSaysWhichBoundariesWentBeyondTheTolerance) {
   test::TempDir dir;
   const Shape sphere = sphere_with_patches(dir, 20);

@@ -593,14 +593,81 @@ TEST(Decimate, BadOptionsAreRefused) {
   EXPECT_THROW(decimate(m, o), OptionError) << "lock without labels";
   Mesh empty;
   EXPECT_THROW(decimate(empty, DecimateOptions{}), MeshError);
-  // Coordinates whose squares overflow would make costs NaN: refused, like NaN itself.
-  for (double bad : {1e200, std::nan(""), std::numeric_limits<double>::infinity()}) {
+  // Coordinates that are not numbers would make costs NaN: refused. (A mesh of 1e200 is decimated at a scale
+  // its squares fit: TinyAndHugeMeshesDecimateAsAtSizeOne.)
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
     Mesh huge = make_cube(shape_options(4)).mesh;
     huge.set_point(*huge.vertices().begin(), Vec3(bad, 0, 0));
     EXPECT_THROW(decimate(huge, DecimateOptions{}), MeshError) << bad;
   }
   EXPECT_THROW(parse_boundary_policy("keep"), OptionError);
   EXPECT_THROW(parse_placement("best"), OptionError);
+}
+
+Mesh scaled(const Mesh& m, double by) {
+  Mesh out = m;
+  for (auto v : out.vertices()) out.set_point(v, out.point(v) * by);
+  return out;
+}
+
+// A mesh far smaller or larger than 1 (squared distances of a sphere of radius 2^-700 are 0 in a double, of
+// 2^700 infinite; the degeneracy test takes eighth powers) is decimated as the same mesh of size 1 is: the
+// same collapses, its points the same scaled (the scale it is decimated at is a power of two, which rounds
+// nothing), its error and diagonal in its own units. The same for a LOD chain, and under preserve; and a
+// sphere of radius 1e-200 or 1e200 (no power of two) reaches the same face count with no degenerate face.
+TEST(Decimate, TinyAndHugeMeshesDecimateAsAtSizeOne) {
+  const Mesh unit = make_sphere(shape_options(10)).mesh;
+  for (BoundaryPolicy policy : {BoundaryPolicy::kNone, BoundaryPolicy::kPreserve}) {
+    DecimateOptions o;
+    o.ratio = 0.2;
+    o.policy = policy;
+    if (policy == BoundaryPolicy::kPreserve) {
+      for (auto f : unit.faces()) o.face_labels.push_back(unit.calc_face_centroid(f)[2] > 0.3 ? 1 : 0);
+    }
+    Mesh want = unit;
+    const DecimateReport w = decimate(want, o);
+    for (int e : {-700, 700}) {
+      SCOPED_TRACE(std::string(to_string(policy)) + " at 2^" + std::to_string(e));
+      Mesh got = scaled(unit, std::ldexp(1.0, e));
+      const DecimateReport g = decimate(got, o);
+      EXPECT_EQ(g.faces_after, w.faces_after);
+      EXPECT_EQ(g.source_vertex, w.source_vertex);
+      EXPECT_EQ(g.face_labels, w.face_labels);
+      EXPECT_EQ(test::faces_of(got), test::faces_of(want));
+      for (auto v : got.vertices()) EXPECT_EQ(got.point(v), want.point(v) * std::ldexp(1.0, e)) << v.idx();
+      EXPECT_EQ(g.max_error, std::ldexp(w.max_error, e));
+      EXPECT_EQ(g.diagonal, std::ldexp(w.diagonal, e));
+      EXPECT_EQ(g.max_error_relative, w.max_error_relative);
+      // A chain: each level the caller sees (in its own mesh, or a copy) is in the caller's units.
+      std::vector<Mesh> unit_levels, levels;
+      Mesh unit_out, out;
+      decimate_chain(unit, unit_out, o, {400, 200}, nullptr,
+                     [&](size_t, const Mesh& m, const DecimateReport&) { unit_levels.push_back(m); });
+      const Mesh big = scaled(unit, std::ldexp(1.0, e));
+      decimate_chain(big, out, o, {400, 200}, nullptr, [&](size_t, const Mesh& m, const DecimateReport& r) {
+        levels.push_back(m);
+        EXPECT_EQ(r.diagonal, g.diagonal);
+      });
+      ASSERT_EQ(levels.size(), 2u);
+      for (size_t i = 0; i < 2; ++i) {
+        EXPECT_EQ(test::faces_of(levels[i]), test::faces_of(unit_levels[i])) << "level " << i;
+        for (auto v : levels[i].vertices())
+          EXPECT_EQ(levels[i].point(v), unit_levels[i].point(v) * std::ldexp(1.0, e)) << "level " << i;
+      }
+      EXPECT_EQ(test::faces_of(out), test::faces_of(unit_out));
+      for (auto v : out.vertices()) EXPECT_EQ(out.point(v), unit_out.point(v) * std::ldexp(1.0, e));
+    }
+    for (double by : {1e-200, 1e200}) {
+      SCOPED_TRACE(std::string(to_string(policy)) + " at " + std::to_string(std::log10(by)));
+      Mesh got = scaled(unit, by);
+      const DecimateReport g = decimate(got, o);
+      EXPECT_EQ(g.faces_after, w.faces_after);
+      EXPECT_NEAR(g.diagonal / by, w.diagonal, 1e-12 * w.diagonal);
+      EXPECT_NEAR(g.max_error_relative, w.max_error_relative, 0.2 * w.max_error_relative);
+      const Mesh back = scaled(got, 1 / by);
+      for (auto f : back.faces()) EXPECT_GT(face_area(back, f), 0) << "face " << f.idx();
+    }
+  }
 }
 
 // Lock keeps its early stop: a run whose locks leave it short of the target does not also take the collapses

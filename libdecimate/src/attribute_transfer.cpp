@@ -13,6 +13,7 @@
 #include "basin/internal/disjoint_sets.hpp"
 #include "basin/internal/threads.hpp"
 #include "progress.hpp"
+#include "working_scale.hpp"
 
 namespace basin {
 
@@ -851,6 +852,15 @@ CornerAttributes transfer_attributes(const Mesh& input, const CornerAttributes& 
 
 DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const DecimateOptions& options) {
   if (attributes.empty()) return decimate(mesh, options);
+  // A mesh far from size 1 at a scale the quadrics hold (working_scale.hpp), the transfer's distances too.
+  if (const int e = detail::working_scale_exponent(mesh); e != 0) {
+    Mesh scaled = detail::scaled_copy(mesh, e);
+    DecimateReport r = decimate(scaled, attributes, detail::scaled_options(options, e));
+    detail::scale_points(scaled, -e);
+    detail::unscale_report(r, e);
+    mesh = std::move(scaled);
+    return r;
+  }
   // The input stays as it is until the end: the transfer reads it, and so does a run again without hard edges.
   // The runs made again hold the caller's progress where the first left it, short of 1, said at the end.
   const detail::CallProgress progress(options.progress, true);
@@ -923,6 +933,15 @@ DecimateReport decimate(Mesh& mesh, CornerAttributes& attributes, const Decimate
 
 std::vector<Lod> decimate_lods(const Mesh& mesh, const CornerAttributes& attributes, const DecimateOptions& options,
                                const std::vector<double>& ratios) {
+  if (const int e = detail::working_scale_exponent(mesh); e != 0) {
+    Mesh scaled = detail::scaled_copy(mesh, e);
+    std::vector<Lod> lods = decimate_lods(scaled, attributes, detail::scaled_options(options, e), ratios);
+    for (Lod& lod : lods) {
+      detail::scale_points(lod.mesh, -e);
+      detail::unscale_report(lod.report, e);
+    }
+    return lods;
+  }
   if (ratios.empty()) throw OptionError("LODs: no ratio given");
   std::vector<size_t> targets;
   for (size_t i = 0; i < ratios.size(); ++i) {

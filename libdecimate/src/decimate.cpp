@@ -26,6 +26,7 @@
 #include "legality.hpp"
 #include "progress.hpp"
 #include "separate_parts.hpp"
+#include "working_scale.hpp"
 
 namespace basin {
 
@@ -699,6 +700,13 @@ DecimateReport decimate(Mesh& mesh, const DecimateOptions& options) {
 }
 
 DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& options) {
+  if (const int e = detail::working_scale_exponent(input); e != 0) {
+    Mesh scaled = detail::scaled_copy(input, e);
+    DecimateReport r = decimate(scaled, output, detail::scaled_options(options, e));
+    detail::scale_points(output, -e);
+    detail::unscale_report(r, e);
+    return r;
+  }
   validate(options);
   if (options.policy != BoundaryPolicy::kPreserve) return decimate_held(input, output, options);
   detail::InputRecord record;  // the input's corners and boundaries, to measure what was given up
@@ -720,6 +728,43 @@ DecimateReport decimate_chain(Mesh& mesh, const DecimateOptions& options, const 
 DecimateReport decimate_chain(const Mesh& input, Mesh& output, const DecimateOptions& options,
                               const std::vector<size_t>& targets, const LevelMesh& level_mesh,
                               const LevelCallback& on_level) {
+  if (const int e = detail::working_scale_exponent(input); e != 0) {
+    // Each level is scaled back before the caller sees it: in place where it is the caller's (its
+    // level_mesh, or `output` at the last level), else in a copy (the run goes on from the mesh it handed).
+    Mesh scaled = detail::scaled_copy(input, e);
+    std::vector<Mesh*> callers(targets.size(), nullptr);
+    LevelMesh built_in;
+    if (level_mesh) {
+      built_in = [&](size_t i) -> Mesh& {
+        Mesh& m = level_mesh(i);
+        if (i < callers.size()) callers[i] = &m;
+        return m;
+      };
+    }
+    bool output_scaled_back = false;
+    const LevelCallback scaled_back = [&](size_t i, const Mesh& m, const DecimateReport& rep) {
+      DecimateReport r = rep;
+      detail::unscale_report(r, e);
+      Mesh* own = i < callers.size() && callers[i] == &m ? callers[i] : nullptr;
+      if (!own && i + 1 == targets.size() && &m == &output) {
+        own = &output;
+        output_scaled_back = true;
+      }
+      if (own) {
+        detail::scale_points(*own, -e);
+        on_level(i, *own, r);
+        return;
+      }
+      Mesh copy = m;
+      detail::scale_points(copy, -e);
+      on_level(i, copy, r);
+    };
+    DecimateReport r =
+        decimate_chain(scaled, output, detail::scaled_options(options, e), targets, built_in, scaled_back);
+    if (!output_scaled_back) detail::scale_points(output, -e);
+    detail::unscale_report(r, e);
+    return r;
+  }
   validate(options);
   if (targets.empty()) throw OptionError("decimate_chain: no level to reach");
   for (size_t i = 0; i < targets.size(); ++i) {

@@ -292,13 +292,18 @@ struct DecimateReport {
 };
 
 /// Decimates `mesh` in place (it must have no deleted elements). The output's vertices keep the input's order
-/// (the survivors), its faces likewise. Deterministic: the same input and options give the same output, bit for
-/// bit. Throws OptionError for an option out of range, labels of the wrong length or a lock/preserve policy
-/// without labels; MeshError for a mesh without faces or with a coordinate that is NaN, infinite or beyond 1e150
-/// in magnitude; Cancelled if the progress callback says so.
+/// (the survivors), its faces likewise. Deterministic: the same input and options give the same output, bit
+/// for bit. A mesh far smaller or larger than 1 (a bounding-box side outside [2^-64, 2^64], where the
+/// quadrics' powers of the coordinates would underflow to 0 or overflow) is decimated scaled by a power of
+/// two to a side in [1, 2), which rounds nothing: it gets the collapses the same shape of that size gets, and
+/// the output and the report are in its own units. Throws OptionError for an option out of range, labels of
+/// the wrong length or a lock/preserve policy without labels; MeshError for a mesh without faces or with a
+/// coordinate that is NaN or infinite (or, once so scaled, beyond 1e150 in magnitude: all its points at one
+/// place that far out); Cancelled if the progress callback says so.
 DecimateReport decimate(Mesh& mesh, const DecimateOptions& options = {});
 
-/// decimate() into `output`, leaving `input` as it is (no copy of it is made; `output` may be `input`).
+/// decimate() into `output`, leaving `input` as it is (no copy of it is made, but for a mesh decimated at
+/// another scale, above; `output` may be `input`).
 DecimateReport decimate(const Mesh& input, Mesh& output, const DecimateOptions& options);
 
 /// Called by decimate_chain with each level: its index, the mesh at that level and the report up to it.
