@@ -683,7 +683,11 @@ void add_batch_command(CLI::App& app, std::function<int()>* run) {
                   "Text file of input paths, one per line (blank lines and # comments skipped; relative paths are "
                   "relative to its folder), or - for stdin (relative to the working directory)")
       ->required();
-  sub->add_option("--out-dir,-o", args->out_dir, "Folder of the outputs, batch.csv and .basin-batch/")->required();
+  sub->add_option(
+         "--out-dir,-o", args->out_dir,
+         "Folder of the outputs (each at its input's path relative to the manifest's folder), batch.csv "
+         "and .basin-batch/")
+      ->required();
   sub->add_option("--jobs,-j", args->jobs, "Files in parallel (worker processes); 0: one per core")
       ->capture_default_str()
       ->check(in_range(OptionType::kInteger, OptionRange::closed(0, 1024)));
