@@ -2,6 +2,7 @@
 // usemtl labels, errors that name file and line; and the same mesh as OpenMesh's reader gives on valid files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -107,6 +108,62 @@ TEST(Obj, SideFilesOfTwoInputsWithTheSameNamesDoNotOverwriteEachOther) {
   EXPECT_NE(test::read_text(out_dir.file("m-2.obj")).find("mtllib m-2_skin.mtl\n"), std::string::npos);
   const LoadedMesh back = load_mesh(out_dir.file("m-2.obj"));
   EXPECT_TRUE(back.report.missing_files.empty());
+}
+
+// The names of the regular files and folders in `dir`, sorted.
+std::vector<std::string> entries_of(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    out.push_back(std::filesystem::relative(e.path(), dir).generic_string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Obj, AFailedWriteLeavesNoSideFilesBehind) {
+  // The library and textures an OBJ output copies beside itself are written only with it: where its rename
+  // fails (a folder in the way) or a side file cannot be written (a file where a texture's folder goes),
+  // those this write created are removed again, and what was there before is left as it was.
+  test::TempDir in_dir;
+  std::filesystem::create_directories(in_dir.path / "textures");
+  test::write_text(in_dir.file("skin.mtl"), "newmtl a\nmap_Kd wood.png\nnewmtl b\nmap_Kd textures/b.png\n");
+  test::write_text(in_dir.file("wood.png"), "wood");
+  test::write_text(in_dir.file("textures/b.png"), "b");
+  const LoadedMesh m = load_text(in_dir, "m.obj", std::string("mtllib skin.mtl\n") + kQuadVertices +
+                                                      "vt 0 0\nusemtl a\nf 1/1 2/1 3/1\nusemtl b\nf 1/1 3/1 4/1\n");
+  SaveOptions so;
+  so.attributes = &m.attributes;
+  so.material_libraries = &m.material_libraries;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  auto expect_write_error = [&](const std::string& out) {
+    try {
+      save_mesh(m.mesh, out, so);
+      ADD_FAILURE() << "written: " << out;
+    } catch (const IoError& e) {
+      EXPECT_EQ(e.kind(), IoError::Kind::kWrite) << e.what();
+    }
+  };
+  {
+    test::TempDir out_dir;
+    std::filesystem::create_directories(out_dir.file("low.obj"));  // the rename fails
+    test::write_text(out_dir.file("wood.png"), "wood");             // there before: the same bytes, reused
+    expect_write_error(out_dir.file("low.obj"));
+    EXPECT_EQ(entries_of(out_dir.file("")), (std::vector<std::string>{"low.obj", "wood.png"}));
+    EXPECT_EQ(test::read_text(out_dir.file("wood.png")), "wood");
+    // With the folder gone, the same write succeeds and writes them all.
+    std::filesystem::remove(out_dir.file("low.obj"));
+    save_mesh(m.mesh, out_dir.file("low.obj"), so);
+    EXPECT_EQ(entries_of(out_dir.file("")),
+              (std::vector<std::string>{"low.obj", "skin.mtl", "textures", "textures/b.png", "wood.png"}));
+  }
+  {
+    test::TempDir out_dir;
+    test::write_text(out_dir.file("textures"), "a file where the folder goes");
+    expect_write_error(out_dir.file("low.obj"));  // wood.png is written before textures/b.png fails
+    EXPECT_EQ(entries_of(out_dir.file("")), (std::vector<std::string>{"textures"}));
+    EXPECT_EQ(test::read_text(out_dir.file("textures")), "a file where the folder goes");
+  }
 }
 
 TEST(Obj, LibraryColoursGiveTheMaterialsTheirs) {

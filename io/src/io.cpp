@@ -906,14 +906,15 @@ int32_t sole_textured_material(const std::vector<int32_t>& face_materials, const
 // The texture a PLY output at `path` names (comment TextureFile, the convention of MeshLab and others), written
 // beside it as an OBJ output's are: the faces' one textured material's, where they have texture coordinates
 // to map it with; "" for none.
-std::string ply_texture_beside(const Mesh& mesh, const std::string& path, const SaveOptions& o) {
+std::string ply_texture_beside(const Mesh& mesh, const std::string& path, const SaveOptions& o,
+                               detail::SideFiles& side) {
   const bool mapped = o.attributes && o.attributes->channel("TEXCOORD_0");
   if (!mapped || !o.base_color_textures || !o.face_labels || o.face_labels->size() != mesh.n_faces()) return "";
   const int32_t m = sole_textured_material(*o.face_labels, *o.base_color_textures);
   if (m < 0) return "";
   std::map<std::string, std::string> written;
   return detail::texture_beside(path, (*o.base_color_textures)[static_cast<size_t>(m)], static_cast<size_t>(m), written,
-                               o.inputs, {});
+                               o.inputs, {}, side);
 }
 
 /// A coordinate a 32-bit float does not hold: beyond its range (it would be inf), or below it where rounding
@@ -954,24 +955,55 @@ void commit_temp(const std::string& tmp, const std::string& path) {
   }
 }
 
+// `text` in a temporary file beside `path`, whose name it returns; nothing is left where it fails.
+std::string write_temp(const std::string& path, const std::string& text) {
+  const std::string tmp = temp_name_for(path);
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (!out) throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable)");
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.flush();
+  if (!out) {
+    out.close();
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw IoError(IoError::Kind::kWrite, path, "cannot be written (disk full?)");
+  }
+  return tmp;
+}
+
+// Writes `text` to `path` and the files `side` holds beside it, each atomically: the output to a temporary
+// file first, then the side files, then the output renamed into place, so that a reader of `path` finds its
+// side files there. Where any step fails, the side files (and folders) this write created are removed again,
+// so no library or texture is left without its output; one that was there before stays (it may be another
+// output's, or this output's from an earlier write).
+void write_with_side_files(const std::string& path, const std::string& text, const detail::SideFiles& side) {
+  const std::string tmp = write_temp(path, text);
+  std::vector<fs::path> created;  // files and folders, in the order they were made
+  try {
+    for (const auto& [file, bytes] : side.files) {
+      const fs::path to(file);
+      std::error_code ec;
+      std::vector<fs::path> folders;  // those missing, innermost first
+      for (fs::path d = to.parent_path(); !d.empty() && !fs::exists(d, ec); d = d.parent_path()) folders.push_back(d);
+      fs::create_directories(to.parent_path(), ec);
+      created.insert(created.end(), folders.rbegin(), folders.rend());
+      const bool existed = fs::exists(to, ec);
+      write_file_atomic(file, bytes);
+      if (!existed) created.push_back(to);
+    }
+    commit_temp(tmp, path);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ec);  // a folder only if empty
+    throw;
+  }
+}
+
 }  // namespace
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = temp_name_for(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable)");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw IoError(IoError::Kind::kWrite, path, "cannot be written (disk full?)");
-    }
-  }
-  commit_temp(tmp, path);
+  commit_temp(write_temp(path, text), path);
 }
 
 void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& options) {
@@ -984,7 +1016,9 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
                       " does not match " + std::to_string(mesh.n_faces()) + " faces");
   }
   if (ext == "obj") {
-    write_file_atomic(path, detail::obj_text(mesh, options, path));
+    detail::SideFiles side;
+    const std::string text = detail::obj_text(mesh, options, path, side);
+    write_with_side_files(path, text, side);
     return;
   }
   // STL, glTF and binary OFF store 32-bit floats, and so do PLY and OFF wherever the coordinates are floats.
@@ -1066,8 +1100,10 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     w.vertex_colours = opt.check(OpenMesh::IO::Options::VertexColor);
     w.face_colours = opt.check(OpenMesh::IO::Options::FaceColor);
     w.exact_coordinates = options.exact_coordinates || beyond.vertex >= 0;
-    if (ext == "ply") w.texture_file = ply_texture_beside(mesh, path, options);
-    write_file_atomic(path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w));
+    detail::SideFiles side;
+    if (ext == "ply") w.texture_file = ply_texture_beside(mesh, path, options, side);
+    write_with_side_files(path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w),
+                          side);
     return;
   }
   const std::string tmp = temp_name_for(path);

@@ -48,6 +48,23 @@ struct MtlTexture {
   std::string material, key, written, file;
   bool found = false;  ///< whether `file` is beside the library
 };
+/// The files an output writes beside itself (material libraries, textures), held until its own file is written:
+/// save_mesh writes them next and renames the output into place last, and on a failure removes those of them
+/// that it created, so that a failed write leaves no orphans (a file that was there before is never removed).
+struct SideFiles {
+  std::vector<std::pair<std::string, std::string>> files;  ///< path, bytes; in the order they were named
+  /// The bytes held for `path`, or null where none are.
+  const std::string* bytes_at(const std::string& path) const {
+    for (const auto& [p, b] : files) {
+      if (p == path) return &b;
+    }
+    return nullptr;
+  }
+  void add(const std::string& path, const std::string& bytes) {
+    if (!bytes_at(path)) files.emplace_back(path, bytes);
+  }
+};
+
 /// The files an OBJ at `path` names beside itself, as it names them (from its folder): its material libraries
 /// (mtllib, in the header's first 64 lines, where basin's writer puts them) and the textures those name.
 std::vector<std::string> obj_files_beside(const std::string& path);
@@ -59,7 +76,8 @@ std::vector<MtlTexture> material_library_textures(const std::string& library);
 /// library names whose file is not beside it.
 std::vector<std::string> missing_material_files(const std::vector<std::string>& libraries);
 
-/// Writes the base colour texture `image` of material `material` beside an output at `path`, as
+/// Holds the base colour texture `image` of material `material` in `side`, to be written beside an output at
+/// `path` as
 /// `<stem>_material<material>.<ext>` (the extension by its bytes, PNG or JPEG, else its source's), and returns
 /// that name; "" (nothing written) for an image without bytes or of no known kind. `written` maps the bytes
 /// written so far to their names, so that an image that several materials share is written once and two
@@ -68,7 +86,7 @@ std::vector<std::string> missing_material_files(const std::vector<std::string>& 
 /// another free name (`<stem>_<name>`, as a copied material library does).
 std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
                            std::map<std::string, std::string>& written, const std::vector<std::string>* inputs,
-                           const std::set<std::string>& earlier);
+                           const std::set<std::string>& earlier, SideFiles& side);
 
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.
@@ -181,7 +199,7 @@ std::string off_bytes(const Mesh& mesh, const WrittenProperties& w);
 
 /// OBJ text of `mesh`: "v" lines (shortest round-trip doubles), "vt" and "vn" lines for its attributes, then
 /// "f" lines (usemtl groups where faces have named materials), deleted elements skipped. The material libraries
-/// of `options` are copied beside `path`, with the textures they name.
-std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::string& path);
+/// of `options`, with the textures they name, go to `side`, to be copied beside `path`.
+std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::string& path, SideFiles& side);
 
 }  // namespace basin::detail

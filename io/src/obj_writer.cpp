@@ -37,13 +37,12 @@ bool is_texture_key(const std::string& key) {
          key == "norm";
 }
 
-// `bytes` written to `to`, unless `from` is that very file (an output beside its input leaves the input's
-// files alone).
-void write_beside(const fs::path& from, const fs::path& to, const std::string& bytes) {
+// `bytes` to be written to `to`, unless `from` is that very file (an output beside its input leaves the
+// input's files alone).
+void write_beside(const fs::path& from, const fs::path& to, const std::string& bytes, SideFiles& side) {
   std::error_code ec;
   if (fs::equivalent(from, to, ec)) return;
-  fs::create_directories(to.parent_path(), ec);
-  write_file_atomic(to.string(), bytes);
+  side.add(to.string(), bytes);
 }
 
 std::string bytes_of(const fs::path& file) {
@@ -92,10 +91,12 @@ bool is_input(const fs::path& to, const std::vector<std::string>* inputs) {
 // already (another input's library or texture of the same name, when a batch writes several inputs into one
 // folder), which is left alone: then `<stem>_<name>`, or `<stem>_2_<name>`, ... A file with the same bytes,
 // or the source itself (an output beside its input), is the same file. A file the load read (`inputs`) is
-// never taken, even where an earlier output named it, nor a name this output gave another file (`used`).
+// never taken, even where an earlier output named it, nor a name this output gave another file (`used`). A
+// file this output holds to write (`side`) counts as there already.
 std::string name_beside(const fs::path& dir, const std::string& name, const std::string& stem, const fs::path& from,
                         const std::string& bytes, const std::set<std::string>& earlier,
-                        const std::vector<std::string>* inputs, const std::set<std::string>& used = {}) {
+                        const std::vector<std::string>* inputs, const SideFiles& side,
+                        const std::set<std::string>& used = {}) {
   const fs::path rel(name);
   for (int n = 0;; ++n) {
     const std::string candidate =
@@ -105,6 +106,10 @@ std::string name_beside(const fs::path& dir, const std::string& name, const std:
                      .generic_string();
     if (used.count(candidate)) continue;
     const fs::path to = dir / candidate;
+    if (const std::string* held = side.bytes_at(to.string())) {
+      if (*held == bytes) return candidate;
+      continue;
+    }
     std::error_code ec;
     if (!fs::exists(to, ec) || (!from.empty() && fs::equivalent(from, to, ec))) return candidate;
     if (is_input(to, inputs)) continue;
@@ -188,7 +193,7 @@ std::vector<MtlTexture> material_library_textures(const std::string& library) {
 
 std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
                            std::map<std::string, std::string>& written, const std::vector<std::string>* inputs,
-                           const std::set<std::string>& earlier) {
+                           const std::set<std::string>& earlier, SideFiles& side) {
   std::string ext = image.mime == "image/png" ? "png" : image.mime == "image/jpeg" ? "jpg" : "";
   if (ext.empty()) {
     ext = fs::path(image.source).extension().string();  // ".tga", or ""
@@ -202,8 +207,8 @@ std::string texture_beside(const std::string& path, const EncodedImage& image, s
     for (const auto& [b, n] : written) used.insert(n);
     const std::string stem = fs::path(path).stem().string();
     const std::string name = name_beside(fs::path(path).parent_path(), stem + "_material" + std::to_string(material) +
-                                         "." + ext, stem, {}, bytes, earlier, inputs, used);
-    write_beside({}, fs::path(path).parent_path() / name, bytes);
+                                         "." + ext, stem, {}, bytes, earlier, inputs, side, used);
+    write_beside({}, fs::path(path).parent_path() / name, bytes, side);
     it = written.emplace(bytes, name).first;
   }
   return it->second;
@@ -228,7 +233,7 @@ std::vector<std::string> missing_material_files(const std::vector<std::string>& 
   return out;
 }
 
-std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::string& path) {
+std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::string& path, SideFiles& side) {
   std::string out;
   out.reserve(mesh.n_vertices() * 60 + mesh.n_faces() * 24 + 64);
   out += "# " + std::to_string(mesh.n_vertices()) + " vertices, " + std::to_string(mesh.n_faces()) + " faces\n";
@@ -253,16 +258,16 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         const fs::path rel = fs::path(tex.file).lexically_normal();
         const bool inside = !rel.is_absolute() && !rel.empty() && *rel.begin() != "..";
         const std::string wanted = inside ? tex.file : rel.filename().string();
-        const std::string name = name_beside(dir, wanted, stem, from, bytes, earlier, options.inputs);
+        const std::string name = name_beside(dir, wanted, stem, from, bytes, earlier, options.inputs, side);
         if (name != tex.file) renamed[tex.file] = name;
-        write_beside(from, dir / name, bytes);
+        write_beside(from, dir / name, bytes, side);
       }
       std::string name = src.filename().string();
       std::error_code ec;
       if (fs::is_regular_file(src, ec)) {
         const std::string text = library_for_output(src, renamed);
-        name = name_beside(dir, name, stem, src, text, earlier, options.inputs);
-        write_beside(src, dir / name, text);
+        name = name_beside(dir, name, stem, src, text, earlier, options.inputs, side);
+        write_beside(src, dir / name, text, side);
       }
       out += "mtllib " + name + "\n";
     }
@@ -286,15 +291,15 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       }
       if (m >= options.base_color_textures->size()) continue;
       const std::string name =
-          texture_beside(path, (*options.base_color_textures)[m], m, written, options.inputs, earlier);
+          texture_beside(path, (*options.base_color_textures)[m], m, written, options.inputs, earlier, side);
       if (name.empty()) continue;
       lib += "map_Kd " + name + "\n";
       // The texture's alpha, where the material uses it, as an opacity map of the same image (Blender's
       // exporter writes it so, and OBJ readers, ours too, blend it); a MASK's cut-out becomes a blend.
       if (info.alpha_mode != AlphaMode::kOpaque) lib += "map_d " + name + "\n";
     }
-    const std::string lib_name = name_beside(dir, stem + ".mtl", stem, {}, lib, earlier, options.inputs);
-    write_beside({}, dir / lib_name, lib);
+    const std::string lib_name = name_beside(dir, stem + ".mtl", stem, {}, lib, earlier, options.inputs, side);
+    write_beside({}, dir / lib_name, lib, side);
     out += "mtllib " + lib_name + "\n";
   }
   // Deleted elements are skipped and the rest numbered densely, in order.

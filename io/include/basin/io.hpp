@@ -214,8 +214,10 @@ struct SaveOptions {
 };
 
 /// Writes atomically: to a temporary file beside `path`, then renamed over it, so a reader never sees half a
-/// file. Throws IoError (kUnknownFormat, kWrite, and kBadCoordinates where a float-only format cannot hold
-/// the mesh: SaveOptions::exact_coordinates) naming `path`. Formats: obj, off, ply, stl, gltf (buffers
+/// file. The files an output writes beside itself (an OBJ's material library and textures, a PLY's texture)
+/// are written before that rename; where the write fails, those of them it created are removed again. Throws
+/// IoError (kUnknownFormat, kWrite, and kBadCoordinates where a float-only format cannot hold the mesh:
+/// SaveOptions::exact_coordinates) naming `path`. Formats: obj, off, ply, stl, gltf (buffers
 /// embedded as a data: URI, so one file) and glb. glTF positions are 32-bit floats (the format's type); all
 /// primitives share one POSITION accessor, so the mesh reads back with the same vertices and faces (faces
 /// grouped by label, in their order within each label).
