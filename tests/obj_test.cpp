@@ -401,6 +401,47 @@ TEST(Obj, UsemtlGivesFaceMaterials) {
   EXPECT_TRUE(plain.materials.empty());
 }
 
+TEST(Obj, FacesWithoutAMaterialAfterOnesWithOneKeepHavingNone) {
+  // usemtl holds until the next one, so a face without a material written after faces with one would take
+  // theirs: the writer names kNoMaterialName there (assimp's default material, a name no library defines to
+  // MeshLab and Blender), which reads back as no material. Faces keep their order.
+  test::TempDir d;
+  const LoadedMesh m = load_text(d, "strip.obj", std::string(kQuadVertices) +
+                                                   "v 2 0 0\nv 2 1 0\nv 3 0 0\nf 1 2 3\nf 1 3 4\nf 2 5 6\nf 2 6 3\nf 5 7 6\n");
+  std::vector<MaterialInfo> materials(2);
+  materials[0].name = "red";
+  materials[1].name = "blue";
+  const std::vector<int32_t> labels = {-1, 0, -1, 1, -1};
+  SaveOptions so;
+  so.face_labels = &labels;
+  so.materials = &materials;
+  save_mesh(m.mesh, d.file("out.obj"), so);
+  const std::string text = test::read_text(d.file("out.obj"));
+  EXPECT_NE(text.find("f 1 2 3\nusemtl red\nf 1 3 4\nusemtl DefaultMaterial\nf 2 5 6\nusemtl blue\nf 2 6 3\n"
+                      "usemtl DefaultMaterial\nf 5 7 6\n"),
+            std::string::npos)
+      << text;
+  const LoadedMesh back = load_mesh(d.file("out.obj"));
+  EXPECT_EQ(test::faces_of(back.mesh), test::faces_of(m.mesh));
+  EXPECT_EQ(back.face_materials, labels);
+  ASSERT_EQ(back.materials.size(), 2u);
+  EXPECT_EQ(back.materials[0].name, "red");
+  EXPECT_EQ(back.materials[1].name, "blue");
+  for (const std::string& w : back.report.missing_files) EXPECT_EQ(w.find("DefaultMaterial"), std::string::npos) << w;
+  // Faces all without one after the first: no material at all, as a file without usemtl.
+  const std::vector<int32_t> first_only = {0, -1, -1, -1, -1};
+  so.face_labels = &first_only;
+  save_mesh(m.mesh, d.file("first.obj"), so);
+  EXPECT_EQ(load_mesh(d.file("first.obj")).face_materials, first_only);
+  // A library that defines a material of that name makes it one like any other.
+  test::write_text(d.file("lib.mtl"), "newmtl DefaultMaterial\nKd 0 1 0\n");
+  const LoadedMesh own = load_text(d, "own.obj", std::string("mtllib lib.mtl\n") + kQuadVertices +
+                                                     "usemtl DefaultMaterial\nf 1 2 3\n");
+  ASSERT_EQ(own.materials.size(), 1u);
+  EXPECT_EQ(own.face_materials, (std::vector<int32_t>{0}));
+  EXPECT_EQ(own.materials[0].base_color, (std::array<double, 4>{0, 1, 0, 1}));
+}
+
 TEST(Obj, BadLinesNameFileAndLine) {
   test::TempDir d;
   using K = IoError::Kind;

@@ -491,7 +491,8 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
 // colours (glTF's base colour factor), with its alpha mode and its base colour texture (map_Kd). OBJ materials
 // are not metals: metallic 0, whatever the library says. Adds a line to report.missing_files per material that
 // usemtl names and no readable library defines, or the file names no library at all (none when no library can
-// be read: that is reported as missing already).
+// be read: that is reported as missing already), but for kNoMaterialName, which the caller drops. Returns, per
+// material, whether a library defines it.
 //
 // Opacity: `d` is the opacity and `Tr` its complement (1 - d), but exporters disagree on Tr. Blender's
 // importer reads d alone; assimp's takes whichever of d and Tr comes last; MeshLab (and OpenMVS, mvs-texturing)
@@ -500,8 +501,8 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
 // invisible material is never what such a file means; `d 0` still says it) and counted in not_carried. A
 // material below opacity 1, or with an opacity texture (map_d), is blended (glTF's alphaMode BLEND: a glTF
 // reader draws the alpha of an OPAQUE material as 1).
-void read_library_materials(const std::vector<std::string>& libraries, std::vector<MaterialInfo>& materials,
-                            LoadReport& report) {
+std::vector<bool> read_library_materials(const std::vector<std::string>& libraries,
+                                         std::vector<MaterialInfo>& materials, LoadReport& report) {
   struct Opacity {
     double d = -1, tr = -1;  // -1: not given
     bool map_d = false;
@@ -575,11 +576,26 @@ void read_library_materials(const std::vector<std::string>& libraries, std::vect
   }
   // A file that names no library at all says so too: its usemtl names are all there is of its materials.
   for (size_t k = 0; k < materials.size() && (any_read || libraries.empty()); ++k) {
-    if (!defined[k]) {
+    if (!defined[k] && materials[k].name != detail::kNoMaterialName) {
       report.missing_files.push_back("usemtl " + materials[k].name.substr(0, 80) + ": no material library " +
                                      (libraries.empty() ? "(the file has no mtllib)" : "of the file") +
                                      " defines it (white, no texture)");
     }
+  }
+  return defined;
+}
+
+// The faces of kNoMaterialName, where no library defines it (an OBJ output's faces without a material that
+// follow faces with one), without a material again; the material is dropped and those after it renumbered.
+void drop_no_material(const std::vector<bool>& defined, std::vector<MaterialInfo>& materials,
+                      std::vector<int32_t>& face_materials) {
+  for (size_t k = 0; k < materials.size(); ++k) {
+    if (defined[k] || materials[k].name != detail::kNoMaterialName) continue;
+    const auto none = static_cast<int32_t>(k);
+    for (int32_t& l : face_materials) l = l == none ? -1 : l > none ? l - 1 : l;
+    materials.erase(materials.begin() + static_cast<std::ptrdiff_t>(k));
+    if (materials.empty()) face_materials.clear();  // as a file without usemtl
+    return;
   }
 }
 
@@ -755,7 +771,8 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     out.material_libraries.push_back(library.lexically_normal().string());
   }
   if (ext == "obj" && !out.materials.empty()) {
-    read_library_materials(out.material_libraries, out.materials, out.report);
+    const std::vector<bool> defined = read_library_materials(out.material_libraries, out.materials, out.report);
+    drop_no_material(defined, out.materials, out.face_materials);
   }
   const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
   out.report.missing_files.insert(out.report.missing_files.end(), missing.begin(), missing.end());

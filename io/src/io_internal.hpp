@@ -48,6 +48,13 @@ struct MtlTexture {
   std::string material, key, written, file;
   bool found = false;  ///< whether `file` is beside the library
 };
+/// The material an OBJ output names (usemtl) for faces without one that follow faces with one: OBJ has no
+/// statement that ends a material (usemtl holds until the next), so such faces name one that no library defines.
+/// assimp reads this name as its default material, the one faces before any usemtl get; MeshLab (vcg) gives a
+/// name no library defines its default material too; Blender a white material of that name. basin's reader
+/// reads it back as no material, unless a library of the file defines a material of this name.
+inline constexpr const char* kNoMaterialName = "DefaultMaterial";
+
 /// The files an output writes beside itself (material libraries, textures), held until its own file is written:
 /// save_mesh writes them next and renames the output into place last, and on a failure removes those of them
 /// that it created, so that a failed write leaves no orphans (a file that was there before is never removed).

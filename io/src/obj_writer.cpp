@@ -351,11 +351,13 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       }
     }
   }
-  // Faces, grouped by material where the faces have one (usemtl before each change).
+  // Faces, grouped by material where the faces have one (usemtl before each change). A face without one after
+  // faces with one names kNoMaterialName, as usemtl holds until the next: the faces keep their order (a
+  // --write-labels file is per face of the output, in order).
   const std::vector<int32_t>* labels = options.face_labels;
   if (labels && labels->size() != mesh.n_faces()) labels = nullptr;
   const bool named = labels && options.materials;
-  int32_t current = -2;
+  int32_t current = -2;  // -2: no usemtl yet, -1: kNoMaterialName
   for (auto f : mesh.faces()) {
     if (named) {
       const int32_t l = (*labels)[f.idx()];
@@ -363,6 +365,9 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         const std::string& name = (*options.materials)[l].name;
         out += "usemtl " + (own_library ? mtl_name(name, static_cast<size_t>(l)) : name) + "\n";
         current = l;
+      } else if (current >= 0 && (l < 0 || static_cast<size_t>(l) >= options.materials->size())) {
+        out += std::string("usemtl ") + kNoMaterialName + "\n";
+        current = -1;
       }
     }
     out += 'f';
