@@ -77,6 +77,16 @@ inline void save_converted(const LoadedMesh& m, const std::string& path, bool bi
   save_mesh(m.mesh, path, so);
 }
 
+/// Saves `m` with each face's material and part names (LoadedMesh::face_materials and face_names), nothing else.
+inline void save_with_names(const LoadedMesh& m, const std::string& path) {
+  SaveOptions so;
+  so.face_labels = &m.face_materials;
+  so.materials = &m.materials;
+  so.face_names = &m.face_names;
+  so.names = &m.names;
+  save_mesh(m.mesh, path, so);
+}
+
 /// The bytes of `values` in the host's order, or reversed per value with `reverse` (big-endian on this host).
 template <typename T>
 std::string bytes_of(std::initializer_list<T> values, bool reverse = false) {

@@ -442,6 +442,38 @@ TEST(Obj, FacesWithoutAMaterialAfterOnesWithOneKeepHavingNone) {
   EXPECT_EQ(own.materials[0].base_color, (std::array<double, 4>{0, 1, 0, 1}));
 }
 
+TEST(Obj, ObjectAndGroupNamesGoThroughAnObjOutput) {
+  // o and g name each following face's part (a new object has no group, `g default` ends one); written again
+  // where they change, they read back the same, faces in their order.
+  test::TempDir d;
+  const std::string faces = "f 1 2 3\no controller\ng trigger\nf 1 3 4\ng default\nf 2 5 6\no thumbstick\nf 2 6 3\n"
+                            "g stick top\nusemtl red\nf 5 7 6\n";
+  const LoadedMesh m = load_text(d, "parts.obj", std::string(kQuadVertices) + "v 2 0 0\nv 2 1 0\nv 3 0 0\n" + faces);
+  EXPECT_EQ(m.face_names, (std::vector<int32_t>{-1, 0, 1, 2, 3}));
+  ASSERT_EQ(m.names.size(), 4u);
+  EXPECT_EQ(m.names[0], (PartName{"controller", "trigger"}));
+  EXPECT_EQ(m.names[1], (PartName{"controller", ""}));
+  EXPECT_EQ(m.names[2], (PartName{"thumbstick", ""}));
+  EXPECT_EQ(m.names[3], (PartName{"thumbstick", "stick top"}));
+  test::save_with_names(m, d.file("out.obj"));
+  const std::string text = test::read_text(d.file("out.obj"));
+  EXPECT_NE(text.find(faces), std::string::npos) << text;
+  const LoadedMesh back = load_mesh(d.file("out.obj"));
+  EXPECT_EQ(test::faces_of(back.mesh), test::faces_of(m.mesh));
+  EXPECT_EQ(back.face_names, m.face_names);
+  EXPECT_EQ(back.names, m.names);
+  EXPECT_EQ(back.face_materials, m.face_materials);
+  // A face's material is named again after an o or g line, for readers that start a part with their default.
+  const LoadedMesh two = load_text(d, "two.obj", std::string(kQuadVertices) + "usemtl red\nf 1 2 3\no a\nf 1 3 4\n");
+  test::save_with_names(two, d.file("two-out.obj"));
+  EXPECT_NE(test::read_text(d.file("two-out.obj")).find("usemtl red\nf 1 2 3\no a\nusemtl red\nf 1 3 4\n"),
+            std::string::npos);
+  // A file without o or g names nothing.
+  const LoadedMesh plain = load_text(d, "plain.obj", std::string(kQuadVertices) + "s 1\nf 1 2 3\n");
+  EXPECT_TRUE(plain.face_names.empty());
+  EXPECT_TRUE(plain.names.empty());
+}
+
 TEST(Obj, BadLinesNameFileAndLine) {
   test::TempDir d;
   using K = IoError::Kind;

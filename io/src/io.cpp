@@ -687,12 +687,25 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     }
   }
   const bool labelled = !raw.polygon_material.empty();
+  const bool named = !raw.polygon_name.empty();
   const bool attributed = raw.attributes.stride > 0;
+  // Per triangle, a label that goes with it through welding and building: its material, or with part names an
+  // index into `keys`, its (material, name) pairs.
   std::vector<int32_t> labels, wedges;  // per triangle; per triangle corner
+  std::vector<std::pair<int32_t, int32_t>> keys;
+  std::map<std::pair<int32_t, int32_t>, int32_t> key_of;
+  auto label_of = [&](size_t f) {
+    const int32_t m = labelled ? raw.polygon_material[f] : -1;
+    if (!named) return m;
+    const auto it = key_of.emplace(std::make_pair(m, raw.polygon_name[f]), static_cast<int32_t>(keys.size()));
+    if (it.second) keys.push_back(it.first->first);
+    return it.first->second;
+  };
+  const bool keyed = labelled || named;
   MeshArrays arrays;
   arrays.positions = std::move(raw.positions);
   arrays.triangles.reserve(3 * r.faces_read);
-  if (labelled) labels.reserve(r.faces_read);
+  if (keyed) labels.reserve(r.faces_read);
   const int64_t nv = static_cast<int64_t>(r.vertices_read);
   for (size_t f = 0; f < r.faces_read; ++f) {
     const int32_t* poly = raw.corners.data() + raw.polygon_start[f];
@@ -711,7 +724,7 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     if (n > 3) ++r.polygons_triangulated;
     for (size_t k = 1; k + 1 < n; ++k) {
       arrays.triangles.insert(arrays.triangles.end(), {poly[0], poly[k], poly[k + 1]});
-      if (labelled) labels.push_back(raw.polygon_material[f]);
+      if (keyed) labels.push_back(label_of(f));
       if (attributed) {
         const int32_t* w = raw.attributes.corners.data() + raw.polygon_start[f];
         wedges.insert(wedges.end(), {w[0], w[k], w[k + 1]});
@@ -736,19 +749,19 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     }
     const size_t before_faces = arrays.face_count();
     const size_t removed =
-        weld(arrays, tolerance * diag, labelled ? &labels : nullptr, attributed ? &wedges : nullptr);
+        weld(arrays, tolerance * diag, keyed ? &labels : nullptr, attributed ? &wedges : nullptr);
     (options.weld ? r.welded_vertices : r.stl_joined_vertices) = removed;
     r.degenerate_faces += before_faces - arrays.face_count();
   } else if (attributed) {
     // Attributes part at seams, where an exporter writes one vertex per side: joined at identical positions,
     // a seam is an edge inside the surface, not a border.
     const size_t before_faces = arrays.face_count();
-    r.welded_vertices = weld(arrays, 0.0, labelled ? &labels : nullptr, &wedges);
+    r.welded_vertices = weld(arrays, 0.0, keyed ? &labels : nullptr, &wedges);
     r.degenerate_faces += before_faces - arrays.face_count();
   }
   BuildReport build;
   // Built in place: an OpenMesh mesh has no move assignment, and a copy costs as much as the build.
-  LoadedMesh out{from_arrays(arrays, &build), std::move(r), {}, {}, {}, {}, {}};
+  LoadedMesh out{from_arrays(arrays, &build), std::move(r), {}, {}, {}, {}, {}, {}, {}};
   if (options.keep_refused_faces) {
     const size_t file_vertices = arrays.vertex_count();
     out.report.faces_kept_apart = keep_refused_faces(arrays, out.mesh, build, out.report.duplicate_faces);
@@ -756,9 +769,20 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
   }
   out.report.degenerate_faces += build.degenerate_faces;
   out.report.nonmanifold_faces = build.nonmanifold_faces - out.report.duplicate_faces;
-  if (labelled) {
-    out.face_materials = labels_of_built_faces(arrays, out.mesh, labels);
-    out.materials = std::move(raw.materials);
+  if (keyed) {
+    std::vector<int32_t> built = labels_of_built_faces(arrays, out.mesh, labels);
+    if (named) {
+      out.face_names.resize(built.size());
+      for (size_t f = 0; f < built.size(); ++f) {
+        out.face_names[f] = keys[static_cast<size_t>(built[f])].second;
+        built[f] = keys[static_cast<size_t>(built[f])].first;
+      }
+      out.names = std::move(raw.names);
+    }
+    if (labelled) {
+      out.face_materials = std::move(built);
+      out.materials = std::move(raw.materials);
+    }
   }
   if (attributed) {
     // The built faces are the triangles from_arrays did not skip, each starting at any of its corners.
@@ -1221,6 +1245,11 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
   // Images that hold no texture (an image URI may name any file) or lie outside the asset's folder.
   if (in.gltf_assets && (to_gltf || to == "obj" || to == "ply")) {
     for (const std::string& w : gltf_image_warnings(*in.gltf_assets)) out.push_back(w);
+  }
+  // Part names (OBJ o and g, glTF node and mesh names): OBJ and glTF hold them.
+  if (!in.names.empty() && to != "obj" && !to_gltf) {
+    out.push_back("part names (" + std::to_string(in.names.size()) + ": OBJ o and g, glTF node and mesh names) " +
+                  "not written: " + output + " holds none (obj, gltf and glb do)");
   }
   const std::string materials = "materials (" + std::to_string(in.materials.size()) + ")";
   if (!in.materials.empty() && to == "ply") {

@@ -113,6 +113,9 @@ struct RawPolygons {
   CornerAttributes attributes;
   std::shared_ptr<const GltfAssets> gltf_assets;
   std::vector<std::string> material_libraries;  ///< OBJ mtllib names, as the file writes them
+  /// Per polygon, an index into `names` (-1: none), or empty when the file names no part (LoadedMesh::names).
+  std::vector<int32_t> polygon_name;
+  std::vector<PartName> names;
   size_t polygon_count() const { return polygon_start.empty() ? 0 : polygon_start.size() - 1; }
 };
 
@@ -159,6 +162,16 @@ inline std::string shown_token(std::string_view tok) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
   }
   return s;
+}
+
+/// The index of `name` in `names`, added at the end where it is new; -1 for a name with both parts empty.
+inline int32_t name_index(std::vector<PartName>& names, const PartName& name) {
+  if (name.object.empty() && name.group.empty()) return -1;
+  for (size_t i = names.size(); i-- > 0;) {  // the latest first: a file's faces of one part come together
+    if (names[i] == name) return static_cast<int32_t>(i);
+  }
+  names.push_back(name);
+  return static_cast<int32_t>(names.size() - 1);
 }
 
 /// Reads a Wavefront OBJ file (one read of the whole file, std::from_chars). Throws IoError naming the file

@@ -80,6 +80,7 @@ class ObjParser {
     }
     check_forward_references();
     if (!has_material_) out_.polygon_material.clear();
+    if (out_.names.empty()) out_.polygon_name.clear();
     build_attributes();
     return std::move(out_);
   }
@@ -129,8 +130,18 @@ class ObjParser {
       // beside an OBJ output.
       const std::string name = rest_of_line(s, e);
       if (!name.empty()) out_.material_libraries.push_back(name);
-    } else if (kw == "o" || kw == "g" || kw == "s") {
-      // Object and group names and smoothing groups name the same triangles.
+    } else if (kw == "o" || kw == "g") {
+      // A new object starts with no group; `g default` is the spec's name for no group. (A `g` of several
+      // names is one name here, as it is to Blender and assimp.)
+      const std::string name = rest_of_line(s, e);
+      if (kw == "o") {
+        part_ = {name, ""};
+      } else {
+        part_.group = name == "default" ? "" : name;
+      }
+      name_known_ = false;  // numbered at its first face: an `o` before a `g` names no face
+    } else if (kw == "s") {
+      // Smoothing groups name the same triangles.
     } else {
       ++out_.not_carried["unrecognised OBJ statements (curves, surfaces, ...)"];
     }
@@ -263,6 +274,8 @@ class ObjParser {
     }
     if (end_polygon(out_, start, path_)) {
       out_.polygon_material.push_back(material_);
+      if (!name_known_) name_ = name_index(out_.names, part_), name_known_ = true;
+      out_.polygon_name.push_back(name_);
     } else {
       corner_vt_.resize(out_.corners.size());
       corner_vn_.resize(out_.corners.size());
@@ -376,6 +389,9 @@ class ObjParser {
   std::vector<std::pair<int64_t, int64_t>> forward_lines_;
   int32_t material_ = -1;
   bool has_material_ = false;
+  PartName part_;      // the current o and g
+  int32_t name_ = -1;  // its index in out_.names
+  bool name_known_ = true;
   std::vector<float> vt_, vn_;                // u v per vt line; x y z per vn line
   std::vector<int64_t> corner_vt_, corner_vn_;  // per corner kept: 0-based vt and vn index, -1 for none
   int64_t max_attribute_line_ = 0;

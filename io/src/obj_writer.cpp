@@ -138,6 +138,16 @@ std::string mtl_name(const std::string& name, size_t index) {
   return blank ? "material" + std::to_string(index) : out;
 }
 
+// A part's name as an `o` or `g` line writes it: '#' would start a comment and a line break end the line, so
+// both become '_'.
+std::string obj_name(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) {
+    if (c == '#' || c == '\n' || c == '\r') c = '_';
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> obj_files_beside(const std::string& path) {
@@ -357,15 +367,37 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
   const std::vector<int32_t>* labels = options.face_labels;
   if (labels && labels->size() != mesh.n_faces()) labels = nullptr;
   const bool named = labels && options.materials;
-  int32_t current = -2;  // -2: no usemtl yet, -1: kNoMaterialName
+  int32_t current = -2;  // -2: no usemtl yet, -1: kNoMaterialName, -3: to be named again (after o or g)
+  // Part names: an `o` line where the object changes (a new object has no group), a `g` line where the group
+  // does (`g default`, the spec's name for none, where it ends). OBJ has no way to leave an object: a face of no
+  // object after faces of one stays in theirs.
+  const std::vector<int32_t>* parts = options.face_names;
+  if (!options.names || (parts && parts->size() != mesh.n_faces())) parts = nullptr;
+  const PartName no_part;
+  PartName part;  // what a reader holds
   for (auto f : mesh.faces()) {
+    if (parts) {
+      const int32_t n = (*parts)[f.idx()];
+      const PartName& want = n >= 0 && static_cast<size_t>(n) < options.names->size() ? (*options.names)[n] : no_part;
+      const size_t before = out.size();
+      if (want.object != part.object && !want.object.empty()) {
+        out += "o " + obj_name(want.object) + "\n";
+        part = {want.object, ""};
+      }
+      if (want.group != part.group) {
+        out += "g " + (want.group.empty() ? std::string("default") : obj_name(want.group)) + "\n";
+        part.group = want.group;
+      }
+      // A reader may start a new object or group with its default material: the face's is named again.
+      if (out.size() != before && current != -2) current = -3;
+    }
     if (named) {
       const int32_t l = (*labels)[f.idx()];
       if (l != current && l >= 0 && static_cast<size_t>(l) < options.materials->size()) {
         const std::string& name = (*options.materials)[l].name;
         out += "usemtl " + (own_library ? mtl_name(name, static_cast<size_t>(l)) : name) + "\n";
         current = l;
-      } else if (current >= 0 && (l < 0 || static_cast<size_t>(l) >= options.materials->size())) {
+      } else if ((current >= 0 || current == -3) && (l < 0 || static_cast<size_t>(l) >= options.materials->size())) {
         out += std::string("usemtl ") + kNoMaterialName + "\n";
         current = -1;
       }
