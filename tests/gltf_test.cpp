@@ -287,6 +287,65 @@ TEST(Gltf, NodeTransformsInstancesAndSharedPositions) {
   EXPECT_EQ(m.report.not_carried.begin()->second, 4u);
 }
 
+// The parts of a WebXR controller model are named nodes ("trigger", "thumbstick") that an app finds by name to
+// move them: each face keeps its node's and mesh's names, a glTF output writes a node of that name per part, and
+// an OBJ output `o` and `g` lines, which a glTF output makes nodes again.
+TEST(Gltf, NodeAndMeshNamesGoWithTheirFacesThroughGltfAndObj) {
+  test::TempDir d;
+  Doc doc;
+  const int pos = doc.positions(kQuad);
+  const int idx = doc.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kShort);
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}, {"material", 0}}, 0);
+  doc.primitive({{"attributes", {{"POSITION", pos}}}, {"indices", idx}}, 1);
+  doc.j["meshes"][0]["name"] = "trigger-mesh";
+  doc.j["meshes"][1]["name"] = "stick-mesh";
+  doc.j["materials"] = {{{"name", "plastic"}}};
+  doc.j["nodes"] = {{{"name", "controller"}, {"children", {1, 2}}},
+                    {{"name", "trigger"}, {"mesh", 0}},
+                    {{"name", "thumbstick"}, {"mesh", 1}, {"translation", {0, 0, 1}}}};
+  doc.j["scenes"] = {{{"nodes", {0}}}};
+  const LoadedMesh m = load_mesh(doc.write(d, "controller", "glb"));
+  ASSERT_EQ(m.mesh.n_faces(), 4u);
+  EXPECT_EQ(m.face_names, (std::vector<int32_t>{0, 0, 1, 1}));
+  ASSERT_EQ(m.names.size(), 2u);
+  EXPECT_EQ(m.names[0], (PartName{"trigger", "trigger-mesh"}));
+  EXPECT_EQ(m.names[1], (PartName{"thumbstick", "stick-mesh"}));
+  const auto save = test::save_with_names;
+  save(m, d.file("out.glb"));
+  const json j = json_of(d.file("out.glb"));
+  ASSERT_EQ(j["nodes"].size(), 2u) << j["nodes"];
+  EXPECT_EQ(j["nodes"][0]["name"], "trigger");
+  EXPECT_EQ(j["nodes"][1]["name"], "thumbstick");
+  EXPECT_EQ(j["meshes"][j["nodes"][0]["mesh"].get<int>()]["name"], "trigger-mesh");
+  EXPECT_EQ(j["meshes"][j["nodes"][1]["mesh"].get<int>()]["name"], "stick-mesh");
+  EXPECT_EQ(j["scenes"][0]["nodes"], json({0, 1}));
+  const LoadedMesh back = load_mesh(d.file("out.glb"));
+  EXPECT_EQ(back.face_names, m.face_names);
+  EXPECT_EQ(back.names, m.names);
+  EXPECT_EQ(back.face_materials, m.face_materials);
+  // glTF to OBJ: objects and groups; OBJ to glTF: nodes and meshes again.
+  save(m, d.file("out.obj"));
+  const std::string text = test::read_text(d.file("out.obj"));
+  EXPECT_NE(text.find("o trigger\ng trigger-mesh\nusemtl plastic\nf "), std::string::npos) << text;
+  EXPECT_NE(text.find("o thumbstick\ng stick-mesh\nusemtl DefaultMaterial\nf "), std::string::npos) << text;
+  const LoadedMesh obj = load_mesh(d.file("out.obj"));
+  EXPECT_EQ(obj.face_names, m.face_names);
+  EXPECT_EQ(obj.names, m.names);
+  save(obj, d.file("again.gltf"));
+  const json again = json_of(d.file("again.gltf"));
+  ASSERT_EQ(again["nodes"].size(), 2u);
+  EXPECT_EQ(again["nodes"][0]["name"], "trigger");
+  EXPECT_EQ(again["nodes"][1]["name"], "thumbstick");
+  EXPECT_EQ(load_mesh(d.file("again.gltf")).face_names, m.face_names);
+  // Without names: one node and one mesh, neither named.
+  SaveOptions plain;
+  save_mesh(m.mesh, d.file("plain.gltf"), plain);
+  const json p = json_of(d.file("plain.gltf"));
+  ASSERT_EQ(p["nodes"].size(), 1u);
+  EXPECT_FALSE(p["nodes"][0].contains("name"));
+  EXPECT_FALSE(p["meshes"][0].contains("name"));
+}
+
 TEST(Gltf, AMirroringNodeTurnsItsTriangles) {
   // glTF: where a node's world transform has a negative determinant, its triangles wind clockwise. The quad
   // faces +z; mirrored in x (a left hand made from a right one) it must still face +z, not inside out.

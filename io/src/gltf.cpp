@@ -139,19 +139,20 @@ class Reader {
     plan_attributes();
     instance_scene();
     // Every mesh a node instances is placed by its world transform and joined into the one mesh.
-    count("glTF nodes (their names, hierarchy and transforms: the meshes are joined into one, at their world "
-          "positions)",
+    count("glTF nodes (their hierarchy and transforms: the meshes are joined into one, at their world "
+          "positions; their names go with their faces)",
           model_.nodes.size() > 1 ? model_.nodes.size() : 0);
     for (size_t m = 0; m < model_.meshes.size(); ++m) {
       if (!instanced_[m]) {
         ++out_.not_carried["glTF meshes outside the default scene (loaded untransformed, not dropped)"];
-        load_mesh(static_cast<int>(m), kIdentity);
+        load_mesh(static_cast<int>(m), kIdentity, "");
       }
     }
     count("glTF animations", model_.animations.size());
     count("glTF skins (bind pose loaded, not skinned)", model_.skins.size());
     count("glTF cameras", model_.cameras.size());
     if (!any_material_) out_.polygon_material.clear();
+    if (out_.names.empty()) out_.polygon_name.clear();
     if (out_.attributes.stride > 0) {
       // The defaults stand in while decimating, and an OBJ or PLY output writes them; a glTF output leaves
       // the channel out again where the material never had it.
@@ -355,7 +356,7 @@ class Reader {
           fail(Kind::kParse, "node " + std::to_string(node) + " uses mesh " + std::to_string(n.mesh) + ", which does not exist");
         }
         instanced_[n.mesh] = 1;
-        load_mesh(n.mesh, world);
+        load_mesh(n.mesh, world, n.name);
       }
       for (auto c = n.children.rbegin(); c != n.children.rend(); ++c) stack.emplace_back(*c, world);
     }
@@ -435,7 +436,8 @@ class Reader {
     return base;
   }
 
-  void load_mesh(int mesh, const Mat4& m) {
+  // The triangles of `mesh` placed by `m`, each named by the node that instances it (`node`) and the mesh.
+  void load_mesh(int mesh, const Mat4& m, const std::string& node) {
     const int64_t instance = instances_++;
     // glTF: a node whose world transform mirrors (a negative determinant) winds its triangles clockwise, so
     // they are turned to face the way they did before the mirror.
@@ -446,6 +448,7 @@ class Reader {
                        at(2, 0) * (at(0, 1) * at(1, 2) - at(1, 1) * at(0, 2));
     mirrored_ = det < 0;
     const gltf::Mesh& g = model_.meshes[mesh];
+    name_ = name_index(out_.names, {node, g.name});
     count("glTF morph target weights (ignored)", g.weights.empty() ? 0 : 1);
     for (size_t p = 0; p < g.primitives.size(); ++p) {
       const gltf::Primitive& prim = g.primitives[p];
@@ -518,6 +521,7 @@ class Reader {
     }
     out_.polygon_start.push_back(static_cast<uint32_t>(out_.corners.size()));
     out_.polygon_material.push_back(material);
+    out_.polygon_name.push_back(name_);
     ++out_.faces_read;
   }
 
@@ -545,6 +549,7 @@ class Reader {
   std::map<std::pair<int, int64_t>, int64_t> placed_;  // (POSITION accessor, instance) -> its first vertex
   int64_t instances_ = 0;
   bool any_material_ = false;
+  int32_t name_ = -1;                    // the current mesh's names (node, mesh) in out_.names
   int64_t wedge_shift_ = 0;              // the current primitive's wedge index minus its vertex index
   bool mirrored_ = false;                // the current mesh's transform mirrors: its triangles are turned
   std::map<std::string, size_t> missing_;  // channel -> primitives without it
@@ -1099,17 +1104,27 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     a.maxValues = hi;
     model.accessors.push_back(a);
   }
-  // The faces of each label, in face order; labels ascending.
-  std::vector<std::pair<int32_t, std::vector<uint32_t>>> groups;
+  // Per face: the index of its part's names (SaveOptions::names), -1 for none; a part is a node and its mesh.
+  std::vector<int32_t> part(mesh.n_faces(), -1);
+  if (options.face_names && options.names && options.face_names->size() == mesh.n_faces()) {
+    for (size_t f = 0; f < part.size(); ++f) {
+      const int32_t n = (*options.face_names)[f];
+      if (n >= 0 && static_cast<size_t>(n) < options.names->size()) part[f] = n;
+    }
+  }
+  // The faces of each (part, label), in face order; parts ascending, then labels.
+  using Key = std::pair<int32_t, int32_t>;
+  std::vector<std::pair<Key, std::vector<uint32_t>>> groups;
   {
-    std::vector<int32_t> distinct(label);
+    std::vector<Key> distinct;
+    for (size_t f = 0; f < label.size(); ++f) distinct.emplace_back(part[f], label[f]);
     std::sort(distinct.begin(), distinct.end());
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    for (int32_t l : distinct) groups.push_back({l, {}});
+    for (const Key& k : distinct) groups.push_back({k, {}});
     for (auto f : mesh.faces()) {
-      const int32_t l = label[f.idx()];
-      auto& g = std::lower_bound(groups.begin(), groups.end(), l,
-                                 [](const auto& a, int32_t b) { return a.first < b; })->second;
+      const Key key{part[f.idx()], label[f.idx()]};
+      auto& g = std::lower_bound(groups.begin(), groups.end(), key,
+                                 [](const auto& a, const Key& b) { return a.first < b; })->second;
       if (attr) {
         for (int k = 0; k < 3; ++k) g.push_back(static_cast<uint32_t>(corner_number[3 * f.idx() + k]));
       } else {
@@ -1131,7 +1146,7 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
   std::vector<std::pair<std::string, int>> channel_accessors;
   if (attr) {
     for (const AttributeChannel& ch : attr->channels) {
-      const auto used = [&](const auto& g) { return writes(g.first, ch.name); };
+      const auto used = [&](const auto& g) { return writes(g.first.second, ch.name); };
       if (std::none_of(groups.begin(), groups.end(), used)) continue;
       while (bin.size() % 4) bin.push_back(0);
       const int width = ch.kind == AttributeKind::kColor ? 4 : ch.width;
@@ -1156,8 +1171,9 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
   }
 
   const bool small = nv <= 65535;
-  gltf::Mesh out_mesh;
-  for (const auto& [l, corners] : groups) {
+  std::vector<std::pair<int32_t, gltf::Mesh>> out_meshes;  // per part (ascending), its mesh
+  for (const auto& [key, corners] : groups) {
+    const int32_t l = key.second;
     if (corners.empty()) continue;
     while (bin.size() % 4) bin.push_back(0);
     gltf::BufferView view;
@@ -1182,8 +1198,10 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     prim.indices = static_cast<int>(model.accessors.size() - 1);
     prim.mode = TINYGLTF_MODE_TRIANGLES;
     prim.material = l >= 0 ? l : -1;
-    out_mesh.primitives.push_back(prim);
+    if (out_meshes.empty() || out_meshes.back().first != key.first) out_meshes.push_back({key.first, {}});
+    out_meshes.back().second.primitives.push_back(prim);
   }
+  if (out_meshes.empty()) out_meshes.push_back({-1, {}});
   while (bin.size() % 4) bin.push_back(0);
 
   // The input's materials, textures and images as they were, the images' bytes embedded.
@@ -1305,12 +1323,19 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     model.materials.push_back(g);
   }
   while (bin.size() % 4) bin.push_back(0);
-  model.meshes.push_back(out_mesh);
-  gltf::Node node;
-  node.mesh = 0;
-  model.nodes.push_back(node);
+  // A node per part, named as its object, instancing the part's mesh, named as its group; without names, one.
   gltf::Scene scene;
-  scene.nodes.push_back(0);
+  for (auto& [p, m] : out_meshes) {
+    gltf::Node node;
+    if (p >= 0) {
+      node.name = utf8_name((*options.names)[static_cast<size_t>(p)].object);
+      m.name = utf8_name((*options.names)[static_cast<size_t>(p)].group);
+    }
+    node.mesh = static_cast<int>(model.meshes.size());
+    model.meshes.push_back(std::move(m));
+    scene.nodes.push_back(static_cast<int>(model.nodes.size()));
+    model.nodes.push_back(std::move(node));
+  }
   model.scenes.push_back(scene);
   model.defaultScene = 0;
   model.buffers.push_back(std::move(buffer));
