@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 
@@ -365,7 +366,8 @@ TEST(DecimateCli, ThreadsSetsTheThreadCount) {
 
 // An n x n grid over the unit square in z = 0 as OBJ text, its faces left of x = 1/2 under `usemtl left`
 // and the rest under `usemtl right` (both `left` when `one_material`), with `header` first (an mtllib line).
-std::string two_material_grid(int n, const std::string& header, bool one_material = false) {
+std::string two_material_grid(int n, const std::string& header, bool one_material = false,
+                              const std::string& keyword = "usemtl") {
   std::string s = header;
   for (int j = 0; j <= n; ++j) {
     for (int i = 0; i <= n; ++i) s += "v " + std::to_string(double(i) / n) + " " + std::to_string(double(j) / n) + " 0\n";
@@ -374,7 +376,7 @@ std::string two_material_grid(int n, const std::string& header, bool one_materia
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       const std::string m = one_material || 2 * i < n ? "left" : "right";
-      if (m != current) s += "usemtl " + m + "\n", current = m;
+      if (m != current) s += keyword + " " + m + "\n", current = m;
       const int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
       s += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
       s += "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
@@ -454,6 +456,27 @@ TEST(DecimateCli, UsemtlWithoutALibraryKeepsItsNames) {
     size_t undefined = 0;
     for (const auto& w : j["warnings"]) undefined += w.get<std::string>().find("no material library") != std::string::npos;
     EXPECT_EQ(undefined, one ? 1u : 2u) << j["warnings"].dump();
+  }
+}
+
+// Part names (OBJ o, glTF nodes) go with their faces through the decimation, into either format; they do not
+// constrain it (an output face is an input face, and keeps its names).
+TEST(DecimateCli, PartNamesGoWithTheirFaces) {
+  test::TempDir dir;
+  const std::string in = dir.file("parts.obj");
+  test::write_text(in, two_material_grid(8, "", false, "o"));
+  for (const std::string& out : {dir.file("low.glb"), dir.file("low.obj")}) {
+    ASSERT_EQ(run_cli("decimate " + in + " " + out + " -q --ratio 0.2"), 0) << out;
+    const LoadedMesh m = load_mesh(out);
+    ASSERT_EQ(m.face_names.size(), m.mesh.n_faces()) << out << ": the faces lost their names";
+    std::map<std::string, size_t> faces_of;
+    for (int32_t k : m.face_names) {
+      ASSERT_GE(k, 0) << out;
+      ++faces_of[m.names.at(static_cast<size_t>(k)).object];
+    }
+    EXPECT_EQ(faces_of.size(), 2u) << out;
+    EXPECT_GT(faces_of["left"], 0u) << out;
+    EXPECT_GT(faces_of["right"], 0u) << out;
   }
 }
 

@@ -231,6 +231,14 @@ void InputCarried::apply(SaveOptions& so, const LoadedMesh& in, const std::vecto
     so.face_labels = &face_material;
     so.materials = &in.materials;
   }
+  // Names go with the faces as materials do, without constraining the decimation: an output face is an input
+  // face, and a writer parts its faces by name.
+  if (!in.face_names.empty()) {
+    face_name.resize(source_face.size());
+    for (size_t f = 0; f < face_name.size(); ++f) face_name[f] = in.face_names[static_cast<size_t>(source_face[f])];
+    so.face_names = &face_name;
+    so.names = &in.names;
+  }
   // Base colour textures go to an output whose format holds them otherwise (OBJ to glTF, glTF to OBJ).
   if (so.face_labels && !in.materials.empty()) {
     if (!textures) {
