@@ -1462,8 +1462,12 @@ TEST(Gltf, ReferencesToNothingAreLeftOut) {
   so.materials = &in.materials;
   save_mesh(in.mesh, d.file("out.gltf"), so);
   const json out = json::parse(test::read_text(d.file("out.gltf")));
-  EXPECT_FALSE(out["materials"][0]["pbrMetallicRoughness"].contains("baseColorTexture")) << out["materials"];
-  EXPECT_EQ(out["materials"][0]["normalTexture"]["index"], 1);
+  // at(): operator[] of a const json on a key or index it does not have is undefined (it read past the
+  // object where tinygltf left out a pbrMetallicRoughness of defaults, and crashed now and then).
+  const json& material = out.at("materials").at(0);
+  EXPECT_FALSE(material.value("pbrMetallicRoughness", json::object()).contains("baseColorTexture")) << material;
+  EXPECT_EQ(material.at("normalTexture").at("index"), 1);
+  ASSERT_EQ(out.at("textures").size(), 2u);
   EXPECT_FALSE(out["textures"][0].contains("sampler"));
   EXPECT_FALSE(out["textures"][1].contains("source"));
 }
