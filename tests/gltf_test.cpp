@@ -287,9 +287,9 @@ TEST(Gltf, NodeTransformsInstancesAndSharedPositions) {
   EXPECT_EQ(m.report.not_carried.begin()->second, 4u);
 }
 
-// The parts of a WebXR controller model are named nodes ("trigger", "thumbstick") that an app finds by name to
-// move them: each face keeps its node's and mesh's names, a glTF output writes a node of that name per part, and
-// an OBJ output `o` and `g` lines, which a glTF output makes nodes again.
+// The parts of a WebXR controller model are named nodes ("trigger", "thumbstick") that an app finds by name
+// to move them: each face keeps its node's and mesh's names, a glTF output writes a node of that name per
+// part, and an OBJ output `o` and `g` lines, which a glTF output makes nodes again.
 TEST(Gltf, NodeAndMeshNamesGoWithTheirFacesThroughGltfAndObj) {
   test::TempDir d;
   Doc doc;
@@ -1465,7 +1465,8 @@ TEST(Gltf, ReferencesToNothingAreLeftOut) {
   // at(): operator[] of a const json on a key or index it does not have is undefined (it read past the
   // object where tinygltf left out a pbrMetallicRoughness of defaults, and crashed now and then).
   const json& material = out.at("materials").at(0);
-  EXPECT_FALSE(material.value("pbrMetallicRoughness", json::object()).contains("baseColorTexture")) << material;
+  EXPECT_FALSE(material.value("pbrMetallicRoughness", json::object()).contains("baseColorTexture"))
+      << material;
   EXPECT_EQ(material.at("normalTexture").at("index"), 1);
   ASSERT_EQ(out.at("textures").size(), 2u);
   EXPECT_FALSE(out["textures"][0].contains("sampler"));

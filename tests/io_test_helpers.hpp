@@ -77,7 +77,7 @@ inline void save_converted(const LoadedMesh& m, const std::string& path, bool bi
   save_mesh(m.mesh, path, so);
 }
 
-/// Saves `m` with each face's material and part names (LoadedMesh::face_materials and face_names), nothing else.
+/// Saves `m` with each face's material and part names (LoadedMesh::face_materials, face_names), no more.
 inline void save_with_names(const LoadedMesh& m, const std::string& path) {
   SaveOptions so;
   so.face_labels = &m.face_materials;

@@ -129,8 +129,9 @@ TEST(Obj, AFailedWriteLeavesNoSideFilesBehind) {
   test::write_text(in_dir.file("skin.mtl"), "newmtl a\nmap_Kd wood.png\nnewmtl b\nmap_Kd textures/b.png\n");
   test::write_text(in_dir.file("wood.png"), "wood");
   test::write_text(in_dir.file("textures/b.png"), "b");
-  const LoadedMesh m = load_text(in_dir, "m.obj", std::string("mtllib skin.mtl\n") + kQuadVertices +
-                                                      "vt 0 0\nusemtl a\nf 1/1 2/1 3/1\nusemtl b\nf 1/1 3/1 4/1\n");
+  const LoadedMesh m = load_text(in_dir, "m.obj",
+                                 std::string("mtllib skin.mtl\n") + kQuadVertices +
+                                     "vt 0 0\nusemtl a\nf 1/1 2/1 3/1\nusemtl b\nf 1/1 3/1 4/1\n");
   SaveOptions so;
   so.attributes = &m.attributes;
   so.material_libraries = &m.material_libraries;
@@ -147,7 +148,7 @@ TEST(Obj, AFailedWriteLeavesNoSideFilesBehind) {
   {
     test::TempDir out_dir;
     std::filesystem::create_directories(out_dir.file("low.obj"));  // the rename fails
-    test::write_text(out_dir.file("wood.png"), "wood");             // there before: the same bytes, reused
+    test::write_text(out_dir.file("wood.png"), "wood");            // there before: the same bytes, reused
     expect_write_error(out_dir.file("low.obj"));
     EXPECT_EQ(entries_of(out_dir.file("")), (std::vector<std::string>{"low.obj", "wood.png"}));
     EXPECT_EQ(test::read_text(out_dir.file("wood.png")), "wood");
@@ -406,8 +407,10 @@ TEST(Obj, FacesWithoutAMaterialAfterOnesWithOneKeepHavingNone) {
   // theirs: the writer names kNoMaterialName there (assimp's default material, a name no library defines to
   // MeshLab and Blender), which reads back as no material. Faces keep their order.
   test::TempDir d;
-  const LoadedMesh m = load_text(d, "strip.obj", std::string(kQuadVertices) +
-                                                   "v 2 0 0\nv 2 1 0\nv 3 0 0\nf 1 2 3\nf 1 3 4\nf 2 5 6\nf 2 6 3\nf 5 7 6\n");
+  const LoadedMesh m =
+      load_text(d, "strip.obj",
+                std::string(kQuadVertices) +
+                    "v 2 0 0\nv 2 1 0\nv 3 0 0\nf 1 2 3\nf 1 3 4\nf 2 5 6\nf 2 6 3\nf 5 7 6\n");
   std::vector<MaterialInfo> materials(2);
   materials[0].name = "red";
   materials[1].name = "blue";
@@ -427,7 +430,8 @@ TEST(Obj, FacesWithoutAMaterialAfterOnesWithOneKeepHavingNone) {
   ASSERT_EQ(back.materials.size(), 2u);
   EXPECT_EQ(back.materials[0].name, "red");
   EXPECT_EQ(back.materials[1].name, "blue");
-  for (const std::string& w : back.report.missing_files) EXPECT_EQ(w.find("DefaultMaterial"), std::string::npos) << w;
+  for (const std::string& w : back.report.missing_files)
+    EXPECT_EQ(w.find("DefaultMaterial"), std::string::npos) << w;
   // Faces all without one after the first: no material at all, as a file without usemtl.
   const std::vector<int32_t> first_only = {0, -1, -1, -1, -1};
   so.face_labels = &first_only;
@@ -435,8 +439,8 @@ TEST(Obj, FacesWithoutAMaterialAfterOnesWithOneKeepHavingNone) {
   EXPECT_EQ(load_mesh(d.file("first.obj")).face_materials, first_only);
   // A library that defines a material of that name makes it one like any other.
   test::write_text(d.file("lib.mtl"), "newmtl DefaultMaterial\nKd 0 1 0\n");
-  const LoadedMesh own = load_text(d, "own.obj", std::string("mtllib lib.mtl\n") + kQuadVertices +
-                                                     "usemtl DefaultMaterial\nf 1 2 3\n");
+  const LoadedMesh own = load_text(
+      d, "own.obj", std::string("mtllib lib.mtl\n") + kQuadVertices + "usemtl DefaultMaterial\nf 1 2 3\n");
   ASSERT_EQ(own.materials.size(), 1u);
   EXPECT_EQ(own.face_materials, (std::vector<int32_t>{0}));
   EXPECT_EQ(own.materials[0].base_color, (std::array<double, 4>{0, 1, 0, 1}));
@@ -446,9 +450,11 @@ TEST(Obj, ObjectAndGroupNamesGoThroughAnObjOutput) {
   // o and g name each following face's part (a new object has no group, `g default` ends one); written again
   // where they change, they read back the same, faces in their order.
   test::TempDir d;
-  const std::string faces = "f 1 2 3\no controller\ng trigger\nf 1 3 4\ng default\nf 2 5 6\no thumbstick\nf 2 6 3\n"
-                            "g stick top\nusemtl red\nf 5 7 6\n";
-  const LoadedMesh m = load_text(d, "parts.obj", std::string(kQuadVertices) + "v 2 0 0\nv 2 1 0\nv 3 0 0\n" + faces);
+  const std::string faces =
+      "f 1 2 3\no controller\ng trigger\nf 1 3 4\ng default\nf 2 5 6\no thumbstick\nf 2 6 3\n"
+      "g stick top\nusemtl red\nf 5 7 6\n";
+  const LoadedMesh m =
+      load_text(d, "parts.obj", std::string(kQuadVertices) + "v 2 0 0\nv 2 1 0\nv 3 0 0\n" + faces);
   EXPECT_EQ(m.face_names, (std::vector<int32_t>{-1, 0, 1, 2, 3}));
   ASSERT_EQ(m.names.size(), 4u);
   EXPECT_EQ(m.names[0], (PartName{"controller", "trigger"}));
@@ -464,7 +470,8 @@ TEST(Obj, ObjectAndGroupNamesGoThroughAnObjOutput) {
   EXPECT_EQ(back.names, m.names);
   EXPECT_EQ(back.face_materials, m.face_materials);
   // A face's material is named again after an o or g line, for readers that start a part with their default.
-  const LoadedMesh two = load_text(d, "two.obj", std::string(kQuadVertices) + "usemtl red\nf 1 2 3\no a\nf 1 3 4\n");
+  const LoadedMesh two =
+      load_text(d, "two.obj", std::string(kQuadVertices) + "usemtl red\nf 1 2 3\no a\nf 1 3 4\n");
   test::save_with_names(two, d.file("two-out.obj"));
   EXPECT_NE(test::read_text(d.file("two-out.obj")).find("usemtl red\nf 1 2 3\no a\nusemtl red\nf 1 3 4\n"),
             std::string::npos);

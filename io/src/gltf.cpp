@@ -139,9 +139,10 @@ class Reader {
     plan_attributes();
     instance_scene();
     // Every mesh a node instances is placed by its world transform and joined into the one mesh.
-    count("glTF nodes (their hierarchy and transforms: the meshes are joined into one, at their world "
-          "positions; their names go with their faces)",
-          model_.nodes.size() > 1 ? model_.nodes.size() : 0);
+    count(
+        "glTF nodes (their hierarchy and transforms: the meshes are joined into one, at their world "
+        "positions; their names go with their faces)",
+        model_.nodes.size() > 1 ? model_.nodes.size() : 0);
     for (size_t m = 0; m < model_.meshes.size(); ++m) {
       if (!instanced_[m]) {
         ++out_.not_carried["glTF meshes outside the default scene (loaded untransformed, not dropped)"];
@@ -1123,8 +1124,9 @@ std::string gltf_bytes(const Mesh& mesh, const std::string& path, bool binary, c
     for (const Key& k : distinct) groups.push_back({k, {}});
     for (auto f : mesh.faces()) {
       const Key key{part[f.idx()], label[f.idx()]};
-      auto& g = std::lower_bound(groups.begin(), groups.end(), key,
-                                 [](const auto& a, const Key& b) { return a.first < b; })->second;
+      auto& g = std::lower_bound(groups.begin(), groups.end(), key, [](const auto& a, const Key& b) {
+                  return a.first < b;
+                })->second;
       if (attr) {
         for (int k = 0; k < 3; ++k) g.push_back(static_cast<uint32_t>(corner_number[3 * f.idx() + k]));
       } else {

@@ -487,12 +487,12 @@ detail::RawPolygons read_with_openmesh(const std::string& path, const std::strin
   return out;
 }
 
-// An OBJ material's colour as its library gives it (Kd, and d or Tr for the opacity), for an output that holds
-// colours (glTF's base colour factor), with its alpha mode and its base colour texture (map_Kd). OBJ materials
-// are not metals: metallic 0, whatever the library says. Adds a line to report.missing_files per material that
-// usemtl names and no readable library defines, or the file names no library at all (none when no library can
-// be read: that is reported as missing already), but for kNoMaterialName, which the caller drops. Returns, per
-// material, whether a library defines it.
+// An OBJ material's colour as its library gives it (Kd, and d or Tr for the opacity), for an output that
+// holds colours (glTF's base colour factor), with its alpha mode and its base colour texture (map_Kd). OBJ
+// materials are not metals: metallic 0, whatever the library says. Adds a line to report.missing_files per
+// material that usemtl names and no readable library defines, or the file names no library at all (none when
+// no library can be read: that is reported as missing already), but for kNoMaterialName, which the caller
+// drops. Returns, per material, whether a library defines it.
 //
 // Opacity: `d` is the opacity and `Tr` its complement (1 - d), but exporters disagree on Tr. Blender's
 // importer reads d alone; assimp's takes whichever of d and Tr comes last; MeshLab (and OpenMVS, mvs-texturing)
@@ -795,7 +795,8 @@ LoadedMesh finish_load(const std::string& path, const std::string& ext, detail::
     out.material_libraries.push_back(library.lexically_normal().string());
   }
   if (ext == "obj" && !out.materials.empty()) {
-    const std::vector<bool> defined = read_library_materials(out.material_libraries, out.materials, out.report);
+    const std::vector<bool> defined =
+        read_library_materials(out.material_libraries, out.materials, out.report);
     drop_no_material(defined, out.materials, out.face_materials);
   }
   const std::vector<std::string> missing = detail::missing_material_files(out.material_libraries);
@@ -954,8 +955,8 @@ std::string ply_texture_beside(const Mesh& mesh, const std::string& path, const 
   const int32_t m = sole_textured_material(*o.face_labels, *o.base_color_textures);
   if (m < 0) return "";
   std::map<std::string, std::string> written;
-  return detail::texture_beside(path, (*o.base_color_textures)[static_cast<size_t>(m)], static_cast<size_t>(m), written,
-                               o.inputs, {}, side);
+  return detail::texture_beside(path, (*o.base_color_textures)[static_cast<size_t>(m)],
+                                static_cast<size_t>(m), written, o.inputs, {}, side);
 }
 
 /// A coordinate a 32-bit float does not hold: beyond its range (it would be inf), or below it where rounding
@@ -1000,7 +1001,8 @@ void commit_temp(const std::string& tmp, const std::string& path) {
 std::string write_temp(const std::string& path, const std::string& text) {
   const std::string tmp = temp_name_for(path);
   std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable)");
+  if (!out)
+    throw IoError(IoError::Kind::kWrite, path, "cannot be written (directory missing or not writable)");
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
   out.flush();
   if (!out) {
@@ -1025,7 +1027,8 @@ void write_with_side_files(const std::string& path, const std::string& text, con
       const fs::path to(file);
       std::error_code ec;
       std::vector<fs::path> folders;  // those missing, innermost first
-      for (fs::path d = to.parent_path(); !d.empty() && !fs::exists(d, ec); d = d.parent_path()) folders.push_back(d);
+      for (fs::path d = to.parent_path(); !d.empty() && !fs::exists(d, ec); d = d.parent_path())
+        folders.push_back(d);
       fs::create_directories(to.parent_path(), ec);
       created.insert(created.end(), folders.rbegin(), folders.rend());
       const bool existed = fs::exists(to, ec);
@@ -1036,7 +1039,8 @@ void write_with_side_files(const std::string& path, const std::string& text, con
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ec);  // a folder only if empty
+    for (auto it = created.rbegin(); it != created.rend(); ++it)
+      fs::remove(*it, ec);  // a folder only if empty
     throw;
   }
 }
@@ -1143,8 +1147,8 @@ void save_mesh(const Mesh& mesh, const std::string& path, const SaveOptions& opt
     w.exact_coordinates = options.exact_coordinates || beyond.vertex >= 0;
     detail::SideFiles side;
     if (ext == "ply") w.texture_file = ply_texture_beside(mesh, path, options, side);
-    write_with_side_files(path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w),
-                          side);
+    write_with_side_files(
+        path, ext == "ply" ? detail::ply_bytes(*to_write, w) : detail::off_bytes(*to_write, w), side);
     return;
   }
   const std::string tmp = temp_name_for(path);
@@ -1248,8 +1252,9 @@ std::vector<std::string> not_written(const LoadedMesh& in, const std::string& pa
   }
   // Part names (OBJ o and g, glTF node and mesh names): OBJ and glTF hold them.
   if (!in.names.empty() && to != "obj" && !to_gltf) {
-    out.push_back("part names (" + std::to_string(in.names.size()) + ": OBJ o and g, glTF node and mesh names) " +
-                  "not written: " + output + " holds none (obj, gltf and glb do)");
+    out.push_back("part names (" + std::to_string(in.names.size()) +
+                  ": OBJ o and g, glTF node and mesh names) not written: " + output +
+                  " holds none (obj, gltf and glb do)");
   }
   const std::string materials = "materials (" + std::to_string(in.materials.size()) + ")";
   if (!in.materials.empty() && to == "ply") {

@@ -49,15 +49,16 @@ struct MtlTexture {
   bool found = false;  ///< whether `file` is beside the library
 };
 /// The material an OBJ output names (usemtl) for faces without one that follow faces with one: OBJ has no
-/// statement that ends a material (usemtl holds until the next), so such faces name one that no library defines.
-/// assimp reads this name as its default material, the one faces before any usemtl get; MeshLab (vcg) gives a
-/// name no library defines its default material too; Blender a white material of that name. basin's reader
-/// reads it back as no material, unless a library of the file defines a material of this name.
+/// statement that ends a material (usemtl holds until the next), so such faces name one that no library
+/// defines. assimp reads this name as its default material, the one faces before any usemtl get; MeshLab
+/// (vcg) gives a name no library defines its default material too; Blender a white material of that name.
+/// basin's reader reads it back as no material, unless a library of the file defines a material of this name.
 inline constexpr const char* kNoMaterialName = "DefaultMaterial";
 
-/// The files an output writes beside itself (material libraries, textures), held until its own file is written:
-/// save_mesh writes them next and renames the output into place last, and on a failure removes those of them
-/// that it created, so that a failed write leaves no orphans (a file that was there before is never removed).
+/// The files an output writes beside itself (material libraries, textures), held until its own file is
+/// written: save_mesh writes them next and renames the output into place last, and on a failure removes those
+/// of them that it created, so that a failed write leaves no orphans (a file that was there before is never
+/// removed).
 struct SideFiles {
   std::vector<std::pair<std::string, std::string>> files;  ///< path, bytes; in the order they were named
   /// The bytes held for `path`, or null where none are.
@@ -85,15 +86,16 @@ std::vector<std::string> missing_material_files(const std::vector<std::string>& 
 
 /// Holds the base colour texture `image` of material `material` in `side`, to be written beside an output at
 /// `path` as
-/// `<stem>_material<material>.<ext>` (the extension by its bytes, PNG or JPEG, else its source's), and returns
-/// that name; "" (nothing written) for an image without bytes or of no known kind. `written` maps the bytes
-/// written so far to their names, so that an image that several materials share is written once and two
+/// `<stem>_material<material>.<ext>` (the extension by its bytes, PNG or JPEG, else its source's), and
+/// returns that name; "" (nothing written) for an image without bytes or of no known kind. `written` maps the
+/// bytes written so far to their names, so that an image that several materials share is written once and two
 /// images never share a name. A file of that name that `inputs` lists (SaveOptions::inputs), or another
 /// file not among the names an earlier output at `path` wrote (`earlier`), is left alone: the texture takes
 /// another free name (`<stem>_<name>`, as a copied material library does).
 std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
-                           std::map<std::string, std::string>& written, const std::vector<std::string>* inputs,
-                           const std::set<std::string>& earlier, SideFiles& side);
+                           std::map<std::string, std::string>& written,
+                           const std::vector<std::string>* inputs, const std::set<std::string>& earlier,
+                           SideFiles& side);
 
 /// A polygon soup as a reader found it. Indices are 0-based; the shared code checks them again, triangulates,
 /// counts duplicates, welds and builds the Mesh.
@@ -218,8 +220,8 @@ std::string ply_bytes(const Mesh& mesh, const WrittenProperties& w);
 std::string off_bytes(const Mesh& mesh, const WrittenProperties& w);
 
 /// OBJ text of `mesh`: "v" lines (shortest round-trip doubles), "vt" and "vn" lines for its attributes, then
-/// "f" lines (usemtl groups where faces have named materials), deleted elements skipped. The material libraries
-/// of `options`, with the textures they name, go to `side`, to be copied beside `path`.
+/// "f" lines (usemtl groups where faces have named materials), deleted elements skipped. The material
+/// libraries of `options`, with the textures they name, go to `side`, to be copied beside `path`.
 std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::string& path, SideFiles& side);
 
 }  // namespace basin::detail

@@ -93,8 +93,8 @@ bool is_input(const fs::path& to, const std::vector<std::string>* inputs) {
 // or the source itself (an output beside its input), is the same file. A file the load read (`inputs`) is
 // never taken, even where an earlier output named it, nor a name this output gave another file (`used`). A
 // file this output holds to write (`side`) counts as there already.
-std::string name_beside(const fs::path& dir, const std::string& name, const std::string& stem, const fs::path& from,
-                        const std::string& bytes, const std::set<std::string>& earlier,
+std::string name_beside(const fs::path& dir, const std::string& name, const std::string& stem,
+                        const fs::path& from, const std::string& bytes, const std::set<std::string>& earlier,
                         const std::vector<std::string>* inputs, const SideFiles& side,
                         const std::set<std::string>& used = {}) {
   const fs::path rel(name);
@@ -202,8 +202,9 @@ std::vector<MtlTexture> material_library_textures(const std::string& library) {
 }
 
 std::string texture_beside(const std::string& path, const EncodedImage& image, size_t material,
-                           std::map<std::string, std::string>& written, const std::vector<std::string>* inputs,
-                           const std::set<std::string>& earlier, SideFiles& side) {
+                           std::map<std::string, std::string>& written,
+                           const std::vector<std::string>* inputs, const std::set<std::string>& earlier,
+                           SideFiles& side) {
   std::string ext = image.mime == "image/png" ? "png" : image.mime == "image/jpeg" ? "jpg" : "";
   if (ext.empty()) {
     ext = fs::path(image.source).extension().string();  // ".tga", or ""
@@ -216,8 +217,9 @@ std::string texture_beside(const std::string& path, const EncodedImage& image, s
     std::set<std::string> used;
     for (const auto& [b, n] : written) used.insert(n);
     const std::string stem = fs::path(path).stem().string();
-    const std::string name = name_beside(fs::path(path).parent_path(), stem + "_material" + std::to_string(material) +
-                                         "." + ext, stem, {}, bytes, earlier, inputs, side, used);
+    const std::string name =
+        name_beside(fs::path(path).parent_path(), stem + "_material" + std::to_string(material) + "." + ext,
+                    stem, {}, bytes, earlier, inputs, side, used);
     write_beside({}, fs::path(path).parent_path() / name, bytes, side);
     it = written.emplace(bytes, name).first;
   }
@@ -308,7 +310,8 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
       // exporter writes it so, and OBJ readers, ours too, blend it); a MASK's cut-out becomes a blend.
       if (info.alpha_mode != AlphaMode::kOpaque) lib += "map_d " + name + "\n";
     }
-    const std::string lib_name = name_beside(dir, stem + ".mtl", stem, {}, lib, earlier, options.inputs, side);
+    const std::string lib_name =
+        name_beside(dir, stem + ".mtl", stem, {}, lib, earlier, options.inputs, side);
     write_beside({}, dir / lib_name, lib, side);
     out += "mtllib " + lib_name + "\n";
   }
@@ -369,8 +372,8 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
   const bool named = labels && options.materials;
   int32_t current = -2;  // -2: no usemtl yet, -1: kNoMaterialName, -3: to be named again (after o or g)
   // Part names: an `o` line where the object changes (a new object has no group), a `g` line where the group
-  // does (`g default`, the spec's name for none, where it ends). OBJ has no way to leave an object: a face of no
-  // object after faces of one stays in theirs.
+  // does (`g default`, the spec's name for none, where it ends). OBJ has no way to leave an object: a face of
+  // no object after faces of one stays in theirs.
   const std::vector<int32_t>* parts = options.face_names;
   if (!options.names || (parts && parts->size() != mesh.n_faces())) parts = nullptr;
   const PartName no_part;
@@ -378,7 +381,8 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
   for (auto f : mesh.faces()) {
     if (parts) {
       const int32_t n = (*parts)[f.idx()];
-      const PartName& want = n >= 0 && static_cast<size_t>(n) < options.names->size() ? (*options.names)[n] : no_part;
+      const PartName& want =
+          n >= 0 && static_cast<size_t>(n) < options.names->size() ? (*options.names)[n] : no_part;
       const size_t before = out.size();
       if (want.object != part.object && !want.object.empty()) {
         out += "o " + obj_name(want.object) + "\n";
@@ -397,7 +401,8 @@ std::string obj_text(const Mesh& mesh, const SaveOptions& options, const std::st
         const std::string& name = (*options.materials)[l].name;
         out += "usemtl " + (own_library ? mtl_name(name, static_cast<size_t>(l)) : name) + "\n";
         current = l;
-      } else if ((current >= 0 || current == -3) && (l < 0 || static_cast<size_t>(l) >= options.materials->size())) {
+      } else if ((current >= 0 || current == -3) &&
+                 (l < 0 || static_cast<size_t>(l) >= options.materials->size())) {
         out += std::string("usemtl ") + kNoMaterialName + "\n";
         current = -1;
       }

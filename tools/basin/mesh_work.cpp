@@ -235,7 +235,8 @@ void InputCarried::apply(SaveOptions& so, const LoadedMesh& in, const std::vecto
   // face, and a writer parts its faces by name.
   if (!in.face_names.empty()) {
     face_name.resize(source_face.size());
-    for (size_t f = 0; f < face_name.size(); ++f) face_name[f] = in.face_names[static_cast<size_t>(source_face[f])];
+    for (size_t f = 0; f < face_name.size(); ++f)
+      face_name[f] = in.face_names[static_cast<size_t>(source_face[f])];
     so.face_names = &face_name;
     so.names = &in.names;
   }

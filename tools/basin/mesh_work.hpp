@@ -113,7 +113,8 @@ struct DecimateWork {
 /// needs. Holds what `so` points at.
 struct InputCarried {
   std::vector<int32_t> face_material;
-  std::vector<int32_t> face_name;  ///< each face's part names (OBJ o and g, glTF node and mesh), the input face's
+  /// Each face's part names (OBJ o and g, glTF node and mesh): the input face's.
+  std::vector<int32_t> face_name;
   std::vector<EncodedImage> own_textures;
   /// Points `so` at them. `source_face[f]`: the input face output face f was; `attributes`: the output's (one
   /// wedge per corner), null for the input's own; `textures`: base_color_textures_for(in, output), null to

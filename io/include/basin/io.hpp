@@ -51,9 +51,9 @@ struct MaterialInfo {
 };
 
 /// The names of the part of the file a face was in: OBJ's object (`o`) and group (`g`) names, glTF's node and
-/// mesh names (WebXR controller models name their moving parts so, "trigger", "thumbstick"). Either may be empty.
-/// An OBJ output writes them as `o` and `g` lines, a glTF output as a node (`object`) instancing a mesh
-/// (`group`); so an OBJ's objects become a glTF's nodes and back.
+/// mesh names (WebXR controller models name their moving parts so, "trigger", "thumbstick"). Either may be
+/// empty. An OBJ output writes them as `o` and `g` lines, a glTF output as a node (`object`) instancing a
+/// mesh (`group`); so an OBJ's objects become a glTF's nodes and back.
 struct PartName {
   std::string object;  ///< OBJ `o`; glTF node name
   std::string group;   ///< OBJ `g`; glTF mesh name
@@ -130,9 +130,9 @@ struct LoadedMesh {
   std::shared_ptr<const GltfAssets> gltf_assets;
   /// OBJ: the material libraries (mtllib) the file names, as paths from the working directory.
   std::vector<std::string> material_libraries;
-  /// Per face of `mesh`: the index in `names` of the names of its part in the file (OBJ: its `o` and `g`; glTF:
-  /// the node that instances its mesh, and that mesh), -1 for none; numbered in order of first use. Empty when
-  /// the file names no part.
+  /// Per face of `mesh`: the index in `names` of the names of its part in the file (OBJ: its `o` and `g`;
+  /// glTF: the node that instances its mesh, and that mesh), -1 for none; numbered in order of first use.
+  /// Empty when the file names no part.
   std::vector<int32_t> face_names;
   std::vector<PartName> names;
 };
@@ -223,9 +223,10 @@ struct SaveOptions {
   /// material_libraries writes a library `<stem>.mtl` (newmtl, map_Kd) and the images beside the output.
   const std::vector<EncodedImage>* base_color_textures = nullptr;
   /// OBJ and glTF: one index into `names` per face (LoadedMesh::face_names; -1 for none), with the table. An
-  /// OBJ output writes an `o` line where the object changes and a `g` line where the group does; a glTF output
-  /// a node of the object's name with a mesh of the group's name per distinct names, holding the primitives
-  /// (one per label) of their faces. Without them (or with an empty table) nothing changes: one unnamed node.
+  /// OBJ output writes an `o` line where the object changes and a `g` line where the group does; a glTF
+  /// output a node of the object's name with a mesh of the group's name per distinct names, holding the
+  /// primitives (one per label) of their faces. Without them (or with an empty table) nothing changes: one
+  /// unnamed node.
   const std::vector<int32_t>* face_names = nullptr;
   const std::vector<PartName>* names = nullptr;
   /// The files the input's load read (LoadReport::files_read): a library or texture an output writes beside
