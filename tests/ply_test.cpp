@@ -360,6 +360,14 @@ TEST(Ply, ATextureFileCommentGivesTheMeshItsTexture) {
     ASSERT_EQ(base_color_textures(back).size(), 1u) << name;
     EXPECT_EQ(base_color_textures(back)[0].bytes, t[0].bytes) << name;
   }
+  // Where the output cannot be renamed into place (a folder in the way), the texture and library it would
+  // have written beside itself are not left there either.
+  for (const char* name : {"z.ply", "z.obj"}) {
+    std::filesystem::create_directories(d.file(std::string("out/") + name));
+    EXPECT_THROW(test::save_converted(m, d.file(std::string("out/") + name)), IoError) << name;
+    EXPECT_FALSE(std::filesystem::exists(d.file("out/z_material0.png"))) << name;
+    EXPECT_FALSE(std::filesystem::exists(d.file("out/z.mtl"))) << name;
+  }
   EXPECT_EQ(not_written(m, d.file("x.stl")),
             (std::vector<std::string>{"attributes TEXCOORD_0 not written: STL output holds positions alone",
                                       "materials (1) and their textures not written: STL output holds none (obj, "
