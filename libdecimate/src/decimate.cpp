@@ -271,9 +271,10 @@ size_t curve_vertices_needed(const Mesh& mesh, const BoundaryCurves& curves, dou
 /// goes on from its own state), built into `level_mesh`'s mesh for that level when it is given.
 DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptions& options,
                              detail::InputRecord* record = nullptr,
-                             const std::vector<size_t>* levels = nullptr, const LevelCallback* on_level = nullptr,
-                             const LevelMesh* level_mesh = nullptr, bool parts_only = false,
-                             int hold_distance_after = -1, bool* redo_held = nullptr) {
+                             const std::vector<size_t>* levels = nullptr,
+                             const LevelCallback* on_level = nullptr, const LevelMesh* level_mesh = nullptr,
+                             bool parts_only = false, int hold_distance_after = -1, bool* redo_held = nullptr,
+                             const MeshArrays* surface = nullptr) {
   const auto t0 = Clock::now();
   if (mesh.n_faces() == 0) throw MeshError("decimate: the mesh has no faces");
   // Beyond about 1e154 squared distances overflow: costs would be infinite or NaN, and the cost order (a strict
@@ -349,7 +350,7 @@ DecimateReport decimate_once(const Mesh& mesh, Mesh& output, const DecimateOptio
   }
   detail::InputNormals normals;  // measured with the quadrics, kept by legality
   CollapseCosts costs(arrays, curves, weighed, options.curve_tolerance * r.diagonal, normals);
-  Legality legality(arrays, curves, std::move(normals), options, mesh, r.diagonal);
+  Legality legality(arrays, curves, std::move(normals), options, mesh, r.diagonal, surface);
   // `hold_distance_after` doublings of the distance limit at most; with `redo_held`, as many as it takes, and
   // past that many a run that stops short is left unwritten (below).
   if (hold_distance_after >= 0 && !redo_held) legality.hold_distance(hold_distance_after);
@@ -555,7 +556,10 @@ void append_stage(DecimateReport& r, const DecimateReport& next) {
 // kShortRunDoublings): a first stage that stops short after more doublings runs again with the limit held,
 // and the stages after it hold it from the start. With the limit doubling freely, a stage reached its
 // target by collapses far from the surface: htc-vive-focus-3's ring at 10% came out a triangle, its region
-// boundaries simplified to a few chords (13.3% Hausdorff, 2.1% for the plain run; 5.1% held).
+// boundaries simplified to a few chords (13.3% Hausdorff, 2.1% for the plain run; 5.1% held). The later
+// stages measure the limit to the input, not to the mesh they start from, so that it does not add up stage
+// by stage (meta-quest-touch-pro at 10% with its attributes: 7.4% -> 4.7%; featuretype at 10% 1.35x ->
+// 1.20x the plain run; bench/README.md, "Borders under preserve").
 //
 /// decimate() under preserve, its relaxation steps included, without the measures of what it gave up:
 /// `record`, if given, gets the input's corners and boundaries, and `renamed` what the steps merged (composed
@@ -572,7 +576,14 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
   // With creases the first stage may have to run again from the input (below): where output is the input,
   // its flat arrays are kept (a third of a mesh copy's time), to rebuild it from if need be.
   const bool aliased = &input == &output;
-  const MeshArrays input_arrays = creases && aliased ? to_arrays(input) : MeshArrays{};
+  // Kept too as the surface every later stage's distance limit is measured to (the input's, not the stage's).
+  const MeshArrays input_arrays = aliased ? to_arrays(input) : MeshArrays{};
+  std::unique_ptr<const MeshArrays> own_arrays;
+  auto surface = [&]() -> const MeshArrays* {
+    if (aliased) return &input_arrays;
+    if (!own_arrays) own_arrays = std::make_unique<const MeshArrays>(to_arrays(input));
+    return own_arrays.get();
+  };
   bool redo = false;
   DecimateReport r =
       decimate_once(input, output, o, record, nullptr, nullptr, nullptr, false, kShortRunDoublings, &redo);
@@ -667,8 +678,9 @@ DecimateReport preserve_in_steps(const Mesh& input, Mesh& output, const Decimate
       so.max_error = bound;
       so.max_error_absolute = true;
     }
-    const DecimateReport next = decimate_once(mesh, mesh, so, nullptr, nullptr, nullptr, nullptr,
-                                              step == Relaxation::kNone, kShortRunDoublings);
+    const DecimateReport next =
+        decimate_once(mesh, mesh, so, nullptr, nullptr, nullptr, nullptr, step == Relaxation::kNone,
+                      kShortRunDoublings, nullptr, surface());
     if (values) o.corner_values = corner_values_after(tri, o.corner_values, o.corner_value_width, mesh, next);
     append_stage(r, next);
     if (step == Relaxation::kCreases || (step == Relaxation::kSmallRegions && r.regions_merged > 0)) {

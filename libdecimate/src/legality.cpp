@@ -34,12 +34,14 @@ void count_refusal(Verdict v, Refusals& refused) {
 }
 
 Legality::Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
-                   const DecimateOptions& options, const Mesh& input, double diagonal)
+                   const DecimateOptions& options, const Mesh& input, double diagonal,
+                   const MeshArrays* surface)
     : mesh_(mesh),
       curves_(curves),
       normals_(std::move(normals)),
       min_quality_(options.min_quality),
       input_mesh_(input),
+      surface_(surface),
       diagonal_(diagonal),
       max_distance_(options.max_surface_distance * diagonal) {
   cos_max_angle_ = std::cos(options.max_normal_angle_deg * kPi / 180.0);
@@ -164,7 +166,7 @@ bool Legality::far_from_input(int32_t f, int32_t moved, const Vec3& p, int32_t m
   if (!input_) {
     // The input as it came (the collapse arrays have moved on by now): copied on the first lookup, which a
     // run whose faces stay small never makes.
-    MeshArrays a = to_arrays(input_mesh_);
+    MeshArrays a = surface_ ? *surface_ : to_arrays(input_mesh_);
     std::vector<Vec3> positions(a.vertex_count());
     for (size_t v = 0; v < positions.size(); ++v) {
       positions[v] = Vec3(a.positions[3 * v], a.positions[3 * v + 1], a.positions[3 * v + 2]);

@@ -31,9 +31,11 @@ class Legality {
  public:
   /// `input` is the mesh `mesh` was made from, the surface the distance limit is measured to: it must stay as
   /// it is while check() is called (decimate() writes its output only after the collapses). `diagonal` is
-  /// its bounding-box diagonal.
+  /// its bounding-box diagonal. `surface`, if given, is measured to instead (a later stage of preserve
+  /// measures to the input of the first), and must outlive the checks too.
   Legality(const CollapseMesh& mesh, const BoundaryCurves& curves, InputNormals normals,
-           const DecimateOptions& options, const Mesh& input, double diagonal);
+           const DecimateOptions& options, const Mesh& input, double diagonal,
+           const MeshArrays* surface = nullptr);
 
   /// Every check of collapsing edge (a, b), a < b, by `move` (with kFree, both ends go to `free_point`).
   Verdict check(int32_t a, int32_t b, Move move, const Vec3& free_point);
@@ -72,6 +74,7 @@ class Legality {
   double cos_drift_sq_ = 0;
   double min_quality_ = 0;
   const Mesh& input_mesh_;
+  const MeshArrays* surface_ = nullptr;  ///< measured to instead of input_mesh_, if given
   double diagonal_ = 0;
   double max_distance_ = 0;  ///< in mesh units; 0: no distance limit
   int distance_held_after_ = -1;  ///< -1: relaxes until off
