@@ -8,6 +8,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "basin/compare.hpp"
 #include "basin/error.hpp"
@@ -202,6 +204,17 @@ TEST(CompareCli, WritesTheReport) {
                 " --ratio 0.3 --ratio 0.2 --samples 5000 --size 64x64 -q --out-dir " + dir.file("two")),
             0);
   EXPECT_TRUE(std::filesystem::exists(dir.file("two/preserve-0.2.png")));
+  EXPECT_EQ(nlohmann::json::parse(slurp(out + "/report.json"))["warnings"], nlohmann::json::array());
+  // The load's warnings (what the CLI prints for the input) are in report.json's "warnings".
+  Mesh spare = cube.mesh;
+  spare.add_vertex(Vec3(9, 9, 9));  // used by no face
+  save_mesh(spare, dir.file("spare.ply"));
+  const std::vector<std::string> said = load_mesh(dir.file("spare.ply")).report.warnings();
+  ASSERT_FALSE(said.empty());
+  EXPECT_EQ(run("compare " + dir.file("spare.ply") +
+                " --ratio 0.3 --samples 5000 --size 64x64 -q --out-dir " + dir.file("spare")),
+            0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("spare/report.json")))["warnings"], nlohmann::json(said));
   EXPECT_EQ(run("compare --shape cube --ratio 0 --out-dir " + out + " 2>/dev/null"), 2);
   EXPECT_EQ(run("compare " + dir.file("cube.ply") + " --shape cube --out-dir " + out + " 2>/dev/null"), 2);
   EXPECT_EQ(run("compare --shape cube 2>/dev/null"), 2);  // --out-dir is required

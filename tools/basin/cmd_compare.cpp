@@ -63,6 +63,7 @@ int run_compare(const CompareArgs& a) {
     mesh = in.mesh;
     name = a.input;
     files.y_up = in.report.format == "gltf" || in.report.format == "glb";  // glTF's up is +y
+    files.warnings = in.report.warnings();  // (printed by load_input, unless --quiet)
     // A textured input: attributes carried and measured, pictures textured.
     if (!in.attributes.empty()) {
       co.attributes = &in.attributes;

@@ -222,9 +222,11 @@ std::string comparison_markdown(const Comparison& c, const std::string& input_na
   return s.str();
 }
 
-std::string comparison_json(const Comparison& c, const std::string& input_name) {
+std::string comparison_json(const Comparison& c, const std::string& input_name,
+                            const std::vector<std::string>& warnings) {
   nlohmann::json j;
   j["input"] = input_name;
+  j["warnings"] = warnings;
   j["faces"] = c.faces;
   j["vertices"] = c.vertices;
   j["diagonal"] = c.diagonal;
@@ -366,7 +368,7 @@ void write_comparison(const Comparison& c, const Mesh& input, const std::string&
   }
   write_png(path("overview.png"), stack_rows(rows));
   write_file_atomic(path("report.md"), comparison_markdown(c, input_name));
-  write_file_atomic(path("report.json"), comparison_json(c, input_name));
+  write_file_atomic(path("report.json"), comparison_json(c, input_name, files.warnings));
 }
 
 }  // namespace basin

@@ -81,7 +81,9 @@ Comparison compare_decimations(const Mesh& input, const CompareOptions& options 
 /// boundary kept, crease kept, time), distances in percent of the diagonal. `input_name` heads it.
 std::string comparison_markdown(const Comparison& c, const std::string& input_name);
 /// The same numbers as JSON (full precision; an infinite distance as null).
-std::string comparison_json(const Comparison& c, const std::string& input_name);
+/// `warnings`: what the input's load said (LoadReport::warnings), the JSON's "warnings" (empty: none).
+std::string comparison_json(const Comparison& c, const std::string& input_name,
+                            const std::vector<std::string>& warnings = {});
 
 /// Colour of a region id in the pictures.
 using LabelColours = std::function<Rgb(int label)>;
@@ -94,6 +96,8 @@ struct ReportFiles {
   /// Textured pictures: the input's textures and each input face's (face_textures); the outputs' faces take
   /// the texture of the input face they were. Null: region colours.
   const FaceTextures* textures = nullptr;
+  /// The input's load warnings, as the CLI prints them: report.json's "warnings".
+  std::vector<std::string> warnings;
 };
 
 /// Writes into `dir` (which must exist): report.md, report.json, segmentation.png (the input, one colour per
