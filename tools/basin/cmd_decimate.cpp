@@ -36,17 +36,6 @@ std::vector<int32_t> read_label_file(const std::string& path, size_t expected, c
   return std::vector<int32_t>(raw.begin(), raw.end());
 }
 
-/// The load's warnings, what the output's format leaves out (`lost`, not_written()) and the run's own
-/// (`run`, run_warnings): the JSON's "warnings", each a line the CLI prints (without --quiet) as
-/// "basin: FILE: warning: ...", in the order it prints them.
-std::vector<std::string> all_warnings(const LoadedMesh& in, const std::vector<std::string>& lost,
-                                      const std::vector<std::string>& run) {
-  std::vector<std::string> w = in.report.warnings();
-  w.insert(w.end(), lost.begin(), lost.end());
-  w.insert(w.end(), run.begin(), run.end());
-  return w;
-}
-
 /// Prints `warnings` about `file` as the load's are printed: what the output's format leaves out (about OUT)
 /// and the run's own (run_warnings, about IN).
 void warn(const std::string& file, const std::vector<std::string>& warnings) {

@@ -324,6 +324,14 @@ std::vector<std::string> run_warnings(const std::vector<Lod>& levels, const Deci
   return w;
 }
 
+std::vector<std::string> all_warnings(const LoadedMesh& in, const std::vector<std::string>& lost,
+                                      const std::vector<std::string>& run) {
+  std::vector<std::string> w = in.report.warnings();
+  w.insert(w.end(), lost.begin(), lost.end());
+  w.insert(w.end(), run.begin(), run.end());
+  return w;
+}
+
 DecimateReport decimate_loaded(LoadedMesh& in, const DecimateOptions& options) {
   if (in.attributes.empty()) return decimate(in.mesh, options);
   return decimate(in.mesh, in.attributes, options);
@@ -358,9 +366,7 @@ FileResult DecimateWork::run(const std::string& input, const std::string& output
   r.faces_out = d.faces_after;
   r.error = d.max_error_relative;
   r.stop = to_string(d.stop);
-  r.warnings = in.report.warnings();
-  for (const std::string& w : not_written(in, output)) r.warnings.push_back(w);
-  r.warnings.insert(r.warnings.end(), ran.begin(), ran.end());
+  r.warnings = all_warnings(in, not_written(in, output), ran);
   r.files_read = in.report.files_read;
   return r;
 }

@@ -146,6 +146,11 @@ std::vector<std::string> run_warnings(const DecimateReport& r, const DecimateOpt
 /// run_warnings of every level of a LOD chain, in order.
 std::vector<std::string> run_warnings(const std::vector<Lod>& levels, const DecimateOptions& o);
 
+/// The load's warnings, what the output's format leaves out (`lost`, not_written()) and the run's own (`run`,
+/// run_warnings), in the order `basin decimate` prints them: its JSON's "warnings", a batch row's.
+std::vector<std::string> all_warnings(const LoadedMesh& in, const std::vector<std::string>& lost,
+                                      const std::vector<std::string>& run);
+
 /// Colours one per face from region ids (region_colour).
 std::vector<Rgb> region_colours(const std::vector<int32_t>& labels);
 
